@@ -1,0 +1,433 @@
+/*
+ * whitted.h -- the whole public C ABI of whitted, a recursive (Whitted-style)
+ * ray tracer with an allocation-free core.
+ *
+ * This header is the manual.  Read it top to bottom once:
+ *   1. version and ABI         5. lights
+ *   2. status codes            6. rendering
+ *   3. value types             7. queries
+ *   4. scene and materials     8. loaders (NFF, built-in scenes)
+ *
+ * Memory: the caller owns all of it.  Size a block with rt_scene_bytes(),
+ * hand it to rt_scene_init(), add objects, rt_scene_commit(), then render or
+ * query.  The library never calls malloc/free, keeps no global state, never
+ * prints and never exits.  A committed scene may be rendered and queried
+ * from many threads at once; edits must not overlap any other call.
+ *
+ * Errors: every call that can fail returns an rt_status (RT_OK == 0,
+ * errors < 0).  Calls on a scene also leave a one-line message in the
+ * scene, read with rt_scene_last_error().  A call that fails changes nothing.
+ */
+#ifndef WHITTED_H
+#define WHITTED_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ===================================================== 1. version and ABI */
+
+#define WHITTED_VERSION_MAJOR 0
+#define WHITTED_VERSION_MINOR 1
+#define WHITTED_VERSION_PATCH 0
+#define WHITTED_VERSION_STRING "0.1.0"
+
+/* (major << 16) | (minor << 8) | patch of the library actually linked. */
+uint32_t rt_version(void);
+/* "0.1.0"; static storage. */
+const char *rt_version_string(void);
+
+/* Which public struct rt_struct_size() reports on. */
+typedef enum {
+    RT_STRUCT_VEC3 = 0,
+    RT_STRUCT_CAPACITY = 1,
+    RT_STRUCT_MATERIAL = 2,
+    RT_STRUCT_CAMERA = 3,
+    RT_STRUCT_RAY = 4,
+    RT_STRUCT_HIT = 5,
+    RT_STRUCT_SETTINGS = 6,
+    RT_STRUCT_STATS = 7,
+    RT_STRUCT_IMAGE = 8,
+    RT_STRUCT_NFF_INFO = 9,
+    RT_STRUCT_LIGHT = 10,
+    RT_STRUCT_COUNT = 11
+} rt_struct_id;
+
+/* sizeof() of a public struct as the library was compiled, or 0 for an
+ * unknown id.  Bindings (Python) compare these against their mirrors. */
+size_t rt_struct_size(int32_t which);
+
+/* ===================================================== 2. status codes */
+
+typedef int32_t rt_status;
+#define RT_OK                 0
+#define RT_HIT                1   /* rt_intersect / rt_occluded: yes */
+#define RT_MISS               0   /* rt_intersect / rt_occluded: no */
+#define RT_ERR_INVALID_ARG   (-1) /* NULL pointer, NaN/Inf, out-of-range value */
+#define RT_ERR_NO_MEMORY     (-2) /* the caller's block (or a capacity) is full */
+#define RT_ERR_NOT_COMMITTED (-3) /* render/query before rt_scene_commit */
+#define RT_ERR_COMMITTED     (-4) /* add after rt_scene_commit */
+#define RT_ERR_PARSE         (-5) /* scene text is malformed (message has line) */
+#define RT_ERR_ABI           (-6) /* header and library disagree */
+#define RT_ERR_BAD_ID        (-7) /* unknown material or object id */
+#define RT_ERR_DEGENERATE    (-8) /* zero-area triangle, zero-length axis, ... */
+#define RT_ERR_RANGE         (-9) /* image too large, depth/samples out of range */
+#define RT_ERR_NOT_FOUND    (-10) /* unknown built-in scene name */
+
+/* A constant English name for any status ("RT_ERR_NO_MEMORY: ..."). */
+const char *rt_status_string(rt_status code);
+
+/* ===================================================== 3. value types */
+
+typedef struct { float x, y, z; } rt_vec3;
+
+/* How many of each thing a scene may hold; rt_scene_bytes() sizes a block
+ * from it (including the BVH built at commit). */
+typedef struct {
+    uint32_t materials;
+    uint32_t spheres;
+    uint32_t planes;
+    uint32_t triangles;        /* including those of convex polygons */
+    uint32_t normals;          /* triangles with per-vertex normals */
+    uint32_t polygons;         /* non-convex (or kept) polygons */
+    uint32_t polygon_vertices; /* total vertices over those polygons */
+    uint32_t cones;            /* cylinders and cones */
+    uint32_t lights;
+} rt_capacity;
+
+/* Pinhole camera.  fov is the full vertical angle in degrees between the
+ * centres of the top and bottom pixel rows (NFF's `angle`); pixels are
+ * square.  `up` need not be orthogonal to at - from.  hither is the tMin of
+ * eye rays (0 = start at the eye). */
+typedef struct {
+    rt_vec3 from;
+    rt_vec3 at;
+    rt_vec3 up;
+    float fov;
+    float hither;
+} rt_camera;
+
+typedef struct {
+    rt_vec3 origin;
+    rt_vec3 dir;          /* need not be unit length; t is in units of dir */
+} rt_ray;
+
+/* First hit of a ray.  object = -1 when nothing was hit. */
+typedef struct {
+    float t;
+    rt_vec3 point;
+    rt_vec3 normal;       /* shading normal, unit, faces the side hit */
+    rt_vec3 geom_normal;  /* geometric normal, unit, faces the side hit */
+    int32_t object;       /* id returned by rt_scene_add_*; -1 = miss */
+    int32_t material;
+    int32_t kind;         /* RT_KIND_* */
+    int32_t inside;       /* 1 when the ray hit the back (inner) side */
+} rt_hit;
+
+#define RT_KIND_SPHERE   0
+#define RT_KIND_PLANE    1
+#define RT_KIND_TRIANGLE 2
+#define RT_KIND_POLYGON  3
+#define RT_KIND_CONE     4
+#define RT_KIND_COUNT    5
+
+/* Linear RGB float image, caller-owned: pixels holds width*height*3 floats,
+ * row 0 at the top. */
+typedef struct {
+    int32_t width;
+    int32_t height;
+    float *pixels;
+} rt_image;
+
+/* Exact ray counts of one render (or tile); sum tiles to get the image's.
+ * Identical for any tiling or thread count. */
+typedef struct {
+    uint64_t eye_rays;
+    uint64_t eye_hits;
+    uint64_t reflection_rays;
+    uint64_t refraction_rays;
+    uint64_t shadow_rays;
+    uint64_t tests[RT_KIND_COUNT]; /* ray/primitive tests per RT_KIND_* */
+    uint64_t node_visits;          /* BVH nodes visited */
+    uint64_t max_stack;            /* deepest shading stack seen */
+} rt_stats;
+
+/* Adds b into a (for summing tiles).  Never fails. */
+void rt_stats_add(rt_stats *a, const rt_stats *b);
+
+/* ===================================================== 4. scene, materials */
+
+typedef struct rt_scene rt_scene; /* opaque: lives inside the caller's block */
+
+/* Bytes a block must have for a scene of this capacity (0 on overflow). */
+size_t rt_scene_bytes(const rt_capacity *cap);
+
+/* Builds an empty scene inside mem (bytes long, any alignment; the library
+ * aligns inside it).  Returns RT_ERR_NO_MEMORY if bytes is smaller than
+ * rt_scene_bytes(cap), RT_ERR_ABI if abi_check does not match this
+ * library (call through the rt_scene_init macro).  *out is the handle; it
+ * points into mem and is valid as long as mem is. */
+rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
+                            uint32_t abi_check, rt_scene **out);
+
+/* The ABI guard (zlib's deflateInit_ trick): the compile-time sizes of the
+ * structs this header declares, folded into one number. */
+#define RT_ABI_CHECK ((uint32_t)((WHITTED_VERSION_MAJOR << 24) ^ \
+    (sizeof(rt_capacity) << 18) ^ (sizeof(rt_camera) << 12) ^ \
+    (sizeof(rt_hit) << 6) ^ sizeof(rt_stats) ^ (sizeof(rt_image) << 20)))
+#define rt_scene_init(mem, bytes, cap, out) \
+    rt_scene_init_abi((mem), (bytes), (cap), RT_ABI_CHECK, (out))
+/* The number RT_ABI_CHECK must equal (for bindings). */
+uint32_t rt_abi_check(void);
+
+/* The last error message on this scene ("" if none); owned by the scene. */
+const char *rt_scene_last_error(const rt_scene *s);
+
+/* Background (miss) colour, default black; ambient light La, default 0.1. */
+rt_status rt_scene_set_background(rt_scene *s, rt_vec3 color);
+rt_status rt_scene_set_ambient(rt_scene *s, rt_vec3 color);
+
+/* Material flags. */
+/* All surfaces are two-sided (hit and shaded from both sides, the normal
+ * flipped towards the ray) except spheres and cones added inside_visible. */
+#define RT_MAT_FRESNEL   1u   /* split kt into kt*F reflected, kt*(1-F) refracted */
+
+/* The lecture's Phong + mirror + refraction model:
+ *   L = ka*La + sum_j S_j*L_j*(kd*(n.s_j) + ks*(v.r_j)^shininess)
+ *       + kr*L(reflected) + kt*L(refracted)
+ * absorption is Beer-Lambert sigma per unit length inside a transmitting
+ * body (0 = clear; costs nothing when 0). */
+typedef struct {
+    rt_vec3 ambient;      /* ka */
+    rt_vec3 diffuse;      /* kd */
+    rt_vec3 specular;     /* ks, Phong highlight */
+    float shininess;
+    rt_vec3 reflective;   /* kr, perfect mirror weight */
+    rt_vec3 transmissive; /* kt, refraction weight; also shadow transmittance */
+    float ior;            /* index of refraction (inside / outside) */
+    rt_vec3 absorption;
+    uint32_t flags;       /* RT_MAT_* */
+} rt_material;
+
+/* Fills m with a matte grey material (kd 0.8, ka 0.8, no ks/kr/kt, ior 1). */
+void rt_material_default(rt_material *m);
+
+/* Adds a material; returns its id (>= 0) or RT_ERR_INVALID_ARG (NaN/Inf,
+ * negative weights, ior <= 0 with kt > 0), RT_ERR_NO_MEMORY, RT_ERR_COMMITTED. */
+int32_t rt_scene_add_material(rt_scene *s, const rt_material *m);
+
+/* Object adds return the object id (>= 0, one id space over all kinds, in
+ * order of adding) or a negative status; on failure the scene is unchanged.
+ * inside_visible (sphere, cone): 1 = only the inside is seen (NFF negative
+ * radius). */
+int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 center, float radius,
+                            int32_t material, int32_t inside_visible);
+/* The plane dot(normal, p) = dot(normal, point); both sides visible. */
+int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 normal,
+                           int32_t material);
+/* Counter-clockwise seen from the front.  normals may be NULL (flat) or
+ * point to 3 vertex normals (smooth, need not be unit). */
+int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3],
+                              const rt_vec3 *normals, int32_t material);
+/* Planar polygon of n >= 3 vertices, convex or concave (not self-
+ * intersecting); convex ones are stored as triangles, others are tested
+ * with a point-in-polygon test.  RT_ERR_DEGENERATE if zero area. */
+int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n,
+                             int32_t material);
+/* Open cone or cylinder between base and apex with those radii (>= 0, not
+ * both 0); no caps. */
+int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float base_radius,
+                          rt_vec3 apex, float apex_radius, int32_t material,
+                          int32_t inside_visible);
+
+/* Builds the BVH inside the block.  After it, adds return
+ * RT_ERR_COMMITTED; render and queries work.  Idempotent. */
+rt_status rt_scene_commit(rt_scene *s);
+
+/* What the scene holds now (objects, materials ...) and bytes in use. */
+rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used,
+                          size_t *bytes_used);
+
+/* ===================================================== 5. lights */
+
+#define RT_LIGHT_POINT       0
+#define RT_LIGHT_DIRECTIONAL 1
+#define RT_LIGHT_RECT        2  /* rectangle: position = corner, edges u, v */
+#define RT_LIGHT_DISK        3  /* disk: position = centre, u = normal, radius */
+
+/* Falloff of point and area lights: attenuation = 1 / (c + l*d + q*d*d). */
+#define RT_FALLOFF_NONE      0  /* c=1, l=0, q=0 */
+#define RT_FALLOFF_LINEAR    1  /* c=0, l=1, q=0 */
+#define RT_FALLOFF_QUADRATIC 2  /* c=0, l=0, q=1 */
+
+typedef struct {
+    int32_t kind;         /* RT_LIGHT_* */
+    rt_vec3 color;        /* point/directional: intensity per channel;
+                             rect/disk: emitted radiance of a one-sided
+                             Lambertian emitter (falloff is then the
+                             physical cos/d^2 and `falloff` is ignored) */
+    rt_vec3 position;     /* point position, disk centre, rect corner */
+    rt_vec3 direction;    /* directional: direction the light travels */
+    rt_vec3 u, v;         /* rect: edges (emits towards u x v);
+                             disk: u = normal (emits towards it) */
+    float radius;         /* disk */
+    int32_t falloff;      /* RT_FALLOFF_* */
+    int32_t samples;      /* area lights: N of N x N per shading point;
+                             0 = rt_settings.light_samples */
+} rt_light;
+
+/* Point light at p with colour (intensity) c and a falloff. */
+int32_t rt_scene_add_point_light(rt_scene *s, rt_vec3 p, rt_vec3 color,
+                                 int32_t falloff);
+/* Light travelling along dir (need not be unit), no falloff, shadow rays to
+ * infinity. */
+int32_t rt_scene_add_directional_light(rt_scene *s, rt_vec3 dir, rt_vec3 color);
+/* Any kind, described fully. */
+int32_t rt_scene_add_light(rt_scene *s, const rt_light *l);
+
+/* ===================================================== 6. rendering */
+
+#define RT_AA_CENTER  0   /* one ray through each pixel centre */
+#define RT_AA_GRID    1   /* spp x spp regular sub-pixel grid */
+#define RT_AA_JITTER  2   /* spp x spp stratified jitter */
+
+#define RT_FILTER_BOX  0
+#define RT_FILTER_TENT 1  /* tent of radius one pixel */
+
+#define RT_SAMPLE_GRID    0 /* area lights: regular N x N point lights */
+#define RT_SAMPLE_JITTER  1 /* stratified N x N */
+#define RT_SAMPLE_HALTON  2 /* N*N points of a (2,3) Halton sequence,
+                               Cranley-Patterson rotated per shading point */
+
+#define RT_FRESNEL_SCHLICK 0 /* Schlick 1994 */
+#define RT_FRESNEL_EXACT   1 /* unpolarised dielectric Fresnel equations */
+
+#define RT_EPS_OFFSET   0 /* default: origin offset along the geometric
+                             normal by ULPs scaled with |p| (Waechter and
+                             Binder 2019); no global epsilon */
+#define RT_EPS_FIXED    1 /* tMin = epsilon */
+#define RT_EPS_RELATIVE 2 /* tMin = epsilon * max(1, |p|) */
+
+#define RT_DEBUG_NONE     0
+#define RT_DEBUG_AMBIENT  1 /* ambient colour of the object hit */
+#define RT_DEBUG_NOSHADOW 2 /* full lighting, no shadow rays */
+#define RT_DEBUG_NORMAL   3 /* shading normal as colour, 0.5*(n+1) */
+#define RT_DEBUG_DEPTH    4 /* hit distance, near white to far black */
+#define RT_DEBUG_OBJECT   5 /* a colour per object id */
+#define RT_DEBUG_RAYDEPTH 6 /* heat map of rays per pixel */
+
+#define RT_MAX_DEPTH 64     /* largest max_depth accepted */
+#define RT_MAX_SPP   64     /* largest spp and light_samples accepted */
+
+typedef struct {
+    int32_t max_depth;      /* secondary bounces; 0 = direct light only */
+    int32_t aa;             /* RT_AA_* */
+    int32_t spp;            /* N of the N x N sub-pixel samples (>= 1) */
+    int32_t filter;         /* RT_FILTER_* */
+    int32_t light_samples;  /* N of the N x N samples per area light */
+    int32_t light_sampling; /* RT_SAMPLE_* */
+    int32_t fresnel;        /* RT_FRESNEL_* (for RT_MAT_FRESNEL materials) */
+    int32_t epsilon_mode;   /* RT_EPS_* */
+    float epsilon;          /* for RT_EPS_FIXED / RT_EPS_RELATIVE */
+    int32_t shadows;        /* 1 = cast shadow rays (default) */
+    int32_t debug;          /* RT_DEBUG_* */
+    int32_t spd;            /* 1 = SPD benchmark procedure (see README) */
+    float cutoff;           /* drop rays whose weight < cutoff; 0 = off */
+    uint32_t seed;          /* jitter seed; the image is a function of it */
+} rt_settings;
+
+/* Our defaults: depth 5, one ray per pixel centre, 4x4 Halton light
+ * samples, Schlick, RT_EPS_OFFSET, shadows on. */
+void rt_settings_default(rt_settings *st);
+
+/* Checks what rt_render would check and explains the first problem in msg
+ * (may be NULL): RT_OK, RT_ERR_NOT_COMMITTED, RT_ERR_INVALID_ARG (NULL, NaN,
+ * camera up parallel to the view, image without pixels), RT_ERR_RANGE
+ * (size over 65536 x 65536 or 2^28 pixels, depth > RT_MAX_DEPTH, spp or
+ * light_samples outside 1..RT_MAX_SPP, unknown mode).  Render and query
+ * calls take a const scene and so cannot store a message; call this for one. */
+rt_status rt_render_check(const rt_scene *s, const rt_camera *cam,
+                          const rt_settings *st, const rt_image *img,
+                          char *msg, size_t msg_size);
+
+/* Renders the whole image.  stats may be NULL.  Returns RT_ERR_NOT_COMMITTED,
+ * RT_ERR_INVALID_ARG (NULL, bad camera), RT_ERR_RANGE (settings). */
+rt_status rt_render(const rt_scene *s, const rt_camera *cam,
+                    const rt_settings *st, rt_image *img, rt_stats *stats);
+
+/* Renders pixels x0 <= x < x1, y0 <= y < y1 of img only (the camera frames
+ * the whole img).  Safe to call from many threads on distinct tiles; the
+ * result does not depend on the tiling.  stats (may be NULL) receives the
+ * tile's counts (overwritten, not added). */
+rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam,
+                         const rt_settings *st, rt_image *img,
+                         int32_t x0, int32_t y0, int32_t x1, int32_t y1,
+                         rt_stats *stats);
+
+/* ===================================================== 7. queries */
+
+/* The camera ray through image point (px, py) of a w x h image: pixel
+ * (i, j) spans [i, i+1) x [j, j+1), its centre is (i + 0.5, j + 0.5).
+ * ray->dir is unit length; the eye ray's tMin is cam->hither / (dir . view
+ * axis), which rt_camera_ray returns in *tmin if tmin is not NULL. */
+rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h,
+                        float px, float py, rt_ray *ray, float *tmin);
+
+/* First hit with tmin < t < tmax.  Returns RT_HIT or RT_MISS (hit->object
+ * = -1), or an error.  Opaque one-sided culling does not apply: every
+ * surface is hit. */
+rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin,
+                       float tmax, rt_hit *hit);
+/* Any hit with tmin < t < tmax: RT_HIT (occluded) or RT_MISS. */
+rt_status rt_occluded(const rt_scene *s, const rt_ray *ray, float tmin,
+                      float tmax);
+/* n rays at once (for bindings): hits[i] as rt_intersect gives it. */
+rt_status rt_intersect_many(const rt_scene *s, const rt_ray *rays, int32_t n,
+                            float tmin, float tmax, rt_hit *hits);
+/* The object under pixel centre (px, py) of a w x h image of cam. */
+rt_status rt_pick(const rt_scene *s, const rt_camera *cam, int32_t w,
+                  int32_t h, int32_t px, int32_t py, rt_hit *hit);
+
+/* ===================================================== 8. loaders */
+
+/* What an NFF file said beyond geometry. */
+typedef struct {
+    int32_t width, height;   /* `resolution`, 0 if absent */
+    int32_t has_view;        /* 1 if a `v` block was read */
+    int32_t lights;          /* lights read */
+    int32_t objects;         /* objects read */
+    int32_t line;            /* line of the error, 0 if none */
+} rt_nff_info;
+
+/* Counting pass: the capacity an NFF text needs (no scene required).
+ * Returns RT_OK or RT_ERR_PARSE (err, if not NULL, gets the message). */
+rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap,
+                          char *err, size_t err_size);
+
+/* Parses NFF text into an uncommitted scene (call rt_scene_commit after;
+ * more objects may be added first).  name is used
+ * in messages ("gears.nff:17: ..."), may be NULL.  cam and info may be
+ * NULL.  spd = 1 applies the SPD light intensity sqrt(n)/(2n) to lights and
+ * ambient; spd = 0 uses ours (uncoloured lights 1/sqrt(n), ambient 0.1;
+ * see docs/nff.md).  On any error the scene is
+ * restored to what it held before the call. */
+rt_status rt_load_nff(rt_scene *s, const char *text, size_t length,
+                      const char *name, int32_t spd, rt_camera *cam,
+                      rt_nff_info *info);
+
+/* Built-in scenes: "default" (mirror, glass and diffuse spheres on a plane,
+ * red/green/blue lights), "lights" (hard vs soft shadows, RGB mixing),
+ * "mirrors" (two facing mirrors).  capacity first, then load into an empty
+ * scene, then rt_scene_commit. */
+rt_status rt_builtin_capacity(const char *name, rt_capacity *cap);
+rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam);
+/* Name of built-in scene i (0..), NULL past the end. */
+const char *rt_builtin_name(int32_t i);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* WHITTED_H */

@@ -1,0 +1,78 @@
+/* camera.c -- pinhole camera with NFF's conventions: `angle` spans the
+ * centres of the outermost pixel rows, pixels are square, `up` is only a
+ * hint (made orthogonal here), `hither` is a near plane along the view
+ * axis. */
+#include "internal.h"
+
+rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
+                            char *msg, size_t msg_size)
+{
+    rt_vec3 fwd, right;
+    float half, span;
+    if (!cam) { msg_printf(msg, msg_size, "camera: NULL"); return RT_ERR_INVALID_ARG; }
+    if (!v_finite(cam->from) || !v_finite(cam->at) || !v_finite(cam->up) || !isfinite(cam->fov) ||
+        !isfinite(cam->hither)) {
+        msg_printf(msg, msg_size, "camera: from, at, up, fov and hither must be finite");
+        return RT_ERR_INVALID_ARG;
+    }
+    if (!(cam->fov > 0 && cam->fov < 180)) {
+        msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
+        return RT_ERR_INVALID_ARG;
+    }
+    if (cam->hither < 0) {
+        msg_printf(msg, msg_size, "camera: hither must be >= 0, got %g", (double)cam->hither);
+        return RT_ERR_INVALID_ARG;
+    }
+    fwd = v_sub(cam->at, cam->from);
+    if (v_len(fwd) == 0) {
+        msg_printf(msg, msg_size, "camera: from and at coincide");
+        return RT_ERR_INVALID_ARG;
+    }
+    fwd = v_norm(fwd);
+    right = v_cross(fwd, cam->up);
+    if (!(v_len(right) > 1e-6f * v_len(cam->up))) {
+        msg_printf(msg, msg_size, "camera: up is zero or parallel to the view direction");
+        return RT_ERR_INVALID_ARG;
+    }
+    if (w <= 0 || h <= 0) {
+        msg_printf(msg, msg_size, "camera: image size must be positive, got %dx%d", (int)w, (int)h);
+        return RT_ERR_INVALID_ARG;
+    }
+    f->eye = cam->from;
+    f->w = fwd;
+    f->u = v_norm(right);
+    f->v = v_cross(f->u, f->w);
+    half = tanf(cam->fov * 3.14159265358979f / 360.0f);
+    /* Normal mode: outermost pixel centres at +-half (h - 1 pitches).
+     * SPD mode: the 513 corner rays of 512 rows span it (h pitches). */
+    span = spd ? (float)h : (h > 1 ? (float)(h - 1) : 1.0f);
+    f->pitch = 2.0f * half / span;
+    f->cx = 0.5f * (float)w;
+    f->cy = 0.5f * (float)h;
+    f->hither = cam->hither;
+    return RT_OK;
+}
+
+/* Image point (px, py), y down, to a unit direction and the eye-ray tMin. */
+void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin)
+{
+    float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
+    rt_vec3 d = v_add(f->w, v_add(v_scale(f->u, x), v_scale(f->v, y)));
+    float len = v_len(d);
+    *dir = v_scale(d, 1.0f / len);
+    *tmin = f->hither * len;
+}
+
+rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, float py, rt_ray *ray, float *tmin)
+{
+    camera_frame f;
+    float tm;
+    rt_status st;
+    if (!ray || !isfinite(px) || !isfinite(py)) return RT_ERR_INVALID_ARG;
+    st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
+    if (st) return st;
+    camera_frame_ray(&f, px, py, &ray->dir, &tm);
+    ray->origin = f.eye;
+    if (tmin) *tmin = tm;
+    return RT_OK;
+}

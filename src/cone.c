@@ -1,0 +1,95 @@
+/* cone.c -- open cones and cylinders (NFF `c`): the quadric
+ *   |q(t)|^2 = (r0 + k s(t))^2,  s = (p - base).axis,  q = p - base - s axis,
+ *   k = (r1 - r0) / height,
+ * limited to 0 <= s <= height, no caps.  Roots by the stable quadratic
+ * (q = -(b + sign(b) sqrt(disc)), Numerical Recipes 5.6). */
+#include "internal.h"
+
+/* Roots of the cone quadric with 0 <= s <= h, sorted; returns how many. */
+static int cone_roots(const prim_cone *p, const ray_ctx *r, float t[2])
+{
+    rt_vec3 w = v_sub(r->o, p->base);
+    float k = (p->r1 - p->r0) / p->height, kk = 1.0f + k * k;
+    float ws = v_dot(w, p->axis), ds = v_dot(r->d, p->axis);
+    float A = v_dot(r->d, r->d) - kk * ds * ds;
+    float B = v_dot(w, r->d) - kk * ws * ds - k * p->r0 * ds;   /* half of B */
+    float rw = p->r0 + k * ws;
+    float C = v_dot(w, w) - ws * ws - rw * rw;
+    float cand[2];
+    int n = 0, i, m = 0;
+    if (fabsf(A) < 1e-12f * v_dot(r->d, r->d)) {
+        if (B == 0) return 0;
+        cand[n++] = -C / (2 * B);
+    } else {
+        float disc = B * B - A * C, q;
+        if (disc < 0) return 0;
+        q = -(B + copysignf(sqrtf(disc), B));
+        if (q == 0) return 0;
+        cand[n++] = q / A;
+        cand[n++] = C / q;
+        if (cand[0] > cand[1]) { float x = cand[0]; cand[0] = cand[1]; cand[1] = x; }
+    }
+    for (i = 0; i < n; i++) {
+        float s = ws + cand[i] * ds;
+        if (s >= 0 && s <= p->height && p->r0 + k * s >= 0) t[m++] = cand[i];
+    }
+    return m;
+}
+
+/* 1 if the ray at t moves away from the axis (hits the inner side). */
+static int hits_inside(const prim_cone *p, const ray_ctx *r, float t)
+{
+    return v_dot(cone_normal(p, v_madd(r->o, r->d, t)), r->d) > 0;
+}
+
+int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    float t[2];
+    int n = cone_roots(p, r, t), i;
+    for (i = 0; i < n; i++) {
+        if (!(t[i] > tmin && t[i] < tmax)) continue;
+        if (p->inside_only && !hits_inside(p, r, t[i])) continue;
+        h->t = t[i];
+        return 1;
+    }
+    return 0;
+}
+
+int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax)
+{
+    float t[2];
+    int n = cone_roots(p, r, t), i, c = 0;
+    for (i = 0; i < n; i++)
+        if (t[i] > tmin && t[i] < tmax && (!p->inside_only || hits_inside(p, r, t[i]))) c++;
+    return c;
+}
+
+/* Tight box of the two end disks: per axis, the disk extends by
+ * r * sqrt(1 - axis_i^2). */
+void cone_bounds(const prim_cone *p, bvh_box *b)
+{
+    rt_vec3 apex = v_madd(p->base, p->axis, p->height);
+    float e[3];
+    int i;
+    e[0] = sqrtf(fmaxf(0.0f, 1.0f - p->axis.x * p->axis.x));
+    e[1] = sqrtf(fmaxf(0.0f, 1.0f - p->axis.y * p->axis.y));
+    e[2] = sqrtf(fmaxf(0.0f, 1.0f - p->axis.z * p->axis.z));
+    for (i = 0; i < 3; i++) {
+        float c0 = v_comp(p->base, i), c1 = v_comp(apex, i);
+        float lo0 = c0 - p->r0 * e[i], hi0 = c0 + p->r0 * e[i];
+        float lo1 = c1 - p->r1 * e[i], hi1 = c1 + p->r1 * e[i];
+        b->lo[i] = fminf(lo0, lo1);
+        b->hi[i] = fmaxf(hi0, hi1);
+    }
+}
+
+/* Gradient of |q|^2 - r(s)^2: q - r(s) k axis (outward). */
+rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
+{
+    float k = (p->r1 - p->r0) / p->height;
+    rt_vec3 w = v_sub(point, p->base);
+    float s = v_dot(w, p->axis);
+    rt_vec3 q = v_madd(w, p->axis, -s);
+    float rs = p->r0 + k * s;
+    return v_norm(v_madd(q, p->axis, -rs * k));
+}

@@ -1,0 +1,66 @@
+/* hit.c -- from the kernels' compact hit record to the full rt_hit:
+ * point, normals facing the incoming ray, ids.  Done once per hit kept,
+ * never per test. */
+#include "internal.h"
+
+int32_t ref_material(const rt_scene *s, uint32_t ref)
+{
+    uint32_t i = REF_INDEX(ref);
+    switch (REF_KIND(ref)) {
+    case RT_KIND_SPHERE: return s->spheres[i].material;
+    case RT_KIND_PLANE: return s->planes[i].material;
+    case RT_KIND_TRIANGLE: return s->triangles[i].material;
+    case RT_KIND_POLYGON: return s->polygons[i].material;
+    default: return s->cones[i].material;
+    }
+}
+
+void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
+{
+    uint32_t i = REF_INDEX(h->ref);
+    rt_vec3 p = v_madd(r->o, r->d, h->t), ng, ns;
+    int32_t object;
+    switch (REF_KIND(h->ref)) {
+    case RT_KIND_SPHERE:
+        ng = ns = sphere_normal(&s->spheres[i], p);
+        object = s->spheres[i].object;
+        break;
+    case RT_KIND_PLANE:
+        ng = ns = s->planes[i].n;
+        object = s->planes[i].object;
+        break;
+    case RT_KIND_TRIANGLE: {
+        const prim_triangle *t = &s->triangles[i];
+        /* The point from barycentrics lies on the triangle's plane, which
+         * keeps the offset origin on the right side. */
+        p = v_add(v_scale(t->v0, 1.0f - h->u - h->v), v_add(v_scale(t->v1, h->u), v_scale(t->v2, h->v)));
+        ng = ns = triangle_geom_normal(t);
+        if (t->normals >= 0) {
+            const rt_vec3 *n = &s->normals[3 * (size_t)t->normals];
+            ns = v_norm(v_add(v_scale(n[0], 1.0f - h->u - h->v), v_add(v_scale(n[1], h->u), v_scale(n[2], h->v))));
+        }
+        object = t->object;
+        break;
+    }
+    case RT_KIND_POLYGON:
+        ng = ns = s->polygons[i].n;
+        object = s->polygons[i].object;
+        break;
+    default:
+        ng = ns = cone_normal(&s->cones[i], p);
+        object = s->cones[i].object;
+        break;
+    }
+    out->t = h->t;
+    out->point = p;
+    out->inside = v_dot(ng, r->d) > 0;
+    if (out->inside) ng = v_neg(ng);
+    /* Interpolated normals may lean past the horizon; flip them to the
+     * side of the geometric normal so shading stays on the lit side. */
+    if (v_dot(ns, ng) < 0) ns = v_neg(ns);
+    out->geom_normal = ng;
+    out->normal = ns;
+    out->object = object;
+    out->material = ref_material(s, h->ref);
+    out->kind = REF_KIND(h->ref);
+}

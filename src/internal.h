@@ -1,0 +1,214 @@
+/* internal.h -- the scene's layout and the functions core files share.
+ * Nothing here is part of the ABI; the shared library hides it all. */
+#ifndef WHITTED_INTERNAL_H
+#define WHITTED_INTERNAL_H
+
+#include <stdarg.h>
+#include "whitted.h"
+#include "vec.h"
+
+/* ---- primitives: what each kind stores, and no more */
+typedef struct {
+    rt_vec3 c;
+    float r;
+    int32_t object, material;
+    int32_t inside_only;
+} prim_sphere;
+
+typedef struct {
+    rt_vec3 n;          /* unit */
+    float d;            /* dot(n, p) = d */
+    int32_t object, material;
+} prim_plane;
+
+typedef struct {
+    rt_vec3 v0, v1, v2;
+    int32_t object, material;
+    int32_t normals;    /* index of 3 vertex normals, -1 = flat */
+} prim_triangle;
+
+typedef struct {
+    rt_vec3 n;          /* unit, from Newell's method */
+    float d;
+    uint32_t first;     /* into the polygon vertex pool */
+    uint32_t count;
+    int32_t axis;       /* dropped axis for the 2D point-in-polygon test */
+    int32_t object, material;
+} prim_polygon;
+
+typedef struct {
+    rt_vec3 base;
+    rt_vec3 axis;       /* unit, base to apex */
+    float height, r0, r1;
+    int32_t object, material;
+    int32_t inside_only;
+} prim_cone;
+
+/* ---- BVH: 32-byte nodes, two per cache line */
+typedef struct {
+    float lo[3];
+    uint32_t index;     /* interior: left child (right = index + 1); leaf: first ref */
+    float hi[3];
+    uint32_t count;     /* 0 = interior, else refs in the leaf */
+} bvh_node;
+
+#define REF_KIND_SHIFT 29u
+#define REF_INDEX_MASK ((1u << REF_KIND_SHIFT) - 1u)
+#define REF_MAKE(kind, idx) (((uint32_t)(kind) << REF_KIND_SHIFT) | (uint32_t)(idx))
+#define REF_KIND(r) ((int)((r) >> REF_KIND_SHIFT))
+#define REF_INDEX(r) ((r) & REF_INDEX_MASK)
+
+typedef struct { float lo[3], hi[3]; } bvh_box;
+
+#define SCENE_MAGIC 0x57485454u /* "WHTT" */
+#define SCENE_ERROR_BYTES 256
+
+struct rt_scene {
+    uint32_t magic;
+    int32_t committed;
+    rt_capacity cap;
+    rt_capacity used;
+    int32_t objects;
+    rt_vec3 background, ambient;
+    float scale;                /* largest |coordinate| + extent, at commit */
+    rt_material *materials;
+    rt_light *lights;
+    prim_sphere *spheres;
+    prim_plane *planes;
+    prim_triangle *triangles;
+    rt_vec3 *normals;           /* 3 per smooth triangle */
+    prim_polygon *polygons;
+    rt_vec3 *polygon_vertices;
+    prim_cone *cones;
+    bvh_node *nodes;
+    uint32_t *refs;
+    bvh_box *build_boxes;       /* commit scratch, one per ref */
+    uint32_t node_count;
+    uint32_t ref_count;
+    size_t bytes_total;
+    char error[SCENE_ERROR_BYTES];
+};
+
+/* ---- scene.c */
+rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
+int scene_valid(const rt_scene *s);
+size_t scene_bytes_used(const rt_scene *s);
+
+/* ---- per-ray data the kernels precompute once */
+typedef struct {
+    rt_vec3 o, d, inv;
+    int kx, ky, kz;             /* watertight triangle test, Woop et al. 2013 */
+    float sx, sy, sz;
+} ray_ctx;
+
+typedef struct {
+    float t;
+    uint32_t ref;               /* REF_MAKE(kind, index); planes use kind PLANE */
+    float u, v;                 /* triangle barycentrics of v1, v2 */
+} hit_rec;
+
+void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d);
+
+/* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
+int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* All roots in (tmin, tmax) as the shadow pass needs them: count of them. */
+int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
+void sphere_bounds(const prim_sphere *p, bvh_box *b);
+rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
+
+int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+
+int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+void triangle_bounds(const prim_triangle *p, bvh_box *b);
+rt_vec3 triangle_geom_normal(const prim_triangle *p);
+
+int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
+                      float tmin, float tmax, hit_rec *h);
+void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
+/* 1 if 2D point (x, y) lies inside polygon (even-odd rule) on axes drop. */
+int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
+/* Newell's normal (unnormalised; length = 2 * area). */
+rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
+int polygon_is_convex(const rt_vec3 *v, int32_t n, rt_vec3 normal);
+
+int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
+void cone_bounds(const prim_cone *p, bvh_box *b);
+rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
+
+/* ---- bvh.c */
+size_t bvh_bytes(uint32_t prims);
+rt_status bvh_build(rt_scene *s);
+/* Closest hit; 1 if any.  stats may be NULL. */
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+/* Any hit (opaque visibility): 1 if occluded. */
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+/* Product of the transmittances of every surface crossed in (tmin, tmax);
+ * stops at zero. */
+rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+
+/* ---- hit.c: the full rt_hit of a hit_rec */
+void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
+int32_t ref_material(const rt_scene *s, uint32_t ref);
+
+/* ---- optics.c */
+rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n);
+/* Refracts unit i through unit n (facing i) with eta = n1 / n2; 0 on total
+ * internal reflection. */
+int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t);
+float optics_schlick(float cos_i, float n1, float n2);
+float optics_fresnel_exact(float cos_i, float n1, float n2);
+
+/* ---- offset.c: where secondary rays start */
+rt_vec3 offset_ray_origin(rt_vec3 p, rt_vec3 n);
+
+/* ---- camera.c */
+typedef struct {
+    rt_vec3 eye, w, u, v;       /* view axis, right, up (unit) */
+    float pitch;                /* image-plane distance between pixel centres */
+    float cx, cy;               /* image-plane position of the centre point */
+    float hither;
+} camera_frame;
+rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
+                            char *msg, size_t msg_size);
+void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
+
+/* ---- rng.c: small deterministic generator (seeded per pixel) */
+typedef struct { uint32_t state; } rng_t;
+uint32_t rng_hash(uint32_t a, uint32_t b, uint32_t c);
+float rng_float(rng_t *g);
+
+/* ---- light.c */
+typedef struct {
+    rt_vec3 point;       /* sample position (or far point for directional) */
+    rt_vec3 dir;         /* unit, from the shading point to the sample */
+    float dist;          /* shadow ray tMax; INFINITY for directional */
+    rt_vec3 radiance;    /* incident intensity before visibility and cosine */
+} light_sample;
+/* Number of samples this light takes per shading point. */
+int light_sample_count(const rt_light *l, const rt_settings *st);
+void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+                      float rot_u, float rot_v, rt_vec3 p, light_sample *out);
+float light_falloff(const rt_light *l, float d);
+
+/* ---- shade.c */
+typedef struct {
+    const rt_scene *scene;
+    const rt_settings *st;
+    int max_depth;
+    int shadows;
+    int spd;
+} shade_ctx;
+/* Radiance along one eye ray; *rays gets the rays traced for it. */
+rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
+                      rt_stats *stats, uint32_t *rays);
+
+/* ---- settings.c */
+rt_status settings_check(const rt_settings *st, char *msg, size_t msg_size);
+
+/* ---- small helpers */
+void msg_printf(char *msg, size_t size, const char *fmt, ...);
+
+#endif

@@ -1,0 +1,116 @@
+/* light.c -- light sampling.  Point and directional lights are one sample.
+ * Area lights (rectangle, disk) are N x N samples per shading point, placed
+ * on a regular grid (the lecture's grid of point lights), stratified
+ * jitter, or a Halton (2,3) set rotated per shading point (Cranley and
+ * Patterson 1976), which converges faster than both. */
+#include "internal.h"
+
+float light_falloff(const rt_light *l, float d)
+{
+    switch (l->falloff) {
+    case RT_FALLOFF_LINEAR: return d > 0 ? 1.0f / d : INFINITY;
+    case RT_FALLOFF_QUADRATIC: return d > 0 ? 1.0f / (d * d) : INFINITY;
+    default: return 1.0f;
+    }
+}
+
+int light_sample_count(const rt_light *l, const rt_settings *st)
+{
+    int n = l->samples > 0 ? l->samples : st->light_samples;
+    if (l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK) return n * n;
+    return 1;
+}
+
+static float halton(uint32_t i, uint32_t base)
+{
+    float f = 1.0f, r = 0.0f;
+    while (i > 0) {
+        f /= (float)base;
+        r += f * (float)(i % base);
+        i /= base;
+    }
+    return r;
+}
+
+/* Sample k of n in the unit square. */
+static void square_point(const rt_settings *st, int k, int n, float ru, float rv, float *u, float *v)
+{
+    int side = (int)(sqrtf((float)n) + 0.5f), i = k % side, j = k / side;
+    switch (st->light_sampling) {
+    case RT_SAMPLE_JITTER:
+        *u = ((float)i + ru) / (float)side;
+        *v = ((float)j + rv) / (float)side;
+        return;
+    case RT_SAMPLE_HALTON:
+        *u = halton((uint32_t)k + 1, 2) + ru;
+        *v = halton((uint32_t)k + 1, 3) + rv;
+        if (*u >= 1.0f) *u -= 1.0f;
+        if (*v >= 1.0f) *v -= 1.0f;
+        return;
+    default:
+        *u = ((float)i + 0.5f) / (float)side;
+        *v = ((float)j + 0.5f) / (float)side;
+        return;
+    }
+}
+
+/* Concentric square-to-disk map (Shirley and Chiu 1997): keeps the
+ * stratification of the square. */
+static void concentric(float u, float v, float *x, float *y)
+{
+    float a = 2.0f * u - 1.0f, b = 2.0f * v - 1.0f, r, phi;
+    const float q = 0.78539816339f;
+    if (a == 0 && b == 0) { *x = *y = 0; return; }
+    if (fabsf(a) > fabsf(b)) { r = a; phi = q * (b / a); }
+    else { r = b; phi = 2.0f * q - q * (a / b); }
+    *x = r * cosf(phi);
+    *y = r * sinf(phi);
+}
+
+void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+                      float ru, float rv, rt_vec3 p, light_sample *out)
+{
+    rt_vec3 q, nl, d;
+    float area, dist, cosl, u, v;
+    if (l->kind == RT_LIGHT_DIRECTIONAL) {
+        out->dir = v_neg(l->direction);
+        out->dist = INFINITY;
+        out->point = p;
+        out->radiance = l->color;
+        return;
+    }
+    if (l->kind == RT_LIGHT_POINT) {
+        d = v_sub(l->position, p);
+        dist = v_len(d);
+        out->point = l->position;
+        out->dist = dist;
+        out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
+        out->radiance = v_scale(l->color, light_falloff(l, dist));
+        return;
+    }
+    square_point(st, k, n, ru, rv, &u, &v);
+    if (l->kind == RT_LIGHT_RECT) {
+        rt_vec3 c = v_cross(l->u, l->v);
+        q = v_add(l->position, v_add(v_scale(l->u, u), v_scale(l->v, v)));
+        area = v_len(c);
+        nl = v_scale(c, 1.0f / area);
+    } else {
+        rt_vec3 t = fabsf(l->u.x) < 0.9f ? v3(1, 0, 0) : v3(0, 1, 0);
+        rt_vec3 a = v_norm(v_cross(l->u, t)), b = v_cross(l->u, a);
+        float x, y;
+        concentric(u, v, &x, &y);
+        q = v_add(l->position, v_add(v_scale(a, x * l->radius), v_scale(b, y * l->radius)));
+        area = 3.14159265358979f * l->radius * l->radius;
+        nl = l->u;
+    }
+    d = v_sub(q, p);
+    dist = v_len(d);
+    out->point = q;
+    out->dist = dist;
+    out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : nl;
+    /* One-sided Lambertian emitter of radiance L: each of n samples stands
+     * for area/n of it, E = L cos_l (A/n) / d^2 before the receiver cosine. */
+    cosl = -v_dot(nl, out->dir);
+    if (cosl <= 0 || dist <= 0) { out->radiance = v3(0, 0, 0); return; }
+    out->radiance = v_scale(l->color, cosl * area / ((float)n * dist * dist));
+}

@@ -1,0 +1,419 @@
+/* nff.c -- Eric Haines' Neutral File Format, parsed from a memory buffer
+ * straight into a scene: no allocation, no NUL terminator needed, errors
+ * name the line.  One parser serves two passes: with no scene it only
+ * counts what a scene would need (rt_nff_capacity).  Our extensions are
+ * documented in docs/nff.md. */
+#include <stdio.h>
+#include <string.h>
+#include "internal.h"
+
+#define POLY_LOCAL 256          /* vertices parsed on the stack; more go to the pool */
+#define MAX_VERTS (1 << 24)
+
+typedef struct {
+    const char *p, *end;
+    int line;
+    const char *name;
+    char *err;
+    size_t errn;
+    rt_scene *s;                /* NULL: counting pass */
+    rt_capacity *cap;           /* counting pass output */
+    int spd;
+    int32_t material;           /* current `f`, -1 before the first */
+    int lights, objects;
+    int uncoloured_first;       /* index of first light, to rescale */
+    rt_camera *cam;
+    rt_nff_info *info;
+} nff_parser;
+
+static rt_status perr(nff_parser *ps, const char *fmt, ...)
+{
+    char body[200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", ps->line, body);
+    if (ps->info) ps->info->line = ps->line;
+    return RT_ERR_PARSE;
+}
+
+static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+/* Skips blanks; with lines != 0 also newlines and # comments. */
+static void skip(nff_parser *ps, int lines)
+{
+    while (ps->p < ps->end) {
+        char c = *ps->p;
+        if (is_blank(c)) ps->p++;
+        else if (lines && c == '\n') { ps->p++; ps->line++; }
+        else if (c == '#') { while (ps->p < ps->end && *ps->p != '\n') ps->p++; }
+        else break;
+    }
+}
+
+/* Reads one blank-separated word into w (truncated to n-1). */
+static int word(nff_parser *ps, char *w, size_t n)
+{
+    size_t k = 0;
+    skip(ps, 1);
+    if (ps->p >= ps->end) return 0;
+    while (ps->p < ps->end && !is_blank(*ps->p) && *ps->p != '\n' && *ps->p != '#') {
+        if (k + 1 < n) w[k++] = *ps->p;
+        ps->p++;
+    }
+    w[k] = 0;
+    return 1;
+}
+
+/* A decimal float: [sign] digits [. digits] [e [sign] digits].  Not
+ * strtod: the buffer need not end in NUL and the locale must not matter. */
+static int number(nff_parser *ps, float *out)
+{
+    const char *q;
+    double mant = 0;
+    int neg = 0, digits = 0, exp10 = 0, eneg = 0, e = 0;
+    double v;
+    skip(ps, 1);
+    q = ps->p;
+    if (q < ps->end && (*q == '+' || *q == '-')) neg = *q++ == '-';
+    while (q < ps->end && *q >= '0' && *q <= '9') { mant = mant * 10 + (*q++ - '0'); digits++; }
+    if (q < ps->end && *q == '.') {
+        q++;
+        while (q < ps->end && *q >= '0' && *q <= '9') { mant = mant * 10 + (*q++ - '0'); digits++; exp10--; }
+    }
+    if (!digits) return 0;
+    if (q < ps->end && (*q == 'e' || *q == 'E')) {
+        const char *r = q + 1;
+        int ed = 0;
+        if (r < ps->end && (*r == '+' || *r == '-')) eneg = *r++ == '-';
+        while (r < ps->end && *r >= '0' && *r <= '9') { if (e < 10000) e = e * 10 + (*r - '0'); r++; ed++; }
+        if (!ed) return 0;
+        q = r;
+    }
+    if (q < ps->end && !is_blank(*q) && *q != '\n' && *q != '#') return 0;
+    exp10 += eneg ? -e : e;
+    v = mant * pow(10.0, (double)exp10);
+    if (neg) v = -v;
+    ps->p = q;
+    *out = (float)v;
+    return 1;
+}
+
+/* Reads n numbers for `what`; the error says which one is missing. */
+static rt_status numbers(nff_parser *ps, float *v, int n, const char *what)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        if (!number(ps, &v[i])) {
+            if (ps->p >= ps->end) return perr(ps, "'%s' expects %d numbers, file ends after %d", what, n, i);
+            return perr(ps, "'%s' expects %d numbers, number %d is not a number", what, n, i + 1);
+        }
+        if (!isfinite(v[i])) return perr(ps, "'%s': number %d is out of float range", what, i + 1);
+    }
+    return RT_OK;
+}
+
+/* 1 if another number follows on the same line. */
+static int number_on_line(nff_parser *ps)
+{
+    skip(ps, 0);
+    return ps->p < ps->end && (*ps->p == '-' || *ps->p == '+' || *ps->p == '.' || (*ps->p >= '0' && *ps->p <= '9'));
+}
+
+static rt_status add_result(nff_parser *ps, int32_t r, const char *what)
+{
+    if (r >= 0) { ps->objects++; return RT_OK; }
+    return perr(ps, "'%s': %s", what, rt_scene_last_error(ps->s));
+}
+
+static rt_status need_material(nff_parser *ps, const char *what)
+{
+    if (ps->material < 0 && ps->s) {
+        /* Objects before any `f` get a matte white default. */
+        rt_material m;
+        rt_material_default(&m);
+        ps->material = rt_scene_add_material(ps->s, &m);
+        if (ps->material < 0) return perr(ps, "'%s': %s", what, rt_scene_last_error(ps->s));
+    } else if (ps->material < 0) {
+        ps->cap->materials++;
+        ps->material = 0;
+    }
+    return RT_OK;
+}
+
+static rt_status parse_view(nff_parser *ps)
+{
+    static const char *keys[6] = {"from", "at", "up", "angle", "hither", "resolution"};
+    static const int counts[6] = {3, 3, 3, 1, 1, 2};
+    float v[6][3];
+    char w[32];
+    int i;
+    rt_status e;
+    for (i = 0; i < 6; i++) {
+        if (!word(ps, w, sizeof w)) return perr(ps, "'v' expects '%s', file ends", keys[i]);
+        if (strcmp(w, keys[i]) != 0) return perr(ps, "'v' expects '%s', got '%s'", keys[i], w);
+        if ((e = numbers(ps, v[i], counts[i], keys[i]))) return e;
+    }
+    if (v[5][0] < 1 || v[5][1] < 1 || v[5][0] > 65536 || v[5][1] > 65536 || v[5][0] != floorf(v[5][0]) ||
+        v[5][1] != floorf(v[5][1]))
+        return perr(ps, "'resolution' expects two integers in 1..65536, got %g %g", (double)v[5][0], (double)v[5][1]);
+    if (!(v[3][0] > 0 && v[3][0] < 180)) return perr(ps, "'angle' expects degrees in (0, 180), got %g", (double)v[3][0]);
+    if (v[4][0] < 0) return perr(ps, "'hither' expects a distance >= 0, got %g", (double)v[4][0]);
+    if (ps->cam) {
+        ps->cam->from = v3(v[0][0], v[0][1], v[0][2]);
+        ps->cam->at = v3(v[1][0], v[1][1], v[1][2]);
+        ps->cam->up = v3(v[2][0], v[2][1], v[2][2]);
+        ps->cam->fov = v[3][0];
+        ps->cam->hither = v[4][0];
+    }
+    if (ps->info) {
+        ps->info->has_view = 1;
+        ps->info->width = (int32_t)v[5][0];
+        ps->info->height = (int32_t)v[5][1];
+    }
+    return RT_OK;
+}
+
+static rt_status parse_light(nff_parser *ps)
+{
+    float p[3], c[3] = {1, 1, 1};
+    rt_status e = numbers(ps, p, 3, "l");
+    int coloured = 0;
+    if (e) return e;
+    if (number_on_line(ps)) {
+        if ((e = numbers(ps, c, 3, "l colour"))) return e;
+        coloured = 1;
+    }
+    ps->lights++;
+    if (!ps->s) { ps->cap->lights++; return RT_OK; }
+    {
+        int32_t r = rt_scene_add_point_light(ps->s, v3(p[0], p[1], p[2]), v3(c[0], c[1], c[2]), RT_FALLOFF_NONE);
+        if (r < 0) return perr(ps, "'l': %s", rt_scene_last_error(ps->s));
+        /* Uncoloured lights get their intensity once the count is known;
+         * mark them with a negative red channel meanwhile. */
+        if (!coloured) ps->s->lights[r].color.x = -1.0f;
+    }
+    return RT_OK;
+}
+
+static rt_status parse_fill(nff_parser *ps)
+{
+    float f[8];
+    rt_material m;
+    rt_status e = numbers(ps, f, 8, "f");
+    if (e) return e;
+    if (!ps->s) { ps->cap->materials++; ps->material = 0; return RT_OK; }
+    memset(&m, 0, sizeof m);
+    m.diffuse = v3(f[0] * f[3], f[1] * f[3], f[2] * f[3]);
+    m.ambient = m.diffuse;
+    m.specular = v3(f[4], f[4], f[4]);
+    m.shininess = f[5];
+    m.reflective = m.specular;
+    m.transmissive = v3(f[6], f[6], f[6]);
+    m.ior = f[7] > 0 ? f[7] : 1.0f;  /* real files say 0 on opaque materials */
+    ps->material = rt_scene_add_material(ps->s, &m);
+    if (ps->material < 0) return perr(ps, "'f': %s", rt_scene_last_error(ps->s));
+    return RT_OK;
+}
+
+static rt_status parse_sphere(nff_parser *ps)
+{
+    float v[4];
+    rt_status e = numbers(ps, v, 4, "s");
+    if (e || (e = need_material(ps, "s"))) return e;
+    if (v[3] == 0) return perr(ps, "'s' expects a non-zero radius");
+    if (!ps->s) { ps->cap->spheres++; return RT_OK; }
+    return add_result(ps, rt_scene_add_sphere(ps->s, v3(v[0], v[1], v[2]), fabsf(v[3]), ps->material, v[3] < 0), "s");
+}
+
+static rt_status parse_cone(nff_parser *ps)
+{
+    float v[8];
+    rt_status e = numbers(ps, v, 8, "c");
+    if (e || (e = need_material(ps, "c"))) return e;
+    if ((v[3] < 0) != (v[7] < 0) && v[3] != 0 && v[7] != 0)
+        return perr(ps, "'c' expects both radii of one sign (negative = inside visible), got %g and %g",
+                    (double)v[3], (double)v[7]);
+    if (v[0] == v[4] && v[1] == v[5] && v[2] == v[6]) return perr(ps, "'c' has a zero-length axis (base = apex)");
+    if (v[3] == 0 && v[7] == 0) return perr(ps, "'c' expects a non-zero radius");
+    if (!ps->s) { ps->cap->cones++; return RT_OK; }
+    return add_result(ps, rt_scene_add_cone(ps->s, v3(v[0], v[1], v[2]), fabsf(v[3]), v3(v[4], v[5], v[6]),
+                                            fabsf(v[7]), ps->material, v[3] < 0 || v[7] < 0), "c");
+}
+
+static rt_status vertex_count(nff_parser *ps, const char *what, int per, int32_t *n)
+{
+    float f;
+    size_t left;
+    if (!number(ps, &f) || f != floorf(f)) return perr(ps, "'%s' expects a vertex count", what);
+    if (f < 3) return perr(ps, "'%s' expects at least 3 vertices, got %g", what, (double)f);
+    left = (size_t)(ps->end - ps->p);
+    /* Each vertex takes at least 2 * per characters: refuse absurd counts
+     * before any work. */
+    if (f > MAX_VERTS || (size_t)f * 2 * (size_t)per > left + 1)
+        return perr(ps, "'%s' expects %.0f vertices, the file is too short for that many", what, (double)f);
+    *n = (int32_t)f;
+    return RT_OK;
+}
+
+static rt_status read_vertices(nff_parser *ps, const char *what, int32_t n, int per, rt_vec3 *v, rt_vec3 *nrm)
+{
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        float f[6];
+        int k;
+        for (k = 0; k < per; k++)
+            if (!number(ps, &f[k]) || !isfinite(f[k]))
+                return perr(ps, "'%s' expects %d vertices, got %d", what, (int)n, (int)i);
+        if (v) v[i] = v3(f[0], f[1], f[2]);
+        if (nrm) nrm[i] = v3(f[3], f[4], f[5]);
+    }
+    return RT_OK;
+}
+
+static rt_status parse_polygon(nff_parser *ps)
+{
+    rt_vec3 local[POLY_LOCAL], *v = local;
+    int32_t n;
+    rt_status e = vertex_count(ps, "p", 3, &n);
+    if (e || (e = need_material(ps, "p"))) return e;
+    if (n > POLY_LOCAL) {
+        if (!ps->s) {
+            if ((e = read_vertices(ps, "p", n, 3, NULL, NULL))) return e;
+            ps->cap->triangles += (uint32_t)n - 2;
+            ps->cap->polygons++;
+            ps->cap->polygon_vertices += (uint32_t)n;
+            return RT_OK;
+        }
+        /* Large polygons are parsed straight into the free tail of the
+         * vertex pool (the counting pass reserved it). */
+        if (ps->s->cap.polygon_vertices - ps->s->used.polygon_vertices < (uint32_t)n)
+            return perr(ps, "'p': capacity of %u polygon vertices is used up", (unsigned)ps->s->cap.polygon_vertices);
+        v = &ps->s->polygon_vertices[ps->s->used.polygon_vertices];
+    }
+    if ((e = read_vertices(ps, "p", n, 3, v, NULL))) return e;
+    if (!ps->s) {
+        rt_vec3 nn = polygon_newell(v, n);
+        float a = v_len(nn);
+        if (!(a > 0)) return perr(ps, "'p' is degenerate (zero area)");
+        if (n == 3) ps->cap->triangles++;
+        else if (polygon_is_convex(v, n, v_scale(nn, 1.0f / a))) ps->cap->triangles += (uint32_t)n - 2;
+        else { ps->cap->polygons++; ps->cap->polygon_vertices += (uint32_t)n; }
+        return RT_OK;
+    }
+    return add_result(ps, n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
+                                 : rt_scene_add_polygon(ps->s, v, n, ps->material), "p");
+}
+
+static rt_status parse_patch(nff_parser *ps)
+{
+    rt_vec3 v[POLY_LOCAL], nrm[POLY_LOCAL];
+    int32_t n, i;
+    rt_status e = vertex_count(ps, "pp", 6, &n);
+    if (e || (e = need_material(ps, "pp"))) return e;
+    if (n > POLY_LOCAL) return perr(ps, "'pp' supports up to %d vertices, got %d", POLY_LOCAL, (int)n);
+    if ((e = read_vertices(ps, "pp", n, 6, v, nrm))) return e;
+    for (i = 0; i < n; i++)
+        if (v_len(nrm[i]) == 0) return perr(ps, "'pp' vertex %d has a zero normal", (int)i + 1);
+    if (!ps->s) { ps->cap->triangles += (uint32_t)n - 2; ps->cap->normals += (uint32_t)n - 2; return RT_OK; }
+    /* SPD patches are triangles; larger (convex) patches become fans. */
+    {
+        int32_t obj = -1;
+        for (i = 1; i + 1 < n; i++) {
+            rt_vec3 tv[3], tn[3];
+            int32_t r;
+            tv[0] = v[0]; tv[1] = v[i]; tv[2] = v[i + 1];
+            tn[0] = nrm[0]; tn[1] = nrm[i]; tn[2] = nrm[i + 1];
+            r = rt_scene_add_triangle(ps->s, tv, tn, ps->material);
+            if (r < 0) return perr(ps, "'pp': %s", rt_scene_last_error(ps->s));
+            /* One patch is one object: later fan triangles share its id. */
+            if (obj < 0) obj = r;
+            else { ps->s->triangles[ps->s->used.triangles - 1].object = obj; ps->s->objects--; }
+        }
+        ps->objects++;
+    }
+    return RT_OK;
+}
+
+static rt_status parse_all(nff_parser *ps)
+{
+    char w[32];
+    rt_status e = RT_OK;
+    while (word(ps, w, sizeof w)) {
+        if (!strcmp(w, "v")) e = parse_view(ps);
+        else if (!strcmp(w, "b")) {
+            float c[3];
+            if (!(e = numbers(ps, c, 3, "b")) && ps->s && rt_scene_set_background(ps->s, v3(c[0], c[1], c[2])))
+                e = perr(ps, "'b': %s", rt_scene_last_error(ps->s));
+        } else if (!strcmp(w, "l")) e = parse_light(ps);
+        else if (!strcmp(w, "f")) e = parse_fill(ps);
+        else if (!strcmp(w, "s")) e = parse_sphere(ps);
+        else if (!strcmp(w, "c")) e = parse_cone(ps);
+        else if (!strcmp(w, "p")) e = parse_polygon(ps);
+        else if (!strcmp(w, "pp")) e = parse_patch(ps);
+        else e = perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp or #)", w);
+        if (e) return e;
+    }
+    return RT_OK;
+}
+
+rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap, char *err, size_t err_size)
+{
+    nff_parser ps;
+    rt_status e;
+    if (!text || !cap) { msg_printf(err, err_size, "rt_nff_capacity: NULL argument"); return RT_ERR_INVALID_ARG; }
+    memset(&ps, 0, sizeof ps);
+    memset(cap, 0, sizeof *cap);
+    ps.p = text; ps.end = text + length; ps.line = 1;
+    ps.err = err; ps.errn = err_size; ps.cap = cap; ps.material = -1;
+    if (err && err_size) err[0] = 0;
+    e = parse_all(&ps);
+    if (e) memset(cap, 0, sizeof *cap);
+    return e;
+}
+
+rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
+                      rt_camera *cam, rt_nff_info *info)
+{
+    nff_parser ps;
+    rt_capacity before;
+    int32_t objects_before;
+    rt_vec3 bg, amb;
+    rt_camera cam_tmp;
+    rt_nff_info info_tmp;
+    rt_status e;
+    uint32_t i;
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (!text) return scene_fail(s, RT_ERR_INVALID_ARG, "rt_load_nff: NULL text");
+    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "rt_load_nff: scene is committed");
+    memset(&ps, 0, sizeof ps);
+    memset(&info_tmp, 0, sizeof info_tmp);
+    memset(&cam_tmp, 0, sizeof cam_tmp);
+    ps.p = text; ps.end = text + length; ps.line = 1; ps.name = name;
+    ps.err = s->error; ps.errn = sizeof s->error; ps.s = s; ps.spd = spd; ps.material = -1;
+    ps.cam = &cam_tmp; ps.info = &info_tmp;
+    ps.uncoloured_first = (int)s->used.lights;
+    before = s->used; objects_before = s->objects; bg = s->background; amb = s->ambient;
+    e = parse_all(&ps);
+    if (!e) {
+        int n = ps.lights > 0 ? ps.lights : 1;
+        float I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
+        for (i = before.lights; i < s->used.lights; i++)
+            if (s->lights[i].color.x < 0) s->lights[i].color = v3(I, I, I);
+        s->ambient = spd ? v3(I, I, I) : v3(0.1f, 0.1f, 0.1f);
+    }
+    if (e) {
+        char keep[SCENE_ERROR_BYTES];
+        memcpy(keep, s->error, sizeof keep);
+        s->used = before; s->objects = objects_before; s->background = bg; s->ambient = amb;
+        memcpy(s->error, keep, sizeof keep);
+        if (info) { info_tmp.objects = 0; *info = info_tmp; }
+        return e;
+    }
+    info_tmp.lights = ps.lights;
+    info_tmp.objects = ps.objects;
+    if (cam && info_tmp.has_view) *cam = cam_tmp;
+    if (info) *info = info_tmp;
+    return RT_OK;
+}

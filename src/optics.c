@@ -1,0 +1,45 @@
+/* optics.c -- mirror reflection, Snell refraction, Fresnel reflectance. */
+#include "internal.h"
+
+/* r = i - 2 (i.n) n */
+rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n)
+{
+    return v_madd(i, n, -2.0f * v_dot(i, n));
+}
+
+/* Snell: eta = n1/n2, cos_t^2 = 1 - eta^2 (1 - cos_i^2); total internal
+ * reflection when that is negative (sin^2 theta_t > 1). */
+int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
+{
+    float ci = -v_dot(i, n);
+    float k = 1.0f - eta * eta * (1.0f - ci * ci);
+    if (k < 0) return 0;
+    *t = v_norm(v_add(v_scale(i, eta), v_scale(n, eta * ci - sqrtf(k))));
+    return 1;
+}
+
+/* Schlick 1994: R0 + (1 - R0)(1 - cos)^5, with cos taken on the rarer side
+ * (the transmitted angle when leaving the denser medium). */
+float optics_schlick(float cos_i, float n1, float n2)
+{
+    float r0 = (n1 - n2) / (n1 + n2), c = cos_i, x;
+    r0 *= r0;
+    if (n1 > n2) {
+        float eta = n1 / n2, s2 = eta * eta * (1.0f - cos_i * cos_i);
+        if (s2 >= 1.0f) return 1.0f;
+        c = sqrtf(1.0f - s2);
+    }
+    x = 1.0f - c;
+    return r0 + (1.0f - r0) * x * x * x * x * x;
+}
+
+/* The dielectric Fresnel equations, unpolarised: (Rs + Rp) / 2. */
+float optics_fresnel_exact(float cos_i, float n1, float n2)
+{
+    double ci = cos_i, eta = (double)n1 / n2, s2 = eta * eta * (1.0 - ci * ci), ct, rs, rp;
+    if (s2 >= 1.0) return 1.0f;
+    ct = sqrt(1.0 - s2);
+    rs = (n1 * ci - n2 * ct) / (n1 * ci + n2 * ct);
+    rp = (n2 * ci - n1 * ct) / (n2 * ci + n1 * ct);
+    return (float)(0.5 * (rs * rs + rp * rp));
+}

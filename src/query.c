@@ -1,0 +1,66 @@
+/* query.c -- ray queries for callers: first hit, occlusion, picking. */
+#include "internal.h"
+
+static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, float tmax)
+{
+    if (!scene_valid(s) || !ray) return RT_ERR_INVALID_ARG;
+    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    if (!v_finite(ray->origin) || !v_finite(ray->dir) || v_is_zero(ray->dir) || isnan(tmin) || isnan(tmax))
+        return RT_ERR_INVALID_ARG;
+    return RT_OK;
+}
+
+static void miss(rt_hit *h)
+{
+    h->t = INFINITY;
+    h->point = h->normal = h->geom_normal = v3(0, 0, 0);
+    h->object = h->material = h->kind = -1;
+    h->inside = 0;
+}
+
+rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float tmax, rt_hit *hit)
+{
+    ray_ctx rc;
+    hit_rec hr;
+    rt_status e = query_check(s, ray, tmin, tmax);
+    if (e) return e;
+    if (!hit) return RT_ERR_INVALID_ARG;
+    ray_ctx_init(&rc, ray->origin, ray->dir);
+    if (!bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
+    hit_complete(s, &rc, &hr, hit);
+    return RT_HIT;
+}
+
+rt_status rt_occluded(const rt_scene *s, const rt_ray *ray, float tmin, float tmax)
+{
+    ray_ctx rc;
+    rt_status e = query_check(s, ray, tmin, tmax);
+    if (e) return e;
+    ray_ctx_init(&rc, ray->origin, ray->dir);
+    return bvh_any(s, &rc, tmin, tmax, NULL) ? RT_HIT : RT_MISS;
+}
+
+rt_status rt_intersect_many(const rt_scene *s, const rt_ray *rays, int32_t n, float tmin, float tmax, rt_hit *hits)
+{
+    int32_t i;
+    if (!scene_valid(s) || n < 0 || (n > 0 && (!rays || !hits))) return RT_ERR_INVALID_ARG;
+    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    for (i = 0; i < n; i++) {
+        rt_status e = rt_intersect(s, &rays[i], tmin, tmax, &hits[i]);
+        if (e < 0) return e;
+    }
+    return RT_OK;
+}
+
+rt_status rt_pick(const rt_scene *s, const rt_camera *cam, int32_t w, int32_t h, int32_t px, int32_t py, rt_hit *hit)
+{
+    rt_ray r;
+    float tmin;
+    rt_status e;
+    if (!scene_valid(s) || !hit) return RT_ERR_INVALID_ARG;
+    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    if (px < 0 || py < 0 || px >= w || py >= h) return RT_ERR_RANGE;
+    e = rt_camera_ray(cam, w, h, (float)px + 0.5f, (float)py + 0.5f, &r, &tmin);
+    if (e) return e;
+    return rt_intersect(s, &r, tmin, INFINITY, hit);
+}

@@ -1,0 +1,198 @@
+/* render.c -- pixels: camera samples, antialiasing filters, the SPD corner
+ * grid, debug views and statistics.  Every pixel seeds its own generator,
+ * and SPD corner rays are counted by exactly one pixel, so images and
+ * counts do not depend on the tiling. */
+#include <string.h>
+#include "internal.h"
+
+#define MAX_PIXELS (1u << 28)
+#define MAX_SIDE 65536
+#define CHUNK 256               /* SPD corner rows are buffered this wide */
+
+rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_settings *st,
+                          const rt_image *img, char *msg, size_t n)
+{
+    camera_frame f;
+    rt_status e;
+    if (!scene_valid(s)) { msg_printf(msg, n, "render: not a scene"); return RT_ERR_INVALID_ARG; }
+    if (!s->committed) { msg_printf(msg, n, "render: scene is not committed (call rt_scene_commit)"); return RT_ERR_NOT_COMMITTED; }
+    if ((e = settings_check(st, msg, n))) return e;
+    if (!img || !img->pixels) { msg_printf(msg, n, "render: image has no pixels"); return RT_ERR_INVALID_ARG; }
+    if (img->width <= 0 || img->height <= 0 || img->width > MAX_SIDE || img->height > MAX_SIDE ||
+        (uint64_t)img->width * (uint64_t)img->height > MAX_PIXELS) {
+        msg_printf(msg, n, "render: image size %dx%d outside 1..%d per side and %u pixels", (int)img->width,
+                   (int)img->height, MAX_SIDE, (unsigned)MAX_PIXELS);
+        return RT_ERR_RANGE;
+    }
+    return camera_frame_init(cam, img->width, img->height, st->spd, &f, msg, n);
+}
+
+typedef struct {
+    shade_ctx sc;
+    camera_frame f;
+    const rt_settings *st;
+    uint32_t object_count;
+} render_ctx;
+
+static rt_vec3 id_colour(int32_t id)
+{
+    uint32_t h = rng_hash((uint32_t)id, 17u, 0u);
+    return v3(0.2f + 0.8f * (float)(h & 255u) / 255.0f, 0.2f + 0.8f * (float)((h >> 8) & 255u) / 255.0f,
+              0.2f + 0.8f * (float)((h >> 16) & 255u) / 255.0f);
+}
+
+/* Blue (1 ray) through green to red (2^(depth+1) rays or more). */
+static rt_vec3 heat(uint32_t rays, int max_depth)
+{
+    float x = log2f((float)rays) / (float)(max_depth + 1);
+    if (x > 1) x = 1;
+    if (x < 0.5f) return v3(0, 2 * x, 1 - 2 * x);
+    return v3(2 * x - 1, 2 - 2 * x, 0);
+}
+
+/* Radiance (or debug colour) of one camera sample at image point (px, py). */
+static rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
+{
+    rt_vec3 d;
+    float tmin;
+    int mode = c->st->debug;
+    camera_frame_ray(&c->f, px, py, &d, &tmin);
+    if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
+        return shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, NULL);
+    if (mode == RT_DEBUG_RAYDEPTH) {
+        uint32_t rays = 0;
+        shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, &rays);
+        return heat(rays, c->sc.max_depth);
+    } else {
+        const rt_scene *s = c->sc.scene;
+        ray_ctx rc;
+        hit_rec hr;
+        rt_hit h;
+        ray_ctx_init(&rc, c->f.eye, d);
+        if (st) st->eye_rays++;
+        if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, st)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
+        if (st) st->eye_hits++;
+        hit_complete(s, &rc, &hr, &h);
+        switch (mode) {
+        case RT_DEBUG_AMBIENT: return s->materials[h.material].ambient;
+        case RT_DEBUG_NORMAL:
+            return v3(0.5f * (h.normal.x + 1), 0.5f * (h.normal.y + 1), 0.5f * (h.normal.z + 1));
+        case RT_DEBUG_DEPTH: {
+            float v = 1.0f / (1.0f + h.t / s->scale);
+            return v3(v, v, v);
+        }
+        default: return id_colour(h.object);
+        }
+    }
+}
+
+static void put(rt_image *img, int x, int y, rt_vec3 c)
+{
+    float *p = img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);
+    p[0] = c.x; p[1] = c.y; p[2] = c.z;
+}
+
+/* One pixel in normal mode: centre, grid or jitter, box or tent filter.
+ * The tent filter spreads the same N x N pattern over a 2 x 2 pixel
+ * footprint weighted (1 - |dx|)(1 - |dy|). */
+static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *st)
+{
+    const rt_settings *s = c->st;
+    rng_t g;
+    rt_vec3 sum = v3(0, 0, 0);
+    float wsum = 0;
+    int n = s->aa == RT_AA_CENTER ? 1 : s->spp, i, j;
+    float span = s->filter == RT_FILTER_TENT ? 2.0f : 1.0f;
+    g.state = rng_hash((uint32_t)x, (uint32_t)y, s->seed);
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            float ox = 0.5f, oy = 0.5f, w = 1.0f, dx, dy;
+            if (s->aa == RT_AA_GRID) { ox = ((float)i + 0.5f) / (float)n; oy = ((float)j + 0.5f) / (float)n; }
+            else if (s->aa == RT_AA_JITTER) { ox = ((float)i + rng_float(&g)) / (float)n; oy = ((float)j + rng_float(&g)) / (float)n; }
+            dx = (ox - 0.5f) * span;
+            dy = (oy - 0.5f) * span;
+            if (s->filter == RT_FILTER_TENT && n > 1) w = (1.0f - fabsf(dx)) * (1.0f - fabsf(dy));
+            sum = v_add(sum, v_scale(sample(c, (float)x + 0.5f + dx, (float)y + 0.5f + dy, &g, st), w));
+            wsum += w;
+        }
+    return wsum > 0 ? v_scale(sum, 1.0f / wsum) : sum;
+}
+
+/* SPD mode: eye rays through pixel corners (513 x 513 for 512 x 512), each
+ * pixel the mean of its four.  Corner (cx, cy) is counted by pixel
+ * (min(cx, w-1), min(cy, h-1)); a tile traces the corners it shares with
+ * its neighbours again but counts only its own. */
+static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *st)
+{
+    rt_vec3 rows[2][CHUNK + 1];
+    rt_stats scratch;
+    int cx0, y, x;
+    for (cx0 = x0; cx0 < x1; cx0 += CHUNK) {
+        int cx1 = cx0 + CHUNK < x1 ? cx0 + CHUNK : x1;
+        for (y = y0; y <= y1; y++) {
+            rt_vec3 *row = rows[(y - y0) & 1];
+            for (x = cx0; x <= cx1; x++) {
+                int own = (x < cx1 || x == img->width) && (y < y1 || y == img->height);
+                rng_t g;
+                g.state = rng_hash((uint32_t)x, (uint32_t)y, c->st->seed);
+                memset(&scratch, 0, sizeof scratch);
+                row[x - cx0] = sample(c, (float)x, (float)y, &g, own ? st : &scratch);
+                if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+            }
+            if (y > y0) {
+                rt_vec3 *up = rows[(y - 1 - y0) & 1];
+                for (x = cx0; x < cx1; x++) {
+                    rt_vec3 a = v_add(up[x - cx0], up[x - cx0 + 1]), b = v_add(row[x - cx0], row[x - cx0 + 1]);
+                    put(img, x, y - 1, v_scale(v_add(a, b), 0.25f));
+                }
+            }
+        }
+    }
+}
+
+rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                         int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats)
+{
+    render_ctx c;
+    rt_stats local;
+    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    int x, y;
+    if (e) return e;
+    if (x0 < 0 || y0 < 0 || x1 > img->width || y1 > img->height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
+    memset(&local, 0, sizeof local);
+    camera_frame_init(cam, img->width, img->height, st->spd, &c.f, NULL, 0);
+    c.st = st;
+    c.sc.scene = s;
+    c.sc.st = st;
+    /* SPD: depth 5 counting the eye ray as 1 is four bounces. */
+    c.sc.max_depth = st->spd ? 4 : st->max_depth;
+    c.sc.shadows = st->shadows && st->debug != RT_DEBUG_NOSHADOW;
+    c.sc.spd = st->spd != 0;
+    if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
+    else
+        for (y = y0; y < y1; y++)
+            for (x = x0; x < x1; x++) put(img, x, y, pixel(&c, x, y, &local));
+    if (stats) *stats = local;
+    return RT_OK;
+}
+
+rt_status rt_render(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img, rt_stats *stats)
+{
+    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    if (e) return e;
+    return rt_render_tile(s, cam, st, img, 0, 0, img->width, img->height, stats);
+}
+
+void rt_stats_add(rt_stats *a, const rt_stats *b)
+{
+    int k;
+    if (!a || !b) return;
+    a->eye_rays += b->eye_rays;
+    a->eye_hits += b->eye_hits;
+    a->reflection_rays += b->reflection_rays;
+    a->refraction_rays += b->refraction_rays;
+    a->shadow_rays += b->shadow_rays;
+    for (k = 0; k < RT_KIND_COUNT; k++) a->tests[k] += b->tests[k];
+    a->node_visits += b->node_visits;
+    if (b->max_stack > a->max_stack) a->max_stack = b->max_stack;
+}

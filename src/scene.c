@@ -1,0 +1,404 @@
+/* scene.c -- the scene inside the caller's block: sizing, init, adds.
+ * Every add validates everything before it writes anything, so a failed
+ * add leaves the scene exactly as it was. */
+#include <string.h>
+#include <stdio.h>
+#include "internal.h"
+
+#define ALIGN 32u
+
+/* One section of the block: byte offset and size; computed the same way by
+ * rt_scene_bytes and rt_scene_init so they cannot disagree. */
+typedef struct {
+    size_t materials, lights, spheres, planes, triangles, normals,
+           polygons, polygon_vertices, cones, nodes, refs, boxes, end;
+} layout;
+
+static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
+{
+    size_t a = (*at + ALIGN - 1) / ALIGN * ALIGN;
+    if (count != 0 && elem > ((size_t)-1 - a) / count) return 0;
+    *out = a;
+    *at = a + count * elem;
+    return 1;
+}
+
+static uint32_t bvh_prims(const rt_capacity *c)
+{
+    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + c->cones;
+    return n > REF_INDEX_MASK ? 0xffffffffu : (uint32_t)n;
+}
+
+static int make_layout(const rt_capacity *c, layout *l)
+{
+    size_t at = (sizeof(rt_scene) + ALIGN - 1) / ALIGN * ALIGN;
+    uint32_t prims = bvh_prims(c);
+    if (prims == 0xffffffffu) return 0;
+    if (c->spheres > REF_INDEX_MASK || c->triangles > REF_INDEX_MASK ||
+        c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
+        c->materials > 0x7fffffffu || c->lights > 0x7fffffffu)
+        return 0;
+    return add_section(&at, c->materials, sizeof(rt_material), &l->materials) &&
+           add_section(&at, c->lights, sizeof(rt_light), &l->lights) &&
+           add_section(&at, c->spheres, sizeof(prim_sphere), &l->spheres) &&
+           add_section(&at, c->planes, sizeof(prim_plane), &l->planes) &&
+           add_section(&at, c->triangles, sizeof(prim_triangle), &l->triangles) &&
+           add_section(&at, c->normals, 3 * sizeof(rt_vec3), &l->normals) &&
+           add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
+           add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
+           add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
+           add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
+           add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
+           add_section(&at, prims, sizeof(bvh_box), &l->boxes) &&
+           add_section(&at, 1, ALIGN, &l->end); /* slack for aligning mem */
+}
+
+size_t rt_scene_bytes(const rt_capacity *cap)
+{
+    layout l;
+    if (!cap || !make_layout(cap, &l)) return 0;
+    return l.end;
+}
+
+rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
+                            uint32_t abi_check, rt_scene **out)
+{
+    layout l;
+    unsigned char *base;
+    rt_scene *s;
+    if (!out) return RT_ERR_INVALID_ARG;
+    *out = NULL;
+    if (abi_check != rt_abi_check()) return RT_ERR_ABI;
+    if (!mem || !cap) return RT_ERR_INVALID_ARG;
+    if (!make_layout(cap, &l)) return RT_ERR_RANGE;
+    if (bytes < l.end) return RT_ERR_NO_MEMORY;
+    base = (unsigned char *)mem + (ALIGN - (uintptr_t)mem % ALIGN) % ALIGN;
+    s = (rt_scene *)(void *)base;
+    memset(s, 0, sizeof *s);
+    s->magic = SCENE_MAGIC;
+    s->cap = *cap;
+    s->ambient = v3(0.1f, 0.1f, 0.1f);
+    s->materials = (rt_material *)(void *)(base + l.materials);
+    s->lights = (rt_light *)(void *)(base + l.lights);
+    s->spheres = (prim_sphere *)(void *)(base + l.spheres);
+    s->planes = (prim_plane *)(void *)(base + l.planes);
+    s->triangles = (prim_triangle *)(void *)(base + l.triangles);
+    s->normals = (rt_vec3 *)(void *)(base + l.normals);
+    s->polygons = (prim_polygon *)(void *)(base + l.polygons);
+    s->polygon_vertices = (rt_vec3 *)(void *)(base + l.polygon_vertices);
+    s->cones = (prim_cone *)(void *)(base + l.cones);
+    s->nodes = (bvh_node *)(void *)(base + l.nodes);
+    s->refs = (uint32_t *)(void *)(base + l.refs);
+    s->build_boxes = (bvh_box *)(void *)(base + l.boxes);
+    s->bytes_total = l.end;
+    *out = s;
+    return RT_OK;
+}
+
+int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
+
+void msg_printf(char *msg, size_t size, const char *fmt, ...)
+{
+    va_list ap;
+    if (!msg || size == 0) return;
+    va_start(ap, fmt);
+    vsnprintf(msg, size, fmt, ap);
+    va_end(ap);
+}
+
+rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...)
+{
+    va_list ap;
+    if (!scene_valid(s)) return code;
+    va_start(ap, fmt);
+    vsnprintf(s->error, sizeof s->error, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+const char *rt_scene_last_error(const rt_scene *s)
+{
+    if (!scene_valid(s)) return "not a scene";
+    return s->error;
+}
+
+/* Checks shared by every add; a message and a status, or RT_OK. */
+static rt_status can_add(rt_scene *s, const char *what)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed)
+        return scene_fail(s, RT_ERR_COMMITTED, "%s: scene is committed; add before rt_scene_commit", what);
+    if (s->objects == 0x7fffffff) return scene_fail(s, RT_ERR_RANGE, "%s: too many objects", what);
+    return RT_OK;
+}
+
+static rt_status check_material(rt_scene *s, int32_t m, const char *what)
+{
+    if (m < 0 || (uint32_t)m >= s->used.materials)
+        return scene_fail(s, RT_ERR_BAD_ID, "%s: material %d does not exist (%u materials)", what,
+                          (int)m, (unsigned)s->used.materials);
+    return RT_OK;
+}
+
+static rt_status full(rt_scene *s, const char *what, const char *field, uint32_t cap)
+{
+    return scene_fail(s, RT_ERR_NO_MEMORY, "%s: capacity of %u %s is used up", what, (unsigned)cap, field);
+}
+
+static int nonneg3(rt_vec3 a) { return v_finite(a) && a.x >= 0 && a.y >= 0 && a.z >= 0; }
+
+rt_status rt_scene_set_background(rt_scene *s, rt_vec3 c)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (!nonneg3(c)) return scene_fail(s, RT_ERR_INVALID_ARG, "background: colour must be finite and >= 0");
+    s->background = c;
+    return RT_OK;
+}
+
+rt_status rt_scene_set_ambient(rt_scene *s, rt_vec3 c)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (!nonneg3(c)) return scene_fail(s, RT_ERR_INVALID_ARG, "ambient: colour must be finite and >= 0");
+    s->ambient = c;
+    return RT_OK;
+}
+
+void rt_material_default(rt_material *m)
+{
+    if (!m) return;
+    memset(m, 0, sizeof *m);
+    m->ambient = v3(0.8f, 0.8f, 0.8f);
+    m->diffuse = v3(0.8f, 0.8f, 0.8f);
+    m->shininess = 1.0f;
+    m->ior = 1.0f;
+}
+
+int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
+{
+    rt_status st = can_add(s, "material");
+    if (st) return st;
+    if (!m) return scene_fail(s, RT_ERR_INVALID_ARG, "material: NULL");
+    if (!nonneg3(m->ambient) || !nonneg3(m->diffuse) || !nonneg3(m->specular) ||
+        !nonneg3(m->reflective) || !nonneg3(m->transmissive) || !nonneg3(m->absorption))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material: colours and weights must be finite and >= 0");
+    if (!isfinite(m->shininess) || m->shininess < 0)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material: shininess must be finite and >= 0");
+    if (!isfinite(m->ior) || (m->ior <= 0 && !v_is_zero(m->transmissive)))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material: ior must be > 0 when transmissive");
+    if (m->flags & ~(uint32_t)RT_MAT_FRESNEL)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material: unknown flags 0x%x", (unsigned)m->flags);
+    if (s->used.materials >= s->cap.materials) return full(s, "material", "materials", s->cap.materials);
+    s->materials[s->used.materials] = *m;
+    if (s->materials[s->used.materials].ior <= 0) s->materials[s->used.materials].ior = 1.0f;
+    return (int32_t)s->used.materials++;
+}
+
+int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, int32_t inside)
+{
+    prim_sphere *p;
+    rt_status st = can_add(s, "sphere");
+    if (st || (st = check_material(s, material, "sphere"))) return st;
+    if (!v_finite(c) || !isfinite(r) || r <= 0)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
+    if (s->used.spheres >= s->cap.spheres) return full(s, "sphere", "spheres", s->cap.spheres);
+    p = &s->spheres[s->used.spheres++];
+    p->c = c; p->r = r; p->material = material; p->inside_only = inside != 0;
+    p->object = s->objects;
+    return s->objects++;
+}
+
+int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 n, int32_t material)
+{
+    prim_plane *p;
+    rt_status st = can_add(s, "plane");
+    if (st || (st = check_material(s, material, "plane"))) return st;
+    if (!v_finite(point) || !v_finite(n) || v_len(n) == 0 || !isfinite(v_len(n)))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "plane: point and normal must be finite, normal non-zero");
+    if (s->used.planes >= s->cap.planes) return full(s, "plane", "planes", s->cap.planes);
+    p = &s->planes[s->used.planes++];
+    p->n = v_norm(n); p->d = v_dot(p->n, point); p->material = material;
+    p->object = s->objects;
+    return s->objects++;
+}
+
+/* Validates and stores one triangle under an existing object id. */
+static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, const rt_vec3 *nrm,
+                              int32_t material, int32_t object)
+{
+    prim_triangle *t = &s->triangles[s->used.triangles++];
+    t->v0 = a; t->v1 = b; t->v2 = c;
+    t->material = material; t->object = object; t->normals = -1;
+    if (nrm) {
+        rt_vec3 *dst = &s->normals[3 * (size_t)s->used.normals];
+        dst[0] = v_norm(nrm[0]); dst[1] = v_norm(nrm[1]); dst[2] = v_norm(nrm[2]);
+        t->normals = (int32_t)s->used.normals++;
+    }
+    return RT_OK;
+}
+
+int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *normals, int32_t material)
+{
+    rt_status st = can_add(s, "triangle");
+    if (st || (st = check_material(s, material, "triangle"))) return st;
+    if (!v) return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: NULL vertices");
+    if (!v_finite(v[0]) || !v_finite(v[1]) || !v_finite(v[2]))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertices must be finite");
+    if (v_len(v_cross(v_sub(v[1], v[0]), v_sub(v[2], v[0]))) == 0)
+        return scene_fail(s, RT_ERR_DEGENERATE, "triangle: zero area");
+    if (normals) {
+        int i;
+        for (i = 0; i < 3; i++)
+            if (!v_finite(normals[i]) || v_len(normals[i]) == 0 || !isfinite(v_len(normals[i])))
+                return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertex normal %d must be finite and non-zero", i);
+        if (s->used.normals >= s->cap.normals) return full(s, "triangle", "normals", s->cap.normals);
+    }
+    if (s->used.triangles >= s->cap.triangles) return full(s, "triangle", "triangles", s->cap.triangles);
+    put_triangle(s, v[0], v[1], v[2], normals, material, s->objects);
+    return s->objects++;
+}
+
+int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t material)
+{
+    rt_vec3 nn;
+    float area2;
+    int32_t i;
+    rt_status st = can_add(s, "polygon");
+    if (st || (st = check_material(s, material, "polygon"))) return st;
+    if (!v || n < 3) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
+    for (i = 0; i < n; i++)
+        if (!v_finite(v[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: vertex %d is not finite", (int)i);
+    nn = polygon_newell(v, n);
+    area2 = v_len(nn);
+    if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+    nn = v_scale(nn, 1.0f / area2);
+    if (polygon_is_convex(v, n, nn)) {
+        /* A convex polygon is a fan of triangles: the watertight triangle
+         * test is faster than the point-in-polygon loop and crack-free. */
+        uint32_t need = 0;
+        for (i = 1; i + 1 < n; i++)
+            if (v_len(v_cross(v_sub(v[i], v[0]), v_sub(v[i + 1], v[0]))) > 0) need++;
+        if (s->cap.triangles - s->used.triangles < need)
+            return full(s, "polygon", "triangles", s->cap.triangles);
+        for (i = 1; i + 1 < n; i++)
+            if (v_len(v_cross(v_sub(v[i], v[0]), v_sub(v[i + 1], v[0]))) > 0)
+                put_triangle(s, v[0], v[i], v[i + 1], NULL, material, s->objects);
+    } else {
+        prim_polygon *p;
+        rt_vec3 a = v3(fabsf(nn.x), fabsf(nn.y), fabsf(nn.z));
+        if (s->used.polygons >= s->cap.polygons) return full(s, "polygon", "polygons", s->cap.polygons);
+        if (s->cap.polygon_vertices - s->used.polygon_vertices < (uint32_t)n)
+            return full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
+        p = &s->polygons[s->used.polygons++];
+        p->n = nn; p->d = v_dot(nn, v[0]);
+        p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
+        p->axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+        p->material = material; p->object = s->objects;
+        memcpy(&s->polygon_vertices[p->first], v, (size_t)n * sizeof *v);
+        s->used.polygon_vertices += (uint32_t)n;
+    }
+    return s->objects++;
+}
+
+int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float r0, rt_vec3 apex, float r1,
+                          int32_t material, int32_t inside)
+{
+    prim_cone *p;
+    float h;
+    rt_status st = can_add(s, "cone");
+    if (st || (st = check_material(s, material, "cone"))) return st;
+    if (!v_finite(base) || !v_finite(apex) || !isfinite(r0) || !isfinite(r1))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "cone: points and radii must be finite");
+    if (r0 < 0 || r1 < 0 || (r0 == 0 && r1 == 0))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "cone: radii must be >= 0 and not both 0 (got %g, %g)",
+                          (double)r0, (double)r1);
+    h = v_len(v_sub(apex, base));
+    if (!(h > 0) || !isfinite(h)) return scene_fail(s, RT_ERR_DEGENERATE, "cone: base and apex coincide (zero-length axis)");
+    if (s->used.cones >= s->cap.cones) return full(s, "cone", "cones", s->cap.cones);
+    p = &s->cones[s->used.cones++];
+    p->base = base; p->axis = v_scale(v_sub(apex, base), 1.0f / h); p->height = h;
+    p->r0 = r0; p->r1 = r1; p->material = material; p->inside_only = inside != 0;
+    p->object = s->objects;
+    return s->objects++;
+}
+
+int32_t rt_scene_add_light(rt_scene *s, const rt_light *l)
+{
+    rt_light c;
+    rt_status st = can_add(s, "light");
+    if (st) return st;
+    if (!l) return scene_fail(s, RT_ERR_INVALID_ARG, "light: NULL");
+    c = *l;
+    if (!nonneg3(c.color)) return scene_fail(s, RT_ERR_INVALID_ARG, "light: colour must be finite and >= 0");
+    if (!v_finite(c.position) || !v_finite(c.direction) || !v_finite(c.u) || !v_finite(c.v) || !isfinite(c.radius))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "light: position, direction and edges must be finite");
+    if (c.samples < 0 || c.samples > RT_MAX_SPP)
+        return scene_fail(s, RT_ERR_RANGE, "light: samples must be 0..%d, got %d", RT_MAX_SPP, (int)c.samples);
+    if (c.falloff < RT_FALLOFF_NONE || c.falloff > RT_FALLOFF_QUADRATIC)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown falloff %d (0 none, 1 linear, 2 quadratic)", (int)c.falloff);
+    switch (c.kind) {
+    case RT_LIGHT_POINT: break;
+    case RT_LIGHT_DIRECTIONAL:
+        if (v_len(c.direction) == 0) return scene_fail(s, RT_ERR_INVALID_ARG, "light: directional light needs a non-zero direction");
+        c.direction = v_norm(c.direction);
+        break;
+    case RT_LIGHT_RECT:
+        if (v_len(v_cross(c.u, c.v)) == 0) return scene_fail(s, RT_ERR_DEGENERATE, "light: rectangle edges are parallel or zero");
+        break;
+    case RT_LIGHT_DISK:
+        if (v_len(c.u) == 0 || !(c.radius > 0))
+            return scene_fail(s, RT_ERR_DEGENERATE, "light: disk needs a non-zero normal (u) and radius > 0");
+        c.u = v_norm(c.u);
+        break;
+    default:
+        return scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown kind %d", (int)c.kind);
+    }
+    if (s->used.lights >= s->cap.lights) return full(s, "light", "lights", s->cap.lights);
+    s->lights[s->used.lights] = c;
+    return (int32_t)s->used.lights++;
+}
+
+int32_t rt_scene_add_point_light(rt_scene *s, rt_vec3 p, rt_vec3 color, int32_t falloff)
+{
+    rt_light l;
+    memset(&l, 0, sizeof l);
+    l.kind = RT_LIGHT_POINT; l.position = p; l.color = color; l.falloff = falloff;
+    return rt_scene_add_light(s, &l);
+}
+
+int32_t rt_scene_add_directional_light(rt_scene *s, rt_vec3 dir, rt_vec3 color)
+{
+    rt_light l;
+    memset(&l, 0, sizeof l);
+    l.kind = RT_LIGHT_DIRECTIONAL; l.direction = dir; l.color = color;
+    return rt_scene_add_light(s, &l);
+}
+
+rt_status rt_scene_commit(rt_scene *s)
+{
+    rt_status st;
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed) return RT_OK;
+    st = bvh_build(s);
+    if (st) return st;
+    s->committed = 1;
+    return RT_OK;
+}
+
+size_t scene_bytes_used(const rt_scene *s)
+{
+    const rt_capacity *u = &s->used;
+    return sizeof(rt_scene) + u->materials * sizeof(rt_material) + u->lights * sizeof(rt_light) +
+           u->spheres * sizeof(prim_sphere) + u->planes * sizeof(prim_plane) +
+           u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
+           u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
+           u->cones * sizeof(prim_cone) + s->node_count * sizeof(bvh_node) +
+           s->ref_count * sizeof(uint32_t);
+}
+
+rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used, size_t *bytes_used)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (used) *used = s->used;
+    if (bytes_used) *bytes_used = scene_bytes_used(s);
+    return RT_OK;
+}

@@ -1,0 +1,83 @@
+/* triangle.c -- ray/triangle.  The default is the watertight test of Woop,
+ * Benthin and Wald, "Watertight Ray/Triangle Intersection" (JCGT 2013):
+ * edge functions in a ray-aligned shear space, with a double-precision
+ * fallback when an edge function is exactly zero, so rays through shared
+ * edges and vertices never slip between two triangles.  Moeller-Trumbore
+ * (1997) is kept for the crack comparison in the stability report. */
+#include "internal.h"
+
+void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
+{
+    rt_vec3 a = v3(fabsf(d.x), fabsf(d.y), fabsf(d.z));
+    int kz = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    float dz = v_comp(d, kz);
+    rc->o = o;
+    rc->d = d;
+    rc->inv = v3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+    if (dz < 0) { int t = kx; kx = ky; ky = t; } /* keep the winding */
+    rc->kx = kx; rc->ky = ky; rc->kz = kz;
+    rc->sx = v_comp(d, kx) / dz;
+    rc->sy = v_comp(d, ky) / dz;
+    rc->sz = 1.0f / dz;
+}
+
+int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    rt_vec3 A = v_sub(p->v0, r->o), B = v_sub(p->v1, r->o), C = v_sub(p->v2, r->o);
+    float Az = v_comp(A, r->kz), Bz = v_comp(B, r->kz), Cz = v_comp(C, r->kz);
+    float Ax = v_comp(A, r->kx) - r->sx * Az, Ay = v_comp(A, r->ky) - r->sy * Az;
+    float Bx = v_comp(B, r->kx) - r->sx * Bz, By = v_comp(B, r->ky) - r->sy * Bz;
+    float Cx = v_comp(C, r->kx) - r->sx * Cz, Cy = v_comp(C, r->ky) - r->sy * Cz;
+    float U = Cx * By - Cy * Bx, V = Ax * Cy - Ay * Cx, W = Bx * Ay - By * Ax;
+    float det, T, inv;
+    if (U == 0.0f || V == 0.0f || W == 0.0f) {
+        U = (float)((double)Cx * By - (double)Cy * Bx);
+        V = (float)((double)Ax * Cy - (double)Ay * Cx);
+        W = (float)((double)Bx * Ay - (double)By * Ax);
+    }
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return 0;
+    det = U + V + W;
+    if (det == 0.0f) return 0;
+    Az *= r->sz; Bz *= r->sz; Cz *= r->sz;
+    T = U * Az + V * Bz + W * Cz;
+    /* Both windings are accepted: surfaces are two-sided. */
+    inv = 1.0f / det;
+    T *= inv;
+    if (!(T > tmin && T < tmax)) return 0;
+    h->t = T;
+    h->u = V * inv;
+    h->v = W * inv;
+    return 1;
+}
+
+int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    rt_vec3 e1 = v_sub(p->v1, p->v0), e2 = v_sub(p->v2, p->v0);
+    rt_vec3 pv = v_cross(r->d, e2), tv, qv;
+    float det = v_dot(e1, pv), inv, u, v, t;
+    if (det == 0.0f) return 0;
+    inv = 1.0f / det;
+    tv = v_sub(r->o, p->v0);
+    u = v_dot(tv, pv) * inv;
+    if (u < 0.0f || u > 1.0f) return 0;
+    qv = v_cross(tv, e1);
+    v = v_dot(r->d, qv) * inv;
+    if (v < 0.0f || u + v > 1.0f) return 0;
+    t = v_dot(e2, qv) * inv;
+    if (!(t > tmin && t < tmax)) return 0;
+    h->t = t; h->u = u; h->v = v;
+    return 1;
+}
+
+void triangle_bounds(const prim_triangle *p, bvh_box *b)
+{
+    rt_vec3 lo = v_min(p->v0, v_min(p->v1, p->v2)), hi = v_max(p->v0, v_max(p->v1, p->v2));
+    b->lo[0] = lo.x; b->lo[1] = lo.y; b->lo[2] = lo.z;
+    b->hi[0] = hi.x; b->hi[1] = hi.y; b->hi[2] = hi.z;
+}
+
+rt_vec3 triangle_geom_normal(const prim_triangle *p)
+{
+    return v_norm(v_cross(v_sub(p->v1, p->v0), v_sub(p->v2, p->v0)));
+}

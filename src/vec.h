@@ -1,0 +1,55 @@
+/* vec.h -- small inline vector algebra shared by every core file. */
+#ifndef WHITTED_VEC_H
+#define WHITTED_VEC_H
+
+#include <math.h>
+#include "whitted.h"
+
+static inline rt_vec3 v3(float x, float y, float z)
+{
+    rt_vec3 r;
+    r.x = x; r.y = y; r.z = z;
+    return r;
+}
+static inline rt_vec3 v_add(rt_vec3 a, rt_vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline rt_vec3 v_sub(rt_vec3 a, rt_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline rt_vec3 v_mul(rt_vec3 a, rt_vec3 b) { return v3(a.x * b.x, a.y * b.y, a.z * b.z); }
+static inline rt_vec3 v_scale(rt_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline rt_vec3 v_madd(rt_vec3 a, rt_vec3 b, float s) { return v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
+static inline rt_vec3 v_neg(rt_vec3 a) { return v3(-a.x, -a.y, -a.z); }
+static inline float v_dot(rt_vec3 a, rt_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline rt_vec3 v_cross(rt_vec3 a, rt_vec3 b)
+{
+    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline float v_len(rt_vec3 a) { return sqrtf(v_dot(a, a)); }
+static inline rt_vec3 v_norm(rt_vec3 a)
+{
+    float l = v_len(a);
+    return l > 0.0f ? v_scale(a, 1.0f / l) : a;
+}
+static inline float v_maxabs(rt_vec3 a)
+{
+    float m = fabsf(a.x);
+    if (fabsf(a.y) > m) m = fabsf(a.y);
+    if (fabsf(a.z) > m) m = fabsf(a.z);
+    return m;
+}
+static inline rt_vec3 v_min(rt_vec3 a, rt_vec3 b)
+{
+    return v3(a.x < b.x ? a.x : b.x, a.y < b.y ? a.y : b.y, a.z < b.z ? a.z : b.z);
+}
+static inline rt_vec3 v_max(rt_vec3 a, rt_vec3 b)
+{
+    return v3(a.x > b.x ? a.x : b.x, a.y > b.y ? a.y : b.y, a.z > b.z ? a.z : b.z);
+}
+static inline float v_comp(rt_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
+static inline int v_finite(rt_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+static inline int v_is_zero(rt_vec3 a) { return a.x == 0.0f && a.y == 0.0f && a.z == 0.0f; }
+static inline float v_maxc(rt_vec3 a)
+{
+    float m = a.x > a.y ? a.x : a.y;
+    return m > a.z ? m : a.z;
+}
+
+#endif

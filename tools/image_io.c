@@ -1,0 +1,123 @@
+/* image_io.c -- PNG (libpng), PPM and PFM output, written atomically:
+ * a temporary file in the target directory, renamed on success. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <png.h>
+#include "whitted_tools.h"
+
+float wt_srgb_encode(float x)
+{
+    if (!(x > 0)) return 0;
+    if (x >= 1) return 1;
+    return x <= 0.0031308f ? 12.92f * x : 1.055f * powf(x, 1.0f / 2.4f) - 0.055f;
+}
+
+void wt_image_to_srgb8(const rt_image *img, unsigned char *out)
+{
+    size_t i, n = (size_t)img->width * (size_t)img->height * 3;
+    for (i = 0; i < n; i++) out[i] = (unsigned char)(wt_srgb_encode(img->pixels[i]) * 255.0f + 0.5f);
+}
+
+static const char *ext_of(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    return dot ? dot + 1 : "";
+}
+
+static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
+{
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info;
+    int y;
+    if (!png) return -1;
+    info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) { png_destroy_write_struct(&png, info ? &info : NULL); return -1; }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    for (y = 0; y < img->height; y++) png_write_row(png, rgb + (size_t)y * (size_t)img->width * 3);
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    return 0;
+}
+
+int wt_image_write(const rt_image *img, const char *path, char *err, size_t n)
+{
+    const char *ext = ext_of(path);
+    char *tmp;
+    FILE *f;
+    int rc = 0, y, kind;
+    size_t plen = strlen(path);
+    if (!strcmp(ext, "png")) kind = 0;
+    else if (!strcmp(ext, "ppm")) kind = 1;
+    else if (!strcmp(ext, "pfm")) kind = 2;
+    else { snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext); return -1; }
+    tmp = malloc(plen + 32);
+    if (!tmp) { snprintf(err, n, "out of memory"); return -1; }
+    snprintf(tmp, plen + 32, "%s.tmp%ld", path, (long)getpid());
+    f = fopen(tmp, "wb");
+    if (!f) { snprintf(err, n, "%s: %s", tmp, strerror(errno)); free(tmp); return -1; }
+    if (kind == 2) {
+        /* PFM: little-endian scale (negative), rows bottom to top. */
+        fprintf(f, "PF\n%d %d\n-1.0\n", img->width, img->height);
+        for (y = img->height - 1; y >= 0 && rc == 0; y--)
+            if (fwrite(img->pixels + (size_t)y * (size_t)img->width * 3, sizeof(float), (size_t)img->width * 3, f) !=
+                (size_t)img->width * 3)
+                rc = -1;
+    } else {
+        unsigned char *rgb = malloc((size_t)img->width * (size_t)img->height * 3);
+        if (!rgb) rc = -1;
+        else {
+            wt_image_to_srgb8(img, rgb);
+            if (kind == 0) rc = write_png(f, img, rgb);
+            else {
+                fprintf(f, "P6\n%d %d\n255\n", img->width, img->height);
+                if (fwrite(rgb, 1, (size_t)img->width * (size_t)img->height * 3, f) !=
+                    (size_t)img->width * (size_t)img->height * 3)
+                    rc = -1;
+            }
+            free(rgb);
+        }
+    }
+    if (fclose(f) != 0) rc = -1;
+    if (rc == 0 && rename(tmp, path) != 0) rc = -1;
+    if (rc != 0) {
+        snprintf(err, n, "%s: could not write image (%s)", path, errno ? strerror(errno) : "encoder failed");
+        remove(tmp);
+    }
+    free(tmp);
+    return rc;
+}
+
+int wt_pfm_read(const char *path, rt_image *img, char *err, size_t n)
+{
+    FILE *f = fopen(path, "rb");
+    int w, h, y;
+    float scale;
+    char magic[3] = {0, 0, 0};
+    if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return -1; }
+    if (fscanf(f, "%2s %d %d %f", magic, &w, &h, &scale) != 4 || strcmp(magic, "PF") || w <= 0 || h <= 0 ||
+        fgetc(f) == EOF) {
+        snprintf(err, n, "%s: not a PFM file", path);
+        fclose(f);
+        return -1;
+    }
+    img->width = w; img->height = h;
+    img->pixels = malloc((size_t)w * (size_t)h * 3 * sizeof(float));
+    if (!img->pixels) { fclose(f); snprintf(err, n, "out of memory"); return -1; }
+    for (y = h - 1; y >= 0; y--)
+        if (fread(img->pixels + (size_t)y * (size_t)w * 3, sizeof(float), (size_t)w * 3, f) != (size_t)w * 3) {
+            snprintf(err, n, "%s: truncated", path);
+            free(img->pixels); img->pixels = NULL;
+            fclose(f);
+            return -1;
+        }
+    fclose(f);
+    return 0;
+}

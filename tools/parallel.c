@@ -1,0 +1,91 @@
+/* parallel.c -- the core is thread-agnostic; this renders its tiles on a
+ * pthread pool.  Tiles are handed out by a shared counter, each tile's
+ * stats kept in its own slot and summed in tile order at the end, so the
+ * image and the counts are identical for any thread count. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "whitted_tools.h"
+
+#define TILE 16
+
+typedef struct {
+    const rt_scene *s;
+    const rt_camera *cam;
+    const rt_settings *st;
+    rt_image *img;
+    int tiles_x, total, next, done;
+    rt_stats *tile_stats;
+    rt_status error;
+    pthread_mutex_t lock;
+    void (*progress)(int, int, void *);
+    void *ud;
+    volatile int *cancel;
+} pool;
+
+int32_t wt_cpu_count(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int32_t)n : 1;
+}
+
+static void *worker(void *arg)
+{
+    pool *p = arg;
+    for (;;) {
+        int t, x0, y0;
+        rt_status e;
+        pthread_mutex_lock(&p->lock);
+        t = (p->error || (p->cancel && *p->cancel)) ? p->total : p->next++;
+        pthread_mutex_unlock(&p->lock);
+        if (t >= p->total) break;
+        x0 = (t % p->tiles_x) * TILE;
+        y0 = (t / p->tiles_x) * TILE;
+        e = rt_render_tile(p->s, p->cam, p->st, p->img, x0, y0, x0 + TILE < p->img->width ? x0 + TILE : p->img->width,
+                           y0 + TILE < p->img->height ? y0 + TILE : p->img->height, &p->tile_stats[t]);
+        pthread_mutex_lock(&p->lock);
+        if (e && !p->error) p->error = e;
+        p->done++;
+        if (p->progress) p->progress(p->done, p->total, p->ud);
+        pthread_mutex_unlock(&p->lock);
+    }
+    return NULL;
+}
+
+rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                             int32_t threads, rt_stats *stats, void (*progress)(int, int, void *), void *ud,
+                             volatile int *cancel)
+{
+    pool p;
+    pthread_t *tids;
+    int i, started = 0;
+    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    if (e) return e;
+    if (threads <= 0) threads = wt_cpu_count();
+    if (threads > 256) threads = 256;
+    memset(&p, 0, sizeof p);
+    p.s = s; p.cam = cam; p.st = st; p.img = img;
+    p.tiles_x = (img->width + TILE - 1) / TILE;
+    p.total = p.tiles_x * ((img->height + TILE - 1) / TILE);
+    p.progress = progress; p.ud = ud; p.cancel = cancel;
+    p.tile_stats = calloc((size_t)p.total, sizeof *p.tile_stats);
+    tids = calloc((size_t)threads, sizeof *tids);
+    if (!p.tile_stats || !tids) { free(p.tile_stats); free(tids); return RT_ERR_NO_MEMORY; }
+    pthread_mutex_init(&p.lock, NULL);
+    for (i = 1; i < threads; i++)
+        if (pthread_create(&tids[i], NULL, worker, &p) == 0) started++;
+        else break;
+    worker(&p);
+    for (i = 1; i <= started; i++) pthread_join(tids[i], NULL);
+    pthread_mutex_destroy(&p.lock);
+    if (stats) {
+        memset(stats, 0, sizeof *stats);
+        for (i = 0; i < p.total; i++) rt_stats_add(stats, &p.tile_stats[i]);
+    }
+    e = p.error;
+    if (!e && cancel && *cancel) e = RT_ERR_RANGE;
+    free(p.tile_stats);
+    free(tids);
+    return e;
+}

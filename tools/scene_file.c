@@ -1,0 +1,109 @@
+/* scene_file.c -- scenes from files for the tools: read the file, size the
+ * block with the counting pass, allocate it, parse, commit; time both. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "whitted_tools.h"
+
+double wt_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static char *read_file(const char *path, size_t *len, char *err, size_t n)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    size_t cap = 0, used = 0;
+    if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return NULL; }
+    for (;;) {
+        size_t got;
+        if (used == cap) {
+            char *nb = realloc(buf, cap ? cap * 2 : 1 << 16);
+            if (!nb) { free(buf); fclose(f); snprintf(err, n, "%s: out of memory", path); return NULL; }
+            buf = nb;
+            cap = cap ? cap * 2 : 1 << 16;
+        }
+        got = fread(buf + used, 1, cap - used, f);
+        used += got;
+        if (got == 0) break;
+    }
+    if (ferror(f)) { free(buf); fclose(f); snprintf(err, n, "%s: read error", path); return NULL; }
+    fclose(f);
+    *len = used;
+    return buf;
+}
+
+static const char *base_name(const char *p)
+{
+    const char *s = strrchr(p, '/');
+    return s ? s + 1 : p;
+}
+
+static int make_block(wt_scene *ws, const rt_capacity *cap, char *err, size_t n)
+{
+    rt_status e;
+    ws->bytes = rt_scene_bytes(cap);
+    if (!ws->bytes) { snprintf(err, n, "scene too large to size"); return -1; }
+    ws->block = malloc(ws->bytes);
+    if (!ws->block) { snprintf(err, n, "out of memory for a %zu-byte scene", ws->bytes); return -1; }
+    e = rt_scene_init(ws->block, ws->bytes, cap, &ws->scene);
+    if (e) { snprintf(err, n, "rt_scene_init: %s", rt_status_string(e)); free(ws->block); ws->block = NULL; return -1; }
+    return 0;
+}
+
+int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
+{
+    size_t len;
+    char *text;
+    rt_capacity cap;
+    rt_status e;
+    double t0, t1;
+    memset(ws, 0, sizeof *ws);
+    text = read_file(path, &len, err, n);
+    if (!text) return -1;
+    t0 = wt_now_ms();
+    e = rt_nff_capacity(text, len, &cap, err, n);
+    if (e) {
+        /* The counting pass names no file; put it in front. */
+        char tmp[512];
+        snprintf(tmp, sizeof tmp, "%s%s", base_name(path), strchr(err, ':') ? strchr(err, ':') : "");
+        snprintf(err, n, "%s", tmp);
+        free(text);
+        return -1;
+    }
+    if (make_block(ws, &cap, err, n)) { free(text); return -1; }
+    e = rt_load_nff(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info);
+    t1 = wt_now_ms();
+    free(text);
+    if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    e = rt_scene_commit(ws->scene);
+    ws->parse_ms = t1 - t0;
+    ws->build_ms = wt_now_ms() - t1;
+    if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    return 0;
+}
+
+int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t n)
+{
+    rt_capacity cap;
+    rt_status e;
+    memset(ws, 0, sizeof *ws);
+    e = rt_builtin_capacity(name, &cap);
+    if (e) { snprintf(err, n, "no built-in scene '%s'", name); return -1; }
+    if (make_block(ws, &cap, err, n)) return -1;
+    e = rt_load_builtin(ws->scene, name, &ws->camera);
+    if (!e) e = rt_scene_commit(ws->scene);
+    if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    return 0;
+}
+
+void wt_scene_free(wt_scene *ws)
+{
+    free(ws->block);
+    memset(ws, 0, sizeof *ws);
+}

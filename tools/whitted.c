@@ -1,0 +1,275 @@
+/* whitted.c -- the command-line renderer.  Exit codes: 0 ok, 1 render or
+ * input error (one line on stderr), 2 usage error. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "whitted_tools.h"
+
+static volatile int interrupted = 0;
+static void on_sigint(int sig) { (void)sig; interrupted = 1; }
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: whitted render [scene.nff] [-o out.png|.ppm|.pfm] [options]\n"
+        "       whitted pick [scene.nff] X Y [-W w -H h] [--scene NAME]\n"
+        "       whitted --help | --version\n"
+        "\n"
+        "render options:\n"
+        "  -o FILE            output image (default out.png); .png, .ppm or .pfm (linear float)\n"
+        "  -W N, -H N         image size (default: the file's resolution, else 640x480)\n"
+        "  --scene NAME       built-in scene when no file is given: default, lights, mirrors\n"
+        "  --depth N          max secondary bounces, 0..64 (default 5; 0 = direct light)\n"
+        "  --spp N            N x N samples per pixel (default 1 = pixel centre)\n"
+        "  --aa grid|jitter   sub-pixel pattern when spp > 1 (default jitter)\n"
+        "  --filter box|tent  pixel filter (default box)\n"
+        "  --light-samples N  N x N samples per area light (default 4)\n"
+        "  --sampling grid|jitter|halton   area-light sampling (default halton)\n"
+        "  --fresnel schlick|exact         Fresnel for glass materials (default schlick)\n"
+        "  --cutoff W         drop rays of weight < W (adaptive depth; default 0 = off)\n"
+        "  --debug MODE       ambient, noshadow, normal, depth, object, raydepth\n"
+        "  --spd              SPD benchmark procedure (513x513 corner rays, depth 5, SPD lights)\n"
+        "  --stats            print ray statistics and times\n"
+        "  --threads N        render threads (default: all cores)\n"
+        "  -q                 no progress line\n");
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (!*s || *end || v < lo || v > hi) return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static int pick_word(const char *s, const char *const *words, int n)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (!strcmp(s, words[i])) return i;
+    return -1;
+}
+
+static void progress(int done, int total, void *ud)
+{
+    (void)ud;
+    if (done == total || done % 16 == 0) fprintf(stderr, "\rrendering %3d%%", (int)(100.0 * done / total));
+    if (done == total) fprintf(stderr, "\n");
+}
+
+typedef struct {
+    const char *scene_file, *builtin, *out;
+    int w, h, threads, quiet, stats, spd;
+    rt_settings st;
+    int px, py, have_pick;
+} options;
+
+static int usage_error(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "whitted: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, " (see whitted --help)\n");
+    return 2;
+}
+
+static int parse_args(int argc, char **argv, int pick, options *o)
+{
+    static const char *const debug_names[] = {"none", "ambient", "noshadow", "normal", "depth", "object", "raydepth"};
+    static const char *const aa_names[] = {"center", "grid", "jitter"};
+    static const char *const filter_names[] = {"box", "tent"};
+    static const char *const sampling_names[] = {"grid", "jitter", "halton"};
+    static const char *const fresnel_names[] = {"schlick", "exact"};
+    int i, positional = 0, aa_set = 0;
+    for (i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int k;
+#define NEED_VALUE() do { if (!v) return usage_error("%s needs a value", a); i++; } while (0)
+        if (!strcmp(a, "-o")) { NEED_VALUE(); o->out = v; }
+        else if (!strcmp(a, "-W")) { NEED_VALUE(); if (!parse_int(v, 1, 65536, &o->w)) return usage_error("-W expects 1..65536, got '%s'", v); }
+        else if (!strcmp(a, "-H")) { NEED_VALUE(); if (!parse_int(v, 1, 65536, &o->h)) return usage_error("-H expects 1..65536, got '%s'", v); }
+        else if (!strcmp(a, "--depth")) { NEED_VALUE(); if (!parse_int(v, 0, RT_MAX_DEPTH, &o->st.max_depth)) return usage_error("--depth expects 0..64, got '%s'", v); }
+        else if (!strcmp(a, "--spp")) { NEED_VALUE(); if (!parse_int(v, 1, RT_MAX_SPP, &o->st.spp)) return usage_error("--spp expects 1..64, got '%s'", v); }
+        else if (!strcmp(a, "--light-samples")) { NEED_VALUE(); if (!parse_int(v, 1, RT_MAX_SPP, &o->st.light_samples)) return usage_error("--light-samples expects 1..64, got '%s'", v); }
+        else if (!strcmp(a, "--threads")) { NEED_VALUE(); if (!parse_int(v, 0, 256, &o->threads)) return usage_error("--threads expects 0..256, got '%s'", v); }
+        else if (!strcmp(a, "--scene")) { NEED_VALUE(); o->builtin = v; }
+        else if (!strcmp(a, "--debug")) {
+            NEED_VALUE();
+            if ((k = pick_word(v, debug_names, 7)) < 0) return usage_error("--debug expects ambient, noshadow, normal, depth, object or raydepth, got '%s'", v);
+            o->st.debug = k;
+        } else if (!strcmp(a, "--aa")) {
+            NEED_VALUE();
+            if ((k = pick_word(v, aa_names, 3)) < 0) return usage_error("--aa expects center, grid or jitter, got '%s'", v);
+            o->st.aa = k; aa_set = 1;
+        } else if (!strcmp(a, "--filter")) {
+            NEED_VALUE();
+            if ((k = pick_word(v, filter_names, 2)) < 0) return usage_error("--filter expects box or tent, got '%s'", v);
+            o->st.filter = k;
+        } else if (!strcmp(a, "--sampling")) {
+            NEED_VALUE();
+            if ((k = pick_word(v, sampling_names, 3)) < 0) return usage_error("--sampling expects grid, jitter or halton, got '%s'", v);
+            o->st.light_sampling = k;
+        } else if (!strcmp(a, "--fresnel")) {
+            NEED_VALUE();
+            if ((k = pick_word(v, fresnel_names, 2)) < 0) return usage_error("--fresnel expects schlick or exact, got '%s'", v);
+            o->st.fresnel = k;
+        } else if (!strcmp(a, "--cutoff")) {
+            char *end;
+            NEED_VALUE();
+            o->st.cutoff = strtof(v, &end);
+            if (*end || !(o->st.cutoff >= 0 && o->st.cutoff <= 1)) return usage_error("--cutoff expects 0..1, got '%s'", v);
+        } else if (!strcmp(a, "--spd")) o->spd = 1;
+        else if (!strcmp(a, "--stats")) o->stats = 1;
+        else if (!strcmp(a, "-q")) o->quiet = 1;
+        else if (a[0] == '-' && a[1] && !(pick && (a[1] >= '0' && a[1] <= '9'))) return usage_error("unknown option '%s'", a);
+        else {
+            /* Positionals: [scene] for render; [scene] X Y for pick. */
+            int num;
+            if (pick && parse_int(a, -1000000, 1000000, &num) && positional >= 0) {
+                if (!o->have_pick) { o->px = num; o->have_pick = 1; }
+                else if (o->have_pick == 1) { o->py = num; o->have_pick = 2; }
+                else return usage_error("unexpected argument '%s'", a);
+            } else if (!o->scene_file && !o->have_pick) o->scene_file = a;
+            else return usage_error("unexpected argument '%s'", a);
+            positional++;
+        }
+#undef NEED_VALUE
+    }
+    if (o->st.spp > 1 && !aa_set) o->st.aa = RT_AA_JITTER;
+    if (o->scene_file && o->builtin) return usage_error("give a scene file or --scene %s, not both", o->builtin);
+    if (pick && o->have_pick != 2) return usage_error("%s", "pick needs the pixel X Y");
+    return 0;
+}
+
+static int load(const options *o, wt_scene *ws)
+{
+    char err[512];
+    int r = o->scene_file ? wt_scene_load_nff(ws, o->scene_file, o->spd, err, sizeof err)
+                          : wt_scene_load_builtin(ws, o->builtin ? o->builtin : "default", err, sizeof err);
+    if (r) fprintf(stderr, "whitted: %s\n", err);
+    return r;
+}
+
+static void size_of(const options *o, const wt_scene *ws, int *w, int *h)
+{
+    *w = o->w; *h = o->h;
+    if (o->spd) { *w = *w ? *w : 512; *h = *h ? *h : 512; }
+    if (!*w) *w = ws->info.width ? ws->info.width : 640;
+    if (!*h) *h = ws->info.height ? ws->info.height : 480;
+}
+
+static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, int threads)
+{
+    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone"};
+    rt_capacity used;
+    size_t bytes;
+    int k;
+    rt_scene_counts(ws->scene, &used, &bytes);
+    printf("preprocessing_ms   %.2f (parse %.2f, build %.2f)\n", ws->parse_ms + ws->build_ms, ws->parse_ms, ws->build_ms);
+    printf("trace_ms           %.2f (%d threads)\n", trace_ms, threads);
+    printf("eye_rays           %llu\n", (unsigned long long)s->eye_rays);
+    printf("eye_hits           %llu\n", (unsigned long long)s->eye_hits);
+    printf("reflection_rays    %llu\n", (unsigned long long)s->reflection_rays);
+    printf("refraction_rays    %llu\n", (unsigned long long)s->refraction_rays);
+    printf("shadow_rays        %llu\n", (unsigned long long)s->shadow_rays);
+    for (k = 0; k < RT_KIND_COUNT; k++) printf("tests_%-12s %llu\n", kinds[k], (unsigned long long)s->tests[k]);
+    printf("node_visits        %llu\n", (unsigned long long)s->node_visits);
+    printf("max_stack          %llu\n", (unsigned long long)s->max_stack);
+    printf("primitives         %u spheres, %u planes, %u triangles, %u polygons, %u cones, %u lights\n",
+           used.spheres, used.planes, used.triangles, used.polygons, used.cones, used.lights);
+    printf("scene_bytes        %zu\n", bytes);
+}
+
+static int cmd_render(int argc, char **argv)
+{
+    options o;
+    wt_scene ws;
+    rt_image img;
+    rt_stats stats;
+    char msg[256];
+    int w, h, threads;
+    rt_status e;
+    double t0, t1;
+    memset(&o, 0, sizeof o);
+    rt_settings_default(&o.st);
+    o.out = "out.png";
+    if ((e = parse_args(argc, argv, 0, &o))) return e;
+    o.st.spd = o.spd;
+    if (load(&o, &ws)) return 1;
+    size_of(&o, &ws, &w, &h);
+    img.width = w; img.height = h;
+    img.pixels = calloc((size_t)w * (size_t)h * 3, sizeof(float));
+    if (!img.pixels) { fprintf(stderr, "whitted: out of memory for a %dx%d image\n", w, h); wt_scene_free(&ws); return 1; }
+    if ((e = rt_render_check(ws.scene, &ws.camera, &o.st, &img, msg, sizeof msg))) {
+        fprintf(stderr, "whitted: %s\n", msg);
+        free(img.pixels); wt_scene_free(&ws);
+        return 1;
+    }
+    threads = o.threads ? o.threads : wt_cpu_count();
+    signal(SIGINT, on_sigint);
+    t0 = wt_now_ms();
+    e = wt_render_parallel(ws.scene, &ws.camera, &o.st, &img, threads, &stats,
+                           (!o.quiet && isatty(2)) ? progress : NULL, NULL, &interrupted);
+    t1 = wt_now_ms();
+    if (interrupted) {
+        fprintf(stderr, "\nwhitted: interrupted; %s left unchanged\n", o.out);
+        free(img.pixels); wt_scene_free(&ws);
+        return 1;
+    }
+    if (e) {
+        fprintf(stderr, "whitted: render failed: %s\n", rt_status_string(e));
+        free(img.pixels); wt_scene_free(&ws);
+        return 1;
+    }
+    if (wt_image_write(&img, o.out, msg, sizeof msg)) {
+        fprintf(stderr, "whitted: %s\n", msg);
+        free(img.pixels); wt_scene_free(&ws);
+        return 1;
+    }
+    if (o.stats) print_stats(&stats, &ws, t1 - t0, threads);
+    free(img.pixels);
+    wt_scene_free(&ws);
+    return 0;
+}
+
+static int cmd_pick(int argc, char **argv)
+{
+    options o;
+    wt_scene ws;
+    rt_hit hit;
+    int w, h;
+    rt_status e;
+    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone"};
+    memset(&o, 0, sizeof o);
+    rt_settings_default(&o.st);
+    if ((e = parse_args(argc, argv, 1, &o))) return e;
+    if (load(&o, &ws)) return 1;
+    size_of(&o, &ws, &w, &h);
+    e = rt_pick(ws.scene, &ws.camera, w, h, o.px, o.py, &hit);
+    if (e < 0) {
+        fprintf(stderr, "whitted: pixel (%d, %d) is outside the %dx%d image\n", o.px, o.py, w, h);
+        wt_scene_free(&ws);
+        return e == RT_ERR_RANGE ? 2 : 1;
+    }
+    if (e == RT_MISS) printf("pixel %d %d: background\n", o.px, o.py);
+    else
+        printf("pixel %d %d: object %d (%s) material %d t %.6g point %.6g %.6g %.6g normal %.4f %.4f %.4f\n", o.px, o.py,
+               (int)hit.object, kinds[hit.kind], (int)hit.material, (double)hit.t, (double)hit.point.x,
+               (double)hit.point.y, (double)hit.point.z, (double)hit.normal.x, (double)hit.normal.y,
+               (double)hit.normal.z);
+    wt_scene_free(&ws);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) { usage(stderr); return 2; }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { usage(stdout); return 0; }
+    if (!strcmp(argv[1], "--version")) { printf("whitted %s\n", rt_version_string()); return 0; }
+    if (!strcmp(argv[1], "render")) return cmd_render(argc, argv);
+    if (!strcmp(argv[1], "pick")) return cmd_pick(argc, argv);
+    fprintf(stderr, "whitted: unknown command '%s' (expected render or pick; see whitted --help)\n", argv[1]);
+    return 2;
+}

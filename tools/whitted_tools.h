@@ -1,0 +1,58 @@
+/* whitted_tools.h -- the tools layer over the core: image files, a
+ * pthread tile renderer and scene files.  Unlike the core it allocates
+ * and does I/O.  Built into the CLI and into libwhitted_tools.so (which
+ * the Python binding loads).  Prefix wt_. */
+#ifndef WHITTED_TOOLS_H
+#define WHITTED_TOOLS_H
+
+#include "whitted.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* sRGB transfer function (IEC 61966-2-1) of a linear value, clamped to [0, 1]. */
+float wt_srgb_encode(float linear);
+/* 8-bit sRGB of a linear float image: out holds w*h*3 bytes. */
+void wt_image_to_srgb8(const rt_image *img, unsigned char *out);
+
+/* Writes img to path by its extension: .png (8-bit sRGB via libpng), .ppm
+ * (binary P6, 8-bit sRGB), .pfm (linear float, bottom-up as PFM says).
+ * The file is written to a temporary name in the same directory and
+ * renamed on success, so a failure never replaces a good file.  Returns 0
+ * or -1 with a message in err. */
+int wt_image_write(const rt_image *img, const char *path, char *err, size_t err_size);
+
+/* Reads a PFM written by wt_image_write (for tests); pixels is malloc'd. */
+int wt_pfm_read(const char *path, rt_image *img, char *err, size_t err_size);
+
+/* Renders img on `threads` threads (0 = all cores) over 16x16 tiles; the
+ * image and the summed stats do not depend on the thread count.  progress
+ * (may be NULL) is called with tiles done / total from one thread at a
+ * time.  *cancel (may be NULL) set non-zero stops early (-> RT_ERR_RANGE). */
+rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                             int32_t threads, rt_stats *stats, void (*progress)(int done, int total, void *ud),
+                             void *ud, volatile int *cancel);
+int32_t wt_cpu_count(void);
+
+/* A scene loaded from a file or a built-in: owns its malloc'd block. */
+typedef struct {
+    void *block;
+    size_t bytes;
+    rt_scene *scene;
+    rt_camera camera;
+    rt_nff_info info;
+    double parse_ms, build_ms;   /* preprocessing: parse and BVH build */
+} wt_scene;
+
+/* Loads an NFF file (spd as in rt_load_nff).  0 or -1 with err filled
+ * ("gears.nff:17: 'p' expects 144 vertices, got 3"). */
+int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t err_size);
+int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t err_size);
+void wt_scene_free(wt_scene *ws);
+double wt_now_ms(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
