@@ -115,3 +115,4 @@ uninstall:
 
 clean:
 	rm -rf $(B) demo.png
+.SECONDARY:

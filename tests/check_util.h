@@ -1,0 +1,83 @@
+/* check_util.h -- shared fixtures for the Check suites: a scene in a
+ * caller-owned buffer, small image helpers.  Header-only (static). */
+#ifndef CHECK_UTIL_H
+#define CHECK_UTIL_H
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "whitted.h"
+
+#define TEST_BLOCK_BYTES (1u << 22)
+
+/* One 4 MiB block per test process (CK_FORK gives each test its own). */
+static unsigned char test_block[TEST_BLOCK_BYTES];
+
+static inline rt_scene *test_scene(uint32_t n)
+{
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    cap.materials = n; cap.spheres = n; cap.planes = n; cap.triangles = n; cap.normals = n;
+    cap.polygons = n; cap.polygon_vertices = 8 * n; cap.cones = n; cap.lights = n;
+    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof test_block);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    return s;
+}
+
+static inline rt_material test_matte(float kd)
+{
+    rt_material m;
+    rt_material_default(&m);
+    m.diffuse = m.ambient = (rt_vec3){kd, kd, kd};
+    return m;
+}
+
+static inline rt_vec3 V(float x, float y, float z)
+{
+    rt_vec3 r;
+    r.x = x; r.y = y; r.z = z;
+    return r;
+}
+
+static inline float *pixel_at(const rt_image *img, int x, int y)
+{
+    return img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);
+}
+
+/* Where the SPD files are: $WHITTED_SCENES or ../shared/scenes. */
+static inline const char *scenes_dir(void)
+{
+    const char *d = getenv("WHITTED_SCENES");
+    return d ? d : "../shared/scenes";
+}
+
+static inline char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf;
+    long n;
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    buf = malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) { free(buf); buf = NULL; }
+    fclose(f);
+    if (buf) { buf[n] = 0; *len = (size_t)n; }
+    return buf;
+}
+
+#define RUN_SUITE(fn)                                                   \
+    int main(void)                                                      \
+    {                                                                   \
+        SRunner *sr = srunner_create(fn());                             \
+        int failed;                                                     \
+        srunner_run_all(sr, CK_NORMAL);                                 \
+        failed = srunner_ntests_failed(sr);                             \
+        srunner_free(sr);                                               \
+        return failed ? EXIT_FAILURE : EXIT_SUCCESS;                    \
+    }
+
+#endif
