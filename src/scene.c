@@ -50,7 +50,10 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
            add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
            add_section(&at, prims, sizeof(bvh_box), &l->boxes) &&
-           add_section(&at, 1, ALIGN, &l->end); /* slack for aligning mem */
+           add_section(&at, 1, ALIGN, &l->end) &&
+           /* end is past the slack: aligning mem may use up to ALIGN - 1
+            * bytes before the first section. */
+           (l->end = at, 1);
 }
 
 size_t rt_scene_bytes(const rt_capacity *cap)
