@@ -1,0 +1,118 @@
+/* check_optics.c -- reflection, Snell refraction, total internal
+ * reflection and Fresnel, each against its textbook formula. */
+#include "check_util.h"
+#include "internal.h"
+
+static double frand(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return (double)((*s >> 8) & 0xffffff) / 16777216.0;
+}
+
+/* Reflection: angle in = angle out, in the plane of i and n, unit length. */
+START_TEST(reflect_keeps_angle_and_plane)
+{
+    unsigned seed = 7;
+    int k;
+    for (k = 0; k < 1000; k++) {
+        rt_vec3 n = v_norm(v3((float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f));
+        rt_vec3 i = v_norm(v3((float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f));
+        rt_vec3 r = optics_reflect(i, n);
+        ck_assert_double_eq_tol(v_dot(r, n), -v_dot(i, n), 1e-5);
+        ck_assert_double_eq_tol(v_len(r), 1.0, 1e-5);
+        ck_assert_double_eq_tol(v_dot(v_cross(i, n), r), 0.0, 1e-5); /* coplanar */
+    }
+}
+END_TEST
+
+/* Snell: n1 sin(ti) = n2 sin(tt) for random angles and index pairs. */
+START_TEST(refract_obeys_snell)
+{
+    unsigned seed = 11;
+    int k;
+    for (k = 0; k < 2000; k++) {
+        double ti = frand(&seed) * 1.5, n1 = 1.0 + frand(&seed), n2 = 1.0 + frand(&seed);
+        rt_vec3 n = v3(0, 0, 1), i = v3((float)sin(ti), 0, (float)-cos(ti)), t;
+        double s2 = (n1 / n2) * sin(ti);
+        int ok = optics_refract(i, n, (float)(n1 / n2), &t);
+        if (s2 < 0.999) {
+            ck_assert_int_eq(ok, 1);
+            ck_assert_double_eq_tol(n1 * sin(ti), n2 * sqrt(t.x * t.x + t.y * t.y), 2e-5);
+            ck_assert(t.z < 0);                 /* continues through */
+            ck_assert(t.x >= 0);                /* same side of the normal plane */
+        } else if (s2 > 1.001) {
+            ck_assert_int_eq(ok, 0);
+        }
+    }
+}
+END_TEST
+
+/* TIR exactly beyond the critical angle asin(n2/n1). */
+START_TEST(total_internal_reflection_at_critical_angle)
+{
+    double n1 = 1.5, n2 = 1.0, tc = asin(n2 / n1);
+    rt_vec3 n = v3(0, 0, 1), t;
+    rt_vec3 below = v3((float)sin(tc - 1e-3), 0, (float)-cos(tc - 1e-3));
+    rt_vec3 above = v3((float)sin(tc + 1e-3), 0, (float)-cos(tc + 1e-3));
+    ck_assert_int_eq(optics_refract(below, n, (float)(n1 / n2), &t), 1);
+    ck_assert_int_eq(optics_refract(above, n, (float)(n1 / n2), &t), 0);
+    ck_assert_double_eq_tol(optics_fresnel_exact((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
+    ck_assert_double_eq_tol(optics_schlick((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
+}
+END_TEST
+
+/* The exact Fresnel equations at known points: normal incidence R0, and
+ * Brewster's angle where Rp = 0 so R = Rs/2. */
+START_TEST(exact_fresnel_known_values)
+{
+    double n1 = 1.0, n2 = 1.5, r0 = pow((n1 - n2) / (n1 + n2), 2), tb = atan(n2 / n1);
+    double ct = sqrt(1 - pow(n1 / n2 * sin(tb), 2));
+    double rs = pow((n1 * cos(tb) - n2 * ct) / (n1 * cos(tb) + n2 * ct), 2);
+    ck_assert_double_eq_tol(optics_fresnel_exact(1.0f, 1.0f, 1.5f), r0, 1e-7);
+    ck_assert_double_eq_tol(optics_fresnel_exact((float)cos(tb), 1.0f, 1.5f), rs / 2, 1e-6);
+    ck_assert_double_eq_tol(optics_fresnel_exact(0.0f, 1.0f, 1.5f), 1.0, 1e-6);
+}
+END_TEST
+
+/* Schlick equals exact at 0 degrees, stays within its known error for
+ * glass (under 0.05 entering, using the rarer-side cosine when leaving),
+ * and differs most near grazing incidence. */
+START_TEST(schlick_against_exact)
+{
+    int k, worst_k = 0, dir;
+    for (dir = 0; dir < 2; dir++) {
+        float n1 = dir ? 1.5f : 1.0f, n2 = dir ? 1.0f : 1.5f;
+        double worst = 0;
+        ck_assert_double_eq_tol(optics_schlick(1.0f, n1, n2), optics_fresnel_exact(1.0f, n1, n2), 1e-7);
+        for (k = 0; k <= 1000; k++) {
+            float c = (float)k / 1000.0f;
+            double d = fabs(optics_schlick(c, n1, n2) - optics_fresnel_exact(c, n1, n2));
+            if (d > worst) { worst = d; worst_k = k; }
+        }
+        ck_assert_double_lt(worst, 0.05);
+        if (!dir) ck_assert_int_lt(worst_k, 300); /* cos < 0.3: near grazing */
+    }
+    /* The misprinted (1 - cos^2)^5 form is visibly different: make sure
+     * ours is not it. */
+    {
+        float c = 0.5f, r0 = 0.04f;
+        double wrong = r0 + (1 - r0) * pow(1 - c * c, 5);
+        ck_assert_double_gt(fabs(optics_schlick(c, 1.0f, 1.5f) - wrong), 0.1);
+    }
+}
+END_TEST
+
+static Suite *optics_suite(void)
+{
+    Suite *s = suite_create("optics");
+    TCase *t = tcase_create("optics");
+    tcase_add_test(t, reflect_keeps_angle_and_plane);
+    tcase_add_test(t, refract_obeys_snell);
+    tcase_add_test(t, total_internal_reflection_at_critical_angle);
+    tcase_add_test(t, exact_fresnel_known_values);
+    tcase_add_test(t, schlick_against_exact);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+RUN_SUITE(optics_suite)
