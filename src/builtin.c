@@ -59,8 +59,8 @@ static rt_status rect_light(rt_scene *s, rt_vec3 centre, float size, rt_vec3 rad
     memset(&l, 0, sizeof l);
     l.kind = RT_LIGHT_RECT;
     l.position = v3(centre.x - 0.5f * size, centre.y, centre.z - 0.5f * size);
-    /* u x v must point down (-y): u = +z, v = +x. */
-    l.u = v3(0, 0, size); l.v = v3(size, 0, 0);
+    /* u x v must point down (-y): u = +x, v = +z. */
+    l.u = v3(size, 0, 0); l.v = v3(0, 0, size);
     l.color = radiance;
     l.samples = samples;
     return rt_scene_add_light(s, &l);
@@ -70,7 +70,7 @@ static rt_status build_lights(rt_scene *s, rt_camera *cam)
 {
     rt_material floor = matte(0.8f, 0.8f, 0.8f), ball = matte(0.7f, 0.7f, 0.7f);
     int32_t mf, mb;
-    float L = 4.0f;
+    float L = 1.6f, I = 7.0f;
     TRY(mf = rt_scene_add_material(s, &floor));
     TRY(mb = rt_scene_add_material(s, &ball));
     TRY(rt_scene_add_plane(s, v3(0, 0, 0), v3(0, 1, 0), mf));
@@ -79,15 +79,16 @@ static rt_status build_lights(rt_scene *s, rt_camera *cam)
     TRY(rt_scene_add_sphere(s, v3(-7, 1, 0), 1, mb, 0));
     TRY(rt_scene_add_sphere(s, v3(0, 1, 0), 1, mb, 0));
     TRY(rt_scene_add_sphere(s, v3(7, 1, 0), 1, mb, 0));
-    TRY(rt_scene_add_point_light(s, v3(-8.2f, 4.5f, 0.8f), v3(0.9f, 0, 0), RT_FALLOFF_NONE));
-    TRY(rt_scene_add_point_light(s, v3(-7.0f, 4.5f, -1.2f), v3(0, 0.9f, 0), RT_FALLOFF_NONE));
-    TRY(rt_scene_add_point_light(s, v3(-5.8f, 4.5f, 0.8f), v3(0, 0, 0.9f), RT_FALLOFF_NONE));
-    TRY(rect_light(s, v3(0, 4.5f, 0), 2.0f, v3(L, L, L), 4));
-    TRY(rect_light(s, v3(7, 4.5f, 0), 2.0f, v3(L, L, L), 10));
+    /* Quadratic falloff keeps each stage's lights on their own stage. */
+    TRY(rt_scene_add_point_light(s, v3(-8.2f, 3.5f, 0.8f), v3(I, 0, 0), RT_FALLOFF_QUADRATIC));
+    TRY(rt_scene_add_point_light(s, v3(-7.0f, 3.5f, -1.2f), v3(0, I, 0), RT_FALLOFF_QUADRATIC));
+    TRY(rt_scene_add_point_light(s, v3(-5.8f, 3.5f, 0.8f), v3(0, 0, I), RT_FALLOFF_QUADRATIC));
+    TRY(rect_light(s, v3(0, 3.5f, 0), 2.0f, v3(L, L, L), 4));
+    TRY(rect_light(s, v3(7, 3.5f, 0), 2.0f, v3(L, L, L), 10));
     TRY(rt_scene_set_background(s, v3(0.05f, 0.05f, 0.08f)));
     TRY(rt_scene_set_ambient(s, v3(0.05f, 0.05f, 0.05f)));
-    cam->from = v3(0, 9, 11); cam->at = v3(0, 0.3f, 0.5f); cam->up = v3(0, 1, 0);
-    cam->fov = 50; cam->hither = 0;
+    cam->from = v3(0, 7, 12); cam->at = v3(0, 0.2f, 0.8f); cam->up = v3(0, 1, 0);
+    cam->fov = 42; cam->hither = 0;
     return RT_OK;
 }
 
