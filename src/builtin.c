@@ -20,7 +20,7 @@ static rt_material matte(float r, float g, float b)
 
 static rt_status build_default(rt_scene *s, rt_camera *cam)
 {
-    rt_material ground = matte(0.75f, 0.75f, 0.72f), mirror, glass, red = matte(0.8f, 0.25f, 0.2f);
+    rt_material ground = matte(0.6f, 0.6f, 0.58f), mirror, glass, red = matte(0.8f, 0.25f, 0.2f);
     int32_t mg, mm, mgl, mr;
     rt_material_default(&mirror);
     mirror.diffuse = mirror.ambient = v3(0.03f, 0.03f, 0.03f);
@@ -43,11 +43,11 @@ static rt_status build_default(rt_scene *s, rt_camera *cam)
     TRY(rt_scene_add_sphere(s, v3(2.3f, 1.0f, -0.6f), 1.0f, mr, 0));
     /* Red, green and blue lights apart: each shadow lacks one of them and
      * shows the mix of the other two (cyan, magenta, yellow). */
-    TRY(rt_scene_add_point_light(s, v3(-5, 7, 6), v3(0.75f, 0.2f, 0.2f), RT_FALLOFF_NONE));
-    TRY(rt_scene_add_point_light(s, v3(0, 8, 7), v3(0.2f, 0.75f, 0.2f), RT_FALLOFF_NONE));
-    TRY(rt_scene_add_point_light(s, v3(5, 7, 6), v3(0.2f, 0.2f, 0.75f), RT_FALLOFF_NONE));
+    TRY(rt_scene_add_point_light(s, v3(-5, 7, 6), v3(0.62f, 0.12f, 0.12f), RT_FALLOFF_NONE));
+    TRY(rt_scene_add_point_light(s, v3(0, 8, 7), v3(0.12f, 0.62f, 0.12f), RT_FALLOFF_NONE));
+    TRY(rt_scene_add_point_light(s, v3(5, 7, 6), v3(0.12f, 0.12f, 0.62f), RT_FALLOFF_NONE));
     TRY(rt_scene_set_background(s, v3(0.45f, 0.65f, 0.95f)));
-    TRY(rt_scene_set_ambient(s, v3(0.12f, 0.12f, 0.14f)));
+    TRY(rt_scene_set_ambient(s, v3(0.08f, 0.08f, 0.1f)));
     cam->from = v3(0, 2.6f, 8.5f); cam->at = v3(0, 0.9f, 0); cam->up = v3(0, 1, 0);
     cam->fov = 38; cam->hither = 0;
     return RT_OK;
