@@ -184,6 +184,14 @@ rt_status bvh_build(rt_scene *s)
     return RT_OK;
 }
 
+/* min/max as plain compares (minss/maxss), not fminf/fmaxf, which are
+ * library calls at -O2.  The running value is always the second operand:
+ * a NaN slab distance (origin on a slab plane, zero direction component)
+ * then compares false and leaves the running value unchanged, which keeps
+ * the box (conservative). */
+static inline float mn(float a, float b) { return a < b ? a : b; }
+static inline float mx(float a, float b) { return a > b ? a : b; }
+
 /* Slab test; tmax scaled by 1 + 2 gamma(3) so the float box test never
  * misses a box the ray grazes (Ize, "Robust BVH Ray Traversal", JCGT 2013). */
 static inline int box_hit(const bvh_node *n, const ray_ctx *r, float tmin, float tmax, float *tnear)
@@ -191,8 +199,8 @@ static inline int box_hit(const bvh_node *n, const ray_ctx *r, float tmin, float
     float tx0 = (n->lo[0] - r->o.x) * r->inv.x, tx1 = (n->hi[0] - r->o.x) * r->inv.x;
     float ty0 = (n->lo[1] - r->o.y) * r->inv.y, ty1 = (n->hi[1] - r->o.y) * r->inv.y;
     float tz0 = (n->lo[2] - r->o.z) * r->inv.z, tz1 = (n->hi[2] - r->o.z) * r->inv.z;
-    float t0 = fmaxf(fmaxf(fminf(tx0, tx1), fminf(ty0, ty1)), fmaxf(fminf(tz0, tz1), tmin));
-    float t1 = fminf(fminf(fmaxf(tx0, tx1), fmaxf(ty0, ty1)), fminf(fmaxf(tz0, tz1), tmax));
+    float t0 = mx(mn(tz0, tz1), mx(mn(ty0, ty1), mx(mn(tx0, tx1), tmin)));
+    float t1 = mn(mx(tz0, tz1), mn(mx(ty0, ty1), mn(mx(tx0, tx1), tmax)));
     *tnear = t0;
     return t0 <= t1 * 1.00000024f;
 }
@@ -223,6 +231,7 @@ static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
     uint32_t stack[STACK_SIZE];
+    float stack_t[STACK_SIZE];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
     int top = 0, found = 0;
     uint32_t i, node = 0;
@@ -253,15 +262,16 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
                 ha = box_hit(&s->nodes[n->index], r, tmin, tmax, &ta);
                 hb = box_hit(&s->nodes[n->index + 1], r, tmin, tmax, &tb);
                 if (ha && hb) {
-                    if (ta <= tb) { stack[top++] = n->index + 1; node = n->index; }
-                    else { stack[top++] = n->index; node = n->index + 1; }
+                    if (ta <= tb) { stack_t[top] = tb; stack[top++] = n->index + 1; node = n->index; }
+                    else { stack_t[top] = ta; stack[top++] = n->index; node = n->index + 1; }
                     continue;
                 }
                 if (ha) { node = n->index; continue; }
                 if (hb) { node = n->index + 1; continue; }
             }
-            /* Pop, skipping nodes the shrunken interval no longer reaches
-             * is left to the next box test of their children. */
+            /* Pop the nearest waiting node the shrunken interval still
+             * reaches; the others cannot hold a closer hit. */
+            while (top > 0 && stack_t[top - 1] > tmax) top--;
             if (top == 0) break;
             node = stack[--top];
         }
