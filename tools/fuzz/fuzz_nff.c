@@ -1,0 +1,68 @@
+/* fuzz_nff.c -- libFuzzer target for the NFF loader: the input bytes are
+ * the file (no NUL terminator, exactly as long as libFuzzer made it, so
+ * ASan sees any read past the end).  Capacity pass, block, init, load,
+ * commit, an 8x8 render with the file's camera.  Bugs it reports besides
+ * sanitizer findings: a load that runs out of the capacity the counting
+ * pass gave, a failed load that changes the scene, counts that disagree. */
+#include "fuzz_util.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void default_camera(rt_camera *cam)
+{
+    memset(cam, 0, sizeof *cam);
+    cam->from.z = 5; cam->up.y = 1; cam->fov = 45;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    const char *text = (const char *)data;
+    rt_capacity cap, used, used_after;
+    rt_camera cam;
+    rt_nff_info info;
+    rt_settings st;
+    rt_scene *s;
+    void *block;
+    size_t bytes, bytes_used, bytes_after;
+    char err[256];
+    rt_status e;
+    int spd = size > 0 && (data[0] & 1);
+    e = rt_nff_capacity(text, size, &cap, err, sizeof err);
+    fuzz_status_ok(e, "rt_nff_capacity");
+    if (e) {
+        /* A refused text must also be refused by the loader, on a scene
+         * big enough for anything, and leave it empty. */
+        memset(&cap, 0, sizeof cap);
+        cap.materials = cap.spheres = cap.lights = 4;
+    }
+    bytes = rt_scene_bytes(&cap);
+    if (bytes == 0) fuzz_bug("rt_scene_bytes is 0 for a counted capacity", NULL);
+    if (bytes > ((size_t)256 << 20)) return 0; /* the input bounds it; stay under the rss limit */
+    block = malloc(bytes);
+    if (!block) return 0;
+    if (rt_scene_init(block, bytes, &cap, &s) != RT_OK) fuzz_bug("rt_scene_init refused its own size", NULL);
+    rt_scene_counts(s, &used, &bytes_used);
+    default_camera(&cam);
+    e = rt_load_nff(s, text, size, "fuzz.nff", spd, &cam, &info);
+    fuzz_status_ok(e, "rt_load_nff");
+    if (e == RT_OK && info.objects < 0) fuzz_bug("negative object count", NULL);
+    if (e) {
+        if (strstr(rt_scene_last_error(s), "is used up") && rt_nff_capacity(text, size, &cap, NULL, 0) == RT_OK)
+            fuzz_bug("load ran out of the capacity rt_nff_capacity counted", rt_scene_last_error(s));
+        rt_scene_counts(s, &used_after, &bytes_after);
+        if (memcmp(&used, &used_after, sizeof used) || bytes_used != bytes_after)
+            fuzz_bug("failed rt_load_nff changed the scene", rt_scene_last_error(s));
+    }
+    if (rt_scene_commit(s) != RT_OK) fuzz_bug("commit failed", rt_scene_last_error(s));
+    rt_settings_default(&st);
+    st.spd = spd;
+    st.max_depth = 3;
+    st.light_samples = 1;
+    fuzz_render(s, &cam, &st, FUZZ_SIDE, FUZZ_SIDE);
+    if (size > 1 && (data[1] & 1)) {
+        st.debug = RT_DEBUG_DEPTH;
+        fuzz_render(s, &cam, &st, 3, 5);
+    }
+    free(block);
+    return 0;
+}
