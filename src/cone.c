@@ -5,33 +5,38 @@
  * (q = -(b + sign(b) sqrt(disc)), Numerical Recipes 5.6). */
 #include "internal.h"
 
-/* Roots of the cone quadric with 0 <= s <= h, sorted; returns how many. */
+/* Roots of the cone quadric with 0 <= s <= h, sorted; returns how many.
+ * In double: in float, C = |q|^2 - r^2 for an origin far from the cone
+ * (an eye ray) loses about eps |w|^2 / r of hit position, more than the
+ * secondary-ray offset, and thin cones seen from afar get shadow acne. */
 static int cone_roots(const prim_cone *p, const ray_ctx *r, float t[2])
 {
-    rt_vec3 w = v_sub(r->o, p->base);
-    float k = (p->r1 - p->r0) / p->height, kk = 1.0f + k * k;
-    float ws = v_dot(w, p->axis), ds = v_dot(r->d, p->axis);
-    float A = v_dot(r->d, r->d) - kk * ds * ds;
-    float B = v_dot(w, r->d) - kk * ws * ds - k * p->r0 * ds;   /* half of B */
-    float rw = p->r0 + k * ws;
-    float C = v_dot(w, w) - ws * ws - rw * rw;
-    float cand[2];
+    double wx = (double)r->o.x - p->base.x, wy = (double)r->o.y - p->base.y, wz = (double)r->o.z - p->base.z;
+    double dx = r->d.x, dy = r->d.y, dz = r->d.z, ax = p->axis.x, ay = p->axis.y, az = p->axis.z;
+    double k = ((double)p->r1 - p->r0) / p->height, kk = 1.0 + k * k;
+    double ws = wx * ax + wy * ay + wz * az, ds = dx * ax + dy * ay + dz * az;
+    double dd = dx * dx + dy * dy + dz * dz;
+    double A = dd - kk * ds * ds;
+    double B = wx * dx + wy * dy + wz * dz - kk * ws * ds - k * p->r0 * ds;   /* half of B */
+    double rw = p->r0 + k * ws;
+    double C = wx * wx + wy * wy + wz * wz - ws * ws - rw * rw;
+    double cand[2];
     int n = 0, i, m = 0;
-    if (fabsf(A) < 1e-12f * v_dot(r->d, r->d)) {
+    if (fabs(A) < 1e-12 * dd) {
         if (B == 0) return 0;
         cand[n++] = -C / (2 * B);
     } else {
-        float disc = B * B - A * C, q;
+        double disc = B * B - A * C, q;
         if (disc < 0) return 0;
-        q = -(B + copysignf(sqrtf(disc), B));
+        q = -(B + copysign(sqrt(disc), B));
         if (q == 0) return 0;
         cand[n++] = q / A;
         cand[n++] = C / q;
-        if (cand[0] > cand[1]) { float x = cand[0]; cand[0] = cand[1]; cand[1] = x; }
+        if (cand[0] > cand[1]) { double x = cand[0]; cand[0] = cand[1]; cand[1] = x; }
     }
     for (i = 0; i < n; i++) {
-        float s = ws + cand[i] * ds;
-        if (s >= 0 && s <= p->height && p->r0 + k * s >= 0) t[m++] = cand[i];
+        double s = ws + cand[i] * ds;
+        if (s >= 0 && s <= p->height && p->r0 + k * s >= 0) t[m++] = (float)cand[i];
     }
     return m;
 }
