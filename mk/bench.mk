@@ -1,0 +1,22 @@
+# bench.mk -- `make bench`: the benchmark against Tachyon, POV-Ray and
+# Embree (tools/bench/, report in docs/benchmarks.md).  Not part of `make
+# test` or CI: it takes minutes and its numbers depend on the machine.
+# BENCH_ARGS passes options to tools/bench/bench.py (e.g. --quick).
+
+# Embree is optional: without its header the kernel bench measures only us.
+BENCH_EMBREE := $(shell test -f /usr/include/embree3/rtcore.h && echo 1)
+BENCH_ARGS ?=
+
+$(B)/bench:
+	mkdir -p $@
+
+$(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(STATIC) include/whitted.h src/internal.h src/vec.h | $(B)/bench
+	$(CC) $(ALL_CFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(STATIC) $(if $(BENCH_EMBREE),-lembree3) -lm
+
+.PHONY: bench-tools
+bench-tools: all $(B)/bench/kernel_bench
+
+# The script installs missing peers first, then builds bench-tools itself
+# (so kernel_bench is compiled against Embree if it was just installed).
+bench: all
+	python3 tools/bench/bench.py --build-dir $(B) --make '$(MAKE)' $(BENCH_ARGS)

@@ -1,0 +1,807 @@
+#!/usr/bin/env python3
+"""bench.py -- whitted against Tachyon, POV-Ray 3.7 and Embree 3, in one
+run on one machine; writes docs/benchmarks.md and docs/benchmarks.png.
+
+    make bench                      # = python3 tools/bench/bench.py --build-dir build
+    make B=build-bench bench BENCH_ARGS='--runs 5'
+    python3 tools/bench/bench.py --report-only   # redo the report from the saved JSON
+
+What it measures (each timed config is run --runs times, default 3, and the
+median is kept; the runs go round-robin over every tool and scene so that
+a change of load on a shared machine hits all of them alike):
+  1. our CLI on every SPD scene at 512x512 (`--spd`), 1 thread and all
+     threads: its own preprocessing_ms and trace_ms, and process wall time;
+  2. Tachyon (`-raydepth 5`) and POV-Ray (max_trace_level 5 through a
+     wrapper file) on the same scenes and thread counts: their own parse /
+     trace times and wall time; our time divided by theirs, per scene and
+     as a geometric mean;
+  3. tools/bench/kernel_bench: million rays per second of rt_intersect /
+     rt_occluded against Embree's rtcIntersect1 / rtcOccluded1 on the same
+     primary and shadow rays, single thread, and their hit/miss agreement;
+  4. scaling: our trace time at SPD sizes 1-3 and standard, against the
+     primitive count;
+  5. optionally a callgrind profile of one small scene.
+Peers that are missing are installed with apt-get; one that cannot be
+installed is skipped with a note in the report.
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+SCENES = ["balls", "gears", "mount", "rings", "teapot", "tetra", "tree"]
+SIZE = 512
+DEPTH = 5
+TIMEOUT = 900
+
+# The targets issue 4 sets (single thread, medians of the same run).
+TARGET_POV = 10.0      # at least 10x faster than POV-Ray
+TARGET_TACHYON = 3.0   # at least 3x faster than Tachyon
+TARGET_EMBREE = 0.7    # kernel throughput at least 0.7x Embree's
+
+
+def log(msg):
+    print("bench: " + msg, file=sys.stderr, flush=True)
+
+
+def run(cmd, cwd=None, timeout=TIMEOUT):
+    """Runs cmd; returns (returncode, stdout+stderr text, wall seconds)."""
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           timeout=timeout, stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return -1, str(e), time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    return p.returncode, p.stdout.decode("utf-8", "replace"), wall
+
+
+def median(xs):
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+def geomean(xs):
+    xs = [x for x in xs if x is not None and x > 0]
+    return math.exp(sum(math.log(x) for x in xs) / len(xs)) if xs else None
+
+
+# ------------------------------------------------------------------ peers
+
+PEERS = {
+    "tachyon": {"package": "tachyon", "probe": lambda: shutil.which("tachyon")},
+    "povray": {"package": "povray", "probe": lambda: shutil.which("povray")},
+    "embree": {"package": "libembree-dev",
+               "probe": lambda: Path("/usr/include/embree3/rtcore.h").exists() or None},
+}
+
+
+def apt_install(packages):
+    sudo = [] if os.geteuid() == 0 else (["sudo", "-n"] if shutil.which("sudo") else None)
+    if sudo is None or not shutil.which("apt-get"):
+        return False, "no apt-get (or no root and no sudo)"
+    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+    cmd = sudo + ["apt-get", "install", "-y", "-qq"] + packages
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    if p.returncode != 0:
+        # A fresh machine has no package lists yet.
+        subprocess.run(sudo + ["apt-get", "update", "-qq"], stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL, env=env)
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    tail = p.stdout.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
+    return p.returncode == 0, tail[0]
+
+
+def ensure_peers(allow_install):
+    """Returns {peer: None if usable else the reason it is skipped}."""
+    status = {}
+    missing = [k for k, v in PEERS.items() if not v["probe"]()]
+    if missing and allow_install:
+        pkgs = [PEERS[k]["package"] for k in missing]
+        log("installing missing peers: " + " ".join(pkgs))
+        ok, msg = apt_install(pkgs)
+        if not ok:
+            # One at a time, so one unavailable package does not sink the rest.
+            for k in missing:
+                apt_install([PEERS[k]["package"]])
+    for k, v in PEERS.items():
+        if v["probe"]():
+            status[k] = None
+        else:
+            how = "apt-get install -y " + v["package"]
+            status[k] = ("not installed and --no-install given (%s)" % how) if not allow_install \
+                else ("could not be installed (%s failed)" % how)
+            log("skipping %s: %s" % (k, status[k]))
+    return status
+
+
+def versions():
+    v = {}
+    for pkg in ("tachyon", "povray", "libembree-dev"):
+        p = subprocess.run(["dpkg-query", "-W", "-f=${Version}", pkg], stdout=subprocess.PIPE,
+                           stderr=subprocess.DEVNULL)
+        v[pkg] = p.stdout.decode().strip() if p.returncode == 0 else None
+    return v
+
+
+def machine():
+    cpu = platform.processor() or "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    rc, out, _ = run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"])
+    commit = out.strip() if rc == 0 else "?"
+    rc, out, _ = run(["git", "-C", str(REPO), "status", "--porcelain", "--", "src", "include"])
+    if rc == 0 and out.strip():
+        commit += " (src/ or include/ modified)"
+    return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
+            "python": platform.python_version(), "commit": commit,
+            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+
+
+# ------------------------------------------------------------------ parsers
+
+def parse_ours(text):
+    r = {}
+    m = re.search(r"^trace_ms\s+([\d.]+)", text, re.M)
+    r["trace_s"] = float(m.group(1)) / 1e3 if m else None
+    m = re.search(r"^preprocessing_ms\s+([\d.]+)", text, re.M)
+    r["pre_s"] = float(m.group(1)) / 1e3 if m else None
+    m = re.search(r"^primitives\s+(.*)$", text, re.M)
+    if m:
+        counts = dict((k, int(n)) for n, k in re.findall(r"(\d+) (\w+)", m.group(1)))
+        r["primitives"] = sum(counts.get(k, 0) for k in ("spheres", "planes", "triangles", "polygons", "cones"))
+        r["counts"] = counts
+    m = re.search(r"^scene_bytes\s+(\d+)", text, re.M)
+    r["scene_bytes"] = int(m.group(1)) if m else None
+    for k in ("eye_rays", "reflection_rays", "refraction_rays", "shadow_rays"):
+        m = re.search(r"^" + k + r"\s+(\d+)", text, re.M)
+        r[k] = int(m.group(1)) if m else None
+    r["rays"] = sum(r[k] or 0 for k in ("eye_rays", "reflection_rays", "refraction_rays", "shadow_rays"))
+    return r
+
+
+def parse_tachyon(text):
+    def grab(label):
+        m = re.search(label + r":\s+([\d.]+) seconds", text)
+        return float(m.group(1)) if m else None
+    parse, pre, trace = grab("Scene Parsing Time"), grab("Preprocessing Time"), grab("Ray Tracing Time")
+    return {"trace_s": trace, "pre_s": (parse or 0) + (pre or 0) if parse is not None else None}
+
+
+def parse_pov(text):
+    def grab(label):
+        m = re.search(label + r":.*?\(([\d.]+) seconds\)", text)
+        return float(m.group(1)) if m else None
+    parse, bound, trace = grab("Parse Time"), grab("Bounding Time"), grab("Trace Time")
+    m = re.search(r"Max Level:\s*(\d+)/(\d+)", text)
+    return {"trace_s": trace, "pre_s": (parse or 0) + (bound or 0) if parse is not None else None,
+            "max_level": m.group(0) if m else None}
+
+
+def white_fraction(ppm):
+    """Fraction of pure-white pixels of a binary P6 file (flags Tachyon's
+    camera-inside-a-light-sphere images)."""
+    try:
+        data = Path(ppm).read_bytes()
+        fields, pos = [], 0
+        while len(fields) < 4:
+            while data[pos:pos + 1].isspace():
+                pos += 1
+            if data[pos:pos + 1] == b"#":
+                pos = data.index(b"\n", pos) + 1
+                continue
+            end = pos
+            while not data[end:end + 1].isspace():
+                end += 1
+            fields.append(data[pos:end])
+            pos = end
+        pix = data[pos + 1:]
+        n = len(pix) // 3
+        white = sum(1 for i in range(0, 3 * n, 3 * 97) if pix[i] == 255 and pix[i + 1] == 255 and pix[i + 2] == 255)
+        return white / max(1, len(range(0, 3 * n, 3 * 97)))
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+# ------------------------------------------------------------------ runners
+
+class Bench:
+    def __init__(self, args, tmp):
+        self.args = args
+        self.tmp = Path(tmp)
+        self.build = (REPO / args.build_dir).resolve()
+        self.cli = self.build / "whitted"
+        self.kernel = self.build / "bench" / "kernel_bench"
+        self.shared = Path(args.shared).resolve() if args.shared else (REPO.parent / "shared").resolve()
+        self.spd = self.shared / "scenes" / "spd"
+        self.pov = self.shared / "scenes" / "spd-pov"
+        self.threads_all = os.cpu_count() or 1
+
+    def ours(self, nff, threads):
+        out = self.tmp / ("ours_%s.png" % Path(nff).stem)
+        rc, text, wall = run([str(self.cli), "render", str(nff), "--spd", "-q", "--stats",
+                              "--threads", str(threads), "-W", str(SIZE), "-H", str(SIZE), "-o", str(out)])
+        if rc != 0:
+            log("whitted failed on %s: %s" % (nff, text.strip()[-300:]))
+            return None
+        r = parse_ours(text)
+        r["wall_s"] = wall
+        return r
+
+    def tachyon(self, nff, threads):
+        out = self.tmp / ("tachyon_%s.ppm" % Path(nff).stem)
+        rc, text, wall = run(["tachyon", str(nff), "-raydepth", str(DEPTH), "-numthreads", str(threads),
+                              "-res", str(SIZE), str(SIZE), "-format", "PPM", "-o", str(out)], cwd=str(self.tmp))
+        text = text.replace("\r", "\n")
+        if rc != 0:
+            log("tachyon failed on %s: %s" % (nff, text.strip()[-300:]))
+            return None
+        r = parse_tachyon(text)
+        r["wall_s"] = wall
+        r["white"] = white_fraction(out)
+        return r
+
+    def povray(self, scene, threads):
+        """The SPD .pov files set no max_trace_level and POV-Ray has no
+        command-line option for it, so a wrapper sets it (5, counting the
+        eye ray as level 1, as the SPD rules do) and includes the scene.
+        -GA is not used: it silences the statistics stream whose parse and
+        trace times we read; -A turns anti-aliasing off, -D the display."""
+        wrapper = self.tmp / ("%s_wrap.pov" % scene)
+        wrapper.write_text("global_settings { max_trace_level %d }\n#include \"%s\"\n"
+                           % (DEPTH, self.pov / (scene + ".pov")))
+        out = self.tmp / ("pov_%s.png" % scene)
+        rc, text, wall = run(["povray", str(wrapper), "+W%d" % SIZE, "+H%d" % SIZE, "-A", "-D",
+                              "+WT%d" % threads, "+O" + str(out)], cwd=str(self.tmp))
+        text = text.replace("\r", "\n")
+        if rc != 0:
+            log("povray failed on %s: %s" % (scene, text.strip()[-300:]))
+            return None
+        r = parse_pov(text)
+        r["wall_s"] = wall
+        return r
+
+
+def med_runs(runs):
+    """Median of every numeric field over the successful runs."""
+    runs = [r for r in runs if r]
+    if not runs:
+        return None
+    out = dict(runs[0])
+    for k, v in runs[0].items():
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            out[k] = median([r.get(k) for r in runs])
+    out["n"] = len(runs)
+    out["spread"] = (max(r["trace_s"] for r in runs if r.get("trace_s")) /
+                     min(r["trace_s"] for r in runs if r.get("trace_s"))) if all(r.get("trace_s") for r in runs) else None
+    return out
+
+
+def measure_renders(b, scenes, peers, runs):
+    raw = {}
+    threads = sorted(set([1, b.threads_all]))
+    for i in range(runs):
+        for s in scenes:
+            nff = b.spd / (s + ".nff")
+            for t in threads:
+                log("run %d/%d %s %d thread(s)" % (i + 1, runs, s, t))
+                raw.setdefault(("ours", s, t), []).append(b.ours(nff, t))
+                if not peers["tachyon"]:
+                    raw.setdefault(("tachyon", s, t), []).append(b.tachyon(nff, t))
+                if not peers["povray"]:
+                    raw.setdefault(("povray", s, t), []).append(b.povray(s, t))
+    res = {}
+    for (tool, s, t), rs in raw.items():
+        res.setdefault(tool, {}).setdefault(s, {})[str(t)] = med_runs(rs)
+    return res, threads
+
+
+def measure_scaling(b, scenes, runs, standard):
+    res = {}
+    for s in scenes:
+        res[s] = []
+        for size in ("1", "2", "3"):
+            nff = b.spd / "sizes" / ("%s%s.nff" % (s, size))
+            if not nff.exists():
+                continue
+            log("scaling %s%s" % (s, size))
+            m = med_runs([b.ours(nff, 1) for _ in range(runs)])
+            if m:
+                m["size"] = size
+                res[s].append(m)
+        st = standard.get(s, {}).get("1")
+        if st:
+            st = dict(st)
+            st["size"] = "standard"
+            res[s].append(st)
+    return res
+
+
+def measure_kernel(b, scenes, passes, make):
+    rc, text, _ = run(make + ["B=" + b.args.build_dir, "bench-tools"], cwd=str(REPO))
+    if rc != 0 or not b.kernel.exists():
+        log("could not build kernel_bench:\n" + text[-2000:])
+        return None
+    res = {}
+    for s in scenes:
+        log("kernel %s" % s)
+        rc, text, _ = run([str(b.kernel), "-passes", str(passes), str(b.spd / (s + ".nff"))])
+        for line in text.splitlines():
+            if line.startswith("{"):
+                res[s] = json.loads(line)
+        if s not in res:
+            log("kernel_bench failed on %s: %s" % (s, text[-500:]))
+    return res
+
+
+def measure_profile(b, scene_file):
+    if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+        return {"skipped": "valgrind not installed (apt-get install -y valgrind)"}
+    out = b.tmp / "callgrind.out"
+    nff = b.spd / "sizes" / scene_file
+    log("callgrind on %s (takes a minute)" % scene_file)
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + str(out), str(b.cli), "render", str(nff),
+           "--spd", "-q", "--threads", "1", "-o", str(b.tmp / "cg.png")]
+    rc, text, _ = run(cmd, timeout=1800)
+    if rc != 0:
+        return {"skipped": "valgrind failed: " + text[-300:]}
+    prof = {"command": " ".join(["valgrind", "--tool=callgrind", "build/whitted", "render",
+                                 "../shared/scenes/spd/sizes/" + scene_file, "--spd", "-q", "--threads", "1"])}
+    for mode in ("self", "inclusive"):
+        rc, text, _ = run(["callgrind_annotate", "--inclusive=" + ("yes" if mode == "inclusive" else "no"), str(out)])
+        rows = []
+        for line in text.splitlines():
+            m = re.match(r"\s*([\d,]+)\s+\(\s*([\d.]+)%\)\s+(\S.*)$", line)
+            if m and "PROGRAM TOTALS" not in line:
+                fn = m.group(3)
+                fn = re.sub(r"\s*\[.*\]$", "", fn)
+                lib = re.search(r"\[(.*)\]\s*$", m.group(3))
+                rows.append({"ir": int(m.group(1).replace(",", "")), "pct": float(m.group(2)),
+                             "fn": fn.split(":")[-1], "obj": Path(lib.group(1)).name if lib else ""})
+        prof[mode] = rows[:16]
+    return prof
+
+
+# ------------------------------------------------------------------ report
+
+def fmt(x, nd=3, unit=""):
+    if x is None:
+        return "—"
+    if isinstance(x, float):
+        if abs(x) >= 100:
+            return "%.0f%s" % (x, unit)
+        if abs(x) >= 10:
+            return "%.1f%s" % (x, unit)
+        return ("%." + str(nd) + "f%s") % (x, unit)
+    return str(x) + unit
+
+
+def ratio(a, b):
+    return a / b if a and b else None
+
+
+def scene_notes(s, res):
+    notes = []
+    tach = res.get("renders", {}).get("tachyon", {}).get(s, {}).get("1")
+    if tach and tach.get("white") is not None and tach["white"] > 0.9:
+        notes.append("Tachyon image all white (camera inside a light's sphere): its time is not comparable")
+    counts = (res.get("renders", {}).get("ours", {}).get(s, {}).get("1") or {}).get("counts", {})
+    if counts.get("cones"):
+        notes.append("Tachyon draws the %d cones as cylinders" % counts["cones"])
+    return "; ".join(notes)
+
+
+def write_report(res, md_path, png_path):
+    renders = res.get("renders", {})
+    scenes = res["scenes"]
+    threads = res["threads"]
+    tall = str(max(threads))
+    peers = res["peers"]
+    ours = renders.get("ours", {})
+    L = []
+    A = L.append
+    A("# Benchmarks")
+    A("")
+    A("Generated by `make bench` (`tools/bench/bench.py`, `tools/bench/kernel_bench.c`); "
+      "do not edit by hand — rerun it, or `python3 tools/bench/bench.py --report-only` to redo this page "
+      "from the saved `%s`." % res.get("json_name", "bench.json"))
+    A("")
+    m = res["machine"]
+    A("- Date: %s; commit %s." % (m["date"], m["commit"]))
+    A("- Machine: %s, %s cores, Linux %s. **The machine was shared**: other people were compiling on "
+      "the same 2 cores during the run (load average %s at the start, %s at the end), so single numbers "
+      "are noisy; every figure is the median of %d runs (kernel: %d passes), taken round-robin over all "
+      "tools and scenes so that load changes hit every tool alike. `spread` is the slowest run over the "
+      "fastest." % (m["cpu"], m["cores"], m["kernel"], res.get("load_start", "?"), res.get("load_end", "?"),
+                    res["runs"], res.get("kernel_passes", 5)))
+    v = res.get("versions", {})
+    A("- Peers: Tachyon %s, POV-Ray %s, Embree %s (Debian packages `tachyon`, `povray`, `libembree-dev`)."
+      % (v.get("tachyon") or "—", v.get("povray") or "—", v.get("libembree-dev") or "—"))
+    for k, why in peers.items():
+        if why:
+            A("- **%s skipped**: %s." % (k, why))
+    A("- Settings: 512x512, SPD procedure for us (`whitted render X --spd -q --stats --threads N`: "
+      "513x513 corner rays, ray tree depth 5 counting the eye ray); Tachyon `-raydepth 5 -numthreads N "
+      "-res 512 512`; POV-Ray `+W512 +H512 -A -D +WTN` on `../shared/scenes/spd-pov/*.pov` through a "
+      "wrapper that sets `global_settings { max_trace_level 5 }` (the .pov files set none and POV-Ray has "
+      "no command-line switch for it; its statistics confirm `Max Level: n/5`). `-GA` is not passed: it "
+      "turns off the statistics stream that holds POV-Ray's parse and trace times.")
+    A("- Times: *trace* is each program's own report (ours: `trace_ms`; Tachyon: `Ray Tracing Time`; "
+      "POV-Ray: `Trace Time`); *pre* is parsing plus acceleration build (ours: `preprocessing_ms`; Tachyon: "
+      "parse + preprocessing; POV-Ray: parse + bounding). *wall* is the whole process as seen by the "
+      "script, including start-up and image writing (POV-Ray spends about 0.7 s starting up).")
+    A("- Ratios are **our time / their time**: below 1 we are faster; 0.1 = 10x faster.")
+    A("")
+
+    # -- 1. ours
+    A("## 1. whitted on the SPD scenes")
+    A("")
+    A("| scene | primitives | scene bytes | bytes/prim | pre (s) | trace 1T (s) | trace %sT (s) | %sT speed-up | wall 1T (s) | spread 1T |"
+      % (tall, tall))
+    A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for s in scenes:
+        o1, on = ours.get(s, {}).get("1"), ours.get(s, {}).get(tall)
+        if not o1:
+            A("| %s | failed |" % s)
+            continue
+        bpp = o1["scene_bytes"] / o1["primitives"] if o1.get("scene_bytes") and o1.get("primitives") else None
+        A("| %s | %d | %d | %s | %s | %s | %s | %s | %s | %s |" % (
+            s, o1["primitives"], o1["scene_bytes"], fmt(bpp, 1), fmt(o1["pre_s"]), fmt(o1["trace_s"]),
+            fmt(on["trace_s"]) if on else "—", fmt(ratio(o1["trace_s"], on["trace_s"]) if on else None, 2),
+            fmt(o1["wall_s"]), fmt(o1.get("spread"), 2)))
+    A("")
+    A("Bytes per primitive is `scene_bytes` (from `rt_scene_counts`: the whole caller block in use — "
+      "primitives, materials, lights, BVH nodes and references) over the primitive count.")
+    A("")
+
+    # -- 2. peers
+    A("## 2. Against Tachyon and POV-Ray")
+    A("")
+    verdicts = []
+    for t in threads:
+        ts = str(t)
+        A("### %d thread%s" % (t, "" if t == 1 else "s (all cores)"))
+        A("")
+        A("| scene | ours trace | Tachyon trace | ours/Tachyon | POV-Ray trace | ours/POV-Ray | ours wall | Tachyon wall | POV-Ray wall | wall ours/Tachyon | wall ours/POV | notes |")
+        A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        rt, rp, wt, wp = [], [], [], []
+        for s in scenes:
+            o = ours.get(s, {}).get(ts) or {}
+            ta = renders.get("tachyon", {}).get(s, {}).get(ts) or {}
+            po = renders.get("povray", {}).get(s, {}).get(ts) or {}
+            a, b_ = ratio(o.get("trace_s"), ta.get("trace_s")), ratio(o.get("trace_s"), po.get("trace_s"))
+            c, d = ratio(o.get("wall_s"), ta.get("wall_s")), ratio(o.get("wall_s"), po.get("wall_s"))
+            rt.append(a); rp.append(b_); wt.append(c); wp.append(d)
+            A("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                s, fmt(o.get("trace_s")), fmt(ta.get("trace_s")), fmt(a, 2), fmt(po.get("trace_s")), fmt(b_, 2),
+                fmt(o.get("wall_s")), fmt(ta.get("wall_s")), fmt(po.get("wall_s")), fmt(c, 2), fmt(d, 2),
+                scene_notes(s, res)))
+        A("| **geometric mean** | | | **%s** | | **%s** | | | | %s | %s | |" % (
+            fmt(geomean(rt), 2), fmt(geomean(rp), 2), fmt(geomean(wt), 2), fmt(geomean(wp), 2)))
+        A("")
+        if t == 1:
+            verdicts.append(("trace time vs POV-Ray, 1 thread, geometric mean", geomean(rp), 1 / TARGET_POV))
+            verdicts.append(("trace time vs POV-Ray, 1 thread, every scene (worst)",
+                             max([x for x in rp if x] or [None]) if any(rp) else None, 1.0))
+            verdicts.append(("trace time vs Tachyon, 1 thread, geometric mean", geomean(rt), 1 / TARGET_TACHYON))
+            verdicts.append(("trace time vs Tachyon, 1 thread, every scene (worst)",
+                             max([x for x in rt if x] or [None]) if any(rt) else None, 1.0))
+    A("What the peers render differs from ours, so these are comparisons of programs doing *about* the "
+      "same work, not of identical images: Tachyon draws each NFF light as a visible sphere (in gears the "
+      "camera sits inside one and its whole image is white, so that row says little), frames the view "
+      "wider than the SPD camera, and draws NFF cones as cylinders; it shoots 512x512 pixel-centre rays "
+      "where we shoot 513x513 corners. POV-Ray traces the converted .pov scenes with its own "
+      "shading and adaptive ray-tree cut-off (`adc_bailout`), and its shadow cache.")
+    A("")
+
+    # -- 3. kernel
+    kern = res.get("kernel") or {}
+    A("## 3. Kernel throughput against Embree (single ray, single thread)")
+    A("")
+    if not kern:
+        A("Not measured (kernel_bench could not be built or run).")
+    else:
+        A("`build/bench/kernel_bench`: 512x512 pixel-centre primary rays (`rt_camera_ray`), then from "
+          "each primary hit one shadow ray to each point light its surface faces, the origin moved 1e-4 "
+          "(relative) along the geometric normal. The same ray arrays go to `rt_intersect` / "
+          "`rt_occluded` (public API: validates each ray, fills the full `rt_hit`), to the internal "
+          "`bvh_closest` / `bvh_any` (\"core\": the bare traversal) and to Embree's `rtcIntersect1` / "
+          "`rtcOccluded1` (device `threads=1`, default scene flags and build quality). Median of %d passes. "
+          "*agree* is the fraction of rays on which both say hit or both say miss; *t agree* the fraction "
+          "of common hits whose distance matches to 1e-3 (relative)." % res.get("kernel_passes", 5))
+        A("")
+        A("| scene | like for like | rays | ours API (Mrays/s) | ours core | Embree | ours/Embree (API) | agree | t agree |")
+        A("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+        rp_, rs_ = [], []
+        for kind in ("primary", "shadow"):
+            for s in scenes:
+                k = kern.get(s)
+                if not k:
+                    continue
+                d = k[kind]
+                lfl = "yes" if not (k["cones"] or k["polygons"]) else \
+                    "no: %s as user geometry" % " and ".join(
+                        x for x, n in (("%d cones" % k["cones"], k["cones"]), ("%d polygons" % k["polygons"], k["polygons"])) if n)
+                r = ratio(d.get("ours_api_mrays"), d.get("embree_mrays"))
+                (rp_ if kind == "primary" else rs_).append(r)
+                A("| %s %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
+                    s, kind, lfl, d["rays"], fmt(d["ours_api_mrays"], 2), fmt(d["ours_core_mrays"], 2),
+                    fmt(d.get("embree_mrays"), 2), fmt(r, 2),
+                    "%.4f" % d["agree"] if "agree" in d else "—",
+                    "%.4f" % d["t_agree"] if kind == "primary" and "t_agree" in d else "—"))
+        A("| **geometric mean, primary** | | | | | | **%s** | | |" % fmt(geomean(rp_), 2))
+        A("| **geometric mean, shadow** | | | | | | **%s** | | |" % fmt(geomean(rs_), 2))
+        A("")
+        A("Like for like: triangles go to Embree as `RTC_GEOMETRY_TYPE_TRIANGLE` and spheres as "
+          "`RTC_GEOMETRY_TYPE_SPHERE_POINT`, both tested by Embree's own code. Cones (rings, tree) and "
+          "non-convex polygons (gears) have no Embree primitive: they are user geometry whose callbacks "
+          "call our `cone_intersect` / `polygon_intersect`, so those rows measure Embree's traversal with "
+          "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
+        verdicts.append(("kernel throughput vs Embree, primary, geometric mean (ours/Embree)", geomean(rp_), TARGET_EMBREE))
+        verdicts.append(("kernel throughput vs Embree, shadow, geometric mean (ours/Embree)", geomean(rs_), TARGET_EMBREE))
+    A("")
+
+    # -- targets
+    A("## Targets (issue 4)")
+    A("")
+    A("| target | measured | goal | met |")
+    A("|---|---:|---:|---|")
+    for name, val, goal in verdicts:
+        if "Embree" in name:
+            met = None if val is None else val >= goal
+            A("| %s | %s | ≥ %s | %s |" % (name, fmt(val, 2), fmt(goal, 2), "—" if met is None else ("yes" if met else "**no**")))
+        else:
+            met = None if val is None else val <= goal
+            A("| %s | %s | ≤ %s | %s |" % (name, fmt(val, 2), fmt(goal, 2), "—" if met is None else ("yes" if met else "**no**")))
+    A("")
+
+    # -- 4. scaling
+    sc = res.get("scaling") or {}
+    A("## 4. Scaling with scene size (ours, 1 thread)")
+    A("")
+    A("SPD sizes 1-3 (`../shared/scenes/spd/sizes/`) and the standard size; median of %d runs. With a "
+      "BVH the cost per ray should grow about like log(primitives), so trace time should grow far "
+      "slower than the primitive count (the chart plots both on log axes). Trace time also depends on "
+      "how much of the image the objects cover and on how many reflection rays they spawn, so it is not "
+      "a pure function of the count." % res["runs"])
+    A("")
+    A("| scene | size | primitives | trace (s) | pre (s) | rays traced | µs per ray |")
+    A("|---|---|---:|---:|---:|---:|---:|")
+    for s in scenes:
+        for r in sc.get(s, []):
+            nrays = r.get("rays") or 0
+            A("| %s | %s | %d | %s | %s | %d | %s |" % (
+                s, r["size"], r["primitives"], fmt(r["trace_s"]), fmt(r["pre_s"]), nrays,
+                fmt(r["trace_s"] / nrays * 1e6 if r.get("trace_s") and nrays else None, 2)))
+    A("")
+    A("(*rays traced*: eye, reflection, refraction and shadow rays from `--stats`; µs per ray is trace "
+      "time over them, so it factors out how much ray work each size spawns.)")
+    A("")
+
+    # -- 5. profile
+    prof = res.get("profile")
+    A("## 5. Profile")
+    A("")
+    if not prof:
+        A("Not run (`--no-profile`).")
+        A("")
+    elif "skipped" in prof:
+        A("Skipped: %s." % prof["skipped"])
+        A("")
+    else:
+        A("`%s` (instructions, Ir). Top functions by self cost:" % prof["command"])
+        A("")
+        A("| function | object | Ir (self) | % |")
+        A("|---|---|---:|---:|")
+        for r in prof["self"][:14]:
+            A("| `%s` | %s | %s | %.2f |" % (r["fn"], r["obj"], format(r["ir"], ","), r["pct"]))
+        A("")
+        A("Inclusive (what each call costs with its callees), kernel part:")
+        A("")
+        A("| function | Ir (inclusive) | % |")
+        A("|---|---:|---:|")
+        for r in prof["inclusive"]:
+            if r["fn"] in ("(below main)", "main", "cmd_render", "__libc_start_main@@GLIBC_2.34") or r["fn"].startswith("0x"):
+                continue
+            A("| `%s` | %s | %.2f |" % (r["fn"], format(r["ir"], ","), r["pct"]))
+        A("")
+        libm = [r for r in prof["self"] if r["fn"] in ("fminf", "fmaxf")]
+        if libm:
+            A("Note for the kernels: `fminf` / `fmaxf` are **calls into libm** (%.1f%% of all instructions "
+              "here, before counting the call overhead): without `-ffinite-math-only` GCC cannot turn them "
+              "into `minss`/`maxss`, because those differ from fmin on NaN. The slab test in `box_hit` "
+              "(src/bvh.c) uses six of them per box; plain `a < b ? a : b` compiles to one instruction."
+              % sum(r["pct"] for r in libm))
+            A("")
+    A("![benchmarks](%s)" % Path(png_path).name)
+    A("")
+    A("How to run: `make B=build-bench bench` (about 10 minutes on 2 cores; `BENCH_ARGS='--runs 5'`, "
+      "`--no-profile`, `--no-install`, `--scenes balls,tetra` are accepted). It is not part of `make test` "
+      "or CI.")
+    A("")
+    Path(md_path).write_text("\n".join(L))
+
+
+def ensure_matplotlib(allow_install):
+    try:
+        import matplotlib  # noqa: F401
+        return True
+    except ImportError:
+        pass
+    if not allow_install:
+        return False
+    log("installing matplotlib with pip")
+    for extra in ([], ["--user"], ["--break-system-packages"]):
+        p = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "matplotlib"] + extra)
+        if p.returncode == 0:
+            break
+    try:
+        import matplotlib  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
+def write_chart(res, png_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    scenes = res["scenes"]
+    renders = res.get("renders", {})
+    fig, ax = plt.subplots(2, 2, figsize=(13, 9.5))
+    fig.suptitle("whitted benchmarks, %s (%s, %s cores, shared machine; medians of %d runs)"
+                 % (res["machine"]["date"], res["machine"]["cpu"], res["machine"]["cores"], res["runs"]),
+                 fontsize=10)
+
+    # (a) single-thread trace times.
+    a = ax[0][0]
+    tools = [("ours", "whitted"), ("tachyon", "Tachyon"), ("povray", "POV-Ray 3.7")]
+    w = 0.27
+    for i, (key, label) in enumerate(tools):
+        vals = [((renders.get(key, {}).get(s, {}).get("1") or {}).get("trace_s") or 0) for s in scenes]
+        if any(vals):
+            a.bar([j + (i - 1) * w for j in range(len(scenes))], vals, w, label=label)
+    a.set_xticks(range(len(scenes)))
+    a.set_xticklabels(scenes)
+    a.set_yscale("log")
+    a.set_ylabel("trace time, 1 thread (s, log)")
+    a.set_title("Trace time at 512x512, depth 5 (lower is better)", fontsize=10)
+    a.legend(fontsize=8)
+
+    # (b) ratios against targets.
+    a = ax[0][1]
+    for i, (key, label, goal) in enumerate([("tachyon", "ours / Tachyon", 1 / TARGET_TACHYON),
+                                            ("povray", "ours / POV-Ray", 1 / TARGET_POV)]):
+        vals = []
+        for s in scenes:
+            o = (renders.get("ours", {}).get(s, {}).get("1") or {}).get("trace_s")
+            t = (renders.get(key, {}).get(s, {}).get("1") or {}).get("trace_s")
+            vals.append(o / t if o and t else 0)
+        if any(vals):
+            bars = a.bar([j + (i - 0.5) * 0.4 for j in range(len(scenes))], vals, 0.4, label=label)
+            a.axhline(goal, color=bars.patches[0].get_facecolor(), linestyle="--", linewidth=1,
+                      label="target %s" % ("1/%g" % (1 / goal)))
+    a.axhline(1.0, color="black", linewidth=0.8)
+    a.set_xticks(range(len(scenes)))
+    a.set_xticklabels(scenes)
+    a.set_yscale("log")
+    a.set_ylabel("our trace time / theirs (log; < 1 = we are faster)")
+    a.set_title("Single-thread trace-time ratio (target: at or below the dashed lines)", fontsize=10)
+    a.legend(fontsize=8)
+
+    # (c) kernel throughput.
+    a = ax[1][0]
+    kern = res.get("kernel") or {}
+    ks = [s for s in scenes if s in kern]
+    if ks:
+        series = [("primary", "ours_api_mrays", "ours primary"), ("primary", "embree_mrays", "Embree primary"),
+                  ("shadow", "ours_api_mrays", "ours shadow"), ("shadow", "embree_mrays", "Embree shadow")]
+        w = 0.2
+        for i, (kind, field, label) in enumerate(series):
+            vals = [kern[s][kind].get(field) or 0 for s in ks]
+            if any(vals):
+                a.bar([j + (i - 1.5) * w for j in range(len(ks))], vals, w, label=label)
+        a.set_xticks(range(len(ks)))
+        a.set_xticklabels(ks)
+        a.legend(fontsize=8)
+    a.set_ylabel("million rays / s, 1 thread")
+    a.set_title("Kernel throughput: rt_intersect / rt_occluded vs rtcIntersect1 / rtcOccluded1", fontsize=10)
+
+    # (d) scaling.
+    a = ax[1][1]
+    sc = res.get("scaling") or {}
+    for s in scenes:
+        pts = [(r["primitives"], r["trace_s"]) for r in sc.get(s, []) if r.get("trace_s")]
+        if pts:
+            pts.sort()
+            a.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=s)
+    a.set_xscale("log")
+    a.set_yscale("log")
+    a.set_xlabel("primitives (log)")
+    a.set_ylabel("trace time, 1 thread (s, log)")
+    a.set_title("Scaling: SPD sizes 1, 2, 3 and standard", fontsize=10)
+    a.legend(fontsize=8)
+    a.grid(True, which="both", alpha=0.3)
+
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.savefig(png_path, dpi=90)
+
+
+def loadavg():
+    try:
+        return " ".join(open("/proc/loadavg").read().split()[:3])
+    except OSError:
+        return "?"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--build-dir", default="build", help="build directory, relative to the repo (make's B)")
+    ap.add_argument("--make", default="make", help="make command used to build kernel_bench")
+    ap.add_argument("--shared", help="the shared/ folder (default: ../shared next to the repo)")
+    ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median kept; >= 3)")
+    ap.add_argument("--kernel-passes", type=int, default=5)
+    ap.add_argument("--scenes", default=",".join(SCENES), help="comma-separated subset of " + ",".join(SCENES))
+    ap.add_argument("--no-install", action="store_true", help="do not apt-get / pip install missing peers")
+    ap.add_argument("--no-profile", action="store_true", help="skip the callgrind profile")
+    ap.add_argument("--profile-scene", default="rings2.nff")
+    ap.add_argument("--no-scaling", action="store_true")
+    ap.add_argument("--out", default=str(REPO / "docs" / "benchmarks.md"))
+    ap.add_argument("--report-only", action="store_true", help="rewrite the report from the saved JSON")
+    args = ap.parse_args()
+    md = Path(args.out)
+    png = md.with_suffix(".png")
+    js = (REPO / args.build_dir / "bench" / "bench.json")
+    if args.report_only:
+        res = json.loads(js.read_text())
+    else:
+        if args.runs < 3:
+            log("warning: --runs %d is below the 3 the report asks for" % args.runs)
+        scenes = [s for s in args.scenes.split(",") if s]
+        with tempfile.TemporaryDirectory(prefix="whitted-bench-") as tmp:
+            b = Bench(args, tmp)
+            if not b.spd.is_dir():
+                sys.exit("bench: no scenes at %s (give --shared)" % b.spd)
+            if not b.cli.exists():
+                sys.exit("bench: %s not built (run make B=%s)" % (b.cli, args.build_dir))
+            peers = ensure_peers(not args.no_install)
+            res = {"scenes": scenes, "runs": args.runs, "kernel_passes": args.kernel_passes,
+                   "machine": machine(), "versions": versions(), "peers": peers,
+                   "load_start": loadavg(), "json_name": str(js.relative_to(REPO))}
+            make = args.make.split()
+            res["kernel"] = measure_kernel(b, scenes, args.kernel_passes, make)
+            res["renders"], res["threads"] = measure_renders(b, scenes, peers, args.runs)
+            res["scaling"] = {} if args.no_scaling else measure_scaling(b, scenes, args.runs,
+                                                                         res["renders"].get("ours", {}))
+            res["profile"] = None if args.no_profile else measure_profile(b, args.profile_scene)
+            res["load_end"] = loadavg()
+        js.parent.mkdir(parents=True, exist_ok=True)
+        js.write_text(json.dumps(res, indent=1))
+        log("raw results in %s" % js)
+    md.parent.mkdir(parents=True, exist_ok=True)
+    write_report(res, md, png)
+    log("wrote %s" % md)
+    if ensure_matplotlib(not args.no_install):
+        write_chart(res, png)
+        log("wrote %s" % png)
+    else:
+        log("matplotlib missing and not installable: no chart")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,501 @@
+/* kernel_bench.c -- ray kernel throughput of whitted against Embree 3 on
+ * exactly the same rays, single thread.
+ *
+ *   kernel_bench [-W 512] [-H 512] [-passes 5] scene.nff ...
+ *
+ * For each scene: the W x H primary rays through the pixel centres
+ * (rt_camera_ray) and, from each primary hit facing a light, one shadow ray
+ * to that light, its origin offset by a small epsilon along the geometric
+ * normal.  Both sets are traced by rt_intersect / rt_occluded (the public
+ * API, which also validates each ray and fills the full rt_hit), by the
+ * internal bvh_closest / bvh_any (the bare kernels, for the lead's
+ * profiling) and by Embree's single-ray rtcIntersect1 / rtcOccluded1.  Each
+ * is timed as the median of `passes` passes over the same arrays.  One JSON
+ * object per scene goes to stdout; the benchmark script reads it.
+ *
+ * Embree gets triangles as RTC_GEOMETRY_TYPE_TRIANGLE and spheres as
+ * RTC_GEOMETRY_TYPE_SPHERE_POINT (like for like); cones and non-convex
+ * polygons have no Embree primitive, so they are user geometry calling our
+ * own kernels (not like for like: Embree's traversal, our tests).
+ * Infinite planes cannot be put in a BVH; no SPD scene has any, and a scene
+ * with planes is reported with "planes_skipped".
+ *
+ * Built without WITH_EMBREE it measures only our side. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "internal.h"
+#ifdef WITH_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+#define MAX_PASSES 31
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static char *read_all(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf;
+    long n;
+    if (!f) return NULL;
+    if (fseek(f, 0, SEEK_END) || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET)) { fclose(f); return NULL; }
+    buf = malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) { free(buf); buf = NULL; }
+    fclose(f);
+    if (buf) { buf[n] = 0; *len = (size_t)n; }
+    return buf;
+}
+
+/* One ray of either set: the same numbers go to both tracers. */
+typedef struct {
+    rt_ray ray;
+    float tmin, tmax;
+} bench_ray;
+
+typedef struct {
+    bench_ray *rays;
+    size_t n;
+    unsigned char *ours;     /* 1 = hit / occluded, from rt_intersect / rt_occluded */
+    float *t;                /* rt_intersect's t (primary set only) */
+} ray_set;
+
+typedef struct {
+    double api_s, core_s, embree_s;  /* median seconds per pass */
+    size_t hits;                     /* ours */
+    size_t agree;                    /* same hit/miss as Embree */
+    size_t t_agree;                  /* both hit and |dt| <= 1e-3 max(1, t) */
+    size_t both_hit;
+} set_result;
+
+/* ------------------------------------------------------------ our side */
+
+static double time_ours_primary(const rt_scene *s, ray_set *rs, int passes, int core, size_t *hits)
+{
+    double v[MAX_PASSES];
+    int p;
+    for (p = 0; p < passes; p++) {
+        size_t i, h = 0;
+        double t0 = now_s();
+        if (core) {
+            for (i = 0; i < rs->n; i++) {
+                ray_ctx rc;
+                hit_rec hr;
+                ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
+                h += (size_t)bvh_closest(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, &hr, NULL);
+            }
+        } else {
+            for (i = 0; i < rs->n; i++) {
+                rt_hit hit;
+                int r = rt_intersect(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax, &hit) == RT_HIT;
+                if (p == 0) { rs->ours[i] = (unsigned char)r; rs->t[i] = hit.t; }
+                h += (size_t)r;
+            }
+        }
+        v[p] = now_s() - t0;
+        *hits = h;
+    }
+    return median(v, passes);
+}
+
+static double time_ours_shadow(const rt_scene *s, ray_set *rs, int passes, int core, size_t *hits)
+{
+    double v[MAX_PASSES];
+    int p;
+    for (p = 0; p < passes; p++) {
+        size_t i, h = 0;
+        double t0 = now_s();
+        if (core) {
+            for (i = 0; i < rs->n; i++) {
+                ray_ctx rc;
+                ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
+                h += (size_t)bvh_any(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, NULL);
+            }
+        } else {
+            for (i = 0; i < rs->n; i++) {
+                int r = rt_occluded(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax) == RT_HIT;
+                if (p == 0) rs->ours[i] = (unsigned char)r;
+                h += (size_t)r;
+            }
+        }
+        v[p] = now_s() - t0;
+        *hits = h;
+    }
+    return median(v, passes);
+}
+
+/* ------------------------------------------------------------ Embree side */
+#ifdef WITH_EMBREE
+
+/* User geometry: our cones and polygons, tested by our own kernels. */
+typedef struct {
+    const rt_scene *s;
+    int kind;                /* RT_KIND_CONE or RT_KIND_POLYGON */
+} user_geom;
+
+static void user_bounds(const struct RTCBoundsFunctionArguments *a)
+{
+    const user_geom *g = a->geometryUserPtr;
+    bvh_box b;
+    if (g->kind == RT_KIND_CONE) cone_bounds(&g->s->cones[a->primID], &b);
+    else polygon_bounds(&g->s->polygons[a->primID], g->s->polygon_vertices, &b);
+    a->bounds_o->lower_x = b.lo[0]; a->bounds_o->lower_y = b.lo[1]; a->bounds_o->lower_z = b.lo[2];
+    a->bounds_o->upper_x = b.hi[0]; a->bounds_o->upper_y = b.hi[1]; a->bounds_o->upper_z = b.hi[2];
+}
+
+static int user_test(const user_geom *g, unsigned prim, const struct RTCRay *ray, hit_rec *h)
+{
+    ray_ctx rc;
+    rt_vec3 o, d;
+    o.x = ray->org_x; o.y = ray->org_y; o.z = ray->org_z;
+    d.x = ray->dir_x; d.y = ray->dir_y; d.z = ray->dir_z;
+    ray_ctx_init(&rc, o, d);
+    if (g->kind == RT_KIND_CONE) return cone_intersect(&g->s->cones[prim], &rc, ray->tnear, ray->tfar, h);
+    return polygon_intersect(&g->s->polygons[prim], g->s->polygon_vertices, &rc, ray->tnear, ray->tfar, h);
+}
+
+static void user_intersect(const struct RTCIntersectFunctionNArguments *a)
+{
+    struct RTCRayHit *rh = (struct RTCRayHit *)a->rayhit;
+    hit_rec h;
+    if (a->N != 1 || !a->valid[0]) return;
+    if (user_test(a->geometryUserPtr, a->primID, &rh->ray, &h)) {
+        rh->ray.tfar = h.t;
+        rh->hit.u = h.u; rh->hit.v = h.v;
+        rh->hit.Ng_x = rh->hit.Ng_y = 0; rh->hit.Ng_z = 1;
+        rh->hit.primID = a->primID;
+        rh->hit.geomID = a->geomID;
+        rh->hit.instID[0] = a->context->instID[0];
+    }
+}
+
+static void user_occluded(const struct RTCOccludedFunctionNArguments *a)
+{
+    struct RTCRay *ray = (struct RTCRay *)a->ray;
+    hit_rec h;
+    if (a->N != 1 || !a->valid[0]) return;
+    if (user_test(a->geometryUserPtr, a->primID, ray, &h)) ray->tfar = -INFINITY;
+}
+
+static void add_user(RTCDevice dev, RTCScene sc, user_geom *g, unsigned count)
+{
+    RTCGeometry geom;
+    if (!count) return;
+    geom = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geom, count);
+    rtcSetGeometryUserData(geom, g);
+    rtcSetGeometryBoundsFunction(geom, user_bounds, NULL);
+    rtcSetGeometryIntersectFunction(geom, user_intersect);
+    rtcSetGeometryOccludedFunction(geom, user_occluded);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(sc, geom);
+    rtcReleaseGeometry(geom);
+}
+
+static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], double *build_s)
+{
+    RTCScene sc = rtcNewScene(dev);
+    uint32_t i;
+    double t0 = now_s();
+    if (s->used.triangles) {
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+        float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                           3 * sizeof(float), 3 * (size_t)s->used.triangles);
+        unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                               3 * sizeof(unsigned), s->used.triangles);
+        for (i = 0; i < s->used.triangles; i++) {
+            const prim_triangle *t = &s->triangles[i];
+            const rt_vec3 *p[3];
+            int k;
+            p[0] = &t->v0; p[1] = &t->v1; p[2] = &t->v2;
+            for (k = 0; k < 3; k++) {
+                v[9 * i + 3 * k] = p[k]->x; v[9 * i + 3 * k + 1] = p[k]->y; v[9 * i + 3 * k + 2] = p[k]->z;
+                ix[3 * i + k] = 3 * i + (unsigned)k;
+            }
+        }
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(sc, g);
+        rtcReleaseGeometry(g);
+    }
+    if (s->used.spheres) {
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                           4 * sizeof(float), s->used.spheres);
+        for (i = 0; i < s->used.spheres; i++) {
+            v[4 * i] = s->spheres[i].c.x; v[4 * i + 1] = s->spheres[i].c.y;
+            v[4 * i + 2] = s->spheres[i].c.z; v[4 * i + 3] = s->spheres[i].r;
+        }
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(sc, g);
+        rtcReleaseGeometry(g);
+    }
+    ug[0].s = ug[1].s = s;
+    ug[0].kind = RT_KIND_CONE;
+    ug[1].kind = RT_KIND_POLYGON;
+    add_user(dev, sc, &ug[0], s->used.cones);
+    add_user(dev, sc, &ug[1], s->used.polygons);
+    rtcCommitScene(sc);
+    *build_s = now_s() - t0;
+    return sc;
+}
+
+static void embree_ray(const bench_ray *b, struct RTCRay *r)
+{
+    r->org_x = b->ray.origin.x; r->org_y = b->ray.origin.y; r->org_z = b->ray.origin.z;
+    r->dir_x = b->ray.dir.x; r->dir_y = b->ray.dir.y; r->dir_z = b->ray.dir.z;
+    r->tnear = b->tmin;
+    r->tfar = b->tmax;
+    r->time = 0;
+    r->mask = 0xFFFFFFFFu;
+    r->id = 0;
+    r->flags = 0;
+}
+
+/* Median seconds per pass; compares hit/miss (and t) with ours on pass 0. */
+static double time_embree(RTCScene sc, const ray_set *rs, int shadow, int passes, set_result *res)
+{
+    double v[MAX_PASSES];
+    int p;
+    for (p = 0; p < passes; p++) {
+        size_t i;
+        double t0;
+        struct RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        t0 = now_s();
+        for (i = 0; i < rs->n; i++) {
+            int hit;
+            if (shadow) {
+                struct RTCRay r;
+                embree_ray(&rs->rays[i], &r);
+                rtcOccluded1(sc, &ctx, &r);
+                hit = r.tfar == -INFINITY;
+                if (p == 0) res->agree += (size_t)(hit == rs->ours[i]);
+            } else {
+                struct RTCRayHit rh;
+                embree_ray(&rs->rays[i], &rh.ray);
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(sc, &ctx, &rh);
+                hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                if (p == 0) {
+                    res->agree += (size_t)(hit == rs->ours[i]);
+                    if (hit && rs->ours[i]) {
+                        float t = rs->t[i], dt = fabsf(t - rh.ray.tfar);
+                        res->both_hit++;
+                        res->t_agree += (size_t)(dt <= 1e-3f * (t > 1 ? t : 1));
+                    }
+                }
+            }
+        }
+        v[p] = now_s() - t0;
+    }
+    return median(v, passes);
+}
+#endif /* WITH_EMBREE */
+
+/* ------------------------------------------------------------ rays */
+
+static int make_primary(const rt_scene *s, const rt_camera *cam, int w, int h, ray_set *rs)
+{
+    int x, y;
+    (void)s;
+    rs->n = (size_t)w * (size_t)h;
+    rs->rays = malloc(rs->n * sizeof *rs->rays);
+    rs->ours = calloc(rs->n, 1);
+    rs->t = malloc(rs->n * sizeof *rs->t);
+    if (!rs->rays || !rs->ours || !rs->t) return -1;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            bench_ray *b = &rs->rays[(size_t)y * (size_t)w + (size_t)x];
+            if (rt_camera_ray(cam, w, h, (float)x + 0.5f, (float)y + 0.5f, &b->ray, &b->tmin)) return -1;
+            b->tmax = INFINITY;
+        }
+    return 0;
+}
+
+/* From each primary hit, a shadow ray to each light the surface faces (a
+ * renderer casts no others).  The origin moves off the surface by a
+ * relative epsilon along the geometric normal, which faces the eye. */
+static int make_shadow(const rt_scene *s, const ray_set *prim, ray_set *rs)
+{
+    size_t i, cap = 0;
+    uint32_t l;
+    for (i = 0; i < prim->n; i++) cap += prim->ours[i] ? s->used.lights : 0;
+    rs->n = 0;
+    rs->rays = malloc((cap ? cap : 1) * sizeof *rs->rays);
+    rs->ours = calloc(cap ? cap : 1, 1);
+    rs->t = NULL;
+    if (!rs->rays || !rs->ours) return -1;
+    for (i = 0; i < prim->n; i++) {
+        rt_hit hit;
+        rt_vec3 p;
+        float eps;
+        if (!prim->ours[i]) continue;
+        if (rt_intersect(s, &prim->rays[i].ray, prim->rays[i].tmin, prim->rays[i].tmax, &hit) != RT_HIT) continue;
+        eps = 1e-4f * (v_maxabs(hit.point) > 1 ? v_maxabs(hit.point) : 1);
+        p = v_madd(hit.point, hit.geom_normal, eps);
+        for (l = 0; l < s->used.lights; l++) {
+            const rt_light *li = &s->lights[l];
+            bench_ray *b = &rs->rays[rs->n];
+            rt_vec3 d;
+            float dist;
+            if (li->kind == RT_LIGHT_DIRECTIONAL) { d = v_norm(v_neg(li->direction)); dist = INFINITY; }
+            else {
+                d = v_sub(li->position, p);
+                dist = v_len(d);
+                if (!(dist > 0)) continue;
+                d = v_scale(d, 1.0f / dist);
+            }
+            if (v_dot(d, hit.geom_normal) <= 0) continue;
+            b->ray.origin = p;
+            b->ray.dir = d;
+            b->tmin = 0;
+            b->tmax = dist;
+            rs->n++;
+        }
+    }
+    return 0;
+}
+
+static void free_set(ray_set *rs)
+{
+    free(rs->rays); free(rs->ours); free(rs->t);
+    memset(rs, 0, sizeof *rs);
+}
+
+/* ------------------------------------------------------------ main */
+
+static void print_set(const char *name, const ray_set *rs, const set_result *r, int embree)
+{
+    printf("\"%s\": {\"rays\": %zu, \"hits\": %zu, \"ours_api_s\": %.6f, \"ours_core_s\": %.6f, "
+           "\"ours_api_mrays\": %.4f, \"ours_core_mrays\": %.4f",
+           name, rs->n, r->hits, r->api_s, r->core_s,
+           r->api_s > 0 ? (double)rs->n / r->api_s * 1e-6 : 0.0,
+           r->core_s > 0 ? (double)rs->n / r->core_s * 1e-6 : 0.0);
+    if (embree)
+        printf(", \"embree_s\": %.6f, \"embree_mrays\": %.4f, \"agree\": %.6f, \"t_agree\": %.6f",
+               r->embree_s, r->embree_s > 0 ? (double)rs->n / r->embree_s * 1e-6 : 0.0,
+               rs->n ? (double)r->agree / (double)rs->n : 1.0,
+               r->both_hit ? (double)r->t_agree / (double)r->both_hit : 1.0);
+    printf("}");
+}
+
+static int bench_scene(const char *path, int w, int h, int passes
+#ifdef WITH_EMBREE
+                       , RTCDevice dev
+#endif
+                       )
+{
+    size_t len, bytes, used_bytes;
+    char *text = read_all(path, &len), err[256];
+    rt_capacity cap, used;
+    rt_camera cam;
+    rt_scene *s;
+    void *mem;
+    rt_status e;
+    ray_set prim, shad;
+    set_result rp, rsh;
+    int embree = 0;
+    double build_s = 0;
+    const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    if (!text) { fprintf(stderr, "kernel_bench: cannot read %s\n", path); return -1; }
+    if ((e = rt_nff_capacity(text, len, &cap, err, sizeof err))) {
+        fprintf(stderr, "kernel_bench: %s: %s\n", path, err);
+        free(text);
+        return -1;
+    }
+    bytes = rt_scene_bytes(&cap);
+    mem = malloc(bytes);
+    if (!mem || rt_scene_init(mem, bytes, &cap, &s) || rt_load_nff(s, text, len, name, 1, &cam, NULL) ||
+        rt_scene_commit(s)) {
+        fprintf(stderr, "kernel_bench: %s: %s\n", path, mem ? rt_scene_last_error(s) : "out of memory");
+        free(text); free(mem);
+        return -1;
+    }
+    free(text);
+    rt_scene_counts(s, &used, &used_bytes);
+    memset(&prim, 0, sizeof prim); memset(&shad, 0, sizeof shad);
+    memset(&rp, 0, sizeof rp); memset(&rsh, 0, sizeof rsh);
+    if (make_primary(s, &cam, w, h, &prim)) { fprintf(stderr, "kernel_bench: primary rays failed\n"); return -1; }
+    /* rt_intersect fills prim.ours, which the shadow rays start from. */
+    rp.api_s = time_ours_primary(s, &prim, passes, 0, &rp.hits);
+    rp.core_s = time_ours_primary(s, &prim, passes, 1, &rp.hits);
+    if (make_shadow(s, &prim, &shad)) { fprintf(stderr, "kernel_bench: shadow rays failed\n"); return -1; }
+    rsh.api_s = time_ours_shadow(s, &shad, passes, 0, &rsh.hits);
+    rsh.core_s = time_ours_shadow(s, &shad, passes, 1, &rsh.hits);
+#ifdef WITH_EMBREE
+    {
+        user_geom ug[2];
+        RTCScene sc = embree_scene(dev, s, ug, &build_s);
+        rp.embree_s = time_embree(sc, &prim, 0, passes, &rp);
+        rsh.embree_s = time_embree(sc, &shad, 1, passes, &rsh);
+        rtcReleaseScene(sc);
+        embree = 1;
+    }
+#endif
+    printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
+           "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
+           "\"lights\": %u, \"scene_bytes\": %zu, \"embree\": %s, \"embree_build_s\": %.6f, ",
+           name, w, h, passes, used.spheres, used.triangles, used.polygons, used.cones, used.planes,
+           used.lights, used_bytes, embree ? "true" : "false", build_s);
+    print_set("primary", &prim, &rp, embree);
+    printf(", ");
+    print_set("shadow", &shad, &rsh, embree);
+    printf("}\n");
+    fflush(stdout);
+    free_set(&prim); free_set(&shad);
+    free(mem);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int i, w = 512, h = 512, passes = 5, bad = 0;
+#ifdef WITH_EMBREE
+    /* threads=1: the build may not compete with the timed single thread,
+     * and traversal here is single-ray, single-thread by design. */
+    RTCDevice dev = rtcNewDevice("threads=1");
+    if (!dev) { fprintf(stderr, "kernel_bench: rtcNewDevice failed\n"); return 1; }
+#endif
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-H") && i + 1 < argc) h = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "usage: kernel_bench [-W n] [-H n] [-passes n] scene.nff ...\n");
+            return 2;
+        } else {
+            if (w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
+                fprintf(stderr, "kernel_bench: bad -W/-H/-passes\n");
+                return 2;
+            }
+            bad |= bench_scene(argv[i], w, h, passes
+#ifdef WITH_EMBREE
+                               , dev
+#endif
+                               ) != 0;
+        }
+    }
+#ifdef WITH_EMBREE
+    rtcReleaseDevice(dev);
+#endif
+    return bad;
+}
