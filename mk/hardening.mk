@@ -30,9 +30,11 @@ SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_s
 # The unit programs of $(B) only: no python (an ASan library cannot be
 # dlopen'ed into an uninstrumented python) and no nm checks (the plain
 # `make test` does those).
+# Runs them all, then fails if any failed (so one report hides no other).
 test-units: all $(STATIC_TESTS) $(SHARED_TESTS)
-	@set -e; for t in $(STATIC_TESTS) $(SHARED_TESTS); do \
-	  echo "== $$t"; WHITTED_SCENES=$(SCENES_DIR) $(SAN_ENV) $$t; done
+	@failed=; for t in $(STATIC_TESTS) $(SHARED_TESTS); do \
+	  echo "== $$t"; WHITTED_SCENES=$(SCENES_DIR) $(SAN_ENV) $$t || failed="$$failed $$t"; done; \
+	  if [ -n "$$failed" ]; then echo "FAILED:$$failed"; exit 1; fi
 
 sanitize:
 	$(MAKE) --no-print-directory B=$(ASAN_B) CC="$(HARD_CC) $(SAN_FLAGS)" CFLAGS="-O1 -g" test-units
