@@ -41,6 +41,16 @@ static float box_centre(const bvh_box *b, int axis) { return 0.5f * (b->lo[axis]
 
 typedef struct { uint32_t node, begin, end, depth; } build_task;
 
+/* Bin of a centroid, clamped in float before the cast: boxes of huge
+ * finite primitives reach Inf, and (Inf - lo) * 0 is NaN, whose int cast
+ * is undefined (found by tools/fuzz/fuzz_api). */
+static int bin_of(float centre, float lo, float scale)
+{
+    float f = (centre - lo) * scale;
+    if (!(f > 0)) return 0;
+    return f >= (float)BINS ? BINS - 1 : (int)f;
+}
+
 /* Binned SAH split of refs[begin,end); returns the split index or begin if
  * a leaf is cheaper.  Reorders refs and their boxes. */
 static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds)
@@ -66,9 +76,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
         scale = BINS / ext;
         for (b = 0; b < BINS; b++) { box_empty(&bin_box[b]); bin_n[b] = 0; }
         for (i = begin; i < end; i++) {
-            int k = (int)((box_centre(&s->build_boxes[i], axis) - lo) * scale);
-            if (k >= BINS) k = BINS - 1;
-            if (k < 0) k = 0;
+            int k = bin_of(box_centre(&s->build_boxes[i], axis), lo, scale);
             bin_n[k]++;
             box_grow(&bin_box[k], &s->build_boxes[i]);
         }
@@ -102,8 +110,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
     scale = BINS / (cb.hi[best_axis] - lo);
     mid = begin;
     for (i = begin; i < end; i++) {
-        int k = (int)((box_centre(&s->build_boxes[i], best_axis) - lo) * scale);
-        if (k >= BINS) k = BINS - 1;
+        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), lo, scale);
         if (k < best_bin) {
             bvh_box tb = s->build_boxes[i];
             uint32_t tr = s->refs[i];
@@ -283,7 +290,8 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
 /* Shared any-hit walk.  With trans == NULL: stop at the first hit (opaque
  * occlusion).  Otherwise multiply *trans by the transmittance of each
  * surface crossed, once per crossing, and stop when it reaches zero. */
-static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
+static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
+                    uint32_t *blocker)
 {
     uint32_t stack[STACK_SIZE];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
@@ -298,6 +306,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                 *trans = v_mul(*trans, s->materials[s->planes[i].material].transmissive);
                 if (v_is_zero(*trans)) blocked = 1;
             }
+            if (blocked) *blocker = REF_MAKE(RT_KIND_PLANE, i);
         }
     }
     if (!blocked && s->node_count) {
@@ -311,7 +320,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                         uint32_t ref = s->refs[i], k = REF_INDEX(ref);
                         int crossings;
                         if (!trans) {
-                            if (prim_hit(s, ref, r, tmin, tmax, &tmp, tests)) { blocked = 1; break; }
+                            if (prim_hit(s, ref, r, tmin, tmax, &tmp, tests)) { blocked = 1; *blocker = ref; break; }
                             continue;
                         }
                         switch (REF_KIND(ref)) {
@@ -330,7 +339,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                             rt_vec3 kt = s->materials[ref_material(s, ref)].transmissive;
                             *trans = v_mul(*trans, kt);
                             if (crossings == 2) *trans = v_mul(*trans, kt);
-                            if (v_is_zero(*trans)) { blocked = 1; break; }
+                            if (v_is_zero(*trans)) { blocked = 1; *blocker = ref; break; }
                         }
                     }
                     if (blocked) break;
@@ -359,12 +368,42 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
 
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    return any_walk(s, r, tmin, tmax, st, NULL);
+    uint32_t blocker;
+    return any_walk(s, r, tmin, tmax, st, NULL, &blocker);
 }
 
 rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
+    uint32_t blocker;
+    return bvh_shadow(s, r, tmin, tmax, 0, NULL, st, &blocker);
+}
+
+/* Shadow-ray visibility with a one-entry occluder cache (Haines and
+ * Greenberg's light buffer idea, reduced to "the last blocker of this
+ * light"): neighbouring shading points are usually blocked by the same
+ * primitive, so it is tried before the tree.  The answer is the same with
+ * or without the cache; only the work differs. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
+                   uint32_t *cache, rt_stats *st, uint32_t *blocker)
+{
     rt_vec3 t = v3(1, 1, 1);
-    if (any_walk(s, r, tmin, tmax, st, &t)) return v3(0, 0, 0);
+    *blocker = NO_REF;
+    if (cache && *cache != NO_REF) {
+        uint32_t ref = *cache;
+        uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
+        hit_rec tmp;
+        int hit, m = ref_material(s, ref);
+        if (REF_KIND(ref) == RT_KIND_PLANE) {
+            tests[RT_KIND_PLANE]++;
+            hit = plane_intersect(&s->planes[REF_INDEX(ref)], r, tmin, tmax, &tmp);
+        } else
+            hit = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+        flush_counts(st, tests, 0);
+        if (hit && (opaque_only || v_is_zero(s->materials[m].transmissive))) { *blocker = ref; return v3(0, 0, 0); }
+    }
+    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, blocker)) {
+        if (cache) *cache = *blocker;
+        return v3(0, 0, 0);
+    }
     return t;
 }

@@ -148,6 +148,12 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
 /* Product of the transmittances of every surface crossed in (tmin, tmax);
  * stops at zero. */
 rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+#define NO_REF 0xffffffffu
+/* Visibility along a shadow ray: opaque_only = any hit blocks (SPD);
+ * cache (may be NULL) holds the last blocker for this light and is
+ * tried first and updated. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
+                   uint32_t *cache, rt_stats *st, uint32_t *blocker);
 
 /* ---- hit.c: the full rt_hit of a hit_rec */
 void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
@@ -194,12 +200,17 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
 float light_falloff(const rt_light *l, float d);
 
 /* ---- shade.c */
+#define SHADOW_CACHE_LIGHTS 32
+#define SHADOW_CACHE_DEPTHS 8
 typedef struct {
     const rt_scene *scene;
     const rt_settings *st;
     int max_depth;
     int shadows;
     int spd;
+    /* Last occluder per (ray depth, light), kept across the pixels of one
+     * tile; NO_REF = none.  Work-only state: images do not depend on it. */
+    uint32_t (*shadow_cache)[SHADOW_CACHE_LIGHTS];
 } shade_ctx;
 /* Radiance along one eye ray; *rays gets the rays traced for it. */
 rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
