@@ -169,6 +169,9 @@ class Scene:
         if unknown:
             raise TypeError("unknown capacity fields: %s (known: %s)"
                             % (", ".join(sorted(unknown)), ", ".join(CAPACITY_FIELDS)))
+        for k, v in cap.items():
+            if not 0 <= int(v) <= 0x7fffffff:
+                raise ValueError("capacity %s must be 0..2^31-1, got %r" % (k, v))
         c = _ffi.Capacity(**{k: int(v) for k, v in cap.items()})
         self._init_block(c)
 

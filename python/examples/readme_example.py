@@ -1,0 +1,10 @@
+import whitted
+scene = whitted.Scene()
+red = scene.add_material((0.8, 0.15, 0.1), specular=0.4, shininess=40)
+glass = scene.add_material(0.02, transmissive=0.9, ior=1.5, fresnel=True, specular=0.8, shininess=120)
+scene.add_plane((0, 0, 0), (0, 1, 0), scene.add_material((0.5, 0.5, 0.45), reflective=0.25))
+scene.add_sphere((-0.9, 0.8, 0), 0.8, red)
+scene.add_sphere((0.9, 0.8, 0.6), 0.8, glass)
+scene.add_point_light((-4, 6, 5), 1.0); scene.set_background((0.55, 0.7, 0.9))
+img = scene.render(480, 320, camera=whitted.Camera(eye=(0, 1.6, 6), at=(0, 0.7, 0), fov=35), spp=2)
+img.save("docs/python_example.png"); print(img.shape, img.dtype, img.stats.eye_rays, "eye rays")

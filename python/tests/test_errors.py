@@ -1,0 +1,111 @@
+"""Bad input becomes WhittedError with the status and the library's own
+message, and a failed call leaves the scene as it was."""
+import math
+
+import numpy as np
+import pytest
+
+import whitted
+from whitted import WhittedError
+
+
+def small():
+    s = whitted.Scene(materials=2, spheres=2, planes=1, triangles=2, polygons=1,
+                      polygon_vertices=8, cones=1, lights=1)
+    m = s.add_material()
+    return s, m
+
+
+def raises(status, fn, *a, **k):
+    with pytest.raises(WhittedError) as ei:
+        fn(*a, **k)
+    assert ei.value.status == status, str(ei.value)
+    assert ei.value.message and ei.value.name == whitted.STATUS_NAMES[status]
+    return ei.value
+
+
+def test_bad_material_id_and_unchanged_scene():
+    s, m = small()
+    before = s.counts()
+    e = raises(-7, s.add_sphere, (0, 0, 0), 1, m + 5)
+    assert str(e).startswith("RT_ERR_BAD_ID: ")
+    assert s.counts() == before
+
+
+def test_invalid_numbers():
+    s, m = small()
+    raises(-1, s.add_sphere, (0, 0, 0), math.nan, m)
+    raises(-1, s.add_sphere, (0, math.inf, 0), 1, m)
+    raises(-1, s.add_material, diffuse=-0.5)
+    raises(-1, s.add_material, transmissive=0.5, ior=0)
+    with pytest.raises(ValueError, match="center"):
+        s.add_sphere((0, 0), 1, m)
+    with pytest.raises(ValueError):
+        s.add_sphere("abc", 1, m)
+
+
+def test_degenerate_geometry():
+    s, m = small()
+    raises(-8, s.add_triangle, (0, 0, 0), (1, 1, 1), (2, 2, 2), m)
+    raises(-8, s.add_cone, (0, 0, 0), 1, (0, 0, 0), 1, m)
+
+
+def test_capacity_full():
+    s, m = small()
+    s.add_point_light((0, 5, 0))
+    e = raises(-2, s.add_point_light, (0, 6, 0))
+    assert "light" in e.message
+
+
+def test_committed_scene_refuses_adds():
+    s, m = small()
+    s.add_sphere((0, 0, 0), 1, m)
+    s.commit()
+    s.commit()  # idempotent
+    e = raises(-4, s.add_sphere, (0, 2, 0), 1, m)
+    assert "committed" in e.message
+
+
+def test_render_errors_carry_render_check_message():
+    s, m = small()
+    s.add_sphere((0, 0, 0), 1, m)
+    e = raises(-1, s.render, 8, 8)
+    assert "camera" in e.message
+    cam = whitted.Camera(eye=(0, 0, 5), at=(0, 0, 0), up=(0, 0, 1))
+    e = raises(-1, s.render, 8, 8, camera=cam)
+    assert "up is zero or parallel" in e.message
+    s.camera = whitted.Camera(eye=(0, 0, 5))
+    e = raises(-9, s.render, 8, 8, depth=100)
+    assert "max_depth must be 0..64, got 100" in e.message
+    raises(-9, s.render, 8, 8, spp=0)
+    raises(-9, s.render, 8, 8, aa="wobbly")
+    raises(-9, s.render, 70000, 8)
+    raises(-1, s.render, 8, 8, camera=whitted.Camera(eye=(0, 0, 5), fov=0))
+    with pytest.raises(TypeError, match="unknown setting"):
+        s.render(8, 8, colour=1)
+    assert s.render(8, 8).shape == (8, 8, 3)  # the scene still works
+
+
+def test_query_errors():
+    s, m = small()
+    s.add_sphere((0, 0, 0), 1, m)
+    raises(-1, s.intersect, [(0, 0, 5)], [(0, 0, 0)])
+    raises(-1, s.intersect, [(0, 0, math.nan)], [(0, 0, -1)])
+    with pytest.raises(ValueError, match="differ in shape"):
+        s.intersect(np.zeros((2, 3)), np.ones((3, 3)))
+
+
+def test_bad_capacity_and_builtin_names():
+    with pytest.raises(TypeError, match="unknown capacity"):
+        whitted.Scene(sphres=3)
+    with pytest.raises(ValueError, match="spheres"):
+        whitted.Scene(spheres=-1)
+    raises(-10, whitted.Scene.builtin, "nope")
+
+
+def test_bad_image_path(tmp_path):
+    img = whitted.Scene.builtin().render(4, 4)
+    with pytest.raises(ValueError, match="unknown image format"):
+        img.save(tmp_path / "x.jpg")
+    with pytest.raises(OSError, match="No such file"):
+        img.save(tmp_path / "no-dir" / "x.png")
