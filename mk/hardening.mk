@@ -10,7 +10,8 @@
 # use $(CC) but neither CFLAGS nor LDFLAGS.
 
 HARD_CC ?= cc
-SAN_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+# float-cast-overflow is not part of GCC's "undefined" group (it is of clang's).
+SAN_FLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all
 ASAN_B ?= build-asan
 TSAN_B ?= build-tsan
 MEMCHECK_B ?= build-memcheck

@@ -1,0 +1,61 @@
+/* check_regressions.c -- inputs the fuzzers (tools/fuzz) found, kept as
+ * tests.  Each states what went wrong; the undefined behaviour itself only
+ * aborts under `make sanitize` (UBSan), the answers are checked always. */
+#include "check_util.h"
+
+static void assert_hit_at(const rt_scene *s, rt_vec3 o, rt_vec3 d, float t, int32_t object)
+{
+    rt_ray r;
+    rt_hit h;
+    r.origin = o; r.dir = d;
+    ck_assert_int_eq(rt_intersect(s, &r, 0, INFINITY, &h), RT_HIT);
+    ck_assert_int_eq(h.object, object);
+    ck_assert_float_eq_tol(h.t, t, 1e-4f * t);
+}
+
+/* fuzz_api crash-c308bec: a finite sphere whose box reaches +Inf
+ * (centre 3e38, radius 3e38) made the BVH centroid extent Inf, the bin
+ * scale 16/Inf = 0 and (Inf - lo) * 0 = NaN, cast to int (bvh.c sah_split). */
+START_TEST(bvh_build_with_infinite_bounds)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m = test_matte(0.5f);
+    ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 0, 0), 1, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(3e38f, 0, 0), 3e38f, 0, 0), 1);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 10, 0), 1, 0, 0), 2);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    /* The small spheres are still found where the formula puts them. */
+    assert_hit_at(s, V(0, 0, 5), V(0, 0, -1), 4.0f, 0);
+    assert_hit_at(s, V(0, 10, 5), V(0, 0, -1), 4.0f, 2);
+}
+END_TEST
+
+/* fuzz_nff crash-d08a368: a quad with one vertex at z = 1e-38 split into
+ * two triangles whose centroid extent in z is denormal; 16 / extent
+ * overflowed to Inf and 0 * Inf = NaN was cast to int. */
+START_TEST(bvh_build_with_denormal_extent)
+{
+    const char *text = "f 1 1 1 1 0 0 0 0\np 4\n50 52 0\n-50 50 0\n-50 -50 0\n50 -5 1e-38\n";
+    rt_capacity cap;
+    rt_scene *s;
+    ck_assert_int_eq(rt_nff_capacity(text, strlen(text), &cap, NULL, 0), RT_OK);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    ck_assert_int_eq(rt_load_nff(s, text, strlen(text), "q.nff", 0, NULL, NULL), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    assert_hit_at(s, V(0, 0, 5), V(0, 0, -1), 5.0f, 0);
+    assert_hit_at(s, V(-40, -40, 5), V(0, 0, -1), 5.0f, 0);
+}
+END_TEST
+
+static Suite *regressions_suite(void)
+{
+    Suite *s = suite_create("regressions");
+    TCase *t = tcase_create("regressions");
+    tcase_add_test(t, bvh_build_with_infinite_bounds);
+    tcase_add_test(t, bvh_build_with_denormal_extent);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+RUN_SUITE(regressions_suite)
