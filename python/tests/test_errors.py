@@ -80,6 +80,7 @@ def test_render_errors_carry_render_check_message():
     raises(-9, s.render, 8, 8, spp=0)
     raises(-9, s.render, 8, 8, aa="wobbly")
     raises(-9, s.render, 70000, 8)
+    raises(-9, s.render, 0, 8)             # 0 is a size, not "the default"
     raises(-1, s.render, 8, 8, camera=whitted.Camera(eye=(0, 0, 5), fov=0))
     with pytest.raises(TypeError, match="unknown setting"):
         s.render(8, 8, colour=1)

@@ -193,3 +193,20 @@ def test_python_threads_render_one_scene_at_once():
     for t in ts:
         t.join()
     assert all(np.array_equal(o, ref) for o in out)
+
+
+def test_progress_callback_and_stopping():
+    s = whitted.Scene.builtin("default")
+    seen = []
+    img = s.render(64, 48, threads=2, progress=lambda d, t: seen.append((d, t)))
+    total = (64 // 16) * (48 // 16)            # 16 x 16 tiles
+    assert seen[-1] == (total, total) and len(seen) == total
+    assert [d for d, _ in seen] == list(range(1, total + 1))
+    assert np.array_equal(img, s.render(64, 48, threads=1))
+
+    def stop(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+    import pytest
+    with pytest.raises(KeyboardInterrupt):
+        s.render(64, 48, threads=1, progress=stop)

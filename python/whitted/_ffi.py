@@ -8,7 +8,8 @@ image.py go through what this module exports.
 import ctypes
 import numbers
 import os
-from ctypes import (POINTER, Structure, c_char_p, c_float, c_int, c_int32, c_size_t, c_uint32, c_uint64, c_void_p)
+from ctypes import (POINTER, Structure, c_char_p, c_float, c_int, c_int32, c_size_t, c_uint32,
+                    c_uint64, c_void_p)
 
 from .errors import (RT_OK, RT_HIT, RT_MISS, RT_ERR_INVALID_ARG, RT_ERR_NO_MEMORY,  # noqa: F401
                      RT_ERR_NOT_COMMITTED, RT_ERR_COMMITTED, RT_ERR_PARSE, RT_ERR_ABI,

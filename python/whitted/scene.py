@@ -8,13 +8,13 @@ keeps it alive and nothing is ever freed behind the library's back.
 import ctypes
 import math
 import os
+import threading
 import time
 from ctypes import byref
 from dataclasses import dataclass
 
 from . import _ffi
-from .errors import (RT_ERR_INVALID_ARG, RT_ERR_NOT_FOUND, RT_ERR_PARSE, RT_ERR_RANGE,
-                     RT_HIT, WhittedError)
+from .errors import RT_ERR_INVALID_ARG, RT_ERR_NOT_FOUND, RT_ERR_RANGE, RT_HIT, WhittedError
 from .image import RenderStats, new_image, np
 
 # Default capacity of Scene(): room for a few thousand primitives, about
@@ -190,6 +190,7 @@ class Scene:
             raise _ffi.fail(e, "rt_scene_init_abi: " + _ffi.fail(e).message)
         self._s = handle
         self._committed = False
+        self._lock = threading.Lock()
         self.camera = None        # Camera from a file's view or a built-in
         self.info = None          # NffInfo fields as a dict, for NFF scenes
         self.spd = False          # loaded with SPD lighting: render uses the SPD procedure
@@ -226,9 +227,12 @@ class Scene:
 
     def commit(self):
         """Builds the BVH; idempotent.  Render and queries call it."""
-        if not self._committed:
-            self._check(_ffi.lib.rt_scene_commit(self._s), "commit")
-            self._committed = True
+        # Locked: renders from several Python threads may all find the
+        # scene open, and two BVH builds in one block must not overlap.
+        with self._lock:
+            if not self._committed:
+                self._check(_ffi.lib.rt_scene_commit(self._s), "commit")
+                self._committed = True
         return self
 
     # ---------------------------------------------------------- loaders
@@ -409,9 +413,11 @@ class Scene:
         """The CLI's rule: given size, else SPD's 512, else the file's
         resolution, else 640x480."""
         info = self.info or {}
-        if self.spd:
-            width, height = width or 512, height or 512
-        return (int(width or info.get("width") or 640), int(height or info.get("height") or 480))
+        if width is None:
+            width = 512 if self.spd else info.get("width") or 640
+        if height is None:
+            height = 512 if self.spd else info.get("height") or 480
+        return int(width), int(height)
 
     def settings(self, spp=None, depth=None, **settings):
         """The rt_settings render() would use (a ctypes struct)."""
@@ -434,7 +440,7 @@ class Scene:
         return st
 
     def render(self, width=None, height=None, camera=None, spp=None, depth=None, threads=None,
-               **settings):
+               progress=None, **settings):
         """Renders and returns the linear RGB image: an (H, W, 3) float32
         numpy array (a RenderedImage, with .stats, .srgb8(), .save()), or a
         PlainImage without numpy.  width, height and camera default to the
@@ -446,7 +452,10 @@ class Scene:
 
         It runs wt_render_parallel, a C pthread pool over 16x16 tiles; the
         GIL is released for the whole call, and the image does not depend
-        on the thread count."""
+        on the thread count.  progress, if given, is called as
+        progress(tiles_done, tiles_total) from one C thread at a time (it
+        takes the GIL); if it raises, the render stops and the exception
+        propagates."""
         self.commit()
         cam = self._camera(camera)
         st = self.settings(spp=spp, depth=depth, **settings)
@@ -457,10 +466,25 @@ class Scene:
             raise WhittedError(RT_ERR_RANGE, "threads must be 0..1024, got %r" % threads)
         img, ci = _checked_image(self, cam, st, w, h)
         stats = _ffi.Stats()
+        cancel = ctypes.c_int(0)
+        failed = []
+        cb = _NO_PROGRESS
+        if progress is not None:
+            def call(done, total, _ud):
+                if failed:
+                    return
+                try:
+                    progress(done, total)
+                except BaseException as ex:  # cannot cross C: stop and re-raise below
+                    failed.append(ex)
+                    cancel.value = 1
+            cb = _ffi.PROGRESS_FN(call)
         t0 = time.perf_counter()
         e = _ffi.tools.wt_render_parallel(self._s, byref(cam), byref(st), byref(ci),
-                                          int(threads), byref(stats), _NO_PROGRESS, None, None)
+                                          int(threads), byref(stats), cb, None, byref(cancel))
         ms = (time.perf_counter() - t0) * 1e3
+        if failed:
+            raise failed[0]
         if e:
             raise _ffi.fail(e, "render failed")
         img.stats = RenderStats.from_c(stats, w, h, int(threads) or _ffi.tools.wt_cpu_count(), ms)
