@@ -43,10 +43,15 @@ void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *im
 /* ---- case 2: ray/sphere precision in float */
 #define STAB_SPHERE_STABLE 0
 #define STAB_SPHERE_NAIVE 1
+/* Width of the rim, in units of D eps, that no float method can judge:
+ * o - c alone is rounded to half an ULP of D. */
+#define STAB_SPHERE_RIM 2.0
 typedef struct {
     long rays;
     long ref_hits;       /* rays that clearly hit (impact parameter < 0.999 r) */
     long lost;           /* ...that the kernel missed */
+    long lost_inner;     /* ...of those, inside the disc float can resolve:
+                            impact parameter < r (1 - STAB_SPHERE_RIM (D / r) eps) */
     long false_hits;     /* clear misses (> 1.001 r) the kernel hit */
     double max_terr;     /* largest |t - t_ref| / r over kept hits */
 } stab_sphere_result;
@@ -84,7 +89,8 @@ int stab_teapot_cracks(const char *path, int method, long *edges, long *rays, lo
 typedef struct {
     const char *name;
     long nonfinite;      /* NaN/Inf in R, T or the refracted direction (or pixels) */
-    double worst;        /* the condition's error measure (see tool text) */
+    double worst;        /* the condition's error measure; furnace: brightest pixel - 1 */
+    double loss;         /* furnace: 1 - darkest pixel (weight dropped by depth and cutoff) */
     int ok;              /* meets the documented expectation */
 } stab_row;
 /* Fresnel and Snell at angles around the critical angle and at grazing
