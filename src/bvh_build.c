@@ -1,19 +1,15 @@
-/* bvh.c -- bounding volume hierarchy over every bounded primitive, built
- * at commit inside the caller's block (binned SAH, Wald 2007, 16 bins) and
- * traversed front to back with an explicit stack.  Planes are unbounded
- * and tested apart, before the tree, so they clip tmax early. */
+/* bvh_build.c -- the bounding volume hierarchy over every bounded
+ * primitive, built at commit inside the caller's block: a binary tree by
+ * binned SAH (Wald 2007, 16 bins) into scratch space, then collapsed into
+ * 4-wide nodes (Dammertz et al. 2008: "Shallow bounding volume
+ * hierarchies") whose four child boxes one SIMD slab test checks at once.
+ * Planes are unbounded and stay outside the tree. */
 #include <string.h>
 #include "internal.h"
 
 #define BINS 16
 #define LEAF_MAX 4
 #define MAX_TREE_DEPTH 60     /* deeper splits become leaves: stack bound */
-#define STACK_SIZE 64
-
-size_t bvh_bytes(uint32_t prims)
-{
-    return prims ? (2 * (size_t)prims - 1) * sizeof(bvh_node) + prims * sizeof(uint32_t) : 0;
-}
 
 static void box_empty(bvh_box *b)
 {
@@ -129,6 +125,73 @@ static void set_node_box(bvh_node *n, const bvh_box *b)
     memcpy(n->hi, b->hi, sizeof n->hi);
 }
 
+static void slot_empty(bvh4_node *n, int i)
+{
+    /* lo = +inf, hi = -inf: the sign-ordered slab test always misses it. */
+    n->b[0][i] = n->b[1][i] = n->b[2][i] = INFINITY;
+    n->b[3][i] = n->b[4][i] = n->b[5][i] = -INFINITY;
+    n->child[i] = NO_REF;
+    n->count[i] = 0;
+}
+
+static void slot_set(bvh4_node *n, int i, const bvh_node *b)
+{
+    n->b[0][i] = b->lo[0]; n->b[1][i] = b->lo[1]; n->b[2][i] = b->lo[2];
+    n->b[3][i] = b->hi[0]; n->b[4][i] = b->hi[1]; n->b[5][i] = b->hi[2];
+}
+
+static float node_area(const bvh_node *n)
+{
+    float x = n->hi[0] - n->lo[0], y = n->hi[1] - n->lo[1], z = n->hi[2] - n->lo[2];
+    return x * y + y * z + z * x;
+}
+
+/* Binary to 4-wide: each 4-wide node takes a binary node's two children
+ * and keeps opening the largest interior one until it has four. */
+static void collapse(rt_scene *s)
+{
+    struct { uint32_t b2, b4; } stack[4 * MAX_TREE_DEPTH + 8];
+    int top = 0;
+    const bvh_node *bn = s->nodes;
+    s->node4_count = 1;
+    if (bn[0].count) {
+        int i;
+        slot_set(&s->nodes4[0], 0, &bn[0]);
+        s->nodes4[0].child[0] = bn[0].index;
+        s->nodes4[0].count[0] = bn[0].count;
+        for (i = 1; i < 4; i++) slot_empty(&s->nodes4[0], i);
+        return;
+    }
+    stack[0].b2 = 0; stack[0].b4 = 0; top = 1;
+    while (top > 0) {
+        uint32_t b2 = stack[--top].b2, b4 = stack[top].b4, c[4];
+        bvh4_node *n = &s->nodes4[b4];
+        int k = 2, i;
+        c[0] = bn[b2].index; c[1] = bn[b2].index + 1;
+        while (k < 4) {
+            int best = -1;
+            float area = -1;
+            for (i = 0; i < k; i++)
+                if (!bn[c[i]].count && node_area(&bn[c[i]]) > area) { area = node_area(&bn[c[i]]); best = i; }
+            if (best < 0) break;
+            c[k++] = bn[c[best]].index + 1;
+            c[best] = bn[c[best]].index;
+        }
+        for (i = 0; i < 4; i++) {
+            if (i >= k) { slot_empty(n, i); continue; }
+            slot_set(n, i, &bn[c[i]]);
+            if (bn[c[i]].count) {
+                n->child[i] = bn[c[i]].index;
+                n->count[i] = bn[c[i]].count;
+            } else {
+                n->child[i] = s->node4_count++;
+                n->count[i] = 0;
+                stack[top].b2 = c[i]; stack[top].b4 = n->child[i]; top++;
+            }
+        }
+    }
+}
+
 rt_status bvh_build(rt_scene *s)
 {
     build_task stack[2 * MAX_TREE_DEPTH + 8];
@@ -153,6 +216,7 @@ rt_status bvh_build(rt_scene *s)
     }
     s->ref_count = n;
     s->node_count = 0;
+    s->node4_count = 0;
     for (i = 0; i < n; i++) {
         int a;
         for (a = 0; a < 3; a++) {
@@ -188,222 +252,7 @@ rt_status bvh_build(rt_scene *s)
         stack[top].node = node->index + 1; stack[top].begin = mid; stack[top].end = t.end;
         stack[top].depth = t.depth + 1; top++;
     }
+    collapse(s);
     return RT_OK;
 }
 
-/* min/max as plain compares (minss/maxss), not fminf/fmaxf, which are
- * library calls at -O2.  The running value is always the second operand:
- * a NaN slab distance (origin on a slab plane, zero direction component)
- * then compares false and leaves the running value unchanged, which keeps
- * the box (conservative). */
-static inline float mn(float a, float b) { return a < b ? a : b; }
-static inline float mx(float a, float b) { return a > b ? a : b; }
-
-/* Slab test; tmax scaled by 1 + 2 gamma(3) so the float box test never
- * misses a box the ray grazes (Ize, "Robust BVH Ray Traversal", JCGT 2013). */
-static inline int box_hit(const bvh_node *n, const ray_ctx *r, float tmin, float tmax, float *tnear)
-{
-    float tx0 = (n->lo[0] - r->o.x) * r->inv.x, tx1 = (n->hi[0] - r->o.x) * r->inv.x;
-    float ty0 = (n->lo[1] - r->o.y) * r->inv.y, ty1 = (n->hi[1] - r->o.y) * r->inv.y;
-    float tz0 = (n->lo[2] - r->o.z) * r->inv.z, tz1 = (n->hi[2] - r->o.z) * r->inv.z;
-    float t0 = mx(mn(tz0, tz1), mx(mn(ty0, ty1), mx(mn(tx0, tx1), tmin)));
-    float t1 = mn(mx(tz0, tz1), mn(mx(ty0, ty1), mn(mx(tx0, tx1), tmax)));
-    *tnear = t0;
-    return t0 <= t1 * 1.00000024f;
-}
-
-static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
-                           hit_rec *h, uint64_t *tests)
-{
-    uint32_t i = REF_INDEX(ref);
-    switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: tests[RT_KIND_SPHERE]++; return sphere_intersect(&s->spheres[i], r, tmin, tmax, h);
-    case RT_KIND_TRIANGLE: tests[RT_KIND_TRIANGLE]++; return triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
-    case RT_KIND_POLYGON:
-        tests[RT_KIND_POLYGON]++;
-        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
-    case RT_KIND_CONE: tests[RT_KIND_CONE]++; return cone_intersect(&s->cones[i], r, tmin, tmax, h);
-    default: return 0;
-    }
-}
-
-static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
-{
-    int k;
-    if (!st) return;
-    for (k = 0; k < RT_KIND_COUNT; k++) st->tests[k] += tests[k];
-    st->node_visits += visits;
-}
-
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
-{
-    uint32_t stack[STACK_SIZE];
-    float stack_t[STACK_SIZE];
-    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
-    int top = 0, found = 0;
-    uint32_t i, node = 0;
-    hit_rec tmp;
-    for (i = 0; i < s->used.planes; i++) {
-        tests[RT_KIND_PLANE]++;
-        if (plane_intersect(&s->planes[i], r, tmin, tmax, &tmp)) {
-            tmp.ref = REF_MAKE(RT_KIND_PLANE, i);
-            *h = tmp; tmax = tmp.t; found = 1;
-        }
-    }
-    if (s->node_count) {
-        float tn;
-        visits++;
-        if (!box_hit(&s->nodes[0], r, tmin, tmax, &tn)) { flush_counts(st, tests, visits); return found; }
-        for (;;) {
-            const bvh_node *n = &s->nodes[node];
-            if (n->count) {
-                for (i = n->index; i < n->index + n->count; i++)
-                    if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
-                        tmp.ref = s->refs[i];
-                        *h = tmp; tmax = tmp.t; found = 1;
-                    }
-            } else {
-                float ta, tb;
-                int ha, hb;
-                visits += 2;
-                ha = box_hit(&s->nodes[n->index], r, tmin, tmax, &ta);
-                hb = box_hit(&s->nodes[n->index + 1], r, tmin, tmax, &tb);
-                if (ha && hb) {
-                    if (ta <= tb) { stack_t[top] = tb; stack[top++] = n->index + 1; node = n->index; }
-                    else { stack_t[top] = ta; stack[top++] = n->index; node = n->index + 1; }
-                    continue;
-                }
-                if (ha) { node = n->index; continue; }
-                if (hb) { node = n->index + 1; continue; }
-            }
-            /* Pop the nearest waiting node the shrunken interval still
-             * reaches; the others cannot hold a closer hit. */
-            while (top > 0 && stack_t[top - 1] > tmax) top--;
-            if (top == 0) break;
-            node = stack[--top];
-        }
-    }
-    flush_counts(st, tests, visits);
-    return found;
-}
-
-/* Shared any-hit walk.  With trans == NULL: stop at the first hit (opaque
- * occlusion).  Otherwise multiply *trans by the transmittance of each
- * surface crossed, once per crossing, and stop when it reaches zero. */
-static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
-                    uint32_t *blocker)
-{
-    uint32_t stack[STACK_SIZE];
-    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
-    int top = 0, blocked = 0;
-    uint32_t i, node = 0;
-    hit_rec tmp;
-    for (i = 0; i < s->used.planes && !blocked; i++) {
-        tests[RT_KIND_PLANE]++;
-        if (plane_intersect(&s->planes[i], r, tmin, tmax, &tmp)) {
-            if (!trans) blocked = 1;
-            else {
-                *trans = v_mul(*trans, s->materials[s->planes[i].material].transmissive);
-                if (v_is_zero(*trans)) blocked = 1;
-            }
-            if (blocked) *blocker = REF_MAKE(RT_KIND_PLANE, i);
-        }
-    }
-    if (!blocked && s->node_count) {
-        float tn;
-        visits++;
-        if (box_hit(&s->nodes[0], r, tmin, tmax, &tn)) {
-            for (;;) {
-                const bvh_node *n = &s->nodes[node];
-                if (n->count) {
-                    for (i = n->index; i < n->index + n->count; i++) {
-                        uint32_t ref = s->refs[i], k = REF_INDEX(ref);
-                        int crossings;
-                        if (!trans) {
-                            if (prim_hit(s, ref, r, tmin, tmax, &tmp, tests)) { blocked = 1; *blocker = ref; break; }
-                            continue;
-                        }
-                        switch (REF_KIND(ref)) {
-                        case RT_KIND_SPHERE:
-                            tests[RT_KIND_SPHERE]++;
-                            crossings = sphere_crossings(&s->spheres[k], r, tmin, tmax);
-                            break;
-                        case RT_KIND_CONE:
-                            tests[RT_KIND_CONE]++;
-                            crossings = cone_crossings(&s->cones[k], r, tmin, tmax);
-                            break;
-                        default:
-                            crossings = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
-                        }
-                        if (crossings) {
-                            rt_vec3 kt = s->materials[ref_material(s, ref)].transmissive;
-                            *trans = v_mul(*trans, kt);
-                            if (crossings == 2) *trans = v_mul(*trans, kt);
-                            if (v_is_zero(*trans)) { blocked = 1; *blocker = ref; break; }
-                        }
-                    }
-                    if (blocked) break;
-                } else {
-                    float ta, tb;
-                    int ha, hb;
-                    visits += 2;
-                    ha = box_hit(&s->nodes[n->index], r, tmin, tmax, &ta);
-                    hb = box_hit(&s->nodes[n->index + 1], r, tmin, tmax, &tb);
-                    if (ha && hb) {
-                        if (ta <= tb) { stack[top++] = n->index + 1; node = n->index; }
-                        else { stack[top++] = n->index; node = n->index + 1; }
-                        continue;
-                    }
-                    if (ha) { node = n->index; continue; }
-                    if (hb) { node = n->index + 1; continue; }
-                }
-                if (top == 0) break;
-                node = stack[--top];
-            }
-        }
-    }
-    flush_counts(st, tests, visits);
-    return blocked;
-}
-
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
-{
-    uint32_t blocker;
-    return any_walk(s, r, tmin, tmax, st, NULL, &blocker);
-}
-
-rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
-{
-    uint32_t blocker;
-    return bvh_shadow(s, r, tmin, tmax, 0, NULL, st, &blocker);
-}
-
-/* Shadow-ray visibility with a one-entry occluder cache (Haines and
- * Greenberg's light buffer idea, reduced to "the last blocker of this
- * light"): neighbouring shading points are usually blocked by the same
- * primitive, so it is tried before the tree.  The answer is the same with
- * or without the cache; only the work differs. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
-                   uint32_t *cache, rt_stats *st, uint32_t *blocker)
-{
-    rt_vec3 t = v3(1, 1, 1);
-    *blocker = NO_REF;
-    if (cache && *cache != NO_REF) {
-        uint32_t ref = *cache;
-        uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
-        hit_rec tmp;
-        int hit, m = ref_material(s, ref);
-        if (REF_KIND(ref) == RT_KIND_PLANE) {
-            tests[RT_KIND_PLANE]++;
-            hit = plane_intersect(&s->planes[REF_INDEX(ref)], r, tmin, tmax, &tmp);
-        } else
-            hit = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
-        flush_counts(st, tests, 0);
-        if (hit && (opaque_only || v_is_zero(s->materials[m].transmissive))) { *blocker = ref; return v3(0, 0, 0); }
-    }
-    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, blocker)) {
-        if (cache) *cache = *blocker;
-        return v3(0, 0, 0);
-    }
-    return t;
-}

@@ -60,6 +60,15 @@ typedef struct {
 
 typedef struct { float lo[3], hi[3]; } bvh_box;
 
+/* The tree that is traversed: 4-wide, structure of arrays so one SIMD
+ * slab test covers all four child boxes; 128 bytes, two cache lines. */
+typedef struct {
+    float b[6][4];       /* lo x, y, z then hi x, y, z of each child slot */
+    uint32_t child[4];   /* node index, or first ref of a leaf; NO_REF = empty */
+    uint32_t count[4];   /* refs in a leaf child; 0 = the child is a node */
+} bvh4_node;
+#define NO_REF 0xffffffffu
+
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
 
@@ -80,10 +89,12 @@ struct rt_scene {
     prim_polygon *polygons;
     rt_vec3 *polygon_vertices;
     prim_cone *cones;
-    bvh_node *nodes;
+    bvh_node *nodes;            /* commit scratch: the binary SAH tree */
+    bvh4_node *nodes4;          /* the traversed 4-wide tree */
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     uint32_t node_count;
+    uint32_t node4_count;
     uint32_t ref_count;
     size_t bytes_total;
     char error[SCENE_ERROR_BYTES];
@@ -97,6 +108,7 @@ size_t scene_bytes_used(const rt_scene *s);
 /* ---- per-ray data the kernels precompute once */
 typedef struct {
     rt_vec3 o, d, inv;
+    int near[3];                /* bvh4_node row of each axis' entry plane */
     int kx, ky, kz;             /* watertight triangle test, Woop et al. 2013 */
     float sx, sy, sz;
 } ray_ctx;
@@ -138,8 +150,7 @@ int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax)
 void cone_bounds(const prim_cone *p, bvh_box *b);
 rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
 
-/* ---- bvh.c */
-size_t bvh_bytes(uint32_t prims);
+/* ---- bvh_build.c, bvh_traverse.c */
 rt_status bvh_build(rt_scene *s);
 /* Closest hit; 1 if any.  stats may be NULL. */
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
@@ -148,7 +159,6 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
 /* Product of the transmittances of every surface crossed in (tmin, tmax);
  * stops at zero. */
 rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-#define NO_REF 0xffffffffu
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD);
  * cache (may be NULL) holds the last blocker for this light and is
  * tried first and updated. */

@@ -15,6 +15,11 @@ void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
     rc->o = o;
     rc->d = d;
     rc->inv = v3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+    /* Entry planes by direction sign (rows 0-2 lo, 3-5 hi); a -0 component
+     * gives -inf and takes the hi plane, as it must. */
+    rc->near[0] = rc->inv.x >= 0 ? 0 : 3;
+    rc->near[1] = rc->inv.y >= 0 ? 1 : 4;
+    rc->near[2] = rc->inv.z >= 0 ? 2 : 5;
     if (dz < 0) { int t = kx; kx = ky; ky = t; } /* keep the winding */
     rc->kx = kx; rc->ky = ky; rc->kz = kz;
     rc->sx = v_comp(d, kx) / dz;

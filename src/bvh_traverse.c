@@ -1,0 +1,235 @@
+/* bvh_traverse.c -- walking the 4-wide BVH: closest hit front to back,
+ * any hit, and the transmittance product along shadow rays.  Explicit
+ * stacks, no recursion; planes (outside the tree) are tested first so
+ * they clip tmax early.
+ *
+ * The four child boxes of a node are tested at once by the slab method
+ * with entry and exit planes chosen once per ray by direction sign
+ * (Williams et al. 2005), so no per-box min/max and an empty slot
+ * (lo = +inf, hi = -inf) always misses.  The SSE path and the scalar path
+ * perform the same IEEE operations in the same order, so they give
+ * bit-identical results; build with -DWHITTED_SCALAR to get the scalar one. */
+#include "internal.h"
+
+#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#include <xmmintrin.h>
+#define USE_SSE 1
+#endif
+
+#define STACK4 256              /* >= 3 * max tree depth + 1 */
+#define ROBUST 1.00000024f      /* 1 + 2 gamma(3): Ize, "Robust BVH Ray Traversal", JCGT 2013 */
+
+/* Running value second: a NaN slab distance (origin on a slab plane with
+ * a zero direction component) compares false and leaves it unchanged.
+ * Same semantics as _mm_max_ps / _mm_min_ps. */
+static inline float mx(float a, float b) { return a > b ? a : b; }
+static inline float mn(float a, float b) { return a < b ? a : b; }
+
+/* Bit i set if child box i is hit in [tmin, tmax]; tn[i] its entry t. */
+static inline int box4(const bvh4_node *n, const ray_ctx *r, float tmin, float tmax, float tn[4])
+{
+    const int nx = r->near[0], ny = r->near[1], nz = r->near[2];
+    const int fx = 3 - nx, fy = 5 - ny, fz = 7 - nz;   /* 0<->3, 1<->4, 2<->5 */
+#ifdef USE_SSE
+    __m128 ox = _mm_set1_ps(r->o.x), oy = _mm_set1_ps(r->o.y), oz = _mm_set1_ps(r->o.z);
+    __m128 ix = _mm_set1_ps(r->inv.x), iy = _mm_set1_ps(r->inv.y), iz = _mm_set1_ps(r->inv.z);
+    __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[nz]), oz), iz),
+                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[ny]), oy), iy),
+                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[nx]), ox), ix), _mm_set1_ps(tmin))));
+    __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fz]), oz), iz),
+                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fy]), oy), iy),
+                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fx]), ox), ix), _mm_set1_ps(tmax))));
+    _mm_storeu_ps(tn, t0);
+    return _mm_movemask_ps(_mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST))));
+#else
+    int i, mask = 0;
+    for (i = 0; i < 4; i++) {
+        float t0 = mx((n->b[nz][i] - r->o.z) * r->inv.z,
+                   mx((n->b[ny][i] - r->o.y) * r->inv.y,
+                   mx((n->b[nx][i] - r->o.x) * r->inv.x, tmin)));
+        float t1 = mn((n->b[fz][i] - r->o.z) * r->inv.z,
+                   mn((n->b[fy][i] - r->o.y) * r->inv.y,
+                   mn((n->b[fx][i] - r->o.x) * r->inv.x, tmax)));
+        tn[i] = t0;
+        if (t0 <= t1 * ROBUST) mask |= 1 << i;
+    }
+    return mask;
+#endif
+}
+
+static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
+                           hit_rec *h, uint64_t *tests)
+{
+    uint32_t i = REF_INDEX(ref);
+    switch (REF_KIND(ref)) {
+    case RT_KIND_SPHERE: tests[RT_KIND_SPHERE]++; return sphere_intersect(&s->spheres[i], r, tmin, tmax, h);
+    case RT_KIND_TRIANGLE: tests[RT_KIND_TRIANGLE]++; return triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
+    case RT_KIND_POLYGON:
+        tests[RT_KIND_POLYGON]++;
+        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
+    case RT_KIND_CONE: tests[RT_KIND_CONE]++; return cone_intersect(&s->cones[i], r, tmin, tmax, h);
+    case RT_KIND_PLANE: tests[RT_KIND_PLANE]++; return plane_intersect(&s->planes[i], r, tmin, tmax, h);
+    default: return 0;
+    }
+}
+
+static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
+{
+    int k;
+    if (!st) return;
+    for (k = 0; k < RT_KIND_COUNT; k++) st->tests[k] += tests[k];
+    st->node_visits += visits;
+}
+
+typedef struct { uint32_t child, count; float t; } entry;
+
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+{
+    entry stack[STACK4];
+    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
+    int top = 0, found = 0;
+    uint32_t i;
+    hit_rec tmp;
+    for (i = 0; i < s->used.planes; i++)
+        if (prim_hit(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, &tmp, tests)) {
+            tmp.ref = REF_MAKE(RT_KIND_PLANE, i);
+            *h = tmp; tmax = tmp.t; found = 1;
+        }
+    if (s->node4_count) { stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin; top = 1; }
+    while (top > 0) {
+        entry e = stack[--top];
+        if (e.t > tmax) continue;       /* the interval shrank past it */
+        if (e.count) {
+            for (i = e.child; i < e.child + e.count; i++)
+                if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
+                    tmp.ref = s->refs[i];
+                    *h = tmp; tmax = tmp.t; found = 1;
+                }
+        } else {
+            const bvh4_node *n = &s->nodes4[e.child];
+            float tn[4];
+            int mask = box4(n, r, tmin, tmax, tn), k, m = 0, order[4];
+            visits++;
+            /* Push the hit children far to near, so the nearest pops first. */
+            for (k = 0; k < 4; k++)
+                if (mask & (1 << k)) {
+                    int j = m++;
+                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                    order[j] = k;
+                }
+            for (k = 0; k < m; k++) {
+                stack[top].child = n->child[order[k]];
+                stack[top].count = n->count[order[k]];
+                stack[top].t = tn[order[k]];
+                top++;
+            }
+        }
+    }
+    flush_counts(st, tests, visits);
+    return found;
+}
+
+/* One primitive of a shadow ray: 0 = passes, 1 = blocks; with trans it
+ * multiplies the transmittance of each crossing in (spheres and cones can
+ * be crossed twice) and blocks when that reaches zero. */
+static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
+                              rt_vec3 *trans, uint64_t *tests)
+{
+    hit_rec tmp;
+    int crossings;
+    rt_vec3 kt;
+    if (!trans) return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+    switch (REF_KIND(ref)) {
+    case RT_KIND_SPHERE:
+        tests[RT_KIND_SPHERE]++;
+        crossings = sphere_crossings(&s->spheres[REF_INDEX(ref)], r, tmin, tmax);
+        break;
+    case RT_KIND_CONE:
+        tests[RT_KIND_CONE]++;
+        crossings = cone_crossings(&s->cones[REF_INDEX(ref)], r, tmin, tmax);
+        break;
+    default:
+        crossings = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+    }
+    if (!crossings) return 0;
+    kt = s->materials[ref_material(s, ref)].transmissive;
+    *trans = v_mul(*trans, kt);
+    if (crossings == 2) *trans = v_mul(*trans, kt);
+    return v_is_zero(*trans);
+}
+
+/* Any-hit walk: with trans == NULL the first hit blocks (opaque
+ * visibility); otherwise transmittances multiply until zero.  *blocker
+ * gets the primitive that decided a block. */
+static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
+                    uint32_t *blocker)
+{
+    uint32_t stack[STACK4];
+    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
+    int top = 0, blocked = 0;
+    uint32_t i;
+    for (i = 0; i < s->used.planes && !blocked; i++)
+        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) {
+            blocked = 1;
+            *blocker = REF_MAKE(RT_KIND_PLANE, i);
+        }
+    if (!blocked && s->node4_count) stack[top++] = 0;
+    while (top > 0 && !blocked) {
+        const bvh4_node *n = &s->nodes4[stack[--top]];
+        float tn[4];
+        int mask = box4(n, r, tmin, tmax, tn), k;
+        visits++;
+        for (k = 0; k < 4 && !blocked; k++) {
+            if (!(mask & (1 << k))) continue;
+            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
+            for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
+                if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) {
+                    blocked = 1;
+                    *blocker = s->refs[i];
+                    break;
+                }
+        }
+    }
+    flush_counts(st, tests, visits);
+    return blocked;
+}
+
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    uint32_t blocker;
+    return any_walk(s, r, tmin, tmax, st, NULL, &blocker);
+}
+
+rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    uint32_t blocker;
+    return bvh_shadow(s, r, tmin, tmax, 0, NULL, st, &blocker);
+}
+
+/* Shadow-ray visibility with a one-entry occluder cache (Haines and
+ * Greenberg's light buffer idea, reduced to "the last blocker of this
+ * light"): neighbouring shading points are usually blocked by the same
+ * primitive, so it is tried before the tree.  The answer is the same with
+ * or without the cache; only the work differs. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
+                   uint32_t *cache, rt_stats *st, uint32_t *blocker)
+{
+    rt_vec3 t = v3(1, 1, 1);
+    *blocker = NO_REF;
+    if (cache && *cache != NO_REF) {
+        uint32_t ref = *cache;
+        uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
+        hit_rec tmp;
+        int hit = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+        flush_counts(st, tests, 0);
+        if (hit && (opaque_only || v_is_zero(s->materials[ref_material(s, ref)].transmissive))) {
+            *blocker = ref;
+            return v3(0, 0, 0);
+        }
+    }
+    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, blocker)) {
+        if (cache) *cache = *blocker;
+        return v3(0, 0, 0);
+    }
+    return t;
+}
