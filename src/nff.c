@@ -13,6 +13,7 @@
 typedef struct {
     const char *p, *end;
     int line;
+    int item_line;              /* where the entity (or `v` line) being read starts */
     const char *name;
     char *err;
     size_t errn;
@@ -30,11 +31,14 @@ static rt_status perr(nff_parser *ps, const char *fmt, ...)
 {
     char body[200];
     va_list ap;
+    /* Name the line the entity (or `v` line) starts on, not where reading
+     * stopped: "gears.nff:17: 'p' expects 144 vertices, got 3". */
+    int line = ps->item_line ? ps->item_line : ps->line;
     va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
-    msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", ps->line, body);
-    if (ps->info) ps->info->line = ps->line;
+    msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", line, body);
+    if (ps->info) ps->info->line = line;
     return RT_ERR_PARSE;
 }
 
@@ -148,17 +152,21 @@ static rt_status parse_view(nff_parser *ps)
     static const int counts[6] = {3, 3, 3, 1, 1, 2};
     float v[6][3];
     char w[32];
-    int i;
+    int i, at[6];
     rt_status e;
     for (i = 0; i < 6; i++) {
+        ps->item_line = 0;
         if (!word(ps, w, sizeof w)) return perr(ps, "'v' expects '%s', file ends", keys[i]);
+        ps->item_line = at[i] = ps->line;
         if (strcmp(w, keys[i]) != 0) return perr(ps, "'v' expects '%s', got '%s'", keys[i], w);
         if ((e = numbers(ps, v[i], counts[i], keys[i]))) return e;
     }
     if (v[5][0] < 1 || v[5][1] < 1 || v[5][0] > 65536 || v[5][1] > 65536 || v[5][0] != floorf(v[5][0]) ||
         v[5][1] != floorf(v[5][1]))
         return perr(ps, "'resolution' expects two integers in 1..65536, got %g %g", (double)v[5][0], (double)v[5][1]);
+    ps->item_line = at[3];
     if (!(v[3][0] > 0 && v[3][0] < 180)) return perr(ps, "'angle' expects degrees in (0, 180), got %g", (double)v[3][0]);
+    ps->item_line = at[4];
     if (v[4][0] < 0) return perr(ps, "'hither' expects a distance >= 0, got %g", (double)v[4][0]);
     if (ps->cam) {
         ps->cam->from = v3(v[0][0], v[0][1], v[0][2]);
@@ -341,6 +349,7 @@ static rt_status parse_all(nff_parser *ps)
     char w[32];
     rt_status e = RT_OK;
     while (word(ps, w, sizeof w)) {
+        ps->item_line = ps->line;
         if (!strcmp(w, "v")) e = parse_view(ps);
         else if (!strcmp(w, "b")) {
             float c[3];
