@@ -400,6 +400,8 @@ typedef struct {
     int32_t lights;          /* lights read */
     int32_t objects;         /* objects read */
     int32_t line;            /* line of the error, 0 if none */
+    int32_t skipped;         /* zero-area `pp` patches skipped (they cover
+                                nothing); a zero-area `p` is an error */
 } rt_nff_info;
 
 /* Counting pass: the capacity an NFF text needs (no scene required).

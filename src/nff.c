@@ -21,7 +21,7 @@ typedef struct {
     rt_capacity *cap;           /* counting pass output */
     int spd;
     int32_t material;           /* current `f`, -1 before the first */
-    int lights, objects;
+    int lights, objects, skipped;
     int uncoloured_first;       /* index of first light, to rescale */
     rt_camera *cam;
     rt_nff_info *info;
@@ -324,13 +324,17 @@ static rt_status parse_patch(nff_parser *ps)
     if ((e = read_vertices(ps, "pp", n, 6, v, nrm))) return e;
     for (i = 0; i < n; i++)
         if (v_len(nrm[i]) == 0) return perr(ps, "'pp' vertex %d has a zero normal", (int)i + 1);
-    if (!ps->s) { ps->cap->triangles += (uint32_t)n - 2; ps->cap->normals += (uint32_t)n - 2; return RT_OK; }
-    /* SPD patches are triangles; larger (convex) patches become fans. */
+    /* SPD patches are triangles; larger (convex) patches become fans.
+     * Tessellators emit zero-area patches at poles (SPD's teapot does at
+     * the lid and spout): they cover nothing, so they are skipped and
+     * counted in rt_nff_info.skipped rather than failing the file. */
     {
         int32_t obj = -1;
         for (i = 1; i + 1 < n; i++) {
             rt_vec3 tv[3], tn[3];
             int32_t r;
+            if (v_len(v_cross(v_sub(v[i], v[0]), v_sub(v[i + 1], v[0]))) == 0) continue;
+            if (!ps->s) { ps->cap->triangles++; ps->cap->normals++; continue; }
             tv[0] = v[0]; tv[1] = v[i]; tv[2] = v[i + 1];
             tn[0] = nrm[0]; tn[1] = nrm[i]; tn[2] = nrm[i + 1];
             r = rt_scene_add_triangle(ps->s, tv, tn, ps->material);
@@ -339,7 +343,8 @@ static rt_status parse_patch(nff_parser *ps)
             if (obj < 0) obj = r;
             else { ps->s->triangles[ps->s->used.triangles - 1].object = obj; ps->s->objects--; }
         }
-        ps->objects++;
+        if (obj >= 0) ps->objects++;
+        else if (ps->s) ps->skipped++;
     }
     return RT_OK;
 }
@@ -422,6 +427,7 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
     }
     info_tmp.lights = ps.lights;
     info_tmp.objects = ps.objects;
+    info_tmp.skipped = ps.skipped;
     if (cam && info_tmp.has_view) *cam = cam_tmp;
     if (info) *info = info_tmp;
     return RT_OK;

@@ -149,6 +149,8 @@ static int load(const options *o, wt_scene *ws)
     int r = o->scene_file ? wt_scene_load_nff(ws, o->scene_file, o->spd, err, sizeof err)
                           : wt_scene_load_builtin(ws, o->builtin ? o->builtin : "default", err, sizeof err);
     if (r) fprintf(stderr, "whitted: %s\n", err);
+    else if (ws->info.skipped)
+        fprintf(stderr, "whitted: note: %s: skipped %d zero-area 'pp' patches\n", o->scene_file, (int)ws->info.skipped);
     return r;
 }
 

@@ -102,7 +102,8 @@ class Settings(Structure):
 
 class NffInfo(Structure):
     _fields_ = [("width", c_int32), ("height", c_int32), ("has_view", c_int32),
-                ("lights", c_int32), ("objects", c_int32), ("line", c_int32)]
+                ("lights", c_int32), ("objects", c_int32), ("line", c_int32),
+                ("skipped", c_int32)]
 
 
 # rt_struct_id value -> mirror, in the header's order.
