@@ -118,7 +118,9 @@ def test_parse_error_names_file_and_line():
     assert e.status == -5 and e.name == "RT_ERR_PARSE"
     assert e.message.startswith("broken.nff:")
     line = int(e.message.split(":")[1])
-    assert 14 <= line <= 17                # at or near the short vertex line
+    # The library names the line the entity starts on (the `p 3` line).
+    assert line == TEXT.split("\n").index("p 3") + 1
+    assert "'p' expects 3 vertices" in e.message
 
 
 def test_unknown_keyword_and_missing_file(tmp_path):
