@@ -42,6 +42,9 @@ static void square_point(const rt_settings *st, int k, int n, float ru, float rv
         *v = ((float)j + rv) / (float)side;
         return;
     case RT_SAMPLE_HALTON:
+        /* One sample is not rotated (ru = rv = 0.5): take the centre, as
+         * grid and jitter do, not Halton point 1 + 0.5 = the light's edge. */
+        if (n == 1) { *u = *v = 0.5f; return; }
         *u = halton((uint32_t)k + 1, 2) + ru;
         *v = halton((uint32_t)k + 1, 3) + rv;
         if (*u >= 1.0f) *u -= 1.0f;
