@@ -1,0 +1,13 @@
+/* experiments.h -- each experiment prints one CSV table on stdout. */
+#ifndef ACC_EXPERIMENTS_H
+#define ACC_EXPERIMENTS_H
+
+void exp_soft(void);       /* area-light sampling: grid / jitter / halton vs N */
+void exp_precision(void);  /* float vs double evaluation of the disk formula */
+void exp_aa(void);         /* pixel sampling and filter vs exact coverage */
+void exp_fresnel(void);    /* Schlick and the library's exact Fresnel vs reference, per angle */
+void exp_fresnel_cost(void); /* per-call cost and render-level difference */
+void exp_depth(void);      /* max_depth vs the closed-form mirror corridor, and on SPD scenes */
+void exp_cutoff(void);     /* adaptive depth cut-off: time saved, error added */
+
+#endif
