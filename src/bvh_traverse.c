@@ -159,20 +159,15 @@ static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r,
 }
 
 /* Any-hit walk: with trans == NULL the first hit blocks (opaque
- * visibility); otherwise transmittances multiply until zero.  *blocker
- * gets the primitive that decided a block. */
-static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
-                    uint32_t *blocker)
+ * visibility); otherwise transmittances multiply until zero. */
+static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
 {
     uint32_t stack[STACK4];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
     int top = 0, blocked = 0;
     uint32_t i;
     for (i = 0; i < s->used.planes && !blocked; i++)
-        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) {
-            blocked = 1;
-            *blocker = REF_MAKE(RT_KIND_PLANE, i);
-        }
+        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) blocked = 1;
     if (!blocked && s->node4_count) stack[top++] = 0;
     while (top > 0 && !blocked) {
         const bvh4_node *n = &s->nodes4[stack[--top]];
@@ -185,7 +180,6 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
                 if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) {
                     blocked = 1;
-                    *blocker = s->refs[i];
                     break;
                 }
         }
@@ -196,40 +190,17 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
 
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    uint32_t blocker;
-    return any_walk(s, r, tmin, tmax, st, NULL, &blocker);
+    return any_walk(s, r, tmin, tmax, st, NULL);
 }
 
 rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    uint32_t blocker;
-    return bvh_shadow(s, r, tmin, tmax, 0, NULL, st, &blocker);
+    return bvh_shadow(s, r, tmin, tmax, 0, st);
 }
 
-/* Shadow-ray visibility with a one-entry occluder cache (Haines and
- * Greenberg's light buffer idea, reduced to "the last blocker of this
- * light"): neighbouring shading points are usually blocked by the same
- * primitive, so it is tried before the tree.  The answer is the same with
- * or without the cache; only the work differs. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
-                   uint32_t *cache, rt_stats *st, uint32_t *blocker)
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
 {
     rt_vec3 t = v3(1, 1, 1);
-    *blocker = NO_REF;
-    if (cache && *cache != NO_REF) {
-        uint32_t ref = *cache;
-        uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
-        hit_rec tmp;
-        int hit = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
-        flush_counts(st, tests, 0);
-        if (hit && (opaque_only || v_is_zero(s->materials[ref_material(s, ref)].transmissive))) {
-            *blocker = ref;
-            return v3(0, 0, 0);
-        }
-    }
-    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, blocker)) {
-        if (cache) *cache = *blocker;
-        return v3(0, 0, 0);
-    }
+    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t)) return v3(0, 0, 0);
     return t;
 }

@@ -143,7 +143,12 @@ void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
 int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
 /* Newell's normal (unnormalised; length = 2 * area). */
 rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
-int polygon_is_convex(const rt_vec3 *v, int32_t n, rt_vec3 normal);
+#define POLYGON_EAR_MAX 1024   /* larger polygons keep the point-in-polygon test */
+/* Triangulates a simple polygon into tri (3 * (n - 2) indices); returns
+ * the triangle count, or -1 if not simple or too large. */
+int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
+/* 1 and the centre if the polygon is star-shaped around its vertex mean. */
+int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
 
 int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
@@ -159,11 +164,9 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
 /* Product of the transmittances of every surface crossed in (tmin, tmax);
  * stops at zero. */
 rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-/* Visibility along a shadow ray: opaque_only = any hit blocks (SPD);
- * cache (may be NULL) holds the last blocker for this light and is
- * tried first and updated. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only,
-                   uint32_t *cache, rt_stats *st, uint32_t *blocker);
+/* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
+ * else the product of the transmittances crossed. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
 
 /* ---- hit.c: the full rt_hit of a hit_rec */
 void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
@@ -210,17 +213,12 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
 float light_falloff(const rt_light *l, float d);
 
 /* ---- shade.c */
-#define SHADOW_CACHE_LIGHTS 32
-#define SHADOW_CACHE_DEPTHS 8
 typedef struct {
     const rt_scene *scene;
     const rt_settings *st;
     int max_depth;
     int shadows;
     int spd;
-    /* Last occluder per (ray depth, light), kept across the pixels of one
-     * tile; NO_REF = none.  Work-only state: images do not depend on it. */
-    uint32_t (*shadow_cache)[SHADOW_CACHE_LIGHTS];
 } shade_ctx;
 /* Radiance along one eye ray; *rays gets the rays traced for it. */
 rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,

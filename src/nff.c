@@ -289,7 +289,8 @@ static rt_status parse_polygon(nff_parser *ps)
     if (n > POLY_LOCAL) {
         if (!ps->s) {
             if ((e = read_vertices(ps, "p", n, 3, NULL, NULL))) return e;
-            ps->cap->triangles += (uint32_t)n - 2;
+            /* Unknown shape: room for any path (a star fan takes n). */
+            ps->cap->triangles += (uint32_t)n;
             ps->cap->polygons++;
             ps->cap->polygon_vertices += (uint32_t)n;
             return RT_OK;
@@ -306,8 +307,15 @@ static rt_status parse_polygon(nff_parser *ps)
         float a = v_len(nn);
         if (!(a > 0)) return perr(ps, "'p' is degenerate (zero area)");
         if (n == 3) ps->cap->triangles++;
-        else if (polygon_is_convex(v, n, v_scale(nn, 1.0f / a))) ps->cap->triangles += (uint32_t)n - 2;
-        else { ps->cap->polygons++; ps->cap->polygon_vertices += (uint32_t)n; }
+        else {
+            uint16_t tri[3 * POLY_LOCAL];
+            rt_vec3 centre;
+            int32_t nt = n >= 8 && polygon_star_centre(v, n, v_scale(nn, 1.0f / a), &centre)
+                             ? n : polygon_triangulate(v, n, v_scale(nn, 1.0f / a), tri);
+            if (nt > 0) ps->cap->triangles += (uint32_t)nt;
+            else if (nt == 0) return perr(ps, "'p' is degenerate (zero area)");
+            else { ps->cap->polygons++; ps->cap->polygon_vertices += (uint32_t)n; }
+        }
         return RT_OK;
     }
     return add_result(ps, n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)

@@ -155,7 +155,6 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
 {
     render_ctx c;
     rt_stats local;
-    uint32_t cache[SHADOW_CACHE_DEPTHS][SHADOW_CACHE_LIGHTS];
     rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
     int x, y;
     if (e) return e;
@@ -169,8 +168,6 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     c.sc.max_depth = st->spd ? 4 : st->max_depth;
     c.sc.shadows = st->shadows && st->debug != RT_DEBUG_NOSHADOW;
     c.sc.spd = st->spd != 0;
-    memset(cache, 0xff, sizeof cache);
-    c.sc.shadow_cache = cache;
     if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
     else
         for (y = y0; y < y1; y++)

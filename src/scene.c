@@ -265,9 +265,10 @@ int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *no
 
 int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t material)
 {
-    rt_vec3 nn;
+    uint16_t tri[3 * POLYGON_EAR_MAX];
+    rt_vec3 nn, centre;
     float area2;
-    int32_t i;
+    int32_t i, ntri;
     rt_status st = can_add(s, "polygon");
     if (st || (st = check_material(s, material, "polygon"))) return st;
     if (!v || n < 3) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
@@ -277,17 +278,22 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
     area2 = v_len(nn);
     if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
     nn = v_scale(nn, 1.0f / area2);
-    if (polygon_is_convex(v, n, nn)) {
-        /* A convex polygon is a fan of triangles: the watertight triangle
-         * test is faster than the point-in-polygon loop and crack-free. */
-        uint32_t need = 0;
-        for (i = 1; i + 1 < n; i++)
-            if (v_len(v_cross(v_sub(v[i], v[0]), v_sub(v[i + 1], v[0]))) > 0) need++;
-        if (s->cap.triangles - s->used.triangles < need)
+    if (n >= 8 && polygon_star_centre(v, n, nn, &centre)) {
+        if (s->cap.triangles - s->used.triangles < (uint32_t)n)
             return full(s, "polygon", "triangles", s->cap.triangles);
-        for (i = 1; i + 1 < n; i++)
-            if (v_len(v_cross(v_sub(v[i], v[0]), v_sub(v[i + 1], v[0]))) > 0)
-                put_triangle(s, v[0], v[i], v[i + 1], NULL, material, s->objects);
+        for (i = 0; i < n; i++) put_triangle(s, centre, v[i], v[(i + 1) % n], NULL, material, s->objects);
+        return s->objects++;
+    }
+    ntri = n <= POLYGON_EAR_MAX ? polygon_triangulate(v, n, nn, tri) : -1;
+    if (ntri >= 0) {
+        /* A simple polygon becomes triangles: the watertight triangle test
+         * is crack-free, and the BVH culls small triangles where the
+         * point-in-polygon loop would walk every edge. */
+        if (ntri == 0) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+        if (s->cap.triangles - s->used.triangles < (uint32_t)ntri)
+            return full(s, "polygon", "triangles", s->cap.triangles);
+        for (i = 0; i < ntri; i++)
+            put_triangle(s, v[tri[3 * i]], v[tri[3 * i + 1]], v[tri[3 * i + 2]], NULL, material, s->objects);
     } else {
         prim_polygon *p;
         rt_vec3 a = v3(fabsf(nn.x), fabsf(nn.y), fabsf(nn.z));
@@ -299,7 +305,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
         p->axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
         p->material = material; p->object = s->objects;
-        memcpy(&s->polygon_vertices[p->first], v, (size_t)n * sizeof *v);
+        memmove(&s->polygon_vertices[p->first], v, (size_t)n * sizeof *v); /* v may be the pool tail */
         s->used.polygon_vertices += (uint32_t)n;
     }
     return s->objects++;

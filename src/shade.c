@@ -41,7 +41,7 @@ static rt_vec3 spawn_origin(const shade_ctx *c, rt_vec3 p, rt_vec3 n, float *tmi
 /* Direct light at a hit: ambient plus every light sample the surface faces,
  * times its shadow-ray visibility. */
 static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view,
-                            int depth, rng_t *g, rt_stats *st)
+                            rng_t *g, rt_stats *st)
 {
     const rt_scene *s = c->scene;
     rt_vec3 L = v_mul(m->ambient, s->ambient);
@@ -65,14 +65,11 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
             if (c->shadows) {
                 ray_ctx rc;
                 float tmin, tmax;
-                uint32_t blocker, *cache = NULL;
                 rt_vec3 o = spawn_origin(c, h->point, h->geom_normal, &tmin);
                 tmax = isfinite(ls.dist) ? v_len(v_sub(ls.point, o)) : ls.dist;
-                if (c->shadow_cache && j < SHADOW_CACHE_LIGHTS && depth < SHADOW_CACHE_DEPTHS)
-                    cache = &c->shadow_cache[depth][j];
                 ray_ctx_init(&rc, o, ls.dir);
                 if (st) st->shadow_rays++;
-                vis = bvh_shadow(s, &rc, tmin, tmax, c->spd, cache, st, &blocker);
+                vis = bvh_shadow(s, &rc, tmin, tmax, c->spd, st);
                 if (v_is_zero(vis)) continue;
             }
             contrib = v_scale(m->diffuse, ndl);
@@ -132,7 +129,7 @@ rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_
         if (h.inside && !v_is_zero(m->absorption))
             w = v_mul(w, v3(expf(-m->absorption.x * h.t), expf(-m->absorption.y * h.t),
                             expf(-m->absorption.z * h.t)));
-        L = v_add(L, v_mul(w, direct_light(c, &h, m, v_neg(p.d), p.depth, g, st)));
+        L = v_add(L, v_mul(w, direct_light(c, &h, m, v_neg(p.d), g, st)));
         if (p.depth >= c->max_depth) continue;
         kr = m->reflective;
         kt = m->transmissive;
