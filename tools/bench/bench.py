@@ -55,15 +55,31 @@ def log(msg):
 
 
 def run(cmd, cwd=None, timeout=TIMEOUT):
-    """Runs cmd; returns (returncode, stdout+stderr text, wall seconds)."""
-    t0 = time.perf_counter()
-    try:
-        p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           timeout=timeout, stdin=subprocess.DEVNULL)
-    except (OSError, subprocess.TimeoutExpired) as e:
-        return -1, str(e), time.perf_counter() - t0
-    wall = time.perf_counter() - t0
-    return p.returncode, p.stdout.decode("utf-8", "replace"), wall
+    """Runs cmd; returns (returncode, stdout+stderr text, wall seconds,
+    CPU seconds).  CPU is the child's user + system time from wait4: for a
+    single-threaded render it is the figure least disturbed by other jobs
+    on a shared machine (time spent waiting for a core is not in it)."""
+    with tempfile.TemporaryFile() as out:
+        t0 = time.perf_counter()
+        try:
+            p = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        except OSError as e:
+            return -1, str(e), 0.0, None
+        deadline = t0 + timeout
+        while True:
+            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+            if pid:
+                break
+            if time.perf_counter() > deadline:
+                p.kill()
+                pid, status, ru = os.wait4(p.pid, 0)
+                break
+            time.sleep(0.002)
+        wall = time.perf_counter() - t0
+        p.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        text = out.read().decode("utf-8", "replace")
+    return p.returncode, text, wall, ru.ru_utime + ru.ru_stime
 
 
 def median(xs):
@@ -143,9 +159,9 @@ def machine():
                 break
     except OSError:
         pass
-    rc, out, _ = run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"])
+    rc, out, _, _ = run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"])
     commit = out.strip() if rc == 0 else "?"
-    rc, out, _ = run(["git", "-C", str(REPO), "status", "--porcelain", "--", "src", "include"])
+    rc, out, _, _ = run(["git", "-C", str(REPO), "status", "--porcelain", "--", "src", "include"])
     if rc == 0 and out.strip():
         commit += " (src/ or include/ modified)"
     return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
@@ -189,8 +205,9 @@ def parse_pov(text):
         return float(m.group(1)) if m else None
     parse, bound, trace = grab("Parse Time"), grab("Bounding Time"), grab("Trace Time")
     m = re.search(r"Max Level:\s*(\d+)/(\d+)", text)
+    c = re.search(r"Trace Time:.*?\n\s*using \d+ thread\(s\) with ([\d.]+) CPU-seconds", text)
     return {"trace_s": trace, "pre_s": (parse or 0) + (bound or 0) if parse is not None else None,
-            "max_level": m.group(0) if m else None}
+            "max_level": m.group(0) if m else None, "trace_cpu_s": float(c.group(1)) if c else None}
 
 
 def white_fraction(ppm):
@@ -231,28 +248,37 @@ class Bench:
         self.spd = self.shared / "scenes" / "spd"
         self.pov = self.shared / "scenes" / "spd-pov"
         self.threads_all = os.cpu_count() or 1
+        self.failures = []
+
+    def fail(self, what, text):
+        msg = "%s: %s" % (what, text.strip().splitlines()[-1] if text.strip() else "no output")
+        log(msg)
+        if msg not in self.failures:
+            self.failures.append(msg)
 
     def ours(self, nff, threads):
         out = self.tmp / ("ours_%s.png" % Path(nff).stem)
-        rc, text, wall = run([str(self.cli), "render", str(nff), "--spd", "-q", "--stats",
+        rc, text, wall, cpu = run([str(self.cli), "render", str(nff), "--spd", "-q", "--stats",
                               "--threads", str(threads), "-W", str(SIZE), "-H", str(SIZE), "-o", str(out)])
         if rc != 0:
-            log("whitted failed on %s: %s" % (nff, text.strip()[-300:]))
+            self.fail("whitted on %s" % Path(nff).name, text)
             return None
         r = parse_ours(text)
         r["wall_s"] = wall
+        r["cpu_s"] = cpu
         return r
 
     def tachyon(self, nff, threads):
         out = self.tmp / ("tachyon_%s.ppm" % Path(nff).stem)
-        rc, text, wall = run(["tachyon", str(nff), "-raydepth", str(DEPTH), "-numthreads", str(threads),
+        rc, text, wall, cpu = run(["tachyon", str(nff), "-raydepth", str(DEPTH), "-numthreads", str(threads),
                               "-res", str(SIZE), str(SIZE), "-format", "PPM", "-o", str(out)], cwd=str(self.tmp))
         text = text.replace("\r", "\n")
         if rc != 0:
-            log("tachyon failed on %s: %s" % (nff, text.strip()[-300:]))
+            self.fail("tachyon on %s" % Path(nff).name, text)
             return None
         r = parse_tachyon(text)
         r["wall_s"] = wall
+        r["cpu_s"] = cpu
         r["white"] = white_fraction(out)
         return r
 
@@ -266,14 +292,15 @@ class Bench:
         wrapper.write_text("global_settings { max_trace_level %d }\n#include \"%s\"\n"
                            % (DEPTH, self.pov / (scene + ".pov")))
         out = self.tmp / ("pov_%s.png" % scene)
-        rc, text, wall = run(["povray", str(wrapper), "+W%d" % SIZE, "+H%d" % SIZE, "-A", "-D",
+        rc, text, wall, cpu = run(["povray", str(wrapper), "+W%d" % SIZE, "+H%d" % SIZE, "-A", "-D",
                               "+WT%d" % threads, "+O" + str(out)], cwd=str(self.tmp))
         text = text.replace("\r", "\n")
         if rc != 0:
-            log("povray failed on %s: %s" % (scene, text.strip()[-300:]))
+            self.fail("povray on %s.pov" % scene, text)
             return None
         r = parse_pov(text)
         r["wall_s"] = wall
+        r["cpu_s"] = cpu
         return r
 
 
@@ -333,14 +360,14 @@ def measure_scaling(b, scenes, runs, standard):
 
 
 def measure_kernel(b, scenes, passes, make):
-    rc, text, _ = run(make + ["B=" + b.args.build_dir, "bench-tools"], cwd=str(REPO))
+    rc, text, _, _ = run(make + ["B=" + b.args.build_dir, "bench-tools"], cwd=str(REPO))
     if rc != 0 or not b.kernel.exists():
         log("could not build kernel_bench:\n" + text[-2000:])
         return None
     res = {}
     for s in scenes:
         log("kernel %s" % s)
-        rc, text, _ = run([str(b.kernel), "-passes", str(passes), str(b.spd / (s + ".nff"))])
+        rc, text, _, _ = run([str(b.kernel), "-passes", str(passes), str(b.spd / (s + ".nff"))])
         for line in text.splitlines():
             if line.startswith("{"):
                 res[s] = json.loads(line)
@@ -357,13 +384,13 @@ def measure_profile(b, scene_file):
     log("callgrind on %s (takes a minute)" % scene_file)
     cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + str(out), str(b.cli), "render", str(nff),
            "--spd", "-q", "--threads", "1", "-o", str(b.tmp / "cg.png")]
-    rc, text, _ = run(cmd, timeout=1800)
+    rc, text, _, _ = run(cmd, timeout=1800)
     if rc != 0:
         return {"skipped": "valgrind failed: " + text[-300:]}
     prof = {"command": " ".join(["valgrind", "--tool=callgrind", "build/whitted", "render",
                                  "../shared/scenes/spd/sizes/" + scene_file, "--spd", "-q", "--threads", "1"])}
     for mode in ("self", "inclusive"):
-        rc, text, _ = run(["callgrind_annotate", "--inclusive=" + ("yes" if mode == "inclusive" else "no"), str(out)])
+        rc, text, _, _ = run(["callgrind_annotate", "--inclusive=" + ("yes" if mode == "inclusive" else "no"), str(out)])
         rows = []
         for line in text.splitlines():
             m = re.match(r"\s*([\d,]+)\s+\(\s*([\d.]+)%\)\s+(\S.*)$", line)
@@ -373,7 +400,7 @@ def measure_profile(b, scene_file):
                 lib = re.search(r"\[(.*)\]\s*$", m.group(3))
                 rows.append({"ir": int(m.group(1).replace(",", "")), "pct": float(m.group(2)),
                              "fn": fn.split(":")[-1], "obj": Path(lib.group(1)).name if lib else ""})
-        prof[mode] = rows[:16]
+        prof[mode] = rows[:24]
     return prof
 
 
@@ -395,6 +422,16 @@ def ratio(a, b):
     return a / b if a and b else None
 
 
+def tachyon_invalid(res):
+    """Scenes whose Tachyon image is (nearly) all white."""
+    out = []
+    for s in res["scenes"]:
+        t = res.get("renders", {}).get("tachyon", {}).get(s, {}).get("1")
+        if t and t.get("white") is not None and t["white"] > 0.9:
+            out.append(s)
+    return out
+
+
 def scene_notes(s, res):
     notes = []
     tach = res.get("renders", {}).get("tachyon", {}).get(s, {}).get("1")
@@ -404,6 +441,11 @@ def scene_notes(s, res):
     if counts.get("cones"):
         notes.append("Tachyon draws the %d cones as cylinders" % counts["cones"])
     return "; ".join(notes)
+
+
+# Callers above the shading loop, left out of the inclusive profile table.
+DRIVERS = {"(below main)", "main", "cmd_render", "__libc_start_main@@GLIBC_2.34", "wt_render_parallel",
+           "worker", "start_thread", "clone3", "sample", "spd_tile"}
 
 
 def write_report(res, md_path, png_path):
@@ -446,6 +488,11 @@ def write_report(res, md_path, png_path):
       "parse + preprocessing; POV-Ray: parse + bounding). *wall* is the whole process as seen by the "
       "script, including start-up and image writing (POV-Ray spends about 0.7 s starting up).")
     A("- Ratios are **our time / their time**: below 1 we are faster; 0.1 = 10x faster.")
+    A("- All-thread rows suffer most from the sharing: with %s cores and other jobs running, the threads "
+      "of one render rarely get a core each, so a speed-up below the core count (even below 1) says more "
+      "about the machine's load than about the renderer." % res["machine"]["cores"])
+    for f in res.get("failures") or []:
+        A("- **Failed run** (left out of the tables): %s" % f)
     A("")
 
     # -- 1. ours
@@ -493,14 +540,45 @@ def write_report(res, md_path, png_path):
                 scene_notes(s, res)))
         A("| **geometric mean** | | | **%s** | | **%s** | | | | %s | %s | |" % (
             fmt(geomean(rt), 2), fmt(geomean(rp), 2), fmt(geomean(wt), 2), fmt(geomean(wp), 2)))
+        bad = tachyon_invalid(res)
+        if bad:
+            keep = [i for i, s in enumerate(scenes) if s not in bad]
+            A("| geometric mean without %s (Tachyon image invalid) | | | %s | | | | | | %s | | |" % (
+                ", ".join(bad), fmt(geomean([rt[i] for i in keep]), 2), fmt(geomean([wt[i] for i in keep]), 2)))
         A("")
         if t == 1:
+            # Process CPU time: what the shared machine disturbs least.
+            A("Process CPU time (user + system of the whole process from `wait4`, single thread: includes "
+              "start-up, parsing and image writing, excludes time spent waiting for a core):")
+            A("")
+            A("| scene | ours CPU (s) | Tachyon CPU (s) | ours/Tachyon | POV-Ray CPU (s) | ours/POV-Ray |")
+            A("|---|---:|---:|---:|---:|---:|")
+            ct, cp = [], []
+            for s in scenes:
+                o = ours.get(s, {}).get(ts) or {}
+                ta = renders.get("tachyon", {}).get(s, {}).get(ts) or {}
+                po = renders.get("povray", {}).get(s, {}).get(ts) or {}
+                a, b_ = ratio(o.get("cpu_s"), ta.get("cpu_s")), ratio(o.get("cpu_s"), po.get("cpu_s"))
+                ct.append(a); cp.append(b_)
+                A("| %s | %s | %s | %s | %s | %s |" % (s, fmt(o.get("cpu_s")), fmt(ta.get("cpu_s")), fmt(a, 2),
+                                                      fmt(po.get("cpu_s")), fmt(b_, 2)))
+            A("| **geometric mean** | | | **%s** | | **%s** |" % (fmt(geomean(ct), 2), fmt(geomean(cp), 2)))
+            A("")
             verdicts.append(("trace time vs POV-Ray, 1 thread, geometric mean", geomean(rp), 1 / TARGET_POV))
             verdicts.append(("trace time vs POV-Ray, 1 thread, every scene (worst)",
                              max([x for x in rp if x] or [None]) if any(rp) else None, 1.0))
             verdicts.append(("trace time vs Tachyon, 1 thread, geometric mean", geomean(rt), 1 / TARGET_TACHYON))
             verdicts.append(("trace time vs Tachyon, 1 thread, every scene (worst)",
                              max([x for x in rt if x] or [None]) if any(rt) else None, 1.0))
+            bad = tachyon_invalid(res)
+            if bad:
+                keep = [i for i, s in enumerate(scenes) if s not in bad and rt[i]]
+                verdicts.append(("trace time vs Tachyon, 1 thread, geometric mean without %s" % ", ".join(bad),
+                                 geomean([rt[i] for i in keep]), 1 / TARGET_TACHYON))
+                verdicts.append(("trace time vs Tachyon, 1 thread, every scene but %s (worst)" % ", ".join(bad),
+                                 max([rt[i] for i in keep]) if keep else None, 1.0))
+            verdicts.append(("process CPU vs POV-Ray, 1 thread, geometric mean", geomean(cp), 1 / TARGET_POV))
+            verdicts.append(("process CPU vs Tachyon, 1 thread, geometric mean", geomean(ct), 1 / TARGET_TACHYON))
     A("What the peers render differs from ours, so these are comparisons of programs doing *about* the "
       "same work, not of identical images: Tachyon draws each NFF light as a visible sphere (in gears the "
       "camera sits inside one and its whole image is white, so that row says little), frames the view "
@@ -616,7 +694,7 @@ def write_report(res, md_path, png_path):
         A("| function | Ir (inclusive) | % |")
         A("|---|---:|---:|")
         for r in prof["inclusive"]:
-            if r["fn"] in ("(below main)", "main", "cmd_render", "__libc_start_main@@GLIBC_2.34") or r["fn"].startswith("0x"):
+            if r["fn"] in DRIVERS or r["fn"].startswith("0x") or r["fn"].startswith("rt_render_tile"):
                 continue
             A("| `%s` | %s | %.2f |" % (r["fn"], format(r["ir"], ","), r["pct"]))
         A("")
@@ -735,7 +813,8 @@ def write_chart(res, png_path):
     a.set_xlabel("primitives (log)")
     a.set_ylabel("trace time, 1 thread (s, log)")
     a.set_title("Scaling: SPD sizes 1, 2, 3 and standard", fontsize=10)
-    a.legend(fontsize=8)
+    if sc:
+        a.legend(fontsize=8)
     a.grid(True, which="both", alpha=0.3)
 
     fig.tight_layout(rect=(0, 0, 1, 0.96))
@@ -790,6 +869,7 @@ def main():
                                                                          res["renders"].get("ours", {}))
             res["profile"] = None if args.no_profile else measure_profile(b, args.profile_scene)
             res["load_end"] = loadavg()
+            res["failures"] = b.failures
         js.parent.mkdir(parents=True, exist_ok=True)
         js.write_text(json.dumps(res, indent=1))
         log("raw results in %s" % js)

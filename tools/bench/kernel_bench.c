@@ -10,7 +10,8 @@
  * API, which also validates each ray and fills the full rt_hit), by the
  * internal bvh_closest / bvh_any (the bare kernels, for the lead's
  * profiling) and by Embree's single-ray rtcIntersect1 / rtcOccluded1.  Each
- * is timed as the median of `passes` passes over the same arrays.  One JSON
+ * is timed (thread CPU time) as the median of `passes` passes over the same
+ * arrays, the passes taken round-robin over the tracers.  One JSON
  * object per scene goes to stdout; the benchmark script reads it.
  *
  * Embree gets triangles as RTC_GEOMETRY_TYPE_TRIANGLE and spheres as
@@ -32,10 +33,14 @@
 
 #define MAX_PASSES 31
 
+/* CPU time of this thread, not wall time: on a shared machine a pass that
+ * loses the core for a while would otherwise count the other job's time.
+ * Everything timed runs on this one thread (Embree's device has
+ * threads=1 and single-ray calls run on the caller). */
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -88,58 +93,50 @@ typedef struct {
 
 /* ------------------------------------------------------------ our side */
 
-static double time_ours_primary(const rt_scene *s, ray_set *rs, int passes, int core, size_t *hits)
+/* One pass of rt_intersect (core = 0) or bvh_closest (core = 1) over the
+ * primary set; seconds.  record = 1 keeps rt_intersect's answers. */
+static double pass_ours_primary(const rt_scene *s, ray_set *rs, int core, int record, size_t *hits)
 {
-    double v[MAX_PASSES];
-    int p;
-    for (p = 0; p < passes; p++) {
-        size_t i, h = 0;
-        double t0 = now_s();
-        if (core) {
-            for (i = 0; i < rs->n; i++) {
-                ray_ctx rc;
-                hit_rec hr;
-                ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
-                h += (size_t)bvh_closest(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, &hr, NULL);
-            }
-        } else {
-            for (i = 0; i < rs->n; i++) {
-                rt_hit hit;
-                int r = rt_intersect(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax, &hit) == RT_HIT;
-                if (p == 0) { rs->ours[i] = (unsigned char)r; rs->t[i] = hit.t; }
-                h += (size_t)r;
-            }
+    size_t i, h = 0;
+    double t0 = now_s();
+    if (core) {
+        for (i = 0; i < rs->n; i++) {
+            ray_ctx rc;
+            hit_rec hr;
+            ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
+            h += (size_t)bvh_closest(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, &hr, NULL);
         }
-        v[p] = now_s() - t0;
-        *hits = h;
+    } else {
+        for (i = 0; i < rs->n; i++) {
+            rt_hit hit;
+            int r = rt_intersect(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax, &hit) == RT_HIT;
+            if (record) { rs->ours[i] = (unsigned char)r; rs->t[i] = hit.t; }
+            h += (size_t)r;
+        }
     }
-    return median(v, passes);
+    *hits = h;
+    return now_s() - t0;
 }
 
-static double time_ours_shadow(const rt_scene *s, ray_set *rs, int passes, int core, size_t *hits)
+static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int record, size_t *hits)
 {
-    double v[MAX_PASSES];
-    int p;
-    for (p = 0; p < passes; p++) {
-        size_t i, h = 0;
-        double t0 = now_s();
-        if (core) {
-            for (i = 0; i < rs->n; i++) {
-                ray_ctx rc;
-                ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
-                h += (size_t)bvh_any(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, NULL);
-            }
-        } else {
-            for (i = 0; i < rs->n; i++) {
-                int r = rt_occluded(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax) == RT_HIT;
-                if (p == 0) rs->ours[i] = (unsigned char)r;
-                h += (size_t)r;
-            }
+    size_t i, h = 0;
+    double t0 = now_s();
+    if (core) {
+        for (i = 0; i < rs->n; i++) {
+            ray_ctx rc;
+            ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
+            h += (size_t)bvh_any(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, NULL);
         }
-        v[p] = now_s() - t0;
-        *hits = h;
+    } else {
+        for (i = 0; i < rs->n; i++) {
+            int r = rt_occluded(s, &rs->rays[i].ray, rs->rays[i].tmin, rs->rays[i].tmax) == RT_HIT;
+            if (record) rs->ours[i] = (unsigned char)r;
+            h += (size_t)r;
+        }
     }
-    return median(v, passes);
+    *hits = h;
+    return now_s() - t0;
 }
 
 /* ------------------------------------------------------------ Embree side */
@@ -269,45 +266,41 @@ static void embree_ray(const bench_ray *b, struct RTCRay *r)
     r->flags = 0;
 }
 
-/* Median seconds per pass; compares hit/miss (and t) with ours on pass 0. */
-static double time_embree(RTCScene sc, const ray_set *rs, int shadow, int passes, set_result *res)
+/* One pass over the set; seconds.  check = 1 compares hit/miss (and t)
+ * with our recorded answers. */
+static double pass_embree(RTCScene sc, const ray_set *rs, int shadow, int check, set_result *res)
 {
-    double v[MAX_PASSES];
-    int p;
-    for (p = 0; p < passes; p++) {
-        size_t i;
-        double t0;
-        struct RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        t0 = now_s();
-        for (i = 0; i < rs->n; i++) {
-            int hit;
-            if (shadow) {
-                struct RTCRay r;
-                embree_ray(&rs->rays[i], &r);
-                rtcOccluded1(sc, &ctx, &r);
-                hit = r.tfar == -INFINITY;
-                if (p == 0) res->agree += (size_t)(hit == rs->ours[i]);
-            } else {
-                struct RTCRayHit rh;
-                embree_ray(&rs->rays[i], &rh.ray);
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(sc, &ctx, &rh);
-                hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-                if (p == 0) {
-                    res->agree += (size_t)(hit == rs->ours[i]);
-                    if (hit && rs->ours[i]) {
-                        float t = rs->t[i], dt = fabsf(t - rh.ray.tfar);
-                        res->both_hit++;
-                        res->t_agree += (size_t)(dt <= 1e-3f * (t > 1 ? t : 1));
-                    }
+    size_t i;
+    double t0;
+    struct RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    t0 = now_s();
+    for (i = 0; i < rs->n; i++) {
+        int hit;
+        if (shadow) {
+            struct RTCRay r;
+            embree_ray(&rs->rays[i], &r);
+            rtcOccluded1(sc, &ctx, &r);
+            hit = r.tfar == -INFINITY;
+            if (check) res->agree += (size_t)(hit == rs->ours[i]);
+        } else {
+            struct RTCRayHit rh;
+            embree_ray(&rs->rays[i], &rh.ray);
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(sc, &ctx, &rh);
+            hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+            if (check) {
+                res->agree += (size_t)(hit == rs->ours[i]);
+                if (hit && rs->ours[i]) {
+                    float t = rs->t[i], dt = fabsf(t - rh.ray.tfar);
+                    res->both_hit++;
+                    res->t_agree += (size_t)(dt <= 1e-3f * (t > 1 ? t : 1));
                 }
             }
         }
-        v[p] = now_s() - t0;
     }
-    return median(v, passes);
+    return now_s() - t0;
 }
 #endif /* WITH_EMBREE */
 
@@ -413,8 +406,12 @@ static int bench_scene(const char *path, int w, int h, int passes
     rt_status e;
     ray_set prim, shad;
     set_result rp, rsh;
-    int embree = 0;
-    double build_s = 0;
+    int embree = 0, p;
+    double build_s = 0, tp[3][MAX_PASSES], ts[3][MAX_PASSES];
+#ifdef WITH_EMBREE
+    user_geom ug[2];
+    RTCScene sc;
+#endif
     const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     if (!text) { fprintf(stderr, "kernel_bench: cannot read %s\n", path); return -1; }
     if ((e = rt_nff_capacity(text, len, &cap, err, sizeof err))) {
@@ -435,21 +432,31 @@ static int bench_scene(const char *path, int w, int h, int passes
     memset(&prim, 0, sizeof prim); memset(&shad, 0, sizeof shad);
     memset(&rp, 0, sizeof rp); memset(&rsh, 0, sizeof rsh);
     if (make_primary(s, &cam, w, h, &prim)) { fprintf(stderr, "kernel_bench: primary rays failed\n"); return -1; }
-    /* rt_intersect fills prim.ours, which the shadow rays start from. */
-    rp.api_s = time_ours_primary(s, &prim, passes, 0, &rp.hits);
-    rp.core_s = time_ours_primary(s, &prim, passes, 1, &rp.hits);
+    /* rt_intersect's answers, which the shadow rays start from. */
+    pass_ours_primary(s, &prim, 0, 1, &rp.hits);
     if (make_shadow(s, &prim, &shad)) { fprintf(stderr, "kernel_bench: shadow rays failed\n"); return -1; }
-    rsh.api_s = time_ours_shadow(s, &shad, passes, 0, &rsh.hits);
-    rsh.core_s = time_ours_shadow(s, &shad, passes, 1, &rsh.hits);
+    pass_ours_shadow(s, &shad, 0, 1, &rsh.hits);
 #ifdef WITH_EMBREE
-    {
-        user_geom ug[2];
-        RTCScene sc = embree_scene(dev, s, ug, &build_s);
-        rp.embree_s = time_embree(sc, &prim, 0, passes, &rp);
-        rsh.embree_s = time_embree(sc, &shad, 1, passes, &rsh);
-        rtcReleaseScene(sc);
-        embree = 1;
+    sc = embree_scene(dev, s, ug, &build_s);
+    embree = 1;
+#endif
+    /* Passes go round-robin over the tracers, so that a change of load on
+     * a shared machine falls on all of them alike. */
+    for (p = 0; p < passes; p++) {
+        tp[0][p] = pass_ours_primary(s, &prim, 0, 0, &rp.hits);
+        tp[1][p] = pass_ours_primary(s, &prim, 1, 0, &rp.hits);
+        ts[0][p] = pass_ours_shadow(s, &shad, 0, 0, &rsh.hits);
+        ts[1][p] = pass_ours_shadow(s, &shad, 1, 0, &rsh.hits);
+#ifdef WITH_EMBREE
+        tp[2][p] = pass_embree(sc, &prim, 0, p == 0, &rp);
+        ts[2][p] = pass_embree(sc, &shad, 1, p == 0, &rsh);
+#endif
     }
+    rp.api_s = median(tp[0], passes); rp.core_s = median(tp[1], passes);
+    rsh.api_s = median(ts[0], passes); rsh.core_s = median(ts[1], passes);
+#ifdef WITH_EMBREE
+    rp.embree_s = median(tp[2], passes); rsh.embree_s = median(ts[2], passes);
+    rtcReleaseScene(sc);
 #endif
     printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
            "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
