@@ -49,64 +49,55 @@ static int bin_of(float centre, float lo, float scale)
 
 /* Binned SAH split of refs[begin,end); returns the split index or begin if
  * a leaf is cheaper.  Reorders refs and their boxes. */
-static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds)
+/* Binned SAH split of refs[begin,end) with bounds b and centroid bounds
+ * cb (one pass bins all three axes); returns the split index, or begin
+ * if a leaf is cheaper.  Reorders refs and their boxes. */
+static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds, const bvh_box *cb)
 {
-    bvh_box cb, bin_box[BINS], left_box[BINS];
-    uint32_t bin_n[BINS], left_n[BINS], i, mid;
-    float best = INFINITY, lo, ext, scale;
+    bvh_box bin_box[3][BINS], left_box[BINS];
+    uint32_t bin_n[3][BINS], left_n[BINS], i, mid;
+    float best = INFINITY, scale[3];
     int axis, best_axis = -1, best_bin = 0, b;
-    box_empty(&cb);
+    for (axis = 0; axis < 3; axis++) {
+        float ext = cb->hi[axis] - cb->lo[axis];
+        scale[axis] = ext > 0 ? BINS / ext : 0;
+        for (b = 0; b < BINS; b++) { box_empty(&bin_box[axis][b]); bin_n[axis][b] = 0; }
+    }
     for (i = begin; i < end; i++) {
-        bvh_box c;
-        int a;
-        for (a = 0; a < 3; a++) c.lo[a] = c.hi[a] = box_centre(&s->build_boxes[i], a);
-        box_grow(&cb, &c);
+        const bvh_box *pb = &s->build_boxes[i];
+        for (axis = 0; axis < 3; axis++) {
+            int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis]);
+            bin_n[axis][k]++;
+            box_grow(&bin_box[axis][k], pb);
+        }
     }
     for (axis = 0; axis < 3; axis++) {
-        float right_area = 0;
-        uint32_t right_n = 0;
-        bvh_box rb;
-        lo = cb.lo[axis];
-        ext = cb.hi[axis] - lo;
-        if (!(ext > 0)) continue;
-        scale = BINS / ext;
-        for (b = 0; b < BINS; b++) { box_empty(&bin_box[b]); bin_n[b] = 0; }
-        for (i = begin; i < end; i++) {
-            int k = bin_of(box_centre(&s->build_boxes[i], axis), lo, scale);
-            bin_n[k]++;
-            box_grow(&bin_box[k], &s->build_boxes[i]);
-        }
-        box_empty(&left_box[0]);
-        {
-            bvh_box acc;
-            uint32_t n = 0;
-            box_empty(&acc);
-            for (b = 0; b < BINS - 1; b++) {
-                box_grow(&acc, &bin_box[b]);
-                n += bin_n[b];
-                left_box[b] = acc;
-                left_n[b] = n;
-            }
+        bvh_box acc, rb;
+        uint32_t n = 0, right_n = 0;
+        if (scale[axis] == 0) continue;
+        box_empty(&acc);
+        for (b = 0; b < BINS - 1; b++) {
+            box_grow(&acc, &bin_box[axis][b]);
+            n += bin_n[axis][b];
+            left_box[b] = acc;
+            left_n[b] = n;
         }
         box_empty(&rb);
         for (b = BINS - 1; b > 0; b--) {
             float cost;
-            box_grow(&rb, &bin_box[b]);
-            right_n += bin_n[b];
-            right_area = box_area(&rb);
+            box_grow(&rb, &bin_box[axis][b]);
+            right_n += bin_n[axis][b];
             if (left_n[b - 1] == 0 || right_n == 0) continue;
-            cost = box_area(&left_box[b - 1]) * (float)left_n[b - 1] + right_area * (float)right_n;
+            cost = box_area(&left_box[b - 1]) * (float)left_n[b - 1] + box_area(&rb) * (float)right_n;
             if (cost < best) { best = cost; best_axis = axis; best_bin = b; }
         }
     }
     /* Leaf cost n * area against traversal 1 * area + split cost. */
     if (best_axis < 0) return begin;
     if (end - begin <= LEAF_MAX && best >= box_area(bounds) * (float)(end - begin - 1)) return begin;
-    lo = cb.lo[best_axis];
-    scale = BINS / (cb.hi[best_axis] - lo);
     mid = begin;
     for (i = begin; i < end; i++) {
-        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), lo, scale);
+        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), cb->lo[best_axis], scale[best_axis]);
         if (k < best_bin) {
             bvh_box tb = s->build_boxes[i];
             uint32_t tr = s->refs[i];
@@ -233,12 +224,22 @@ rt_status bvh_build(rt_scene *s)
     while (top > 0) {
         build_task t = stack[--top];
         bvh_node *node = &s->nodes[t.node];
-        bvh_box b;
+        bvh_box b, cb;
         uint32_t mid;
         box_empty(&b);
-        for (i = t.begin; i < t.end; i++) box_grow(&b, &s->build_boxes[i]);
+        box_empty(&cb);
+        for (i = t.begin; i < t.end; i++) {
+            const bvh_box *pb = &s->build_boxes[i];
+            int a;
+            box_grow(&b, pb);
+            for (a = 0; a < 3; a++) {
+                float c = box_centre(pb, a);
+                if (c < cb.lo[a]) cb.lo[a] = c;
+                if (c > cb.hi[a]) cb.hi[a] = c;
+            }
+        }
         set_node_box(node, &b);
-        mid = (t.end - t.begin <= 1 || t.depth >= MAX_TREE_DEPTH) ? t.begin : sah_split(s, t.begin, t.end, &b);
+        mid = (t.end - t.begin <= 1 || t.depth >= MAX_TREE_DEPTH) ? t.begin : sah_split(s, t.begin, t.end, &b, &cb);
         if (mid == t.begin) {
             node->index = t.begin;
             node->count = t.end - t.begin;

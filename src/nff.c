@@ -70,6 +70,10 @@ static int word(nff_parser *ps, char *w, size_t n)
     return 1;
 }
 
+/* 10^0 .. 10^22 are exact in double. */
+static const double pow10_table[23] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 /* A decimal float: [sign] digits [. digits] [e [sign] digits].  Not
  * strtod: the buffer need not end in NUL and the locale must not matter. */
 static int number(nff_parser *ps, float *out)
@@ -97,7 +101,9 @@ static int number(nff_parser *ps, float *out)
     }
     if (q < ps->end && !is_blank(*q) && *q != '\n' && *q != '#') return 0;
     exp10 += eneg ? -e : e;
-    v = mant * pow(10.0, (double)exp10);
+    v = exp10 >= 0 && exp10 < 23 ? mant * pow10_table[exp10]
+        : exp10 < 0 && exp10 > -23 ? mant / pow10_table[-exp10]   /* exact powers: correctly rounded */
+        : mant * pow(10.0, (double)exp10);
     if (neg) v = -v;
     ps->p = q;
     *out = (float)v;
