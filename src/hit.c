@@ -23,10 +23,16 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
     switch (REF_KIND(h->ref)) {
     case RT_KIND_SPHERE:
         ng = ns = sphere_normal(&s->spheres[i], p);
+        /* o + t d carries the error of t, which grows with the ray's
+         * length; back on the surface the point's error is a few ULPs of
+         * its own coordinates, which is what offset.c assumes (pbrt
+         * reprojects sphere hits the same way). */
+        p = v_madd(s->spheres[i].c, ng, s->spheres[i].r);
         object = s->spheres[i].object;
         break;
     case RT_KIND_PLANE:
         ng = ns = s->planes[i].n;
+        p = v_madd(p, ng, s->planes[i].d - v_dot(ng, p));   /* onto the plane, as above */
         object = s->planes[i].object;
         break;
     case RT_KIND_TRIANGLE: {
@@ -44,12 +50,21 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
     }
     case RT_KIND_POLYGON:
         ng = ns = s->polygons[i].n;
+        p = v_madd(p, ng, s->polygons[i].d - v_dot(ng, p));
         object = s->polygons[i].object;
         break;
-    default:
-        ng = ns = cone_normal(&s->cones[i], p);
-        object = s->cones[i].object;
+    default: {
+        /* radially back onto the cone's surface at the same height */
+        const prim_cone *c = &s->cones[i];
+        rt_vec3 w = v_sub(p, c->base), q;
+        float a = v_dot(w, c->axis), lq;
+        q = v_madd(w, c->axis, -a);
+        lq = v_len(q);
+        if (lq > 0) p = v_add(v_madd(c->base, c->axis, a), v_scale(q, (c->r0 + (c->r1 - c->r0) * a / c->height) / lq));
+        ng = ns = cone_normal(c, p);
+        object = c->object;
         break;
+    }
     }
     out->t = h->t;
     out->point = p;

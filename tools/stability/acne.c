@@ -148,3 +148,22 @@ void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *im
         if (mask) mask[i] = (unsigned char)m;
     }
 }
+
+int stab_acne_conditions(stab_acne_cond *c, int max)
+{
+    static const double rows[][3] = {
+        {1e-4, 0, 0}, {1e-2, 0, 0}, {1, 0, 0}, {1e2, 0, 0}, {1e4, 0, 0}, {1e6, 0, 0},
+        {1e2, 1e5, 0}, {1e4, 1e5, 0}, {1e-3, 0, 30}, {1, 0, 30}, {1e3, 0, 30}};
+    int i, n = (int)(sizeof rows / sizeof rows[0]);
+    for (i = 0; i < n && i < max; i++) {
+        c[i].scale = rows[i][0]; c[i].shift = rows[i][1]; c[i].zoom = rows[i][2]; c[i].quantize = 0;
+    }
+    return i;
+}
+
+void stab_acne_reference(const stab_acne_cond *c, stab_acne_cond *ref)
+{
+    *ref = *c;
+    if (c->shift != 0) ref->quantize = 1;
+    else ref->scale = 1;
+}

@@ -35,6 +35,11 @@ typedef struct {
  * coordinates p -> scale * p + shift; renders w x h into rgb (w*h*3) and
  * the object id under each pixel into ids (w*h).  mode is RT_EPS_*. */
 int stab_acne_render(const stab_acne_cond *c, int mode, float eps, int w, int h, float *rgb, int32_t *ids);
+/* The listed conditions (the tool's rows, the test's loop); at most max. */
+int stab_acne_conditions(stab_acne_cond *c, int max);
+/* The condition a render at c is compared with: the scale-1 scene seen
+ * the same way, or for a moved scene its own float grid moved back. */
+void stab_acne_reference(const stab_acne_cond *c, stab_acne_cond *ref);
 /* Compares img to the reference; mask (may be NULL, n bytes) gets
  * 0 same, 1 acne, 2 leak, 3 silhouette. */
 void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *img, const int32_t *ids,
@@ -91,6 +96,7 @@ typedef struct {
     long nonfinite;      /* NaN/Inf in R, T or the refracted direction (or pixels) */
     double worst;        /* the condition's error measure; furnace: brightest pixel - 1 */
     double loss;         /* furnace: 1 - darkest pixel (weight dropped by depth and cutoff) */
+    uint64_t refracted;  /* furnace: refraction rays traced (the glass was really crossed) */
     int ok;              /* meets the documented expectation */
 } stab_row;
 /* Fresnel and Snell at angles around the critical angle and at grazing

@@ -176,7 +176,11 @@ static int furnace(int mode, int which, stab_row *r)
     st.cutoff = 1e-4f;
     img.width = FURNACE_W; img.height = FURNACE_H;
     img.pixels = malloc(FURNACE_W * FURNACE_H * 3 * sizeof *img.pixels);
-    if (!img.pixels || rt_render(ss.s, &cam, &st, &img, NULL) != RT_OK) rc = -1;
+    {
+        rt_stats stats;
+        if (!img.pixels || rt_render(ss.s, &cam, &st, &img, &stats) != RT_OK) rc = -1;
+        else r->refracted = stats.refraction_rays;
+    }
     if (!rc) {
         double lo = 1, hi = 0;
         r->nonfinite = stab_nonfinite(img.pixels, FURNACE_W * FURNACE_H);

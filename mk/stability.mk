@@ -1,0 +1,29 @@
+# mk/stability.mk -- issue 7, stability where methods fail.
+#   make stability   runs the matrix tool and writes docs/stability.md and
+#                    the failure pictures in docs/stability/
+# The experiments (tools/stability/*.c but the tool's main) form a small
+# static library that tests/check_stability.c links as well, so the test
+# asserts exactly what the report prints.
+STAB_LIB_SRC := $(filter-out tools/stability/stability.c,$(wildcard tools/stability/*.c))
+STAB_LIB_OBJ := $(patsubst tools/stability/%.c,$(B)/stability/%.o,$(STAB_LIB_SRC))
+STAB_LIB := $(B)/stability/libstab.a
+STAB_TOOL := $(B)/stability/stability
+
+.PHONY: stability
+$(B)/stability:
+	mkdir -p $@
+$(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/whitted_tools.h include/whitted.h src/internal.h src/vec.h | $(B)/stability deps
+	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Isrc -Itools -c $< -o $@
+$(STAB_LIB): $(STAB_LIB_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(STAB_TOOL): $(B)/stability/stability.o $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC)
+	$(CC) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC) $(PNG_LIBS) -lpthread -lm
+
+# An explicit rule wins over the Makefile's static_% pattern: the test
+# needs the experiments library too.
+$(B)/tests/static_stability: $(B)/tests/check_stability.o $(STAB_LIB) $(STATIC) $(TOOLS_LIB_OBJ)
+	$(CC) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC) $(TEST_LIBS)
+
+stability: all $(STAB_TOOL)
+	mkdir -p docs/stability
+	WHITTED_SCENES=$(CURDIR)/../shared/scenes $(STAB_TOOL) docs/stability.md docs/stability
