@@ -461,13 +461,10 @@ START_TEST(ray_counts_do_not_depend_on_tiling)
 }
 END_TEST
 
-/* The header promises the whole rt_stats is tiling-independent.  The
- * per-tile last-occluder cache for shadow rays (render.c) makes primitive
- * tests and node visits depend on where tiles start, so this part runs
- * only with WHITTED_STRICT_TILING=1 until that is settled. */
+/* The header promises the whole rt_stats is tiling-independent, work
+ * counts too (a per-tile shadow-occluder cache once broke this). */
 START_TEST(work_counts_do_not_depend_on_tiling)
 {
-    if (!getenv("WHITTED_STRICT_TILING")) return;
     tiling_invariance(0);
 }
 END_TEST

@@ -3,12 +3,14 @@
  * in random planes, and rays through random points of their plane; the
  * library (rt_intersect on rt_scene_add_polygon) must say hit exactly where
  * the winding number, computed in double in the polygon's own 2D frame, is
- * non-zero.  Convex polygons become triangle fans inside the library, so
- * they are checked the same way and by their triangle count. */
+ * non-zero.  Inside, the library turns polygons into triangles (a fan from
+ * the centre when star-shaped, else ear clipping) and keeps the
+ * point-in-polygon test only past 1024 vertices: all paths are checked the
+ * same way, whatever kind of primitive answers. */
 #include "check_util.h"
 
 #define PI 3.14159265358979323846
-#define MAXV 96
+#define MAXV 1200
 
 static uint32_t rng_state = 987654321u;
 static double urand(void)
@@ -207,7 +209,8 @@ static void compare(const poly *p, int rays, int want_kind)
             ins++;
             ck_assert_msg(st == RT_HIT, "point (%g, %g) inside (winding %d) but missed", qx, qy, w);
             ck_assert_int_eq(hit.object, id);
-            ck_assert_int_eq(hit.kind, want_kind);
+            if (want_kind >= 0) ck_assert_int_eq(hit.kind, want_kind);
+            else ck_assert(hit.kind == RT_KIND_TRIANGLE || hit.kind == RT_KIND_POLYGON);
             ck_assert_msg(fabs(hit.t - h) < 1e-4 * (h + 1), "t %g, expected %g", (double)hit.t, h);
         } else {
             outs++;
@@ -227,7 +230,7 @@ START_TEST(random_star_polygons)
         random_star(&p, 5 + (int)(urand() * 60), 0.15);
         if (k % 2) reverse(&p);
         concave += !is_convex(&p);
-        compare(&p, 300, is_convex(&p) ? RT_KIND_TRIANGLE : RT_KIND_POLYGON);
+        compare(&p, 300, -1);
     }
     ck_assert_int_gt(concave, 120);
 }
@@ -236,13 +239,12 @@ END_TEST
 START_TEST(gear_faces)
 {
     int teeth;
-    /* Few teeth make a convex 12-gon: both kinds get checked. */
     for (teeth = 3; teeth <= 24; teeth += 3) {
         poly p;
         random_plane(&p);
         gear(&p, teeth);
         if (teeth % 2) reverse(&p);
-        compare(&p, 400, is_convex(&p) ? RT_KIND_TRIANGLE : RT_KIND_POLYGON);
+        compare(&p, 400, -1);
     }
 }
 END_TEST
@@ -255,13 +257,14 @@ START_TEST(combs_are_not_star_shaped)
         random_plane(&p);
         comb(&p, k);
         if (k % 2) reverse(&p);
-        compare(&p, 400, RT_KIND_POLYGON);
+        compare(&p, 400, -1);
     }
 }
 END_TEST
 
-/* Convex polygons are stored as n - 2 triangles of one object. */
-START_TEST(convex_polygons_become_fans)
+/* Convex polygons are stored as n - 2 (ear clipping) to n (a fan from the
+ * centre) triangles of one object. */
+START_TEST(convex_polygons_become_triangles)
 {
     int k;
     for (k = 0; k < 60; k++) {
@@ -275,7 +278,8 @@ START_TEST(convex_polygons_become_fans)
         if (k % 2) reverse(&p);
         s = poly_scene(&p, &id);
         ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
-        ck_assert_uint_eq(used.triangles, (uint32_t)p.n - 2);
+        ck_assert_uint_ge(used.triangles, (uint32_t)p.n - 2);
+        ck_assert_uint_le(used.triangles, (uint32_t)p.n);
         ck_assert_uint_eq(used.polygons, 0);
         compare(&p, 200, RT_KIND_TRIANGLE);
     }
@@ -299,8 +303,32 @@ START_TEST(collinear_vertices)
     s = poly_scene(&p, &id);
     ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
     ck_assert_uint_eq(used.polygons, 0);
-    ck_assert_uint_le(used.triangles, 6);
+    ck_assert_uint_le(used.triangles, 8);
     compare(&p, 400, RT_KIND_TRIANGLE);
+}
+END_TEST
+
+/* Past 1024 vertices a polygon that is not star-shaped keeps the
+ * point-in-polygon test (a comb of 275 teeth: 1100 vertices); a star-shaped
+ * one (a 1200-vertex gear) is still a fan. */
+START_TEST(large_polygons)
+{
+    poly p;
+    int32_t id;
+    rt_scene *s;
+    rt_capacity used;
+    size_t bytes;
+    random_plane(&p);
+    comb(&p, 275);
+    ck_assert_int_eq(p.n, 1100);
+    s = poly_scene(&p, &id);
+    ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
+    ck_assert_uint_eq(used.polygons, 1);
+    ck_assert_uint_eq(used.polygon_vertices, 1100);
+    compare(&p, 3000, RT_KIND_POLYGON);
+    random_plane(&p);
+    gear(&p, 300);
+    compare(&p, 3000, -1);
 }
 END_TEST
 
@@ -336,7 +364,8 @@ static Suite *polygon_suite(void)
     tcase_add_test(tc, random_star_polygons);
     tcase_add_test(tc, gear_faces);
     tcase_add_test(tc, combs_are_not_star_shaped);
-    tcase_add_test(tc, convex_polygons_become_fans);
+    tcase_add_test(tc, convex_polygons_become_triangles);
+    tcase_add_test(tc, large_polygons);
     tcase_add_test(tc, collinear_vertices);
     tcase_add_test(tc, degenerate_polygons_are_refused);
     suite_add_tcase(s, tc);
