@@ -80,3 +80,42 @@ void exp_precision(void)
                    fabs((double)f - e) / e);
         }
 }
+
+/* One row across the penumbra at 4 x 4 samples: the grid's error is a
+ * staircase (N hard-shadow copies; banding), jitter's and Halton's is
+ * noise of about the same RMS. */
+void exp_profile(void)
+{
+    enum { W = 256 };
+    static float px[W * W * 3];
+    rt_image img;
+    rt_camera cam;
+    int occ, smp, i, c;
+    img.width = img.height = W;
+    img.pixels = px;
+    soft_camera(&cam);
+    printf("occluder,x,reference,grid,jitter,halton\n");
+    for (occ = SOFT_EDGE0; occ <= SOFT_EDGE30; occ++) {
+        acc_scene a;
+        static float row[3][W];
+        if (acc_scene_new(&a, 4)) exit(1);
+        acc_check(soft_build(a.scene, SOFT_RECT, occ), "soft scene");
+        acc_check(rt_scene_commit(a.scene), "commit");
+        for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_HALTON; smp++) {
+            rt_settings st;
+            rt_settings_default(&st);
+            st.max_depth = 0;
+            st.light_samples = 4;
+            st.light_sampling = smp;
+            acc_check(rt_render_tile(a.scene, &cam, &st, &img, 0, W / 2, W, W / 2 + 1, NULL), "render");
+            for (i = 0; i < W; i++) row[smp][i] = px[3 * ((W / 2) * W + i)];
+        }
+        for (i = 0; i < W; i++) {
+            ref_vec p = soft_pixel_point(W, W, i, W / 2);
+            printf("%s,%.6f,%.8e", occ == SOFT_EDGE0 ? "edge0" : "edge30", p.x, soft_irradiance(SOFT_RECT, occ, p));
+            for (c = 0; c < 3; c++) printf(",%.8e", (double)row[c][i]);
+            printf("\n");
+        }
+        acc_scene_free(&a);
+    }
+}

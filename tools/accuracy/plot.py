@@ -1,11 +1,20 @@
 #!/usr/bin/env python3
 """Charts of the accuracy study: reads the CSV tables that build/accuracy
 wrote into DIR and writes DIR/*.png.  Error against time, log scales, one
-point per setting and one line per method."""
+point per setting and one line per method.
+
+Time on the x axes is the median CPU time of the rendering thread
+(cpu_ms).  The CSVs carry the median wall time too (ms); on a shared,
+oversubscribed machine the wall time also counts the time the thread was
+preempted, which is noise, not cost.  TIME=ms in the environment plots the
+wall time instead."""
 import csv
 import math
 import os
 import sys
+
+TIME = os.environ.get("TIME", "cpu_ms")
+TIME_LABEL = "median CPU time" if TIME == "cpu_ms" else "median wall time"
 
 import matplotlib
 
@@ -41,7 +50,7 @@ def soft(d):
     data = rows(d, "soft")
     cases = [("rect", "none"), ("rect", "edge0"), ("rect", "edge30"),
              ("disk", "none"), ("disk", "edge0"), ("disk", "edge30")]
-    for xkey, fname, xlabel in (("ms", "soft_time.png", "median wall time per 64x64 render (ms)"),
+    for xkey, fname, xlabel in ((TIME, "soft_time.png", TIME_LABEL + " per 64x64 render (ms)"),
                                 ("samples", "soft_samples.png", "shadow samples per point (N x N)")):
         fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
         for ax, (light, occ) in zip(axes.flat, cases):
@@ -80,7 +89,7 @@ def aa(d):
         for (m, f), (col, mk, ls) in styles.items():
             sel = [r for r in data if r["filter"] == f and (r["method"] == m or (r["method"] == "center" and m == "grid"))]
             sel.sort(key=lambda r: fl(r, "spp"))
-            xs = [fl(r, "ms") for r in sel]
+            xs = [fl(r, TIME) for r in sel]
             ys = [fl(r, key) for r in sel]
             ax.plot(xs, ys, marker=mk, color=col, ls=ls, label="%s, %s filter" % (m, f), ms=4)
             if f == "box" and m == "grid":
@@ -88,7 +97,7 @@ def aa(d):
         ax.axhline(1 / 255, color="grey", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("median wall time per 64x64 render (ms)")
+        ax.set_xlabel(TIME_LABEL + " per 64x64 render (ms)")
         ax.set_ylabel(title + " (pixel value, white = 1)")
         ax.set_title("Antialiasing vs exact coverage: " + title, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
@@ -153,14 +162,14 @@ def depth(d):
     ax = axes[1]
     for scene, col in (("corridor", "k"), ("balls", "tab:blue"), ("mount", "tab:green"), ("mirrors", "tab:purple")):
         sel = [r for r in data if r["scene"] == scene and fl(r, "rmse") > 0]
-        xs = [fl(r, "ms") for r in sel]
+        xs = [fl(r, TIME) for r in sel]
         ys = [fl(r, "rmse") for r in sel]
         ax.plot(xs, ys, marker="o", color=col, label=scene, ms=4)
         label_points(ax, xs, ys, ["d=" + r["depth"] for r in sel], every=2)
     ax.axhline(1 / 255, color="grey", ls=":", lw=1)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("median wall time per render (ms)")
+    ax.set_xlabel(TIME_LABEL + " per render (ms)")
     ax.set_ylabel("RMSE (corridor: vs closed form; SPD: vs a deep render)")
     ax.set_title("max_depth: error against time", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
@@ -180,7 +189,7 @@ def cutoff(d):
                 continue
             base = [r for r in sel if fl(r, "cutoff") == 0][0]
             pts = [r for r in sel if fl(r, "cutoff") > 0]
-            xs = [fl(r, "ms") / fl(base, "ms") for r in pts]
+            xs = [fl(r, TIME) / fl(base, TIME) for r in pts]
             ys = [max(fl(r, "rmse"), 1e-7) for r in pts]
             axes[0].plot(xs, ys, marker="o", color=col, ls=ls, ms=4,
                          label="%s, depth %s" % (scene, sel[0]["max_depth"]))
@@ -191,7 +200,7 @@ def cutoff(d):
     axes[0].axhline(1 / 255, color="grey", ls=":", lw=1)
     axes[0].set_xscale("log")
     axes[0].set_yscale("log")
-    axes[0].set_xlabel("wall time relative to cutoff 0 (same depth)")
+    axes[0].set_xlabel(TIME_LABEL + " relative to cutoff 0 (same depth)")
     axes[0].set_ylabel("RMSE added (vs cutoff 0, same depth; 1e-7 = none)")
     axes[0].set_title("Adaptive depth: error added against time", fontsize=9)
     axes[1].set_xscale("log")
@@ -202,6 +211,25 @@ def cutoff(d):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     save(fig, d, "cutoff.png")
+
+
+def profile(d):
+    data = rows(d, "profile")
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    for ax, occ, title in ((axes[0], "edge0", "edge parallel to the light's v edge"),
+                           (axes[1], "edge30", "edge at 30 degrees")):
+        sel = [r for r in data if r["occluder"] == occ]
+        x = [fl(r, "x") for r in sel]
+        ax.plot(x, [fl(r, "reference") for r in sel], color="k", lw=2, label="closed form")
+        for s, (col, mk) in SAMPLER_STYLE.items():
+            ax.plot(x, [fl(r, s) for r in sel], color=col, lw=0.9, label=s + ", 4x4")
+        ax.set_xlim(-0.6, 0.9)
+        ax.set_xlabel("x on the plane (one pixel row)")
+        ax.set_ylabel("E (pixel value)")
+        ax.set_title("Rect light penumbra, " + title, fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    save(fig, d, "profile.png")
 
 
 def precision(d):
@@ -223,7 +251,7 @@ def precision(d):
 
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "docs/accuracy"
-    for f in (soft, aa, fresnel, depth, cutoff, precision):
+    for f in (soft, profile, aa, fresnel, depth, cutoff, precision):
         f(d)
     print("plot.py: charts written to", d)
 
