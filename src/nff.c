@@ -211,6 +211,49 @@ static rt_status parse_light(nff_parser *ps)
     return RT_OK;
 }
 
+/* Our light extensions (docs/nff-extensions.md); plain NFF never uses
+ * these keywords, so plain files read exactly as before.
+ *   ld dx dy dz r g b                         directional (travel direction)
+ *   lp x y z r g b falloff                    point light, falloff 0 none, 1 linear, 2 quadratic
+ *   lr px py pz ux uy uz vx vy vz r g b [n]   rectangle: corner, edges, radiance, n x n samples
+ *   lk cx cy cz nx ny nz radius r g b [n]     disk: centre, normal, radius, radiance, samples */
+static rt_status parse_light_ext(nff_parser *ps, const char *w)
+{
+    float f[13], samples = 0;
+    rt_light l;
+    int want = !strcmp(w, "ld") ? 6 : !strcmp(w, "lp") ? 7 : !strcmp(w, "lr") ? 12 : 10;
+    rt_status e = numbers(ps, f, want, w);
+    if (e) return e;
+    if ((w[1] == 'r' || w[1] == 'k') && number_on_line(ps)) {
+        if ((e = numbers(ps, &samples, 1, w))) return e;
+        if (samples < 1 || samples > RT_MAX_SPP || samples != floorf(samples))
+            return perr(ps, "'%s' expects samples per side in 1..%d, got %g", w, RT_MAX_SPP, (double)samples);
+    }
+    ps->lights++;
+    if (!ps->s) { ps->cap->lights++; return RT_OK; }
+    memset(&l, 0, sizeof l);
+    l.samples = (int32_t)samples;
+    switch (w[1]) {
+    case 'd':
+        l.kind = RT_LIGHT_DIRECTIONAL; l.direction = v3(f[0], f[1], f[2]); l.color = v3(f[3], f[4], f[5]);
+        break;
+    case 'p':
+        if (f[6] != 0 && f[6] != 1 && f[6] != 2) return perr(ps, "'lp' expects falloff 0, 1 or 2, got %g", (double)f[6]);
+        l.kind = RT_LIGHT_POINT; l.position = v3(f[0], f[1], f[2]); l.color = v3(f[3], f[4], f[5]);
+        l.falloff = (int32_t)f[6];
+        break;
+    case 'r':
+        l.kind = RT_LIGHT_RECT; l.position = v3(f[0], f[1], f[2]); l.u = v3(f[3], f[4], f[5]);
+        l.v = v3(f[6], f[7], f[8]); l.color = v3(f[9], f[10], f[11]);
+        break;
+    default:
+        l.kind = RT_LIGHT_DISK; l.position = v3(f[0], f[1], f[2]); l.u = v3(f[3], f[4], f[5]);
+        l.radius = f[6]; l.color = v3(f[7], f[8], f[9]);
+    }
+    if (rt_scene_add_light(ps->s, &l) < 0) return perr(ps, "'%s': %s", w, rt_scene_last_error(ps->s));
+    return RT_OK;
+}
+
 static rt_status parse_fill(nff_parser *ps)
 {
     float f[8];
@@ -380,7 +423,8 @@ static rt_status parse_all(nff_parser *ps)
         else if (!strcmp(w, "c")) e = parse_cone(ps);
         else if (!strcmp(w, "p")) e = parse_polygon(ps);
         else if (!strcmp(w, "pp")) e = parse_patch(ps);
-        else e = perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp or #)", w);
+        else if (!strcmp(w, "ld") || !strcmp(w, "lp") || !strcmp(w, "lr") || !strcmp(w, "lk")) e = parse_light_ext(ps, w);
+        else e = perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk)", w);
         if (e) return e;
     }
     return RT_OK;

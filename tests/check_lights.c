@@ -136,6 +136,34 @@ START_TEST(coloured_lights_mix)
 }
 END_TEST
 
+/* Beer-Lambert: looking through the centre of a clear (ior 1) sphere of
+ * radius R with absorption sigma, the background arrives times
+ * exp(-sigma 2R); without absorption, unchanged. */
+START_TEST(beer_lambert_through_a_sphere)
+{
+    static float px[3];
+    rt_scene *s = test_scene(4);
+    rt_material m;
+    rt_camera cam;
+    rt_settings st;
+    rt_image img = {1, 1, px};
+    rt_material_default(&m);
+    m.diffuse = m.ambient = V(0, 0, 0);
+    m.transmissive = V(1, 1, 1); m.ior = 1.0f;
+    m.absorption = V(0.5f, 1.0f, 0.0f);
+    rt_scene_add_material(s, &m);
+    rt_scene_add_sphere(s, V(0, 0, 0), 0.75f, 0, 0);
+    rt_scene_set_background(s, V(1, 1, 1));
+    rt_scene_commit(s);
+    cam.from = V(0, 0, 5); cam.at = V(0, 0, 0); cam.up = V(0, 1, 0); cam.fov = 0.5f; cam.hither = 0;
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+    ck_assert_float_eq_tol(px[0], expf(-0.5f * 1.5f), 1e-4f);
+    ck_assert_float_eq_tol(px[1], expf(-1.0f * 1.5f), 1e-4f);
+    ck_assert_float_eq_tol(px[2], 1.0f, 1e-5f);
+}
+END_TEST
+
 static Suite *lights_suite(void)
 {
     Suite *s = suite_create("lights");
@@ -146,6 +174,7 @@ static Suite *lights_suite(void)
     tcase_add_test(t, disk_light_irradiance_converges);
     tcase_add_test(t, rect_light_matches_lambert_edge_formula);
     tcase_add_test(t, coloured_lights_mix);
+    tcase_add_test(t, beer_lambert_through_a_sphere);
     suite_add_tcase(s, t);
     return s;
 }

@@ -1,0 +1,80 @@
+/* check_nff_lights.c -- our NFF light extensions (ld, lp, lr, lk): they
+ * load, light the scene as their analytic values say, and bad values
+ * are refused with the line named. */
+#include "check_util.h"
+
+static rt_scene *load(const char *text, rt_status want, rt_camera *cam)
+{
+    rt_capacity cap;
+    rt_scene *s;
+    char err[256];
+    rt_status e = rt_nff_capacity(text, strlen(text), &cap, err, sizeof err);
+    if (want != RT_OK && e != RT_OK) { ck_assert_int_eq(e, want); return NULL; }
+    ck_assert_msg(e == RT_OK, "capacity: %s", err);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    e = rt_load_nff(s, text, strlen(text), "x.nff", 0, cam, NULL);
+    ck_assert_msg(e == want, "load: %s", rt_scene_last_error(s));
+    if (e == RT_OK) ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    return s;
+}
+
+/* A kd = 1 floor seen from the side; each light alone must give its
+ * closed-form irradiance at the origin. */
+static float floor_value(const char *light)
+{
+    static float px[3];
+    char text[1024];
+    rt_camera cam;
+    rt_settings st;
+    rt_image img = {1, 1, px};
+    rt_scene *s;
+    snprintf(text, sizeof text,
+             "v\nfrom 3 0.5 0\nat 0 0 0\nup 0 1 0\nangle 0.5\nhither 0\nresolution 1 1\n%s\n"
+             "f 1 1 1 1 0 1 0 0\np 4\n-50 0 -50\n-50 0 50\n50 0 50\n50 0 -50\n", light);
+    s = load(text, RT_OK, &cam);
+    rt_scene_set_ambient(s, V(0, 0, 0));
+    rt_settings_default(&st);
+    st.light_samples = 32;
+    st.light_sampling = RT_SAMPLE_GRID;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+    return px[0];
+}
+
+START_TEST(extension_lights_match_formulas)
+{
+    /* lp quadratic at height 2: I / d^2 * cos = 2 / 4. */
+    ck_assert_float_eq_tol(floor_value("lp 0 2 0 2 2 2 2"), 0.5f, 1e-4f);
+    /* ld: cos of the travel direction with the normal. */
+    ck_assert_float_eq_tol(floor_value("ld 0 -1 -1 1 1 1"), 1 / sqrtf(2), 1e-4f);
+    /* lk disk radius R at height h facing down: pi L R^2 / (h^2 + R^2). */
+    ck_assert_float_eq_tol(floor_value("lk 0 1 0 0 -1 0 0.5 1 1 1 16"), 3.14159265f * 0.25f / 1.25f, 2e-3f);
+    /* lr facing away (u x v up) gives nothing; facing down lights. */
+    ck_assert_float_eq(floor_value("lr -0.5 1 -0.5 0 0 1 1 0 0 1 1 1"), 0.0f);
+    ck_assert_float_gt(floor_value("lr -0.5 1 -0.5 1 0 0 0 0 1 1 1 1"), 0.5f);
+}
+END_TEST
+
+START_TEST(extension_errors_name_the_line)
+{
+    rt_camera cam;
+    rt_scene *s = load("b 0 0 0\nlp 0 1 0 1 1 1 3\n", RT_ERR_PARSE, &cam);
+    if (s) ck_assert_ptr_nonnull(strstr(rt_scene_last_error(s), "x.nff:2: 'lp' expects falloff"));
+    s = load("lr 0 1 0 1 0 0 0 0 1 1 1 1 99\n", RT_ERR_PARSE, &cam);
+    s = load("lk 0 1 0 0 -1 0 0 1 1 1\n", RT_ERR_PARSE, &cam);
+    if (s) ck_assert_ptr_nonnull(strstr(rt_scene_last_error(s), "x.nff:1: 'lk'"));
+    s = load("ld 0 0 0 1 1 1\n", RT_ERR_PARSE, &cam);
+    s = load("ld 0 -1\n", RT_ERR_PARSE, &cam);
+}
+END_TEST
+
+static Suite *nff_lights_suite(void)
+{
+    Suite *s = suite_create("nff_lights");
+    TCase *t = tcase_create("nff_lights");
+    tcase_add_test(t, extension_lights_match_formulas);
+    tcase_add_test(t, extension_errors_name_the_line);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+RUN_SUITE(nff_lights_suite)
