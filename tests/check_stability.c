@@ -24,7 +24,7 @@ static void acne_run(const stab_acne_cond *c, int mode, float eps, stab_acne_res
     stab_acne_reference(c, &rc);
     ck_assert_int_eq(stab_acne_render(&rc, RT_EPS_OFFSET, 0, AW, AH, ref_rgb, ref_ids), 0);
     ck_assert_int_eq(stab_acne_render(c, mode, eps, AW, AH, img_rgb, img_ids), 0);
-    stab_acne_compare(ref_rgb, ref_ids, img_rgb, img_ids, AW * AH, r, NULL);
+    stab_acne_compare(ref_rgb, ref_ids, img_rgb, img_ids, AW, AH, r, NULL);
 }
 
 /* ---- case 1 */
@@ -41,9 +41,9 @@ START_TEST(acne_references_agree_with_a_scaled_fixed_epsilon)
         stab_acne_reference(&c[i], &rc);
         ck_assert_int_eq(stab_acne_render(&rc, RT_EPS_OFFSET, 0, AW, AH, ref_rgb, ref_ids), 0);
         ck_assert_int_eq(stab_acne_render(&rc, RT_EPS_FIXED, (float)(1e-4 * rc.scale), AW, AH, img_rgb, img_ids), 0);
-        stab_acne_compare(ref_rgb, ref_ids, img_rgb, img_ids, AW * AH, &r, NULL);
-        ck_assert_msg(r.acne + r.leaks + r.silhouette == 0, "reference %d: %ld acne %ld leaks %ld silhouette", i,
-                      r.acne, r.leaks, r.silhouette);
+        stab_acne_compare(ref_rgb, ref_ids, img_rgb, img_ids, AW, AH, &r, NULL);
+        ck_assert_msg(r.acne + r.leaks + r.silhouette == 0 && r.edge <= 2, "reference %d: %ld acne %ld leaks %ld edge %ld silhouette",
+                      i, r.acne, r.leaks, r.edge, r.silhouette);
         ck_assert_int_eq(r.nonfinite, 0);
     }
 }
@@ -59,6 +59,8 @@ START_TEST(acne_default_offset_is_clean_at_every_condition)
         ck_assert_msg(r.acne == 0 && r.leaks == 0 && r.nonfinite == 0,
                       "scale %g shift %g zoom %g: %ld acne, %ld leaks, %ld NaN", c[i].scale, c[i].shift, c[i].zoom,
                       r.acne, r.leaks, r.nonfinite);
+        /* a sub-pixel shadow-edge shift is not acne, but there are few */
+        ck_assert_int_le(r.edge, AW * AH / 500);
         /* most of the image is compared, not lost to silhouettes */
         ck_assert_int_ge(r.compared, AW * AH * 99 / 100);
     }

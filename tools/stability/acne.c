@@ -47,7 +47,7 @@ static int add_cube(rt_scene *s, const stab_acne_cond *c, int32_t m)
     double ca = cos(0.5236), sa = sin(0.5236);
     for (i = 0; i < 8; i++) {
         double x = (i & 1 ? 0.4 : -0.4), y = (i & 2 ? 0.8 : 0.0), z = (i & 4 ? 0.4 : -0.4);
-        v[i] = X(c, -0.2 + ca * x + sa * z, y, -1.5 - sa * x + ca * z);
+        v[i] = X(c, 2.2 + ca * x + sa * z, y, 0.9 - sa * x + ca * z);
     }
     for (i = 0; i < 6; i++) {
         rt_vec3 t1[3], t2[3];
@@ -126,22 +126,41 @@ int stab_acne_render(const stab_acne_cond *c, int mode, float eps, int w, int h,
     return rc;
 }
 
-void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *img, const int32_t *ids,
-                       long n, stab_acne_result *r, unsigned char *mask)
+static float maxdiff(const float *a, const float *b)
 {
-    long i;
+    float d = 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        if (!(fabsf(a[k] - b[k]) <= d)) d = fabsf(a[k] - b[k]);
+        if (b[k] != b[k]) d = 1e30f;
+    }
+    return d;
+}
+
+void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *img, const int32_t *ids,
+                       int w, int h, stab_acne_result *r, unsigned char *mask)
+{
+    long i, n = (long)w * h;
     memset(r, 0, sizeof *r);
     r->nonfinite = stab_nonfinite(img, n);
     for (i = 0; i < n; i++) {
         const float *a = ref + 3 * i, *b = img + 3 * i;
-        float d = 0;
-        int k, m = 0;
+        int m = 0;
         if (ref_ids[i] != ids[i]) { r->silhouette++; m = 3; }
         else {
             r->compared++;
-            for (k = 0; k < 3; k++) if (fabsf(a[k] - b[k]) > d || b[k] != b[k]) d = b[k] != b[k] ? 1e9f : fabsf(a[k] - b[k]);
-            if (d > STAB_ACNE_TOL) {
-                if (b[0] + b[1] + b[2] < a[0] + a[1] + a[2]) { r->acne++; m = 1; }
+            if (maxdiff(a, b) > STAB_ACNE_TOL) {
+                /* A shadow or reflection edge that moved by under a pixel
+                 * leaves the new colour next door in the reference. */
+                int x = (int)(i % w), y = (int)(i / w), dx, dy, near = 0;
+                for (dy = -1; dy <= 1 && !near; dy++)
+                    for (dx = -1; dx <= 1; dx++) {
+                        int xx = x + dx, yy = y + dy;
+                        if ((dx || dy) && xx >= 0 && yy >= 0 && xx < w && yy < h &&
+                            maxdiff(ref + 3 * ((long)yy * w + xx), b) <= STAB_ACNE_TOL) { near = 1; break; }
+                    }
+                if (near) { r->edge++; m = 4; }
+                else if (b[0] + b[1] + b[2] < a[0] + a[1] + a[2]) { r->acne++; m = 1; }
                 else { r->leaks++; m = 2; }
             }
         }

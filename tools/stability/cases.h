@@ -28,6 +28,8 @@ typedef struct {
     long silhouette;     /* pixels that hit another object (float quantisation of edges) */
     long acne;           /* darker than the scale-1 image: false self-shadowing */
     long leaks;          /* brighter: a shadow or reflection lost */
+    long edge;           /* changed, but to a colour a neighbouring reference pixel has:
+                            a shadow or reflection edge moved by under a pixel */
     long nonfinite;
 } stab_acne_result;
 #define STAB_ACNE_TOL 0.04f  /* linear-radiance difference that counts as a changed pixel */
@@ -40,10 +42,10 @@ int stab_acne_conditions(stab_acne_cond *c, int max);
 /* The condition a render at c is compared with: the scale-1 scene seen
  * the same way, or for a moved scene its own float grid moved back. */
 void stab_acne_reference(const stab_acne_cond *c, stab_acne_cond *ref);
-/* Compares img to the reference; mask (may be NULL, n bytes) gets
- * 0 same, 1 acne, 2 leak, 3 silhouette. */
+/* Compares w x h img to the reference; mask (may be NULL, w*h bytes) gets
+ * 0 same, 1 acne, 2 leak, 3 silhouette, 4 edge moved. */
 void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *img, const int32_t *ids,
-                       long n, stab_acne_result *r, unsigned char *mask);
+                       int w, int h, stab_acne_result *r, unsigned char *mask);
 
 /* ---- case 2: ray/sphere precision in float */
 #define STAB_SPHERE_STABLE 0

@@ -7,10 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 #include "whitted.h"
 #include "whitted_tools.h"
 #include "cases.h"
+#include "mesh.h"
 
 #define AW 96
 #define AH 64
@@ -59,6 +59,7 @@ static void blit(canvas *c, int x0, int y0, const float *rgb, const unsigned cha
             float r = p[0], g = p[1], b = p[2];
             if (mask && mask[y * AW + x] == 1) { r = 1; g = 0.02f; b = 0.02f; }
             if (mask && mask[y * AW + x] == 2) { r = 0.0f; g = 0.9f; b = 1; }
+            if (mask && mask[y * AW + x] == 4) { r = 1; g = 0.85f; b = 0.0f; }
             for (j = 0; j < ZOOM; j++)
                 for (i = 0; i < ZOOM; i++) put(c, x0 + ZOOM * x + i, y0 + ZOOM * y + j, r, g, b);
         }
@@ -92,7 +93,9 @@ static int case_acne(FILE *md, long *default_failures)
                 "quantisation of the geometry itself is not counted).  Counted: pixels whose eye ray hit the same "
                 "object but whose colour changed by more than %.2f - *darker* = acne (false self-shadowing, or a "
                 "reflection ray hitting its own surface), *brighter* = a leak (a contact shadow or reflection "
-                "skipped).  Cells: darker / brighter pixels of %d.  The references themselves are checked against "
+                "skipped).  A changed pixel whose new colour a neighbouring reference pixel has is a shadow or "
+                "reflection edge that moved by under a pixel, not acne or a leak; those are counted apart, in "
+                "brackets.  Cells: darker / brighter (edge moved) pixels of %d.  The references themselves are checked against "
                 "a fixed epsilon of 1e-4 x scale (the test does this).\n\n",
             AW, AH, (double)STAB_ACNE_TOL, AW * AH);
     fprintf(md, "| condition | %s | %s | %s |\n|---|---|---|---|\n", eps_names[0], eps_names[1], eps_names[2]);
@@ -105,24 +108,25 @@ static int case_acne(FILE *md, long *default_failures)
         if (stab_acne_render(&rc, RT_EPS_OFFSET, 0, AW, AH, ref, rid) < 0) return -1;
         cond_name(&conds[i], name, sizeof name);
         fprintf(md, "| %s%s |", i == n - 1 ? "*" : "", name);
-        if ((conds[i].scale == 1e-4 && conds[i].zoom == 0) || conds[i].scale == 1e6 || (conds[i].shift != 0 && conds[i].scale == 1e2))
+        if ((conds[i].scale == 1e-4 && conds[i].zoom == 0) || conds[i].scale == 1e6 || i == n - 1)
             pick = ns < 3 ? ns++ : -1;
         if (pick >= 0) { strip[pick] = i; memcpy(keep[pick][0], ref, sizeof ref); memset(kmask[pick][0], 0, sizeof mask); }
         for (m = 0; m < 3; m++) {
             stab_acne_result r;
             if (stab_acne_render(&conds[i], eps_modes[m], 1e-4f, AW, AH, img, id) < 0) return -1;
-            stab_acne_compare(ref, rid, img, id, AW * AH, &r, mask);
-            fprintf(md, " %s%ld / %ld%s%s |", r.acne + r.leaks ? "**" : "", r.acne, r.leaks, r.acne + r.leaks ? "**" : "",
-                    r.nonfinite ? " NaN!" : "");
+            stab_acne_compare(ref, rid, img, id, AW, AH, &r, mask);
+            fprintf(md, " %s%ld / %ld%s (%ld)%s |", r.acne + r.leaks ? "**" : "", r.acne, r.leaks, r.acne + r.leaks ? "**" : "",
+                    r.edge, r.nonfinite ? " NaN!" : "");
             if (m == 0 && i < n - 1) *default_failures += r.acne + r.leaks + r.nonfinite;
             if (pick >= 0) { memcpy(keep[pick][m + 1], img, sizeof img); memcpy(kmask[pick][m + 1], mask, sizeof mask); }
         }
         fprintf(md, "\n");
     }
-    fprintf(md, "\n\\* Not a listed condition: a scene 5 units wide moved 1e5 from the origin keeps 7 bits of "
-                "position (float spacing there is 1/128), and every secondary ray must start at least a few of "
-                "those steps off its surface; contact shadows within that distance are lost by any float method.  "
-                "Shown to mark where float itself ends.\n\n");
+    fprintf(md, "\n\\* Not a listed condition, shown to mark where float itself ends: a scene 5 units wide "
+                "moved 1e5 from the origin has float spacing 2^-7 = 0.0078 there (7 bits across an object), its "
+                "hit points are off their surfaces by a step or two, and every secondary ray must start several "
+                "steps away (the default: 2^-19 x 1e5 = 0.19, 24 steps) - so contact shadows and shadow edges "
+                "within that distance move, by any float method (the global epsilons fail there too).\n\n");
     /* the strip: rows = conditions, columns = reference and the methods */
     if (canvas_new(&cv, 4 * (AW * ZOOM + 6) + 6, ns * (AH * ZOOM + 6) + 6, 0.02f) < 0) return -1;
     for (i = 0; i < ns; i++)
@@ -137,7 +141,7 @@ static int case_acne(FILE *md, long *default_failures)
         cond_name(&conds[strip[i]], name, sizeof name);
         fprintf(md, " %s%s", name, i + 1 < ns ? ";" : ".");
     }
-    fprintf(md, "  Red: darker than the reference (acne); cyan: brighter (leak).\n\n");
+    fprintf(md, "  Red: darker than the reference (acne); cyan: brighter (leak); yellow: an edge moved by under a pixel.\n\n");
     return 0;
 }
 
@@ -198,24 +202,55 @@ static int case_sphere(FILE *md, long *default_failures)
 }
 
 /* ---- case 3 */
-static void equirect(canvas *c, int x0, int y0, int w, int h, const float *dirs, long nd)
+
+/* A perspective view from the icosphere's centre towards one of its
+ * vertices: its edges in grey, aimed points that leaked in red, so the
+ * leaks are seen to sit exactly on edges and vertices. */
+static void crack_view(canvas *c, int x0, int y0, int size, const float *dirs, long nd)
 {
+    stab_mesh m;
+    rt_vec3 zero = {0, 0, 0};
+    double a[3], u[3], w[3], l, f = 0.5 * size / tan(14.0 * 3.14159265 / 180.0);
     long k;
-    int x, y;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) put(c, x0 + x, y0 + y, 0.06f, 0.06f, 0.08f);
+    int e, x, y;
+    for (y = 0; y < size; y++)
+        for (x = 0; x < size; x++) put(c, x0 + x, y0 + y, 0.05f, 0.05f, 0.07f);
+    if (stab_mesh_icosphere(&m, 3, zero, 1.0f) < 0) return;
+    a[0] = m.v[7].x; a[1] = m.v[7].y; a[2] = m.v[7].z;
+    l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    a[0] /= l; a[1] /= l; a[2] /= l;
+    u[0] = a[2]; u[1] = 0; u[2] = -a[0];
+    l = sqrt(u[0] * u[0] + u[2] * u[2]);
+    u[0] /= l; u[2] /= l;
+    w[0] = a[1] * u[2] - a[2] * u[1]; w[1] = a[2] * u[0] - a[0] * u[2]; w[2] = a[0] * u[1] - a[1] * u[0];
+#define PROJ(dx, dy, dz, px, py) do { double z_ = (dx) * a[0] + (dy) * a[1] + (dz) * a[2]; \
+        px = z_ > 0.2 ? (int)(0.5 * size + f * ((dx) * u[0] + (dy) * u[1] + (dz) * u[2]) / z_) : -1; \
+        py = z_ > 0.2 ? (int)(0.5 * size - f * ((dx) * w[0] + (dy) * w[1] + (dz) * w[2]) / z_) : -1; } while (0)
+    for (e = 0; e < m.ne; e++) {
+        rt_vec3 p = m.v[m.e[e][0]], q = m.v[m.e[e][1]];
+        int t;
+        for (t = 0; t <= 400; t++) {
+            double s_ = t / 400.0;
+            int px, py;
+            PROJ(p.x + s_ * (q.x - p.x), p.y + s_ * (q.y - p.y), p.z + s_ * (q.z - p.z), px, py);
+            if (px >= 0 && px < size && py >= 0 && py < size) put(c, x0 + px, y0 + py, 0.35f, 0.35f, 0.4f);
+        }
+    }
     for (k = 0; k < nd; k++) {
-        double lon = atan2(dirs[3 * k + 2], dirs[3 * k]), lat = asin(dirs[3 * k + 1] > 1 ? 1 : dirs[3 * k + 1] < -1 ? -1 : dirs[3 * k + 1]);
-        int px = (int)((lon / (2 * 3.14159265) + 0.5) * (w - 1)), py = (int)((0.5 - lat / 3.14159265) * (h - 1)), i, j;
+        int px, py, i, j;
+        PROJ(dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2], px, py);
         for (j = -1; j <= 1; j++)
             for (i = -1; i <= 1; i++)
-                if (px + i >= 0 && px + i < w && py + j >= 0 && py + j < h) put(c, x0 + px + i, y0 + py + j, 1, 0.05f, 0.02f);
+                if (px >= 0 && px + i >= 0 && px + i < size && py + j >= 0 && py + j < size)
+                    put(c, x0 + px + i, y0 + py + j, 1, 0.05f, 0.02f);
     }
+#undef PROJ
+    stab_mesh_free(&m);
 }
 
 static int case_cracks(FILE *md, long *default_failures)
 {
-    const long N = 1000000, MAXD = 4000;
+    const long N = 1000000, MAXD = 200000;
     const char *names[2] = {"watertight (Woop et al. 2013, default)", "Moeller-Trumbore"};
     float *dirs = malloc((size_t)MAXD * 3 * sizeof *dirs);
     long nd[2] = {0, 0}, e, rays, leaks;
@@ -232,7 +267,7 @@ static int case_cracks(FILE *md, long *default_failures)
                 "crack.  Cells: leaks per million rays (vertex rays / edge rays).\n\n", N);
     fprintf(md, "| mesh | %s | %s |\n|---|---|---|\n", names[0], names[1]);
     *default_failures = 0;
-    if (canvas_new(&cv, 2 * (360 + 6) + 6, 180 + 12, 0.02f) < 0) { free(dirs); return -1; }
+    if (canvas_new(&cv, 2 * (360 + 6) + 6, 360 + 12, 0.02f) < 0) { free(dirs); return -1; }
     for (mesh = 0; mesh < STAB_MESH_COUNT; mesh++) {
         fprintf(md, "| %s |", stab_mesh_name(mesh));
         for (m = 0; m < 2; m++) {
@@ -243,9 +278,9 @@ static int case_cracks(FILE *md, long *default_failures)
             if (dd) {
                 got = r.leaks < MAXD ? r.leaks : MAXD;
                 nd[m] = got;
-                equirect(&cv, 6 + (1 - m) * (360 + 6), 6, 360, 180, dirs, got);
+                crack_view(&cv, 6 + (1 - m) * (360 + 6), 6, 360, dirs, got);
             }
-            fprintf(md, " %s%.1f%s (%.1f / %.1f) |", r.leaks ? "**" : "", 1e6 * r.leaks / (double)r.rays, r.leaks ? "**" : "",
+            fprintf(md, " %s%.0f%s (%.0f / %.0f) |", r.leaks ? "**" : "", 1e6 * r.leaks / (double)r.rays, r.leaks ? "**" : "",
                     1e6 * r.vertex_leaks / (double)r.vertex_rays, 1e6 * r.edge_leaks / (double)r.edge_rays);
             if (m == 0) *default_failures += r.leaks;
         }
@@ -266,9 +301,10 @@ static int case_cracks(FILE *md, long *default_failures)
         if (m == 0) *default_failures += leaks;
     }
     fprintf(md, "\n\n![crack map](stability/cracks.png)\n\n"
-                "Where the rays leaked on the icosphere, as seen from its centre (longitude across, latitude "
-                "down): left Moeller-Trumbore (%ld shown), right watertight (%ld).  Each red dot is an aimed "
-                "vertex or edge point that let a ray out.\n\n", nd[1], nd[0]);
+                "The icosphere seen from its centre (a 28 degree view around one vertex; grey: its edges): left "
+                "Moeller-Trumbore (%ld leaks over the whole sphere), right watertight (%ld).  Each red dot is an "
+                "aimed vertex or edge point that let a ray out: the leaks sit exactly on the shared edges and "
+                "vertices, the places where both neighbours round their barycentrics the wrong way.\n\n", nd[1], nd[0]);
     free(dirs);
     return 0;
 }
@@ -309,11 +345,15 @@ static int case_refraction(FILE *md)
 }
 
 /* ---- case 5 */
-static long maxrss_kb(void)
+/* Resident set now, KiB (Linux /proc; -1 elsewhere). */
+static long rss_kb(void)
 {
-    struct rusage u;
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_maxrss;
+    FILE *f = fopen("/proc/self/statm", "r");
+    long size, res;
+    if (!f) return -1;
+    if (fscanf(f, "%ld %ld", &size, &res) != 2) res = -1;
+    fclose(f);
+    return res < 0 ? -1 : res * 4;
 }
 
 static int case_deep(FILE *md)
@@ -344,14 +384,14 @@ static int case_deep(FILE *md)
                         r.nonfinite, prev[k] ? "x" : "", prev[k] ? (double)sec / (double)prev[k] : 0.0);
             }
             prev[k] = sec;
-            if (d == 1 && k == 0) rss0 = maxrss_kb();
+            if (d == 1 && k == 2) rss0 = rss_kb();
         }
         fprintf(md, "\n");
     }
-    rss1 = maxrss_kb();
+    rss1 = rss_kb();
     fprintf(md, "\nMemory: the shading stack is a fixed array of RT_MAX_DEPTH + 2 entries on the C stack and the "
-                "scene block does not change with depth; the process peak RSS was %ld KiB after depth 1 and %ld KiB "
-                "after depth %d.  The test checks the closed forms and the stack bound at every depth 1 ... %d.\n\n",
+                "scene block does not change with depth; the process's resident set was %ld KiB after the depth-1 "
+                "renders and %ld KiB after the depth-%d ones.  The test checks the closed forms and the stack bound at every depth 1 ... %d.\n\n",
             rss0, rss1, RT_MAX_DEPTH, RT_MAX_DEPTH);
     return 0;
 }
