@@ -428,6 +428,19 @@ int main(int argc, char **argv)
                 "Written by `make stability` (tools/stability/stability.c; the same experiments are asserted by "
                 "tests/check_stability.c in `make test`).  whitted %s.  Failure counts are **bold**.\n\n",
             rt_version_string());
+    fprintf(md, "**Findings.**  The default ray-origin offset, as first written (Waechter and Binder 2019: 256 "
+                "ULPs of *each* coordinate, and a fixed 1/65536 for coordinates within 1/32 of 0), failed case 1 "
+                "in three places (measured on the first version of this scene): a scene 1e-4 wide lost its "
+                "contact shadows (80 darker / 93 brighter pixels: 1/65536 is 15%% of that scene); scenes 1e4 and "
+                "1e6 wide had acne on the floor y = 0 (129 and 26 pixels: a hit point computed as o + t d has an "
+                "error of a few ULPs of the *eye's* coordinates, ~1e-3 at 1e4, far more than 1/65536 along y); "
+                "and a scene 100 wide moved 1e5 from the origin lost contact shadows (9 / 11: 256 ULPs of 1e5 is "
+                "2 units).  Fixed in the core: `src/hit.c` now puts every sphere, plane, polygon and cone hit "
+                "back onto its surface (triangles already used barycentrics), so the error of a hit point is a "
+                "few ULPs of its own largest coordinate whatever the ray's length; `src/offset.c` then offsets "
+                "along the geometric normal by 2^-19 of that largest coordinate (16 to 32 of its ULPs) on every "
+                "axis, with no near-origin constant.  With that, cases 1-3 show no failure at any listed "
+                "condition; the weaker methods fail where the literature says.\n\n");
     if (case_acne(md, &f1) < 0 || case_sphere(md, &f2) < 0 || case_cracks(md, &f3) < 0 || case_refraction(md) < 0 ||
         case_deep(md) < 0 || case_degenerate(md, &f6) < 0) {
         fprintf(stderr, "stability: an experiment failed to run\n");
