@@ -627,7 +627,7 @@ def write_report(res, md_path, png_path):
         A("")
         A("Like for like: triangles go to Embree as `RTC_GEOMETRY_TYPE_TRIANGLE` and spheres as "
           "`RTC_GEOMETRY_TYPE_SPHERE_POINT`, both tested by Embree's own code. Cones (rings, tree) and "
-          "non-convex polygons (gears) have no Embree primitive: they are user geometry whose callbacks "
+          "non-convex polygons (where the loader keeps any) have no Embree primitive: they are user geometry whose callbacks "
           "call our `cone_intersect` / `polygon_intersect`, so those rows measure Embree's traversal with "
           "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
         verdicts.append(("kernel throughput vs Embree, primary, geometric mean (ours/Embree)", geomean(rp_), TARGET_EMBREE))
@@ -708,7 +708,7 @@ def write_report(res, md_path, png_path):
             A("")
     A("![benchmarks](%s)" % Path(png_path).name)
     A("")
-    A("How to run: `make B=build-bench bench` (about 10 minutes on 2 cores; `BENCH_ARGS='--runs 5'`, "
+    A("How to run: `make B=build-bench bench` (about 4 minutes on 2 cores, plus a minute for the profile; `BENCH_ARGS='--runs 5'`, "
       "`--no-profile`, `--no-install`, `--scenes balls,tetra` are accepted). It is not part of `make test` "
       "or CI.")
     A("")
@@ -735,12 +735,24 @@ def ensure_matplotlib(allow_install):
         return False
 
 
+def mark_invalid(ax, bars, scenes, bad):
+    """Hatches the bars of scenes whose peer image is invalid."""
+    for j, s in enumerate(scenes):
+        if s in bad:
+            bars.patches[j].set_hatch("//")
+            bars.patches[j].set_alpha(0.45)
+            ax.annotate("invalid\n(white)", (bars.patches[j].get_x() + bars.patches[j].get_width() / 2,
+                                             bars.patches[j].get_height()),
+                        ha="center", va="bottom", fontsize=7)
+
+
 def write_chart(res, png_path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     scenes = res["scenes"]
     renders = res.get("renders", {})
+    bad = tachyon_invalid(res)
     fig, ax = plt.subplots(2, 2, figsize=(13, 9.5))
     fig.suptitle("whitted benchmarks, %s (%s, %s cores, shared machine; medians of %d runs)"
                  % (res["machine"]["date"], res["machine"]["cpu"], res["machine"]["cores"], res["runs"]),
@@ -753,7 +765,9 @@ def write_chart(res, png_path):
     for i, (key, label) in enumerate(tools):
         vals = [((renders.get(key, {}).get(s, {}).get("1") or {}).get("trace_s") or 0) for s in scenes]
         if any(vals):
-            a.bar([j + (i - 1) * w for j in range(len(scenes))], vals, w, label=label)
+            bars = a.bar([j + (i - 1) * w for j in range(len(scenes))], vals, w, label=label)
+            if key == "tachyon":
+                mark_invalid(a, bars, scenes, bad)
     a.set_xticks(range(len(scenes)))
     a.set_xticklabels(scenes)
     a.set_yscale("log")
@@ -772,6 +786,8 @@ def write_chart(res, png_path):
             vals.append(o / t if o and t else 0)
         if any(vals):
             bars = a.bar([j + (i - 0.5) * 0.4 for j in range(len(scenes))], vals, 0.4, label=label)
+            if key == "tachyon":
+                mark_invalid(a, bars, scenes, bad)
             a.axhline(goal, color=bars.patches[0].get_facecolor(), linestyle="--", linewidth=1,
                       label="target %s" % ("1/%g" % (1 / goal)))
     a.axhline(1.0, color="black", linewidth=0.8)
