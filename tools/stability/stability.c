@@ -122,6 +122,13 @@ static int case_acne(FILE *md, long *default_failures)
         }
         fprintf(md, "\n");
     }
+    fprintf(md, "\nReading it: a fixed tMin of 1e-4 spans the whole 1e-4 scene (contact shadows and nearby "
+                "reflections skipped) and is smaller than the float error of hit points from scale 1e4 on, or "
+                "wherever coordinates are large (acne).  The relative tMin, 1e-4 max(1, |p|), is floored at 1e-4 "
+                "absolute and so leaks in the small scene like the fixed one; it holds where the scene is about "
+                "as large as its coordinates, and fails for small detail far from the origin (last row).  The "
+                "offset holds everywhere listed because it scales with the coordinates themselves and starts "
+                "from a point on the surface.\n");
     fprintf(md, "\n\\* Not a listed condition, shown to mark where float itself ends: a scene 5 units wide "
                 "moved 1e5 from the origin has float spacing 2^-7 = 0.0078 there (7 bits across an object), its "
                 "hit points are off their surfaces by a step or two, and every secondary ray must start several "
@@ -176,6 +183,10 @@ static int case_sphere(FILE *md, long *default_failures)
         fprintf(md, "\n");
         *default_failures += r[0].lost_inner;
     }
+    fprintf(md, "\nReading it: the naive form loses hits from D/r = 1e3 on and most of the disc by 1e4, "
+                "and its t is then off by more than the radius; the stable form loses nothing inside the "
+                "resolvable disc at any ratio - its only losses (from 1e5 on) lie in the rim band, where even the "
+                "inputs do not decide the answer in float.\n");
     /* the picture: each panel is the disc seen along the ray, one ray per texel */
     if (canvas_new(&cv, 6 * (P * 2 + 6) + 6, 2 * (P * 2 + 6) + 6, 0.02f) < 0) return -1;
     for (m = 0; m < 2; m++)
