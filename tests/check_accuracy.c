@@ -229,6 +229,50 @@ START_TEST(coverage_matches_supersampling)
 }
 END_TEST
 
+/* A convex polygon's pixel coverage against 1024 supersamples: a cell is
+ * counted as cut unless its corners are all inside, or all outside one
+ * edge's line. */
+START_TEST(polygon_coverage_matches_supersampling)
+{
+    ref_vec tri[3];
+    int i, j, a, b, e, k, edge = 0;
+    double total = 0;
+    tri[0] = ref_v(8.3, 10.7, 0); tri[1] = ref_v(56.2, 12.1, 0); tri[2] = ref_v(10.1, 55.6, 0);
+    for (j = 0; j < 64; j++)
+        for (i = 0; i < 64; i++) {
+            double exact = ref_polygon_rect_area(tri, 3, i, j, i + 1, j + 1), in = 0;
+            int cut = 0;
+            for (b = 0; b < 32; b++)
+                for (a = 0; a < 32; a++) {
+                    double x0 = i + a / 32.0, y0 = j + b / 32.0, h = 1 / 32.0;
+                    int inside_all = 1, outside_one = 0, mid_in = 1;
+                    for (e = 0; e < 3; e++) {
+                        ref_vec p = tri[e], q = tri[(e + 1) % 3];
+                        int out = 0;
+                        double sm = (q.x - p.x) * (y0 + h / 2 - p.y) - (q.y - p.y) * (x0 + h / 2 - p.x);
+                        /* The triangle runs clockwise in y-down pixels: inside is s > 0. */
+                        if (sm <= 0) mid_in = 0;
+                        for (k = 0; k < 4; k++) {
+                            double x = x0 + (k & 1) * h, y = y0 + (k >> 1) * h;
+                            double sc = (q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x);
+                            if (sc <= 0) { inside_all = 0; out++; }
+                        }
+                        if (out == 4) outside_one = 1;
+                    }
+                    if (mid_in) in += 1 / 1024.0;
+                    if (!inside_all && !outside_one) cut++;
+                }
+            ck_assert_msg(fabs(exact - in) <= cut / 1024.0 + 1e-12, "pixel %d,%d: exact %.6f sampled %.6f cut %d", i,
+                          j, exact, in, cut);
+            if (exact > 0 && exact < 1) edge++;
+            total += exact;
+        }
+    ck_assert_int_gt(edge, 100);
+    /* Shoelace of the whole triangle. */
+    ck_assert(fabs(total - 0.5 * fabs((56.2 - 8.3) * (55.6 - 10.7) - (10.1 - 8.3) * (12.1 - 10.7))) < 1e-9);
+}
+END_TEST
+
 /* The tent-weighted coverage against 1024 supersamples of the 2 x 2
  * footprint: cell error <= its weight (tent at its centre + slope bound)
  * times its area when the circle cuts it. */
@@ -423,6 +467,7 @@ static Suite *accuracy_suite(void)
     tcase_add_test(t, soft_scene_reference_matches_brute_force);
     tcase_add_test(t, soft_pixel_point_is_the_camera_ray);
     tcase_add_test(t, coverage_matches_supersampling);
+    tcase_add_test(t, polygon_coverage_matches_supersampling);
     tcase_add_test(t, tent_coverage_matches_supersampling);
     tcase_add_test(t, fresnel_reference_known_values);
     tcase_add_test(r, renderer_converges_to_irradiance);

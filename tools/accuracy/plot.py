@@ -82,26 +82,31 @@ def soft(d):
 
 def aa(d):
     data = rows(d, "aa")
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
     styles = {("grid", "box"): ("tab:blue", "s", "-"), ("jitter", "box"): ("tab:orange", "o", "-"),
               ("grid", "tent"): ("tab:blue", "s", "--"), ("jitter", "tent"): ("tab:orange", "o", "--")}
-    for ax, key, title in ((axes[0], "edge_rmse", "RMSE over edge pixels"), (axes[1], "edge_max", "max abs error")):
-        for (m, f), (col, mk, ls) in styles.items():
-            sel = [r for r in data if r["filter"] == f and (r["method"] == m or (r["method"] == "center" and m == "grid"))]
-            sel.sort(key=lambda r: fl(r, "spp"))
-            xs = [fl(r, TIME) for r in sel]
-            ys = [fl(r, key) for r in sel]
-            ax.plot(xs, ys, marker=mk, color=col, ls=ls, label="%s, %s filter" % (m, f), ms=4)
-            if f == "box" and m == "grid":
-                label_points(ax, xs, ys, ["%sx%s" % (r["n"], r["n"]) for r in sel])
-        ax.axhline(1 / 255, color="grey", ls=":", lw=1)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(TIME_LABEL + " per 64x64 render (ms)")
-        ax.set_ylabel(title + " (pixel value, white = 1)")
-        ax.set_title("Antialiasing vs exact coverage: " + title, fontsize=9)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+    for row, scene in enumerate(("circle", "triangle")):
+        for col, (key, title) in enumerate((("edge_rmse", "RMSE over edge pixels"), ("edge_max", "max abs error"))):
+            ax = axes[row][col]
+            for (m, f), (c, mk, ls) in styles.items():
+                sel = [r for r in data if r["scene"] == scene and r["filter"] == f and
+                       (r["method"] == m or (r["method"] == "center" and m == "grid"))]
+                if not sel:
+                    continue
+                sel.sort(key=lambda r: fl(r, "spp"))
+                xs = [fl(r, TIME) for r in sel]
+                ys = [fl(r, key) for r in sel]
+                ax.plot(xs, ys, marker=mk, color=c, ls=ls, label="%s, %s filter" % (m, f), ms=4)
+                if f == "box" and m == "grid":
+                    label_points(ax, xs, ys, ["%sx%s" % (r["n"], r["n"]) for r in sel])
+            ax.axhline(1 / 255, color="grey", ls=":", lw=1)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(TIME_LABEL + " per 64x64 render (ms)")
+            ax.set_ylabel(title + " (white = 1)")
+            ax.set_title("%s: %s vs exact coverage" % (scene, title), fontsize=9)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
     save(fig, d, "aa.png")
 
 

@@ -261,6 +261,20 @@ double ref_circle_tent(double cx, double cy, double R, double px, double py)
     return sum;
 }
 
+double ref_polygon_rect_area(const ref_vec *v, int count, double x0, double y0, double x1, double y1)
+{
+    ref_vec a[20], b[20];
+    double area = 0;
+    int k = count, i;
+    for (i = 0; i < count; i++) a[i] = v[i];
+    k = ref_clip_halfspace(a, k, ref_v(1, 0, 0), x1, b);
+    k = ref_clip_halfspace(b, k, ref_v(-1, 0, 0), -x0, a);
+    k = ref_clip_halfspace(a, k, ref_v(0, 1, 0), y1, b);
+    k = ref_clip_halfspace(b, k, ref_v(0, -1, 0), -y0, a);
+    for (i = 0; i < k; i++) area += a[i].x * a[(i + 1) % k].y - a[(i + 1) % k].x * a[i].y;
+    return 0.5 * fabs(area);
+}
+
 double ref_fresnel(double cos_i, double n1, double n2)
 {
     double ti, st, tt, rs, rp;

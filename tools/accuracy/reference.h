@@ -58,6 +58,10 @@ double ref_circle_rect_area(double cx, double cy, double R, double x0, double y0
  * one pixel centred at (px, py), i.e. the tent-weighted covered fraction. */
 double ref_circle_tent(double cx, double cy, double R, double px, double py);
 
+/* Exact area of a convex polygon (x, y of v; count <= 12) inside
+ * [x0, x1] x [y0, y1]: clipped by the four sides, then the shoelace. */
+double ref_polygon_rect_area(const ref_vec *v, int count, double x0, double y0, double x1, double y1);
+
 /* ---- Fresnel, unpolarised, from Fresnel's sine and tangent laws
  * (a different form from the library's cosine form). */
 double ref_fresnel(double cos_i, double n1, double n2);
