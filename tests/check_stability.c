@@ -34,8 +34,8 @@ static void acne_run(const stab_acne_cond *c, int mode, float eps, stab_acne_res
  * same image as the default. */
 START_TEST(acne_references_agree_with_a_scaled_fixed_epsilon)
 {
-    stab_acne_cond c[16], rc;
-    int n = stab_acne_conditions(c, 16), i;
+    stab_acne_cond c[24], rc;
+    int n = stab_acne_conditions(c, 24), i;
     for (i = 0; i < n; i++) {
         stab_acne_result r;
         stab_acne_reference(&c[i], &rc);
@@ -51,8 +51,8 @@ END_TEST
 
 START_TEST(acne_default_offset_is_clean_at_every_condition)
 {
-    stab_acne_cond c[16];
-    int n = stab_acne_conditions(c, 16), i;
+    stab_acne_cond c[24];
+    int n = stab_acne_conditions(c, 24), i;
     for (i = 0; i < n; i++) {
         stab_acne_result r;
         acne_run(&c[i], RT_EPS_OFFSET, 0, &r);
@@ -72,7 +72,7 @@ END_TEST
  * one is floored at 1e-4 absolute so it leaks in the small scene. */
 START_TEST(acne_global_epsilons_fail_where_predicted)
 {
-    stab_acne_cond tiny = {1e-4, 0, 0, 0}, huge = {1e6, 0, 0, 0};
+    stab_acne_cond tiny = {1e-4, 0, 0, 0, 0}, huge = {1e6, 0, 0, 0, 0};
     stab_acne_result r;
     acne_run(&tiny, RT_EPS_FIXED, 1e-4f, &r);
     ck_assert_int_gt(r.leaks, 20);

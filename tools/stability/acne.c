@@ -67,7 +67,12 @@ static int build(rt_scene *s, const stab_acne_cond *c, rt_camera *cam)
     if ((mg = rt_scene_add_material(s, &ground)) < 0 || (mm = rt_scene_add_material(s, &matte)) < 0 ||
         (mr = rt_scene_add_material(s, &mirror)) < 0)
         return -1;
-    if (rt_scene_add_plane(s, X(c, 0, 0, 0), up, mg) < 0) return -1;
+    if (c->tri_floor) {
+        rt_vec3 f1[3], f2[3];
+        f1[0] = X(c, -60, 0, -60); f1[1] = X(c, 60, 0, 60); f1[2] = X(c, 60, 0, -60);
+        f2[0] = X(c, -60, 0, -60); f2[1] = X(c, -60, 0, 60); f2[2] = X(c, 60, 0, 60);
+        if (rt_scene_add_triangle(s, f1, NULL, mg) < 0 || rt_scene_add_triangle(s, f2, NULL, mg) < 0) return -1;
+    } else if (rt_scene_add_plane(s, X(c, 0, 0, 0), up, mg) < 0) return -1;
     if (rt_scene_add_sphere(s, X(c, -1.2, 1.0, 0.0), (float)c->scale, mm, 0) < 0) return -1;
     if (rt_scene_add_sphere(s, X(c, 1.3, 0.7, -0.5), (float)(0.7 * c->scale), mr, 0) < 0) return -1;
     if (stab_mesh_icosphere(&ico, 2, zero, 0.5f) < 0) return -1;
@@ -107,7 +112,7 @@ int stab_acne_render(const stab_acne_cond *c, int mode, float eps, int w, int h,
     rt_image img;
     int x, y, rc = 0;
     memset(&cap, 0, sizeof cap);
-    cap.materials = 3; cap.spheres = 2; cap.planes = 1; cap.triangles = 320 + 12; cap.lights = 1;
+    cap.materials = 3; cap.spheres = 2; cap.planes = 1; cap.triangles = 320 + 12 + 2; cap.lights = 1;
     if (stab_scene_new(&ss, &cap) < 0) return -1;
     if (build(ss.s, c, &cam) != RT_OK) { stab_scene_free(&ss); return -1; }
     rt_settings_default(&st);
@@ -170,12 +175,15 @@ void stab_acne_compare(const float *ref, const int32_t *ref_ids, const float *im
 
 int stab_acne_conditions(stab_acne_cond *c, int max)
 {
-    static const double rows[][3] = {
-        {1e-4, 0, 0}, {1e-2, 0, 0}, {1, 0, 0}, {1e2, 0, 0}, {1e4, 0, 0}, {1e6, 0, 0},
-        {1e2, 1e5, 0}, {1e4, 1e5, 0}, {1e-3, 0, 30}, {1, 0, 30}, {1e3, 0, 30}};
+    /* scale, shift, zoom, triangle floor */
+    static const double rows[][4] = {
+        {1e-4, 0, 0, 0}, {1e-2, 0, 0, 0}, {1, 0, 0, 0}, {1e2, 0, 0, 0}, {1e4, 0, 0, 0}, {1e6, 0, 0, 0},
+        {1e2, 1e5, 0, 0}, {1e4, 1e5, 0, 0}, {1e-3, 0, 30, 0}, {1, 0, 30, 0}, {1e3, 0, 30, 0},
+        {1e-4, 0, 0, 1}, {1e4, 0, 0, 1}, {1, 0, 30, 1}};
     int i, n = (int)(sizeof rows / sizeof rows[0]);
     for (i = 0; i < n && i < max; i++) {
         c[i].scale = rows[i][0]; c[i].shift = rows[i][1]; c[i].zoom = rows[i][2]; c[i].quantize = 0;
+        c[i].tri_floor = rows[i][3] != 0;
     }
     return i;
 }

@@ -22,6 +22,8 @@ typedef struct {
     double scale, shift;
     double zoom;         /* eye this many times farther, same framing (0 or 1: none) */
     int quantize;        /* the reference for a moved scene: its float grid, moved back */
+    int tri_floor;       /* the floor as two triangles 120 wide instead of a plane: hit points
+                            far from every vertex (barycentric error of the vertices, not of p) */
 } stab_acne_cond;
 typedef struct {
     long compared;       /* pixels whose eye ray hit the same object as at scale 1 */

@@ -74,19 +74,21 @@ static void cond_name(const stab_acne_cond *c, char *out, size_t n)
     if (c->shift != 0) snprintf(out, n, "scale %g, moved by %g", c->scale, c->shift);
     else if (c->zoom > 1) snprintf(out, n, "scale %g, eye %gx farther", c->scale, c->zoom);
     else snprintf(out, n, "scale %g", c->scale);
+    if (c->tri_floor) snprintf(out + strlen(out), n - strlen(out), ", floor of 2 triangles");
 }
 
 static int case_acne(FILE *md, long *default_failures)
 {
-    stab_acne_cond conds[20], extra = {1, 1e5, 0, 0};
+    stab_acne_cond conds[24], extra = {1, 1e5, 0, 0, 0};
     static float ref[AW * AH * 3], img[AW * AH * 3], keep[3][4][AW * AH * 3];
     static int32_t rid[AW * AH], id[AW * AH];
     static unsigned char mask[AW * AH], kmask[3][4][AW * AH];
-    int n = stab_acne_conditions(conds, 19), i, m, strip[3], ns = 0;
+    int n = stab_acne_conditions(conds, 23), i, m, strip[3], ns = 0;
     canvas cv;
     conds[n++] = extra;
     fprintf(md, "## 1. Self-intersection (acne) and light leaks across scales\n\n"
-                "Two spheres (one a mirror), an icosphere of 320 triangles and a cube on a plane, one point light "
+                "Two spheres (one a mirror), an icosphere of 320 triangles and a cube on a plane (or on a floor of "
+                "two triangles 120 wide), one point light "
                 "without falloff, %dx%d pixels, depth 3, rendered with every coordinate mapped to "
                 "`scale * p + shift`.  Lighting does not depend on scale, so every render is compared with the "
                 "scale-1 render (for a moved scene: the same float grid moved back to the origin, so float "
@@ -108,7 +110,7 @@ static int case_acne(FILE *md, long *default_failures)
         if (stab_acne_render(&rc, RT_EPS_OFFSET, 0, AW, AH, ref, rid) < 0) return -1;
         cond_name(&conds[i], name, sizeof name);
         fprintf(md, "| %s%s |", i == n - 1 ? "*" : "", name);
-        if ((conds[i].scale == 1e-4 && conds[i].zoom == 0) || conds[i].scale == 1e6 || i == n - 1)
+        if ((conds[i].scale == 1e-4 && !conds[i].tri_floor) || conds[i].scale == 1e6 || i == n - 1)
             pick = ns < 3 ? ns++ : -1;
         if (pick >= 0) { strip[pick] = i; memcpy(keep[pick][0], ref, sizeof ref); memset(kmask[pick][0], 0, sizeof mask); }
         for (m = 0; m < 3; m++) {
