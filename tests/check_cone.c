@@ -318,47 +318,71 @@ START_TEST(bad_cones_are_refused)
 }
 END_TEST
 
-/* A thin cylinder (radius 0.1) seen from 250 radii away, lit from the
- * camera side, depth 0: every pixel on it must be ka La + kd (n.l) as the
- * formula says.  Self-shadowing (acne) shows as pixels of ka La: in float,
- * the eye ray's root is off by about eps |w|^2 / 2r = 2e-4, deeper than the
- * shadow ray's origin offset.  (Scenes where the eye is much farther than
- * the hit point's coordinates are large are a limit of the offset method
- * for any o + t d hit point, not of the cone.) */
-START_TEST(far_thin_cylinder_has_no_acne)
+/* Renders one cylinder, lit by one point light, depth 0, and counts the
+ * pixels on it that are not ka La + kd (n.l) as the formula says, using
+ * the hit rt_pick reports for the pixel.  Self-shadowing (acne) shows as
+ * pixels of ka La. */
+static int acne_pixels(rt_vec3 base, rt_vec3 apex, float radius, rt_vec3 light, const rt_camera *cam, int *on)
 {
     rt_scene *s = test_scene(4);
     rt_material m = test_matte(0.8f);
-    rt_camera cam;
     rt_settings st;
     rt_image img;
-    rt_vec3 light = V(3, 10, 40);
     static float px[48 * 48 * 3];
-    int x, y, on = 0, bad = 0;
+    int x, y, bad = 0;
     ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
-    ck_assert_int_eq(rt_scene_add_cone(s, V(2.0f, 2.5f, 0.5f), 0.1f, V(4.0f, 2.0f, 0.5f), 0.1f, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_add_cone(s, base, radius, apex, radius, 0, 0), 0);
     ck_assert_int_ge(rt_scene_add_point_light(s, light, V(1, 1, 1), RT_FALLOFF_NONE), 0);
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    cam.from = V(3, 2.25f, 25); cam.at = V(3, 2.25f, 0.5f); cam.up = V(0, 1, 0);
-    cam.fov = 5.0f; cam.hither = 0;
     rt_settings_default(&st);
     st.max_depth = 0;
     img.width = img.height = 48; img.pixels = px;
-    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+    ck_assert_int_eq(rt_render(s, cam, &st, &img, NULL), RT_OK);
+    *on = 0;
     for (y = 0; y < 48; y++)
         for (x = 0; x < 48; x++) {
             rt_hit h;
             rt_vec3 l;
             float len, ndl, want;
-            if (rt_pick(s, &cam, 48, 48, x, y, &h) != RT_HIT) continue;
-            on++;
+            if (rt_pick(s, cam, 48, 48, x, y, &h) != RT_HIT) continue;
+            (*on)++;
             l = V(light.x - h.point.x, light.y - h.point.y, light.z - h.point.z);
             len = sqrtf(l.x * l.x + l.y * l.y + l.z * l.z);
             ndl = (h.normal.x * l.x + h.normal.y * l.y + h.normal.z * l.z) / len;
             want = 0.8f * 0.1f + (ndl > 0 ? 0.8f * ndl : 0);
             if (fabsf(pixel_at(&img, x, y)[0] - want) > 2e-3f) bad++;
         }
+    return bad;
+}
+
+/* A thin cylinder (radius 0.1) seen from 250 radii away: in float, the eye
+ * ray's root is off by about eps |w|^2 / 2r = 2e-4, deeper than the shadow
+ * ray's origin offset (82 of 196 pixels were acne). */
+START_TEST(far_thin_cylinder_has_no_acne)
+{
+    rt_camera cam;
+    int on, bad;
+    cam.from = V(3, 2.25f, 25); cam.at = V(3, 2.25f, 0.5f); cam.up = V(0, 1, 0);
+    cam.fov = 5.0f; cam.hither = 0;
+    bad = acne_pixels(V(2.0f, 2.5f, 0.5f), V(4.0f, 2.0f, 0.5f), 0.1f, V(3, 10, 40), &cam, &on);
     ck_assert_int_gt(on, 100);
+    ck_assert_msg(bad == 0, "%d of %d cylinder pixels differ from ka La + kd n.l", bad, on);
+}
+END_TEST
+
+/* A long thin cylinder (length 20, radius 0.1) seen near its far end: the
+ * shadow ray starts 18 units from the base, and in float the quadric's C
+ * = |w|^2 - (w.a)^2 - r^2 cancels to eps |w|^2 = 2e-5, more than the
+ * origin offset puts between the surface and the ray (556 of 1614 pixels
+ * were acne even with hit points put back onto the surface). */
+START_TEST(long_thin_cylinder_has_no_acne)
+{
+    rt_camera cam;
+    int on, bad;
+    cam.from = V(8, -0.15f, 2); cam.at = V(8, -0.15f, 0); cam.up = V(0, 1, 0);
+    cam.fov = 8.0f; cam.hither = 0;
+    bad = acne_pixels(V(-10, 0.3f, 0.1f), V(10, -0.2f, 0), 0.1f, V(8, 5, 10), &cam, &on);
+    ck_assert_int_gt(on, 1000);
     ck_assert_msg(bad == 0, "%d of %d cylinder pixels differ from ka La + kd n.l", bad, on);
 }
 END_TEST
@@ -377,6 +401,7 @@ static Suite *cone_suite(void)
     tcase_add_test(tc, hand_worked_cylinder);
     tcase_add_test(tc, bad_cones_are_refused);
     tcase_add_test(tc, far_thin_cylinder_has_no_acne);
+    tcase_add_test(tc, long_thin_cylinder_has_no_acne);
     suite_add_tcase(s, tc);
     return s;
 }
