@@ -103,6 +103,7 @@ static int number(nff_parser *ps, float *out)
     exp10 += eneg ? -e : e;
     v = exp10 >= 0 && exp10 < 23 ? mant * pow10_table[exp10]
         : exp10 < 0 && exp10 > -23 ? mant / pow10_table[-exp10]   /* exact powers: correctly rounded */
+        : mant == 0 ? 0.0                      /* 0e999 is 0, not 0 * inf */
         : mant * pow(10.0, (double)exp10);
     if (neg) v = -v;
     ps->p = q;

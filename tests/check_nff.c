@@ -467,8 +467,8 @@ END_TEST
 
 /* ------------------------------------------------------------------ lexing */
 
-/* Comments anywhere, CRLF, tabs, blank lines, exponents, leading '+' and
- * '.', ior 0 on an opaque material. */
+/* Comments anywhere, CRLF, tabs, blank lines, exponents (also huge ones
+ * on a zero), leading '+' and '.', ior 0 on an opaque material. */
 START_TEST(odd_but_legal_text)
 {
     const char *text =
@@ -484,7 +484,7 @@ START_TEST(odd_but_legal_text)
         "l 0 0 10\t# uncoloured\r\n"
         "f 1 1 1 1 0 0 0 0\r\n"
         "s\t1.11022e-16 -0 +0 .5E+0\r\n"
-        "s 3E0 0 0 5e-1 # second\r\n"
+        "s 3E0 0e999 -0E-400 5e-1 # second\r\n"
         "\t\r\n"
         "# end";
     rt_nff_info info;
