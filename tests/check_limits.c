@@ -372,7 +372,7 @@ START_TEST(nff_numbers_out_of_range_are_parse_errors)
     assert_nff_refused("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 0\nresolution 1e10 1e10\n", 7);
     assert_nff_refused("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 0\nresolution 0 0\n", 7);
     assert_nff_refused("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 0\nresolution 2.5 4\n", 7);
-    assert_nff_refused("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 180\nhither 0\nresolution 4 4\n", 7);
+    assert_nff_refused("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 180\nhither 0\nresolution 4 4\n", 5);
 }
 END_TEST
 
