@@ -357,7 +357,8 @@ static int acne_pixels(rt_vec3 base, rt_vec3 apex, float radius, rt_vec3 light, 
 
 /* A thin cylinder (radius 0.1) seen from 250 radii away: in float, the eye
  * ray's root is off by about eps |w|^2 / 2r = 2e-4, deeper than the shadow
- * ray's origin offset (82 of 196 pixels were acne). */
+ * ray's origin offset (82 of 196 pixels were acne with float roots, before
+ * hit points were also put back onto the surface). */
 START_TEST(far_thin_cylinder_has_no_acne)
 {
     rt_camera cam;
