@@ -658,13 +658,13 @@ def write_report(res, md_path, png_path):
       "how much of the image the objects cover and on how many reflection rays they spawn, so it is not "
       "a pure function of the count." % res["runs"])
     A("")
-    A("| scene | size | primitives | trace (s) | pre (s) | rays traced | µs per ray |")
-    A("|---|---|---:|---:|---:|---:|---:|")
+    A("| scene | size | primitives | trace (s) | pre (s) | process CPU (s) | rays traced | µs per ray |")
+    A("|---|---|---:|---:|---:|---:|---:|---:|")
     for s in scenes:
         for r in sc.get(s, []):
             nrays = r.get("rays") or 0
-            A("| %s | %s | %d | %s | %s | %d | %s |" % (
-                s, r["size"], r["primitives"], fmt(r["trace_s"]), fmt(r["pre_s"]), nrays,
+            A("| %s | %s | %d | %s | %s | %s | %d | %s |" % (
+                s, r["size"], r["primitives"], fmt(r["trace_s"]), fmt(r["pre_s"]), fmt(r.get("cpu_s")), nrays,
                 fmt(r["trace_s"] / nrays * 1e6 if r.get("trace_s") and nrays else None, 2)))
     A("")
     A("(*rays traced*: eye, reflection, refraction and shadow rays from `--stats`; µs per ray is trace "
@@ -713,6 +713,20 @@ def write_report(res, md_path, png_path):
       "or CI.")
     A("")
     Path(md_path).write_text("\n".join(L))
+
+
+def print_summary(md_text):
+    """The single-thread comparison, the kernel table and the targets, on
+    stdout (the whole report is in the .md)."""
+    keep, out = False, []
+    for line in md_text.splitlines():
+        if line.startswith("### 1 thread") or line.startswith("## 3.") or line.startswith("## Targets"):
+            keep = True
+        elif line.startswith("### ") or line.startswith("## "):
+            keep = False
+        if keep and (line.startswith("|") or line.startswith("#")):
+            out.append(line)
+    print("\n".join(out))
 
 
 def ensure_matplotlib(allow_install):
@@ -892,6 +906,7 @@ def main():
     md.parent.mkdir(parents=True, exist_ok=True)
     write_report(res, md, png)
     log("wrote %s" % md)
+    print_summary(md.read_text())
     if ensure_matplotlib(not args.no_install):
         write_chart(res, png)
         log("wrote %s" % png)
