@@ -768,6 +768,101 @@ START_TEST(null_and_committed)
 }
 END_TEST
 
+/* What only a scene can judge, so the counting pass lets it through: a
+ * material's or the background's values, an extension light's fields. */
+static int scene_judged(const char *msg)
+{
+    return strstr(msg, "'f': material") || strstr(msg, "'b': background") || strstr(msg, ": 'l");
+}
+
+static int line_of(const char *msg)
+{
+    const char *c = strchr(msg, ':');
+    return c ? atoi(c + 1) : -1;
+}
+
+/* Every prefix of a file that uses every entity, and random one-byte
+ * corruptions of it: the counting pass and the load agree (both succeed,
+ * the load fitting the counted capacity, or both fail with the same
+ * message, or the load fails earlier on something only a scene can
+ * judge), and a failed load leaves the scene as it was.  Nothing may
+ * crash. */
+static void load_agrees_with_count(const char *text, size_t len)
+{
+    rt_capacity cap, before, after;
+    size_t b0, b1;
+    char err[256];
+    rt_scene *s;
+    rt_nff_info info;
+    rt_status ec = rt_nff_capacity(text, len, &cap, err, sizeof err), el;
+    if (ec == RT_OK) {
+        ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+        el = rt_load_nff(s, text, len, "t.nff", 0, NULL, &info);
+        if (el != RT_OK) {
+            ck_assert_int_eq(el, RT_ERR_PARSE);
+            ck_assert_msg(scene_judged(rt_scene_last_error(s)), "counted fine but load failed: %s",
+                          rt_scene_last_error(s));
+        }
+        return;
+    }
+    ck_assert_int_eq(ec, RT_ERR_PARSE);
+    s = test_scene(64);
+    rt_scene_counts(s, &before, &b0);
+    el = rt_load_nff(s, text, len, "t.nff", 0, NULL, &info);
+    ck_assert_int_eq(el, RT_ERR_PARSE);
+    /* Same line and text: "<nff>:L: ..." against "t.nff:L: ...". */
+    if (strcmp(strchr(err, ':'), strchr(rt_scene_last_error(s), ':')) != 0) {
+        const char *lm = rt_scene_last_error(s);
+        /* The passes word a degenerate polygon differently. */
+        int both_zero_area = strstr(err, "zero area") && strstr(lm, "zero area") && line_of(err) == line_of(lm);
+        ck_assert_msg(both_zero_area || (scene_judged(lm) && line_of(lm) <= line_of(err)),
+                      "count: '%s', load: '%s'", err, lm);
+    }
+    rt_scene_counts(s, &after, &b1);
+    ck_assert_int_eq(memcmp(&before, &after, sizeof before), 0);
+    ck_assert_uint_eq(b0, b1);
+}
+
+static const char *sample_text =
+    "# every entity\n"
+    "b 0.1 0.2 0.3\n"
+    "v\nfrom 0 -5 2\nat 0 0 0\nup 0 0 1\nangle 45\nhither 0.01\nresolution 32 32\n"
+    "l 4 3 2\nl 1 -4 4 0.5 0.5 0.5\n"
+    "f 1 0.75 0.33 0.8 0.2 10 0 1\n"
+    "s 0 0 0 0.5\ns 1 1 0 -0.25\n"
+    "c\n0 0 0 0.3\n0 0 1 0.1\n"
+    "f 0.5 0.5 1 0.5 0.5 100 0.5 1.5\n"
+    "p 4\n-2 -2 -1\n2 -2 -1\n2 2 -1\n-2 2 -1\n"
+    "p 6\n0 0 1\n2 0 1\n2 1 1\n1 1 1\n1 2 1\n0 2 1\n"
+    "pp 3\n0 0 2 0 0 1\n1 0 2 0.6 0 0.8\n0 1 2 0 0.6 0.8\n";
+
+START_TEST(every_prefix_is_consistent)
+{
+    size_t n = strlen(sample_text), len;
+    for (len = 0; len <= n; len++) load_agrees_with_count(sample_text, len);
+}
+END_TEST
+
+START_TEST(random_corruptions_are_consistent)
+{
+    static const char junk[] = "0123456789.-+eE #\n\r\tpsclfvb\x01\x7f\xff";
+    char buf[1024];
+    size_t n = strlen(sample_text);
+    uint32_t x = 2463534242u;
+    int k;
+    ck_assert_uint_lt(n, sizeof buf);
+    for (k = 0; k < 20000; k++) {
+        int m;
+        memcpy(buf, sample_text, n);
+        for (m = 0; m < 1 + k % 3; m++) {
+            x ^= x << 13; x ^= x >> 17; x ^= x << 5;
+            buf[(x >> 8) % n] = junk[(x >> 20) % (sizeof junk - 1)];
+        }
+        load_agrees_with_count(buf, n);
+    }
+}
+END_TEST
+
 static Suite *nff_suite(void)
 {
     Suite *s = suite_create("nff");
@@ -796,6 +891,8 @@ static Suite *nff_suite(void)
     tcase_add_test(te, truncated_polygon_names_its_line);
     tcase_add_test(te, failure_after_pool_polygon);
     tcase_add_test(te, null_and_committed);
+    tcase_add_test(te, every_prefix_is_consistent);
+    tcase_add_test(te, random_corruptions_are_consistent);
     suite_add_tcase(s, te);
     return s;
 }
