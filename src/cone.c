@@ -96,5 +96,10 @@ rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
     float s = v_dot(w, p->axis);
     rt_vec3 q = v_madd(w, p->axis, -s);
     float rs = p->r0 + k * s;
-    return v_norm(v_madd(q, p->axis, -rs * k));
+    rt_vec3 n = v_madd(q, p->axis, -rs * k);
+    /* At the apex (q = 0, rs = 0) the normal is undefined and came out
+     * zero (found by tools/fuzz/fuzz_api): take the axis direction the
+     * side normals lean towards there. */
+    if (v_is_zero(n)) n = v_scale(p->axis, k < 0 ? 1.0f : -1.0f);
+    return v_norm(n);
 }

@@ -48,12 +48,39 @@ START_TEST(bvh_build_with_denormal_extent)
 }
 END_TEST
 
+/* fuzz_api crash-c378b6b: a ray through the apex of a cone got a zero
+ * shading normal (the side normal vanishes there); whitted.h promises a
+ * unit normal facing the ray. */
+START_TEST(cone_apex_hit_has_a_unit_normal)
+{
+    static const float apex_y[] = {0.0f, 1.0f, -3.0f};
+    size_t i;
+    for (i = 0; i < sizeof apex_y / sizeof apex_y[0]; i++) {
+        rt_scene *s = test_scene(2);
+        rt_material m = test_matte(0.5f);
+        rt_ray r;
+        rt_hit h;
+        float len;
+        ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+        ck_assert_int_eq(rt_scene_add_cone(s, V(0, apex_y[i] - 2, 0), 1, V(0, apex_y[i], 0), 0, 0, 0), 0);
+        ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+        /* Straight down the axis onto the apex: the first hit is the apex. */
+        r.origin = V(0, apex_y[i] + 5, 0); r.dir = V(0, -1, 0);
+        if (rt_intersect(s, &r, 0, INFINITY, &h) != RT_HIT) continue; /* a grazing miss is fine */
+        len = sqrtf(h.normal.x * h.normal.x + h.normal.y * h.normal.y + h.normal.z * h.normal.z);
+        ck_assert_float_eq_tol(len, 1.0f, 1e-5f);
+        ck_assert_float_lt(h.normal.x * r.dir.x + h.normal.y * r.dir.y + h.normal.z * r.dir.z, 0.0f);
+    }
+}
+END_TEST
+
 static Suite *regressions_suite(void)
 {
     Suite *s = suite_create("regressions");
     TCase *t = tcase_create("regressions");
     tcase_add_test(t, bvh_build_with_infinite_bounds);
     tcase_add_test(t, bvh_build_with_denormal_extent);
+    tcase_add_test(t, cone_apex_hit_has_a_unit_normal);
     suite_add_tcase(s, t);
     return s;
 }

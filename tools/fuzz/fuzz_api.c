@@ -141,7 +141,13 @@ static void check_hit(const world *w, const rt_hit *h, float tmin, float tmax, c
     if (h->material < 0 || (uint32_t)h->material >= used.materials) fuzz_bug("hit material out of range", what);
     if (h->kind < 0 || h->kind >= RT_KIND_COUNT) fuzz_bug("hit kind out of range", what);
     nl = sqrtf(h->normal.x * h->normal.x + h->normal.y * h->normal.y + h->normal.z * h->normal.z);
-    if (nl == nl && fabsf(nl - 1.0f) > 1e-3f && isfinite(h->point.x)) fuzz_bug("hit normal not unit", what);
+    if (nl == nl && fabsf(nl - 1.0f) > 1e-3f && isfinite(h->point.x)) {
+        char d[200];
+        snprintf(d, sizeof d, "%s: kind %d t %g normal %g %g %g point %g %g %g", what, (int)h->kind, (double)h->t,
+                 (double)h->normal.x, (double)h->normal.y, (double)h->normal.z, (double)h->point.x,
+                 (double)h->point.y, (double)h->point.z);
+        fuzz_bug("hit normal not unit", d);
+    }
 }
 
 static void op_query(world *w, reader *r)
