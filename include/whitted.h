@@ -339,8 +339,10 @@ typedef struct {
     uint32_t seed;          /* jitter seed; the image is a function of it */
 } rt_settings;
 
-/* Our defaults: depth 5, one ray per pixel centre, 4x4 Halton light
- * samples, Schlick, RT_EPS_OFFSET, shadows on. */
+/* Our defaults, each at the knee of its measured speed/accuracy curve
+ * (docs/accuracy.md): depth 16 with cutoff 1e-3, one ray per pixel
+ * centre, 8x8 jittered area-light samples, exact Fresnel, RT_EPS_OFFSET,
+ * shadows on.  SPD mode ignores depth, cutoff and Fresnel (see README). */
 void rt_settings_default(rt_settings *st);
 
 /* Checks what rt_render would check and explains the first problem in msg

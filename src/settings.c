@@ -2,22 +2,24 @@
 #include <string.h>
 #include "internal.h"
 
+/* Defaults come from the speed/accuracy curves in docs/accuracy.md: each
+ * at the knee of its curve. */
 void rt_settings_default(rt_settings *st)
 {
     if (!st) return;
     memset(st, 0, sizeof *st);
-    st->max_depth = 5;
+    st->max_depth = 16;             /* with the cutoff, cheap and 10x closer to the limit */
     st->aa = RT_AA_CENTER;
     st->spp = 1;
     st->filter = RT_FILTER_BOX;
-    st->light_samples = 4;
-    st->light_sampling = RT_SAMPLE_HALTON;
-    st->fresnel = RT_FRESNEL_SCHLICK;
+    st->light_samples = 8;          /* penumbra noise 5.5 -> 1.7 display steps */
+    st->light_sampling = RT_SAMPLE_JITTER; /* best worst case, no banding */
+    st->fresnel = RT_FRESNEL_EXACT;  /* Schlick errs up to 0.076 (diamond); no measurable cost */
     st->epsilon_mode = RT_EPS_OFFSET;
     st->epsilon = 1e-4f;
     st->shadows = 1;
     st->debug = RT_DEBUG_NONE;
-    st->cutoff = 0.0f;
+    st->cutoff = 1e-3f;             /* adds <= 6e-4 error, 85% fewer rays on mount at depth 12 */
 }
 
 rt_status settings_check(const rt_settings *st, char *msg, size_t n)

@@ -197,6 +197,7 @@ START_TEST(branching_tree_stack_bound)
     ck_assert_int_eq(rt_load_builtin(s, "mirrors", &cam), RT_OK);
     rt_scene_commit(s);
     st.max_depth = 12;
+    st.cutoff = 0;      /* every ray spawned: the full binary tree */
     ck_assert_int_eq(rt_render(s, &cam, &st, &img, &stats), RT_OK);
     ck_assert_uint_le(stats.max_stack, 13);
     ck_assert_uint_gt(stats.refraction_rays, 16);

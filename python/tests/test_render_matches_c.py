@@ -150,11 +150,12 @@ def test_api_built_scene_matches_c_program(tmp_path):
     ref = read_pfm(out)
     s, cam = api_scene()
     c = s.counts()
-    assert (c["spheres"], c["planes"], c["polygons"], c["cones"], c["lights"]) == (2, 1, 1, 1, 3)
+    # The concave pentagon is ear-clipped into 3 triangles.
+    assert (c["spheres"], c["planes"], c["triangles"], c["polygons"], c["cones"], c["lights"]) == (2, 1, 5, 0, 1, 3)
     img = s.render(80, 60, camera=cam, depth=6, threads=2)
     assert np.array_equal(img, ref)
     # Every kind of primitive shows up in the picture's eye-ray tests.
-    assert all(img.stats.tests[k] > 0 for k in ("sphere", "plane", "triangle", "polygon", "cone"))
+    assert all(img.stats.tests[k] > 0 for k in ("sphere", "plane", "triangle", "cone"))
 
 
 def test_stats_are_exact_ray_counts():
