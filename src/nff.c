@@ -261,6 +261,8 @@ static rt_status parse_fill(nff_parser *ps)
     rt_material m;
     rt_status e = numbers(ps, f, 8, "f");
     if (e) return e;
+    if (f[6] > 0 && !(f[7] > 0))
+        return perr(ps, "'f' has transmittance %g but index of refraction %g (expected > 0)", (double)f[6], (double)f[7]);
     if (!ps->s) { ps->cap->materials++; ps->material = 0; return RT_OK; }
     memset(&m, 0, sizeof m);
     m.diffuse = v3(f[0] * f[3], f[1] * f[3], f[2] * f[3]);

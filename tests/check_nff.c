@@ -234,7 +234,8 @@ END_TEST
 /* transmissive = T, ior bends the ray by Snell's law: looking down at 45
  * degrees through a glass sheet at z = 0, the refracted ray reaches
  * z = -1 at x = 1 + tan(asin(sin 45 / ior)): 1.5345 for ior 1.5 (red
- * receiver) and 2 for ior 1 (green).  ior 0 with T > 0 is read as 1. */
+ * receiver) and 2 for ior 1 (green).  ior 0 with T > 0 is an error
+ * (see the error table). */
 static rt_vec3 through_glass(const char *ior)
 {
     char text[1024];
@@ -253,7 +254,6 @@ START_TEST(fill_transmission_and_ior)
     /* Only the receiver's ambient, 0.1 x colour, reaches the eye. */
     assert_rgb(through_glass("1.5"), 0.1f, 0, 0, 1e-5f);
     assert_rgb(through_glass("1"), 0, 0.1f, 0, 1e-5f);
-    assert_rgb(through_glass("0"), 0, 0.1f, 0, 1e-5f);
 }
 END_TEST
 
@@ -588,6 +588,7 @@ typedef struct {
 
 static const bad_case bad[] = {
     {"s 0 0", 5, "'s' expects 4 numbers, file ends after 2", 0},
+    {"f 1 1 1 1 0 1 0.5 0\n", 5, "'f' has transmittance 0.5 but index of refraction 0", 0},
     {"s 0 0\n\n", 5, "'s' expects 4 numbers, file ends after 2", 0},
     {"s 0 0 zero 1\n", 5, "'s' expects 4 numbers, number 3 is not a number", 0},
     {"s nan 0 0 1\n", 5, "number 1 is not a number", 0},
