@@ -1,7 +1,8 @@
 # hardening.mk -- sanitizers, fuzzing, valgrind and ThreadSanitizer runs,
 # and the CLI's atomic-output test.  Each builds in its own directory so it
 # never mixes instrumented and plain objects:
-#   make sanitize   unit suite under ASan + UBSan (any report fails)
+#   make sanitize   unit suite and the fuzz corpus replay under ASan + UBSan
+#                   (any report fails)
 #   make tsan       tests/check_threads.c under ThreadSanitizer
 #   make memcheck   the CLI under valgrind memcheck (errors or leaks fail)
 #   make fuzz       each libFuzzer target for FUZZ_SECONDS (needs clang)
@@ -26,7 +27,7 @@ SCENES_DIR := $(CURDIR)/../shared/scenes
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 CK_TIMEOUT_MULTIPLIER=10
 
-.PHONY: sanitize tsan memcheck fuzz fuzz-build test-cli test-units test-threads
+.PHONY: sanitize tsan memcheck fuzz fuzz-build fuzz-replay test-cli test-units test-threads
 
 # The unit programs of $(B) only: no python (an ASan library cannot be
 # dlopen'ed into an uninstrumented python) and no nm checks (the plain
@@ -39,6 +40,7 @@ test-units: all $(STATIC_TESTS) $(SHARED_TESTS)
 
 sanitize:
 	$(MAKE) --no-print-directory B=$(ASAN_B) CC="$(HARD_CC) $(SAN_FLAGS)" CFLAGS="-O1 -g" test-units
+	$(MAKE) --no-print-directory REPLAY_B=$(ASAN_B)/replay fuzz-replay
 
 # ---- ThreadSanitizer: only the threaded test matters, static and shared.
 test-threads: all $(B)/tests/static_threads $(B)/tests/shared_threads
@@ -87,6 +89,22 @@ fuzz: fuzz-build
 	    -artifact_prefix=$(FUZZ_B)/ -print_final_stats=1 $$dict \
 	    $(FUZZ_B)/corpus-$$t tools/fuzz/corpus/$$t; \
 	done
+
+# Replays the committed corpus (seeds and regress_* crash inputs) through
+# both targets with the sanitizers, without libFuzzer; part of `make
+# sanitize`.  clang when present: the crash inputs were found with it, and
+# one (regress_inf_origin_empty_slot) only reaches its bug with clang's
+# floating-point code; any C compiler works otherwise.
+REPLAY_B ?= build-replay
+REPLAY_CC ?= $(shell command -v $(FUZZ_CC) >/dev/null 2>&1 && echo $(FUZZ_CC) || echo $(HARD_CC))
+replay_flags := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(SAN_FLAGS) -Iinclude -Isrc
+$(REPLAY_B)/replay_%: tools/fuzz/fuzz_%.c tools/fuzz/replay.c tools/fuzz/fuzz_util.h $(CORE_SRC) include/whitted.h src/internal.h src/vec.h
+	@mkdir -p $(REPLAY_B)
+	$(REPLAY_CC) $(replay_flags) -o $@ $< tools/fuzz/replay.c $(CORE_SRC) -lm
+
+fuzz-replay: $(addprefix $(REPLAY_B)/replay_,$(FUZZ_TARGETS))
+	@set -e; for t in $(FUZZ_TARGETS); do echo "== replay fuzz_$$t"; \
+	  $(SAN_ENV) $(REPLAY_B)/replay_$$t tools/fuzz/corpus/$$t; done
 
 # ---- the CLI writes atomically and keeps the old file on any failure.
 test-cli: all

@@ -110,9 +110,12 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
             float tn[4];
             int mask = box4(n, r, tmin, tmax, tn), k, m = 0, order[4];
             visits++;
-            /* Push the hit children far to near, so the nearest pops first. */
+            /* Push the hit children far to near, so the nearest pops first.
+             * Empty slots are skipped by index too: a ray with a NaN or Inf
+             * origin (from a hit point past float range) ignores the NaN
+             * slab distances and "hits" them (found by tools/fuzz/fuzz_api). */
             for (k = 0; k < 4; k++)
-                if (mask & (1 << k)) {
+                if ((mask & (1 << k)) && n->child[k] != NO_REF) {
                     int j = m++;
                     while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
                     order[j] = k;
@@ -175,7 +178,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
         int mask = box4(n, r, tmin, tmax, tn), k;
         visits++;
         for (k = 0; k < 4 && !blocked; k++) {
-            if (!(mask & (1 << k))) continue;
+            if (!(mask & (1 << k)) || n->child[k] == NO_REF) continue; /* empty: see bvh_closest */
             if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
                 if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) {

@@ -1,6 +1,8 @@
 /* check_regressions.c -- inputs the fuzzers (tools/fuzz) found, kept as
  * tests.  Each states what went wrong; the undefined behaviour itself only
- * aborts under `make sanitize` (UBSan), the answers are checked always. */
+ * aborts under `make sanitize` (UBSan), the answers are checked always.
+ * Findings without a short public-API repro stay as their fuzz inputs
+ * (tools/fuzz/corpus/regress_*), replayed by `make fuzz-replay`. */
 #include "check_util.h"
 
 static void assert_hit_at(const rt_scene *s, rt_vec3 o, rt_vec3 d, float t, int32_t object)
