@@ -77,12 +77,19 @@ rmdir "$DIR/adir.ppm"
 no_temporaries "after a failed rename"
 
 # 5. SIGINT during a long render: exit 1, old file kept, no temporary.  The
-# render would take minutes (balls1 at 2048x2048, 8x8 samples per pixel);
-# it is interrupted after a second.
+# render would take minutes (balls1 at 2048x2048, 8x8 samples per pixel).
+# A background job of a non-interactive shell starts with SIGINT ignored
+# until the CLI installs its handler (after loading), so SIGINT is sent
+# again until the CLI says it stopped.
 "$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 -q --threads 1 -o "$DIR/keep.ppm" 2> "$DIR/err.txt" &
 pid=$!
 sleep 1
-kill -INT $pid
+i=0
+while [ $i -lt 40 ] && ! grep -q interrupted "$DIR/err.txt"; do
+  kill -INT $pid 2>/dev/null
+  sleep 0.25
+  i=$((i + 1))
+done
 wait $pid
 rc=$?
 if [ $rc -ne 0 ] && cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm"; then
