@@ -4,9 +4,11 @@
  * rays, all on one committed scene at the same time; everything must equal
  * a single-threaded reference to the bit (images, summed stats, hits).
  * Under `make tsan` (mk/hardening.mk) ThreadSanitizer also checks that no
- * two of these calls race on anything.  Public API only. */
+ * two of these calls race on anything.  Public API only (plus the tools
+ * layer's thread pool, wt_render_parallel, which the CLI uses). */
 #include <pthread.h>
 #include "check_util.h"
+#include "whitted_tools.h"
 
 #define THREADS 8
 #define W 48
@@ -179,6 +181,38 @@ START_TEST(spd_corner_rays_from_many_threads)
 }
 END_TEST
 
+/* The tools layer's pool (what the CLI uses): any thread count gives the
+ * serial image and stats; a cancel flag set before the start stops it. */
+START_TEST(tools_pool_equals_serial)
+{
+    static const int32_t counts[] = {1, 3, 8};
+    rt_capacity cap;
+    rt_scene *s;
+    rt_camera cam;
+    rt_settings st;
+    rt_image ref, img;
+    rt_stats ref_stats, stats;
+    volatile int cancel = 1;
+    size_t i;
+    ck_assert_int_eq(rt_builtin_capacity("lights", &cap), RT_OK);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    ck_assert_int_eq(rt_load_builtin(s, "lights", &cam), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    rt_settings_default(&st);
+    st.light_samples = 2;
+    ref.width = img.width = W; ref.height = img.height = H;
+    ref.pixels = ref_pix; img.pixels = shared_pix;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &ref, &ref_stats), RT_OK);
+    for (i = 0; i < sizeof counts / sizeof counts[0]; i++) {
+        memset(shared_pix, 0, sizeof shared_pix);
+        ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, counts[i], &stats, NULL, NULL, NULL), RT_OK);
+        ck_assert_msg(memcmp(shared_pix, ref_pix, sizeof ref_pix) == 0, "%d threads: image differs", (int)counts[i]);
+        stats_equal(&stats, &ref_stats);
+    }
+    ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, 4, NULL, NULL, NULL, &cancel), RT_ERR_RANGE);
+}
+END_TEST
+
 static Suite *threads_suite(void)
 {
     Suite *s = suite_create("threads");
@@ -186,6 +220,7 @@ static Suite *threads_suite(void)
     tcase_add_test(t, default_scene_from_many_threads);
     tcase_add_test(t, area_lights_from_many_threads);
     tcase_add_test(t, spd_corner_rays_from_many_threads);
+    tcase_add_test(t, tools_pool_equals_serial);
     tcase_set_timeout(t, 60);
     suite_add_tcase(s, t);
     return s;
