@@ -66,6 +66,11 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         break;
     }
     }
+    /* A normal that vanished in float faces the ray instead: a sphere hit
+     * from ~1e8 radii away lands on its centre, and geometry under ~1e-19
+     * underflows |n|^2 (both found by tools/fuzz/fuzz_api). */
+    if (!(v_dot(ng, ng) > 0.25f)) ng = v_norm(v_neg(r->d));
+    if (!(v_dot(ns, ns) > 0.25f)) ns = ng;
     out->t = h->t;
     out->point = p;
     out->inside = v_dot(ng, r->d) > 0;

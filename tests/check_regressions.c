@@ -76,6 +76,37 @@ START_TEST(cone_apex_hit_has_a_unit_normal)
 }
 END_TEST
 
+/* fuzz_api crash-0e0bd3f and a later one: the normal vanished in float.
+ * A unit sphere seen from 1e30 away: o + t d lands exactly on the centre,
+ * and the normal from it was (0, 0, 0).  A sphere of radius 1e-25: |n|^2
+ * underflowed and v_norm left n unnormalised. */
+static void assert_unit_normal_facing(const rt_scene *s, rt_vec3 o, rt_vec3 d)
+{
+    rt_ray r;
+    rt_hit h;
+    float len;
+    r.origin = o; r.dir = d;
+    ck_assert_int_eq(rt_intersect(s, &r, 0, INFINITY, &h), RT_HIT);
+    len = sqrtf(h.normal.x * h.normal.x + h.normal.y * h.normal.y + h.normal.z * h.normal.z);
+    ck_assert_float_eq_tol(len, 1.0f, 1e-5f);
+    len = sqrtf(h.geom_normal.x * h.geom_normal.x + h.geom_normal.y * h.geom_normal.y + h.geom_normal.z * h.geom_normal.z);
+    ck_assert_float_eq_tol(len, 1.0f, 1e-5f);
+    ck_assert_float_lt(h.normal.x * d.x + h.normal.y * d.y + h.normal.z * d.z, 0.0f);
+}
+
+START_TEST(vanishing_normals_face_the_ray)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m = test_matte(0.5f);
+    ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 0, 0), 1, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 5, 0), 1e-25f, 0, 0), 1);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    assert_unit_normal_facing(s, V(0, 0, 1e30f), V(0, 0, -1));
+    assert_unit_normal_facing(s, V(0, 5, 1), V(0, 0, -1));
+}
+END_TEST
+
 static Suite *regressions_suite(void)
 {
     Suite *s = suite_create("regressions");
@@ -83,6 +114,7 @@ static Suite *regressions_suite(void)
     tcase_add_test(t, bvh_build_with_infinite_bounds);
     tcase_add_test(t, bvh_build_with_denormal_extent);
     tcase_add_test(t, cone_apex_hit_has_a_unit_normal);
+    tcase_add_test(t, vanishing_normals_face_the_ray);
     suite_add_tcase(s, t);
     return s;
 }

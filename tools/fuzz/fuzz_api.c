@@ -142,10 +142,7 @@ static void check_hit(const world *w, const rt_hit *h, float tmin, float tmax, c
     if (h->kind < 0 || h->kind >= RT_KIND_COUNT) fuzz_bug("hit kind out of range", what);
     nl = (float)sqrt((double)h->normal.x * h->normal.x + (double)h->normal.y * h->normal.y +
                      (double)h->normal.z * h->normal.z);
-    /* 0 < nl < 1e-6 is v_norm's underflow (|n|^2 below FLT_MIN: geometry
-     * under ~1e-19, documented as unspecified); a zero or wrong-length
-     * normal is a bug. */
-    if (nl == nl && fabsf(nl - 1.0f) > 1e-3f && isfinite(h->point.x) && !(nl > 0 && nl < 1e-6f)) {
+    if (nl == nl && fabsf(nl - 1.0f) > 1e-3f && isfinite(h->point.x)) {
         char d[200];
         snprintf(d, sizeof d, "%s: kind %d t %g normal %g %g %g point %g %g %g", what, (int)h->kind, (double)h->t,
                  (double)h->normal.x, (double)h->normal.y, (double)h->normal.z, (double)h->point.x,
