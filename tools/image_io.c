@@ -16,10 +16,33 @@ float wt_srgb_encode(float x)
     return x <= 0.0031308f ? 12.92f * x : 1.055f * powf(x, 1.0f / 2.4f) - 0.055f;
 }
 
+/* Exactly (unsigned char)(wt_srgb_encode(x) * 255 + 0.5), without a powf
+ * per value: code k covers the linear values whose encoding rounds to k,
+ * so 8 comparisons against the 255 boundaries (found once per image by
+ * bisecting the same expression) give the code. */
 void wt_image_to_srgb8(const rt_image *img, unsigned char *out)
 {
+    float edge[256];
     size_t i, n = (size_t)img->width * (size_t)img->height * 3;
-    for (i = 0; i < n; i++) out[i] = (unsigned char)(wt_srgb_encode(img->pixels[i]) * 255.0f + 0.5f);
+    int k;
+    for (k = 1; k < 256; k++) {
+        float lo = 0.0f, hi = 1.0f;     /* smallest x with code(x) >= k */
+        int it;
+        for (it = 0; it < 40; it++) {
+            float mid = 0.5f * (lo + hi);
+            if ((int)(wt_srgb_encode(mid) * 255.0f + 0.5f) >= k) hi = mid;
+            else lo = mid;
+        }
+        edge[k] = hi;
+    }
+    for (i = 0; i < n; i++) {
+        float x = img->pixels[i];
+        int c = 0, step;
+        if (!(x > 0)) { out[i] = 0; continue; }  /* NaN and negatives: black, as the encoder does */
+        for (step = 128; step > 0; step >>= 1)
+            if (c + step < 256 && x >= edge[c + step]) c += step;
+        out[i] = (unsigned char)c;
+    }
 }
 
 static const char *ext_of(const char *path)
