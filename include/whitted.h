@@ -301,6 +301,8 @@ int32_t rt_scene_add_light(rt_scene *s, const rt_light *l);
 #define RT_SAMPLE_JITTER  1 /* stratified N x N */
 #define RT_SAMPLE_HALTON  2 /* N*N points of a (2,3) Halton sequence,
                                Cranley-Patterson rotated per shading point */
+#define RT_SAMPLE_SOBOL   3 /* N*N points of the Sobol' (0,2)-sequence, Owen-
+                               scrambled per shading point (Burley 2020) */
 
 #define RT_FRESNEL_SCHLICK 0 /* Schlick 1994 */
 #define RT_FRESNEL_EXACT   1 /* unpolarised dielectric Fresnel equations */
@@ -341,7 +343,7 @@ typedef struct {
 
 /* Our defaults, each at the knee of its measured speed/accuracy curve
  * (docs/accuracy.md): depth 16 with cutoff 1e-3, one ray per pixel
- * centre, 8x8 jittered area-light samples, exact Fresnel, RT_EPS_OFFSET,
+ * centre, 8x8 Owen-scrambled Sobol' area-light samples, exact Fresnel, RT_EPS_OFFSET,
  * shadows on.  SPD mode ignores depth, cutoff and Fresnel (see README). */
 void rt_settings_default(rt_settings *st);
 

@@ -32,6 +32,37 @@ static float halton(uint32_t i, uint32_t base)
     return r;
 }
 
+static uint32_t reverse_bits(uint32_t x)
+{
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+/* Second Sobol' dimension, bits in reversed order (direction numbers
+ * v_{i+1} = v_i ^ (v_i >> 1)); the first dimension is the bit reversal. */
+static uint32_t sobol2_reversed(uint32_t i)
+{
+    uint32_t r = 0, v = 1u;
+    for (; i; i >>= 1, v ^= v << 1)
+        if (i & 1) r ^= v;
+    return r;
+}
+
+/* Owen scrambling by hashing in reversed bit order (Laine and Karras
+ * 2011; Burley, "Practical Hash-based Owen Scrambling", JCGT 2020). */
+static uint32_t owen_reversed(uint32_t x, uint32_t seed)
+{
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
 /* Sample k of n in the unit square. */
 static void square_point(const rt_settings *st, int k, int n, float ru, float rv, float *u, float *v)
 {
@@ -50,6 +81,19 @@ static void square_point(const rt_settings *st, int k, int n, float ru, float rv
         if (*u >= 1.0f) *u -= 1.0f;
         if (*v >= 1.0f) *v -= 1.0f;
         return;
+    case RT_SAMPLE_SOBOL: {
+        if (n == 1) { *u = *v = 0.5f; return; }
+        /* The first 2^m points of the (0,2)-sequence form a net: stratified
+         * on every 2^a x 2^b grid with a + b = m, so at least as evenly as
+         * jitter; Owen scrambling keeps that and decorrelates shading
+         * points.  The seed comes from the per-point generator. */
+        uint32_t s0 = (uint32_t)(ru * 16777216.0f) * 0x9e3779b9u, s1 = (uint32_t)(rv * 16777216.0f) * 0x85ebca6bu;
+        uint32_t x = reverse_bits(owen_reversed((uint32_t)k, s0));        /* dim 0: van der Corput */
+        uint32_t y = reverse_bits(owen_reversed(sobol2_reversed((uint32_t)k), s1));
+        *u = (float)(x >> 8) * (1.0f / 16777216.0f);
+        *v = (float)(y >> 8) * (1.0f / 16777216.0f);
+        return;
+    }
     default:
         *u = ((float)i + 0.5f) / (float)side;
         *v = ((float)j + 0.5f) / (float)side;

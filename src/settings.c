@@ -13,7 +13,7 @@ void rt_settings_default(rt_settings *st)
     st->spp = 1;
     st->filter = RT_FILTER_BOX;
     st->light_samples = 8;          /* penumbra noise 5.5 -> 1.7 display steps */
-    st->light_sampling = RT_SAMPLE_JITTER; /* best worst case, no banding */
+    st->light_sampling = RT_SAMPLE_SOBOL; /* below jitter's error everywhere, no banding */
     st->fresnel = RT_FRESNEL_EXACT;  /* Schlick errs up to 0.076 (diamond); no measurable cost */
     st->epsilon_mode = RT_EPS_OFFSET;
     st->epsilon = 1e-4f;
@@ -39,7 +39,7 @@ rt_status settings_check(const rt_settings *st, char *msg, size_t n)
     }
     if (st->aa < RT_AA_CENTER || st->aa > RT_AA_JITTER || st->filter < RT_FILTER_BOX ||
         st->filter > RT_FILTER_TENT || st->light_sampling < RT_SAMPLE_GRID ||
-        st->light_sampling > RT_SAMPLE_HALTON || st->fresnel < RT_FRESNEL_SCHLICK ||
+        st->light_sampling > RT_SAMPLE_SOBOL || st->fresnel < RT_FRESNEL_SCHLICK ||
         st->fresnel > RT_FRESNEL_EXACT || st->epsilon_mode < RT_EPS_OFFSET ||
         st->epsilon_mode > RT_EPS_RELATIVE || st->debug < RT_DEBUG_NONE || st->debug > RT_DEBUG_RAYDEPTH) {
         msg_printf(msg, n, "settings: unknown aa, filter, light_sampling, fresnel, epsilon_mode or debug value");

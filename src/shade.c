@@ -51,7 +51,7 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
         const rt_light *l = &s->lights[j];
         int n = light_sample_count(l, c->st), k;
         float ru = 0.5f, rv = 0.5f;
-        if (n > 1 && c->st->light_sampling == RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+        if (n > 1 && c->st->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
         for (k = 0; k < n; k++) {
             light_sample ls;
             rt_vec3 vis = v3(1, 1, 1), contrib;

@@ -241,7 +241,7 @@ START_TEST(unknown_modes_and_bad_floats_are_refused)
         case 0: f.st.aa = -1; break;
         case 1: f.st.aa = RT_AA_JITTER + 1; break;
         case 2: f.st.filter = RT_FILTER_TENT + 1; break;
-        case 3: f.st.light_sampling = RT_SAMPLE_HALTON + 1; break;
+        case 3: f.st.light_sampling = RT_SAMPLE_SOBOL + 1; break;
         case 4: f.st.fresnel = RT_FRESNEL_EXACT + 1; break;
         case 5: f.st.epsilon_mode = RT_EPS_RELATIVE + 1; break;
         case 6: f.st.debug = RT_DEBUG_RAYDEPTH + 1; break;

@@ -26,7 +26,7 @@ static void usage(FILE *f)
         "  --aa grid|jitter   sub-pixel pattern when spp > 1 (default jitter)\n"
         "  --filter box|tent  pixel filter (default box)\n"
         "  --light-samples N  N x N samples per area light (default 8)\n"
-        "  --sampling grid|jitter|halton   area-light sampling (default jitter)\n"
+        "  --sampling grid|jitter|halton|sobol  area-light sampling (default sobol)\n"
         "  --fresnel schlick|exact         Fresnel for glass materials (default exact)\n"
         "  --cutoff W         drop rays of weight < W (adaptive depth; default 0.001, 0 = off)\n"
         "  --debug MODE       ambient, noshadow, normal, depth, object, raydepth\n"
@@ -80,7 +80,7 @@ static int parse_args(int argc, char **argv, int pick, options *o)
     static const char *const debug_names[] = {"none", "ambient", "noshadow", "normal", "depth", "object", "raydepth"};
     static const char *const aa_names[] = {"center", "grid", "jitter"};
     static const char *const filter_names[] = {"box", "tent"};
-    static const char *const sampling_names[] = {"grid", "jitter", "halton"};
+    static const char *const sampling_names[] = {"grid", "jitter", "halton", "sobol"};
     static const char *const fresnel_names[] = {"schlick", "exact"};
     int i, positional = 0, aa_set = 0;
     for (i = 2; i < argc; i++) {
@@ -109,7 +109,7 @@ static int parse_args(int argc, char **argv, int pick, options *o)
             o->st.filter = k;
         } else if (!strcmp(a, "--sampling")) {
             NEED_VALUE();
-            if ((k = pick_word(v, sampling_names, 3)) < 0) return usage_error("--sampling expects grid, jitter or halton, got '%s'", v);
+            if ((k = pick_word(v, sampling_names, 4)) < 0) return usage_error("--sampling expects grid, jitter, halton or sobol, got '%s'", v);
             o->st.light_sampling = k;
         } else if (!strcmp(a, "--fresnel")) {
             NEED_VALUE();

@@ -36,7 +36,7 @@ FALLOFF_NAMES = ("none", "linear", "quadratic")
 ENUMS = {
     "aa": ("center", "grid", "jitter"),
     "filter": ("box", "tent"),
-    "light_sampling": ("grid", "jitter", "halton"),
+    "light_sampling": ("grid", "jitter", "halton", "sobol"),
     "fresnel": ("schlick", "exact"),
     "epsilon_mode": ("offset", "fixed", "relative"),
     "debug": ("none", "ambient", "noshadow", "normal", "depth", "object", "raydepth"),

@@ -12,7 +12,7 @@
 
 static const char *sampler_name(int s)
 {
-    return s == RT_SAMPLE_GRID ? "grid" : s == RT_SAMPLE_JITTER ? "jitter" : "halton";
+    return s == RT_SAMPLE_GRID ? "grid" : s == RT_SAMPLE_JITTER ? "jitter" : s == RT_SAMPLE_HALTON ? "halton" : "sobol";
 }
 
 void exp_soft(void)
@@ -36,7 +36,7 @@ void exp_soft(void)
             acc_check(rt_scene_commit(a.scene), "commit");
             soft_reference(kind, occ, SOFT_W, SOFT_H, ref, pen);
             for (k = 0; k < (size_t)SOFT_W * SOFT_H * 3; k++) if (ref[k] > peak) peak = ref[k];
-            for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_HALTON; smp++) {
+            for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_SOBOL; smp++) {
                 size_t i;
                 for (i = 0; i < sizeof ns / sizeof ns[0]; i++) {
                     rt_settings st;

@@ -43,7 +43,8 @@ def save(fig, d, name):
     plt.close(fig)
 
 
-SAMPLER_STYLE = {"grid": ("tab:blue", "s"), "jitter": ("tab:orange", "o"), "halton": ("tab:green", "^")}
+SAMPLER_STYLE = {"grid": ("tab:blue", "s"), "jitter": ("tab:orange", "o"), "halton": ("tab:green", "^"),
+                 "sobol": ("tab:red", "D")}
 
 
 def soft(d):
