@@ -341,7 +341,10 @@ END_TEST
  *   E[(E_N - E)^2] <= (A/n)^2 (n_cut (L/h^2)^2 + (n - n_cut) (G diam)^2) / 4
  * which bounds the RMSE over the pixels for jitter; Halton (2,3) at
  * n = 2^8 stratifies u into 256 and v into 243 intervals and is held to
- * the jittered bound too.  n_cut is counted per pixel by testing each
+ * the jittered bound too.  Sobol' points 0..2^8-1 are a (0,8,2)-net, and
+ * Owen scrambling keeps that: one point in each 1/16 x 1/16 stratum, so
+ * the hard bound holds for Sobol' exactly as for jitter (and the RMSE
+ * bound is applied as for Halton).  n_cut is counted per pixel by testing each
  * stratum's boundary (8 points per side) for a change of visibility. */
 #define CONV_W 24
 #define CONV_N 16
@@ -400,7 +403,7 @@ START_TEST(renderer_converges_to_irradiance)
 {
     static double ref[CONV_W * CONV_W * 3];
     static float px[CONV_W * CONV_W * 3];
-    static const char *names[] = {"grid", "jitter", "halton"};
+    static const char *names[] = {"grid", "jitter", "halton", "sobol"};
     rt_image img;
     rt_camera cam;
     int kind, occ, smp, i, j;
@@ -428,7 +431,7 @@ START_TEST(renderer_converges_to_irradiance)
                     var += (area / n) * (area / n) * (cut * fmax * fmax + (n - cut) * G * G * diam * diam) / 4;
                 }
             var /= CONV_W * CONV_W;
-            for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_HALTON; smp++) {
+            for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_SOBOL; smp++) {
                 rt_settings st;
                 double sum = 0, worst = 0;
                 int k;
@@ -456,6 +459,94 @@ START_TEST(renderer_converges_to_irradiance)
 }
 END_TEST
 
+/* ---- the Sobol' sampler against the others, on the closed-form
+ * references (no renderer output is a reference).
+ *
+ * Edge0's shadow edge is parallel to the square's v edge, so visibility
+ * is a step in u alone.  Jitter puts N = 8 samples in each u column, so
+ * the step is resolved to 1/N in u (error O(N^-1.5)); Halton's base-2 u
+ * and Sobol's first dimension put one of the n = 64 points in each 1/64
+ * interval of u (O(1/n)), and Sobol' is in addition a (0,6,2)-net, so the
+ * smooth part of the integrand is integrated better than by Halton's
+ * (2,3) points.  Measured at 64 x 64: jitter 3.0e-3, Halton 1.4e-3,
+ * Sobol' 1.1e-3, stable to a few per cent over image sizes 32..72. */
+static double soft_rmse(const rt_scene *s, int kind, int occ, int smp, int n, int w)
+{
+    static double ref[64 * 64 * 3];
+    static unsigned char pen[64 * 64];
+    static float px[64 * 64 * 3];
+    rt_image img;
+    rt_camera cam;
+    rt_settings st;
+    double sum = 0;
+    int k, count = 0;
+    ck_assert_int_le(w, 64);
+    img.width = img.height = w;
+    img.pixels = px;
+    soft_camera(&cam);
+    soft_reference(kind, occ, w, w, ref, pen);
+    rt_settings_default(&st);
+    st.max_depth = 0;
+    st.light_samples = n;
+    st.light_sampling = smp;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+    for (k = 0; k < w * w; k++)
+        if (occ == SOFT_OPEN || pen[k]) {
+            double d = px[3 * k] - ref[3 * k];
+            sum += d * d;
+            count++;
+        }
+    ck_assert_int_gt(count, 50);
+    return sqrt(sum / count);
+}
+
+START_TEST(sobol_beats_jitter_and_halton_on_aligned_penumbra)
+{
+    rt_scene *s = test_scene(4);
+    double e[RT_SAMPLE_SOBOL + 1];
+    int smp;
+    ck_assert_int_eq(soft_build(s, SOFT_RECT, SOFT_EDGE0), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    for (smp = RT_SAMPLE_JITTER; smp <= RT_SAMPLE_SOBOL; smp++) e[smp] = soft_rmse(s, SOFT_RECT, SOFT_EDGE0, smp, 8, 64);
+    ck_assert_msg(e[RT_SAMPLE_SOBOL] < e[RT_SAMPLE_JITTER] && e[RT_SAMPLE_SOBOL] < e[RT_SAMPLE_HALTON],
+                  "penumbra RMSE at 8 x 8: sobol %.3g, jitter %.3g, halton %.3g", e[RT_SAMPLE_SOBOL],
+                  e[RT_SAMPLE_JITTER], e[RT_SAMPLE_HALTON]);
+}
+END_TEST
+
+/* Open square light (smooth integrand): jittered sampling's RMSE falls as
+ * n^-1 = N^-2 (stratified, 2-D), an Owen-scrambled net's as
+ * n^-1.5 (log n)^1/2 ~ N^-3 (Owen 1997).  The slope of log RMSE against
+ * log N is fitted over N = 4, 8, 16 (n = 2^4, 2^6, 2^8: Sobol' nets);
+ * measured -2.0 and -2.95.  The margin 0.5 is half the predicted gap. */
+static double fitted_slope(const rt_scene *s, int smp)
+{
+    static const int ns[] = {4, 8, 16};
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int i;
+    for (i = 0; i < 3; i++) {
+        double x = log((double)ns[i]), y = log(soft_rmse(s, SOFT_RECT, SOFT_OPEN, smp, ns[i], 32));
+        sx += x; sy += y; sxx += x * x; sxy += x * y;
+    }
+    return (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+}
+
+START_TEST(sobol_converges_faster_than_jitter_on_open_light)
+{
+    rt_scene *s = test_scene(4);
+    double sj, ss;
+    ck_assert_int_eq(soft_build(s, SOFT_RECT, SOFT_OPEN), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    sj = fitted_slope(s, RT_SAMPLE_JITTER);
+    ss = fitted_slope(s, RT_SAMPLE_SOBOL);
+    ck_assert_msg(sj > -2.3 && sj < -1.7, "jitter slope %.3f, theory -2", sj);
+    ck_assert_msg(ss < sj - 0.5, "sobol slope %.3f not steeper than jitter's %.3f by 0.5", ss, sj);
+    /* And lower error, not only a steeper line, from N = 4 on. */
+    ck_assert(soft_rmse(s, SOFT_RECT, SOFT_OPEN, RT_SAMPLE_SOBOL, 4, 32) <
+              soft_rmse(s, SOFT_RECT, SOFT_OPEN, RT_SAMPLE_JITTER, 4, 32));
+}
+END_TEST
+
 static Suite *accuracy_suite(void)
 {
     Suite *s = suite_create("accuracy");
@@ -471,6 +562,8 @@ static Suite *accuracy_suite(void)
     tcase_add_test(t, tent_coverage_matches_supersampling);
     tcase_add_test(t, fresnel_reference_known_values);
     tcase_add_test(r, renderer_converges_to_irradiance);
+    tcase_add_test(r, sobol_beats_jitter_and_halton_on_aligned_penumbra);
+    tcase_add_test(r, sobol_converges_faster_than_jitter_on_open_light);
     tcase_set_timeout(t, 60);
     tcase_set_timeout(r, 60);
     suite_add_tcase(s, t);

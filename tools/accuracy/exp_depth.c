@@ -104,6 +104,8 @@ void exp_depth(void)
         size_t k;
         int c;
         rt_settings_default(&st);
+        /* Depth alone: the default cut-off (1e-3) would end paths early. */
+        st.cutoff = 0;
         st.max_depth = depths[i];
         t = acc_render(a.scene, &cam, &st, &img);
         e = acc_compare(&img, ref, NULL, cor_a / (1 - cor_rho[2]));
@@ -126,6 +128,7 @@ void exp_depth(void)
         double *deep, peak;
         spd_scene(s, &a, &cam);
         rt_settings_default(&st);
+        st.cutoff = 0;
         st.max_depth = spd_ref_depth[s];
         acc_check(rt_render(a.scene, &cam, &st, &img, NULL), "render");
         deep = to_double(&img);
@@ -165,6 +168,8 @@ void exp_cutoff(void)
             else spd_scene(s - 1, &a, &cam);
             img = acc_image(w, h);
             rt_settings_default(&st);
+            /* The base is cut-off 0, not the default's 1e-3. */
+            st.cutoff = 0;
             st.max_depth = depth;
             acc_check(rt_render(a.scene, &cam, &st, &img, NULL), "render");
             base = to_double(&img);

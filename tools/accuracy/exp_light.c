@@ -82,8 +82,8 @@ void exp_precision(void)
 }
 
 /* One row across the penumbra at 4 x 4 samples: the grid's error is a
- * staircase (N hard-shadow copies; banding), jitter's and Halton's is
- * noise of about the same RMS. */
+ * staircase (N hard-shadow copies; banding), jitter's, Halton's and
+ * Sobol's is noise (smallest for Sobol', whose 16 points are a (0,4,2)-net). */
 void exp_profile(void)
 {
     enum { W = 256 };
@@ -94,14 +94,14 @@ void exp_profile(void)
     img.width = img.height = W;
     img.pixels = px;
     soft_camera(&cam);
-    printf("occluder,x,reference,grid,jitter,halton\n");
+    printf("occluder,x,reference,grid,jitter,halton,sobol\n");
     for (occ = SOFT_EDGE0; occ <= SOFT_EDGE30; occ++) {
         acc_scene a;
-        static float row[3][W];
+        static float row[RT_SAMPLE_SOBOL + 1][W];
         if (acc_scene_new(&a, 4)) exit(1);
         acc_check(soft_build(a.scene, SOFT_RECT, occ), "soft scene");
         acc_check(rt_scene_commit(a.scene), "commit");
-        for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_HALTON; smp++) {
+        for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_SOBOL; smp++) {
             rt_settings st;
             rt_settings_default(&st);
             st.max_depth = 0;
@@ -113,7 +113,7 @@ void exp_profile(void)
         for (i = 0; i < W; i++) {
             ref_vec p = soft_pixel_point(W, W, i, W / 2);
             printf("%s,%.6f,%.8e", occ == SOFT_EDGE0 ? "edge0" : "edge30", p.x, soft_irradiance(SOFT_RECT, occ, p));
-            for (c = 0; c < 3; c++) printf(",%.8e", (double)row[c][i]);
+            for (c = 0; c <= RT_SAMPLE_SOBOL; c++) printf(",%.8e", (double)row[c][i]);
             printf("\n");
         }
         acc_scene_free(&a);

@@ -2,7 +2,7 @@
 #ifndef ACC_EXPERIMENTS_H
 #define ACC_EXPERIMENTS_H
 
-void exp_soft(void);       /* area-light sampling: grid / jitter / halton vs N */
+void exp_soft(void);       /* area-light sampling: grid / jitter / halton / sobol vs N */
 void exp_profile(void);    /* one row across the penumbra at 4 x 4 samples */
 void exp_precision(void);  /* float vs double evaluation of the disk formula */
 void exp_aa(void);         /* pixel sampling and filter vs exact coverage */

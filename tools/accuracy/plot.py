@@ -60,7 +60,17 @@ def soft(d):
                 sel = [r for r in data if r["light"] == light and r["occluder"] == occ and r["sampling"] == s]
                 xs = [fl(r, xkey) for r in sel]
                 ys = [fl(r, ekey) for r in sel]
-                ax.plot(xs, ys, marker=mk, color=col, label=s, lw=1.2, ms=4)
+                if s == "sobol":
+                    # Only n = N^2 a power of two is a (0,m,2)-net: the line joins
+                    # those; the other N are hollow markers off the line.
+                    net = [(x, y) for x, y, r in zip(xs, ys, sel) if int(r["n"]) & (int(r["n"]) - 1) == 0]
+                    other = [(x, y) for x, y, r in zip(xs, ys, sel) if int(r["n"]) & (int(r["n"]) - 1) != 0]
+                    ax.plot([p[0] for p in net], [p[1] for p in net], marker=mk, color=col, label="sobol, N = 2^k",
+                            lw=1.2, ms=4)
+                    ax.plot([p[0] for p in other], [p[1] for p in other], marker=mk, color=col, ls="none",
+                            mfc="none", label="sobol, other N", ms=5)
+                else:
+                    ax.plot(xs, ys, marker=mk, color=col, label=s, lw=1.2, ms=4)
                 if s == "halton":
                     label_points(ax, xs, ys, ["N=" + r["n"] for r in sel], every=2)
             peak = max(fl(r, "rmse") * 10 ** (fl(r, "psnr") / 20) for r in data
