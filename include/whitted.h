@@ -90,9 +90,9 @@ typedef struct {
     uint32_t materials;
     uint32_t spheres;
     uint32_t planes;
-    uint32_t triangles;        /* including those of convex polygons */
+    uint32_t triangles;        /* including those polygons are split into */
     uint32_t normals;          /* triangles with per-vertex normals */
-    uint32_t polygons;         /* non-convex (or kept) polygons */
+    uint32_t polygons;         /* polygons kept whole (see add_polygon) */
     uint32_t polygon_vertices; /* total vertices over those polygons */
     uint32_t cones;            /* cylinders and cones */
     uint32_t lights;
@@ -232,9 +232,13 @@ int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 normal,
  * point to 3 vertex normals (smooth, need not be unit). */
 int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3],
                               const rt_vec3 *normals, int32_t material);
-/* Planar polygon of n >= 3 vertices, convex or concave (not self-
- * intersecting); convex ones are stored as triangles, others are tested
- * with a point-in-polygon test.  RT_ERR_DEGENERATE if zero area. */
+/* Planar polygon of n >= 3 vertices, convex or concave.  Stored as
+ * triangles (one object id): a fan from the centre when n >= 8 and it is
+ * star-shaped around its vertex mean (n triangles), else ear clipping
+ * (n - 2, fewer where corners are collinear).  Only self-intersecting or
+ * over-1024-vertex polygons are kept whole and tested point-in-polygon
+ * (even-odd rule); they need a polygon and n polygon_vertices of capacity.
+ * RT_ERR_DEGENERATE if zero area. */
 int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n,
                              int32_t material);
 /* Open cone or cylinder between base and apex with those radii (>= 0, not
