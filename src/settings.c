@@ -13,7 +13,7 @@ void rt_settings_default(rt_settings *st)
     st->spp = 1;
     st->filter = RT_FILTER_BOX;
     st->light_samples = 8;          /* penumbra noise 5.5 -> 1.7 display steps */
-    st->light_sampling = RT_SAMPLE_SOBOL; /* below jitter's error everywhere, no banding */
+    st->light_sampling = RT_SAMPLE_SOBOL; /* lowest typical and worst error at power-of-two N */
     st->fresnel = RT_FRESNEL_EXACT;  /* Schlick errs up to 0.076 (diamond); no measurable cost */
     st->epsilon_mode = RT_EPS_OFFSET;
     st->epsilon = 1e-4f;

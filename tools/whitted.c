@@ -25,7 +25,7 @@ static void usage(FILE *f)
         "  --spp N            N x N samples per pixel (default 1 = pixel centre)\n"
         "  --aa grid|jitter   sub-pixel pattern when spp > 1 (default jitter)\n"
         "  --filter box|tent  pixel filter (default box)\n"
-        "  --light-samples N  N x N samples per area light (default 8)\n"
+        "  --light-samples N  N x N samples per area light (default 8; powers of two suit sobol)\n"
         "  --sampling grid|jitter|halton|sobol  area-light sampling (default sobol)\n"
         "  --fresnel schlick|exact         Fresnel for glass materials (default exact)\n"
         "  --cutoff W         drop rays of weight < W (adaptive depth; default 0.001, 0 = off)\n"
