@@ -112,7 +112,9 @@ typedef struct {
 
 typedef struct {
     rt_vec3 origin;
-    rt_vec3 dir;          /* need not be unit length; t is in units of dir */
+    rt_vec3 dir;          /* need not be unit length; t is in units of dir;
+                             |dir|^2 must be a normal float (about 1e-19 <
+                             |dir| < 1e19), else RT_ERR_INVALID_ARG */
 } rt_ray;
 
 /* First hit of a ray.  object = -1 when nothing was hit. */

@@ -7,6 +7,9 @@ static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, f
     if (!s->committed) return RT_ERR_NOT_COMMITTED;
     if (!v_finite(ray->origin) || !v_finite(ray->dir) || v_is_zero(ray->dir) || isnan(tmin) || isnan(tmax))
         return RT_ERR_INVALID_ARG;
+    /* The kernels square dir: a length whose square under- or overflows
+     * float would miss silently (found by tools/fuzz/fuzz_api). */
+    if (!(v_dot(ray->dir, ray->dir) >= FLT_MIN && v_dot(ray->dir, ray->dir) <= FLT_MAX)) return RT_ERR_INVALID_ARG;
     return RT_OK;
 }
 

@@ -2,6 +2,7 @@
 #ifndef WHITTED_VEC_H
 #define WHITTED_VEC_H
 
+#include <float.h>
 #include <math.h>
 #include "whitted.h"
 
@@ -25,8 +26,17 @@ static inline rt_vec3 v_cross(rt_vec3 a, rt_vec3 b)
 static inline float v_len(rt_vec3 a) { return sqrtf(v_dot(a, a)); }
 static inline rt_vec3 v_norm(rt_vec3 a)
 {
-    float l = v_len(a);
-    return l > 0.0f ? v_scale(a, 1.0f / l) : a;
+    float l2 = v_dot(a, a), m;
+    if (l2 >= FLT_MIN && l2 <= FLT_MAX) return v_scale(a, 1.0f / sqrtf(l2));
+    /* |a|^2 under- or overflows float (components beyond ~1e-19..1e19,
+     * found by tools/fuzz/fuzz_api): scale by the largest component first.
+     * Zero and NaN vectors come back unchanged, as before; one with an Inf
+     * component now does too (it was scaled to zeros and NaN). */
+    m = fabsf(a.x) > fabsf(a.y) ? fabsf(a.x) : fabsf(a.y);
+    m = fabsf(a.z) > m ? fabsf(a.z) : m;
+    if (!(m > 0.0f) || !isfinite(m)) return a;
+    a = v3(a.x / m, a.y / m, a.z / m);
+    return v_scale(a, 1.0f / sqrtf(v_dot(a, a)));
 }
 static inline float v_maxabs(rt_vec3 a)
 {

@@ -107,6 +107,41 @@ START_TEST(vanishing_normals_face_the_ray)
 }
 END_TEST
 
+/* fuzz_api crash-cb8ed28: ray directions need not be unit, but one of
+ * length 1e30 squared to Inf in v_norm, which then returned zeros (and one
+ * of 1e-25 squared to 0 and came back unnormalised); the kernels square
+ * it too.  v_norm now rescales, queries refuse such directions, and a
+ * camera 1e25 from its target (same overflow) works. */
+START_TEST(huge_and_tiny_ray_directions)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m = test_matte(0.5f);
+    rt_ray r;
+    float t;
+    ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 0, 0), 1, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_add_cone(s, V(5, -1, 0), 1, V(5, 1, 0), 0.5f, 0, 0), 1);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    /* Long and short directions within float's squares work... */
+    assert_unit_normal_facing(s, V(0, 0, 5), V(0, 0, -1e15f));
+    assert_unit_normal_facing(s, V(0, 0, 5), V(0, 0, -1e-15f));
+    assert_unit_normal_facing(s, V(5, 0, 5), V(0, 0, -3e15f));
+    /* ... beyond them the query is refused, not silently missed. */
+    r.origin = V(0, 0, 5); r.dir = V(0, 0, -1e30f);
+    ck_assert_int_eq(rt_occluded(s, &r, 0, INFINITY), RT_ERR_INVALID_ARG);
+    r.dir = V(0, 0, -1e-25f);
+    ck_assert_int_eq(rt_occluded(s, &r, 0, INFINITY), RT_ERR_INVALID_ARG);
+    /* rt_camera_ray returns unit directions whatever the camera's scale. */
+    {
+        rt_camera cam;
+        memset(&cam, 0, sizeof cam);
+        cam.from = V(0, 0, 1e25f); cam.at = V(0, 0, -1e25f); cam.up = V(0, 1, 0); cam.fov = 30;
+        ck_assert_int_eq(rt_camera_ray(&cam, 8, 8, 4, 4, &r, &t), RT_OK);
+        ck_assert_float_eq_tol(r.dir.x * r.dir.x + r.dir.y * r.dir.y + r.dir.z * r.dir.z, 1.0f, 1e-5f);
+    }
+}
+END_TEST
+
 static Suite *regressions_suite(void)
 {
     Suite *s = suite_create("regressions");
@@ -115,6 +150,7 @@ static Suite *regressions_suite(void)
     tcase_add_test(t, bvh_build_with_denormal_extent);
     tcase_add_test(t, cone_apex_hit_has_a_unit_normal);
     tcase_add_test(t, vanishing_normals_face_the_ray);
+    tcase_add_test(t, huge_and_tiny_ray_directions);
     suite_add_tcase(s, t);
     return s;
 }
