@@ -66,11 +66,13 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         break;
     }
     }
-    /* A normal that vanished in float faces the ray instead: a sphere hit
-     * from ~1e8 radii away lands on its centre, and geometry under ~1e-19
-     * underflows |n|^2 (both found by tools/fuzz/fuzz_api). */
-    if (!(v_dot(ng, ng) > 0.25f)) ng = v_norm(v_neg(r->d));
-    if (!(v_dot(ns, ns) > 0.25f)) ns = ng;
+    /* A normal that vanished or blew up in float faces the ray instead: a
+     * sphere hit from ~1e8 radii away lands on its centre, geometry under
+     * ~1e-19 underflows |n|^2, barycentrics of a near-degenerate smooth
+     * triangle overflow the interpolated normal (all found by
+     * tools/fuzz/fuzz_api).  Unit normals pass both tests. */
+    if (!(v_dot(ng, ng) > 0.25f && v_dot(ng, ng) < 4.0f)) ng = v_norm(v_neg(r->d));
+    if (!(v_dot(ns, ns) > 0.25f && v_dot(ns, ns) < 4.0f)) ns = ng;
     out->t = h->t;
     out->point = p;
     out->inside = v_dot(ng, r->d) > 0;
