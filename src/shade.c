@@ -47,6 +47,10 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
     rt_vec3 L = v_mul(m->ambient, s->ambient);
     int has_spec = !v_is_zero(m->specular);
     uint32_t j;
+    /* A surface with neither kd nor ks (a pure mirror or clear glass) gets
+     * nothing from the lights: cast no shadow rays for it.  SPD mode keeps
+     * them, as its procedure counts them. */
+    if (!c->spd && !has_spec && v_is_zero(m->diffuse)) return L;
     for (j = 0; j < s->used.lights; j++) {
         const rt_light *l = &s->lights[j];
         int n = light_sample_count(l, c->st), k;
