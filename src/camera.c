@@ -24,6 +24,12 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
         return RT_ERR_INVALID_ARG;
     }
     fwd = v_sub(cam->at, cam->from);
+    if (!v_finite(fwd)) {
+        /* from and at near opposite ends of float range (found by
+         * tools/fuzz/fuzz_api): the view direction overflows. */
+        msg_printf(msg, msg_size, "camera: at - from overflows float");
+        return RT_ERR_INVALID_ARG;
+    }
     if (v_len(fwd) == 0) {
         msg_printf(msg, msg_size, "camera: from and at coincide");
         return RT_ERR_INVALID_ARG;

@@ -142,6 +142,39 @@ START_TEST(huge_and_tiny_ray_directions)
 }
 END_TEST
 
+/* fuzz_api, a camera: from and at at opposite ends of float range;
+ * at - from overflowed to Inf and rt_camera_ray returned RT_OK with a NaN
+ * direction and tmin.  Now refused like any other bad camera. */
+START_TEST(camera_whose_view_overflows_is_refused)
+{
+    rt_scene *s = test_scene(2);
+    rt_material m = test_matte(0.5f);
+    rt_camera cam;
+    rt_settings st;
+    rt_image img;
+    rt_ray r;
+    float pix[3] = {-1, -1, -1}, t;
+    ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(0, 0, 0), 1, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    memset(&cam, 0, sizeof cam);
+    cam.from = V(-3.4e38f, 0, 0); cam.at = V(3.4e38f, 0, 0); cam.up = V(0, 1, 0); cam.fov = 40;
+    ck_assert_int_eq(rt_camera_ray(&cam, 4, 4, 2, 2, &r, &t), RT_ERR_INVALID_ARG);
+    /* The fuzzer's camera, whose tiny up let it through. */
+    cam.from = V(-3.4e38f, 3.4e38f, 3.4e38f); cam.at = V(3.4e38f, 1e30f, -4.4375f);
+    cam.up = V(1e-30f, 1e-30f, 1e-30f); cam.fov = 1e-30f; cam.hither = 1e-30f;
+    ck_assert_int_eq(rt_camera_ray(&cam, 6, 6, 1e-30f, 1e-30f, &r, &t), RT_ERR_INVALID_ARG);
+    rt_settings_default(&st);
+    img.width = img.height = 1; img.pixels = pix;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_ERR_INVALID_ARG);
+    ck_assert_float_eq(pix[0], -1.0f);
+    /* Far apart but within range is fine, and the ray is unit. */
+    cam.from = V(-1e38f, 0, 0); cam.at = V(1e38f, 0, 0); cam.up = V(0, 1, 0); cam.fov = 40; cam.hither = 0;
+    ck_assert_int_eq(rt_camera_ray(&cam, 4, 4, 2, 2, &r, &t), RT_OK);
+    ck_assert_float_eq_tol(r.dir.x * r.dir.x + r.dir.y * r.dir.y + r.dir.z * r.dir.z, 1.0f, 1e-5f);
+}
+END_TEST
+
 static Suite *regressions_suite(void)
 {
     Suite *s = suite_create("regressions");
@@ -151,6 +184,7 @@ static Suite *regressions_suite(void)
     tcase_add_test(t, cone_apex_hit_has_a_unit_normal);
     tcase_add_test(t, vanishing_normals_face_the_ray);
     tcase_add_test(t, huge_and_tiny_ray_directions);
+    tcase_add_test(t, camera_whose_view_overflows_is_refused);
     suite_add_tcase(s, t);
     return s;
 }

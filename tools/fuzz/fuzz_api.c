@@ -397,8 +397,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 fuzz_status_ok(e, "rt_camera_ray");
                 /* Image points far outside the image may overflow; near it
                  * the ray must be usable. */
-                if (e == RT_OK && fabsf(px) < 1e4f && fabsf(py) < 1e4f && !(tmin >= 0))
-                    fuzz_bug("camera ray tmin negative or NaN", NULL);
+                if (e == RT_OK && fabsf(px) < 1e4f && fabsf(py) < 1e4f && !(tmin >= 0)) {
+                    char d[300];
+                    snprintf(d, sizeof d, "from %g %g %g at %g %g %g up %g %g %g fov %g hither %g, %dx%d at %g %g: tmin %g dir %g %g %g",
+                             (double)cam.from.x, (double)cam.from.y, (double)cam.from.z, (double)cam.at.x,
+                             (double)cam.at.y, (double)cam.at.z, (double)cam.up.x, (double)cam.up.y, (double)cam.up.z,
+                             (double)cam.fov, (double)cam.hither, (int)cw, (int)ch, (double)px, (double)py,
+                             (double)tmin, (double)ray.dir.x, (double)ray.dir.y, (double)ray.dir.z);
+                    fuzz_bug("camera ray tmin negative or NaN", d);
+                }
             }
             break;
         }
