@@ -90,6 +90,9 @@ test: all $(STATIC_TESTS) $(SHARED_TESTS)
 
 -include $(wildcard mk/*.mk)
 
+# The CLI writes images atomically and stops cleanly on SIGINT (mk/hardening.mk).
+test: test-cli
+
 test-python: all
 	WHITTED_LIB=$(CURDIR)/$(B)/libwhitted.so python3 -m pytest -q python/tests
 
