@@ -63,6 +63,11 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    /* Rendered images compress well with one filter at a fast level; the
+     * defaults (adaptive filters, zlib level 6) cost a sixth of a small
+     * SPD render's whole run for a few percent of file size. */
+    png_set_filter(png, 0, PNG_FILTER_PAETH);
+    png_set_compression_level(png, 3);
     png_write_info(png, info);
     for (y = 0; y < img->height; y++) png_write_row(png, rgb + (size_t)y * (size_t)img->width * 3);
     png_write_end(png, NULL);
