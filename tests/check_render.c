@@ -1,6 +1,7 @@
 /* check_render.c -- whole renders against independent expectations:
  * Lambert's cosine law pixel by pixel, shadow-ray intervals, mirror depth,
  * thread-count independence, debug views. */
+#include <unistd.h>
 #include "check_util.h"
 #include "whitted_tools.h"
 
@@ -269,6 +270,29 @@ START_TEST(debug_views_show_what_they_say)
 }
 END_TEST
 
+/* A PFM header whose w * h * 3 floats would wrap size_t is refused before
+ * any allocation (was a 32-byte buffer and an out-of-bounds write). */
+START_TEST(pfm_reader_refuses_huge_headers)
+{
+    char path[] = "/tmp/whitted-pfm-XXXXXX", err[128];
+    rt_image img;
+    int fd = mkstemp(path);
+    FILE *f;
+    ck_assert_int_ge(fd, 0);
+    f = fdopen(fd, "wb");
+    fputs("PF\n842443544 1824726041\n-1.0\n", f);
+    {   /* more data than the wrapped allocation held: ASan catches the old bug */
+        static char junk[4096];
+        fwrite(junk, 1, sizeof junk, f);
+    }
+    fclose(f);
+    img.pixels = NULL;
+    ck_assert_int_eq(wt_pfm_read(path, &img, err, sizeof err), -1);
+    ck_assert_ptr_null(img.pixels);
+    remove(path);
+}
+END_TEST
+
 static Suite *render_suite(void)
 {
     Suite *s = suite_create("render");
@@ -282,6 +306,7 @@ static Suite *render_suite(void)
     tcase_add_test(t, branching_tree_stack_bound);
     tcase_add_test(t, default_scene_is_finite_and_thread_independent);
     tcase_add_test(t, debug_views_show_what_they_say);
+    tcase_add_test(t, pfm_reader_refuses_huge_headers);
     suite_add_tcase(s, t);
     return s;
 }

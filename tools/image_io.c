@@ -2,6 +2,7 @@
  * a temporary file in the target directory, renamed on success. */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,8 +131,9 @@ int wt_pfm_read(const char *path, rt_image *img, char *err, size_t n)
     float scale;
     char magic[3] = {0, 0, 0};
     if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return -1; }
+    /* Sizes as rt_render accepts them, so w * h * 3 floats cannot wrap. */
     if (fscanf(f, "%2s %d %d %f", magic, &w, &h, &scale) != 4 || strcmp(magic, "PF") || w <= 0 || h <= 0 ||
-        fgetc(f) == EOF) {
+        w > 65536 || h > 65536 || (uint64_t)w * (uint64_t)h > (1u << 28) || fgetc(f) == EOF) {
         snprintf(err, n, "%s: not a PFM file", path);
         fclose(f);
         return -1;

@@ -202,13 +202,16 @@ static int cmd_render(int argc, char **argv)
     if (load(&o, &ws)) return 1;
     size_of(&o, &ws, &w, &h);
     img.width = w; img.height = h;
-    img.pixels = calloc((size_t)w * (size_t)h * 3, sizeof(float));
-    if (!img.pixels) { fprintf(stderr, "whitted: out of memory for a %dx%d image\n", w, h); wt_scene_free(&ws); return 1; }
+    /* Validate before allocating: an oversized image is a size error, not
+     * a failed gigabyte calloc.  Any non-NULL pointer passes the check. */
+    img.pixels = &o.st.epsilon;
     if ((e = rt_render_check(ws.scene, &ws.camera, &o.st, &img, msg, sizeof msg))) {
         fprintf(stderr, "whitted: %s\n", msg);
-        free(img.pixels); wt_scene_free(&ws);
+        wt_scene_free(&ws);
         return 1;
     }
+    img.pixels = calloc((size_t)w * (size_t)h * 3, sizeof(float));
+    if (!img.pixels) { fprintf(stderr, "whitted: out of memory for a %dx%d image\n", w, h); wt_scene_free(&ws); return 1; }
     threads = o.threads ? o.threads : wt_cpu_count();
     signal(SIGINT, on_sigint);
     t0 = wt_now_ms();
