@@ -6,17 +6,9 @@
  * that would show shadow acne as dark pixels.  Public API only. */
 #include "check_util.h"
 
-#define PI 3.14159265358979323846
 
-/* A small deterministic generator (xorshift32) so failures reproduce. */
 static uint32_t rng_state = 12345u;
-static double urand(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return (double)(rng_state >> 8) / 16777216.0;
-}
+static double urand(void) { return test_urand(&rng_state); }
 static double urange(double lo, double hi) { return lo + (hi - lo) * urand(); }
 
 /* An orthonormal frame (e0, e1, e2 = axis) and an origin: the cone's. */

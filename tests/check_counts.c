@@ -7,7 +7,6 @@
  * depend on the tiling.  Public API only. */
 #include "check_util.h"
 
-#define PI 3.14159265358979323846
 
 typedef struct { double x, y, z; } d3;
 

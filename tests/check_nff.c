@@ -5,7 +5,6 @@
  * with a message naming the line and leave the scene as it was. */
 #include "check_util.h"
 
-#define PI 3.14159265358979323846
 
 /* A scene sized for text by the counting pass, with room for `extra` more
  * of everything (so tests can add objects of their own first). */

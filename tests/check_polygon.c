@@ -9,17 +9,10 @@
  * same way, whatever kind of primitive answers. */
 #include "check_util.h"
 
-#define PI 3.14159265358979323846
 #define MAXV 1200
 
 static uint32_t rng_state = 987654321u;
-static double urand(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return (double)(rng_state >> 8) / 16777216.0;
-}
+static double urand(void) { return test_urand(&rng_state); }
 static double urange(double lo, double hi) { return lo + (hi - lo) * urand(); }
 
 /* A polygon in 2D and the plane it is placed in: c + x e0 + y e1. */

@@ -2,7 +2,6 @@
  * analytic roots (spheres, planes, triangles), from outside and inside. */
 #include "check_util.h"
 
-#define PI 3.14159265358979323846
 
 static double frand(unsigned *s)
 {

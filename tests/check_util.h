@@ -11,6 +11,17 @@
 #include "whitted.h"
 
 #define TEST_BLOCK_BYTES (1u << 22)
+#define PI 3.14159265358979323846
+
+/* A small deterministic generator (xorshift32, Marsaglia 2003) so random
+ * test inputs reproduce: uniform in [0, 1) with 24 bits. */
+static inline double test_urand(uint32_t *state)
+{
+    *state ^= *state << 13;
+    *state ^= *state >> 17;
+    *state ^= *state << 5;
+    return (double)(*state >> 8) / 16777216.0;
+}
 
 /* One 4 MiB block per test process (CK_FORK gives each test its own). */
 static unsigned char test_block[TEST_BLOCK_BYTES];
