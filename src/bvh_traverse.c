@@ -196,11 +196,6 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
     return any_walk(s, r, tmin, tmax, st, NULL);
 }
 
-rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
-{
-    return bvh_shadow(s, r, tmin, tmax, 0, st);
-}
-
 rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
 {
     rt_vec3 t = v3(1, 1, 1);

@@ -161,9 +161,6 @@ rt_status bvh_build(rt_scene *s);
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
 /* Any hit (opaque visibility): 1 if occluded. */
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-/* Product of the transmittances of every surface crossed in (tmin, tmax);
- * stops at zero. */
-rt_vec3 bvh_transmittance(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
  * else the product of the transmittances crossed. */
 rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
