@@ -25,37 +25,64 @@
 static inline float mx(float a, float b) { return a > b ? a : b; }
 static inline float mn(float a, float b) { return a < b ? a : b; }
 
-/* Bit i set if child box i is hit in [tmin, tmax]; tn[i] its entry t. */
-static inline int box4(const bvh4_node *n, const ray_ctx *r, float tmin, float tmax, float tn[4])
-{
-    const int nx = r->near[0], ny = r->near[1], nz = r->near[2];
-    const int fx = 3 - nx, fy = 5 - ny, fz = 7 - nz;   /* 0<->3, 1<->4, 2<->5 */
+/* The ray as the box test wants it, set up once per traversal: origin
+ * and inverse direction broadcast to all four lanes, entry/exit rows. */
+typedef struct {
 #ifdef USE_SSE
-    __m128 ox = _mm_set1_ps(r->o.x), oy = _mm_set1_ps(r->o.y), oz = _mm_set1_ps(r->o.z);
-    __m128 ix = _mm_set1_ps(r->inv.x), iy = _mm_set1_ps(r->inv.y), iz = _mm_set1_ps(r->inv.z);
-    __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[nz]), oz), iz),
-                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[ny]), oy), iy),
-                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[nx]), ox), ix), _mm_set1_ps(tmin))));
-    __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fz]), oz), iz),
-                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fy]), oy), iy),
-                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[fx]), ox), ix), _mm_set1_ps(tmax))));
+    __m128 ox, oy, oz, ix, iy, iz;
+#endif
+    const ray_ctx *r;
+    int nx, ny, nz, fx, fy, fz;
+} box_ray;
+
+static inline void box_ray_init(box_ray *b, const ray_ctx *r)
+{
+#ifdef USE_SSE
+    b->ox = _mm_set1_ps(r->o.x); b->oy = _mm_set1_ps(r->o.y); b->oz = _mm_set1_ps(r->o.z);
+    b->ix = _mm_set1_ps(r->inv.x); b->iy = _mm_set1_ps(r->inv.y); b->iz = _mm_set1_ps(r->inv.z);
+#endif
+    b->r = r;
+    b->nx = r->near[0]; b->ny = r->near[1]; b->nz = r->near[2];
+    b->fx = 3 - b->nx; b->fy = 5 - b->ny; b->fz = 7 - b->nz;   /* 0<->3, 1<->4, 2<->5 */
+}
+
+/* Bit i set if child box i is hit in [tmin, tmax] and slot i is not empty;
+ * tn[i] its entry t.  Empty slots are excluded by index too: a ray with a
+ * NaN or Inf origin (from a hit point past float range) ignores the NaN
+ * slab distances and "hits" them (found by tools/fuzz/fuzz_api). */
+static inline int box4(const bvh4_node *n, const box_ray *b, float tmin, float tmax, float tn[4])
+{
+#ifdef USE_SSE
+    __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nz]), b->oz), b->iz),
+                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->ny]), b->oy), b->iy),
+                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nx]), b->ox), b->ix), _mm_set1_ps(tmin))));
+    __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fz]), b->oz), b->iz),
+                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fy]), b->oy), b->iy),
+                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fx]), b->ox), b->ix), _mm_set1_ps(tmax))));
+    __m128i empty = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)n->child),
+                                    _mm_set1_epi32(-1));
     _mm_storeu_ps(tn, t0);
-    return _mm_movemask_ps(_mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST))));
+    return _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
+                                         _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST)))));
 #else
+    const ray_ctx *r = b->r;
     int i, mask = 0;
     for (i = 0; i < 4; i++) {
-        float t0 = mx((n->b[nz][i] - r->o.z) * r->inv.z,
-                   mx((n->b[ny][i] - r->o.y) * r->inv.y,
-                   mx((n->b[nx][i] - r->o.x) * r->inv.x, tmin)));
-        float t1 = mn((n->b[fz][i] - r->o.z) * r->inv.z,
-                   mn((n->b[fy][i] - r->o.y) * r->inv.y,
-                   mn((n->b[fx][i] - r->o.x) * r->inv.x, tmax)));
+        float t0 = mx((n->b[b->nz][i] - r->o.z) * r->inv.z,
+                   mx((n->b[b->ny][i] - r->o.y) * r->inv.y,
+                   mx((n->b[b->nx][i] - r->o.x) * r->inv.x, tmin)));
+        float t1 = mn((n->b[b->fz][i] - r->o.z) * r->inv.z,
+                   mn((n->b[b->fy][i] - r->o.y) * r->inv.y,
+                   mn((n->b[b->fx][i] - r->o.x) * r->inv.x, tmax)));
         tn[i] = t0;
-        if (t0 <= t1 * ROBUST) mask |= 1 << i;
+        if (t0 <= t1 * ROBUST && n->child[i] != NO_REF) mask |= 1 << i;
     }
     return mask;
 #endif
 }
+
+/* Lowest set bit of a 4-bit mask (C99 has no count-trailing-zeros). */
+static const signed char lowest_bit[16] = {-1, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
 
 static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                            hit_rec *h, uint64_t *tests)
@@ -83,51 +110,80 @@ static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
 
 typedef struct { uint32_t child, count; float t; } entry;
 
+/* Front to back: of the children a node's box test hits, the nearest is
+ * entered at once and the others wait on the stack far to near (equal
+ * entry distances: the later slot first).  One or two hit children, the
+ * common cases, take no sort. */
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
     entry stack[STACK4];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
     int top = 0, found = 0;
-    uint32_t i;
+    uint32_t i, child = 0, count = 0;
     hit_rec tmp;
+    box_ray br;
     for (i = 0; i < s->used.planes; i++)
         if (prim_hit(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, &tmp, tests)) {
             tmp.ref = REF_MAKE(RT_KIND_PLANE, i);
             *h = tmp; tmax = tmp.t; found = 1;
         }
-    if (s->node4_count) { stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin; top = 1; }
-    while (top > 0) {
-        entry e = stack[--top];
-        if (e.t > tmax) continue;       /* the interval shrank past it */
-        if (e.count) {
-            for (i = e.child; i < e.child + e.count; i++)
-                if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
-                    tmp.ref = s->refs[i];
-                    *h = tmp; tmax = tmp.t; found = 1;
-                }
-        } else {
-            const bvh4_node *n = &s->nodes4[e.child];
+    if (!s->node4_count) goto done;
+    box_ray_init(&br, r);
+    for (;;) {
+        if (!count) {
+            const bvh4_node *n = &s->nodes4[child];
             float tn[4];
-            int mask = box4(n, r, tmin, tmax, tn), k, m = 0, order[4];
+            int mask = box4(n, &br, tmin, tmax, tn), a, b;
             visits++;
-            /* Push the hit children far to near, so the nearest pops first.
-             * Empty slots are skipped by index too: a ray with a NaN or Inf
-             * origin (from a hit point past float range) ignores the NaN
-             * slab distances and "hits" them (found by tools/fuzz/fuzz_api). */
-            for (k = 0; k < 4; k++)
-                if ((mask & (1 << k)) && n->child[k] != NO_REF) {
-                    int j = m++;
-                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                    order[j] = k;
+            if (!mask) goto pop;
+            a = lowest_bit[mask];
+            mask &= mask - 1;
+            if (mask) {
+                b = lowest_bit[mask];
+                mask &= mask - 1;
+                if (!mask) {
+                    if (!(tn[a] < tn[b])) { int t = a; a = b; b = t; }  /* a: nearer, later on ties */
+                    stack[top].child = n->child[b]; stack[top].count = n->count[b]; stack[top].t = tn[b];
+                    top++;
+                } else {
+                    int order[4], m = 2, k, j;
+                    order[0] = tn[a] < tn[b] ? b : a;
+                    order[1] = tn[a] < tn[b] ? a : b;
+                    while (mask) {
+                        k = lowest_bit[mask];
+                        mask &= mask - 1;
+                        j = m++;
+                        while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                        order[j] = k;
+                    }
+                    for (k = 0; k < m - 1; k++) {
+                        stack[top].child = n->child[order[k]];
+                        stack[top].count = n->count[order[k]];
+                        stack[top].t = tn[order[k]];
+                        top++;
+                    }
+                    a = order[m - 1];
                 }
-            for (k = 0; k < m; k++) {
-                stack[top].child = n->child[order[k]];
-                stack[top].count = n->count[order[k]];
-                stack[top].t = tn[order[k]];
-                top++;
             }
+            if (tn[a] > tmax) goto pop;     /* the robust slack let it through */
+            child = n->child[a];
+            count = n->count[a];
+            continue;
         }
+        for (i = child; i < child + count; i++)
+            if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
+                tmp.ref = s->refs[i];
+                *h = tmp; tmax = tmp.t; found = 1;
+            }
+    pop:
+        do {
+            if (top == 0) goto done;
+            top--;
+        } while (stack[top].t > tmax);      /* the interval shrank past it */
+        child = stack[top].child;
+        count = stack[top].count;
     }
+done:
     flush_counts(st, tests, visits);
     return found;
 }
@@ -165,30 +221,43 @@ static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r,
  * visibility); otherwise transmittances multiply until zero. */
 static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
 {
-    uint32_t stack[STACK4];
+    uint32_t stack[STACK4], node = 0;
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
-    int top = 0, blocked = 0;
+    int top = 0;
     uint32_t i;
-    for (i = 0; i < s->used.planes && !blocked; i++)
-        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) blocked = 1;
-    if (!blocked && s->node4_count) stack[top++] = 0;
-    while (top > 0 && !blocked) {
-        const bvh4_node *n = &s->nodes4[stack[--top]];
+    box_ray br;
+    for (i = 0; i < s->used.planes; i++)
+        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) goto blocked;
+    if (!s->node4_count) goto open;
+    box_ray_init(&br, r);
+    for (;;) {
+        const bvh4_node *n = &s->nodes4[node];
         float tn[4];
-        int mask = box4(n, r, tmin, tmax, tn), k;
+        int mask = box4(n, &br, tmin, tmax, tn), k, next = -1;
         visits++;
-        for (k = 0; k < 4 && !blocked; k++) {
-            if (!(mask & (1 << k)) || n->child[k] == NO_REF) continue; /* empty: see bvh_closest */
-            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
+        /* Slots in order; leaves are tested at once, inner nodes wait, and
+         * the last of them is entered directly (it would pop next). */
+        while (mask) {
+            k = lowest_bit[mask];
+            mask &= mask - 1;
+            if (!n->count[k]) {
+                if (next >= 0) stack[top++] = n->child[next];
+                next = k;
+                continue;
+            }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
-                if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) {
-                    blocked = 1;
-                    break;
-                }
+                if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) goto blocked;
         }
+        if (next >= 0) node = n->child[next];
+        else if (top > 0) node = stack[--top];
+        else break;
     }
+open:
     flush_counts(st, tests, visits);
-    return blocked;
+    return 0;
+blocked:
+    flush_counts(st, tests, visits);
+    return 1;
 }
 
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
