@@ -47,54 +47,69 @@ static int bin_of(float centre, float lo, float scale)
     return f >= (float)BINS ? BINS - 1 : (int)f;
 }
 
-/* Binned SAH split of refs[begin,end); returns the split index or begin if
- * a leaf is cheaper.  Reorders refs and their boxes. */
+/* SAH cost of a leaf's primitives: triangles are tested four at a time
+ * (triangle4.c), so a leaf of up to four costs one test (Wald et al.,
+ * "Embree", 2014, count leaf blocks, not primitives); other kinds one each. */
+static float leaf_cost(uint32_t triangles, uint32_t others)
+{
+    return (float)((triangles + 3) / 4 + others);
+}
+
 /* Binned SAH split of refs[begin,end) with bounds b and centroid bounds
  * cb (one pass bins all three axes); returns the split index, or begin
  * if a leaf is cheaper.  Reorders refs and their boxes. */
 static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds, const bvh_box *cb)
 {
     bvh_box bin_box[3][BINS], left_box[BINS];
-    uint32_t bin_n[3][BINS], left_n[BINS], i, mid;
+    uint32_t bin_n[3][BINS], bin_t[3][BINS], left_n[BINS], left_t[BINS], i, mid, all_t = 0;
     float best = INFINITY, scale[3];
     int axis, best_axis = -1, best_bin = 0, b;
     for (axis = 0; axis < 3; axis++) {
         float ext = cb->hi[axis] - cb->lo[axis];
         scale[axis] = ext > 0 ? BINS / ext : 0;
-        for (b = 0; b < BINS; b++) { box_empty(&bin_box[axis][b]); bin_n[axis][b] = 0; }
+        for (b = 0; b < BINS; b++) { box_empty(&bin_box[axis][b]); bin_n[axis][b] = bin_t[axis][b] = 0; }
     }
     for (i = begin; i < end; i++) {
         const bvh_box *pb = &s->build_boxes[i];
+        uint32_t tri = REF_KIND(s->refs[i]) == RT_KIND_TRIANGLE;
+        all_t += tri;
         for (axis = 0; axis < 3; axis++) {
             int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis]);
             bin_n[axis][k]++;
+            bin_t[axis][k] += tri;
             box_grow(&bin_box[axis][k], pb);
         }
     }
     for (axis = 0; axis < 3; axis++) {
         bvh_box acc, rb;
-        uint32_t n = 0, right_n = 0;
+        uint32_t n = 0, t = 0, right_n = 0, right_t = 0;
         if (scale[axis] == 0) continue;
         box_empty(&acc);
         for (b = 0; b < BINS - 1; b++) {
             box_grow(&acc, &bin_box[axis][b]);
             n += bin_n[axis][b];
+            t += bin_t[axis][b];
             left_box[b] = acc;
             left_n[b] = n;
+            left_t[b] = t;
         }
         box_empty(&rb);
         for (b = BINS - 1; b > 0; b--) {
             float cost;
             box_grow(&rb, &bin_box[axis][b]);
             right_n += bin_n[axis][b];
+            right_t += bin_t[axis][b];
             if (left_n[b - 1] == 0 || right_n == 0) continue;
-            cost = box_area(&left_box[b - 1]) * (float)left_n[b - 1] + box_area(&rb) * (float)right_n;
+            cost = box_area(&left_box[b - 1]) * leaf_cost(left_t[b - 1], left_n[b - 1] - left_t[b - 1]) +
+                   box_area(&rb) * leaf_cost(right_t, right_n - right_t);
             if (cost < best) { best = cost; best_axis = axis; best_bin = b; }
         }
     }
-    /* Leaf cost n * area against traversal 1 * area + split cost. */
+    /* Leaf cost against traversal (1 * area) plus the children's cost. */
     if (best_axis < 0) return begin;
-    if (end - begin <= LEAF_MAX && best >= box_area(bounds) * (float)(end - begin - 1)) return begin;
+    if (end - begin <= LEAF_MAX &&
+        best >= box_area(bounds) * (leaf_cost(all_t, end - begin - all_t) - 1.0f))
+        return begin;
     mid = begin;
     for (i = begin; i < end; i++) {
         int k = bin_of(box_centre(&s->build_boxes[i], best_axis), cb->lo[best_axis], scale[best_axis]);
@@ -183,6 +198,34 @@ static void collapse(rt_scene *s)
     }
 }
 
+/* Triangle-only leaves become blocks of four for the SIMD test
+ * (triangle4.c), while blocks fit in the scratch space the binary tree
+ * and build boxes leave behind; leaves that do not fit keep their refs. */
+static void pack_tri4(rt_scene *s)
+{
+    uint32_t i, j, l;
+    int k;
+    s->tri4_count = 0;
+    for (i = 0; i < s->node4_count; i++) {
+        bvh4_node *n = &s->nodes4[i];
+        for (k = 0; k < 4; k++) {
+            uint32_t first = n->child[k], c = n->count[k], blocks;
+            if (first == NO_REF || !c) continue;
+            for (j = 0; j < c && REF_KIND(s->refs[first + j]) == RT_KIND_TRIANGLE; j++) {}
+            blocks = (c + 3) / 4;
+            if (j < c || s->tri4_cap - s->tri4_count < blocks) continue;
+            for (j = 0; j < blocks; j++) {
+                uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
+                for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
+                tri4_fill(&s->tri4[s->tri4_count + j], s, idx, (int)m);
+            }
+            n->child[k] = s->tri4_count;
+            n->count[k] = TRI4_LEAF | c;
+            s->tri4_count += blocks;
+        }
+    }
+}
+
 rt_status bvh_build(rt_scene *s)
 {
     build_task stack[2 * MAX_TREE_DEPTH + 8];
@@ -208,6 +251,7 @@ rt_status bvh_build(rt_scene *s)
     s->ref_count = n;
     s->node_count = 0;
     s->node4_count = 0;
+    s->tri4_count = 0;
     for (i = 0; i < n; i++) {
         int a;
         for (a = 0; a < 3; a++) {
@@ -254,6 +298,7 @@ rt_status bvh_build(rt_scene *s)
         stack[top].depth = t.depth + 1; top++;
     }
     collapse(s);
+    pack_tri4(s);
     return RT_OK;
 }
 

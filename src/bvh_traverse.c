@@ -170,11 +170,18 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
             count = n->count[a];
             continue;
         }
-        for (i = child; i < child + count; i++)
-            if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
-                tmp.ref = s->refs[i];
-                *h = tmp; tmax = tmp.t; found = 1;
-            }
+        if (count & TRI4_LEAF) {
+            uint32_t end = child + (((count & ~TRI4_LEAF) + 3) >> 2);
+            tests[RT_KIND_TRIANGLE] += count & ~TRI4_LEAF;
+            for (i = child; i < end; i++)
+                if (tri4_closest(&s->tri4[i], s, r, tmin, tmax, &tmp)) { *h = tmp; tmax = tmp.t; found = 1; }
+        } else {
+            for (i = child; i < child + count; i++)
+                if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
+                    tmp.ref = s->refs[i];
+                    *h = tmp; tmax = tmp.t; found = 1;
+                }
+        }
     pop:
         do {
             if (top == 0) goto done;
@@ -217,6 +224,29 @@ static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r,
     return v_is_zero(*trans);
 }
 
+/* A triangle-block leaf on a shadow ray: opaque visibility takes the
+ * SIMD any-hit test; transmittances go triangle by triangle in lane
+ * order, the order the refs had. */
+static int leaf4_shadow(const rt_scene *s, uint32_t first, uint32_t triangles, const ray_ctx *r,
+                        float tmin, float tmax, rt_vec3 *trans, uint64_t *tests)
+{
+    uint32_t i, end = first + ((triangles + 3) >> 2);
+    int lane;
+    if (!trans) tests[RT_KIND_TRIANGLE] += triangles;
+    for (i = first; i < end; i++) {
+        const tri4_block *b = &s->tri4[i];
+        if (!trans) {
+            if (tri4_any(b, s, r, tmin, tmax)) return 1;
+            continue;
+        }
+        for (lane = 0; lane < 4; lane++)
+            if (b->tri[lane] != NO_REF &&
+                shadow_prim(s, REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]), r, tmin, tmax, trans, tests))
+                return 1;
+    }
+    return 0;
+}
+
 /* Any-hit walk: with trans == NULL the first hit blocks (opaque
  * visibility); otherwise transmittances multiply until zero. */
 static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
@@ -243,6 +273,11 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
             if (!n->count[k]) {
                 if (next >= 0) stack[top++] = n->child[next];
                 next = k;
+                continue;
+            }
+            if (n->count[k] & TRI4_LEAF) {
+                if (leaf4_shadow(s, n->child[k], n->count[k] & ~TRI4_LEAF, r, tmin, tmax, trans, tests))
+                    goto blocked;
                 continue;
             }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)

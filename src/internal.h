@@ -69,6 +69,16 @@ typedef struct {
 } bvh4_node;
 #define NO_REF 0xffffffffu
 
+/* A leaf of up to four triangles laid out for one SIMD test (triangle4.c):
+ * rows v0 x, y, z, v1 x, y, z, v2 x, y, z; one lane per triangle.  A leaf
+ * slot whose count has TRI4_LEAF set holds (count & ~TRI4_LEAF)
+ * triangles in blocks from index child on, all full but the last. */
+typedef struct {
+    float v[9][4];
+    uint32_t tri[4];     /* triangle index; NO_REF = empty lane */
+} tri4_block;
+#define TRI4_LEAF 0x80000000u
+
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
 
@@ -93,6 +103,8 @@ struct rt_scene {
     bvh4_node *nodes4;          /* the traversed 4-wide tree */
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
+    tri4_block *tri4;           /* triangle leaves, in the scratch once the build is done */
+    uint32_t tri4_cap, tri4_count;
     uint32_t node_count;
     uint32_t node4_count;
     uint32_t ref_count;
@@ -149,6 +161,12 @@ rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
 int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
 /* 1 and the centre if the polygon is star-shaped around its vertex mean. */
 int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
+
+/* ---- triangle4.c */
+void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
+/* Nearest hit among the block's triangles in (tmin, tmax): 1 and *h. */
+int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);

@@ -3,13 +3,19 @@
 
 static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, float tmax)
 {
+    rt_vec3 o, d;
+    float dd;
     if (!scene_valid(s) || !ray) return RT_ERR_INVALID_ARG;
     if (!s->committed) return RT_ERR_NOT_COMMITTED;
-    if (!v_finite(ray->origin) || !v_finite(ray->dir) || v_is_zero(ray->dir) || isnan(tmin) || isnan(tmax))
-        return RT_ERR_INVALID_ARG;
+    o = ray->origin; d = ray->dir;
     /* The kernels square dir: a length whose square under- or overflows
-     * float would miss silently (found by tools/fuzz/fuzz_api). */
-    if (!(v_dot(ray->dir, ray->dir) >= FLT_MIN && v_dot(ray->dir, ray->dir) <= FLT_MAX)) return RT_ERR_INVALID_ARG;
+     * float would miss silently (found by tools/fuzz/fuzz_api).  The same
+     * test refuses a zero, infinite or NaN direction; x - x is 0 exactly
+     * for finite x and NaN otherwise.  One pass, as it runs per ray. */
+    dd = v_dot(d, d);
+    if (!(dd >= FLT_MIN && dd <= FLT_MAX) || !((o.x - o.x) + (o.y - o.y) + (o.z - o.z) == 0.0f) ||
+        tmin != tmin || tmax != tmax)
+        return RT_ERR_INVALID_ARG;
     return RT_OK;
 }
 

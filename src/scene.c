@@ -11,7 +11,7 @@
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
 typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
-           polygons, polygon_vertices, cones, nodes, nodes4, refs, boxes, end;
+           polygons, polygon_vertices, cones, nodes4, refs, nodes, boxes, scratch_end, end;
 } layout;
 
 static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
@@ -47,11 +47,15 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
-           add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
            /* A 4-wide node absorbs at least one binary interior node. */
            add_section(&at, prims > 1 ? (size_t)prims - 1 : prims, sizeof(bvh4_node), &l->nodes4) &&
            add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
+           /* Commit scratch last: the binary tree and the build boxes,
+            * dead once the 4-wide tree exists, then hold the triangle
+            * leaf blocks (as many as fit; other leaves keep refs). */
+           add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
            add_section(&at, prims, sizeof(bvh_box), &l->boxes) &&
+           (l->scratch_end = at, 1) &&
            add_section(&at, 1, ALIGN, &l->end) &&
            /* end is past the slack: aligning mem may use up to ALIGN - 1
             * bytes before the first section. */
@@ -96,6 +100,9 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->nodes4 = (bvh4_node *)(void *)(base + l.nodes4);
     s->refs = (uint32_t *)(void *)(base + l.refs);
     s->build_boxes = (bvh_box *)(void *)(base + l.boxes);
+    s->tri4 = (tri4_block *)(void *)(base + l.nodes);
+    s->tri4_cap = (uint32_t)((l.scratch_end - l.nodes) / sizeof(tri4_block) < 0xffffffffu
+                             ? (l.scratch_end - l.nodes) / sizeof(tri4_block) : 0xffffffffu);
     s->bytes_total = l.end;
     *out = s;
     return RT_OK;
@@ -404,7 +411,7 @@ size_t scene_bytes_used(const rt_scene *s)
            u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
            u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
            u->cones * sizeof(prim_cone) + s->node4_count * sizeof(bvh4_node) +
-           s->ref_count * sizeof(uint32_t);
+           s->ref_count * sizeof(uint32_t) + s->tri4_count * sizeof(tri4_block);
 }
 
 rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used, size_t *bytes_used)
