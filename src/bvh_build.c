@@ -47,12 +47,17 @@ static int bin_of(float centre, float lo, float scale)
     return f >= (float)BINS ? BINS - 1 : (int)f;
 }
 
-/* SAH cost of a leaf's primitives: triangles are tested four at a time
- * (triangle4.c), so a leaf of up to four costs one test (Wald et al.,
- * "Embree", 2014, count leaf blocks, not primitives); other kinds one each. */
-static float leaf_cost(uint32_t triangles, uint32_t others)
+/* SAH cost of a leaf as pack_blocks will lay it out: triangles and
+ * spheres are tested four at a time (triangle4.c, sphere4.c) when a leaf
+ * holds only one of the two kinds, so such a leaf costs its blocks, not
+ * its primitives (Wald et al., "Embree", 2014); a four-sphere test costs
+ * about SPH4_COST single ones.  Mixed leaves test every primitive. */
+#define SPH4_COST 3.0f
+static float leaf_cost(uint32_t triangles, uint32_t spheres, uint32_t n)
 {
-    return (float)((triangles + 3) / 4 + others);
+    if (triangles == n) return (float)((n + 3) / 4);
+    if (spheres == n && n > 1 && SPH4_COST * (float)((n + 3) / 4) < (float)n) return SPH4_COST * (float)((n + 3) / 4);
+    return (float)n;
 }
 
 /* Binned SAH split of refs[begin,end) with bounds b and centroid bounds
@@ -61,37 +66,45 @@ static float leaf_cost(uint32_t triangles, uint32_t others)
 static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds, const bvh_box *cb)
 {
     bvh_box bin_box[3][BINS], left_box[BINS];
-    uint32_t bin_n[3][BINS], bin_t[3][BINS], left_n[BINS], left_t[BINS], i, mid, all_t = 0;
+    uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS];
+    uint32_t i, mid, all_t = 0, all_s = 0;
     float best = INFINITY, scale[3];
     int axis, best_axis = -1, best_bin = 0, b;
     for (axis = 0; axis < 3; axis++) {
         float ext = cb->hi[axis] - cb->lo[axis];
         scale[axis] = ext > 0 ? BINS / ext : 0;
-        for (b = 0; b < BINS; b++) { box_empty(&bin_box[axis][b]); bin_n[axis][b] = bin_t[axis][b] = 0; }
+        for (b = 0; b < BINS; b++) {
+            box_empty(&bin_box[axis][b]);
+            bin_n[axis][b] = bin_t[axis][b] = bin_s[axis][b] = 0;
+        }
     }
     for (i = begin; i < end; i++) {
         const bvh_box *pb = &s->build_boxes[i];
-        uint32_t tri = REF_KIND(s->refs[i]) == RT_KIND_TRIANGLE;
+        uint32_t tri = REF_KIND(s->refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(s->refs[i]) == RT_KIND_SPHERE;
         all_t += tri;
+        all_s += sph;
         for (axis = 0; axis < 3; axis++) {
             int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis]);
             bin_n[axis][k]++;
             bin_t[axis][k] += tri;
+            bin_s[axis][k] += sph;
             box_grow(&bin_box[axis][k], pb);
         }
     }
     for (axis = 0; axis < 3; axis++) {
         bvh_box acc, rb;
-        uint32_t n = 0, t = 0, right_n = 0, right_t = 0;
+        uint32_t n = 0, t = 0, sp = 0, right_n = 0, right_t = 0, right_s = 0;
         if (scale[axis] == 0) continue;
         box_empty(&acc);
         for (b = 0; b < BINS - 1; b++) {
             box_grow(&acc, &bin_box[axis][b]);
             n += bin_n[axis][b];
             t += bin_t[axis][b];
+            sp += bin_s[axis][b];
             left_box[b] = acc;
             left_n[b] = n;
             left_t[b] = t;
+            left_s[b] = sp;
         }
         box_empty(&rb);
         for (b = BINS - 1; b > 0; b--) {
@@ -99,16 +112,17 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
             box_grow(&rb, &bin_box[axis][b]);
             right_n += bin_n[axis][b];
             right_t += bin_t[axis][b];
+            right_s += bin_s[axis][b];
             if (left_n[b - 1] == 0 || right_n == 0) continue;
-            cost = box_area(&left_box[b - 1]) * leaf_cost(left_t[b - 1], left_n[b - 1] - left_t[b - 1]) +
-                   box_area(&rb) * leaf_cost(right_t, right_n - right_t);
+            cost = box_area(&left_box[b - 1]) * leaf_cost(left_t[b - 1], left_s[b - 1], left_n[b - 1]) +
+                   box_area(&rb) * leaf_cost(right_t, right_s, right_n);
             if (cost < best) { best = cost; best_axis = axis; best_bin = b; }
         }
     }
     /* Leaf cost against traversal (1 * area) plus the children's cost. */
     if (best_axis < 0) return begin;
     if (end - begin <= LEAF_MAX &&
-        best >= box_area(bounds) * (leaf_cost(all_t, end - begin - all_t) - 1.0f))
+        best >= box_area(bounds) * (leaf_cost(all_t, all_s, end - begin) - 1.0f))
         return begin;
     mid = begin;
     for (i = begin; i < end; i++) {
@@ -198,30 +212,39 @@ static void collapse(rt_scene *s)
     }
 }
 
-/* Triangle-only leaves become blocks of four for the SIMD test
- * (triangle4.c), while blocks fit in the scratch space the binary tree
- * and build boxes leave behind; leaves that do not fit keep their refs. */
-static void pack_tri4(rt_scene *s)
+/* Leaves of only triangles or only spheres become blocks of four for the
+ * SIMD tests (triangle4.c, sphere4.c), while blocks fit in the scratch
+ * space the binary tree and build boxes leave behind; other leaves, and
+ * leaves that do not fit, keep their refs. */
+static void pack_blocks(rt_scene *s)
 {
     uint32_t i, j, l;
     int k;
-    s->tri4_count = 0;
+    s->pool_used = 0;
     for (i = 0; i < s->node4_count; i++) {
         bvh4_node *n = &s->nodes4[i];
         for (k = 0; k < 4; k++) {
-            uint32_t first = n->child[k], c = n->count[k], blocks;
-            if (first == NO_REF || !c) continue;
-            for (j = 0; j < c && REF_KIND(s->refs[first + j]) == RT_KIND_TRIANGLE; j++) {}
+            uint32_t first = n->child[k], c = n->count[k], blocks, units;
+            int kind;
+            /* One primitive alone is cheaper through its own test. */
+            if (first == NO_REF || c < 2 || c > LEAF_COUNT) continue;
+            kind = REF_KIND(s->refs[first]);
+            if (kind != RT_KIND_TRIANGLE && kind != RT_KIND_SPHERE) continue;
+            for (j = 1; j < c && REF_KIND(s->refs[first + j]) == kind; j++) {}
             blocks = (c + 3) / 4;
-            if (j < c || s->tri4_cap - s->tri4_count < blocks) continue;
+            units = blocks * (uint32_t)(kind == RT_KIND_TRIANGLE ? TRI4_UNITS : SPH4_UNITS);
+            if (j < c || s->pool_cap - s->pool_used < units) continue;
             for (j = 0; j < blocks; j++) {
                 uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
                 for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
-                tri4_fill(&s->tri4[s->tri4_count + j], s, idx, (int)m);
+                if (kind == RT_KIND_TRIANGLE)
+                    tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used + j * TRI4_UNITS], s, idx, (int)m);
+                else
+                    sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used + j * SPH4_UNITS], s, idx, (int)m);
             }
-            n->child[k] = s->tri4_count;
-            n->count[k] = TRI4_LEAF | c;
-            s->tri4_count += blocks;
+            n->child[k] = s->pool_used;
+            n->count[k] = (kind == RT_KIND_TRIANGLE ? TRI4_LEAF : SPH4_LEAF) | c;
+            s->pool_used += units;
         }
     }
 }
@@ -251,7 +274,7 @@ rt_status bvh_build(rt_scene *s)
     s->ref_count = n;
     s->node_count = 0;
     s->node4_count = 0;
-    s->tri4_count = 0;
+    s->pool_used = 0;
     for (i = 0; i < n; i++) {
         int a;
         for (a = 0; a < 3; a++) {
@@ -298,7 +321,7 @@ rt_status bvh_build(rt_scene *s)
         stack[top].depth = t.depth + 1; top++;
     }
     collapse(s);
-    pack_tri4(s);
+    pack_blocks(s);
     return RT_OK;
 }
 

@@ -171,10 +171,19 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
             continue;
         }
         if (count & TRI4_LEAF) {
-            uint32_t end = child + (((count & ~TRI4_LEAF) + 3) >> 2);
-            tests[RT_KIND_TRIANGLE] += count & ~TRI4_LEAF;
-            for (i = child; i < end; i++)
-                if (tri4_closest(&s->tri4[i], s, r, tmin, tmax, &tmp)) { *h = tmp; tmax = tmp.t; found = 1; }
+            uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)TRI4_UNITS;
+            tests[RT_KIND_TRIANGLE] += count & LEAF_COUNT;
+            for (i = child; i < end; i += (uint32_t)TRI4_UNITS)
+                if (tri4_closest((const tri4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
+                    *h = tmp; tmax = tmp.t; found = 1;
+                }
+        } else if (count & SPH4_LEAF) {
+            uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)SPH4_UNITS;
+            tests[RT_KIND_SPHERE] += count & LEAF_COUNT;
+            for (i = child; i < end; i += (uint32_t)SPH4_UNITS)
+                if (sph4_closest((const sph4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
+                    *h = tmp; tmax = tmp.t; found = 1;
+                }
         } else {
             for (i = child; i < child + count; i++)
                 if (prim_hit(s, s->refs[i], r, tmin, tmax, &tmp, tests)) {
@@ -195,16 +204,16 @@ done:
     return found;
 }
 
-/* One primitive of a shadow ray: 0 = passes, 1 = blocks; with trans it
- * multiplies the transmittance of each crossing in (spheres and cones can
- * be crossed twice) and blocks when that reaches zero. */
-static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
-                              rt_vec3 *trans, uint64_t *tests)
+/* One primitive on a shadow ray that carries transmittance: multiplies
+ * the transmittance of each crossing in (spheres and cones can be crossed
+ * twice); 1 = blocks, when that reaches zero.  Opaque visibility uses
+ * prim_hit directly and keeps this rarer path out of its loop. */
+static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
+                       rt_vec3 *trans, uint64_t *tests)
 {
     hit_rec tmp;
     int crossings;
     rt_vec3 kt;
-    if (!trans) return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
     switch (REF_KIND(ref)) {
     case RT_KIND_SPHERE:
         tests[RT_KIND_SPHERE]++;
@@ -224,24 +233,38 @@ static inline int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r,
     return v_is_zero(*trans);
 }
 
-/* A triangle-block leaf on a shadow ray: opaque visibility takes the
- * SIMD any-hit test; transmittances go triangle by triangle in lane
- * order, the order the refs had. */
-static int leaf4_shadow(const rt_scene *s, uint32_t first, uint32_t triangles, const ray_ctx *r,
-                        float tmin, float tmax, rt_vec3 *trans, uint64_t *tests)
+/* With trans == NULL the first hit blocks (opaque visibility). */
+static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
+                              rt_vec3 *trans, uint64_t *tests)
 {
-    uint32_t i, end = first + ((triangles + 3) >> 2);
-    int lane;
-    if (!trans) tests[RT_KIND_TRIANGLE] += triangles;
-    for (i = first; i < end; i++) {
-        const tri4_block *b = &s->tri4[i];
+    hit_rec tmp;
+    if (!trans) return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+    return shadow_prim(s, ref, r, tmin, tmax, trans, tests);
+}
+
+/* A block leaf on a shadow ray: opaque visibility takes the SIMD any-hit
+ * test; transmittances go primitive by primitive in lane order, the
+ * order the refs had. */
+static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count, const ray_ctx *r,
+                              float tmin, float tmax, rt_vec3 *trans, uint64_t *tests)
+{
+    int tri = (count & TRI4_LEAF) != 0, lane;
+    uint32_t n = count & LEAF_COUNT, units = tri ? (uint32_t)TRI4_UNITS : (uint32_t)SPH4_UNITS;
+    uint32_t i, end = first + ((n + 3) >> 2) * units;
+    if (!trans) tests[tri ? RT_KIND_TRIANGLE : RT_KIND_SPHERE] += n;
+    for (i = first; i < end; i += units) {
+        const void *b = &s->pool[i];
+        const uint32_t *ids = tri ? ((const tri4_block *)b)->tri : ((const sph4_block *)b)->sph;
         if (!trans) {
-            if (tri4_any(b, s, r, tmin, tmax)) return 1;
+            if (tri ? tri4_any((const tri4_block *)b, s, r, tmin, tmax)
+                    : sph4_any((const sph4_block *)b, s, r, tmin, tmax))
+                return 1;
             continue;
         }
         for (lane = 0; lane < 4; lane++)
-            if (b->tri[lane] != NO_REF &&
-                shadow_prim(s, REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]), r, tmin, tmax, trans, tests))
+            if (ids[lane] != NO_REF &&
+                shadow_prim(s, REF_MAKE(tri ? RT_KIND_TRIANGLE : RT_KIND_SPHERE, ids[lane]), r, tmin, tmax,
+                            trans, tests))
                 return 1;
     }
     return 0;
@@ -257,7 +280,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
     uint32_t i;
     box_ray br;
     for (i = 0; i < s->used.planes; i++)
-        if (shadow_prim(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) goto blocked;
+        if (shadow_test(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) goto blocked;
     if (!s->node4_count) goto open;
     box_ray_init(&br, r);
     for (;;) {
@@ -275,13 +298,12 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                 next = k;
                 continue;
             }
-            if (n->count[k] & TRI4_LEAF) {
-                if (leaf4_shadow(s, n->child[k], n->count[k] & ~TRI4_LEAF, r, tmin, tmax, trans, tests))
-                    goto blocked;
+            if (n->count[k] & (TRI4_LEAF | SPH4_LEAF)) {
+                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests)) goto blocked;
                 continue;
             }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
-                if (shadow_prim(s, s->refs[i], r, tmin, tmax, trans, tests)) goto blocked;
+                if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) goto blocked;
         }
         if (next >= 0) node = n->child[next];
         else if (top > 0) node = stack[--top];

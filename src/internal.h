@@ -69,15 +69,27 @@ typedef struct {
 } bvh4_node;
 #define NO_REF 0xffffffffu
 
-/* A leaf of up to four triangles laid out for one SIMD test (triangle4.c):
- * rows v0 x, y, z, v1 x, y, z, v2 x, y, z; one lane per triangle.  A leaf
- * slot whose count has TRI4_LEAF set holds (count & ~TRI4_LEAF)
- * triangles in blocks from index child on, all full but the last. */
+/* Leaves of up to four triangles or four spheres laid out for one SIMD
+ * test (triangle4.c, sphere4.c), one lane per primitive, in a pool of
+ * 16-byte units.  A leaf slot whose count has TRI4_LEAF or SPH4_LEAF set
+ * holds (count & LEAF_COUNT) primitives in blocks from pool unit child
+ * on, all full but the last; other leaves list refs. */
+typedef struct { float f[4]; } pool_unit;
 typedef struct {
-    float v[9][4];
+    float v[9][4];       /* v0 x, y, z, v1 x, y, z, v2 x, y, z */
     uint32_t tri[4];     /* triangle index; NO_REF = empty lane */
 } tri4_block;
+typedef struct {
+    float c[3][4];       /* centre x, y, z */
+    float r[4];
+    uint32_t inside_only[4];
+    uint32_t sph[4];     /* sphere index; NO_REF = empty lane */
+} sph4_block;
 #define TRI4_LEAF 0x80000000u
+#define SPH4_LEAF 0x40000000u
+#define LEAF_COUNT 0x3fffffffu
+#define TRI4_UNITS (sizeof(tri4_block) / sizeof(pool_unit))
+#define SPH4_UNITS (sizeof(sph4_block) / sizeof(pool_unit))
 
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
@@ -103,8 +115,8 @@ struct rt_scene {
     bvh4_node *nodes4;          /* the traversed 4-wide tree */
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
-    tri4_block *tri4;           /* triangle leaves, in the scratch once the build is done */
-    uint32_t tri4_cap, tri4_count;
+    pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
+    uint32_t pool_cap, pool_used;   /* in units */
     uint32_t node_count;
     uint32_t node4_count;
     uint32_t ref_count;
@@ -167,6 +179,11 @@ void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
 /* Nearest hit among the block's triangles in (tmin, tmax): 1 and *h. */
 int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
+
+/* ---- sphere4.c */
+void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
+int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);

@@ -100,9 +100,9 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->nodes4 = (bvh4_node *)(void *)(base + l.nodes4);
     s->refs = (uint32_t *)(void *)(base + l.refs);
     s->build_boxes = (bvh_box *)(void *)(base + l.boxes);
-    s->tri4 = (tri4_block *)(void *)(base + l.nodes);
-    s->tri4_cap = (uint32_t)((l.scratch_end - l.nodes) / sizeof(tri4_block) < 0xffffffffu
-                             ? (l.scratch_end - l.nodes) / sizeof(tri4_block) : 0xffffffffu);
+    s->pool = (pool_unit *)(void *)(base + l.nodes);
+    s->pool_cap = (uint32_t)((l.scratch_end - l.nodes) / sizeof(pool_unit) < 0xffffffffu
+                             ? (l.scratch_end - l.nodes) / sizeof(pool_unit) : 0xffffffffu);
     s->bytes_total = l.end;
     *out = s;
     return RT_OK;
@@ -411,7 +411,7 @@ size_t scene_bytes_used(const rt_scene *s)
            u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
            u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
            u->cones * sizeof(prim_cone) + s->node4_count * sizeof(bvh4_node) +
-           s->ref_count * sizeof(uint32_t) + s->tri4_count * sizeof(tri4_block);
+           s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);
 }
 
 rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used, size_t *bytes_used)

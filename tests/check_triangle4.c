@@ -158,7 +158,7 @@ START_TEST(bvh_with_blocks_matches_brute_force)
         add_tri(s, c, v_add(c, rand_point(&g, 0.8f)), v_add(c, rand_point(&g, 0.8f)), m);
     }
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    ck_assert_uint_gt(s->tri4_count, 0);
+    ck_assert_uint_gt(s->pool_used, 0);
     for (trial = 0; trial < 4000; trial++) {
         rt_ray ray;
         rt_hit hit;

@@ -1,0 +1,129 @@
+/* sphere4.c -- four spheres of a BVH leaf tested at once: the stable
+ * ray/sphere roots of sphere.c (Haines et al., Ray Tracing Gems ch. 7,
+ * 2019) on one SSE lane per sphere, centres and radii
+ * structure-of-arrays in the leaf.
+ *
+ * Each lane performs exactly the IEEE operations of sphere_roots in the
+ * same order (sqrt and division are correctly rounded in SSE as in
+ * scalar code), so the SSE path, the scalar path (-DWHITTED_SCALAR) and
+ * sphere_intersect agree bit for bit.  Which root counts is then decided
+ * lane by lane in order with a shrinking tmax, as a sequential loop
+ * would. */
+#include "internal.h"
+
+#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#include <emmintrin.h>
+#define USE_SSE 1
+#endif
+
+void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
+{
+    int lane;
+    for (lane = 0; lane < 4; lane++) {
+        const prim_sphere *p = lane < n ? &s->spheres[sph[lane]] : NULL;
+        /* Empty lanes are masked by index; a unit sphere at the origin
+         * keeps their arithmetic finite. */
+        b->c[0][lane] = p ? p->c.x : 0.0f;
+        b->c[1][lane] = p ? p->c.y : 0.0f;
+        b->c[2][lane] = p ? p->c.z : 0.0f;
+        b->r[lane] = p ? p->r : 1.0f;
+        b->inside_only[lane] = p ? (uint32_t)(p->inside_only != 0) : 0u;
+        b->sph[lane] = p ? sph[lane] : NO_REF;
+    }
+}
+
+/* The root a sequential loop keeps for one sphere: the nearer one unless
+ * the sphere shows only its inside. */
+static inline int pick_root(int inside_only, float t0, float t1, float tmin, float tmax, float *t)
+{
+    if (!inside_only && t0 > tmin && t0 < tmax) { *t = t0; return 1; }
+    if (t1 > tmin && t1 < tmax) { *t = t1; return 1; }
+    return 0;
+}
+
+#ifdef USE_SSE
+/* Both roots per lane (t0 <= t1, as sphere_roots orders them); the mask
+ * has the lanes whose line meets the sphere. */
+static int sph4_roots(const sph4_block *b, const ray_ctx *r, float t0[4], float t1[4])
+{
+    const __m128 zero = _mm_setzero_ps(), sign = _mm_set1_ps(-0.0f);
+    __m128 dx = _mm_set1_ps(r->d.x), dy = _mm_set1_ps(r->d.y), dz = _mm_set1_ps(r->d.z);
+    __m128 fx = _mm_sub_ps(_mm_set1_ps(r->o.x), _mm_load_ps(b->c[0]));
+    __m128 fy = _mm_sub_ps(_mm_set1_ps(r->o.y), _mm_load_ps(b->c[1]));
+    __m128 fz = _mm_sub_ps(_mm_set1_ps(r->o.z), _mm_load_ps(b->c[2]));
+    __m128 rad = _mm_load_ps(b->r), rr = _mm_mul_ps(rad, rad);
+    __m128 a = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    __m128 bb = _mm_xor_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, dx), _mm_mul_ps(fy, dy)), _mm_mul_ps(fz, dz)), sign);
+    __m128 s = _mm_div_ps(bb, a);
+    __m128 gx = _mm_add_ps(fx, _mm_mul_ps(dx, s));
+    __m128 gy = _mm_add_ps(fy, _mm_mul_ps(dy, s));
+    __m128 gz = _mm_add_ps(fz, _mm_mul_ps(dz, s));
+    __m128 gg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(gx, gx), _mm_mul_ps(gy, gy)), _mm_mul_ps(gz, gz));
+    __m128 disc = _mm_mul_ps(a, _mm_sub_ps(rr, gg));
+    __m128 met = _mm_andnot_ps(_mm_cmplt_ps(disc, zero), _mm_castsi128_ps(_mm_cmpeq_epi32(
+        _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)b->sph), _mm_set1_epi32(-1)),
+        _mm_setzero_si128())));
+    __m128 c, q, r0, r1, swap, qz;
+    int m = _mm_movemask_ps(met);
+    if (!m) return 0;
+    c = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, fx), _mm_mul_ps(fy, fy)), _mm_mul_ps(fz, fz)), rr);
+    /* copysignf(sqrtf(disc), b) */
+    q = _mm_add_ps(bb, _mm_or_ps(_mm_andnot_ps(sign, _mm_sqrt_ps(disc)), _mm_and_ps(sign, bb)));
+    r0 = _mm_div_ps(c, q);
+    r1 = _mm_div_ps(q, a);
+    swap = _mm_cmpgt_ps(r0, r1);
+    qz = _mm_cmpeq_ps(q, zero);
+    _mm_storeu_ps(t0, _mm_andnot_ps(qz, _mm_or_ps(_mm_and_ps(swap, r1), _mm_andnot_ps(swap, r0))));
+    _mm_storeu_ps(t1, _mm_andnot_ps(qz, _mm_or_ps(_mm_and_ps(swap, r0), _mm_andnot_ps(swap, r1))));
+    return m;
+}
+#endif
+
+int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    int lane, found = 0;
+    float t;
+#ifdef USE_SSE
+    float t0[4], t1[4];
+    int m = sph4_roots(b, r, t0, t1);
+    (void)s;
+    for (lane = 0; m; lane++, m >>= 1)
+        if ((m & 1) && pick_root((int)b->inside_only[lane], t0[lane], t1[lane], tmin, tmax, &t)) {
+            h->t = t;
+            h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[lane]);
+            tmax = t; found = 1;
+        }
+#else
+    for (lane = 0; lane < 4; lane++) {
+        hit_rec tmp;
+        if (b->sph[lane] == NO_REF) continue;
+        if (sphere_intersect(&s->spheres[b->sph[lane]], r, tmin, tmax, &tmp)) {
+            t = tmp.t;
+            h->t = t;
+            h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[lane]);
+            tmax = t; found = 1;
+        }
+    }
+#endif
+    if (found) h->u = h->v = 0.0f;
+    return found;
+}
+
+int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
+{
+    int lane;
+    float t;
+#ifdef USE_SSE
+    float t0[4], t1[4];
+    int m = sph4_roots(b, r, t0, t1);
+    (void)s;
+    for (lane = 0; m; lane++, m >>= 1)
+        if ((m & 1) && pick_root((int)b->inside_only[lane], t0[lane], t1[lane], tmin, tmax, &t)) return 1;
+#else
+    hit_rec tmp;
+    (void)t;
+    for (lane = 0; lane < 4; lane++)
+        if (b->sph[lane] != NO_REF && sphere_intersect(&s->spheres[b->sph[lane]], r, tmin, tmax, &tmp)) return 1;
+#endif
+    return 0;
+}

@@ -1,0 +1,143 @@
+/* check_sphere4.c -- the four-lane sphere leaf test (src/sphere4.c)
+ * against the one-sphere test taken sphere by sphere, against the
+ * quadratic in double, and the BVH with sphere blocks against a
+ * brute-force loop over every sphere.  Uses src/internal.h (static
+ * library only). */
+#include "check_util.h"
+#include "internal.h"
+
+static rt_vec3 rand_point(uint32_t *g, float scale)
+{
+    return V((float)((test_urand(g) - 0.5) * scale), (float)((test_urand(g) - 0.5) * scale),
+             (float)((test_urand(g) - 0.5) * scale));
+}
+
+static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_ctx *r,
+                       float tmin, float tmax, hit_rec *h)
+{
+    int i, found = 0;
+    for (i = 0; i < n; i++) {
+        hit_rec tmp;
+        if (sphere_intersect(&s->spheres[idx[i]], r, tmin, tmax, &tmp)) {
+            tmp.ref = REF_MAKE(RT_KIND_SPHERE, idx[i]);
+            *h = tmp; tmax = tmp.t; found = 1;
+        }
+    }
+    return found;
+}
+
+/* Smallest root in (tmin, inf) of |o + t d - c| = r, in double; the
+ * larger one only for an inside-only sphere. */
+static int ref_root(const prim_sphere *p, rt_vec3 o, rt_vec3 d, double tmin, double *t)
+{
+    double f[3] = {(double)o.x - p->c.x, (double)o.y - p->c.y, (double)o.z - p->c.z};
+    double a = (double)d.x * d.x + (double)d.y * d.y + (double)d.z * d.z;
+    double b = f[0] * d.x + f[1] * d.y + f[2] * d.z;
+    double c = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - (double)p->r * p->r;
+    double disc = b * b - a * c, t0, t1;
+    if (disc < 0) return 0;
+    t0 = (-b - sqrt(disc)) / a;
+    t1 = (-b + sqrt(disc)) / a;
+    if (!p->inside_only && t0 > tmin) { *t = t0; return 1; }
+    if (t1 > tmin) { *t = t1; return 1; }
+    return 0;
+}
+
+START_TEST(blocks_match_the_one_sphere_test)
+{
+    rt_scene *s = test_scene(64);
+    rt_material mat = test_matte(0.5f);
+    int32_t m = rt_scene_add_material(s, &mat);
+    uint32_t g = 4242u, idx[4];
+    int i, trial, hits = 0, checked = 0, inside_hits = 0;
+    for (i = 0; i < 64; i++)
+        ck_assert_int_ge(rt_scene_add_sphere(s, rand_point(&g, 6.0f), 0.2f + (float)test_urand(&g), m, i % 5 == 0), 0);
+    for (trial = 0; trial < 20000; trial++) {
+        sph4_block b;
+        ray_ctx r;
+        hit_rec h1, h2;
+        int n = 1 + trial % 4, f1, f2;
+        float tmax = trial % 3 ? INFINITY : (float)(test_urand(&g) * 8.0);
+        rt_vec3 o, d;
+        for (i = 0; i < n; i++) idx[i] = (uint32_t)(test_urand(&g) * 64) % 64;
+        /* from outside towards a sphere, or from inside one */
+        o = trial % 4 == 1 ? s->spheres[idx[0]].c : rand_point(&g, 16.0f);
+        d = v_sub(v_add(s->spheres[idx[0]].c, rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
+        if (trial % 4 == 1) d = rand_point(&g, 2.0f);
+        if (v_dot(d, d) == 0) continue;
+        sph4_fill(&b, s, idx, n);
+        ray_ctx_init(&r, o, d);
+        f1 = sph4_closest(&b, s, &r, 1e-4f, tmax, &h1);
+        f2 = seq_closest(s, idx, n, &r, 1e-4f, tmax, &h2);
+        ck_assert_int_eq(f1, f2);
+        ck_assert_int_eq(sph4_any(&b, s, &r, 1e-4f, tmax), f2);
+        if (!f1) continue;
+        hits++;
+        ck_assert_uint_eq(h1.ref, h2.ref);
+        ck_assert(memcmp(&h1.t, &h2.t, sizeof h1.t) == 0);
+        {
+            const prim_sphere *p = &s->spheres[REF_INDEX(h1.ref)];
+            double tr;
+            ck_assert(ref_root(p, o, d, 1e-4, &tr));
+            ck_assert_msg(fabs(tr - h1.t) <= 1e-4 * fabs(tr) + 1e-5, "t %g vs double %g", (double)h1.t, tr);
+            checked++;
+            inside_hits += p->inside_only;
+        }
+    }
+    ck_assert_int_gt(hits, 5000);
+    ck_assert_int_eq(checked, hits);
+    ck_assert_int_gt(inside_hits, 200);
+}
+END_TEST
+
+START_TEST(bvh_with_sphere_blocks_matches_brute_force)
+{
+    rt_scene *s = test_scene(2000);
+    rt_material mat = test_matte(0.5f);
+    int32_t m = rt_scene_add_material(s, &mat);
+    uint32_t g = 99u, i;
+    int trial, hits = 0;
+    for (i = 0; i < 2000; i++)
+        ck_assert_int_ge(rt_scene_add_sphere(s, rand_point(&g, 10.0f), 0.05f + 0.3f * (float)test_urand(&g), m, 0), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    ck_assert_uint_gt(s->pool_used, 0);
+    for (trial = 0; trial < 4000; trial++) {
+        rt_ray ray;
+        rt_hit hit;
+        ray_ctx r;
+        hit_rec best;
+        float tmax = INFINITY;
+        int found = 0;
+        ray.origin = rand_point(&g, 30.0f);
+        ray.dir = v_sub(rand_point(&g, 8.0f), ray.origin);
+        ray_ctx_init(&r, ray.origin, ray.dir);
+        for (i = 0; i < s->used.spheres; i++) {
+            hit_rec tmp;
+            if (sphere_intersect(&s->spheres[i], &r, 0.0f, tmax, &tmp)) {
+                tmp.ref = REF_MAKE(RT_KIND_SPHERE, i);
+                best = tmp; tmax = tmp.t; found = 1;
+            }
+        }
+        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), found ? RT_HIT : RT_MISS);
+        ck_assert_int_eq(rt_occluded(s, &ray, 0.0f, INFINITY), found ? RT_HIT : RT_MISS);
+        if (!found) continue;
+        hits++;
+        ck_assert(memcmp(&hit.t, &best.t, sizeof hit.t) == 0);
+        ck_assert_int_eq(hit.object, s->spheres[REF_INDEX(best.ref)].object);
+    }
+    ck_assert_int_gt(hits, 1000);
+}
+END_TEST
+
+static Suite *sphere4_suite(void)
+{
+    Suite *s = suite_create("sphere4");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, blocks_match_the_one_sphere_test);
+    tcase_add_test(tc, bvh_with_sphere_blocks_matches_brute_force);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+RUN_SUITE(sphere4_suite)
