@@ -19,6 +19,14 @@ CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
 B := build
 CORE_SRC := $(wildcard src/*.c)
 CORE_OBJ := $(patsubst src/%.c,$(B)/core/%.o,$(CORE_SRC))
+# The traversal is built a second time for AVX2 where the compiler targets
+# x86 and accepts -mavx2; src/bvh_dispatch.c picks it at run time.
+AVX2_TU := $(shell $(CC) -dumpmachine 2>/dev/null | grep -qE '^(x86_64|i.86)' && \
+             echo 'int x;' | $(CC) -mavx2 -x c -c - -o /dev/null 2>/dev/null && echo 1)
+ifeq ($(AVX2_TU),1)
+CORE_OBJ += $(B)/core/bvh_traverse_avx2.o
+ALL_CFLAGS += -DWHITTED_AVX2_TU
+endif
 TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c
 TOOLS_LIB_OBJ := $(patsubst tools/%.c,$(B)/tools/%.o,$(TOOLS_LIB_SRC))
 CLI_OBJ := $(B)/tools/whitted.o
@@ -45,6 +53,8 @@ deps:
 
 $(B)/core/%.o: src/%.c include/whitted.h src/internal.h src/vec.h | $(B)/core
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
+$(B)/core/bvh_traverse_avx2.o: src/bvh_traverse.c include/whitted.h src/internal.h src/vec.h | $(B)/core
+	$(CC) $(ALL_CFLAGS) -mavx2 -DBVH_SUFFIX=_avx2 -c $< -o $@
 $(B)/tools/%.o: tools/%.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools deps
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Itools -c $< -o $@
 $(B)/tests/%.o: tests/%.c include/whitted.h $(wildcard tests/*.h) src/internal.h | $(B)/tests deps

@@ -145,7 +145,7 @@ static void set_node_box(bvh_node *n, const bvh_box *b)
     memcpy(n->hi, b->hi, sizeof n->hi);
 }
 
-static void slot_empty(bvh4_node *n, int i)
+static void slot_empty(wide_node *n, int i)
 {
     /* lo = +inf, hi = -inf: the sign-ordered slab test always misses it. */
     n->b[0][i] = n->b[1][i] = n->b[2][i] = INFINITY;
@@ -154,7 +154,7 @@ static void slot_empty(bvh4_node *n, int i)
     n->count[i] = 0;
 }
 
-static void slot_set(bvh4_node *n, int i, const bvh_node *b)
+static void slot_set(wide_node *n, int i, const bvh_node *b)
 {
     n->b[0][i] = b->lo[0]; n->b[1][i] = b->lo[1]; n->b[2][i] = b->lo[2];
     n->b[3][i] = b->hi[0]; n->b[4][i] = b->hi[1]; n->b[5][i] = b->hi[2];
@@ -170,25 +170,25 @@ static float node_area(const bvh_node *n)
  * and keeps opening the largest interior one until it has four. */
 static void collapse(rt_scene *s)
 {
-    struct { uint32_t b2, b4; } stack[4 * MAX_TREE_DEPTH + 8];
+    struct { uint32_t b2, b4; } stack[NODE_W * MAX_TREE_DEPTH + 8];
     int top = 0;
     const bvh_node *bn = s->nodes;
-    s->node4_count = 1;
+    s->wide_count = 1;
     if (bn[0].count) {
         int i;
-        slot_set(&s->nodes4[0], 0, &bn[0]);
-        s->nodes4[0].child[0] = bn[0].index;
-        s->nodes4[0].count[0] = bn[0].count;
-        for (i = 1; i < 4; i++) slot_empty(&s->nodes4[0], i);
+        slot_set(&s->wide[0], 0, &bn[0]);
+        s->wide[0].child[0] = bn[0].index;
+        s->wide[0].count[0] = bn[0].count;
+        for (i = 1; i < NODE_W; i++) slot_empty(&s->wide[0], i);
         return;
     }
     stack[0].b2 = 0; stack[0].b4 = 0; top = 1;
     while (top > 0) {
-        uint32_t b2 = stack[--top].b2, b4 = stack[top].b4, c[4];
-        bvh4_node *n = &s->nodes4[b4];
+        uint32_t b2 = stack[--top].b2, b4 = stack[top].b4, c[NODE_W];
+        wide_node *n = &s->wide[b4];
         int k = 2, i;
         c[0] = bn[b2].index; c[1] = bn[b2].index + 1;
-        while (k < 4) {
+        while (k < NODE_W) {
             int best = -1;
             float area = -1;
             for (i = 0; i < k; i++)
@@ -197,14 +197,14 @@ static void collapse(rt_scene *s)
             c[k++] = bn[c[best]].index + 1;
             c[best] = bn[c[best]].index;
         }
-        for (i = 0; i < 4; i++) {
+        for (i = 0; i < NODE_W; i++) {
             if (i >= k) { slot_empty(n, i); continue; }
             slot_set(n, i, &bn[c[i]]);
             if (bn[c[i]].count) {
                 n->child[i] = bn[c[i]].index;
                 n->count[i] = bn[c[i]].count;
             } else {
-                n->child[i] = s->node4_count++;
+                n->child[i] = s->wide_count++;
                 n->count[i] = 0;
                 stack[top].b2 = c[i]; stack[top].b4 = n->child[i]; top++;
             }
@@ -221,9 +221,9 @@ static void pack_blocks(rt_scene *s)
     uint32_t i, j, l;
     int k;
     s->pool_used = 0;
-    for (i = 0; i < s->node4_count; i++) {
-        bvh4_node *n = &s->nodes4[i];
-        for (k = 0; k < 4; k++) {
+    for (i = 0; i < s->wide_count; i++) {
+        wide_node *n = &s->wide[i];
+        for (k = 0; k < NODE_W; k++) {
             uint32_t first = n->child[k], c = n->count[k], blocks, units;
             int kind;
             /* One primitive alone is cheaper through its own test. */
@@ -273,7 +273,7 @@ rt_status bvh_build(rt_scene *s)
     }
     s->ref_count = n;
     s->node_count = 0;
-    s->node4_count = 0;
+    s->wide_count = 0;
     s->pool_used = 0;
     for (i = 0; i < n; i++) {
         int a;

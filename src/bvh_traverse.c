@@ -11,12 +11,25 @@
  * bit-identical results; build with -DWHITTED_SCALAR to get the scalar one. */
 #include "internal.h"
 
-#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
-#include <xmmintrin.h>
+#if defined(__AVX2__) && !defined(WHITTED_SCALAR) && NODE_W == 8
+#include <immintrin.h>
+#define USE_AVX 1
+#elif defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#include <emmintrin.h>
 #define USE_SSE 1
 #endif
 
-#define STACK4 256              /* >= 3 * max tree depth + 1 */
+/* Compiled twice: as is (SSE2, the x86-64 baseline, or scalar) with
+ * names ending in _base, and with -mavx2 -DBVH_SUFFIX=_avx2 when the
+ * compiler can (Makefile); bvh_dispatch.c picks one at run time. */
+#ifndef BVH_SUFFIX
+#define BVH_SUFFIX _base
+#endif
+#define BVH_CAT2(a, b) a##b
+#define BVH_CAT(a, b) BVH_CAT2(a, b)
+#define BVH_NAME(n) BVH_CAT(n, BVH_SUFFIX)
+
+#define STACK_SIZE 512          /* >= (NODE_W - 1) * max tree depth + 1 */
 #define ROBUST 1.00000024f      /* 1 + 2 gamma(3): Ize, "Robust BVH Ray Traversal", JCGT 2013 */
 
 /* Running value second: a NaN slab distance (origin on a slab plane with
@@ -26,9 +39,11 @@ static inline float mx(float a, float b) { return a > b ? a : b; }
 static inline float mn(float a, float b) { return a < b ? a : b; }
 
 /* The ray as the box test wants it, set up once per traversal: origin
- * and inverse direction broadcast to all four lanes, entry/exit rows. */
+ * and inverse direction broadcast to all lanes, entry/exit rows. */
 typedef struct {
-#ifdef USE_SSE
+#if defined(USE_AVX)
+    __m256 ox, oy, oz, ix, iy, iz;
+#elif defined(USE_SSE)
     __m128 ox, oy, oz, ix, iy, iz;
 #endif
     const ray_ctx *r;
@@ -37,7 +52,10 @@ typedef struct {
 
 static inline void box_ray_init(box_ray *b, const ray_ctx *r)
 {
-#ifdef USE_SSE
+#if defined(USE_AVX)
+    b->ox = _mm256_set1_ps(r->o.x); b->oy = _mm256_set1_ps(r->o.y); b->oz = _mm256_set1_ps(r->o.z);
+    b->ix = _mm256_set1_ps(r->inv.x); b->iy = _mm256_set1_ps(r->inv.y); b->iz = _mm256_set1_ps(r->inv.z);
+#elif defined(USE_SSE)
     b->ox = _mm_set1_ps(r->o.x); b->oy = _mm_set1_ps(r->o.y); b->oz = _mm_set1_ps(r->o.z);
     b->ix = _mm_set1_ps(r->inv.x); b->iy = _mm_set1_ps(r->inv.y); b->iz = _mm_set1_ps(r->inv.z);
 #endif
@@ -49,25 +67,47 @@ static inline void box_ray_init(box_ray *b, const ray_ctx *r)
 /* Bit i set if child box i is hit in [tmin, tmax] and slot i is not empty;
  * tn[i] its entry t.  Empty slots are excluded by index too: a ray with a
  * NaN or Inf origin (from a hit point past float range) ignores the NaN
- * slab distances and "hits" them (found by tools/fuzz/fuzz_api). */
-static inline int box4(const bvh4_node *n, const box_ray *b, float tmin, float tmax, float tn[4])
+ * slab distances and "hits" them (found by tools/fuzz/fuzz_api).  AVX
+ * tests all eight slots at once, SSE four at a time, the scalar path one:
+ * the same operations per slot, so the same bits. */
+static inline int box_test(const wide_node *n, const box_ray *b, float tmin, float tmax, float tn[NODE_W])
 {
-#ifdef USE_SSE
-    __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nz]), b->oz), b->iz),
-                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->ny]), b->oy), b->iy),
-                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nx]), b->ox), b->ix), _mm_set1_ps(tmin))));
-    __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fz]), b->oz), b->iz),
-                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fy]), b->oy), b->iy),
-                _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fx]), b->ox), b->ix), _mm_set1_ps(tmax))));
-    __m128i empty = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)n->child),
-                                    _mm_set1_epi32(-1));
-    _mm_storeu_ps(tn, t0);
-    return _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
-                                         _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST)))));
+#if defined(USE_AVX)
+    __m256 t0 = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->nz]), b->oz), b->iz),
+                _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->ny]), b->oy), b->iy),
+                _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->nx]), b->ox), b->ix),
+                              _mm256_set1_ps(tmin))));
+    __m256 t1 = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fz]), b->oz), b->iz),
+                _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fy]), b->oy), b->iy),
+                _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fx]), b->ox), b->ix),
+                              _mm256_set1_ps(tmax))));
+    __m256i empty = _mm256_cmpeq_epi32(_mm256_loadu_si256((const __m256i *)(const void *)n->child),
+                                       _mm256_set1_epi32(-1));
+    _mm256_storeu_ps(tn, t0);
+    return _mm256_movemask_ps(_mm256_andnot_ps(_mm256_castsi256_ps(empty),
+                              _mm256_cmp_ps(t0, _mm256_mul_ps(t1, _mm256_set1_ps(ROBUST)), _CMP_LE_OQ)));
+#elif defined(USE_SSE)
+    int g, mask = 0;
+    for (g = 0; g < NODE_W; g += 4) {
+        __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nz] + g), b->oz), b->iz),
+                    _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->ny] + g), b->oy), b->iy),
+                    _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nx] + g), b->ox), b->ix),
+                               _mm_set1_ps(tmin))));
+        __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fz] + g), b->oz), b->iz),
+                    _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fy] + g), b->oy), b->iy),
+                    _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fx] + g), b->ox), b->ix),
+                               _mm_set1_ps(tmax))));
+        __m128i empty = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)(n->child + g)),
+                                        _mm_set1_epi32(-1));
+        _mm_storeu_ps(tn + g, t0);
+        mask |= _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
+                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST))))) << g;
+    }
+    return mask;
 #else
     const ray_ctx *r = b->r;
     int i, mask = 0;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < NODE_W; i++) {
         float t0 = mx((n->b[b->nz][i] - r->o.z) * r->inv.z,
                    mx((n->b[b->ny][i] - r->o.y) * r->inv.y,
                    mx((n->b[b->nx][i] - r->o.x) * r->inv.x, tmin)));
@@ -80,9 +120,6 @@ static inline int box4(const bvh4_node *n, const box_ray *b, float tmin, float t
     return mask;
 #endif
 }
-
-/* Lowest set bit of a 4-bit mask (C99 has no count-trailing-zeros). */
-static const signed char lowest_bit[16] = {-1, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
 
 static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                            hit_rec *h, uint64_t *tests)
@@ -110,16 +147,17 @@ static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
 
 typedef struct { uint32_t child, count; float t; } entry;
 
-/* Front to back: of the children a node's box test hits, the nearest is
- * entered at once and the others wait on the stack far to near (equal
- * entry distances: the later slot first).  One or two hit children, the
- * common cases, take no sort. */
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+/* Front to back: the children a node's box test hits go on the stack far
+ * to near, so the nearest pops first (equal entry distances: the later
+ * slot first).  Entering the nearest child directly, or special-casing
+ * one or two hits, saves instructions but took longer here: the extra
+ * data-dependent branches mispredict (measured, commit log). */
+int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
-    entry stack[STACK4];
+    entry stack[STACK_SIZE];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
     int top = 0, found = 0;
-    uint32_t i, child = 0, count = 0;
+    uint32_t i;
     hit_rec tmp;
     box_ray br;
     for (i = 0; i < s->used.planes; i++)
@@ -127,47 +165,29 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
             tmp.ref = REF_MAKE(RT_KIND_PLANE, i);
             *h = tmp; tmax = tmp.t; found = 1;
         }
-    if (!s->node4_count) goto done;
     box_ray_init(&br, r);
-    for (;;) {
+    if (s->wide_count) { stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin; top = 1; }
+    while (top > 0) {
+        entry e = stack[--top];
+        uint32_t child = e.child, count = e.count;
+        if (e.t > tmax) continue;       /* the interval shrank past it */
         if (!count) {
-            const bvh4_node *n = &s->nodes4[child];
-            float tn[4];
-            int mask = box4(n, &br, tmin, tmax, tn), a, b;
+            const wide_node *n = &s->wide[child];
+            float tn[NODE_W];
+            int mask = box_test(n, &br, tmin, tmax, tn), k, m = 0, order[NODE_W];
             visits++;
-            if (!mask) goto pop;
-            a = lowest_bit[mask];
-            mask &= mask - 1;
-            if (mask) {
-                b = lowest_bit[mask];
-                mask &= mask - 1;
-                if (!mask) {
-                    if (!(tn[a] < tn[b])) { int t = a; a = b; b = t; }  /* a: nearer, later on ties */
-                    stack[top].child = n->child[b]; stack[top].count = n->count[b]; stack[top].t = tn[b];
-                    top++;
-                } else {
-                    int order[4], m = 2, k, j;
-                    order[0] = tn[a] < tn[b] ? b : a;
-                    order[1] = tn[a] < tn[b] ? a : b;
-                    while (mask) {
-                        k = lowest_bit[mask];
-                        mask &= mask - 1;
-                        j = m++;
-                        while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                        order[j] = k;
-                    }
-                    for (k = 0; k < m - 1; k++) {
-                        stack[top].child = n->child[order[k]];
-                        stack[top].count = n->count[order[k]];
-                        stack[top].t = tn[order[k]];
-                        top++;
-                    }
-                    a = order[m - 1];
+            for (k = 0; k < NODE_W; k++)
+                if (mask & (1 << k)) {
+                    int j = m++;
+                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                    order[j] = k;
                 }
+            for (k = 0; k < m; k++) {
+                stack[top].child = n->child[order[k]];
+                stack[top].count = n->count[order[k]];
+                stack[top].t = tn[order[k]];
+                top++;
             }
-            if (tn[a] > tmax) goto pop;     /* the robust slack let it through */
-            child = n->child[a];
-            count = n->count[a];
             continue;
         }
         if (count & TRI4_LEAF) {
@@ -191,15 +211,7 @@ int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit
                     *h = tmp; tmax = tmp.t; found = 1;
                 }
         }
-    pop:
-        do {
-            if (top == 0) goto done;
-            top--;
-        } while (stack[top].t > tmax);      /* the interval shrank past it */
-        child = stack[top].child;
-        count = stack[top].count;
     }
-done:
     flush_counts(st, tests, visits);
     return found;
 }
@@ -274,55 +286,44 @@ static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count,
  * visibility); otherwise transmittances multiply until zero. */
 static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
 {
-    uint32_t stack[STACK4], node = 0;
+    uint32_t stack[STACK_SIZE];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
-    int top = 0;
+    int top = 0, blocked = 0;
     uint32_t i;
     box_ray br;
-    for (i = 0; i < s->used.planes; i++)
-        if (shadow_test(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) goto blocked;
-    if (!s->node4_count) goto open;
+    for (i = 0; i < s->used.planes && !blocked; i++)
+        if (shadow_test(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) blocked = 1;
     box_ray_init(&br, r);
-    for (;;) {
-        const bvh4_node *n = &s->nodes4[node];
-        float tn[4];
-        int mask = box4(n, &br, tmin, tmax, tn), k, next = -1;
+    if (!blocked && s->wide_count) stack[top++] = 0;
+    while (top > 0 && !blocked) {
+        const wide_node *n = &s->wide[stack[--top]];
+        float tn[NODE_W];
+        int mask = box_test(n, &br, tmin, tmax, tn), k;
         visits++;
-        /* Slots in order; leaves are tested at once, inner nodes wait, and
-         * the last of them is entered directly (it would pop next). */
-        while (mask) {
-            k = lowest_bit[mask];
-            mask &= mask - 1;
-            if (!n->count[k]) {
-                if (next >= 0) stack[top++] = n->child[next];
-                next = k;
-                continue;
-            }
+        for (k = 0; k < NODE_W && !blocked; k++) {
+            if (!(mask & (1 << k))) continue;
+            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
             if (n->count[k] & (TRI4_LEAF | SPH4_LEAF)) {
-                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests)) goto blocked;
+                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests)) blocked = 1;
                 continue;
             }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
-                if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) goto blocked;
+                if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) {
+                    blocked = 1;
+                    break;
+                }
         }
-        if (next >= 0) node = n->child[next];
-        else if (top > 0) node = stack[--top];
-        else break;
     }
-open:
     flush_counts(st, tests, visits);
-    return 0;
-blocked:
-    flush_counts(st, tests, visits);
-    return 1;
+    return blocked;
 }
 
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
     return any_walk(s, r, tmin, tmax, st, NULL);
 }
 
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
 {
     rt_vec3 t = v3(1, 1, 1);
     if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t)) return v3(0, 0, 0);

@@ -60,13 +60,15 @@ typedef struct {
 
 typedef struct { float lo[3], hi[3]; } bvh_box;
 
-/* The tree that is traversed: 4-wide, structure of arrays so one SIMD
- * slab test covers all four child boxes; 128 bytes, two cache lines. */
+/* The tree that is traversed: NODE_W children per node, structure of
+ * arrays so one SIMD slab test covers all child boxes (8 wide: 256 bytes,
+ * four cache lines; Wald et al., "Embree", 2014, use the same shape). */
+#define NODE_W 8
 typedef struct {
-    float b[6][4];       /* lo x, y, z then hi x, y, z of each child slot */
-    uint32_t child[4];   /* node index, or first ref of a leaf; NO_REF = empty */
-    uint32_t count[4];   /* refs in a leaf child; 0 = the child is a node */
-} bvh4_node;
+    float b[6][NODE_W];      /* lo x, y, z then hi x, y, z of each child slot */
+    uint32_t child[NODE_W];  /* node index, or first ref of a leaf; NO_REF = empty */
+    uint32_t count[NODE_W];  /* refs in a leaf child; 0 = the child is a node */
+} wide_node;
 #define NO_REF 0xffffffffu
 
 /* Leaves of up to four triangles or four spheres laid out for one SIMD
@@ -112,13 +114,13 @@ struct rt_scene {
     rt_vec3 *polygon_vertices;
     prim_cone *cones;
     bvh_node *nodes;            /* commit scratch: the binary SAH tree */
-    bvh4_node *nodes4;          /* the traversed 4-wide tree */
+    wide_node *wide;            /* the traversed NODE_W-wide tree */
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
     uint32_t pool_cap, pool_used;   /* in units */
     uint32_t node_count;
-    uint32_t node4_count;
+    uint32_t wide_count;
     uint32_t ref_count;
     size_t bytes_total;
     char error[SCENE_ERROR_BYTES];
@@ -132,7 +134,7 @@ size_t scene_bytes_used(const rt_scene *s);
 /* ---- per-ray data the kernels precompute once */
 typedef struct {
     rt_vec3 o, d, inv;
-    int near[3];                /* bvh4_node row of each axis' entry plane */
+    int near[3];                /* wide_node row of each axis' entry plane */
     int kx, ky, kz;             /* watertight triangle test, Woop et al. 2013 */
     float sx, sy, sz;
 } ray_ctx;
@@ -199,6 +201,16 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
  * else the product of the transmittances crossed. */
 rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+/* The two builds of bvh_traverse.c the three above dispatch to (same
+ * results bit for bit; _avx2 exists where the compiler can make it). */
+int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+/* 1 if the _avx2 build is linked in and this CPU runs it. */
+int bvh_uses_avx2(void);
 
 /* ---- hit.c: the full rt_hit of a hit_rec */
 void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);

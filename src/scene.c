@@ -11,7 +11,7 @@
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
 typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
-           polygons, polygon_vertices, cones, nodes4, refs, nodes, boxes, scratch_end, end;
+           polygons, polygon_vertices, cones, wide, refs, nodes, boxes, scratch_end, end;
 } layout;
 
 static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
@@ -48,7 +48,7 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
            /* A 4-wide node absorbs at least one binary interior node. */
-           add_section(&at, prims > 1 ? (size_t)prims - 1 : prims, sizeof(bvh4_node), &l->nodes4) &&
+           add_section(&at, prims > 1 ? (size_t)prims - 1 : prims, sizeof(wide_node), &l->wide) &&
            add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
            /* Commit scratch last: the binary tree and the build boxes,
             * dead once the 4-wide tree exists, then hold the triangle
@@ -97,7 +97,7 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->polygon_vertices = (rt_vec3 *)(void *)(base + l.polygon_vertices);
     s->cones = (prim_cone *)(void *)(base + l.cones);
     s->nodes = (bvh_node *)(void *)(base + l.nodes);
-    s->nodes4 = (bvh4_node *)(void *)(base + l.nodes4);
+    s->wide = (wide_node *)(void *)(base + l.wide);
     s->refs = (uint32_t *)(void *)(base + l.refs);
     s->build_boxes = (bvh_box *)(void *)(base + l.boxes);
     s->pool = (pool_unit *)(void *)(base + l.nodes);
@@ -410,7 +410,7 @@ size_t scene_bytes_used(const rt_scene *s)
            u->spheres * sizeof(prim_sphere) + u->planes * sizeof(prim_plane) +
            u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
            u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
-           u->cones * sizeof(prim_cone) + s->node4_count * sizeof(bvh4_node) +
+           u->cones * sizeof(prim_cone) + s->wide_count * sizeof(wide_node) +
            s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);
 }
 

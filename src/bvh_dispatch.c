@@ -1,0 +1,48 @@
+/* bvh_dispatch.c -- which build of the traversal runs: the AVX2 one
+ * (8 child boxes per instruction) where the library has it and the CPU
+ * supports it, else the baseline one (SSE2 four at a time, or scalar).
+ * Both perform the same IEEE operations per box in the same order, so
+ * images and statistics do not depend on the machine.  The CPU check is
+ * GCC's/Clang's __builtin_cpu_supports: a read of a table libgcc fills
+ * at load time, no state of ours. */
+#include "internal.h"
+
+#if defined(WHITTED_AVX2_TU) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__))
+int bvh_uses_avx2(void)
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2");
+}
+#else
+int bvh_uses_avx2(void) { return 0; }
+/* Never called: the names exist so tests and benchmarks link everywhere. */
+int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+{
+    return bvh_closest_base(s, r, tmin, tmax, h, st);
+}
+int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    return bvh_any_base(s, r, tmin, tmax, st);
+}
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+{
+    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
+}
+#endif
+
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+{
+    return bvh_uses_avx2() ? bvh_closest_avx2(s, r, tmin, tmax, h, st) : bvh_closest_base(s, r, tmin, tmax, h, st);
+}
+
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    return bvh_uses_avx2() ? bvh_any_avx2(s, r, tmin, tmax, st) : bvh_any_base(s, r, tmin, tmax, st);
+}
+
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+{
+    return bvh_uses_avx2() ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st)
+                           : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
+}

@@ -1,0 +1,135 @@
+/* check_traverse.c -- the two builds of the BVH traversal (baseline
+ * SSE2/scalar and AVX2, src/bvh_dispatch.c) must return the same hits to
+ * the bit and count the same work, on SPD scenes of every primitive kind;
+ * and either must agree with a brute-force loop over every primitive.
+ * Uses src/internal.h (static library only). */
+#include "check_util.h"
+#include "internal.h"
+
+static unsigned char big_block[64u << 20];
+
+static rt_scene *load_spd(const char *name, rt_camera *cam)
+{
+    char path[512];
+    size_t len = 0;
+    char *text;
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    char err[256];
+    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
+    text = slurp(path, &len);
+    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
+    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
+    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
+    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &cap, &s), RT_OK);
+    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    free(text);
+    return s;
+}
+
+static rt_vec3 rand_dir(uint32_t *g)
+{
+    return V((float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1));
+}
+
+static void compare_builds(const char *name)
+{
+    rt_camera cam;
+    rt_scene *s = load_spd(name, &cam);
+    uint32_t g = 2024u;
+    int i, hits = 0, blocked = 0;
+    rt_stats sa, sb;
+    memset(&sa, 0, sizeof sa);
+    memset(&sb, 0, sizeof sb);
+    for (i = 0; i < 20000; i++) {
+        ray_ctx r;
+        hit_rec ha, hb;
+        int fa, fb;
+        float tmax = i % 2 ? INFINITY : (float)(test_urand(&g) * 3.0);
+        rt_vec3 o = i % 3 ? cam.from : v_scale(rand_dir(&g), 2.0f), d = rand_dir(&g);
+        if (i % 3) d = v_add(v_norm(v_sub(cam.at, cam.from)), v_scale(d, 0.5f));
+        ray_ctx_init(&r, o, d);
+        memset(&ha, 0, sizeof ha);
+        memset(&hb, 0, sizeof hb);
+        fa = bvh_closest_base(s, &r, 0.0f, INFINITY, &ha, &sa);
+        fb = bvh_closest_avx2(s, &r, 0.0f, INFINITY, &hb, &sb);
+        ck_assert_int_eq(fa, fb);
+        if (fa) {
+            hits++;
+            /* u, v mean something only for triangles */
+            ck_assert_uint_eq(ha.ref, hb.ref);
+            ck_assert(memcmp(&ha.t, &hb.t, sizeof ha.t) == 0);
+            if (REF_KIND(ha.ref) == RT_KIND_TRIANGLE)
+                ck_assert(memcmp(&ha.u, &hb.u, sizeof ha.u) == 0 && memcmp(&ha.v, &hb.v, sizeof ha.v) == 0);
+        }
+        fa = bvh_any_base(s, &r, 1e-3f, tmax, &sa);
+        fb = bvh_any_avx2(s, &r, 1e-3f, tmax, &sb);
+        ck_assert_int_eq(fa, fb);
+        blocked += fa;
+        {
+            rt_vec3 ta = bvh_shadow_base(s, &r, 1e-3f, tmax, 0, &sa);
+            rt_vec3 tb = bvh_shadow_avx2(s, &r, 1e-3f, tmax, 0, &sb);
+            ck_assert(memcmp(&ta, &tb, sizeof ta) == 0);
+        }
+    }
+    ck_assert_int_gt(hits, 1000);
+    ck_assert_int_gt(blocked, 500);
+    ck_assert(memcmp(sa.tests, sb.tests, sizeof sa.tests) == 0);
+    ck_assert_uint_eq(sa.node_visits, sb.node_visits);
+    if (!bvh_uses_avx2())
+        fprintf(stderr, "check_traverse: no AVX2 build or CPU here; both names ran the baseline\n");
+}
+
+START_TEST(avx2_and_baseline_agree_on_triangles) { compare_builds("teapot2.nff"); compare_builds("gears2.nff"); }
+END_TEST
+START_TEST(avx2_and_baseline_agree_on_spheres_and_cones) { compare_builds("balls2.nff"); compare_builds("rings2.nff"); }
+END_TEST
+
+/* Brute force over every primitive of a mixed scene: the nearest t. */
+START_TEST(tree_finds_the_nearest_of_all_primitives)
+{
+    rt_camera cam;
+    rt_scene *s = load_spd("rings2.nff", &cam);
+    uint32_t g = 7u, k;
+    int i, hits = 0;
+    for (i = 0; i < 3000; i++) {
+        rt_ray ray;
+        rt_hit hit;
+        ray_ctx r;
+        hit_rec tmp;
+        float best = INFINITY;
+        ray.origin = cam.from;
+        ray.dir = v_add(v_norm(v_sub(cam.at, cam.from)), v_scale(rand_dir(&g), 0.4f));
+        ray_ctx_init(&r, ray.origin, ray.dir);
+        for (k = 0; k < s->used.spheres; k++)
+            if (sphere_intersect(&s->spheres[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        for (k = 0; k < s->used.cones; k++)
+            if (cone_intersect(&s->cones[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        for (k = 0; k < s->used.triangles; k++)
+            if (triangle_intersect(&s->triangles[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        for (k = 0; k < s->used.planes; k++)
+            if (plane_intersect(&s->planes[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), best < INFINITY ? RT_HIT : RT_MISS);
+        if (best < INFINITY) {
+            hits++;
+            ck_assert(memcmp(&hit.t, &best, sizeof best) == 0);
+        }
+    }
+    ck_assert_int_gt(hits, 1000);
+}
+END_TEST
+
+static Suite *traverse_suite(void)
+{
+    Suite *s = suite_create("traverse");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, avx2_and_baseline_agree_on_triangles);
+    tcase_add_test(tc, avx2_and_baseline_agree_on_spheres_and_cones);
+    tcase_add_test(tc, tree_finds_the_nearest_of_all_primitives);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+RUN_SUITE(traverse_suite)
