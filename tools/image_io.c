@@ -17,31 +17,65 @@ float wt_srgb_encode(float x)
     return x <= 0.0031308f ? 12.92f * x : 1.055f * powf(x, 1.0f / 2.4f) - 0.055f;
 }
 
+static int srgb8_code(float x) { return (int)(wt_srgb_encode(x) * 255.0f + 0.5f); }
+
+static float float_of_bits(uint32_t b)
+{
+    float f;
+    memcpy(&f, &b, sizeof f);
+    return f;
+}
+
+#define SRGB8_SHIFT 16                              /* 7 mantissa bits per bucket */
+#define SRGB8_BUCKETS (0x3f800000u >> SRGB8_SHIFT)  /* the floats in [0, 1) */
+
 /* Exactly (unsigned char)(wt_srgb_encode(x) * 255 + 0.5), without a powf
- * per value: code k covers the linear values whose encoding rounds to k,
- * so 8 comparisons against the 255 boundaries (found once per image by
- * bisecting the same expression) give the code. */
+ * per value.  Code k covers the linear values from edge[k], the smallest
+ * float whose code is k or more, found by bisecting the bit patterns
+ * (positive floats order as their bits do) of that same expression, so the
+ * result equals it wherever the expression does not decrease with x.
+ * (tests/check_image_io.c checks that; every float in [0, 1] was checked
+ * once.)  Then a table on the top bits of x (exponent and 7 mantissa bits)
+ * gives the code at the start of x's bucket.  A bucket is at most 2^-7 of
+ * x wide and d code / d ln x is at most 112 (at x = 1), so a bucket spans
+ * under 0.9 of a code, holds at most one edge, and one or two comparisons
+ * finish it. */
 void wt_image_to_srgb8(const rt_image *img, unsigned char *out)
 {
-    float edge[256];
+    float edge[257];
+    unsigned char start[SRGB8_BUCKETS];
     size_t i, n = (size_t)img->width * (size_t)img->height * 3;
+    uint32_t b;
     int k;
+    edge[0] = 0.0f;
     for (k = 1; k < 256; k++) {
-        float lo = 0.0f, hi = 1.0f;     /* smallest x with code(x) >= k */
-        int it;
-        for (it = 0; it < 40; it++) {
-            float mid = 0.5f * (lo + hi);
-            if ((int)(wt_srgb_encode(mid) * 255.0f + 0.5f) >= k) hi = mid;
+        uint32_t lo = 0, hi = 0x3f800000u;          /* code(lo) < k <= code(hi): codes 0 and 255 */
+        while (hi - lo > 1) {
+            uint32_t mid = lo + (hi - lo) / 2;
+            if (srgb8_code(float_of_bits(mid)) >= k) hi = mid;
             else lo = mid;
         }
-        edge[k] = hi;
+        edge[k] = float_of_bits(hi);
+    }
+    edge[256] = INFINITY;                           /* a sentinel: no x in [0, 1) reaches it */
+    for (b = 0, k = 0; b < SRGB8_BUCKETS; b++) {
+        float x = float_of_bits(b << SRGB8_SHIFT);
+        while (x >= edge[k + 1]) k++;
+        start[b] = (unsigned char)k;
     }
     for (i = 0; i < n; i++) {
         float x = img->pixels[i];
-        int c = 0, step;
-        if (!(x > 0)) { out[i] = 0; continue; }  /* NaN and negatives: black, as the encoder does */
-        for (step = 128; step > 0; step >>= 1)
-            if (c + step < 256 && x >= edge[c + step]) c += step;
+        uint32_t xb;
+        int c;
+        memcpy(&xb, &x, sizeof xb);
+        if (xb >= 0x3f800000u) {
+            /* 1 and above (+inf too) are white; NaN and every negative
+             * (sign bit set), black, as the encoder does. */
+            out[i] = xb <= 0x7f800000u ? 255 : 0;
+            continue;
+        }
+        c = start[xb >> SRGB8_SHIFT];
+        while (x >= edge[c + 1]) c++;
         out[i] = (unsigned char)c;
     }
 }
