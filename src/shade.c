@@ -38,42 +38,64 @@ static rt_vec3 spawn_origin(const shade_ctx *c, rt_vec3 p, rt_vec3 n, float *tmi
     }
 }
 
+/* The origin and tMin of rays leaving a hit on the side of its geometric
+ * normal: the same for every shadow ray of the hit and for its reflected
+ * ray, so computed once, when first needed. */
+typedef struct {
+    rt_vec3 o;
+    float tmin;
+    int ready;
+} outer_origin;
+
+static const outer_origin *outer(const shade_ctx *c, const rt_hit *h, outer_origin *oo)
+{
+    if (!oo->ready) {
+        oo->o = spawn_origin(c, h->point, h->geom_normal, &oo->tmin);
+        oo->ready = 1;
+    }
+    return oo;
+}
+
 /* Direct light at a hit: ambient plus every light sample the surface faces,
  * times its shadow-ray visibility. */
 static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view,
-                            rng_t *g, rt_stats *st)
+                            rng_t *g, rt_stats *st, outer_origin *oo)
 {
     const rt_scene *s = c->scene;
+    const rt_settings *set = c->st;
+    const rt_light *l = s->lights, *end = s->lights + s->used.lights;
     rt_vec3 L = v_mul(m->ambient, s->ambient);
     int has_spec = !v_is_zero(m->specular);
-    uint32_t j;
+    /* In SPD mode (opaque shadows) and without shadows the visibility is
+     * exactly 1 or 0, and multiplying by 1 changes nothing. */
+    int coloured_shadows = c->shadows && !c->spd;
+    uint64_t shadow_rays = 0;
     /* A surface with neither kd nor ks (a pure mirror or clear glass) gets
      * nothing from the lights: cast no shadow rays for it.  SPD mode keeps
      * them, as its procedure counts them. */
     if (!c->spd && !has_spec && v_is_zero(m->diffuse)) return L;
-    for (j = 0; j < s->used.lights; j++) {
-        const rt_light *l = &s->lights[j];
-        int n = light_sample_count(l, c->st), k;
+    for (; l < end; l++) {
+        /* Point and directional lights are one sample (light.c). */
+        int n = l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK ? light_sample_count(l, set) : 1, k;
         float ru = 0.5f, rv = 0.5f;
-        if (n > 1 && c->st->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+        if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
         for (k = 0; k < n; k++) {
             light_sample ls;
             rt_vec3 vis = v3(1, 1, 1), contrib;
             float ndl, f;
-            if (n > 1 && c->st->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
-            light_sample_get(l, c->st, k, n, ru, rv, h->point, &ls);
+            if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
+            light_sample_get(l, set, k, n, ru, rv, h->point, &ls);
             ndl = v_dot(h->normal, ls.dir);
             /* A light behind the surface cannot light it: no shadow ray
              * (SPD rule 10, and work that cannot change the image). */
             if (ndl <= 0 || v_is_zero(ls.radiance) || v_dot(h->geom_normal, ls.dir) <= 0) continue;
             if (c->shadows) {
                 ray_ctx rc;
-                float tmin, tmax;
-                rt_vec3 o = spawn_origin(c, h->point, h->geom_normal, &tmin);
-                tmax = isfinite(ls.dist) ? v_len(v_sub(ls.point, o)) : ls.dist;
-                ray_ctx_init(&rc, o, ls.dir);
-                if (st) st->shadow_rays++;
-                vis = bvh_shadow(s, &rc, tmin, tmax, c->spd, st);
+                const outer_origin *o = outer(c, h, oo);
+                float tmax = isfinite(ls.dist) ? v_len(v_sub(ls.point, o->o)) : ls.dist;
+                ray_ctx_init(&rc, o->o, ls.dir);
+                shadow_rays++;
+                vis = bvh_shadow(s, &rc, o->tmin, tmax, c->spd, st);
                 if (v_is_zero(vis)) continue;
             }
             contrib = v_scale(m->diffuse, ndl);
@@ -84,9 +106,11 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
                     contrib = v_madd(contrib, m->specular, f);
                 }
             }
-            L = v_add(L, v_mul(v_mul(contrib, ls.radiance), vis));
+            contrib = v_mul(contrib, ls.radiance);
+            L = v_add(L, coloured_shadows ? v_mul(contrib, vis) : contrib);
         }
     }
+    if (st) st->shadow_rays += shadow_rays;
     return L;
 }
 
@@ -96,77 +120,95 @@ static int worth(const shade_ctx *c, rt_vec3 w)
     return m > 0 && (c->spd || m >= c->st->cutoff);
 }
 
+/* Shades the hit of ray p: adds its direct light to *L and pushes its
+ * reflected and refracted rays, the reflected last so it is traced next.
+ * Returns the new stack top. */
+static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, const hit_rec *hr,
+                     pending *stack, int top, rt_vec3 *L, rng_t *g, rt_stats *st)
+{
+    const rt_scene *s = c->scene;
+    rt_hit h;
+    outer_origin oo;
+    const rt_material *m;
+    rt_vec3 kr, kt, w = p->w;
+    hit_complete(s, rc, hr, &h);
+    m = &s->materials[h.material];
+    /* Beer-Lambert inside a coloured dielectric: the ray reaching the
+     * inner side travelled t through it.  Free when absorption is 0. */
+    if (h.inside && !v_is_zero(m->absorption))
+        w = v_mul(w, v3(expf(-m->absorption.x * h.t), expf(-m->absorption.y * h.t),
+                        expf(-m->absorption.z * h.t)));
+    oo.ready = 0;
+    *L = v_add(*L, v_mul(w, direct_light(c, &h, m, v_neg(p->d), g, st, &oo)));
+    if (p->depth >= c->max_depth) return top;
+    kr = m->reflective;
+    kt = m->transmissive;
+    if (!v_is_zero(kt)) {
+        /* Entering or leaving: the side hit decides the ior ratio. */
+        float n1 = h.inside ? m->ior : 1.0f, n2 = h.inside ? 1.0f : m->ior;
+        float cos_i = -v_dot(p->d, h.normal);
+        rt_vec3 tdir;
+        int ok = optics_refract(p->d, h.normal, n1 / n2, &tdir);
+        if (ok && (m->flags & RT_MAT_FRESNEL) && !c->spd) {
+            float F = c->st->fresnel == RT_FRESNEL_EXACT ? optics_fresnel_exact(cos_i, n1, n2)
+                                                         : optics_schlick(cos_i, n1, n2);
+            kr = v_madd(kr, kt, F);
+            kt = v_scale(kt, 1.0f - F);
+        }
+        if (!ok) { kr = v_add(kr, kt); kt = v3(0, 0, 0); } /* total internal reflection */
+        if (ok && worth(c, v_mul(w, kt)) && v_dot(tdir, h.geom_normal) < 0) {
+            pending *q = &stack[top++];
+            q->o = spawn_origin(c, h.point, v_neg(h.geom_normal), &q->tmin);
+            q->d = tdir; q->w = v_mul(w, kt); q->depth = p->depth + 1; q->kind = RAY_REFRACT;
+        }
+    }
+    if (worth(c, v_mul(w, kr))) {
+        pending *q = &stack[top++];
+        const outer_origin *so = outer(c, &h, &oo);
+        rt_vec3 r = optics_reflect(p->d, h.normal);
+        /* A bent shading normal can send r below the surface: mirror
+         * about the geometric normal instead. */
+        if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p->d, h.geom_normal);
+        q->o = so->o; q->tmin = so->tmin;
+        q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p->depth + 1; q->kind = RAY_REFLECT;
+    }
+    return top;
+}
+
+/* The eye ray is traced from p, not the stack; the stack holds the rays
+ * still waiting, exactly as if the ray being traced had been popped. */
 rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
                       rt_stats *st, uint32_t *rays)
 {
     const rt_scene *s = c->scene;
-    pending stack[RT_MAX_DEPTH + 2];
-    int top = 0;
+    pending stack[RT_MAX_DEPTH + 2], p;
+    int top = 0, max_top = 0;
     rt_vec3 L = v3(0, 0, 0);
-    uint32_t traced = 0;
-    stack[0].o = o; stack[0].d = d; stack[0].w = v3(1, 1, 1);
-    stack[0].tmin = tmin; stack[0].depth = 0; stack[0].kind = RAY_EYE;
-    top = 1;
-    while (top > 0) {
-        pending p = stack[--top];
+    /* Counted here and added once: rays by kind, eye hits. */
+    uint32_t counts[3] = {0, 0, 0}, eye_hits = 0;
+    p.o = o; p.d = d; p.w = v3(1, 1, 1);
+    p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
+    for (;;) {
         ray_ctx rc;
         hit_rec hr;
-        rt_hit h;
-        const rt_material *m;
-        rt_vec3 kr, kt, w = p.w;
-        traced++;
-        if (st) {
-            if (p.kind == RAY_EYE) st->eye_rays++;
-            else if (p.kind == RAY_REFLECT) st->reflection_rays++;
-            else st->refraction_rays++;
-        }
+        counts[p.kind]++;
         ray_ctx_init(&rc, p.o, p.d);
-        if (!bvh_closest(s, &rc, p.tmin, INFINITY, &hr, st)) {
-            L = v_add(L, v_mul(w, s->background));
-            continue;
+        if (!bvh_closest(s, &rc, p.tmin, INFINITY, &hr, st)) L = v_add(L, v_mul(p.w, s->background));
+        else {
+            eye_hits += p.kind == RAY_EYE;
+            top = shade_hit(c, &p, &rc, &hr, stack, top, &L, g, st);
+            if (top > max_top) max_top = top;
         }
-        if (st && p.kind == RAY_EYE) st->eye_hits++;
-        hit_complete(s, &rc, &hr, &h);
-        m = &s->materials[h.material];
-        /* Beer-Lambert inside a coloured dielectric: the ray reaching the
-         * inner side travelled t through it.  Free when absorption is 0. */
-        if (h.inside && !v_is_zero(m->absorption))
-            w = v_mul(w, v3(expf(-m->absorption.x * h.t), expf(-m->absorption.y * h.t),
-                            expf(-m->absorption.z * h.t)));
-        L = v_add(L, v_mul(w, direct_light(c, &h, m, v_neg(p.d), g, st)));
-        if (p.depth >= c->max_depth) continue;
-        kr = m->reflective;
-        kt = m->transmissive;
-        if (!v_is_zero(kt)) {
-            /* Entering or leaving: the side hit decides the ior ratio. */
-            float n1 = h.inside ? m->ior : 1.0f, n2 = h.inside ? 1.0f : m->ior;
-            float cos_i = -v_dot(p.d, h.normal);
-            rt_vec3 tdir;
-            int ok = optics_refract(p.d, h.normal, n1 / n2, &tdir);
-            if (ok && (m->flags & RT_MAT_FRESNEL) && !c->spd) {
-                float F = c->st->fresnel == RT_FRESNEL_EXACT ? optics_fresnel_exact(cos_i, n1, n2)
-                                                             : optics_schlick(cos_i, n1, n2);
-                kr = v_madd(kr, kt, F);
-                kt = v_scale(kt, 1.0f - F);
-            }
-            if (!ok) { kr = v_add(kr, kt); kt = v3(0, 0, 0); } /* total internal reflection */
-            if (ok && worth(c, v_mul(w, kt)) && v_dot(tdir, h.geom_normal) < 0) {
-                pending *q = &stack[top++];
-                q->o = spawn_origin(c, h.point, v_neg(h.geom_normal), &q->tmin);
-                q->d = tdir; q->w = v_mul(w, kt); q->depth = p.depth + 1; q->kind = RAY_REFRACT;
-            }
-        }
-        if (worth(c, v_mul(w, kr))) {
-            pending *q = &stack[top++];
-            rt_vec3 r = optics_reflect(p.d, h.normal);
-            /* A bent shading normal can send r below the surface: mirror
-             * about the geometric normal instead. */
-            if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p.d, h.geom_normal);
-            q->o = spawn_origin(c, h.point, h.geom_normal, &q->tmin);
-            q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p.depth + 1; q->kind = RAY_REFLECT;
-        }
-        if (st && (uint64_t)top > st->max_stack) st->max_stack = (uint64_t)top;
+        if (top == 0) break;
+        p = stack[--top];
     }
-    if (rays) *rays = traced;
+    if (st) {
+        st->eye_rays += counts[RAY_EYE];
+        st->eye_hits += eye_hits;
+        st->reflection_rays += counts[RAY_REFLECT];
+        st->refraction_rays += counts[RAY_REFRACT];
+        if ((uint64_t)max_top > st->max_stack) st->max_stack = (uint64_t)max_top;
+    }
+    if (rays) *rays = counts[RAY_EYE] + counts[RAY_REFLECT] + counts[RAY_REFRACT];
     return L;
 }
