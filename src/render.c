@@ -32,7 +32,20 @@ typedef struct {
     camera_frame f;
     const rt_settings *st;
     uint32_t object_count;
+    int seeded;                 /* the pixel generators are ever drawn from */
 } render_ctx;
+
+/* Shading draws random numbers only for area lights of more than one
+ * sample placed other than on the fixed grid (shade.c, direct_light);
+ * without them the per-pixel seed is never read and is not computed. */
+static int shading_draws_random(const rt_scene *s, const rt_settings *st)
+{
+    uint32_t j;
+    if (st->light_sampling == RT_SAMPLE_GRID) return 0;
+    for (j = 0; j < s->used.lights; j++)
+        if (light_sample_count(&s->lights[j], st) > 1) return 1;
+    return 0;
+}
 
 static rt_vec3 id_colour(int32_t id)
 {
@@ -50,8 +63,37 @@ static rt_vec3 heat(uint32_t rays, int max_depth)
     return v3(2 * x - 1, 2 - 2 * x, 0);
 }
 
+/* The debug views of one camera sample. */
+static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+{
+    const rt_scene *s = c->sc.scene;
+    ray_ctx rc;
+    hit_rec hr;
+    rt_hit h;
+    if (mode == RT_DEBUG_RAYDEPTH) {
+        uint32_t rays = 0;
+        shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, &rays);
+        return heat(rays, c->sc.max_depth);
+    }
+    ray_ctx_init(&rc, c->f.eye, d);
+    if (st) st->eye_rays++;
+    if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, st)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
+    if (st) st->eye_hits++;
+    hit_complete(s, &rc, &hr, &h);
+    switch (mode) {
+    case RT_DEBUG_AMBIENT: return s->materials[h.material].ambient;
+    case RT_DEBUG_NORMAL:
+        return v3(0.5f * (h.normal.x + 1), 0.5f * (h.normal.y + 1), 0.5f * (h.normal.z + 1));
+    case RT_DEBUG_DEPTH: {
+        float v = 1.0f / (1.0f + h.t / s->scale);
+        return v3(v, v, v);
+    }
+    default: return id_colour(h.object);
+    }
+}
+
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
-static rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
+static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
 {
     rt_vec3 d;
     float tmin;
@@ -59,31 +101,7 @@ static rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stat
     camera_frame_ray(&c->f, px, py, &d, &tmin);
     if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
         return shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, NULL);
-    if (mode == RT_DEBUG_RAYDEPTH) {
-        uint32_t rays = 0;
-        shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, &rays);
-        return heat(rays, c->sc.max_depth);
-    } else {
-        const rt_scene *s = c->sc.scene;
-        ray_ctx rc;
-        hit_rec hr;
-        rt_hit h;
-        ray_ctx_init(&rc, c->f.eye, d);
-        if (st) st->eye_rays++;
-        if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, st)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
-        if (st) st->eye_hits++;
-        hit_complete(s, &rc, &hr, &h);
-        switch (mode) {
-        case RT_DEBUG_AMBIENT: return s->materials[h.material].ambient;
-        case RT_DEBUG_NORMAL:
-            return v3(0.5f * (h.normal.x + 1), 0.5f * (h.normal.y + 1), 0.5f * (h.normal.z + 1));
-        case RT_DEBUG_DEPTH: {
-            float v = 1.0f / (1.0f + h.t / s->scale);
-            return v3(v, v, v);
-        }
-        default: return id_colour(h.object);
-        }
-    }
+    return debug_sample(c, mode, d, tmin, g, st);
 }
 
 static void put(rt_image *img, int x, int y, rt_vec3 c)
@@ -103,7 +121,7 @@ static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *st)
     float wsum = 0;
     int n = s->aa == RT_AA_CENTER ? 1 : s->spp, i, j;
     float span = s->filter == RT_FILTER_TENT ? 2.0f : 1.0f;
-    g.state = rng_hash((uint32_t)x, (uint32_t)y, s->seed);
+    g.state = c->seeded || s->aa == RT_AA_JITTER ? rng_hash((uint32_t)x, (uint32_t)y, s->seed) : 0;
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
             float ox = 0.5f, oy = 0.5f, w = 1.0f, dx, dy;
@@ -134,10 +152,13 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
             for (x = cx0; x <= cx1; x++) {
                 int own = (x < cx1 || x == img->width) && (y < y1 || y == img->height);
                 rng_t g;
-                g.state = rng_hash((uint32_t)x, (uint32_t)y, c->st->seed);
-                memset(&scratch, 0, sizeof scratch);
-                row[x - cx0] = sample(c, (float)x, (float)y, &g, own ? st : &scratch);
-                if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+                g.state = c->seeded ? rng_hash((uint32_t)x, (uint32_t)y, c->st->seed) : 0;
+                if (own) row[x - cx0] = sample(c, (float)x, (float)y, &g, st);
+                else {
+                    memset(&scratch, 0, sizeof scratch);
+                    row[x - cx0] = sample(c, (float)x, (float)y, &g, &scratch);
+                    if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+                }
             }
             if (y > y0) {
                 rt_vec3 *up = rows[(y - 1 - y0) & 1];
@@ -168,6 +189,7 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     c.sc.max_depth = st->spd ? 4 : st->max_depth;
     c.sc.shadows = st->shadows && st->debug != RT_DEBUG_NOSHADOW;
     c.sc.spd = st->spd != 0;
+    c.seeded = shading_draws_random(s, st);
     if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
     else
         for (y = y0; y < y1; y++)

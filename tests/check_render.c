@@ -293,6 +293,53 @@ START_TEST(pfm_reader_refuses_huge_headers)
 }
 END_TEST
 
+/* Renders a ground plane under a rectangle light (or a point light) with a
+ * sphere casting a penumbra, with the given settings; 1 if two seeds give
+ * different images. */
+static int seed_changes_image(int area, int spd, int sampling, int aa)
+{
+    enum { W = 16, H = 16 };
+    static float a[W * H * 3], b[W * H * 3];
+    rt_scene *s = test_scene(8);
+    rt_material m = test_matte(0.8f);
+    rt_camera cam = look(V(0, 3, 3), V(0, 0, 0), 40);
+    rt_settings st = plain();
+    rt_image ia = {W, H, a}, ib = {W, H, b};
+    rt_light l;
+    rt_scene_add_material(s, &m);
+    rt_scene_add_plane(s, V(0, 0, 0), V(0, 1, 0), 0);
+    rt_scene_add_sphere(s, V(0, 0.6f, 0), 0.4f, 0, 0);
+    memset(&l, 0, sizeof l);
+    l.kind = RT_LIGHT_RECT; l.position = V(-1, 2, -1); l.u = V(2, 0, 0); l.v = V(0, 0, 2);
+    l.color = V(1, 1, 1); l.samples = 4;
+    if (area) ck_assert_int_ge(rt_scene_add_light(s, &l), 0);
+    else rt_scene_add_point_light(s, V(0.3f, 2, 0.2f), V(1, 1, 1), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    st.spd = spd; st.light_sampling = sampling; st.aa = aa; st.spp = aa == RT_AA_CENTER ? 1 : 2;
+    st.seed = 1;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &ia, NULL), RT_OK);
+    st.seed = 2;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &ib, NULL), RT_OK);
+    return memcmp(a, b, sizeof a) != 0;
+}
+
+/* The seed reaches every random choice (area-light samples other than the
+ * fixed grid, jittered pixels), in SPD mode too, and only those: a render
+ * that draws nothing random does not depend on it. */
+START_TEST(seed_used_exactly_where_sampling_is_random)
+{
+    int spd, smp;
+    for (spd = 0; spd <= 1; spd++) {
+        for (smp = RT_SAMPLE_JITTER; smp <= RT_SAMPLE_SOBOL; smp++)
+            ck_assert_msg(seed_changes_image(1, spd, smp, RT_AA_CENTER), "spd %d sampling %d ignores the seed", spd, smp);
+        ck_assert(!seed_changes_image(1, spd, RT_SAMPLE_GRID, RT_AA_CENTER));
+        ck_assert(!seed_changes_image(0, spd, RT_SAMPLE_JITTER, RT_AA_CENTER));
+    }
+    ck_assert(seed_changes_image(0, 0, RT_SAMPLE_GRID, RT_AA_JITTER));
+    ck_assert(!seed_changes_image(0, 0, RT_SAMPLE_GRID, RT_AA_GRID));
+}
+END_TEST
+
 static Suite *render_suite(void)
 {
     Suite *s = suite_create("render");
@@ -307,6 +354,7 @@ static Suite *render_suite(void)
     tcase_add_test(t, default_scene_is_finite_and_thread_independent);
     tcase_add_test(t, debug_views_show_what_they_say);
     tcase_add_test(t, pfm_reader_refuses_huge_headers);
+    tcase_add_test(t, seed_used_exactly_where_sampling_is_random);
     suite_add_tcase(s, t);
     return s;
 }
