@@ -19,40 +19,48 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
 {
     uint32_t i = REF_INDEX(h->ref);
     rt_vec3 p = v_madd(r->o, r->d, h->t), ng, ns;
-    int32_t object;
+    int32_t object, material;
+    int smooth = 0;             /* ns differs from ng: only interpolated normals */
     switch (REF_KIND(h->ref)) {
-    case RT_KIND_SPHERE:
-        ng = ns = sphere_normal(&s->spheres[i], p);
+    case RT_KIND_SPHERE: {
+        const prim_sphere *sp = &s->spheres[i];
+        ng = sphere_normal(sp, p);
         /* o + t d carries the error of t, which grows with the ray's
          * length; back on the surface the point's error is a few ULPs of
          * its own coordinates, which is what offset.c assumes (pbrt
          * reprojects sphere hits the same way). */
-        p = v_madd(s->spheres[i].c, ng, s->spheres[i].r);
-        object = s->spheres[i].object;
+        p = v_madd(sp->c, ng, sp->r);
+        object = sp->object; material = sp->material;
         break;
-    case RT_KIND_PLANE:
-        ng = ns = s->planes[i].n;
-        p = v_madd(p, ng, s->planes[i].d - v_dot(ng, p));   /* onto the plane, as above */
-        object = s->planes[i].object;
+    }
+    case RT_KIND_PLANE: {
+        const prim_plane *pl = &s->planes[i];
+        ng = pl->n;
+        p = v_madd(p, ng, pl->d - v_dot(ng, p));   /* onto the plane, as above */
+        object = pl->object; material = pl->material;
         break;
+    }
     case RT_KIND_TRIANGLE: {
         const prim_triangle *t = &s->triangles[i];
         /* The point from barycentrics lies on the triangle's plane, which
          * keeps the offset origin on the right side. */
         p = v_add(v_scale(t->v0, 1.0f - h->u - h->v), v_add(v_scale(t->v1, h->u), v_scale(t->v2, h->v)));
-        ng = ns = triangle_geom_normal(t);
+        ng = triangle_geom_normal(t);
         if (t->normals >= 0) {
             const rt_vec3 *n = &s->normals[3 * (size_t)t->normals];
             ns = v_norm(v_add(v_scale(n[0], 1.0f - h->u - h->v), v_add(v_scale(n[1], h->u), v_scale(n[2], h->v))));
+            smooth = 1;
         }
-        object = t->object;
+        object = t->object; material = t->material;
         break;
     }
-    case RT_KIND_POLYGON:
-        ng = ns = s->polygons[i].n;
-        p = v_madd(p, ng, s->polygons[i].d - v_dot(ng, p));
-        object = s->polygons[i].object;
+    case RT_KIND_POLYGON: {
+        const prim_polygon *pg = &s->polygons[i];
+        ng = pg->n;
+        p = v_madd(p, ng, pg->d - v_dot(ng, p));
+        object = pg->object; material = pg->material;
         break;
+    }
     default: {
         /* radially back onto the cone's surface at the same height */
         const prim_cone *c = &s->cones[i];
@@ -61,8 +69,8 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         q = v_madd(w, c->axis, -a);
         lq = v_len(q);
         if (lq > 0) p = v_add(v_madd(c->base, c->axis, a), v_scale(q, (c->r0 + (c->r1 - c->r0) * a / c->height) / lq));
-        ng = ns = cone_normal(c, p);
-        object = c->object;
+        ng = cone_normal(c, p);
+        object = c->object; material = c->material;
         break;
     }
     }
@@ -72,17 +80,19 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
      * triangle overflow the interpolated normal (all found by
      * tools/fuzz/fuzz_api).  Unit normals pass both tests. */
     if (!(v_dot(ng, ng) > 0.25f && v_dot(ng, ng) < 4.0f)) ng = v_norm(v_neg(r->d));
-    if (!(v_dot(ns, ns) > 0.25f && v_dot(ns, ns) < 4.0f)) ns = ng;
     out->t = h->t;
     out->point = p;
     out->inside = v_dot(ng, r->d) > 0;
     if (out->inside) ng = v_neg(ng);
-    /* Interpolated normals may lean past the horizon; flip them to the
-     * side of the geometric normal so shading stays on the lit side. */
-    if (v_dot(ns, ng) < 0) ns = v_neg(ns);
+    if (smooth) {
+        if (!(v_dot(ns, ns) > 0.25f && v_dot(ns, ns) < 4.0f)) ns = ng;
+        /* Interpolated normals may lean past the horizon; flip them to the
+         * side of the geometric normal so shading stays on the lit side. */
+        else if (v_dot(ns, ng) < 0) ns = v_neg(ns);
+    } else ns = ng;     /* what the flip above gives a flat normal: the same bits */
     out->geom_normal = ng;
     out->normal = ns;
     out->object = object;
-    out->material = ref_material(s, h->ref);
+    out->material = material;
     out->kind = REF_KIND(h->ref);
 }

@@ -5,7 +5,7 @@
  * Patterson 1976), which converges faster than both. */
 #include "internal.h"
 
-float light_falloff(const rt_light *l, float d)
+static inline float falloff(const rt_light *l, float d)
 {
     switch (l->falloff) {
     case RT_FALLOFF_LINEAR: return d > 0 ? 1.0f / d : INFINITY;
@@ -13,6 +13,8 @@ float light_falloff(const rt_light *l, float d)
     default: return 1.0f;
     }
 }
+
+float light_falloff(const rt_light *l, float d) { return falloff(l, d); }
 
 int light_sample_count(const rt_light *l, const rt_settings *st)
 {
@@ -114,27 +116,17 @@ static void concentric(float u, float v, float *x, float *y)
     *y = r * sinf(phi);
 }
 
-void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
-                      float ru, float rv, rt_vec3 p, light_sample *out)
+/* Sample k of n on an area light (rectangle or disk), seen from p.  Not
+ * static, so the compiler keeps it out of line (a static function called
+ * once is inlined): the point-light path of light_sample_get then needs no
+ * stack frame.  Hidden from the shared library like every non-rt_ name. */
+void light_area_sample(const rt_light *l, const rt_settings *st, int k, int n,
+                       float ru, float rv, rt_vec3 p, light_sample *out);
+void light_area_sample(const rt_light *l, const rt_settings *st, int k, int n,
+                       float ru, float rv, rt_vec3 p, light_sample *out)
 {
     rt_vec3 q, nl, d;
     float area, dist, cosl, u, v;
-    if (l->kind == RT_LIGHT_DIRECTIONAL) {
-        out->dir = v_neg(l->direction);
-        out->dist = INFINITY;
-        out->point = p;
-        out->radiance = l->color;
-        return;
-    }
-    if (l->kind == RT_LIGHT_POINT) {
-        d = v_sub(l->position, p);
-        dist = v_len(d);
-        out->point = l->position;
-        out->dist = dist;
-        out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
-        out->radiance = v_scale(l->color, light_falloff(l, dist));
-        return;
-    }
     square_point(st, k, n, ru, rv, &u, &v);
     if (l->kind == RT_LIGHT_RECT) {
         rt_vec3 c = v_cross(l->u, l->v);
@@ -160,4 +152,27 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
     cosl = -v_dot(nl, out->dir);
     if (cosl <= 0 || dist <= 0) { out->radiance = v3(0, 0, 0); return; }
     out->radiance = v_scale(l->color, cosl * area / ((float)n * dist * dist));
+}
+
+void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+                      float ru, float rv, rt_vec3 p, light_sample *out)
+{
+    if (l->kind == RT_LIGHT_POINT) {
+        rt_vec3 d = v_sub(l->position, p);
+        float dist = v_len(d);
+        out->point = l->position;
+        out->dist = dist;
+        out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
+        /* No falloff (SPD's lights) scales by exactly 1: skip it. */
+        out->radiance = l->falloff == RT_FALLOFF_NONE ? l->color : v_scale(l->color, falloff(l, dist));
+        return;
+    }
+    if (l->kind == RT_LIGHT_DIRECTIONAL) {
+        out->dir = v_neg(l->direction);
+        out->dist = INFINITY;
+        out->point = p;
+        out->radiance = l->color;
+        return;
+    }
+    light_area_sample(l, st, k, n, ru, rv, p, out);
 }
