@@ -4,6 +4,8 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 #include "whitted.h"
 
 static inline rt_vec3 v3(float x, float y, float z)
@@ -55,7 +57,16 @@ static inline rt_vec3 v_max(rt_vec3 a, rt_vec3 b)
 }
 static inline float v_comp(rt_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v_finite(rt_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
-static inline int v_is_zero(rt_vec3 a) { return a.x == 0.0f && a.y == 0.0f && a.z == 0.0f; }
+/* a.x == 0 && a.y == 0 && a.z == 0 (either sign of zero; NaN is not zero)
+ * on the bits: one test instead of three compare-and-branch chains. */
+static inline int v_is_zero(rt_vec3 a)
+{
+    uint32_t x, y, z;
+    memcpy(&x, &a.x, sizeof x);
+    memcpy(&y, &a.y, sizeof y);
+    memcpy(&z, &a.z, sizeof z);
+    return ((x | y | z) & 0x7fffffffu) == 0;
+}
 static inline float v_maxc(rt_vec3 a)
 {
     float m = a.x > a.y ? a.x : a.y;
