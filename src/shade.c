@@ -175,40 +175,67 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
     return top;
 }
 
-/* The eye ray is traced from p, not the stack; the stack holds the rays
- * still waiting, exactly as if the ray being traced had been popped. */
-rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
-                      rt_stats *st, uint32_t *rays)
+/* Everything after the eye ray *eye hit (rc, hr): its shading and the tree
+ * of rays it spawns, traced depth first.  The stack holds the rays still
+ * waiting, exactly as if the ray being traced had been popped from it. */
+static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr,
+                          rng_t *g, rt_stats *st, uint32_t *rays)
 {
     const rt_scene *s = c->scene;
-    pending stack[RT_MAX_DEPTH + 2], p;
-    int top = 0, max_top = 0;
+    pending stack[RT_MAX_DEPTH + 2];
     rt_vec3 L = v3(0, 0, 0);
-    /* Counted here and added once: rays by kind, eye hits. */
-    uint32_t counts[3] = {0, 0, 0}, eye_hits = 0;
-    p.o = o; p.d = d; p.w = v3(1, 1, 1);
-    p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
+    /* Counted here and added once: rays by kind. */
+    uint32_t counts[3] = {1, 0, 0};
+    const pending *p = eye;
+    const ray_ctx *rc = erc;
+    const hit_rec *hr = ehr;
+    pending next;
+    ray_ctx nrc;
+    hit_rec nhr;
+    int top = 0, max_top = 0;
+    /* One call site of shade_hit, so it is inlined: shade the hit, then
+     * trace waiting rays until one hits (adding the misses) or none is left. */
     for (;;) {
-        ray_ctx rc;
-        hit_rec hr;
-        counts[p.kind]++;
-        ray_ctx_init(&rc, p.o, p.d);
-        if (!bvh_closest(s, &rc, p.tmin, INFINITY, &hr, st)) L = v_add(L, v_mul(p.w, s->background));
-        else {
-            eye_hits += p.kind == RAY_EYE;
-            top = shade_hit(c, &p, &rc, &hr, stack, top, &L, g, st);
-            if (top > max_top) max_top = top;
+        int hit = 0;
+        top = shade_hit(c, p, rc, hr, stack, top, &L, g, st);
+        if (top > max_top) max_top = top;
+        while (top > 0 && !hit) {
+            next = stack[--top];
+            counts[next.kind]++;
+            ray_ctx_init(&nrc, next.o, next.d);
+            hit = bvh_closest(s, &nrc, next.tmin, INFINITY, &nhr, st);
+            if (!hit) L = v_add(L, v_mul(next.w, s->background));
         }
-        if (top == 0) break;
-        p = stack[--top];
+        if (!hit) break;
+        p = &next; rc = &nrc; hr = &nhr;
     }
     if (st) {
-        st->eye_rays += counts[RAY_EYE];
-        st->eye_hits += eye_hits;
+        st->eye_rays++;
+        st->eye_hits++;
         st->reflection_rays += counts[RAY_REFLECT];
         st->refraction_rays += counts[RAY_REFRACT];
         if ((uint64_t)max_top > st->max_stack) st->max_stack = (uint64_t)max_top;
     }
     if (rays) *rays = counts[RAY_EYE] + counts[RAY_REFLECT] + counts[RAY_REFRACT];
     return L;
+}
+
+/* The eye ray first: a miss (most of many SPD images) needs none of the
+ * shading machinery. */
+rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
+                      rt_stats *st, uint32_t *rays)
+{
+    ray_ctx rc;
+    hit_rec hr;
+    pending p;
+    ray_ctx_init(&rc, o, d);
+    if (!bvh_closest(c->scene, &rc, tmin, INFINITY, &hr, st)) {
+        if (st) st->eye_rays++;
+        if (rays) *rays = 1;
+        /* As the tree adds a miss: L = 0 + w * background, w = 1. */
+        return v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), c->scene->background));
+    }
+    p.o = o; p.d = d; p.w = v3(1, 1, 1);
+    p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
+    return shade_tree(c, &p, &rc, &hr, g, st, rays);
 }
