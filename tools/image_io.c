@@ -100,8 +100,12 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
     png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     /* Rendered images compress well with one filter at a fast level; the
      * defaults (adaptive filters, zlib level 6) cost a sixth of a small
-     * SPD render's whole run for a few percent of file size. */
-    png_set_filter(png, 0, PNG_FILTER_PAETH);
+     * SPD render's whole run for a few percent of file size.  Sub rather
+     * than Paeth: a third fewer instructions in libpng and zlib (19M less
+     * on every 512 x 512 SPD image: 74M -> 55M on balls), and of the 11
+     * renders measured (7 SPD scenes, the 3 built-ins, teapot --spp 3) 8
+     * come out smaller, 3 up to 8% larger (gears, rings, mirrors). */
+    png_set_filter(png, 0, PNG_FILTER_SUB);
     png_set_compression_level(png, 3);
     png_write_info(png, info);
     for (y = 0; y < img->height; y++) png_write_row(png, rgb + (size_t)y * (size_t)img->width * 3);
