@@ -1,7 +1,7 @@
 /* render.c -- pixels: camera samples, antialiasing filters, the SPD corner
- * grid, debug views and statistics.  Every pixel seeds its own generator,
- * and SPD corner rays are counted by exactly one pixel, so images and
- * counts do not depend on the tiling. */
+ * grid, debug views and statistics.  Every pixel seeds its own generator
+ * (when anything random is drawn at all), and SPD corner rays are counted
+ * by exactly one pixel, so images and counts do not depend on the tiling. */
 #include <string.h>
 #include "internal.h"
 

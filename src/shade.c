@@ -66,9 +66,6 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
     const rt_light *l = s->lights, *end = s->lights + s->used.lights;
     rt_vec3 L = v_mul(m->ambient, s->ambient);
     int has_spec = !v_is_zero(m->specular);
-    /* In SPD mode (opaque shadows) and without shadows the visibility is
-     * exactly 1 or 0, and multiplying by 1 changes nothing. */
-    int coloured_shadows = c->shadows && !c->spd;
     uint64_t shadow_rays = 0;
     /* A surface with neither kd nor ks (a pure mirror or clear glass) gets
      * nothing from the lights: cast no shadow rays for it.  SPD mode keeps
@@ -106,8 +103,7 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
                     contrib = v_madd(contrib, m->specular, f);
                 }
             }
-            contrib = v_mul(contrib, ls.radiance);
-            L = v_add(L, coloured_shadows ? v_mul(contrib, vis) : contrib);
+            L = v_add(L, v_mul(v_mul(contrib, ls.radiance), vis));
         }
     }
     if (st) st->shadow_rays += shadow_rays;
