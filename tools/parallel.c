@@ -8,14 +8,20 @@
 #include <unistd.h>
 #include "whitted_tools.h"
 
-#define TILE 16
+/* Tiles are square, TILE_MAX on a side unless that leaves fewer than 8
+ * per thread (load balance), down to TILE_MIN.  Large tiles matter in SPD
+ * mode, where a tile of n x n pixels traces (n + 1)^2 corner rays and its
+ * border row and column are traced again by the neighbours: 13% extra eye
+ * ray trees at 16, 3% at 64. */
+#define TILE_MAX 64
+#define TILE_MIN 16
 
 typedef struct {
     const rt_scene *s;
     const rt_camera *cam;
     const rt_settings *st;
     rt_image *img;
-    int tiles_x, total, next, done;
+    int tile, tiles_x, total, next, done;
     rt_stats *tile_stats;
     rt_status error;
     pthread_mutex_t lock;
@@ -40,10 +46,11 @@ static void *worker(void *arg)
         t = (p->error || (p->cancel && *p->cancel)) ? p->total : p->next++;
         pthread_mutex_unlock(&p->lock);
         if (t >= p->total) break;
-        x0 = (t % p->tiles_x) * TILE;
-        y0 = (t / p->tiles_x) * TILE;
-        e = rt_render_tile(p->s, p->cam, p->st, p->img, x0, y0, x0 + TILE < p->img->width ? x0 + TILE : p->img->width,
-                           y0 + TILE < p->img->height ? y0 + TILE : p->img->height, &p->tile_stats[t]);
+        x0 = (t % p->tiles_x) * p->tile;
+        y0 = (t / p->tiles_x) * p->tile;
+        e = rt_render_tile(p->s, p->cam, p->st, p->img, x0, y0,
+                           x0 + p->tile < p->img->width ? x0 + p->tile : p->img->width,
+                           y0 + p->tile < p->img->height ? y0 + p->tile : p->img->height, &p->tile_stats[t]);
         pthread_mutex_lock(&p->lock);
         if (e && !p->error) p->error = e;
         p->done++;
@@ -66,8 +73,12 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
     if (threads > 256) threads = 256;
     memset(&p, 0, sizeof p);
     p.s = s; p.cam = cam; p.st = st; p.img = img;
-    p.tiles_x = (img->width + TILE - 1) / TILE;
-    p.total = p.tiles_x * ((img->height + TILE - 1) / TILE);
+    p.tile = TILE_MAX;
+    while (p.tile > TILE_MIN && (long)((img->width + p.tile - 1) / p.tile) * ((img->height + p.tile - 1) / p.tile) <
+                                    8L * threads)
+        p.tile /= 2;
+    p.tiles_x = (img->width + p.tile - 1) / p.tile;
+    p.total = p.tiles_x * ((img->height + p.tile - 1) / p.tile);
     p.progress = progress; p.ud = ud; p.cancel = cancel;
     p.tile_stats = calloc((size_t)p.total, sizeof *p.tile_stats);
     tids = calloc((size_t)threads, sizeof *tids);

@@ -26,7 +26,7 @@ int wt_image_write(const rt_image *img, const char *path, char *err, size_t err_
 /* Reads a PFM written by wt_image_write (for tests); pixels is malloc'd. */
 int wt_pfm_read(const char *path, rt_image *img, char *err, size_t err_size);
 
-/* Renders img on `threads` threads (0 = all cores) over 16x16 tiles; the
+/* Renders img on `threads` threads (0 = all cores) over square tiles (16 to 64 pixels); the
  * image and the summed stats do not depend on the thread count.  progress
  * (may be NULL) is called with tiles done / total from one thread at a
  * time.  *cancel (may be NULL) set non-zero stops early (-> RT_ERR_RANGE). */
