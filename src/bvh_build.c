@@ -1,9 +1,10 @@
 /* bvh_build.c -- the bounding volume hierarchy over every bounded
  * primitive, built at commit inside the caller's block: a binary tree by
  * binned SAH (Wald 2007, 16 bins) into scratch space, then collapsed into
- * 4-wide nodes (Dammertz et al. 2008: "Shallow bounding volume
- * hierarchies") whose four child boxes one SIMD slab test checks at once.
- * Planes are unbounded and stay outside the tree. */
+ * NODE_W-wide nodes (Dammertz et al. 2008: "Shallow bounding volume
+ * hierarchies") whose child boxes one SIMD slab test checks at once, and
+ * leaves of triangles or spheres packed four to a block for the SIMD
+ * primitive tests.  Planes are unbounded and stay outside the tree. */
 #include <string.h>
 #include "internal.h"
 
@@ -166,8 +167,9 @@ static float node_area(const bvh_node *n)
     return x * y + y * z + z * x;
 }
 
-/* Binary to 4-wide: each 4-wide node takes a binary node's two children
- * and keeps opening the largest interior one until it has four. */
+/* Binary to NODE_W-wide: each wide node takes a binary node's two
+ * children and keeps opening the largest interior one until it has
+ * NODE_W. */
 static void collapse(rt_scene *s)
 {
     struct { uint32_t b2, b4; } stack[NODE_W * MAX_TREE_DEPTH + 8];

@@ -1,14 +1,14 @@
-/* bvh_traverse.c -- walking the 4-wide BVH: closest hit front to back,
+/* bvh_traverse.c -- walking the wide BVH: closest hit front to back,
  * any hit, and the transmittance product along shadow rays.  Explicit
  * stacks, no recursion; planes (outside the tree) are tested first so
  * they clip tmax early.
  *
- * The four child boxes of a node are tested at once by the slab method
- * with entry and exit planes chosen once per ray by direction sign
- * (Williams et al. 2005), so no per-box min/max and an empty slot
- * (lo = +inf, hi = -inf) always misses.  The SSE path and the scalar path
- * perform the same IEEE operations in the same order, so they give
- * bit-identical results; build with -DWHITTED_SCALAR to get the scalar one. */
+ * The child boxes of a node are tested at once by the slab method with
+ * entry and exit planes chosen once per ray by direction sign (Williams
+ * et al. 2005), so no per-box min/max and an empty slot (lo = +inf,
+ * hi = -inf) always misses.  The AVX2, SSE and scalar paths perform the
+ * same IEEE operations in the same order, so they give bit-identical
+ * results; build with -DWHITTED_SCALAR to get the scalar one. */
 #include "internal.h"
 
 #if defined(__AVX2__) && !defined(WHITTED_SCALAR) && NODE_W == 8

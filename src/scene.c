@@ -47,12 +47,13 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
-           /* A 4-wide node absorbs at least one binary interior node. */
+           /* A wide node absorbs at least one binary interior node. */
            add_section(&at, prims > 1 ? (size_t)prims - 1 : prims, sizeof(wide_node), &l->wide) &&
            add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
            /* Commit scratch last: the binary tree and the build boxes,
-            * dead once the 4-wide tree exists, then hold the triangle
-            * leaf blocks (as many as fit; other leaves keep refs). */
+            * dead once the wide tree exists, then hold the triangle
+            * and sphere leaf blocks (as many as fit; other leaves keep
+            * refs), so the blocks cost the caller no extra bytes. */
            add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
            add_section(&at, prims, sizeof(bvh_box), &l->boxes) &&
            (l->scratch_end = at, 1) &&
