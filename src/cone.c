@@ -13,7 +13,7 @@ static int cone_roots(const prim_cone *p, const ray_ctx *r, float t[2])
 {
     double wx = (double)r->o.x - p->base.x, wy = (double)r->o.y - p->base.y, wz = (double)r->o.z - p->base.z;
     double dx = r->d.x, dy = r->d.y, dz = r->d.z, ax = p->axis.x, ay = p->axis.y, az = p->axis.z;
-    double k = ((double)p->r1 - p->r0) / p->height, kk = 1.0 + k * k;
+    double k = p->k, kk = 1.0 + k * k;
     double ws = wx * ax + wy * ay + wz * az, ds = dx * ax + dy * ay + dz * az;
     double dd = dx * dx + dy * dy + dz * dz;
     double A = dd - kk * ds * ds;

@@ -37,6 +37,7 @@ typedef struct {
 } prim_polygon;
 
 typedef struct {
+    double k;           /* (r1 - r0) / height in double, as cone_roots needs it */
     rt_vec3 base;
     rt_vec3 axis;       /* unit, base to apex */
     float height, r0, r1;

@@ -337,6 +337,7 @@ int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float r0, rt_vec3 apex, flo
     p = &s->cones[s->used.cones++];
     p->base = base; p->axis = v_scale(v_sub(apex, base), 1.0f / h); p->height = h;
     p->r0 = r0; p->r1 = r1; p->material = material; p->inside_only = inside != 0;
+    p->k = ((double)r1 - r0) / h;   /* per test a double division otherwise */
     p->object = s->objects;
     return s->objects++;
 }
