@@ -93,7 +93,7 @@ typedef struct {
     uint32_t triangles;        /* including those polygons are split into */
     uint32_t normals;          /* triangles with per-vertex normals */
     uint32_t polygons;         /* polygons kept whole (see add_polygon) */
-    uint32_t polygon_vertices; /* total vertices over those polygons */
+    uint32_t polygon_vertices; /* their vertices (and one centre per star polygon) */
     uint32_t cones;            /* cylinders and cones */
     uint32_t lights;
 } rt_capacity;
@@ -234,12 +234,15 @@ int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 normal,
  * point to 3 vertex normals (smooth, need not be unit). */
 int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3],
                               const rt_vec3 *normals, int32_t material);
-/* Planar polygon of n >= 3 vertices, convex or concave.  Stored as
- * triangles (one object id): a fan from the centre when n >= 8 and it is
- * star-shaped around its vertex mean (n triangles), else ear clipping
- * (n - 2, fewer where corners are collinear).  Only self-intersecting or
- * over-1024-vertex polygons are kept whole and tested point-in-polygon
- * (even-odd rule); they need a polygon and n polygon_vertices of capacity.
+/* Planar polygon of n >= 3 vertices, convex or concave; one object id.
+ * When n >= 8 and it is star-shaped around its vertex mean it is kept
+ * whole as a star polygon (kind RT_KIND_POLYGON: the fan of n triangles
+ * from that centre, tested as one primitive): a polygon and n + 1
+ * polygon_vertices of capacity.  (One that winds twice round the centre
+ * becomes that fan as n triangles.)  Others are stored as triangles by
+ * ear clipping (n - 2, fewer where corners are collinear); only
+ * self-intersecting or over-1024-vertex ones are kept whole and tested
+ * point-in-polygon (even-odd rule): a polygon and n polygon_vertices.
  * RT_ERR_DEGENERATE if zero area. */
 int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n,
                              int32_t material);

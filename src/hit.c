@@ -48,11 +48,23 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         object = t->object;
         break;
     }
-    case RT_KIND_POLYGON:
-        ng = ns = s->polygons[i].n;
-        p = v_madd(p, ng, s->polygons[i].d - v_dot(ng, p));
-        object = s->polygons[i].object;
+    case RT_KIND_POLYGON: {
+        const prim_polygon *q = &s->polygons[i];
+        if (polygon_is_star(q)) {
+            /* The wedge's point and normal, exactly as its fan triangle
+             * gave them: a star shades bit for bit like the fan. */
+            prim_triangle t;
+            const rt_vec3 *v = s->polygon_vertices + q->first;
+            t.v0 = v[0]; t.v1 = v[1 + h->part]; t.v2 = v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)];
+            p = v_add(v_scale(t.v0, 1.0f - h->u - h->v), v_add(v_scale(t.v1, h->u), v_scale(t.v2, h->v)));
+            ng = ns = triangle_geom_normal(&t);
+        } else {
+            ng = ns = q->n;
+            p = v_madd(p, ng, q->d - v_dot(ng, p));
+        }
+        object = q->object;
         break;
+    }
     default: {
         /* radially back onto the cone's surface at the same height */
         const prim_cone *c = &s->cones[i];

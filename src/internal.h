@@ -7,6 +7,14 @@
 #include "whitted.h"
 #include "vec.h"
 
+/* Inlining that must happen, where a constant argument specialises a
+ * kernel's body (GCC and Clang; elsewhere a plain inline). */
+#if defined(__GNUC__)
+#define FORCE_INLINE inline __attribute__((always_inline))
+#else
+#define FORCE_INLINE inline
+#endif
+
 /* ---- primitives: what each kind stores, and no more */
 typedef struct {
     rt_vec3 c;
@@ -27,14 +35,21 @@ typedef struct {
     int32_t normals;    /* index of 3 vertex normals, -1 = flat */
 } prim_triangle;
 
+/* A polygon kept whole: either a star (a fan of n wedges (c, v_i, v_i+1)
+ * around its centre c, one primitive searched in O(log n), star.c) or a
+ * large polygon tested point-in-polygon. */
 typedef struct {
     rt_vec3 n;          /* unit, from Newell's method */
     float d;
-    uint32_t first;     /* into the polygon vertex pool */
-    uint32_t count;
-    int32_t axis;       /* dropped axis for the 2D point-in-polygon test */
+    uint32_t first;     /* into the polygon vertex pool; a star's centre comes first */
+    uint32_t count;     /* vertices, not counting a star's centre */
+    int32_t axis;       /* dropped axis: the 2D tests use the other two */
+    uint32_t half;      /* star: first vertex half a turn or more round from v_0; 0: not a star */
+    float dev;          /* star: largest distance of a vertex (or c) from the plane */
+    float graze;        /* star: test every wedge when |cos| < graze * distance (star.c) */
     int32_t object, material;
 } prim_polygon;
+static inline int polygon_is_star(const prim_polygon *p) { return p->half != 0; }
 
 typedef struct {
     rt_vec3 base;
@@ -117,9 +132,62 @@ typedef struct {
     float t;
     uint32_t ref;               /* REF_MAKE(kind, index); planes use kind PLANE */
     float u, v;                 /* triangle barycentrics of v1, v2 */
+    uint32_t part;              /* star polygon: the wedge hit */
 } hit_rec;
 
 void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d);
+
+/* ---- the watertight triangle test (Woop, Benthin and Wald, JCGT 2013) in
+ * pieces, so that a star polygon decides each wedge with exactly the float
+ * operations triangle_intersect uses on the same three vertices: a wedge
+ * shares its edge functions bit for bit with the triangles around it. */
+typedef struct { float x, y, z; } woop_vert;    /* sheared; z not yet scaled by sz */
+
+static inline woop_vert woop_vertex(const ray_ctx *r, rt_vec3 p)
+{
+    /* Indexed, not v_comp: the same values without three branches each. */
+    float a[3];
+    woop_vert w;
+    a[0] = p.x - r->o.x; a[1] = p.y - r->o.y; a[2] = p.z - r->o.z;
+    w.z = a[r->kz];
+    w.x = a[r->kx] - r->sx * w.z;
+    w.y = a[r->ky] - r->sy * w.z;
+    return w;
+}
+
+/* Edge function of (p, q) at the ray: exactly the negation of (q, p)'s. */
+static inline float woop_edge(woop_vert p, woop_vert q) { return p.x * q.y - p.y * q.x; }
+static inline float woop_edge_d(woop_vert p, woop_vert q)
+{
+    return (float)((double)p.x * q.y - (double)p.y * q.x);
+}
+
+/* Triangle (a, b, c) in shear space: 1 and t, u, v on a hit in (tmin, tmax).
+ * U, V, W are the edge functions of (b, c), (c, a), (a, b); if one of them
+ * is exactly zero, all three are redone in double. */
+static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx *r,
+                           float tmin, float tmax, hit_rec *h)
+{
+    float U = woop_edge(c, b), V = woop_edge(a, c), W = woop_edge(b, a);
+    float det, T, inv;
+    if (U == 0.0f || V == 0.0f || W == 0.0f) {
+        U = woop_edge_d(c, b);
+        V = woop_edge_d(a, c);
+        W = woop_edge_d(b, a);
+    }
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return 0;
+    det = U + V + W;
+    if (det == 0.0f) return 0;
+    /* Both windings are accepted: surfaces are two-sided. */
+    T = U * (a.z * r->sz) + V * (b.z * r->sz) + W * (c.z * r->sz);
+    inv = 1.0f / det;
+    T *= inv;
+    if (!(T > tmin && T < tmax)) return 0;
+    h->t = T;
+    h->u = V * inv;
+    h->v = W * inv;
+    return 1;
+}
 
 /* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
 int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
@@ -136,10 +204,20 @@ int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, 
 void triangle_bounds(const prim_triangle *p, bvh_box *b);
 rt_vec3 triangle_geom_normal(const prim_triangle *p);
 
+/* A star's wedges (star.c), else the even-odd test. */
 int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h);
 void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
-/* 1 if 2D point (x, y) lies inside polygon (even-odd rule) on axes drop. */
+/* The axis the normal projects most onto: the 2D tests drop it. */
+int polygon_drop_axis(rt_vec3 normal);
+/* p on the other two axes, in a fixed order per drop (right-handed). */
+static inline void polygon_project(rt_vec3 p, int drop, float *x, float *y)
+{
+    if (drop == 0) { *x = p.y; *y = p.z; }
+    else if (drop == 1) { *x = p.z; *y = p.x; }
+    else { *x = p.x; *y = p.y; }
+}
+/* 1 if point q lies inside polygon v (even-odd rule) projected along drop. */
 int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
 /* Newell's normal (unnormalised; length = 2 * area). */
 rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
@@ -149,6 +227,17 @@ rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
 int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
 /* 1 and the centre if the polygon is star-shaped around its vertex mean. */
 int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
+
+/* ---- star.c: star polygons, one primitive for a fan of wedges */
+#define STAR_MIN_VERTICES 8    /* fewer: triangles are cheaper */
+/* 1, the centre and the half-turn vertex if the polygon is stored as one
+ * star (n >= STAR_MIN_VERTICES, star-shaped, winding once round c). */
+int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half);
+/* dev and graze from the vertices and the centre (n, d and count set). */
+void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
+int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* Every wedge, as the fan of triangles it stands for would be tested. */
+int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
 int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);

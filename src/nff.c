@@ -341,10 +341,12 @@ static rt_status parse_polygon(nff_parser *ps)
     if (n > POLY_LOCAL) {
         if (!ps->s) {
             if ((e = read_vertices(ps, "p", n, 3, NULL, NULL))) return e;
-            /* Unknown shape: room for any path (a star fan takes n). */
+            /* Unknown shape: room for any path (a star takes a polygon
+             * and n + 1 pool vertices, a fan or ear clipping up to n
+             * triangles, the even-odd test n pool vertices). */
             ps->cap->triangles += (uint32_t)n;
             ps->cap->polygons++;
-            ps->cap->polygon_vertices += (uint32_t)n;
+            ps->cap->polygon_vertices += (uint32_t)n + 1u;
             return RT_OK;
         }
         /* Large polygons are parsed straight into the free tail of the
@@ -360,10 +362,18 @@ static rt_status parse_polygon(nff_parser *ps)
         if (!(a > 0)) return perr(ps, "'p' is degenerate (zero area)");
         if (n == 3) ps->cap->triangles++;
         else {
+            /* The same decisions as rt_scene_add_polygon, on the same floats. */
             uint16_t tri[3 * POLY_LOCAL];
-            rt_vec3 centre;
-            int32_t nt = n >= 8 && polygon_star_centre(v, n, v_scale(nn, 1.0f / a), &centre)
-                             ? n : polygon_triangulate(v, n, v_scale(nn, 1.0f / a), tri);
+            rt_vec3 centre, unit = v_scale(nn, 1.0f / a);
+            uint32_t half;
+            int32_t nt;
+            if (star_setup(v, n, unit, &centre, &half)) {
+                ps->cap->polygons++;
+                ps->cap->polygon_vertices += (uint32_t)n + 1u;
+                return RT_OK;
+            }
+            nt = n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, unit, &centre) ? n
+                 : polygon_triangulate(v, n, unit, tri);
             if (nt > 0) ps->cap->triangles += (uint32_t)nt;
             else if (nt == 0) return perr(ps, "'p' is degenerate (zero area)");
             else { ps->cap->polygons++; ps->cap->polygon_vertices += (uint32_t)n; }

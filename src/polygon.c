@@ -1,15 +1,15 @@
 /* polygon.c -- planar polygons of any vertex count, convex or concave:
- * the plane hit, then a 2D even-odd crossing test (Haines, "Point in
- * Polygon Strategies", Graphics Gems IV) on the two axes the normal
- * projects least onto.  Convex polygons never get here: the scene stores
- * them as triangle fans. */
+ * what the scene makes of them (Newell's normal; a star polygon, star.c,
+ * when star-shaped round the vertex mean; else ear clipping into
+ * triangles), and for those kept whole past 1024 vertices the plane hit
+ * and a 2D even-odd crossing test (Haines, "Point in Polygon Strategies",
+ * Graphics Gems IV) on the two axes the normal projects least onto. */
 #include "internal.h"
 
-static void drop_axis(rt_vec3 p, int drop, float *x, float *y)
+int polygon_drop_axis(rt_vec3 normal)
 {
-    if (drop == 0) { *x = p.y; *y = p.z; }
-    else if (drop == 1) { *x = p.z; *y = p.x; }
-    else { *x = p.x; *y = p.y; }
+    rt_vec3 a = v3(fabsf(normal.x), fabsf(normal.y), fabsf(normal.z));
+    return a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
 }
 
 int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
@@ -17,10 +17,10 @@ int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
     float qx, qy, x0, y0, x1, y1;
     uint32_t i;
     int inside = 0;
-    drop_axis(q, drop, &qx, &qy);
-    drop_axis(v[n - 1], drop, &x0, &y0);
+    polygon_project(q, drop, &qx, &qy);
+    polygon_project(v[n - 1], drop, &x0, &y0);
     for (i = 0; i < n; i++) {
-        drop_axis(v[i], drop, &x1, &y1);
+        polygon_project(v[i], drop, &x1, &y1);
         /* Half-open rule on y so a vertex on the scan line counts once. */
         if ((y0 > qy) != (y1 > qy)) {
             float xc = x0 + (qy - y0) * (x1 - x0) / (y1 - y0);
@@ -31,10 +31,13 @@ int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
     return inside;
 }
 
+/* A star's wedges (star.c), else the even-odd test. */
 int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h)
 {
-    float dn = v_dot(p->n, r->d), t;
+    float dn, t;
+    if (polygon_is_star(p)) return star_intersect(p, pool, r, tmin, tmax, h);
+    dn = v_dot(p->n, r->d);
     if (dn == 0) return 0;
     t = (p->d - v_dot(p->n, r->o)) / dn;
     if (!(t > tmin && t < tmax)) return 0;
@@ -46,8 +49,8 @@ int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx 
 void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b)
 {
     rt_vec3 lo = pool[p->first], hi = lo;
-    uint32_t i;
-    for (i = 1; i < p->count; i++) {
+    uint32_t i, m = p->count + (uint32_t)polygon_is_star(p);   /* a star's centre too, as its wedges had */
+    for (i = 1; i < m; i++) {
         lo = v_min(lo, pool[p->first + i]);
         hi = v_max(hi, pool[p->first + i]);
     }
@@ -73,9 +76,9 @@ rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n)
 static double cross2(const rt_vec3 *v, int drop, int a, int b, int c)
 {
     float ax, ay, bx, by, cx, cy;
-    drop_axis(v[a], drop, &ax, &ay);
-    drop_axis(v[b], drop, &bx, &by);
-    drop_axis(v[c], drop, &cx, &cy);
+    polygon_project(v[a], drop, &ax, &ay);
+    polygon_project(v[b], drop, &bx, &by);
+    polygon_project(v[c], drop, &cx, &cy);
     return ((double)bx - ax) * ((double)cy - ay) - ((double)by - ay) * ((double)cx - ax);
 }
 
@@ -92,18 +95,18 @@ static int in_triangle(const rt_vec3 *v, int drop, int a, int b, int c, int p, d
  * becomes one wedge per tooth edge). */
 int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre)
 {
-    rt_vec3 c = v3(0, 0, 0), a = v3(fabsf(normal.x), fabsf(normal.y), fabsf(normal.z));
-    int drop = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    rt_vec3 c = v3(0, 0, 0);
+    int drop = polygon_drop_axis(normal);
     double sign = v_comp(normal, drop) >= 0 ? 1.0 : -1.0;
     float cx, cy;
     int32_t i;
     for (i = 0; i < n; i++) c = v_add(c, v[i]);
     c = v_scale(c, 1.0f / (float)n);
-    drop_axis(c, drop, &cx, &cy);
+    polygon_project(c, drop, &cx, &cy);
     for (i = 0; i < n; i++) {
         float ax, ay, bx, by;
-        drop_axis(v[i], drop, &ax, &ay);
-        drop_axis(v[(i + 1) % n], drop, &bx, &by);
+        polygon_project(v[i], drop, &ax, &ay);
+        polygon_project(v[(i + 1) % n], drop, &bx, &by);
         if ((((double)bx - ax) * ((double)cy - ay) - ((double)by - ay) * ((double)cx - ax)) * sign <= 0) return 0;
     }
     /* Project the centre onto the plane through v[0]: it must lie on it. */
@@ -119,8 +122,7 @@ int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *ce
 int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri)
 {
     uint16_t idx[POLYGON_EAR_MAX];
-    rt_vec3 a = v3(fabsf(normal.x), fabsf(normal.y), fabsf(normal.z));
-    int drop = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    int drop = polygon_drop_axis(normal);
     double sign = v_comp(normal, drop) >= 0 ? 1.0 : -1.0;
     int32_t count = n, out = 0, i, misses = 0, at = 0;
     if (n < 3 || n > POLYGON_EAR_MAX) return -1;

@@ -267,6 +267,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
 {
     uint16_t tri[3 * POLYGON_EAR_MAX];
     rt_vec3 nn, centre;
+    uint32_t half;
     float area2;
     int32_t i, ntri;
     rt_status st = can_add(s, "polygon");
@@ -278,7 +279,28 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
     area2 = v_len(nn);
     if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
     nn = v_scale(nn, 1.0f / area2);
-    if (n >= 8 && polygon_star_centre(v, n, nn, &centre)) {
+    if (star_setup(v, n, nn, &centre, &half)) {
+        /* One primitive for the whole fan (star.c): the centre, then the
+         * vertices, in the pool. */
+        prim_polygon *p;
+        if (s->used.polygons >= s->cap.polygons) return full(s, "polygon", "polygons", s->cap.polygons);
+        if (s->cap.polygon_vertices - s->used.polygon_vertices < (uint32_t)n + 1u)
+            return full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
+        p = &s->polygons[s->used.polygons++];
+        p->n = nn; p->d = v_dot(nn, v[0]);
+        p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
+        p->axis = polygon_drop_axis(nn);
+        p->half = half;
+        star_tolerances(p, v, centre);
+        p->material = material; p->object = s->objects;
+        memmove(&s->polygon_vertices[p->first + 1], v, (size_t)n * sizeof *v); /* v may be the pool tail */
+        s->polygon_vertices[p->first] = centre;
+        s->used.polygon_vertices += (uint32_t)n + 1u;
+        return s->objects++;
+    }
+    /* Star-shaped but not one fan (it winds twice round the centre): the
+     * fan as triangles. */
+    if (n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, nn, &centre)) {
         if (s->cap.triangles - s->used.triangles < (uint32_t)n)
             return full(s, "polygon", "triangles", s->cap.triangles);
         for (i = 0; i < n; i++) put_triangle(s, centre, v[i], v[(i + 1) % n], NULL, material, s->objects);
@@ -296,14 +318,15 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
             put_triangle(s, v[tri[3 * i]], v[tri[3 * i + 1]], v[tri[3 * i + 2]], NULL, material, s->objects);
     } else {
         prim_polygon *p;
-        rt_vec3 a = v3(fabsf(nn.x), fabsf(nn.y), fabsf(nn.z));
         if (s->used.polygons >= s->cap.polygons) return full(s, "polygon", "polygons", s->cap.polygons);
         if (s->cap.polygon_vertices - s->used.polygon_vertices < (uint32_t)n)
             return full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
         p = &s->polygons[s->used.polygons++];
         p->n = nn; p->d = v_dot(nn, v[0]);
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
-        p->axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+        p->axis = polygon_drop_axis(nn);
+        p->half = 0;
+        p->dev = p->graze = 0;
         p->material = material; p->object = s->objects;
         memmove(&s->polygon_vertices[p->first], v, (size_t)n * sizeof *v); /* v may be the pool tail */
         s->used.polygon_vertices += (uint32_t)n;

@@ -2,7 +2,9 @@
  * Benthin and Wald, "Watertight Ray/Triangle Intersection" (JCGT 2013):
  * edge functions in a ray-aligned shear space, with a double-precision
  * fallback when an edge function is exactly zero, so rays through shared
- * edges and vertices never slip between two triangles.  Moeller-Trumbore
+ * edges and vertices never slip between two triangles.  Its pieces are in
+ * internal.h (woop_vertex, woop_edge, woop_hit): star polygons decide
+ * their wedges with the very same operations.  Moeller-Trumbore
  * (1997) is kept for the crack comparison in the stability report. */
 #include "internal.h"
 
@@ -29,31 +31,7 @@ void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
 
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
-    rt_vec3 A = v_sub(p->v0, r->o), B = v_sub(p->v1, r->o), C = v_sub(p->v2, r->o);
-    float Az = v_comp(A, r->kz), Bz = v_comp(B, r->kz), Cz = v_comp(C, r->kz);
-    float Ax = v_comp(A, r->kx) - r->sx * Az, Ay = v_comp(A, r->ky) - r->sy * Az;
-    float Bx = v_comp(B, r->kx) - r->sx * Bz, By = v_comp(B, r->ky) - r->sy * Bz;
-    float Cx = v_comp(C, r->kx) - r->sx * Cz, Cy = v_comp(C, r->ky) - r->sy * Cz;
-    float U = Cx * By - Cy * Bx, V = Ax * Cy - Ay * Cx, W = Bx * Ay - By * Ax;
-    float det, T, inv;
-    if (U == 0.0f || V == 0.0f || W == 0.0f) {
-        U = (float)((double)Cx * By - (double)Cy * Bx);
-        V = (float)((double)Ax * Cy - (double)Ay * Cx);
-        W = (float)((double)Bx * Ay - (double)By * Ax);
-    }
-    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return 0;
-    det = U + V + W;
-    if (det == 0.0f) return 0;
-    Az *= r->sz; Bz *= r->sz; Cz *= r->sz;
-    T = U * Az + V * Bz + W * Cz;
-    /* Both windings are accepted: surfaces are two-sided. */
-    inv = 1.0f / det;
-    T *= inv;
-    if (!(T > tmin && T < tmax)) return 0;
-    h->t = T;
-    h->u = V * inv;
-    h->v = W * inv;
-    return 1;
+    return woop_hit(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), r, tmin, tmax, h);
 }
 
 int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)

@@ -371,8 +371,9 @@ START_TEST(polygons_any_count_and_concave)
 END_TEST
 
 /* More vertices than the parser keeps on its stack (256): a convex
- * 300-gon (a circle), a concave 300-vertex gear, and a 1100-vertex comb
- * (past 1024 vertices and not star-shaped: the point-in-polygon test). */
+ * 300-gon (a circle) and a concave 300-vertex gear (star polygons), and a
+ * 1100-vertex comb (past 1024 vertices and not star-shaped: the
+ * point-in-polygon test). */
 START_TEST(polygons_with_300_vertices)
 {
     static char text[120000];
@@ -409,8 +410,11 @@ START_TEST(polygons_with_300_vertices)
     /* Large polygons reserve room for any storage; the load fits in it. */
     ck_assert_uint_le(used.triangles, cap.triangles);
     ck_assert_uint_le(used.polygon_vertices, cap.polygon_vertices);
-    ck_assert_uint_eq(used.polygons, 1);
-    ck_assert_uint_eq(used.polygon_vertices, 1100);
+    /* The circle and the gear are star polygons (centre and 300 vertices
+     * each in the pool), the comb keeps the even-odd test. */
+    ck_assert_uint_eq(used.polygons, 3);
+    ck_assert_uint_eq(used.polygon_vertices, 1100 + 2 * 301);
+    ck_assert_uint_eq(used.triangles, 0);
     h = shoot(s, V((float)(-1 + 2.5 * 2.0 / 549), 3.9f, 1), V(0, 0, -1), RT_HIT); /* tooth 1 */
     ck_assert_int_eq(h.object, 2);
     ck_assert_int_eq(h.kind, RT_KIND_POLYGON);
@@ -523,6 +527,8 @@ START_TEST(capacity_is_exact)
     const char *text = "l 0 0 10\nl 1 1 1 1 1 1\nf 1 1 1 1 0 0 0 1\ns 0 0 0 1\nc\n0 0 0 1\n0 0 1 1\n"
                        "p 3\n0 0 0\n1 0 0\n0 1 0\np 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
                        "p 6\n20 0 0\n22 0 0\n22 1 0\n21 1 0\n21 2 0\n20 2 0\n"
+                       "p 12\n40 0 0\n42 0 0\n42 2 0\n40 2 0\n40 4 0\n38 4 0\n38 2 0\n36 2 0\n36 0 0\n"
+                       "38 0 0\n38 -2 0\n40 -2 0\n"
                        "f 1 0 0 1 0 0 0 1\npp 3\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n";
     rt_capacity cap, used, small;
     rt_scene *s;
@@ -535,8 +541,12 @@ START_TEST(capacity_is_exact)
     ck_assert_uint_eq(cap.cones, 1);
     ck_assert_uint_eq(cap.normals, 1);
     /* Triangles (and any kept polygons) depend on how the library splits
-     * polygons; whatever it is, the load must use exactly that. */
+     * polygons; whatever it is, the load must use exactly that.  The
+     * 12-vertex cross is star-shaped round its centre: one star polygon,
+     * the centre and 12 vertices in the pool. */
     ck_assert_uint_ge(cap.triangles, 1 + 2 + 1);
+    ck_assert_uint_eq(cap.polygons, 1);
+    ck_assert_uint_eq(cap.polygon_vertices, 13);
     ck_assert_int_eq(rt_scene_init(test_block, rt_scene_bytes(&cap), &cap, &s), RT_OK);
     ck_assert_int_eq(rt_load_nff(s, text, strlen(text), "t.nff", 0, NULL, NULL), RT_OK);
     ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);

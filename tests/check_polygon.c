@@ -3,10 +3,12 @@
  * in random planes, and rays through random points of their plane; the
  * library (rt_intersect on rt_scene_add_polygon) must say hit exactly where
  * the winding number, computed in double in the polygon's own 2D frame, is
- * non-zero.  Inside, the library turns polygons into triangles (a fan from
- * the centre when star-shaped, else ear clipping) and keeps the
- * point-in-polygon test only past 1024 vertices: all paths are checked the
- * same way, whatever kind of primitive answers. */
+ * non-zero.  Inside, the library keeps a star-shaped polygon of 8 or more
+ * vertices as one star primitive (its fan of wedges searched, star.c;
+ * compared with the fan itself in check_star.c), ear-clips other small
+ * ones into triangles and keeps the point-in-polygon test only past 1024
+ * vertices: all paths are checked the same way, whatever kind of
+ * primitive answers. */
 #include "check_util.h"
 
 #define MAXV 1200
@@ -161,7 +163,7 @@ static rt_scene *poly_scene(const poly *p, int32_t *id)
     rt_vec3 v[MAXV];
     int i;
     memset(&cap, 0, sizeof cap);
-    cap.materials = 1; cap.triangles = MAXV; cap.polygons = 1; cap.polygon_vertices = MAXV;
+    cap.materials = 1; cap.triangles = MAXV; cap.polygons = 1; cap.polygon_vertices = MAXV + 1;
     ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
     ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
     for (i = 0; i < p->n; i++) {
@@ -255,9 +257,10 @@ START_TEST(combs_are_not_star_shaped)
 }
 END_TEST
 
-/* Convex polygons are stored as n - 2 (ear clipping) to n (a fan from the
- * centre) triangles of one object. */
-START_TEST(convex_polygons_become_triangles)
+/* Convex polygons of fewer than 8 vertices are stored as n - 2 triangles
+ * of one object (ear clipping); from 8 on as one star polygon (the centre
+ * and n vertices in the pool). */
+START_TEST(convex_polygons_storage)
 {
     int k;
     for (k = 0; k < 60; k++) {
@@ -271,16 +274,24 @@ START_TEST(convex_polygons_become_triangles)
         if (k % 2) reverse(&p);
         s = poly_scene(&p, &id);
         ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
-        ck_assert_uint_ge(used.triangles, (uint32_t)p.n - 2);
-        ck_assert_uint_le(used.triangles, (uint32_t)p.n);
-        ck_assert_uint_eq(used.polygons, 0);
-        compare(&p, 200, RT_KIND_TRIANGLE);
+        if (p.n < 8) {
+            ck_assert_uint_eq(used.triangles, (uint32_t)p.n - 2);
+            ck_assert_uint_eq(used.polygons, 0);
+            compare(&p, 200, RT_KIND_TRIANGLE);
+        } else {
+            ck_assert_uint_eq(used.triangles, 0);
+            ck_assert_uint_eq(used.polygons, 1);
+            ck_assert_uint_eq(used.polygon_vertices, (uint32_t)p.n + 1);
+            compare(&p, 200, RT_KIND_POLYGON);
+        }
     }
 }
 END_TEST
 
-/* A square with a vertex in the middle of every edge is convex: the fan
- * skips the zero-area triangles and still covers the whole square. */
+/* A square with a vertex in the middle of every edge: one star polygon
+ * (no wedge is degenerate, the centre is off every edge).  With midpoints
+ * on two edges only (6 vertices), ear clipping drops the collinear
+ * corners (n - 2 triangles at most) and still covers the whole square. */
 START_TEST(collinear_vertices)
 {
     poly p;
@@ -289,21 +300,30 @@ START_TEST(collinear_vertices)
     rt_capacity used;
     size_t bytes;
     static const double sx[8] = {-1, 0, 1, 1, 1, 0, -1, -1}, sy[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
+    static const double tx[6] = {-1, 0, 1, 1, -1, -1}, ty[6] = {-1, -1, -1, 1, 1, 0};
     int i;
     random_plane(&p);
     p.n = 8;
     for (i = 0; i < 8; i++) { p.x[i] = sx[i]; p.y[i] = sy[i]; }
     s = poly_scene(&p, &id);
     ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
+    ck_assert_uint_eq(used.polygons, 1);
+    ck_assert_uint_eq(used.triangles, 0);
+    compare(&p, 400, RT_KIND_POLYGON);
+    random_plane(&p);
+    p.n = 6;
+    for (i = 0; i < 6; i++) { p.x[i] = tx[i]; p.y[i] = ty[i]; }
+    s = poly_scene(&p, &id);
+    ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
     ck_assert_uint_eq(used.polygons, 0);
-    ck_assert_uint_le(used.triangles, 8);
+    ck_assert_uint_le(used.triangles, 4);
     compare(&p, 400, RT_KIND_TRIANGLE);
 }
 END_TEST
 
 /* Past 1024 vertices a polygon that is not star-shaped keeps the
  * point-in-polygon test (a comb of 275 teeth: 1100 vertices); a star-shaped
- * one (a 1200-vertex gear) is still a fan. */
+ * one (a 1200-vertex gear) is a star. */
 START_TEST(large_polygons)
 {
     poly p;
@@ -321,7 +341,11 @@ START_TEST(large_polygons)
     compare(&p, 3000, RT_KIND_POLYGON);
     random_plane(&p);
     gear(&p, 300);
-    compare(&p, 3000, -1);
+    s = poly_scene(&p, &id);
+    ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
+    ck_assert_uint_eq(used.polygons, 1);
+    ck_assert_uint_eq(used.polygon_vertices, 1201);
+    compare(&p, 3000, RT_KIND_POLYGON);
 }
 END_TEST
 
@@ -357,7 +381,7 @@ static Suite *polygon_suite(void)
     tcase_add_test(tc, random_star_polygons);
     tcase_add_test(tc, gear_faces);
     tcase_add_test(tc, combs_are_not_star_shaped);
-    tcase_add_test(tc, convex_polygons_become_triangles);
+    tcase_add_test(tc, convex_polygons_storage);
     tcase_add_test(tc, large_polygons);
     tcase_add_test(tc, collinear_vertices);
     tcase_add_test(tc, degenerate_polygons_are_refused);

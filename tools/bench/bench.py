@@ -612,9 +612,12 @@ def write_report(res, md_path, png_path):
                 if not k:
                     continue
                 d = k[kind]
-                lfl = "yes" if not (k["cones"] or k["polygons"]) else \
+                # Star polygons go to Embree as their fan triangles (like for
+                # like); only point-in-polygon polygons are user geometry.
+                users = k.get("user_polygons", k["polygons"])
+                lfl = "yes" if not (k["cones"] or users) else \
                     "no: %s as user geometry" % " and ".join(
-                        x for x, n in (("%d cones" % k["cones"], k["cones"]), ("%d polygons" % k["polygons"], k["polygons"])) if n)
+                        x for x, n in (("%d cones" % k["cones"], k["cones"]), ("%d polygons" % users, users)) if n)
                 r = ratio(d.get("ours_api_mrays"), d.get("embree_mrays"))
                 (rp_ if kind == "primary" else rs_).append(r)
                 A("| %s %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
@@ -626,8 +629,10 @@ def write_report(res, md_path, png_path):
         A("| **geometric mean, shadow** | | | | | | **%s** | | |" % fmt(geomean(rs_), 2))
         A("")
         A("Like for like: triangles go to Embree as `RTC_GEOMETRY_TYPE_TRIANGLE` and spheres as "
-          "`RTC_GEOMETRY_TYPE_SPHERE_POINT`, both tested by Embree's own code. Cones (rings, tree) and "
-          "non-convex polygons (where the loader keeps any) have no Embree primitive: they are user geometry whose callbacks "
+          "`RTC_GEOMETRY_TYPE_SPHERE_POINT`, both tested by Embree's own code; a star polygon (gears' faces: one "
+          "primitive for us, its wedge found by search) goes to Embree as the fan of triangles it stands for. "
+          "Cones (rings, tree) and the polygons kept for the point-in-polygon test (where the loader keeps any) have "
+          "no Embree primitive: they are user geometry whose callbacks "
           "call our `cone_intersect` / `polygon_intersect`, so those rows measure Embree's traversal with "
           "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
         verdicts.append(("kernel throughput vs Embree, primary, geometric mean (ours/Embree)", geomean(rp_), TARGET_EMBREE))

@@ -15,9 +15,13 @@
  * object per scene goes to stdout; the benchmark script reads it.
  *
  * Embree gets triangles as RTC_GEOMETRY_TYPE_TRIANGLE and spheres as
- * RTC_GEOMETRY_TYPE_SPHERE_POINT (like for like); cones and non-convex
- * polygons have no Embree primitive, so they are user geometry calling our
- * own kernels (not like for like: Embree's traversal, our tests).
+ * RTC_GEOMETRY_TYPE_SPHERE_POINT (like for like); a star polygon (one
+ * primitive here, searched for its wedge) goes to Embree as the fan of
+ * triangles (c, v_i, v_i+1) it stands for, Embree's own triangles (like for
+ * like: the same surface, each side with its own method).  Cones and the
+ * polygons kept for the point-in-polygon test have no Embree primitive, so
+ * they are user geometry calling our own kernels (not like for like:
+ * Embree's traversal, our tests).
  * Infinite planes cannot be put in a BVH; no SPD scene has any, and a scene
  * with planes is reported with "planes_skipped".
  *
@@ -142,10 +146,12 @@ static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int rec
 /* ------------------------------------------------------------ Embree side */
 #ifdef WITH_EMBREE
 
-/* User geometry: our cones and polygons, tested by our own kernels. */
+/* User geometry: our cones and point-in-polygon polygons, tested by our
+ * own kernels. */
 typedef struct {
     const rt_scene *s;
     int kind;                /* RT_KIND_CONE or RT_KIND_POLYGON */
+    uint32_t *index;         /* polygons: primID -> polygon (stars are not user geometry) */
 } user_geom;
 
 static void user_bounds(const struct RTCBoundsFunctionArguments *a)
@@ -153,7 +159,7 @@ static void user_bounds(const struct RTCBoundsFunctionArguments *a)
     const user_geom *g = a->geometryUserPtr;
     bvh_box b;
     if (g->kind == RT_KIND_CONE) cone_bounds(&g->s->cones[a->primID], &b);
-    else polygon_bounds(&g->s->polygons[a->primID], g->s->polygon_vertices, &b);
+    else polygon_bounds(&g->s->polygons[g->index[a->primID]], g->s->polygon_vertices, &b);
     a->bounds_o->lower_x = b.lo[0]; a->bounds_o->lower_y = b.lo[1]; a->bounds_o->lower_z = b.lo[2];
     a->bounds_o->upper_x = b.hi[0]; a->bounds_o->upper_y = b.hi[1]; a->bounds_o->upper_z = b.hi[2];
 }
@@ -166,7 +172,7 @@ static int user_test(const user_geom *g, unsigned prim, const struct RTCRay *ray
     d.x = ray->dir_x; d.y = ray->dir_y; d.z = ray->dir_z;
     ray_ctx_init(&rc, o, d);
     if (g->kind == RT_KIND_CONE) return cone_intersect(&g->s->cones[prim], &rc, ray->tnear, ray->tfar, h);
-    return polygon_intersect(&g->s->polygons[prim], g->s->polygon_vertices, &rc, ray->tnear, ray->tfar, h);
+    return polygon_intersect(&g->s->polygons[g->index[prim]], g->s->polygon_vertices, &rc, ray->tnear, ray->tfar, h);
 }
 
 static void user_intersect(const struct RTCIntersectFunctionNArguments *a)
@@ -207,26 +213,51 @@ static void add_user(RTCDevice dev, RTCScene sc, user_geom *g, unsigned count)
     rtcReleaseGeometry(geom);
 }
 
+/* Fan triangles of the star polygons, then the user polygons' indices. */
+static uint32_t star_triangles(const rt_scene *s, uint32_t *user_polygons)
+{
+    uint32_t i, n = 0;
+    *user_polygons = 0;
+    for (i = 0; i < s->used.polygons; i++) {
+        if (polygon_is_star(&s->polygons[i])) n += s->polygons[i].count;
+        else (*user_polygons)++;
+    }
+    return n;
+}
+
+static void put_tri(float *v, unsigned *ix, uint32_t i, rt_vec3 a, rt_vec3 b, rt_vec3 c)
+{
+    const rt_vec3 *p[3];
+    int k;
+    p[0] = &a; p[1] = &b; p[2] = &c;
+    for (k = 0; k < 3; k++) {
+        float *o = v + 9 * (size_t)i + 3 * (size_t)k;
+        o[0] = p[k]->x; o[1] = p[k]->y; o[2] = p[k]->z;
+        ix[3 * (size_t)i + k] = 3 * i + (unsigned)k;
+    }
+}
+
 static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], double *build_s)
 {
     RTCScene sc = rtcNewScene(dev);
-    uint32_t i;
+    uint32_t i, users, fan = star_triangles(s, &users), total = s->used.triangles + fan;
     double t0 = now_s();
-    if (s->used.triangles) {
+    if (total) {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
         float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                           3 * sizeof(float), 3 * (size_t)s->used.triangles);
+                                           3 * sizeof(float), 3 * (size_t)total);
         unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                               3 * sizeof(unsigned), s->used.triangles);
-        for (i = 0; i < s->used.triangles; i++) {
-            const prim_triangle *t = &s->triangles[i];
-            const rt_vec3 *p[3];
-            int k;
-            p[0] = &t->v0; p[1] = &t->v1; p[2] = &t->v2;
-            for (k = 0; k < 3; k++) {
-                v[9 * i + 3 * k] = p[k]->x; v[9 * i + 3 * k + 1] = p[k]->y; v[9 * i + 3 * k + 2] = p[k]->z;
-                ix[3 * i + k] = 3 * i + (unsigned)k;
-            }
+                                               3 * sizeof(unsigned), total);
+        uint32_t at = 0;
+        for (i = 0; i < s->used.triangles; i++, at++)
+            put_tri(v, ix, at, s->triangles[i].v0, s->triangles[i].v1, s->triangles[i].v2);
+        for (i = 0; i < s->used.polygons; i++) {
+            const prim_polygon *q = &s->polygons[i];
+            const rt_vec3 *pool = s->polygon_vertices + q->first;
+            uint32_t k;
+            if (!polygon_is_star(q)) continue;
+            for (k = 0; k < q->count; k++, at++)
+                put_tri(v, ix, at, pool[0], pool[1 + k], pool[1 + (k + 1) % q->count]);
         }
         rtcCommitGeometry(g);
         rtcAttachGeometry(sc, g);
@@ -247,8 +278,13 @@ static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], 
     ug[0].s = ug[1].s = s;
     ug[0].kind = RT_KIND_CONE;
     ug[1].kind = RT_KIND_POLYGON;
+    ug[0].index = NULL;
+    ug[1].index = malloc((users ? users : 1) * sizeof *ug[1].index);
+    if (!ug[1].index) { fprintf(stderr, "kernel_bench: out of memory\n"); exit(1); }
+    for (i = 0, users = 0; i < s->used.polygons; i++)
+        if (!polygon_is_star(&s->polygons[i])) ug[1].index[users++] = i;
     add_user(dev, sc, &ug[0], s->used.cones);
-    add_user(dev, sc, &ug[1], s->used.polygons);
+    add_user(dev, sc, &ug[1], users);
     rtcCommitScene(sc);
     *build_s = now_s() - t0;
     return sc;
@@ -457,12 +493,17 @@ static int bench_scene(const char *path, int w, int h, int passes
 #ifdef WITH_EMBREE
     rp.embree_s = median(tp[2], passes); rsh.embree_s = median(ts[2], passes);
     rtcReleaseScene(sc);
+    free(ug[1].index);
 #endif
-    printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
-           "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
-           "\"lights\": %u, \"scene_bytes\": %zu, \"embree\": %s, \"embree_build_s\": %.6f, ",
-           name, w, h, passes, used.spheres, used.triangles, used.polygons, used.cones, used.planes,
-           used.lights, used_bytes, embree ? "true" : "false", build_s);
+    {
+        uint32_t users, fan = star_triangles(s, &users);
+        printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
+               "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"star_polygons\": %u, "
+               "\"star_fan_triangles\": %u, \"user_polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
+               "\"lights\": %u, \"scene_bytes\": %zu, \"embree\": %s, \"embree_build_s\": %.6f, ",
+               name, w, h, passes, used.spheres, used.triangles, used.polygons, used.polygons - users, fan, users,
+               used.cones, used.planes, used.lights, used_bytes, embree ? "true" : "false", build_s);
+    }
     print_set("primary", &prim, &rp, embree);
     printf(", ");
     print_set("shadow", &shad, &rsh, embree);
