@@ -55,10 +55,20 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         break;
     }
     case RT_KIND_POLYGON: {
-        const prim_polygon *pg = &s->polygons[i];
-        ng = pg->n;
-        p = v_madd(p, ng, pg->d - v_dot(ng, p));
-        object = pg->object; material = pg->material;
+        const prim_polygon *q = &s->polygons[i];
+        if (polygon_is_star(q)) {
+            /* The wedge's point and normal, exactly as its fan triangle
+             * gave them: a star shades bit for bit like the fan. */
+            prim_triangle t;
+            const rt_vec3 *v = s->polygon_vertices + q->first;
+            t.v0 = v[0]; t.v1 = v[1 + h->part]; t.v2 = v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)];
+            p = v_add(v_scale(t.v0, 1.0f - h->u - h->v), v_add(v_scale(t.v1, h->u), v_scale(t.v2, h->v)));
+            ng = triangle_geom_normal(&t);
+        } else {
+            ng = q->n;
+            p = v_madd(p, ng, q->d - v_dot(ng, p));
+        }
+        object = q->object; material = q->material;
         break;
     }
     default: {
