@@ -31,18 +31,20 @@ rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float t
 }
 #endif
 
+/* The choice is made once, at rt_scene_commit (scene.c), and read from
+ * the scene per ray: no global state, and no CPU query per ray. */
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
-    return bvh_uses_avx2() ? bvh_closest_avx2(s, r, tmin, tmax, h, st) : bvh_closest_base(s, r, tmin, tmax, h, st);
+    return s->use_avx2 ? bvh_closest_avx2(s, r, tmin, tmax, h, st) : bvh_closest_base(s, r, tmin, tmax, h, st);
 }
 
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    return bvh_uses_avx2() ? bvh_any_avx2(s, r, tmin, tmax, st) : bvh_any_base(s, r, tmin, tmax, st);
+    return s->use_avx2 ? bvh_any_avx2(s, r, tmin, tmax, st) : bvh_any_base(s, r, tmin, tmax, st);
 }
 
 rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
 {
-    return bvh_uses_avx2() ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st)
-                           : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
+    return s->use_avx2 ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st)
+                       : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
 }

@@ -135,6 +135,7 @@ struct rt_scene {
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
     uint32_t pool_cap, pool_used;   /* in units */
+    int32_t use_avx2;           /* bvh_uses_avx2() at commit: which traversal runs */
     uint32_t node_count;
     uint32_t wide_count;
     uint32_t ref_count;

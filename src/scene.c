@@ -424,6 +424,7 @@ rt_status rt_scene_commit(rt_scene *s)
     if (s->committed) return RT_OK;
     st = bvh_build(s);
     if (st) return st;
+    s->use_avx2 = bvh_uses_avx2();
     s->committed = 1;
     return RT_OK;
 }
