@@ -45,7 +45,7 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         /* The point from barycentrics lies on the triangle's plane, which
          * keeps the offset origin on the right side. */
         p = v_add(v_scale(t->v0, 1.0f - h->u - h->v), v_add(v_scale(t->v1, h->u), v_scale(t->v2, h->v)));
-        ng = triangle_geom_normal(t);
+        ng = t->ng;
         if (t->normals >= 0) {
             const rt_vec3 *n = &s->normals[3 * (size_t)t->normals];
             ns = v_norm(v_add(v_scale(n[0], 1.0f - h->u - h->v), v_add(v_scale(n[1], h->u), v_scale(n[2], h->v))));

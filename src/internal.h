@@ -31,6 +31,9 @@ typedef struct {
 
 typedef struct {
     rt_vec3 v0, v1, v2;
+    rt_vec3 ng;         /* unit geometric normal, triangle_geom_normal at add:
+                         * a hit needs it and its sqrt and division were the
+                         * longest latency chain of rt_intersect */
     int32_t object, material;
     int32_t normals;    /* index of 3 vertex normals, -1 = flat */
 } prim_triangle;
@@ -145,7 +148,7 @@ struct rt_scene {
 
 /* ---- scene.c */
 rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
-int scene_valid(const rt_scene *s);
+static inline int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
 size_t scene_bytes_used(const rt_scene *s);
 
 /* ---- per-ray data the kernels precompute once */

@@ -109,7 +109,6 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     return RT_OK;
 }
 
-int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
 
 void msg_printf(char *msg, size_t size, const char *fmt, ...)
 {
@@ -241,6 +240,7 @@ static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, cons
 {
     prim_triangle *t = &s->triangles[s->used.triangles++];
     t->v0 = a; t->v1 = b; t->v2 = c;
+    t->ng = triangle_geom_normal(t);
     t->material = material; t->object = object; t->normals = -1;
     if (nrm) {
         rt_vec3 *dst = &s->normals[3 * (size_t)s->used.normals];
