@@ -250,7 +250,14 @@ static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r,
                               rt_vec3 *trans, uint64_t *tests)
 {
     hit_rec tmp;
-    if (!trans) return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+    if (!trans) {
+        /* A star needs no wedge to block: star_occludes is faster. */
+        if (REF_KIND(ref) == RT_KIND_POLYGON && polygon_is_star(&s->polygons[REF_INDEX(ref)])) {
+            tests[RT_KIND_POLYGON]++;
+            return star_occludes(&s->polygons[REF_INDEX(ref)], s->polygon_vertices, r, tmin, tmax);
+        }
+        return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+    }
     return shadow_prim(s, ref, r, tmin, tmax, trans, tests);
 }
 

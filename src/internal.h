@@ -50,6 +50,7 @@ typedef struct {
     uint32_t half;      /* star: first vertex half a turn or more round from v_0; 0: not a star */
     float dev;          /* star: largest distance of a vertex (or c) from the plane */
     float graze;        /* star: test every wedge when |cos| < graze * distance (star.c) */
+    float rin;          /* star: radius of a disk round c inside every wedge (0: none) */
     int32_t object, material;
 } prim_polygon;
 static inline int polygon_is_star(const prim_polygon *p) { return p->half != 0; }
@@ -278,6 +279,9 @@ int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uin
 /* dev and graze from the vertices and the centre (n, d and count set). */
 void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
 int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* 1 if the ray meets the star in (tmin, tmax): star_intersect's answer,
+ * faster for rays through the inner disk (shadow rays). */
+int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax);
 /* Every wedge, as the fan of triangles it stands for would be tested. */
 int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 

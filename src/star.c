@@ -93,6 +93,21 @@ void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c)
         double w = sqrt(cx * cx + cy * cy + cz * cz) / (la > lb ? la : lb);
         if (w < h) h = w;
     }
+    /* The inner disk: no edge comes closer to c (star-shaped round c, so
+     * the disk lies inside the polygon, away from every rim edge). */
+    {
+        double rin = INFINITY;
+        for (i = 0; i < p->count; i++) {
+            rt_vec3 a = v[i], b = v[i + 1 == p->count ? 0 : i + 1];
+            double ex = (double)b.x - a.x, ey = (double)b.y - a.y, ez = (double)b.z - a.z;
+            double fx = (double)c.x - a.x, fy = (double)c.y - a.y, fz = (double)c.z - a.z;
+            double ee = ex * ex + ey * ey + ez * ez, u = ee > 0 ? (fx * ex + fy * ey + fz * ez) / ee : 0, dx, dy, dz;
+            u = u < 0 ? 0 : u > 1 ? 1 : u;
+            dx = fx - u * ex; dy = fy - u * ey; dz = fz - u * ez;
+            if (sqrt(dx * dx + dy * dy + dz * dz) < rin) rin = sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        p->rin = rin < INFINITY ? (float)(rin * (1.0 - 0x1p-20)) : 0.0f;
+    }
     p->dev = (float)(dev * (1.0 + 0x1p-20));
     p->graze = h > 0 ? (float)(0x1p-14 / h * (1.0 + 0x1p-20)) : FLT_MAX;
 }
@@ -248,4 +263,31 @@ int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
         *h = tmp; found = 1;
     }
     return found;
+}
+
+/* Shadow rays: a plane hit well inside the inner disk and well inside
+ * (tmin, tmax) is a hit whichever wedge the fan would have found it in
+ * (the wedge search and its Woop test are what cost), so it is answered
+ * from the plane alone.  Margins: the plane's t against the wedge's by
+ * star_intersect's own early-out slack; the hit point by 2^-12 of the
+ * distances involved (its float error is a few ULPs of them).  Grazing
+ * rays, where the fan's rounding decides, and everything near the rim or
+ * the interval's ends take star_intersect; tests/check_star.c compares
+ * the two on every kind of ray. */
+int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax)
+{
+    const rt_vec3 c = pool[p->first];
+    float dn = v_dot(p->n, r->d), far, dist = v_maxabs(v_sub(c, r->o));
+    hit_rec tmp;
+    far = dist * p->graze;
+    if (p->rin > 0 && !(fabsf(dn * r->sz) < (far > STAR_GRAZE ? far : STAR_GRAZE))) {
+        float num = p->d - v_dot(p->n, r->o), inv = 1.0f / dn, t = num * inv;
+        float slack = ((fabsf(num) + fabsf(p->d) + fabsf(num - p->d)) * STAR_SLACK + p->dev) * fabsf(inv);
+        if (t > tmin + slack && t < tmax - slack) {
+            rt_vec3 e = v_sub(v_madd(r->o, r->d, t), c);
+            float lim = p->rin - (dist + v_maxabs(v_scale(r->d, t)) + p->rin) * STAR_SLACK;
+            if (lim > 0 && v_dot(e, e) < lim * lim) return 1;
+        }
+    }
+    return star_intersect(p, pool, r, tmin, tmax, &tmp);
 }

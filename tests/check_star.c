@@ -166,7 +166,7 @@ static int fan_hit(const rt_scene *s, const ray_ctx *rc, float tmin, float tmax,
 
 static rt_vec3 lerp3(rt_vec3 a, rt_vec3 b, float u) { return v_add(a, v_scale(v_sub(b, a), u)); }
 
-typedef struct { long rays, hits, graze, searched, mismatch; } tally;
+typedef struct { long rays, hits, graze, searched, mismatch, inner, occ_mismatch; } tally;
 
 /* One ray at target point q: the star and the fan must agree exactly. */
 static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally *ty)
@@ -205,6 +205,16 @@ static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally
          * by star.c's rule): most must be. */
         float far = v_maxabs(v_sub(s->polygon_vertices[pp->first], o)) * pp->graze;
         ty->searched += fabsf(v_dot(pp->n, dir) * rc.sz) >= (far > 0x1p-10f ? far : 0x1p-10f);
+    }
+    {
+        /* The shadow-ray test must give the fan's answer too; count the rays
+         * whose plane hit is deep in the inner disk (its shortcut). */
+        int occ = star_occludes(pp, s->polygon_vertices, &rc, tmin, tmax);
+        rt_vec3 c = s->polygon_vertices[pp->first], e = v_sub(q, c);
+        ty->inner += want && v_dot(e, e) < 0.25f * pp->rin * pp->rin && fabs(cosv) > 0.1;
+        if (occ != want && ty->occ_mismatch++ < 5)
+            fprintf(stderr, "star_occludes %d vs fan %d, aim %d, cos %g, dist %g, n %u\n", occ, want, aim, cosv,
+                    dist, pp->count);
     }
     if (got != want || (got && hs.t != hf.t)) {
         if (ty->mismatch++ < 5)
@@ -273,13 +283,16 @@ START_TEST(star_matches_fan)
         stars++;
         rays_at(s, &p, v, 1500, &ty);
     }
-    fprintf(stderr, "star_matches_fan: %d stars, %ld rays, %ld hits, %ld grazing, %ld searched, %ld mismatches\n",
-            stars, ty.rays, ty.hits, ty.graze, ty.searched, ty.mismatch);
+    fprintf(stderr, "star_matches_fan: %d stars, %ld rays, %ld hits, %ld grazing, %ld searched, %ld mismatches, "
+            "%ld through the inner disk, %ld occluder mismatches\n",
+            stars, ty.rays, ty.hits, ty.graze, ty.searched, ty.mismatch, ty.inner, ty.occ_mismatch);
     ck_assert_int_gt(stars, 200);
     ck_assert_int_gt(ty.hits, ty.rays / 5);
     ck_assert_int_gt(ty.graze, 1000);
     ck_assert_int_gt(ty.searched, ty.rays * 3 / 4);
     ck_assert_int_eq(ty.mismatch, 0);
+    ck_assert_int_gt(ty.inner, ty.rays / 50);
+    ck_assert_int_eq(ty.occ_mismatch, 0);
 }
 END_TEST
 
