@@ -606,6 +606,7 @@ def write_report(res, md_path, png_path):
         A("| scene | like for like | rays | ours API (Mrays/s) | ours core | Embree | ours/Embree (API) | agree | t agree |")
         A("|---|---|---:|---:|---:|---:|---:|---:|---:|")
         rp_, rs_ = [], []
+        worst = {"primary": None, "shadow": None}   # (ratio, scene) over like-for-like rows
         for kind in ("primary", "shadow"):
             for s in scenes:
                 k = kern.get(s)
@@ -620,6 +621,8 @@ def write_report(res, md_path, png_path):
                         x for x, n in (("%d cones" % k["cones"], k["cones"]), ("%d polygons" % users, users)) if n)
                 r = ratio(d.get("ours_api_mrays"), d.get("embree_mrays"))
                 (rp_ if kind == "primary" else rs_).append(r)
+                if r is not None and lfl == "yes" and (worst[kind] is None or r < worst[kind][0]):
+                    worst[kind] = (r, s)
                 A("| %s %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
                     s, kind, lfl, d["rays"], fmt(d["ours_api_mrays"], 2), fmt(d["ours_core_mrays"], 2),
                     fmt(d.get("embree_mrays"), 2), fmt(r, 2),
@@ -637,6 +640,10 @@ def write_report(res, md_path, png_path):
           "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
         verdicts.append(("kernel throughput vs Embree, primary, geometric mean (ours/Embree)", geomean(rp_), TARGET_EMBREE))
         verdicts.append(("kernel throughput vs Embree, shadow, geometric mean (ours/Embree)", geomean(rs_), TARGET_EMBREE))
+        for kind in ("primary", "shadow"):
+            if worst[kind]:
+                verdicts.append(("kernel throughput vs Embree, %s, every like-for-like scene (worst: %s)"
+                                 % (kind, worst[kind][1]), worst[kind][0], TARGET_EMBREE))
     A("")
 
     # -- targets
