@@ -51,6 +51,7 @@ typedef struct {
     float dev;          /* star: largest distance of a vertex (or c) from the plane */
     float graze;        /* star: test every wedge when |cos| < graze * distance (star.c) */
     float rin;          /* star: radius of a disk round c inside every wedge (0: none) */
+    float rout;         /* star: radius of a disk round c holding every wedge */
     int32_t object, material;
 } prim_polygon;
 static inline int polygon_is_star(const prim_polygon *p) { return p->half != 0; }

@@ -334,7 +334,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
         p->axis = polygon_drop_axis(nn);
         p->half = 0;
-        p->dev = p->graze = p->rin = 0;
+        p->dev = p->graze = p->rin = p->rout = 0;
         p->material = material; p->object = s->objects;
         memmove(&s->polygon_vertices[p->first], v, (size_t)n * sizeof *v); /* v may be the pool tail */
         s->used.polygon_vertices += (uint32_t)n;

@@ -108,6 +108,15 @@ void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c)
         }
         p->rin = rin < INFINITY ? (float)(rin * (1.0 - 0x1p-20)) : 0.0f;
     }
+    {
+        double rout = 0;
+        for (i = 0; i < p->count; i++) {
+            double dx = (double)v[i].x - c.x, dy = (double)v[i].y - c.y, dz = (double)v[i].z - c.z;
+            double d2 = sqrt(dx * dx + dy * dy + dz * dz);
+            if (d2 > rout) rout = d2;
+        }
+        p->rout = (float)(rout * (1.0 + 0x1p-20));
+    }
     p->dev = (float)(dev * (1.0 + 0x1p-20));
     p->graze = h > 0 ? (float)(0x1p-14 / h * (1.0 + 0x1p-20)) : FLT_MAX;
 }
@@ -226,6 +235,16 @@ int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
     t = num * inv;
     slack = ((fabsf(num) + fabsf(p->d) + fabsf(num - p->d)) * STAR_SLACK + p->dev) * fabsf(inv);
     if (!(t > tmin - slack && t < tmax + slack)) return 0;
+    /* Clearly outside the disk that holds every wedge: no wedge is hit
+     * (the margin covers the plane hit's float error, by the same 2^-12
+     * of the distances as the inner disk of star_occludes, and a t off by
+     * slack).  Rays through a box corner or between the teeth stop here. */
+    {
+        rt_vec3 e = v_sub(v_madd(r->o, r->d, t), c);
+        float lim = p->rout + (v_maxabs(v_sub(c, r->o)) + v_maxabs(v_scale(r->d, t)) + p->rout) * STAR_SLACK +
+                    2.0f * slack * v_maxabs(r->d);
+        if (v_dot(e, e) > lim * lim) return 0;
+    }
     switch (p->axis) {
     case 0: k = star_guess(p, v, c, r, t, 0); break;
     case 1: k = star_guess(p, v, c, r, t, 1); break;
