@@ -93,7 +93,7 @@ typedef struct {
     uint32_t triangles;        /* including those polygons are split into */
     uint32_t normals;          /* triangles with per-vertex normals */
     uint32_t polygons;         /* polygons kept whole (see add_polygon) */
-    uint32_t polygon_vertices; /* their vertices (and one centre per star polygon) */
+    uint32_t polygon_vertices; /* their vertices (a star: 2n + 1, see rt_scene_add_polygon) */
     uint32_t cones;            /* cylinders and cones */
     uint32_t lights;
 } rt_capacity;
@@ -237,8 +237,9 @@ int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3],
 /* Planar polygon of n >= 3 vertices, convex or concave; one object id.
  * When n >= 8 and it is star-shaped around its vertex mean it is kept
  * whole as a star polygon (kind RT_KIND_POLYGON: the fan of n triangles
- * from that centre, tested as one primitive): a polygon and n + 1
- * polygon_vertices of capacity.  (One that winds twice round the centre
+ * from that centre, tested as one primitive): a polygon and 2n + 1
+ * polygon_vertices of capacity (the centre, the n vertices and each
+ * wedge's normal).  (One that winds twice round the centre
  * becomes that fan as n triangles.)  Others are stored as triangles by
  * ear clipping (n - 2, fewer where corners are collinear); only
  * self-intersecting or over-1024-vertex ones are kept whole and tested

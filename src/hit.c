@@ -63,7 +63,7 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
             const rt_vec3 *v = s->polygon_vertices + q->first;
             t.v0 = v[0]; t.v1 = v[1 + h->part]; t.v2 = v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)];
             p = v_add(v_scale(t.v0, 1.0f - h->u - h->v), v_add(v_scale(t.v1, h->u), v_scale(t.v2, h->v)));
-            ng = triangle_geom_normal(&t);
+            ng = v[1 + q->count + h->part];        /* triangle_geom_normal(&t), kept at add */
         } else {
             ng = q->n;
             p = v_madd(p, ng, q->d - v_dot(ng, p));

@@ -274,6 +274,11 @@ int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmi
 
 /* ---- star.c: star polygons, one primitive for a fan of wedges */
 #define STAR_MIN_VERTICES 8    /* fewer: triangles are cheaper */
+/* A star's pool entries: the centre, its n vertices, and the unit normal
+ * of each wedge as triangle_geom_normal gives it for the fan triangle
+ * (a hit needs it; its sqrt and division were the longest part of
+ * rt_intersect on gears). */
+#define STAR_POOL(n) (2u * (uint32_t)(n) + 1u)
 /* 1, the centre and the half-turn vertex if the polygon is stored as one
  * star (n >= STAR_MIN_VERTICES, star-shaped, winding once round c). */
 int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half);

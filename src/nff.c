@@ -342,11 +342,11 @@ static rt_status parse_polygon(nff_parser *ps)
         if (!ps->s) {
             if ((e = read_vertices(ps, "p", n, 3, NULL, NULL))) return e;
             /* Unknown shape: room for any path (a star takes a polygon
-             * and n + 1 pool vertices, a fan or ear clipping up to n
+             * and STAR_POOL(n) pool entries, a fan or ear clipping up to n
              * triangles, the even-odd test n pool vertices). */
             ps->cap->triangles += (uint32_t)n;
             ps->cap->polygons++;
-            ps->cap->polygon_vertices += (uint32_t)n + 1u;
+            ps->cap->polygon_vertices += STAR_POOL(n);
             return RT_OK;
         }
         /* Large polygons are parsed straight into the free tail of the
@@ -369,7 +369,7 @@ static rt_status parse_polygon(nff_parser *ps)
             int32_t nt;
             if (star_setup(v, n, unit, &centre, &half)) {
                 ps->cap->polygons++;
-                ps->cap->polygon_vertices += (uint32_t)n + 1u;
+                ps->cap->polygon_vertices += STAR_POOL(n);
                 return RT_OK;
             }
             nt = n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, unit, &centre) ? n

@@ -292,7 +292,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
          * vertices, in the pool. */
         prim_polygon *p;
         if (s->used.polygons >= s->cap.polygons) return full(s, "polygon", "polygons", s->cap.polygons);
-        if (s->cap.polygon_vertices - s->used.polygon_vertices < (uint32_t)n + 1u)
+        if (s->cap.polygon_vertices - s->used.polygon_vertices < STAR_POOL(n))
             return full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
         p = &s->polygons[s->used.polygons++];
         p->n = nn; p->d = v_dot(nn, v[0]);
@@ -303,7 +303,14 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p->material = material; p->object = s->objects;
         memmove(&s->polygon_vertices[p->first + 1], v, (size_t)n * sizeof *v); /* v may be the pool tail */
         s->polygon_vertices[p->first] = centre;
-        s->used.polygon_vertices += (uint32_t)n + 1u;
+        for (i = 0; i < n; i++) {
+            prim_triangle t;
+            t.v0 = centre;
+            t.v1 = s->polygon_vertices[p->first + 1 + (uint32_t)i];
+            t.v2 = s->polygon_vertices[p->first + 1 + (uint32_t)((i + 1) % n)];
+            s->polygon_vertices[p->first + 1 + (uint32_t)n + (uint32_t)i] = triangle_geom_normal(&t);
+        }
+        s->used.polygon_vertices += STAR_POOL(n);
         return s->objects++;
     }
     /* Star-shaped but not one fan (it winds twice round the centre): the

@@ -410,10 +410,10 @@ START_TEST(polygons_with_300_vertices)
     /* Large polygons reserve room for any storage; the load fits in it. */
     ck_assert_uint_le(used.triangles, cap.triangles);
     ck_assert_uint_le(used.polygon_vertices, cap.polygon_vertices);
-    /* The circle and the gear are star polygons (centre and 300 vertices
-     * each in the pool), the comb keeps the even-odd test. */
+    /* The circle and the gear are star polygons (centre, 300 vertices and
+     * 300 wedge normals each in the pool), the comb keeps the even-odd test. */
     ck_assert_uint_eq(used.polygons, 3);
-    ck_assert_uint_eq(used.polygon_vertices, 1100 + 2 * 301);
+    ck_assert_uint_eq(used.polygon_vertices, 1100 + 2 * 601);
     ck_assert_uint_eq(used.triangles, 0);
     h = shoot(s, V((float)(-1 + 2.5 * 2.0 / 549), 3.9f, 1), V(0, 0, -1), RT_HIT); /* tooth 1 */
     ck_assert_int_eq(h.object, 2);
@@ -543,10 +543,10 @@ START_TEST(capacity_is_exact)
     /* Triangles (and any kept polygons) depend on how the library splits
      * polygons; whatever it is, the load must use exactly that.  The
      * 12-vertex cross is star-shaped round its centre: one star polygon,
-     * the centre and 12 vertices in the pool. */
+     * the centre, 12 vertices and 12 wedge normals in the pool. */
     ck_assert_uint_ge(cap.triangles, 1 + 2 + 1);
     ck_assert_uint_eq(cap.polygons, 1);
-    ck_assert_uint_eq(cap.polygon_vertices, 13);
+    ck_assert_uint_eq(cap.polygon_vertices, 25);
     ck_assert_int_eq(rt_scene_init(test_block, rt_scene_bytes(&cap), &cap, &s), RT_OK);
     ck_assert_int_eq(rt_load_nff(s, text, strlen(text), "t.nff", 0, NULL, NULL), RT_OK);
     ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);

@@ -163,7 +163,7 @@ static rt_scene *poly_scene(const poly *p, int32_t *id)
     rt_vec3 v[MAXV];
     int i;
     memset(&cap, 0, sizeof cap);
-    cap.materials = 1; cap.triangles = MAXV; cap.polygons = 1; cap.polygon_vertices = MAXV + 1;
+    cap.materials = 1; cap.triangles = MAXV; cap.polygons = 1; cap.polygon_vertices = 2 * MAXV + 1;
     ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
     ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
     for (i = 0; i < p->n; i++) {
@@ -281,7 +281,7 @@ START_TEST(convex_polygons_storage)
         } else {
             ck_assert_uint_eq(used.triangles, 0);
             ck_assert_uint_eq(used.polygons, 1);
-            ck_assert_uint_eq(used.polygon_vertices, (uint32_t)p.n + 1);
+            ck_assert_uint_eq(used.polygon_vertices, 2 * (uint32_t)p.n + 1);   /* centre, vertices, wedge normals */
             compare(&p, 200, RT_KIND_POLYGON);
         }
     }
@@ -344,7 +344,7 @@ START_TEST(large_polygons)
     s = poly_scene(&p, &id);
     ck_assert_int_eq(rt_scene_counts(s, &used, &bytes), RT_OK);
     ck_assert_uint_eq(used.polygons, 1);
-    ck_assert_uint_eq(used.polygon_vertices, 1201);
+    ck_assert_uint_eq(used.polygon_vertices, 2401);
     compare(&p, 3000, RT_KIND_POLYGON);
 }
 END_TEST

@@ -128,16 +128,17 @@ static rt_scene *star_scene(const poly2 *p, rt_vec3 *v)
     rt_material m = test_matte(0.5f);
     int i;
     memset(&cap, 0, sizeof cap);
-    cap.materials = 1; cap.triangles = MAXN; cap.polygons = 1; cap.polygon_vertices = MAXN + 1;
+    cap.materials = 1; cap.triangles = MAXN; cap.polygons = 1; cap.polygon_vertices = STAR_POOL(MAXN);
     ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
     ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
     for (i = 0; i < p->n; i++) v[i] = world(p, p->x[i], p->y[i], 0);
     ck_assert_int_eq(rt_scene_add_polygon(s, v, p->n, 0), 0);
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
     if (s->used.polygons != 1 || !polygon_is_star(&s->polygons[0])) return NULL;
-    /* One primitive: no triangles, the centre and the vertices in the pool. */
+    /* One primitive: no triangles; the centre, the vertices and the wedge
+     * normals in the pool. */
     ck_assert_uint_eq(s->used.triangles, 0);
-    ck_assert_uint_eq(s->used.polygon_vertices, (uint32_t)p->n + 1);
+    ck_assert_uint_eq(s->used.polygon_vertices, STAR_POOL(p->n));
     ck_assert_int_eq(memcmp(s->polygon_vertices + 1, v, (size_t)p->n * sizeof *v), 0);
     return s;
 }
@@ -443,7 +444,7 @@ START_TEST(coplanar_ring_has_no_cracks)
         star2(&p, trial % 5, trial % 5 == 1 ? 4 * (3 + trial % 20) : 8 + (int)(urand() * 120));
         n = p.n;
         memset(&cap, 0, sizeof cap);
-        cap.materials = 1; cap.triangles = 2 * MAXN; cap.polygons = 1; cap.polygon_vertices = MAXN + 1;
+        cap.materials = 1; cap.triangles = 2 * MAXN; cap.polygons = 1; cap.polygon_vertices = STAR_POOL(MAXN);
         ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
         ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
         for (i = 0; i < n; i++) {
@@ -507,7 +508,7 @@ START_TEST(transmittance_counts_one_crossing)
     rt_vec3 v[16], targets[4];
     int i;
     memset(&cap, 0, sizeof cap);
-    cap.materials = 1; cap.polygons = 1; cap.polygon_vertices = 17;
+    cap.materials = 1; cap.polygons = 1; cap.polygon_vertices = STAR_POOL(16);
     m.transmissive = V(0.5f, 0.5f, 0.5f);
     m.ior = 1.0f;
     ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
