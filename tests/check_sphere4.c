@@ -6,12 +6,6 @@
 #include "check_util.h"
 #include "internal.h"
 
-static rt_vec3 rand_point(uint32_t *g, float scale)
-{
-    return V((float)((test_urand(g) - 0.5) * scale), (float)((test_urand(g) - 0.5) * scale),
-             (float)((test_urand(g) - 0.5) * scale));
-}
-
 static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_ctx *r,
                        float tmin, float tmax, hit_rec *h)
 {
@@ -51,7 +45,7 @@ START_TEST(blocks_match_the_one_sphere_test)
     uint32_t g = 4242u, idx[4];
     int i, trial, hits = 0, checked = 0, inside_hits = 0;
     for (i = 0; i < 64; i++)
-        ck_assert_int_ge(rt_scene_add_sphere(s, rand_point(&g, 6.0f), 0.2f + (float)test_urand(&g), m, i % 5 == 0), 0);
+        ck_assert_int_ge(rt_scene_add_sphere(s, test_rand_point(&g, 6.0f), 0.2f + (float)test_urand(&g), m, i % 5 == 0), 0);
     for (trial = 0; trial < 20000; trial++) {
         sph4_block b;
         ray_ctx r;
@@ -61,9 +55,9 @@ START_TEST(blocks_match_the_one_sphere_test)
         rt_vec3 o, d;
         for (i = 0; i < n; i++) idx[i] = (uint32_t)(test_urand(&g) * 64) % 64;
         /* from outside towards a sphere, or from inside one */
-        o = trial % 4 == 1 ? s->spheres[idx[0]].c : rand_point(&g, 16.0f);
-        d = v_sub(v_add(s->spheres[idx[0]].c, rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
-        if (trial % 4 == 1) d = rand_point(&g, 2.0f);
+        o = trial % 4 == 1 ? s->spheres[idx[0]].c : test_rand_point(&g, 16.0f);
+        d = v_sub(v_add(s->spheres[idx[0]].c, test_rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
+        if (trial % 4 == 1) d = test_rand_point(&g, 2.0f);
         if (v_dot(d, d) == 0) continue;
         sph4_fill(&b, s, idx, n);
         ray_ctx_init(&r, o, d);
@@ -98,7 +92,7 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
     uint32_t g = 99u, i;
     int trial, hits = 0;
     for (i = 0; i < 2000; i++)
-        ck_assert_int_ge(rt_scene_add_sphere(s, rand_point(&g, 10.0f), 0.05f + 0.3f * (float)test_urand(&g), m, 0), 0);
+        ck_assert_int_ge(rt_scene_add_sphere(s, test_rand_point(&g, 10.0f), 0.05f + 0.3f * (float)test_urand(&g), m, 0), 0);
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
     ck_assert_uint_gt(s->pool_used, 0);
     for (trial = 0; trial < 4000; trial++) {
@@ -108,8 +102,8 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
         hit_rec best;
         float tmax = INFINITY;
         int found = 0;
-        ray.origin = rand_point(&g, 30.0f);
-        ray.dir = v_sub(rand_point(&g, 8.0f), ray.origin);
+        ray.origin = test_rand_point(&g, 30.0f);
+        ray.dir = v_sub(test_rand_point(&g, 8.0f), ray.origin);
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.spheres; i++) {
             hit_rec tmp;

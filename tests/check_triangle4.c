@@ -6,12 +6,6 @@
 #include "check_util.h"
 #include "internal.h"
 
-static rt_vec3 rand_point(uint32_t *g, float scale)
-{
-    return V((float)((test_urand(g) - 0.5) * scale), (float)((test_urand(g) - 0.5) * scale),
-             (float)((test_urand(g) - 0.5) * scale));
-}
-
 /* Sequential reference: every triangle in lane order, tmax shrinking. */
 static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_ctx *r,
                        float tmin, float tmax, hit_rec *h)
@@ -59,8 +53,8 @@ START_TEST(blocks_match_the_one_triangle_test)
     uint32_t g = 12345u, idx[4];
     int i, trial, hits = 0, checked = 0;
     for (i = 0; i < 64; i++) {
-        rt_vec3 c = rand_point(&g, 4.0f);
-        add_tri(s, c, v_add(c, rand_point(&g, 2.0f)), v_add(c, rand_point(&g, 2.0f)), m);
+        rt_vec3 c = test_rand_point(&g, 4.0f);
+        add_tri(s, c, v_add(c, test_rand_point(&g, 2.0f)), v_add(c, test_rand_point(&g, 2.0f)), m);
     }
     for (trial = 0; trial < 20000; trial++) {
         tri4_block b;
@@ -68,7 +62,7 @@ START_TEST(blocks_match_the_one_triangle_test)
         hit_rec h1, h2;
         int n = 1 + trial % 4, f1, f2;
         float tmax = trial % 3 ? INFINITY : (float)(test_urand(&g) * 8.0);
-        rt_vec3 o = rand_point(&g, 12.0f), d;
+        rt_vec3 o = test_rand_point(&g, 12.0f), d;
         for (i = 0; i < n; i++) idx[i] = (uint32_t)(test_urand(&g) * 64) % 64;
         /* aim at one triangle's interior or near its edges */
         {
@@ -154,8 +148,8 @@ START_TEST(bvh_with_blocks_matches_brute_force)
     uint32_t g = 777u, i;
     int trial, hits = 0;
     for (i = 0; i < 2000; i++) {
-        rt_vec3 c = rand_point(&g, 10.0f);
-        add_tri(s, c, v_add(c, rand_point(&g, 0.8f)), v_add(c, rand_point(&g, 0.8f)), m);
+        rt_vec3 c = test_rand_point(&g, 10.0f);
+        add_tri(s, c, v_add(c, test_rand_point(&g, 0.8f)), v_add(c, test_rand_point(&g, 0.8f)), m);
     }
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
     ck_assert_uint_gt(s->pool_used, 0);
@@ -166,8 +160,8 @@ START_TEST(bvh_with_blocks_matches_brute_force)
         hit_rec best;
         float tmax = INFINITY;
         int found = 0, e;
-        ray.origin = rand_point(&g, 30.0f);
-        ray.dir = v_sub(rand_point(&g, 8.0f), ray.origin);
+        ray.origin = test_rand_point(&g, 30.0f);
+        ray.dir = v_sub(test_rand_point(&g, 8.0f), ray.origin);
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.triangles; i++) {
             hit_rec tmp;

@@ -52,6 +52,13 @@ static inline rt_vec3 V(float x, float y, float z)
     return r;
 }
 
+/* A point uniform in the cube of side scale round the origin. */
+static inline rt_vec3 test_rand_point(uint32_t *g, float scale)
+{
+    return V((float)((test_urand(g) - 0.5) * scale), (float)((test_urand(g) - 0.5) * scale),
+             (float)((test_urand(g) - 0.5) * scale));
+}
+
 static inline float *pixel_at(const rt_image *img, int x, int y)
 {
     return img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);
