@@ -1,6 +1,6 @@
 /* bvh_build.c -- the bounding volume hierarchy over every bounded
  * primitive, built at commit inside the caller's block: a binary tree by
- * binned SAH (Wald 2007, 16 bins) into scratch space, then collapsed into
+ * binned SAH (Wald 2007, 32 bins) into scratch space, then collapsed into
  * NODE_W-wide nodes (Dammertz et al. 2008: "Shallow bounding volume
  * hierarchies") whose child boxes one SIMD slab test checks at once, and
  * leaves of triangles or spheres packed four to a block for the SIMD
@@ -8,7 +8,7 @@
 #include <string.h>
 #include "internal.h"
 
-#define BINS 16
+#define BINS 32
 #define LEAF_MAX 4
 #define MAX_TREE_DEPTH 60     /* deeper splits become leaves: stack bound */
 
