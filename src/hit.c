@@ -15,6 +15,13 @@ int32_t ref_material(const rt_scene *s, uint32_t ref)
     }
 }
 
+/* (1 - u - v) a + u b + v c, in this order of operations (the shading of
+ * triangles and star wedges depends on the bits). */
+static rt_vec3 blend3(rt_vec3 a, rt_vec3 b, rt_vec3 c, float u, float v)
+{
+    return v_add(v_scale(a, 1.0f - u - v), v_add(v_scale(b, u), v_scale(c, v)));
+}
+
 void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
     uint32_t i = REF_INDEX(h->ref);
@@ -44,11 +51,11 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         const prim_triangle *t = &s->triangles[i];
         /* The point from barycentrics lies on the triangle's plane, which
          * keeps the offset origin on the right side. */
-        p = v_add(v_scale(t->v0, 1.0f - h->u - h->v), v_add(v_scale(t->v1, h->u), v_scale(t->v2, h->v)));
+        p = blend3(t->v0, t->v1, t->v2, h->u, h->v);
         ng = t->ng;
         if (t->normals >= 0) {
             const rt_vec3 *n = &s->normals[3 * (size_t)t->normals];
-            ns = v_norm(v_add(v_scale(n[0], 1.0f - h->u - h->v), v_add(v_scale(n[1], h->u), v_scale(n[2], h->v))));
+            ns = v_norm(blend3(n[0], n[1], n[2], h->u, h->v));
             smooth = 1;
         }
         object = t->object; material = t->material;
@@ -59,11 +66,9 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
         if (polygon_is_star(q)) {
             /* The wedge's point and normal, exactly as its fan triangle
              * gave them: a star shades bit for bit like the fan. */
-            prim_triangle t;
             const rt_vec3 *v = s->polygon_vertices + q->first;
-            t.v0 = v[0]; t.v1 = v[1 + h->part]; t.v2 = v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)];
-            p = v_add(v_scale(t.v0, 1.0f - h->u - h->v), v_add(v_scale(t.v1, h->u), v_scale(t.v2, h->v)));
-            ng = v[1 + q->count + h->part];        /* triangle_geom_normal(&t), kept at add */
+            p = blend3(v[0], v[1 + h->part], v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)], h->u, h->v);
+            ng = v[1 + q->count + h->part];        /* the wedge's triangle_geom_normal, kept at add */
         } else {
             ng = q->n;
             p = v_madd(p, ng, q->d - v_dot(ng, p));

@@ -111,19 +111,6 @@ int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float
 
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
-    int lane;
-    float t;
-#ifdef USE_SSE
-    float t0[4], t1[4];
-    int m = sph4_roots(b, r, t0, t1);
-    (void)s;
-    for (lane = 0; m; lane++, m >>= 1)
-        if ((m & 1) && pick_root((int)b->inside_only[lane], t0[lane], t1[lane], tmin, tmax, &t)) return 1;
-#else
-    hit_rec tmp;
-    (void)t;
-    for (lane = 0; lane < 4; lane++)
-        if (b->sph[lane] != NO_REF && sphere_intersect(&s->spheres[b->sph[lane]], r, tmin, tmax, &tmp)) return 1;
-#endif
-    return 0;
+    hit_rec h;
+    return sph4_closest(b, s, r, tmin, tmax, &h);   /* any lane in range is a hit */
 }
