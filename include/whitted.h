@@ -144,8 +144,13 @@ typedef struct {
     float *pixels;
 } rt_image;
 
-/* Exact ray counts of one render (or tile); sum tiles to get the image's.
- * Identical for any tiling or thread count. */
+/* Exact counts of one render (or tile); sum tiles to get the image's.
+ * The ray counts (eye_rays .. shadow_rays, max_stack) are identical for
+ * any tiling or thread count.  The work counts (tests, node_visits) are
+ * repeatable for the same tiles but depend on the tiling: a shadow ray
+ * first tries the primitives that blocked the previous one towards the
+ * same light in the same rt_render_tile call (Haines and Greenberg's
+ * shadow cache), which saves work and never changes a pixel. */
 typedef struct {
     uint64_t eye_rays;
     uint64_t eye_hits;
@@ -374,7 +379,8 @@ rt_status rt_render(const rt_scene *s, const rt_camera *cam,
 
 /* Renders pixels x0 <= x < x1, y0 <= y < y1 of img only (the camera frames
  * the whole img).  Safe to call from many threads on distinct tiles; the
- * result does not depend on the tiling.  stats (may be NULL) receives the
+ * image does not depend on the tiling (work counts do, see rt_stats).
+ * stats (may be NULL) receives the
  * tile's counts (overwritten, not added). */
 rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam,
                          const rt_settings *st, rt_image *img,

@@ -25,9 +25,10 @@ int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt
 {
     return bvh_any_base(s, r, tmin, tmax, st);
 }
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache)
 {
-    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
+    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
 }
 #endif
 
@@ -43,8 +44,9 @@ int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stat
     return s->use_avx2 ? bvh_any_avx2(s, r, tmin, tmax, st) : bvh_any_base(s, r, tmin, tmax, st);
 }
 
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                   leaf_ref *cache)
 {
-    return s->use_avx2 ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st)
-                       : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st);
+    return s->use_avx2 ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st, cache)
+                       : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
 }

@@ -263,9 +263,10 @@ static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r,
 
 /* A block leaf on a shadow ray: opaque visibility takes the SIMD any-hit
  * test; transmittances go primitive by primitive in lane order, the
- * order the refs had. */
+ * order the refs had.  On a block, *why (may be NULL) gets the block of
+ * four that blocked, as a leaf of its own. */
 static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count, const ray_ctx *r,
-                              float tmin, float tmax, rt_vec3 *trans, uint64_t *tests)
+                              float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, leaf_ref *why)
 {
     int tri = (count & TRI4_LEAF) != 0, lane;
     uint32_t n = count & LEAF_COUNT, units = tri ? (uint32_t)TRI4_UNITS : (uint32_t)SPH4_UNITS;
@@ -274,24 +275,32 @@ static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count,
     for (i = first; i < end; i += units) {
         const void *b = &s->pool[i];
         const uint32_t *ids = tri ? ((const tri4_block *)b)->tri : ((const sph4_block *)b)->sph;
-        if (!trans) {
-            if (tri ? tri4_any((const tri4_block *)b, s, r, tmin, tmax)
-                    : sph4_any((const sph4_block *)b, s, r, tmin, tmax))
-                return 1;
-            continue;
+        int blocked = 0;
+        if (!trans)
+            blocked = tri ? tri4_any((const tri4_block *)b, s, r, tmin, tmax)
+                          : sph4_any((const sph4_block *)b, s, r, tmin, tmax);
+        else
+            for (lane = 0; lane < 4 && !blocked; lane++)
+                blocked = ids[lane] != NO_REF &&
+                          shadow_prim(s, REF_MAKE(tri ? RT_KIND_TRIANGLE : RT_KIND_SPHERE, ids[lane]), r, tmin,
+                                      tmax, trans, tests);
+        if (blocked) {
+            if (why) {
+                uint32_t done = (i - first) / units * 4u;
+                why->first = i;
+                why->count = (count & ~(uint32_t)LEAF_COUNT) | (n - done < 4u ? n - done : 4u);
+            }
+            return 1;
         }
-        for (lane = 0; lane < 4; lane++)
-            if (ids[lane] != NO_REF &&
-                shadow_prim(s, REF_MAKE(tri ? RT_KIND_TRIANGLE : RT_KIND_SPHERE, ids[lane]), r, tmin, tmax,
-                            trans, tests))
-                return 1;
     }
     return 0;
 }
 
 /* Any-hit walk: with trans == NULL the first hit blocks (opaque
- * visibility); otherwise transmittances multiply until zero. */
-static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans)
+ * visibility); otherwise transmittances multiply until zero.  On a block
+ * in the tree, *why (may be NULL) gets the leaf that blocked. */
+static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
+                    leaf_ref *why)
 {
     uint32_t stack[STACK_SIZE];
     uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
@@ -311,11 +320,12 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
             if (!(mask & (1 << k))) continue;
             if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
             if (n->count[k] & (TRI4_LEAF | SPH4_LEAF)) {
-                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests)) blocked = 1;
+                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests, why)) blocked = 1;
                 continue;
             }
             for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
                 if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) {
+                    if (why) { why->first = i; why->count = 1; }
                     blocked = 1;
                     break;
                 }
@@ -325,14 +335,40 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
     return blocked;
 }
 
-int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+/* Whether the remembered leaf alone blocks the ray.  With transmittances
+ * it must take them to zero on its own; then the whole product is zero
+ * too, so the answer is the walk's. */
+static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float tmin, float tmax, int opaque_only,
+                        rt_stats *st)
 {
-    return any_walk(s, r, tmin, tmax, st, NULL);
+    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
+    rt_vec3 t = v3(1, 1, 1), *trans = opaque_only ? NULL : &t;
+    int blocked = 0;
+    uint32_t i;
+    if (c.count & (TRI4_LEAF | SPH4_LEAF))
+        blocked = leaf_blocks_shadow(s, c.first, c.count, r, tmin, tmax, trans, tests, NULL);
+    else
+        for (i = c.first; i < c.first + c.count && !blocked; i++)
+            blocked = shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests);
+    flush_counts(st, tests, 0);
+    return blocked;
 }
 
-rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st)
+int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    return any_walk(s, r, tmin, tmax, st, NULL, NULL);
+}
+
+/* Shadow rays of neighbouring pixels towards one light are mostly
+ * blocked by the same few primitives (Haines and Greenberg's shadow cache,
+ * 1986): the leaf that blocked the last one is tried first.  Only a block
+ * is remembered; a lit ray clears the cache, so lit areas pay nothing. */
+rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                             leaf_ref *cache)
 {
     rt_vec3 t = v3(1, 1, 1);
-    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t)) return v3(0, 0, 0);
+    if (cache && cache->count && cache_blocks(s, *cache, r, tmin, tmax, opaque_only, st)) return v3(0, 0, 0);
+    if (cache) cache->count = 0;
+    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, cache)) return v3(0, 0, 0);
     return t;
 }

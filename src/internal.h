@@ -302,17 +302,24 @@ rt_status bvh_build(rt_scene *s);
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
 /* Any hit (opaque visibility): 1 if occluded. */
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+/* A leaf, or one block of four in it, or one entry of refs: where a
+ * shadow ray was last blocked (count 0 = nothing remembered). */
+typedef struct { uint32_t first, count; } leaf_ref;
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
- * else the product of the transmittances crossed. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+ * else the product of the transmittances crossed.  cache (may be NULL) is
+ * tested first and then holds the leaf that blocked, or nothing. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                   leaf_ref *cache);
 /* The two builds of bvh_traverse.c the three above dispatch to (same
  * results bit for bit; _avx2 exists where the compiler can make it). */
 int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
 int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache);
 int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
 int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st);
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache);
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
 int bvh_uses_avx2(void);
 
@@ -361,12 +368,20 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
 float light_falloff(const rt_light *l, float d);
 
 /* ---- shade.c */
+/* The last blocker per light and ray depth, for the shadow rays of one
+ * rt_render_tile call (its pixels run in order): 1 KB on its stack.
+ * Lights past the first 16 go uncached; depths past 3 share a slot. */
+#define SHADOW_CACHE_LIGHTS 16
+#define SHADOW_CACHE_LEVELS 4
+typedef struct { leaf_ref slot[SHADOW_CACHE_LEVELS][SHADOW_CACHE_LIGHTS]; } shadow_cache;
+
 typedef struct {
     const rt_scene *scene;
     const rt_settings *st;
     int max_depth;
     int shadows;
     int spd;
+    shadow_cache *cache;        /* may be NULL; the only state shading writes */
 } shade_ctx;
 /* Radiance along one eye ray; *rays gets the rays traced for it. */
 rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,

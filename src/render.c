@@ -175,6 +175,7 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
                          int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats)
 {
     render_ctx c;
+    shadow_cache cache;
     rt_stats local;
     rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
     int x, y;
@@ -189,6 +190,8 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     c.sc.max_depth = st->spd ? 4 : st->max_depth;
     c.sc.shadows = st->shadows && st->debug != RT_DEBUG_NOSHADOW;
     c.sc.spd = st->spd != 0;
+    memset(&cache, 0, sizeof cache);
+    c.sc.cache = &cache;
     c.seeded = shading_draws_random(s, st);
     if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
     else

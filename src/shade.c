@@ -58,7 +58,7 @@ static const outer_origin *outer(const shade_ctx *c, const rt_hit *h, outer_orig
 
 /* Direct light at a hit: ambient plus every light sample the surface faces,
  * times its shadow-ray visibility. */
-static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view,
+static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view, int depth,
                             rng_t *g, rt_stats *st, outer_origin *oo)
 {
     const rt_scene *s = c->scene;
@@ -67,6 +67,7 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
     rt_vec3 L = v_mul(m->ambient, s->ambient);
     int has_spec = !v_is_zero(m->specular);
     uint64_t shadow_rays = 0;
+    leaf_ref *cache = c->cache ? c->cache->slot[depth < SHADOW_CACHE_LEVELS ? depth : SHADOW_CACHE_LEVELS - 1] : NULL;
     /* A surface with neither kd nor ks (a pure mirror or clear glass) gets
      * nothing from the lights: cast no shadow rays for it.  SPD mode keeps
      * them, as its procedure counts them. */
@@ -92,7 +93,8 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
                 float tmax = isfinite(ls.dist) ? v_len(v_sub(ls.point, o->o)) : ls.dist;
                 ray_ctx_init(&rc, o->o, ls.dir);
                 shadow_rays++;
-                vis = bvh_shadow(s, &rc, o->tmin, tmax, c->spd, st);
+                vis = bvh_shadow(s, &rc, o->tmin, tmax, c->spd, st,
+                                 cache && l - s->lights < SHADOW_CACHE_LIGHTS ? &cache[l - s->lights] : NULL);
                 if (v_is_zero(vis)) continue;
             }
             contrib = v_scale(m->diffuse, ndl);
@@ -135,7 +137,7 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
         w = v_mul(w, v3(expf(-m->absorption.x * h.t), expf(-m->absorption.y * h.t),
                         expf(-m->absorption.z * h.t)));
     oo.ready = 0;
-    *L = v_add(*L, v_mul(w, direct_light(c, &h, m, v_neg(p->d), g, st, &oo)));
+    *L = v_add(*L, v_mul(w, direct_light(c, &h, m, v_neg(p->d), p->depth, g, st, &oo)));
     if (p->depth >= c->max_depth) return top;
     kr = m->reflective;
     kt = m->transmissive;

@@ -528,7 +528,7 @@ START_TEST(transmittance_counts_one_crossing)
         ray_ctx rc;
         rt_vec3 o = V(targets[i].x + 0.3f, targets[i].y - 0.2f, 2), t;
         ray_ctx_init(&rc, o, v_sub(targets[i], o));
-        t = bvh_shadow(s, &rc, 0, 2, 0, NULL);
+        t = bvh_shadow(s, &rc, 0, 2, 0, NULL, NULL);
         ck_assert_msg(t.x == 0.5f && t.y == 0.5f && t.z == 0.5f, "target %d: transmittance %g", i, (double)t.x);
         ck_assert(bvh_any(s, &rc, 0, 2, NULL));
     }

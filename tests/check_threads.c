@@ -2,7 +2,8 @@
  * many threads at once" (whitted.h).  Many pthreads render distinct tiles
  * of one image, render whole images of their own, and intersect the same
  * rays, all on one committed scene at the same time; everything must equal
- * a single-threaded reference to the bit (images, summed stats, hits).
+ * a single-threaded reference to the bit (images, summed stats of the same
+ * tiles, hits).
  * Under `make tsan` (mk/hardening.mk) ThreadSanitizer also checks that no
  * two of these calls race on anything.  Public API only (plus the tools
  * layer's thread pool, wt_render_parallel, which the CLI uses). */
@@ -85,7 +86,10 @@ static void make_rays(rt_ray *rays, rt_vec3 centre)
     }
 }
 
-static void stats_equal(const rt_stats *a, const rt_stats *b)
+/* Ray counts never depend on the tiling; work counts (tests, node
+ * visits) are those of the tiles rendered (the shadow cache lives for one
+ * rt_render_tile call), so they are compared only for the same tiles. */
+static void stats_equal(const rt_stats *a, const rt_stats *b, int rays_only)
 {
     int k;
     ck_assert_uint_eq(a->eye_rays, b->eye_rays);
@@ -93,6 +97,7 @@ static void stats_equal(const rt_stats *a, const rt_stats *b)
     ck_assert_uint_eq(a->reflection_rays, b->reflection_rays);
     ck_assert_uint_eq(a->refraction_rays, b->refraction_rays);
     ck_assert_uint_eq(a->shadow_rays, b->shadow_rays);
+    if (rays_only) return;
     for (k = 0; k < RT_KIND_COUNT; k++) ck_assert_uint_eq(a->tests[k], b->tests[k]);
     ck_assert_uint_eq(a->node_visits, b->node_visits);
 }
@@ -111,7 +116,7 @@ static void concurrent_equals_serial(const char *name, const rt_settings *st)
     rt_scene *s;
     rt_camera cam;
     rt_image ref, shared, small;
-    rt_stats ref_stats, sum;
+    rt_stats ref_stats, ref_tiles, sum;
     pthread_t tid[THREADS];
     pthread_barrier_t start;
     int i, k;
@@ -124,6 +129,14 @@ static void concurrent_equals_serial(const char *name, const rt_settings *st)
     small.width = SMALL_W; small.height = SMALL_H; small.pixels = ref_small;
     ck_assert_int_eq(rt_render(s, &cam, st, &ref, &ref_stats), RT_OK);
     ck_assert_int_eq(rt_render(s, &cam, st, &small, NULL), RT_OK);
+    /* The workers' tiles, one after another on this thread. */
+    memset(&ref_tiles, 0, sizeof ref_tiles);
+    for (i = 0; i < TILES; i++) {
+        int x0 = (i % TILES_X) * TILE, y0 = (i / TILES_X) * TILE;
+        rt_stats t;
+        ck_assert_int_eq(rt_render_tile(s, &cam, st, &shared, x0, y0, x0 + TILE, y0 + TILE, &t), RT_OK);
+        rt_stats_add(&ref_tiles, &t);
+    }
     make_rays(rays, cam.at);
     for (i = 0; i < RAYS; i++) {
         ck_assert_int_ge(rt_intersect(s, &rays[i], 0.0f, INFINITY, &ref_hits[i]), 0);
@@ -150,7 +163,8 @@ static void concurrent_equals_serial(const char *name, const rt_settings *st)
         }
     }
     ck_assert_msg(memcmp(shared_pix, ref_pix, sizeof ref_pix) == 0, "tiled image differs from the serial render");
-    stats_equal(&sum, &ref_stats);
+    stats_equal(&sum, &ref_stats, 1);
+    stats_equal(&sum, &ref_tiles, 0);
 }
 
 START_TEST(default_scene_from_many_threads)
@@ -207,7 +221,7 @@ START_TEST(tools_pool_equals_serial)
         memset(shared_pix, 0, sizeof shared_pix);
         ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, counts[i], &stats, NULL, NULL, NULL), RT_OK);
         ck_assert_msg(memcmp(shared_pix, ref_pix, sizeof ref_pix) == 0, "%d threads: image differs", (int)counts[i]);
-        stats_equal(&stats, &ref_stats);
+        stats_equal(&stats, &ref_stats, 1);   /* the pool picks its tile size per thread count */
     }
     ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, 4, NULL, NULL, NULL, &cancel), RT_ERR_RANGE);
 }

@@ -68,8 +68,8 @@ static void compare_builds(const char *name)
         ck_assert_int_eq(fa, fb);
         blocked += fa;
         {
-            rt_vec3 ta = bvh_shadow_base(s, &r, 1e-3f, tmax, 0, &sa);
-            rt_vec3 tb = bvh_shadow_avx2(s, &r, 1e-3f, tmax, 0, &sb);
+            rt_vec3 ta = bvh_shadow_base(s, &r, 1e-3f, tmax, 0, &sa, NULL);
+            rt_vec3 tb = bvh_shadow_avx2(s, &r, 1e-3f, tmax, 0, &sb, NULL);
             ck_assert(memcmp(&ta, &tb, sizeof ta) == 0);
         }
     }
