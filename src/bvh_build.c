@@ -54,11 +54,16 @@ static int bin_of(float centre, float lo, float scale)
  * its primitives (Wald et al., "Embree", 2014); a four-sphere test costs
  * about SPH4_COST single ones.  Mixed leaves test every primitive. */
 #define SPH4_COST 3.0f
+/* Cones (a quadric in double) and polygons (a star's wedge search) cost
+ * several triangle tests each; counting them so keeps their leaves small
+ * (callgrind, 256x256 --spd: 1.0 -> 4.0 took gears 998M -> 948M and
+ * rings 1340M -> 1311M instructions; 2.0 gave 954M and 1313M). */
+#define OTHER_COST 4.0f
 static float leaf_cost(uint32_t triangles, uint32_t spheres, uint32_t n)
 {
     if (triangles == n) return (float)((n + 3) / 4);
     if (spheres == n && n > 1 && SPH4_COST * (float)((n + 3) / 4) < (float)n) return SPH4_COST * (float)((n + 3) / 4);
-    return (float)n;
+    return (float)(triangles + spheres) + OTHER_COST * (float)(n - triangles - spheres);
 }
 
 /* Binned SAH split of refs[begin,end) with bounds b and centroid bounds
