@@ -168,7 +168,33 @@ typedef struct {
     uint32_t part;              /* star polygon: the wedge hit */
 } hit_rec;
 
-void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d);
+/* Inline: every ray sets one up, and its divisions then overlap the
+ * caller's work. */
+static inline void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
+{
+    /* Components by index, not chains of selects; sz is 1 / dz, the same
+     * IEEE division as inv's, so it is taken from there. */
+    const int next[3] = {1, 2, 0};
+    const float dv[3] = {d.x, d.y, d.z};
+    float ax = fabsf(d.x), ay = fabsf(d.y), az = fabsf(d.z), iv[3];
+    int kz = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+    int kx = next[kz], ky = next[kx];
+    float dz = dv[kz];
+    iv[0] = 1.0f / d.x; iv[1] = 1.0f / d.y; iv[2] = 1.0f / d.z;
+    rc->o = o;
+    rc->d = d;
+    rc->inv = v3(iv[0], iv[1], iv[2]);
+    /* Entry planes by direction sign (rows 0-2 lo, 3-5 hi); a -0 component
+     * gives -inf and takes the hi plane, as it must. */
+    rc->near[0] = iv[0] >= 0 ? 0 : 3;
+    rc->near[1] = iv[1] >= 0 ? 1 : 4;
+    rc->near[2] = iv[2] >= 0 ? 2 : 5;
+    if (dz < 0) { int t = kx; kx = ky; ky = t; } /* keep the winding */
+    rc->kx = kx; rc->ky = ky; rc->kz = kz;
+    rc->sx = dv[kx] / dz;
+    rc->sy = dv[ky] / dz;
+    rc->sz = iv[kz];
+}
 
 /* ---- the watertight triangle test (Woop, Benthin and Wald, JCGT 2013) in
  * pieces, so that a star polygon decides each wedge with exactly the float
