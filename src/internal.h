@@ -391,7 +391,27 @@ typedef struct {
 int light_sample_count(const rt_light *l, const rt_settings *st);
 void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
                       float rot_u, float rot_v, rt_vec3 p, light_sample *out);
-float light_falloff(const rt_light *l, float d);
+static inline float light_falloff(const rt_light *l, float d)
+{
+    switch (l->falloff) {
+    case RT_FALLOFF_LINEAR: return d > 0 ? 1.0f / d : INFINITY;
+    case RT_FALLOFF_QUADRATIC: return d > 0 ? 1.0f / (d * d) : INFINITY;
+    default: return 1.0f;
+    }
+}
+/* A point light (one sample), inline: the shading loop calls it per light
+ * and per hit, and its square root and division then overlap the
+ * caller's work. */
+static inline void light_sample_point(const rt_light *l, rt_vec3 p, light_sample *out)
+{
+    rt_vec3 d = v_sub(l->position, p);
+    float dist = v_len(d);
+    out->point = l->position;
+    out->dist = dist;
+    out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
+    /* No falloff (SPD's lights) scales by exactly 1: skip it. */
+    out->radiance = l->falloff == RT_FALLOFF_NONE ? l->color : v_scale(l->color, light_falloff(l, dist));
+}
 
 /* ---- shade.c */
 /* The last blocker per light and ray depth, for the shadow rays of one

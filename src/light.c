@@ -5,16 +5,6 @@
  * Patterson 1976), which converges faster than both. */
 #include "internal.h"
 
-static inline float falloff(const rt_light *l, float d)
-{
-    switch (l->falloff) {
-    case RT_FALLOFF_LINEAR: return d > 0 ? 1.0f / d : INFINITY;
-    case RT_FALLOFF_QUADRATIC: return d > 0 ? 1.0f / (d * d) : INFINITY;
-    default: return 1.0f;
-    }
-}
-
-float light_falloff(const rt_light *l, float d) { return falloff(l, d); }
 
 int light_sample_count(const rt_light *l, const rt_settings *st)
 {
@@ -158,13 +148,7 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
                       float ru, float rv, rt_vec3 p, light_sample *out)
 {
     if (l->kind == RT_LIGHT_POINT) {
-        rt_vec3 d = v_sub(l->position, p);
-        float dist = v_len(d);
-        out->point = l->position;
-        out->dist = dist;
-        out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
-        /* No falloff (SPD's lights) scales by exactly 1: skip it. */
-        out->radiance = l->falloff == RT_FALLOFF_NONE ? l->color : v_scale(l->color, falloff(l, dist));
+        light_sample_point(l, p, out);
         return;
     }
     if (l->kind == RT_LIGHT_DIRECTIONAL) {

@@ -82,7 +82,8 @@ static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_materi
             rt_vec3 vis = v3(1, 1, 1), contrib;
             float ndl, f;
             if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
-            light_sample_get(l, set, k, n, ru, rv, h->point, &ls);
+            if (l->kind == RT_LIGHT_POINT) light_sample_point(l, h->point, &ls);
+            else light_sample_get(l, set, k, n, ru, rv, h->point, &ls);
             ndl = v_dot(h->normal, ls.dir);
             /* A light behind the surface cannot light it: no shadow ray
              * (SPD rule 10, and work that cannot change the image). */
