@@ -346,6 +346,11 @@ int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax
 int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
 rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
                         leaf_ref *cache);
+/* ---- frustum.c: 1 if none of n rays from o (directions dirs, each from
+ * its tmins[i] to infinity) can hit anything, proven for all at once;
+ * 0 means some may.  Node visits go to st (may be NULL). */
+int bvh_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st);
+
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
 int bvh_uses_avx2(void);
 

@@ -8,6 +8,7 @@
 #define MAX_PIXELS (1u << 28)
 #define MAX_SIDE 65536
 #define CHUNK 256               /* SPD corner rows are buffered this wide */
+#define BUNDLE 16               /* eye rays of a row tested as one bundle first */
 
 rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_settings *st,
                           const rt_image *img, char *msg, size_t n)
@@ -33,6 +34,8 @@ typedef struct {
     const rt_settings *st;
     uint32_t object_count;
     int seeded;                 /* the pixel generators are ever drawn from */
+    int bundles;                /* misses are plain background: test runs of eye rays as bundles */
+    rt_vec3 miss;               /* what shade_eye_ray returns for a miss */
 } render_ctx;
 
 /* Shading draws random numbers only for area lights of more than one
@@ -92,16 +95,44 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 d, float tmin
     }
 }
 
+/* Radiance (or debug colour) of the camera sample with direction d. */
+static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+{
+    int mode = c->st->debug;
+    if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
+        return shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, NULL);
+    return debug_sample(c, mode, d, tmin, g, st);
+}
+
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
 static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
 {
     rt_vec3 d;
     float tmin;
-    int mode = c->st->debug;
     camera_frame_ray(&c->f, px, py, &d, &tmin);
-    if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
-        return shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, NULL);
-    return debug_sample(c, mode, d, tmin, g, st);
+    return sample_dir(c, d, tmin, g, st);
+}
+
+/* When bundles keep meeting geometry the test is pure cost (balls: +1%
+ * instructions), so after each bundle that may hit, the next `skip`
+ * runs go ray by ray, skip doubling up to BACKOFF_MAX; a bundle of
+ * misses resets it.  Only the work depends on this, never a pixel. */
+#define BACKOFF_MAX 8
+typedef struct { int skip, wait; } backoff;
+
+/* The eye rays through (px0 + i, py), i < n: their directions, and whether
+ * the bundle provably misses everything (then each is background). */
+static int bundle_misses(const render_ctx *c, float px0, float py, int n, rt_vec3 *dirs, float *tmins, backoff *bo,
+                         rt_stats *st)
+{
+    int i;
+    for (i = 0; i < n; i++) camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
+    if (n < 2) return 0;
+    if (bo->wait > 0) { bo->wait--; return 0; }
+    if (bvh_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, st)) { bo->skip = 0; return 1; }
+    bo->skip = bo->skip ? (bo->skip < BACKOFF_MAX ? 2 * bo->skip : BACKOFF_MAX) : 1;
+    bo->wait = bo->skip;
+    return 0;
 }
 
 static void put(rt_image *img, int x, int y, rt_vec3 c)
@@ -136,6 +167,32 @@ static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *st)
     return wsum > 0 ? v_scale(sum, 1.0f / wsum) : sum;
 }
 
+/* One row of pixel-centre samples, BUNDLE at a time: a bundle that misses
+ * everything is background without a ray of its own.  A miss pixel is
+ * the value pixel() computes for it, to the bit. */
+static void centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *st)
+{
+    rt_vec3 miss = v_scale(v_add(v3(0, 0, 0), v_scale(c->miss, 1.0f)), 1.0f / 1.0f);
+    backoff bo = {0, 0};
+    int x, n, j;
+    for (x = x0; x < x1; x += n) {
+        rt_vec3 dirs[BUNDLE];
+        float tmins[BUNDLE];
+        n = x1 - x < BUNDLE ? x1 - x : BUNDLE;
+        if (bundle_misses(c, (float)x + 0.5f, (float)y + 0.5f, n, dirs, tmins, &bo, st)) {
+            for (j = 0; j < n; j++) put(img, x + j, y, miss);
+            if (st) st->eye_rays += (uint64_t)n;
+            continue;
+        }
+        for (j = 0; j < n; j++) {
+            rng_t g;
+            g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->st->seed) : 0;
+            put(img, x + j, y, v_scale(v_add(v3(0, 0, 0), v_scale(sample_dir(c, dirs[j], tmins[j], &g, st), 1.0f)),
+                                       1.0f / 1.0f));
+        }
+    }
+}
+
 /* SPD mode: eye rays through pixel corners (513 x 513 for 512 x 512), each
  * pixel the mean of its four.  Corner (cx, cy) is counted by pixel
  * (min(cx, w-1), min(cy, h-1)); a tile traces the corners it shares with
@@ -144,20 +201,36 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
 {
     rt_vec3 rows[2][CHUNK + 1];
     rt_stats scratch;
-    int cx0, y, x;
+    backoff bo = {0, 0};
+    int cx0, y, x, n;
     for (cx0 = x0; cx0 < x1; cx0 += CHUNK) {
         int cx1 = cx0 + CHUNK < x1 ? cx0 + CHUNK : x1;
         for (y = y0; y <= y1; y++) {
             rt_vec3 *row = rows[(y - y0) & 1];
-            for (x = cx0; x <= cx1; x++) {
-                int own = (x < cx1 || x == img->width) && (y < y1 || y == img->height);
-                rng_t g;
-                g.state = c->seeded ? rng_hash((uint32_t)x, (uint32_t)y, c->st->seed) : 0;
-                if (own) row[x - cx0] = sample(c, (float)x, (float)y, &g, st);
-                else {
-                    memset(&scratch, 0, sizeof scratch);
-                    row[x - cx0] = sample(c, (float)x, (float)y, &g, &scratch);
-                    if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+            for (x = cx0; x <= cx1; x += n) {
+                rt_vec3 dirs[BUNDLE];
+                float tmins[BUNDLE];
+                int j;
+                n = cx1 + 1 - x < BUNDLE ? cx1 + 1 - x : BUNDLE;
+                if (!c->bundles) n = 1;
+                if (c->bundles && bundle_misses(c, (float)x, (float)y, n, dirs, tmins, &bo, st)) {
+                    for (j = 0; j < n; j++) {
+                        row[x + j - cx0] = c->miss;
+                        if (st && (x + j < cx1 || x + j == img->width) && (y < y1 || y == img->height)) st->eye_rays++;
+                    }
+                    continue;
+                }
+                for (j = 0; j < n; j++) {
+                    int xj = x + j, own = (xj < cx1 || xj == img->width) && (y < y1 || y == img->height);
+                    rng_t g;
+                    g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->st->seed) : 0;
+                    if (!c->bundles) camera_frame_ray(&c->f, (float)xj, (float)y, &dirs[j], &tmins[j]);
+                    if (own) row[xj - cx0] = sample_dir(c, dirs[j], tmins[j], &g, st);
+                    else {
+                        memset(&scratch, 0, sizeof scratch);
+                        row[xj - cx0] = sample_dir(c, dirs[j], tmins[j], &g, &scratch);
+                        if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+                    }
                 }
             }
             if (y > y0) {
@@ -193,7 +266,13 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     memset(&cache, 0, sizeof cache);
     c.sc.cache = &cache;
     c.seeded = shading_draws_random(s, st);
+    /* Bundles need a miss to be plain background: shading or the debug
+     * views that colour misses otherwise are traced ray by ray. */
+    c.bundles = st->debug == RT_DEBUG_NONE || st->debug == RT_DEBUG_NOSHADOW;
+    c.miss = v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), s->background));   /* as shade_eye_ray */
     if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
+    else if (c.bundles && st->aa == RT_AA_CENTER)
+        for (y = y0; y < y1; y++) centre_row(&c, img, x0, x1, y, &local);
     else
         for (y = y0; y < y1; y++)
             for (x = x0; x < x1; x++) put(img, x, y, pixel(&c, x, y, &local));

@@ -1,0 +1,131 @@
+/* check_frustum.c -- bvh_bundle_misses (src/frustum.c) may say "all of
+ * these rays miss" only when every one of them does: on SPD scenes,
+ * bundles of eye-like rays from one origin (narrow and wide, some with a
+ * zero or mixed-sign direction component) are checked ray by ray against
+ * bvh_closest.  And the renderer, which skips the rays of such bundles,
+ * must give the image and ray counts of rays traced one by one (1x1
+ * tiles never form a bundle).  Uses src/internal.h (static library only). */
+#include "check_util.h"
+#include "internal.h"
+
+static unsigned char big_block[64u << 20];
+
+static rt_scene *load_spd(const char *name, rt_camera *cam)
+{
+    char path[512];
+    size_t len = 0;
+    char *text;
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    char err[256];
+    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
+    text = slurp(path, &len);
+    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
+    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
+    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
+    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &cap, &s), RT_OK);
+    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    free(text);
+    return s;
+}
+
+static float urand_sym(uint32_t *g) { return (float)(test_urand(g) * 2 - 1); }
+
+static void check_bundles(const char *name)
+{
+    rt_camera cam;
+    rt_scene *s = load_spd(name, &cam);
+    rt_vec3 view = v_norm(v_sub(cam.at, cam.from));
+    uint32_t g = 4242u;
+    int b, i, proven = 0, mixed = 0;
+    for (b = 0; b < 20000; b++) {
+        rt_vec3 dirs[16], centre;
+        float tmins[16], spread = b % 4 == 0 ? 0.3f : b % 4 == 1 ? 0.03f : 0.003f;
+        int n = 2 + (int)(test_urand(&g) * 15) % 15, misses;
+        /* around the view, out to 1.2 rad off it */
+        centre = v_norm(v_add(view, V(1.2f * urand_sym(&g), 1.2f * urand_sym(&g), 1.2f * urand_sym(&g))));
+        for (i = 0; i < n; i++) {
+            dirs[i] = v_norm(v_add(centre, V(spread * urand_sym(&g), spread * urand_sym(&g), spread * urand_sym(&g))));
+            tmins[i] = (float)test_urand(&g) * 0.1f;
+        }
+        if (b % 16 == 0) { dirs[0].x = 0.0f; mixed++; }          /* a zero component */
+        if (b % 16 == 1) { dirs[0].y = -dirs[1].y; mixed++; }     /* mixed signs */
+        misses = bvh_bundle_misses(s, cam.from, dirs, tmins, n, NULL);
+        if (!misses) continue;
+        proven++;
+        for (i = 0; i < n; i++) {
+            ray_ctx r;
+            hit_rec h;
+            ray_ctx_init(&r, cam.from, dirs[i]);
+            ck_assert_msg(!bvh_closest(s, &r, tmins[i], INFINITY, &h, NULL),
+                          "%s bundle %d ray %d: said to miss, hits at t = %g", name, b, i, (double)h.t);
+        }
+    }
+    /* The test ran both ways. */
+    ck_assert_msg(proven > 1000 && proven < 19000, "%s: %d of 20000 bundles proven to miss", name, proven);
+    ck_assert_int_gt(mixed, 0);
+}
+
+START_TEST(proven_bundles_really_miss)
+{
+    check_bundles("tetra2.nff");
+    check_bundles("teapot2.nff");
+    check_bundles("rings2.nff");
+    check_bundles("gears2.nff");
+}
+END_TEST
+
+static float whole_px[200 * 160 * 3], tiles_px[200 * 160 * 3];
+
+/* The renderer with bundles (one tile) against no bundles (1x1 tiles). */
+static void compare_with_single_rays(const char *name, int spd)
+{
+    rt_camera cam;
+    rt_scene *s = load_spd(name, &cam);
+    rt_settings st;
+    rt_image img;
+    rt_stats whole, ones, t;
+    int x, y, w = 200, h = 160;
+    rt_settings_default(&st);
+    st.spd = spd;
+    img.width = w; img.height = h;
+    img.pixels = whole_px;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, &whole), RT_OK);
+    img.pixels = tiles_px;
+    memset(&ones, 0, sizeof ones);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            ck_assert_int_eq(rt_render_tile(s, &cam, &st, &img, x, y, x + 1, y + 1, &t), RT_OK);
+            rt_stats_add(&ones, &t);
+        }
+    ck_assert_msg(memcmp(whole_px, tiles_px, sizeof whole_px) == 0, "%s spd %d: bundles changed pixels", name, spd);
+    ck_assert_uint_eq(whole.eye_rays, ones.eye_rays);
+    ck_assert_uint_eq(whole.eye_hits, ones.eye_hits);
+    ck_assert_uint_eq(whole.shadow_rays, ones.shadow_rays);
+    ck_assert_uint_eq(whole.reflection_rays, ones.reflection_rays);
+    /* tetra's sky: the bundles skip work (fewer node visits in all) */
+    if (!strcmp(name, "tetra2.nff")) ck_assert_uint_lt(whole.node_visits, ones.node_visits);
+}
+
+START_TEST(bundles_change_no_pixel)
+{
+    compare_with_single_rays("tetra2.nff", 1);
+    compare_with_single_rays("tetra2.nff", 0);
+    compare_with_single_rays("teapot2.nff", 0);
+    compare_with_single_rays("mount2.nff", 1);
+}
+END_TEST
+
+static Suite *frustum_suite(void)
+{
+    Suite *s = suite_create("frustum");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, proven_bundles_really_miss);
+    tcase_add_test(tc, bundles_change_no_pixel);
+    tcase_set_timeout(tc, 120);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+RUN_SUITE(frustum_suite)
