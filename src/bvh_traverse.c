@@ -147,6 +147,18 @@ static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
 
 typedef struct { uint32_t child, count; float t; } entry;
 
+/* Index of the lowest set bit of m (m != 0). */
+static inline int lowest_bit(int m)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz((unsigned)m);
+#else
+    int k = 0;
+    while (!(m & 1)) { m >>= 1; k++; }
+    return k;
+#endif
+}
+
 /* Front to back: the children a node's box test hits go on the stack far
  * to near, so the nearest pops first (equal entry distances: the later
  * slot first).  Entering the nearest child directly, or special-casing
@@ -316,8 +328,8 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
         float tn[NODE_W];
         int mask = box_test(n, &br, tmin, tmax, tn), k;
         visits++;
-        for (k = 0; k < NODE_W && !blocked; k++) {
-            if (!(mask & (1 << k))) continue;
+        for (; mask && !blocked; mask &= mask - 1) {
+            k = lowest_bit(mask);
             if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
             if (n->count[k] & (TRI4_LEAF | SPH4_LEAF)) {
                 if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests, why)) blocked = 1;
