@@ -876,7 +876,9 @@ def main():
     ap.add_argument("--make", default="make", help="make command used to build kernel_bench")
     ap.add_argument("--shared", help="the shared/ folder (default: ../shared next to the repo)")
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median kept; >= 3)")
-    ap.add_argument("--kernel-passes", type=int, default=5)
+    # A kernel pass is ~0.1 s a tracer; on a shared machine the median of 5
+    # moved gears' API/Embree ratio between 0.62 and 0.79 from run to run.
+    ap.add_argument("--kernel-passes", type=int, default=11, help="kernel passes per tracer (median kept)")
     ap.add_argument("--scenes", default=",".join(SCENES), help="comma-separated subset of " + ",".join(SCENES))
     ap.add_argument("--no-install", action="store_true", help="do not apt-get / pip install missing peers")
     ap.add_argument("--no-profile", action="store_true", help="skip the callgrind profile")
