@@ -41,11 +41,11 @@ typedef struct { uint32_t node, begin, end, depth; } build_task;
 /* Bin of a centroid, clamped in float before the cast: boxes of huge
  * finite primitives reach Inf, and (Inf - lo) * 0 is NaN, whose int cast
  * is undefined (found by tools/fuzz/fuzz_api). */
-static int bin_of(float centre, float lo, float scale)
+static int bin_of(float centre, float lo, float scale, int bins)
 {
     float f = (centre - lo) * scale;
     if (!(f > 0)) return 0;
-    return f >= (float)BINS ? BINS - 1 : (int)f;
+    return f >= (float)bins ? bins - 1 : (int)f;
 }
 
 /* SAH cost of a leaf as pack_blocks will lay it out: triangles and
@@ -75,11 +75,15 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
     uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS];
     uint32_t i, mid, all_t = 0, all_s = 0;
     float best = INFINITY, scale[3];
+    /* A node of n primitives needs no more than about n bins: the bins'
+     * fixed cost (clearing, two sweeps per axis) dominated the build of
+     * the many small nodes near the leaves. */
+    int nb = end - begin < BINS ? (int)(end - begin) + 1 : BINS;
     int axis, best_axis = -1, best_bin = 0, b;
     for (axis = 0; axis < 3; axis++) {
         float ext = cb->hi[axis] - cb->lo[axis];
-        scale[axis] = ext > 0 ? BINS / ext : 0;
-        for (b = 0; b < BINS; b++) {
+        scale[axis] = ext > 0 ? (float)nb / ext : 0;
+        for (b = 0; b < nb; b++) {
             box_empty(&bin_box[axis][b]);
             bin_n[axis][b] = bin_t[axis][b] = bin_s[axis][b] = 0;
         }
@@ -90,7 +94,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
         all_t += tri;
         all_s += sph;
         for (axis = 0; axis < 3; axis++) {
-            int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis]);
+            int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis], nb);
             bin_n[axis][k]++;
             bin_t[axis][k] += tri;
             bin_s[axis][k] += sph;
@@ -102,7 +106,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
         uint32_t n = 0, t = 0, sp = 0, right_n = 0, right_t = 0, right_s = 0;
         if (scale[axis] == 0) continue;
         box_empty(&acc);
-        for (b = 0; b < BINS - 1; b++) {
+        for (b = 0; b < nb - 1; b++) {
             box_grow(&acc, &bin_box[axis][b]);
             n += bin_n[axis][b];
             t += bin_t[axis][b];
@@ -113,7 +117,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
             left_s[b] = sp;
         }
         box_empty(&rb);
-        for (b = BINS - 1; b > 0; b--) {
+        for (b = nb - 1; b > 0; b--) {
             float cost;
             box_grow(&rb, &bin_box[axis][b]);
             right_n += bin_n[axis][b];
@@ -132,7 +136,7 @@ static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_b
         return begin;
     mid = begin;
     for (i = begin; i < end; i++) {
-        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), cb->lo[best_axis], scale[best_axis]);
+        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), cb->lo[best_axis], scale[best_axis], nb);
         if (k < best_bin) {
             bvh_box tb = s->build_boxes[i];
             uint32_t tr = s->refs[i];
