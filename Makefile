@@ -103,7 +103,12 @@ test: all $(STATIC_TESTS) $(SHARED_TESTS)
 # The CLI writes images atomically and stops cleanly on SIGINT (mk/hardening.mk).
 test: test-cli
 
+# The Python tests need pytest and numpy (the binding itself does not need
+# numpy); on a fresh machine they are installed here, as deps does for C.
 test-python: all
+	@python3 -c 'import pytest, numpy' 2>/dev/null || { \
+	  echo "whitted: installing Python test dependencies (pytest numpy)"; \
+	  python3 -m pip install -q pytest numpy; }
 	WHITTED_LIB=$(CURDIR)/$(B)/libwhitted.so python3 -m pytest -q python/tests
 
 demo: all
