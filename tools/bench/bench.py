@@ -448,6 +448,63 @@ DRIVERS = {"(below main)", "main", "cmd_render", "__libc_start_main@@GLIBC_2.34"
            "worker", "start_thread", "clone3", "sample", "spd_tile"}
 
 
+def budget_section(A, res, scenes):
+    """Why the 10x-POV-Ray target is missed: the time it allows per scene
+    against what the ray kernels alone need at Embree's measured speed."""
+    ours = (res.get("renders") or {}).get("ours") or {}
+    pov = (res.get("renders") or {}).get("povray") or {}
+    kern = res.get("kernel") or {}
+    rows = []
+    for s in scenes:
+        o, po, k = (ours.get(s) or {}).get("1") or {}, (pov.get(s) or {}).get("1") or {}, kern.get(s)
+        if not (o.get("trace_s") and po.get("trace_s") and k and k["primary"].get("embree_mrays")):
+            continue
+        closest = sum(o.get(x) or 0 for x in ("eye_rays", "reflection_rays", "refraction_rays"))
+        shadow = o.get("shadow_rays") or 0
+        def kernels(pk, sk):
+            if not (k["primary"].get(pk) and k["shadow"].get(sk)):
+                return None
+            return closest / (k["primary"][pk] * 1e6) + shadow / (k["shadow"][sk] * 1e6)
+        rows.append((s, po["trace_s"] / TARGET_POV, closest, shadow, kernels("embree_mrays", "embree_mrays"),
+                     kernels("embree8_mrays", "embree8_mrays"), kernels("ours_core_mrays", "ours_core_mrays"),
+                     o["trace_s"]))
+    if not rows:
+        return
+    A("## Where the 10x POV-Ray target fails")
+    A("")
+    A("The target allows a tenth of POV-Ray's trace time per scene. The SPD procedure fixes the rays (the "
+      "counts below are ours, from `--stats`), so the question is what tracing them costs. *kernels at Embree "
+      "speed* is the rays divided by Embree's single-ray throughput from section 3 (closest-hit rays at its "
+      "primary rate, shadow rays at its shadow rate): the time Embree's traversal alone would take, with no "
+      "shading, no ray set-up and no image. Reflection and refraction rays are less coherent than the "
+      "primary rays measured, so this is a lower bound. Where that floor is above the budget, no single-ray "
+      "tracer as fast as Embree can meet the target; Embree's 8-ray packets lower the floor by the factor of "
+      "section 3, which is not enough either where the *packets* column is above the budget too.")
+    A("")
+    A("| scene | 10x budget (s) | closest-hit rays | shadow rays | kernels at Embree speed (s) | floor/budget | "
+      "at Embree 8-packets (s) | packets floor/budget | our trace (s) | our trace/floor |")
+    A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    over, over8, near = 0, 0, []
+    for s, budget, closest, shadow, emb, emb8, core, trace in rows:
+        over += emb is not None and emb > budget
+        over8 += emb8 is not None and emb8 > budget
+        if emb:
+            near.append(trace / emb)
+        A("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %s |" % (
+            s, fmt(budget), closest, shadow, fmt(emb), fmt(ratio(emb, budget), 2), fmt(emb8),
+            fmt(ratio(emb8, budget), 2), fmt(trace), fmt(ratio(trace, emb), 2)))
+    A("")
+    A("On %d of %d scenes the single-ray floor alone is above the budget: there no single-ray tracer as fast "
+      "as Embree could meet the target, whatever its shading costs; at Embree's 8-ray packet speed %d of the "
+      "%d measured are still above. Our whole trace takes %s-%s times the single-ray floor (it adds shading, "
+      "and gains from the shadow cache and the eye-ray bundles, which the floor lacks). Where the floor is "
+      "above the budget, a faster shader cannot close the gap; fewer traversal steps per ray could: packet or "
+      "stream traversal of coherent rays (eye rays, shadow rays to one light), whose gain section 3 bounds." % (
+          over, len(rows), over8, sum(1 for r in rows if r[5] is not None),
+          "%.2f" % min(near) if near else "?", "%.2f" % max(near) if near else "?"))
+    A("")
+
+
 def write_report(res, md_path, png_path):
     renders = res.get("renders", {})
     scenes = res["scenes"]
@@ -638,6 +695,26 @@ def write_report(res, md_path, png_path):
           "no Embree primitive: they are user geometry whose callbacks "
           "call our `cone_intersect` / `polygon_intersect`, so those rows measure Embree's traversal with "
           "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
+        packet_rows = [(s, kind, kern[s][kind]) for kind in ("primary", "shadow") for s in scenes
+                       if kern.get(s) and kern[s][kind].get("embree8_mrays")]
+        if packet_rows:
+            A("")
+            A("Context, not a target: Embree's 8-ray packets (`rtcIntersect8` / `rtcOccluded8`) on the same rays in "
+              "the most coherent grouping a renderer could make (primary rays in 4x2 pixel blocks, shadow rays in "
+              "runs of 8 aimed at the same light, in pixel order), as a measure of what packet tracing would give "
+              "over single rays. Only where Embree tests every primitive itself: our user-geometry callbacks "
+              "take one ray at a time.")
+            A("")
+            A("| scene | Embree single (Mrays/s) | Embree 8-packets | packets/single | ours core/Embree 8-packets | agree |")
+            A("|---|---:|---:|---:|---:|---:|")
+            gain = []
+            for s_, kind, d in packet_rows:
+                g = ratio(d["embree8_mrays"], d.get("embree_mrays"))
+                gain.append(g)
+                A("| %s %s | %s | %s | %s | %s | %.4f |" % (
+                    s_, kind, fmt(d.get("embree_mrays"), 2), fmt(d["embree8_mrays"], 2), fmt(g, 2),
+                    fmt(ratio(d.get("ours_core_mrays"), d["embree8_mrays"]), 2), d.get("agree8", 0)))
+            A("| **geometric mean** | | | **%s** | | |" % fmt(geomean(gain), 2))
         verdicts.append(("kernel throughput vs Embree, primary, geometric mean (ours/Embree)", geomean(rp_), TARGET_EMBREE))
         verdicts.append(("kernel throughput vs Embree, shadow, geometric mean (ours/Embree)", geomean(rs_), TARGET_EMBREE))
         for kind in ("primary", "shadow"):
@@ -659,6 +736,8 @@ def write_report(res, md_path, png_path):
             met = None if val is None else val <= goal
             A("| %s | %s | ≤ %s | %s |" % (name, fmt(val, 2), fmt(goal, 2), "—" if met is None else ("yes" if met else "**no**")))
     A("")
+
+    budget_section(A, res, scenes)
 
     # -- 4. scaling
     sc = res.get("scaling") or {}

@@ -9,7 +9,9 @@
  * normal.  Both sets are traced by rt_intersect / rt_occluded (the public
  * API, which also validates each ray and fills the full rt_hit), by the
  * internal bvh_closest / bvh_any (the bare kernels, for the lead's
- * profiling) and by Embree's single-ray rtcIntersect1 / rtcOccluded1.  Each
+ * profiling) and by Embree's single-ray rtcIntersect1 / rtcOccluded1 (and,
+ * as context for what packets would give, by rtcIntersect8 / rtcOccluded8
+ * on 4 x 2 pixel blocks and on runs of 8 shadow rays to one light).  Each
  * is timed (thread CPU time) as the median of `passes` passes over the same
  * arrays, the passes taken round-robin over the tracers.  One JSON
  * object per scene goes to stdout; the benchmark script reads it.
@@ -78,6 +80,7 @@ static char *read_all(const char *path, size_t *len)
 typedef struct {
     rt_ray ray;
     float tmin, tmax;
+    uint32_t light;          /* shadow rays: the light aimed at (packets group by it) */
 } bench_ray;
 
 typedef struct {
@@ -85,10 +88,21 @@ typedef struct {
     size_t n;
     unsigned char *ours;     /* 1 = hit / occluded, from rt_intersect / rt_occluded */
     float *t;                /* rt_intersect's t (primary set only) */
+    uint32_t *packet;        /* PACKET lanes per packet, ray indices or NO_LANE */
+    size_t packets;
 } ray_set;
+
+/* Embree's 8-ray packets: the most coherent grouping a renderer could
+ * make, as a measure of what packet tracing would give, not as a peer of
+ * the single-ray rows.  Primary rays: 4 x 2 pixel blocks; shadow rays:
+ * runs of 8 aimed at the same light, in pixel order. */
+#define PACKET 8
+#define NO_LANE 0xffffffffu
 
 typedef struct {
     double api_s, core_s, embree_s;  /* median seconds per pass */
+    double embree8_s;                /* packets; 0 = not measured */
+    size_t agree8;                   /* packets: same hit/miss as ours */
     size_t hits;                     /* ours */
     size_t agree;                    /* same hit/miss as Embree */
     size_t t_agree;                  /* both hit and |dt| <= 1e-3 max(1, t) */
@@ -225,6 +239,13 @@ static uint32_t star_triangles(const rt_scene *s, uint32_t *user_polygons)
     return n;
 }
 
+static uint32_t user_polygon_count(const rt_scene *s)
+{
+    uint32_t users;
+    star_triangles(s, &users);
+    return users;
+}
+
 static void put_tri(float *v, unsigned *ix, uint32_t i, rt_vec3 a, rt_vec3 b, rt_vec3 c)
 {
     const rt_vec3 *p[3];
@@ -338,9 +359,89 @@ static double pass_embree(RTCScene sc, const ray_set *rs, int shadow, int check,
     }
     return now_s() - t0;
 }
+
+/* One pass of rtcIntersect8 / rtcOccluded8 over the set's packets;
+ * seconds.  check = 1 counts agreement with our answers. */
+static double pass_embree8(RTCScene sc, const ray_set *rs, int shadow, int check, set_result *res)
+{
+    size_t k;
+    int j;
+    double t0;
+    struct RTCIntersectContext ctx;
+    RTC_ALIGN(32) int valid[PACKET];
+    RTC_ALIGN(32) struct RTCRayHit8 rh;
+    rtcInitIntersectContext(&ctx);
+    t0 = now_s();
+    for (k = 0; k < rs->packets; k++) {
+        const uint32_t *lane = rs->packet + k * PACKET;
+        for (j = 0; j < PACKET; j++) {
+            const bench_ray *b = &rs->rays[lane[j] == NO_LANE ? lane[0] : lane[j]];
+            valid[j] = lane[j] == NO_LANE ? 0 : -1;
+            rh.ray.org_x[j] = b->ray.origin.x; rh.ray.org_y[j] = b->ray.origin.y; rh.ray.org_z[j] = b->ray.origin.z;
+            rh.ray.dir_x[j] = b->ray.dir.x; rh.ray.dir_y[j] = b->ray.dir.y; rh.ray.dir_z[j] = b->ray.dir.z;
+            rh.ray.tnear[j] = b->tmin;
+            rh.ray.tfar[j] = b->tmax;
+            rh.ray.time[j] = 0;
+            rh.ray.mask[j] = 0xFFFFFFFFu;
+            rh.ray.id[j] = (unsigned)j;
+            rh.ray.flags[j] = 0;
+            rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+        }
+        if (shadow) rtcOccluded8(valid, sc, &ctx, &rh.ray);
+        else rtcIntersect8(valid, sc, &ctx, &rh);
+        if (check)
+            for (j = 0; j < PACKET; j++) {
+                int hit;
+                if (lane[j] == NO_LANE) continue;
+                hit = shadow ? rh.ray.tfar[j] == -INFINITY : rh.hit.geomID[j] != RTC_INVALID_GEOMETRY_ID;
+                res->agree8 += (size_t)(hit == rs->ours[lane[j]]);
+            }
+    }
+    return now_s() - t0;
+}
 #endif /* WITH_EMBREE */
 
 /* ------------------------------------------------------------ rays */
+
+/* Primary packets: 4 x 2 pixel blocks of the w x h row-major set. */
+static int pack_primary(ray_set *rs, int w, int h)
+{
+    int bx, by, j;
+    size_t k = 0;
+    rs->packets = (size_t)((w + 3) / 4) * (size_t)((h + 1) / 2);
+    rs->packet = malloc(rs->packets * PACKET * sizeof *rs->packet);
+    if (!rs->packet) return -1;
+    for (by = 0; by < h; by += 2)
+        for (bx = 0; bx < w; bx += 4, k++)
+            for (j = 0; j < PACKET; j++) {
+                int x = bx + j % 4, y = by + j / 4;
+                rs->packet[k * PACKET + (size_t)j] = x < w && y < h ? (uint32_t)((size_t)y * (size_t)w + (size_t)x) : NO_LANE;
+            }
+    return 0;
+}
+
+/* Shadow packets: per light, its rays in set (pixel) order, 8 at a time. */
+static int pack_shadow(ray_set *rs, uint32_t lights)
+{
+    uint32_t l;
+    size_t i, k = 0, lane = 0;
+    rs->packet = malloc((rs->n + (size_t)lights * PACKET + 1) * sizeof *rs->packet);
+    if (!rs->packet) return -1;
+    for (l = 0; l < lights; l++) {
+        for (i = 0; i < rs->n; i++)
+            if (rs->rays[i].light == l) {
+                rs->packet[k * PACKET + lane] = (uint32_t)i;
+                if (++lane == PACKET) { lane = 0; k++; }
+            }
+        if (lane) {
+            for (; lane < PACKET; lane++) rs->packet[k * PACKET + lane] = NO_LANE;
+            lane = 0; k++;
+        }
+    }
+    rs->packets = k;
+    return 0;
+}
 
 static int make_primary(const rt_scene *s, const rt_camera *cam, int w, int h, ray_set *rs)
 {
@@ -356,6 +457,7 @@ static int make_primary(const rt_scene *s, const rt_camera *cam, int w, int h, r
             bench_ray *b = &rs->rays[(size_t)y * (size_t)w + (size_t)x];
             if (rt_camera_ray(cam, w, h, (float)x + 0.5f, (float)y + 0.5f, &b->ray, &b->tmin)) return -1;
             b->tmax = INFINITY;
+            b->light = 0;
         }
     return 0;
 }
@@ -398,6 +500,7 @@ static int make_shadow(const rt_scene *s, const ray_set *prim, ray_set *rs)
             b->ray.dir = d;
             b->tmin = 0;
             b->tmax = dist;
+            b->light = l;
             rs->n++;
         }
     }
@@ -406,7 +509,7 @@ static int make_shadow(const rt_scene *s, const ray_set *prim, ray_set *rs)
 
 static void free_set(ray_set *rs)
 {
-    free(rs->rays); free(rs->ours); free(rs->t);
+    free(rs->rays); free(rs->ours); free(rs->t); free(rs->packet);
     memset(rs, 0, sizeof *rs);
 }
 
@@ -424,6 +527,9 @@ static void print_set(const char *name, const ray_set *rs, const set_result *r, 
                r->embree_s, r->embree_s > 0 ? (double)rs->n / r->embree_s * 1e-6 : 0.0,
                rs->n ? (double)r->agree / (double)rs->n : 1.0,
                r->both_hit ? (double)r->t_agree / (double)r->both_hit : 1.0);
+    if (embree && r->embree8_s > 0)
+        printf(", \"embree8_s\": %.6f, \"embree8_mrays\": %.4f, \"agree8\": %.6f", r->embree8_s,
+               (double)rs->n / r->embree8_s * 1e-6, rs->n ? (double)r->agree8 / (double)rs->n : 1.0);
     printf("}");
 }
 
@@ -442,8 +548,8 @@ static int bench_scene(const char *path, int w, int h, int passes
     rt_status e;
     ray_set prim, shad;
     set_result rp, rsh;
-    int embree = 0, p;
-    double build_s = 0, tp[3][MAX_PASSES], ts[3][MAX_PASSES];
+    int embree = 0, packets = 0, p;
+    double build_s = 0, tp[4][MAX_PASSES], ts[4][MAX_PASSES];
 #ifdef WITH_EMBREE
     user_geom ug[2];
     RTCScene sc;
@@ -475,6 +581,11 @@ static int bench_scene(const char *path, int w, int h, int passes
 #ifdef WITH_EMBREE
     sc = embree_scene(dev, s, ug, &build_s);
     embree = 1;
+    /* Packets only where Embree tests every primitive itself: our user
+     * geometry callbacks take one ray at a time. */
+    packets = used.cones == 0 && user_polygon_count(s) == 0 &&
+              rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) &&
+              !pack_primary(&prim, w, h) && !pack_shadow(&shad, s->used.lights);
 #endif
     /* Passes go round-robin over the tracers, so that a change of load on
      * a shared machine falls on all of them alike. */
@@ -486,12 +597,17 @@ static int bench_scene(const char *path, int w, int h, int passes
 #ifdef WITH_EMBREE
         tp[2][p] = pass_embree(sc, &prim, 0, p == 0, &rp);
         ts[2][p] = pass_embree(sc, &shad, 1, p == 0, &rsh);
+        if (packets) {
+            tp[3][p] = pass_embree8(sc, &prim, 0, p == 0, &rp);
+            ts[3][p] = pass_embree8(sc, &shad, 1, p == 0, &rsh);
+        }
 #endif
     }
     rp.api_s = median(tp[0], passes); rp.core_s = median(tp[1], passes);
     rsh.api_s = median(ts[0], passes); rsh.core_s = median(ts[1], passes);
 #ifdef WITH_EMBREE
     rp.embree_s = median(tp[2], passes); rsh.embree_s = median(ts[2], passes);
+    if (packets) { rp.embree8_s = median(tp[3], passes); rsh.embree8_s = median(ts[3], passes); }
     rtcReleaseScene(sc);
     free(ug[1].index);
 #endif
