@@ -104,11 +104,16 @@ test: all $(STATIC_TESTS) $(SHARED_TESTS)
 test: test-cli
 
 # The Python tests need pytest and numpy (the binding itself does not need
-# numpy); on a fresh machine they are installed here, as deps does for C.
+# numpy); on a fresh machine they are installed here, as deps does for C:
+# Debian's packages for Debian's python3 (its pip refuses, PEP 668), pip
+# for any other python3 (pyenv, a venv).
 test-python: all
 	@python3 -c 'import pytest, numpy' 2>/dev/null || { \
 	  echo "whitted: installing Python test dependencies (pytest numpy)"; \
-	  python3 -m pip install -q pytest numpy; }
+	  if [ "$$(command -v python3)" = /usr/bin/python3 ] && command -v apt-get >/dev/null; then \
+	    SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	    $$SUDO apt-get update -qq && $$SUDO apt-get install -y -qq python3-pytest python3-numpy >/dev/null; \
+	  else python3 -m pip install -q pytest numpy; fi; }
 	WHITTED_LIB=$(CURDIR)/$(B)/libwhitted.so python3 -m pytest -q python/tests
 
 demo: all

@@ -147,10 +147,11 @@ typedef struct {
 /* Exact counts of one render (or tile); sum tiles to get the image's.
  * The ray counts (eye_rays .. shadow_rays, max_stack) are identical for
  * any tiling or thread count.  The work counts (tests, node_visits) are
- * repeatable for the same tiles but depend on the tiling: a shadow ray
- * first tries the primitives that blocked the previous one towards the
- * same light in the same rt_render_tile call (Haines and Greenberg's
- * shadow cache), which saves work and never changes a pixel. */
+ * repeatable for the same tiles but depend on the tiling: within one
+ * rt_render_tile call a shadow ray first tries the primitives that blocked
+ * the previous one towards the same light (Haines and Greenberg's shadow
+ * cache), and runs of up to 16 eye rays of a row are first tested as one
+ * bundle.  Both save work and never change a pixel or a ray count. */
 typedef struct {
     uint64_t eye_rays;
     uint64_t eye_hits;

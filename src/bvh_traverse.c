@@ -30,13 +30,7 @@
 #define BVH_NAME(n) BVH_CAT(n, BVH_SUFFIX)
 
 #define STACK_SIZE 512          /* >= (NODE_W - 1) * max tree depth + 1 */
-#define ROBUST 1.00000024f      /* 1 + 2 gamma(3): Ize, "Robust BVH Ray Traversal", JCGT 2013 */
 
-/* Running value second: a NaN slab distance (origin on a slab plane with
- * a zero direction component) compares false and leaves it unchanged.
- * Same semantics as _mm_max_ps / _mm_min_ps. */
-static inline float mx(float a, float b) { return a > b ? a : b; }
-static inline float mn(float a, float b) { return a < b ? a : b; }
 
 /* The ray as the box test wants it, set up once per traversal: origin
  * and inverse direction broadcast to all lanes, entry/exit rows. */
@@ -85,7 +79,7 @@ static inline int box_test(const wide_node *n, const box_ray *b, float tmin, flo
                                        _mm256_set1_epi32(-1));
     _mm256_storeu_ps(tn, t0);
     return _mm256_movemask_ps(_mm256_andnot_ps(_mm256_castsi256_ps(empty),
-                              _mm256_cmp_ps(t0, _mm256_mul_ps(t1, _mm256_set1_ps(ROBUST)), _CMP_LE_OQ)));
+                              _mm256_cmp_ps(t0, _mm256_mul_ps(t1, _mm256_set1_ps(SLAB_ROBUST)), _CMP_LE_OQ)));
 #elif defined(USE_SSE)
     int g, mask = 0;
     for (g = 0; g < NODE_W; g += 4) {
@@ -101,21 +95,21 @@ static inline int box_test(const wide_node *n, const box_ray *b, float tmin, flo
                                         _mm_set1_epi32(-1));
         _mm_storeu_ps(tn + g, t0);
         mask |= _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
-                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST))))) << g;
+                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(SLAB_ROBUST))))) << g;
     }
     return mask;
 #else
     const ray_ctx *r = b->r;
     int i, mask = 0;
     for (i = 0; i < NODE_W; i++) {
-        float t0 = mx((n->b[b->nz][i] - r->o.z) * r->inv.z,
-                   mx((n->b[b->ny][i] - r->o.y) * r->inv.y,
-                   mx((n->b[b->nx][i] - r->o.x) * r->inv.x, tmin)));
-        float t1 = mn((n->b[b->fz][i] - r->o.z) * r->inv.z,
-                   mn((n->b[b->fy][i] - r->o.y) * r->inv.y,
-                   mn((n->b[b->fx][i] - r->o.x) * r->inv.x, tmax)));
+        float t0 = slab_max((n->b[b->nz][i] - r->o.z) * r->inv.z,
+                            slab_max((n->b[b->ny][i] - r->o.y) * r->inv.y,
+                                     slab_max((n->b[b->nx][i] - r->o.x) * r->inv.x, tmin)));
+        float t1 = slab_min((n->b[b->fz][i] - r->o.z) * r->inv.z,
+                            slab_min((n->b[b->fy][i] - r->o.y) * r->inv.y,
+                                     slab_min((n->b[b->fx][i] - r->o.x) * r->inv.x, tmax)));
         tn[i] = t0;
-        if (t0 <= t1 * ROBUST && n->child[i] != NO_REF) mask |= 1 << i;
+        if (t0 <= t1 * SLAB_ROBUST && n->child[i] != NO_REF) mask |= 1 << i;
     }
     return mask;
 #endif

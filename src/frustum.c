@@ -10,7 +10,7 @@
  * (b - o) / d lies between (b - o) times the least and the greatest
  * inverse direction, because rounding is monotonic.  So the interval
  * test below is true whenever the per-ray slab test of any ray in the
- * bundle is (bvh_traverse.c, box_test, same ROBUST factor): a bundle
+ * bundle is (bvh_traverse.c, box_test, same SLAB_ROBUST factor): a bundle
  * it rejects everywhere is a bundle of misses, exactly. */
 #include "internal.h"
 
@@ -19,7 +19,6 @@
 #define USE_SSE 1
 #endif
 
-#define ROBUST 1.00000024f      /* as bvh_traverse.c */
 #define FRUSTUM_STACK 512
 /* A bundle that grazes geometry can open many nodes before the answer
  * is known; past this many it is cheaper to let the rays go one by one
@@ -27,6 +26,9 @@
 #ifndef VISIT_CAP
 #define VISIT_CAP 8
 #endif
+/* Each visit pops one node and pushes at most NODE_W: the stack holds
+ * 1 + (NODE_W - 1) * VISIT_CAP entries at most (C99 has no static_assert). */
+typedef char frustum_stack_fits[1 + (NODE_W - 1) * VISIT_CAP <= FRUSTUM_STACK ? 1 : -1];
 
 typedef struct {
     float o[3], ilo[3], ihi[3];
@@ -35,21 +37,18 @@ typedef struct {
     float tmin;                 /* the least tmin of the bundle */
 } bundle;
 
-static inline float mx(float a, float b) { return a > b ? a : b; }
-static inline float mn(float a, float b) { return a < b ? a : b; }
-
 static void bundle_init(bundle *b, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n)
 {
     int a, i;
     b->o[0] = o.x; b->o[1] = o.y; b->o[2] = o.z;
     b->axes = 0;
     b->tmin = INFINITY;
-    for (i = 0; i < n; i++) b->tmin = mn(tmins[i], b->tmin);
+    for (i = 0; i < n; i++) b->tmin = slab_min(tmins[i], b->tmin);
     for (a = 0; a < 3; a++) {
         float lo = INFINITY, hi = -INFINITY;
         for (i = 0; i < n; i++) {
             float d = v_comp(dirs[i], a);
-            lo = mn(d, lo); hi = mx(d, hi);
+            lo = slab_min(d, lo); hi = slab_max(d, hi);
         }
         /* Mixed signs, or a zero (or denormal) component whose inverse
          * is infinite: leave the axis out, which only loosens the test. */
@@ -83,7 +82,7 @@ static int bundle_box_test(const wide_node *nd, const bundle *b)
             t1 = _mm_min_ps(_mm_max_ps(_mm_mul_ps(df, ilo), _mm_mul_ps(df, ihi)), t1);
         }
         mask |= _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
-                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(ROBUST))))) << k;
+                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(SLAB_ROBUST))))) << k;
     }
 #else
     float t0[NODE_W], t1[NODE_W];
@@ -93,17 +92,17 @@ static int bundle_box_test(const wide_node *nd, const bundle *b)
         float o = b->o[a], ilo = b->ilo[a], ihi = b->ihi[a];
         for (k = 0; k < NODE_W; k++) {
             float dn = nd->b[na][k] - o, df = nd->b[fa][k] - o;
-            t0[k] = mx(mn(dn * ilo, dn * ihi), t0[k]);
-            t1[k] = mn(mx(df * ilo, df * ihi), t1[k]);
+            t0[k] = slab_max(slab_min(dn * ilo, dn * ihi), t0[k]);
+            t1[k] = slab_min(slab_max(df * ilo, df * ihi), t1[k]);
         }
     }
     for (k = 0; k < NODE_W; k++)
-        if (t0[k] <= t1[k] * ROBUST && nd->child[k] != NO_REF) mask |= 1 << k;
+        if (t0[k] <= t1[k] * SLAB_ROBUST && nd->child[k] != NO_REF) mask |= 1 << k;
 #endif
     return mask;
 }
 
-int bvh_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st)
+int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st)
 {
     uint32_t stack[FRUSTUM_STACK];
     uint64_t visits = 0;

@@ -92,6 +92,17 @@ typedef struct {
 } wide_node;
 #define NO_REF 0xffffffffu
 
+/* Slab tests of child boxes (bvh_traverse.c per ray, frustum.c per
+ * bundle): the exit distance is scaled by 1 + 2 gamma(3) so rounding
+ * never loses a box (Ize, "Robust BVH Ray Traversal", JCGT 2013).  The
+ * bundle test is exact only because both use the same factor and the
+ * same running-value-second min/max: a NaN slab distance (origin on a
+ * slab plane, zero direction component) leaves the value unchanged, as
+ * _mm_max_ps / _mm_min_ps do. */
+#define SLAB_ROBUST 1.00000024f
+static inline float slab_max(float a, float b) { return a > b ? a : b; }
+static inline float slab_min(float a, float b) { return a < b ? a : b; }
+
 /* Leaves of up to four triangles or four spheres laid out for one SIMD
  * test (triangle4.c, sphere4.c), one lane per primitive, in a pool of
  * 16-byte units.  A leaf slot whose count has TRI4_LEAF or SPH4_LEAF set
@@ -349,7 +360,7 @@ rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float t
 /* ---- frustum.c: 1 if none of n rays from o (directions dirs, each from
  * its tmins[i] to infinity) can hit anything, proven for all at once;
  * 0 means some may.  Node visits go to st (may be NULL). */
-int bvh_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st);
+int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st);
 
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
 int bvh_uses_avx2(void);
@@ -419,8 +430,15 @@ static inline void light_sample_point(const rt_light *l, rt_vec3 p, light_sample
 }
 
 /* ---- shade.c */
+/* What an eye ray that hits nothing returns: exactly the arithmetic the
+ * ray tree does for a miss (L = 0 + w * background, w = 1), so pixels
+ * filled without a ray (bundles) match traced ones to the bit. */
+static inline rt_vec3 shade_miss(const rt_scene *s)
+{
+    return v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), s->background));
+}
 /* The last blocker per light and ray depth, for the shadow rays of one
- * rt_render_tile call (its pixels run in order): 1 KB on its stack.
+ * rt_render_tile call (its pixels run in order): 512 bytes on its stack.
  * Lights past the first 16 go uncached; depths past 3 share a slot. */
 #define SHADOW_CACHE_LIGHTS 16
 #define SHADOW_CACHE_LEVELS 4

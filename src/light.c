@@ -5,7 +5,6 @@
  * Patterson 1976), which converges faster than both. */
 #include "internal.h"
 
-
 int light_sample_count(const rt_light *l, const rt_settings *st)
 {
     int n = l->samples > 0 ? l->samples : st->light_samples;

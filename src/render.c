@@ -1,7 +1,14 @@
 /* render.c -- pixels: camera samples, antialiasing filters, the SPD corner
  * grid, debug views and statistics.  Every pixel seeds its own generator
  * (when anything random is drawn at all), and SPD corner rays are counted
- * by exactly one pixel, so images and counts do not depend on the tiling. */
+ * by exactly one pixel, so images and ray counts do not depend on the
+ * tiling; work counts (tests, node visits) do, through the shadow cache
+ * and the eye-ray bundles, which live for one tile.
+ *
+ * Built with -DWHITTED_NO_SHORTCUTS the renderer uses neither: every eye
+ * ray is traced alone and every shadow ray walks the tree.  That build is
+ * the reference `make test-reference` compares images and ray counts with
+ * (mk/reference.mk). */
 #include <string.h>
 #include "internal.h"
 
@@ -129,7 +136,7 @@ static int bundle_misses(const render_ctx *c, float px0, float py, int n, rt_vec
     for (i = 0; i < n; i++) camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
     if (n < 2) return 0;
     if (bo->wait > 0) { bo->wait--; return 0; }
-    if (bvh_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, st)) { bo->skip = 0; return 1; }
+    if (frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, st)) { bo->skip = 0; return 1; }
     bo->skip = bo->skip ? (bo->skip < BACKOFF_MAX ? 2 * bo->skip : BACKOFF_MAX) : 1;
     bo->wait = bo->skip;
     return 0;
@@ -167,12 +174,20 @@ static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *st)
     return wsum > 0 ? v_scale(sum, 1.0f / wsum) : sum;
 }
 
+/* A pixel of one centre sample as pixel() computes it (sum from zero,
+ * weight 1, divided by the weight sum 1): rows of centre samples then
+ * match pixel() to the bit. */
+static rt_vec3 one_sample_pixel(rt_vec3 x)
+{
+    return v_scale(v_add(v3(0, 0, 0), v_scale(x, 1.0f)), 1.0f / 1.0f);
+}
+
 /* One row of pixel-centre samples, BUNDLE at a time: a bundle that misses
  * everything is background without a ray of its own.  A miss pixel is
  * the value pixel() computes for it, to the bit. */
 static void centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *st)
 {
-    rt_vec3 miss = v_scale(v_add(v3(0, 0, 0), v_scale(c->miss, 1.0f)), 1.0f / 1.0f);
+    rt_vec3 miss = one_sample_pixel(c->miss);
     backoff bo = {0, 0};
     int x, n, j;
     for (x = x0; x < x1; x += n) {
@@ -187,16 +202,21 @@ static void centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y
         for (j = 0; j < n; j++) {
             rng_t g;
             g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->st->seed) : 0;
-            put(img, x + j, y, v_scale(v_add(v3(0, 0, 0), v_scale(sample_dir(c, dirs[j], tmins[j], &g, st), 1.0f)),
-                                       1.0f / 1.0f));
+            put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, st)));
         }
     }
 }
 
+/* Whether the tile ending at corner column cx1 and row y1 counts corner
+ * (cx, cy): each corner is counted by pixel (min(cx, w-1), min(cy, h-1)). */
+static int owns_corner(const rt_image *img, int cx, int cy, int cx1, int y1)
+{
+    return (cx < cx1 || cx == img->width) && (cy < y1 || cy == img->height);
+}
+
 /* SPD mode: eye rays through pixel corners (513 x 513 for 512 x 512), each
- * pixel the mean of its four.  Corner (cx, cy) is counted by pixel
- * (min(cx, w-1), min(cy, h-1)); a tile traces the corners it shares with
- * its neighbours again but counts only its own. */
+ * pixel the mean of its four.  A tile traces the corners it shares with
+ * its neighbours again but counts only its own (owns_corner). */
 static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *st)
 {
     rt_vec3 rows[2][CHUNK + 1];
@@ -216,12 +236,12 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
                 if (c->bundles && bundle_misses(c, (float)x, (float)y, n, dirs, tmins, &bo, st)) {
                     for (j = 0; j < n; j++) {
                         row[x + j - cx0] = c->miss;
-                        if (st && (x + j < cx1 || x + j == img->width) && (y < y1 || y == img->height)) st->eye_rays++;
+                        if (st && owns_corner(img, x + j, y, cx1, y1)) st->eye_rays++;
                     }
                     continue;
                 }
                 for (j = 0; j < n; j++) {
-                    int xj = x + j, own = (xj < cx1 || xj == img->width) && (y < y1 || y == img->height);
+                    int xj = x + j, own = owns_corner(img, xj, y, cx1, y1);
                     rng_t g;
                     g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->st->seed) : 0;
                     if (!c->bundles) camera_frame_ray(&c->f, (float)xj, (float)y, &dirs[j], &tmins[j]);
@@ -269,7 +289,11 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     /* Bundles need a miss to be plain background: shading or the debug
      * views that colour misses otherwise are traced ray by ray. */
     c.bundles = st->debug == RT_DEBUG_NONE || st->debug == RT_DEBUG_NOSHADOW;
-    c.miss = v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), s->background));   /* as shade_eye_ray */
+#ifdef WHITTED_NO_SHORTCUTS
+    c.bundles = 0;
+    c.sc.cache = NULL;
+#endif
+    c.miss = shade_miss(s);
     if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
     else if (c.bundles && st->aa == RT_AA_CENTER)
         for (y = y0; y < y1; y++) centre_row(&c, img, x0, x1, y, &local);

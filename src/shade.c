@@ -231,8 +231,7 @@ rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_
     if (!bvh_closest(c->scene, &rc, tmin, INFINITY, &hr, st)) {
         if (st) st->eye_rays++;
         if (rays) *rays = 1;
-        /* As the tree adds a miss: L = 0 + w * background, w = 1. */
-        return v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), c->scene->background));
+        return shade_miss(c->scene);
     }
     p.o = o; p.d = d; p.w = v3(1, 1, 1);
     p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;

@@ -8,7 +8,6 @@
  * (1997) is kept for the crack comparison in the stability report. */
 #include "internal.h"
 
-
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return woop_hit(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), r, tmin, tmax, h);

@@ -461,8 +461,8 @@ START_TEST(ray_counts_do_not_depend_on_tiling)
 END_TEST
 
 /* Work counts (tests, node visits) are those of the tiles rendered: the
- * shadow cache lives for one rt_render_tile call.  The same tiles give
- * the same counts, and one tile covering the image is rt_render. */
+ * shadow cache and the eye-ray bundles live for one rt_render_tile call.
+ * The same tiles give the same counts. */
 START_TEST(work_counts_repeat_for_the_same_tiles)
 {
     static const int tiles[][2] = {{3, 5}, {16, 16}, {37, 29}};
@@ -471,18 +471,14 @@ START_TEST(work_counts_repeat_for_the_same_tiles)
     int spd, k, w = 37, h = 29;
     for (spd = 0; spd <= 1; spd++) {
         rt_settings st;
-        rt_stats whole;
         char why[128];
         rt_settings_default(&st);
         st.spd = spd;
-        whole = render_stats(s, &cam, &st, w, h);
         for (k = 0; k < (int)(sizeof tiles / sizeof tiles[0]); k++) {
             rt_stats a = tiled(s, &cam, &st, w, h, tiles[k][0], tiles[k][1]);
             rt_stats b = tiled(s, &cam, &st, w, h, tiles[k][0], tiles[k][1]);
             ck_assert_msg(stats_equal(&a, &b, 0, why, sizeof why), "spd %d, %dx%d tiles twice: %s", spd, tiles[k][0],
                           tiles[k][1], why);
-            if (tiles[k][0] == w && tiles[k][1] == h)
-                ck_assert_msg(stats_equal(&whole, &a, 0, why, sizeof why), "spd %d, one tile: %s", spd, why);
         }
     }
 }
@@ -542,9 +538,10 @@ START_TEST(shadow_cache_saves_work_not_rays_or_pixels)
                       spd);
         ck_assert_msg(stats_equal(&whole, &ones, 1, why, sizeof why), "spd %d: %s", spd, why);
         ck_assert_uint_gt(whole.shadow_rays, (uint64_t)(w * h / 2));
-        /* About 450 floor pixels are in the roof's shadow; their rays walk
-         * two levels to the blocker, or none when the cache has it (eye
-         * rays walk the same in both).  Measured: 759 fewer visits. */
+        /* About 450 of the 1920 pixels see floor in the roof's shadow:
+         * their shadow rays walk at least one node to the blocker without
+         * the cache and none with it (eye rays walk the same in both), so
+         * at least one visit per five shadow rays is saved. */
         ck_assert_msg(whole.node_visits + whole.shadow_rays / 5 < ones.node_visits,
                       "spd %d: node visits %llu whole vs %llu in 1x1 tiles", spd, (unsigned long long)whole.node_visits,
                       (unsigned long long)ones.node_visits);

@@ -1,41 +1,24 @@
-/* check_frustum.c -- bvh_bundle_misses (src/frustum.c) may say "all of
+/* check_frustum.c -- frustum_bundle_misses (src/frustum.c) may say "all of
  * these rays miss" only when every one of them does: on SPD scenes,
  * bundles of eye-like rays from one origin (narrow and wide, some with a
  * zero or mixed-sign direction component) are checked ray by ray against
  * bvh_closest.  And the renderer, which skips the rays of such bundles,
- * must give the image and ray counts of rays traced one by one (1x1
- * tiles never form a bundle).  Uses src/internal.h (static library only). */
+ * must count as eye hits exactly the eye rays that hit when traced here
+ * one by one, and give the image of 1x1 tiles (bundles of at most 2 in
+ * SPD mode, none otherwise).  The build without bundles or shadow cache
+ * (mk/reference.mk) is the full reference.  Uses src/internal.h (static
+ * library only). */
 #include "check_util.h"
 #include "internal.h"
 
 static unsigned char big_block[64u << 20];
-
-static rt_scene *load_spd(const char *name, rt_camera *cam)
-{
-    char path[512];
-    size_t len = 0;
-    char *text;
-    rt_capacity cap;
-    rt_scene *s = NULL;
-    char err[256];
-    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
-    text = slurp(path, &len);
-    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
-    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
-    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
-    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &cap, &s), RT_OK);
-    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    free(text);
-    return s;
-}
 
 static float urand_sym(uint32_t *g) { return (float)(test_urand(g) * 2 - 1); }
 
 static void check_bundles(const char *name)
 {
     rt_camera cam;
-    rt_scene *s = load_spd(name, &cam);
+    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     rt_vec3 view = v_norm(v_sub(cam.at, cam.from));
     uint32_t g = 4242u;
     int b, i, proven = 0, mixed = 0;
@@ -51,7 +34,7 @@ static void check_bundles(const char *name)
         }
         if (b % 16 == 0) { dirs[0].x = 0.0f; mixed++; }          /* a zero component */
         if (b % 16 == 1) { dirs[0].y = -dirs[1].y; mixed++; }     /* mixed signs */
-        misses = bvh_bundle_misses(s, cam.from, dirs, tmins, n, NULL);
+        misses = frustum_bundle_misses(s, cam.from, dirs, tmins, n, NULL);
         if (!misses) continue;
         proven++;
         for (i = 0; i < n; i++) {
@@ -78,11 +61,33 @@ END_TEST
 
 static float whole_px[200 * 160 * 3], tiles_px[200 * 160 * 3];
 
-/* The renderer with bundles (one tile) against no bundles (1x1 tiles). */
+/* The eye rays the renderer shoots (SPD: the (w+1) x (h+1) pixel corners;
+ * else the pixel centres), traced one at a time: how many hit. */
+static uint64_t eye_hits_one_by_one(const rt_scene *s, const rt_camera *cam, int w, int h, int spd)
+{
+    camera_frame f;
+    uint64_t hits = 0;
+    int x, y, n = spd ? 1 : 0;
+    ck_assert_int_eq(camera_frame_init(cam, w, h, spd, &f, NULL, 0), RT_OK);
+    for (y = 0; y < h + n; y++)
+        for (x = 0; x < w + n; x++) {
+            rt_vec3 d;
+            float tmin, o = spd ? 0.0f : 0.5f;
+            ray_ctx r;
+            hit_rec hr;
+            camera_frame_ray(&f, (float)x + o, (float)y + o, &d, &tmin);
+            ray_ctx_init(&r, f.eye, d);
+            hits += (uint64_t)bvh_closest(s, &r, tmin, INFINITY, &hr, NULL);
+        }
+    return hits;
+}
+
+/* The renderer with bundles (one tile) against 1x1 tiles and against its
+ * eye rays traced one by one. */
 static void compare_with_single_rays(const char *name, int spd)
 {
     rt_camera cam;
-    rt_scene *s = load_spd(name, &cam);
+    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     rt_settings st;
     rt_image img;
     rt_stats whole, ones, t;
@@ -100,6 +105,7 @@ static void compare_with_single_rays(const char *name, int spd)
             rt_stats_add(&ones, &t);
         }
     ck_assert_msg(memcmp(whole_px, tiles_px, sizeof whole_px) == 0, "%s spd %d: bundles changed pixels", name, spd);
+    ck_assert_uint_eq(whole.eye_hits, eye_hits_one_by_one(s, &cam, w, h, spd));
     ck_assert_uint_eq(whole.eye_rays, ones.eye_rays);
     ck_assert_uint_eq(whole.eye_hits, ones.eye_hits);
     ck_assert_uint_eq(whole.shadow_rays, ones.shadow_rays);

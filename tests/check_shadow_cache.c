@@ -14,26 +14,6 @@ static unsigned char big_block[64u << 20];
 static leaf_ref leaves[MAX_LEAVES];
 static bvh_box boxes[MAX_LEAVES];   /* the box of the leaf each came from */
 
-static rt_scene *load_spd(const char *name, rt_camera *cam)
-{
-    char path[512];
-    size_t len = 0;
-    char *text;
-    rt_capacity cap;
-    rt_scene *s = NULL;
-    char err[256];
-    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
-    text = slurp(path, &len);
-    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
-    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
-    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
-    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &cap, &s), RT_OK);
-    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    free(text);
-    return s;
-}
-
 /* Every leaf_ref bvh_shadow can store: one per block of four in a block
  * leaf, one per entry of refs in a plain leaf. */
 static int list_leaves(const rt_scene *s)
@@ -86,7 +66,7 @@ static int same_vec(rt_vec3 a, rt_vec3 b) { return memcmp(&a, &b, sizeof a) == 0
 static void check_scene(const char *name)
 {
     rt_camera cam;
-    rt_scene *s = load_spd(name, &cam);
+    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     int n = list_leaves(s), i, mode, cached_blocks = 0, cached_misses = 0, blocked = 0;
     uint32_t g = 77u;
     leaf_ref last = {0, 0};

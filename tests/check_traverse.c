@@ -8,26 +8,6 @@
 
 static unsigned char big_block[64u << 20];
 
-static rt_scene *load_spd(const char *name, rt_camera *cam)
-{
-    char path[512];
-    size_t len = 0;
-    char *text;
-    rt_capacity cap;
-    rt_scene *s = NULL;
-    char err[256];
-    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
-    text = slurp(path, &len);
-    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
-    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
-    ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
-    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &cap, &s), RT_OK);
-    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    free(text);
-    return s;
-}
-
 static rt_vec3 rand_dir(uint32_t *g)
 {
     return V((float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1));
@@ -36,7 +16,7 @@ static rt_vec3 rand_dir(uint32_t *g)
 static void compare_builds(const char *name)
 {
     rt_camera cam;
-    rt_scene *s = load_spd(name, &cam);
+    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     uint32_t g = 2024u;
     int i, hits = 0, blocked = 0;
     rt_stats sa, sb;
@@ -90,7 +70,7 @@ END_TEST
 START_TEST(tree_finds_the_nearest_of_all_primitives)
 {
     rt_camera cam;
-    rt_scene *s = load_spd("rings2.nff", &cam);
+    rt_scene *s = load_spd("rings2.nff", &cam, big_block, sizeof big_block);
     uint32_t g = 7u, k;
     int i, hits = 0;
     for (i = 0; i < 3000; i++) {

@@ -87,6 +87,28 @@ static inline char *slurp(const char *path, size_t *len)
     return buf;
 }
 
+/* An SPD file of spd/sizes/ loaded and committed into the caller's
+ * block (which a later call may reuse). */
+static inline rt_scene *load_spd(const char *name, rt_camera *cam, void *block, size_t bytes)
+{
+    char path[512];
+    size_t len = 0;
+    char *text;
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    char err[256];
+    snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);
+    text = slurp(path, &len);
+    ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
+    ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
+    ck_assert_uint_le(rt_scene_bytes(&cap), bytes);
+    ck_assert_int_eq(rt_scene_init(block, bytes, &cap, &s), RT_OK);
+    ck_assert_int_eq(rt_load_nff(s, text, len, name, 1, cam, NULL), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    free(text);
+    return s;
+}
+
 #define RUN_SUITE(fn)                                                   \
     int main(void)                                                      \
     {                                                                   \

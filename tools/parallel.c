@@ -1,7 +1,8 @@
 /* parallel.c -- the core is thread-agnostic; this renders its tiles on a
  * pthread pool.  Tiles are handed out by a shared counter, each tile's
  * stats kept in its own slot and summed in tile order at the end, so the
- * image and the counts are identical for any thread count. */
+ * image and the ray counts are identical for any thread count (the work
+ * counts follow the tile size, which the thread count picks). */
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>

@@ -450,58 +450,69 @@ DRIVERS = {"(below main)", "main", "cmd_render", "__libc_start_main@@GLIBC_2.34"
 
 def budget_section(A, res, scenes):
     """Why the 10x-POV-Ray target is missed: the time it allows per scene
-    against what the ray kernels alone need at Embree's measured speed."""
+    against what tracing every ray at Embree's measured speed would take."""
     ours = (res.get("renders") or {}).get("ours") or {}
     pov = (res.get("renders") or {}).get("povray") or {}
     kern = res.get("kernel") or {}
-    rows = []
+    A("## Where the 10x POV-Ray target fails")
+    A("")
+    rows, skipped = [], []
     for s in scenes:
         o, po, k = (ours.get(s) or {}).get("1") or {}, (pov.get(s) or {}).get("1") or {}, kern.get(s)
-        if not (o.get("trace_s") and po.get("trace_s") and k and k["primary"].get("embree_mrays")):
+        if not (o.get("trace_s") and po.get("trace_s") and k and k["primary"].get("embree_mrays")
+                and k["shadow"].get("embree_mrays")):
+            continue
+        if k.get("cones") or k.get("user_polygons", k.get("polygons")):
+            skipped.append(s)      # Embree runs our own cone test there: not its speed
             continue
         closest = sum(o.get(x) or 0 for x in ("eye_rays", "reflection_rays", "refraction_rays"))
         shadow = o.get("shadow_rays") or 0
-        def kernels(pk, sk):
-            if not (k["primary"].get(pk) and k["shadow"].get(sk)):
+        def at(key):
+            if not (k["primary"].get(key) and k["shadow"].get(key)):
                 return None
-            return closest / (k["primary"][pk] * 1e6) + shadow / (k["shadow"][sk] * 1e6)
-        rows.append((s, po["trace_s"] / TARGET_POV, closest, shadow, kernels("embree_mrays", "embree_mrays"),
-                     kernels("embree8_mrays", "embree8_mrays"), kernels("ours_core_mrays", "ours_core_mrays"),
+            return closest / (k["primary"][key] * 1e6) + shadow / (k["shadow"][key] * 1e6)
+        rows.append((s, po["trace_s"] / TARGET_POV, closest, shadow, at("embree_mrays"), at("embree8_mrays"),
                      o["trace_s"]))
     if not rows:
+        A("Not measured: this needs POV-Ray and the Embree kernel bench in the same run.")
+        A("")
         return
-    A("## Where the 10x POV-Ray target fails")
-    A("")
     A("The target allows a tenth of POV-Ray's trace time per scene. The SPD procedure fixes the rays (the "
-      "counts below are ours, from `--stats`), so the question is what tracing them costs. *kernels at Embree "
-      "speed* is the rays divided by Embree's single-ray throughput from section 3 (closest-hit rays at its "
-      "primary rate, shadow rays at its shadow rate): the time Embree's traversal alone would take, with no "
-      "shading, no ray set-up and no image. Reflection and refraction rays are less coherent than the "
-      "primary rays measured, so this is a lower bound. Where that floor is above the budget, no single-ray "
-      "tracer as fast as Embree can meet the target; Embree's 8-ray packets lower the floor by the factor of "
-      "section 3, which is not enough either where the *packets* column is above the budget too.")
+      "counts below are ours, from `--stats`). *floor* is what tracing every one of them in full at Embree's "
+      "single-ray speed from section 3 would take (closest-hit rays at its primary rate, shadow rays at its "
+      "shadow rate), with no shading and no ray set-up: an estimate, as reflection and refraction rays are "
+      "less coherent than the primary rays measured. A renderer gets below it only by not walking the tree "
+      "for some rays: our eye-ray bundles skip eye rays that provably miss, and the shadow cache answers most "
+      "blocked shadow rays with one leaf test (POV-Ray has a shadow cache too); that is why *our trace/floor* "
+      "can be below 1. Scenes with cones (%s) are left out: Embree has no cone primitive, so its rate there "
+      "is its traversal with our cone test." % (", ".join(skipped) if skipped else "none here"))
     A("")
-    A("| scene | 10x budget (s) | closest-hit rays | shadow rays | kernels at Embree speed (s) | floor/budget | "
-      "at Embree 8-packets (s) | packets floor/budget | our trace (s) | our trace/floor |")
+    A("| scene | 10x budget (s) | closest-hit rays | shadow rays | floor at Embree single-ray speed (s) | "
+      "floor/budget | floor at Embree 8-packet speed (s) | packet floor/budget | our trace (s) | our trace/floor |")
     A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    over, over8, near = 0, 0, []
-    for s, budget, closest, shadow, emb, emb8, core, trace in rows:
-        over += emb is not None and emb > budget
-        over8 += emb8 is not None and emb8 > budget
-        if emb:
-            near.append(trace / emb)
+    over, over8, measured8 = 0, 0, 0
+    for s, budget, closest, shadow, emb, emb8, trace in rows:
+        over += emb > budget
+        if emb8 is not None:
+            measured8 += 1
+            over8 += emb8 > budget
         A("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %s |" % (
             s, fmt(budget), closest, shadow, fmt(emb), fmt(ratio(emb, budget), 2), fmt(emb8),
             fmt(ratio(emb8, budget), 2), fmt(trace), fmt(ratio(trace, emb), 2)))
     A("")
-    A("On %d of %d scenes the single-ray floor alone is above the budget: there no single-ray tracer as fast "
-      "as Embree could meet the target, whatever its shading costs; at Embree's 8-ray packet speed %d of the "
-      "%d measured are still above. Our whole trace takes %s-%s times the single-ray floor (it adds shading, "
-      "and gains from the shadow cache and the eye-ray bundles, which the floor lacks). Where the floor is "
-      "above the budget, a faster shader cannot close the gap; fewer traversal steps per ray could: packet or "
-      "stream traversal of coherent rays (eye rays, shadow rays to one light), whose gain section 3 bounds." % (
-          over, len(rows), over8, sum(1 for r in rows if r[5] is not None),
-          "%.2f" % min(near) if near else "?", "%.2f" % max(near) if near else "?"))
+    A("On %d of these %d scenes the floor is above the budget: a tracer as fast as Embree's single-ray kernels "
+      "that walks the tree for every ray cannot meet the target there, whatever its shading costs; at "
+      "Embree's 8-ray packet speed %d of %d are still above. Closing the gap needs fewer traversal steps per "
+      "ray than a full walk each: more rays answered without one (caches, bundles, as above) or packet and "
+      "stream traversal of coherent rays, whose gain section 3 bounds." % (over, len(rows), over8, measured8))
+    under = [(s, trace / emb, trace / budget) for s, budget, _, _, emb, _, trace in rows if emb <= budget]
+    if under:
+        A("")
+        A("Where the floor is within the budget (%s), the target is in reach of a tracer at Embree's speed; "
+          "there our trace takes %s times the floor and %s times the budget: the rest is our kernels' "
+          "distance from Embree's (section 3) plus shading." % (
+              ", ".join(u[0] for u in under), "-".join("%.2f" % x for x in sorted({min(u[1] for u in under), max(u[1] for u in under)})),
+              "-".join("%.2f" % x for x in sorted({min(u[2] for u in under), max(u[2] for u in under)}))))
     A("")
 
 
