@@ -44,11 +44,13 @@ all: deps $(STATIC) $(SHARED) $(TOOLS_SHARED) $(CLI) $(B)/whitted.pc
 
 # Installs the build dependencies on a fresh Debian machine, only when
 # pkg-config cannot find them (so it is a no-op, and needs no root, after).
+# Debian packages, as root or through sudo (a shell fragment; the package
+# names follow it).
+APT_INSTALL = SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; $$SUDO apt-get update -qq && $$SUDO apt-get install -y -qq
 deps:
 	@if ! $(PKG_CONFIG) --exists libpng check 2>/dev/null; then \
 	  echo "whitted: installing build dependencies (libpng-dev check pkg-config)"; \
-	  SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	  $$SUDO apt-get update -qq && $$SUDO apt-get install -y -qq libpng-dev check pkg-config >/dev/null; \
+	  $(APT_INSTALL) libpng-dev check pkg-config >/dev/null; \
 	fi
 
 $(B)/core/%.o: src/%.c include/whitted.h src/internal.h src/vec.h | $(B)/core
@@ -111,8 +113,7 @@ test-python: all
 	@python3 -c 'import pytest, numpy' 2>/dev/null || { \
 	  echo "whitted: installing Python test dependencies (pytest numpy)"; \
 	  if [ "$$(command -v python3)" = /usr/bin/python3 ] && command -v apt-get >/dev/null; then \
-	    SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	    $$SUDO apt-get update -qq && $$SUDO apt-get install -y -qq python3-pytest python3-numpy >/dev/null; \
+	    $(APT_INSTALL) python3-pytest python3-numpy >/dev/null; \
 	  else python3 -m pip install -q pytest numpy; fi; }
 	WHITTED_LIB=$(CURDIR)/$(B)/libwhitted.so python3 -m pytest -q python/tests
 

@@ -1,10 +1,11 @@
 /* bvh_build.c -- the bounding volume hierarchy over every bounded
  * primitive, built at commit inside the caller's block: a binary tree by
- * binned SAH (Wald 2007; 32 bins, n + 1 for n < 32 primitives) into scratch space, then collapsed into
- * NODE_W-wide nodes (Dammertz et al. 2008: "Shallow bounding volume
- * hierarchies") whose child boxes one SIMD slab test checks at once, and
- * leaves of triangles or spheres packed four to a block for the SIMD
- * primitive tests.  Planes are unbounded and stay outside the tree. */
+ * binned SAH (Wald 2007; 32 bins, n + 1 for n < 32 primitives) into
+ * scratch space, then collapsed into NODE_W-wide nodes (Dammertz et al.
+ * 2008: "Shallow bounding volume hierarchies") whose child boxes one SIMD
+ * slab test checks at once, and leaves of triangles or spheres packed four
+ * to a block for the SIMD primitive tests.  Planes are unbounded and stay
+ * outside the tree. */
 #include <string.h>
 #include "internal.h"
 
@@ -260,23 +261,6 @@ static void pack_blocks(rt_scene *s)
     }
 }
 
-/* The rounded box of a curved (or Newell-plane) primitive can fall a few
- * ULPs inside the surface its own test accepts rays on.  Padding by about
- * eight ULPs of its coordinates makes every ray the primitive test accepts
- * pass the box test too, so a primitive tested without its box (the
- * shadow cache, bvh_traverse.c) answers as the tree walk does.  Triangles
- * and stars are tested against their own vertices, whose min and max the
- * box is exactly. */
-static void box_pad(bvh_box *b)
-{
-    int a;
-    for (a = 0; a < 3; a++) {
-        float m = (fabsf(b->lo[a]) + fabsf(b->hi[a])) * 1e-6f;
-        b->lo[a] -= m;
-        b->hi[a] += m;
-    }
-}
-
 rt_status bvh_build(rt_scene *s)
 {
     build_task stack[2 * MAX_TREE_DEPTH + 8];
@@ -285,8 +269,7 @@ rt_status bvh_build(rt_scene *s)
     float scale = 0;
     for (i = 0; i < s->used.spheres; i++) {
         s->refs[n] = REF_MAKE(RT_KIND_SPHERE, i);
-        sphere_bounds(&s->spheres[i], &s->build_boxes[n]);
-        box_pad(&s->build_boxes[n++]);
+        sphere_bounds(&s->spheres[i], &s->build_boxes[n++]);
     }
     for (i = 0; i < s->used.triangles; i++) {
         s->refs[n] = REF_MAKE(RT_KIND_TRIANGLE, i);
@@ -294,14 +277,11 @@ rt_status bvh_build(rt_scene *s)
     }
     for (i = 0; i < s->used.polygons; i++) {
         s->refs[n] = REF_MAKE(RT_KIND_POLYGON, i);
-        polygon_bounds(&s->polygons[i], s->polygon_vertices, &s->build_boxes[n]);
-        if (!polygon_is_star(&s->polygons[i])) box_pad(&s->build_boxes[n]);
-        n++;
+        polygon_bounds(&s->polygons[i], s->polygon_vertices, &s->build_boxes[n++]);
     }
     for (i = 0; i < s->used.cones; i++) {
         s->refs[n] = REF_MAKE(RT_KIND_CONE, i);
-        cone_bounds(&s->cones[i], &s->build_boxes[n]);
-        box_pad(&s->build_boxes[n++]);
+        cone_bounds(&s->cones[i], &s->build_boxes[n++]);
     }
     s->ref_count = n;
     s->node_count = 0;

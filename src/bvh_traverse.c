@@ -31,7 +31,6 @@
 
 #define STACK_SIZE 512          /* >= (NODE_W - 1) * max tree depth + 1 */
 
-
 /* The ray as the box test wants it, set up once per traversal: origin
  * and inverse direction broadcast to all lanes, entry/exit rows. */
 typedef struct {

@@ -86,6 +86,7 @@ void cone_bounds(const prim_cone *p, bvh_box *b)
         b->lo[i] = fminf(lo0, lo1);
         b->hi[i] = fmaxf(hi0, hi1);
     }
+    box_pad(b);
 }
 
 /* Gradient of |q|^2 - r(s)^2: q - r(s) k axis (outward). */

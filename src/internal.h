@@ -81,6 +81,23 @@ typedef struct {
 
 typedef struct { float lo[3], hi[3]; } bvh_box;
 
+/* The rounded box of a curved (or Newell-plane) primitive can fall a few
+ * ULPs inside the surface its own test accepts rays on.  Its bounds
+ * function pads it by about eight ULPs of its coordinates, so every ray
+ * the primitive test accepts passes the box test too, and a primitive
+ * tested without its box (the shadow cache, bvh_traverse.c) answers as
+ * the tree walk does.  Triangles and stars are tested against their own
+ * vertices, whose min and max the box is exactly. */
+static inline void box_pad(bvh_box *b)
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        float m = (fabsf(b->lo[a]) + fabsf(b->hi[a])) * 1e-6f;
+        b->lo[a] -= m;
+        b->hi[a] += m;
+    }
+}
+
 /* The tree that is traversed: NODE_W children per node, structure of
  * arrays so one SIMD slab test covers all child boxes (8 wide: 256 bytes,
  * four cache lines; Wald et al., "Embree", 2014, use the same shape). */

@@ -56,6 +56,7 @@ void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b)
     }
     b->lo[0] = lo.x; b->lo[1] = lo.y; b->lo[2] = lo.z;
     b->hi[0] = hi.x; b->hi[1] = hi.y; b->hi[2] = hi.z;
+    if (!polygon_is_star(p)) box_pad(b);
 }
 
 /* Newell's method: robust for concave and slightly non-planar polygons. */

@@ -65,6 +65,7 @@ void sphere_bounds(const prim_sphere *p, bvh_box *b)
 {
     b->lo[0] = p->c.x - p->r; b->lo[1] = p->c.y - p->r; b->lo[2] = p->c.z - p->r;
     b->hi[0] = p->c.x + p->r; b->hi[1] = p->c.y + p->r; b->hi[2] = p->c.z + p->r;
+    box_pad(b);
 }
 
 rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point)

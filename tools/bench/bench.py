@@ -507,12 +507,14 @@ def budget_section(A, res, scenes):
       "stream traversal of coherent rays, whose gain section 3 bounds." % (over, len(rows), over8, measured8))
     under = [(s, trace / emb, trace / budget) for s, budget, _, _, emb, _, trace in rows if emb <= budget]
     if under:
+        def span(xs):
+            lo, hi = "%.2f" % min(xs), "%.2f" % max(xs)
+            return lo if lo == hi else lo + "-" + hi
         A("")
         A("Where the floor is within the budget (%s), the target is in reach of a tracer at Embree's speed; "
           "there our trace takes %s times the floor and %s times the budget: the rest is our kernels' "
           "distance from Embree's (section 3) plus shading." % (
-              ", ".join(u[0] for u in under), "-".join("%.2f" % x for x in sorted({min(u[1] for u in under), max(u[1] for u in under)})),
-              "-".join("%.2f" % x for x in sorted({min(u[2] for u in under), max(u[2] for u in under)}))))
+              ", ".join(u[0] for u in under), span([u[1] for u in under]), span([u[2] for u in under])))
     A("")
 
 

@@ -157,6 +157,18 @@ static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int rec
     return now_s() - t0;
 }
 
+/* Fan triangles of the star polygons, then the user polygons' indices. */
+static uint32_t star_triangles(const rt_scene *s, uint32_t *user_polygons)
+{
+    uint32_t i, n = 0;
+    *user_polygons = 0;
+    for (i = 0; i < s->used.polygons; i++) {
+        if (polygon_is_star(&s->polygons[i])) n += s->polygons[i].count;
+        else (*user_polygons)++;
+    }
+    return n;
+}
+
 /* ------------------------------------------------------------ Embree side */
 #ifdef WITH_EMBREE
 
@@ -225,25 +237,6 @@ static void add_user(RTCDevice dev, RTCScene sc, user_geom *g, unsigned count)
     rtcCommitGeometry(geom);
     rtcAttachGeometry(sc, geom);
     rtcReleaseGeometry(geom);
-}
-
-/* Fan triangles of the star polygons, then the user polygons' indices. */
-static uint32_t star_triangles(const rt_scene *s, uint32_t *user_polygons)
-{
-    uint32_t i, n = 0;
-    *user_polygons = 0;
-    for (i = 0; i < s->used.polygons; i++) {
-        if (polygon_is_star(&s->polygons[i])) n += s->polygons[i].count;
-        else (*user_polygons)++;
-    }
-    return n;
-}
-
-static uint32_t user_polygon_count(const rt_scene *s)
-{
-    uint32_t users;
-    star_triangles(s, &users);
-    return users;
 }
 
 static void put_tri(float *v, unsigned *ix, uint32_t i, rt_vec3 a, rt_vec3 b, rt_vec3 c)
@@ -400,9 +393,6 @@ static double pass_embree8(RTCScene sc, const ray_set *rs, int shadow, int check
     }
     return now_s() - t0;
 }
-#endif /* WITH_EMBREE */
-
-/* ------------------------------------------------------------ rays */
 
 /* Primary packets: 4 x 2 pixel blocks of the w x h row-major set. */
 static int pack_primary(ray_set *rs, int w, int h)
@@ -442,6 +432,9 @@ static int pack_shadow(ray_set *rs, uint32_t lights)
     rs->packets = k;
     return 0;
 }
+#endif /* WITH_EMBREE */
+
+/* ------------------------------------------------------------ rays */
 
 static int make_primary(const rt_scene *s, const rt_camera *cam, int w, int h, ray_set *rs)
 {
@@ -548,11 +541,13 @@ static int bench_scene(const char *path, int w, int h, int passes
     rt_status e;
     ray_set prim, shad;
     set_result rp, rsh;
-    int embree = 0, packets = 0, p;
+    int embree = 0, p;
+    uint32_t users, fan;
     double build_s = 0, tp[4][MAX_PASSES], ts[4][MAX_PASSES];
 #ifdef WITH_EMBREE
     user_geom ug[2];
     RTCScene sc;
+    int packets;
 #endif
     const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     if (!text) { fprintf(stderr, "kernel_bench: cannot read %s\n", path); return -1; }
@@ -571,6 +566,7 @@ static int bench_scene(const char *path, int w, int h, int passes
     }
     free(text);
     rt_scene_counts(s, &used, &used_bytes);
+    fan = star_triangles(s, &users);
     memset(&prim, 0, sizeof prim); memset(&shad, 0, sizeof shad);
     memset(&rp, 0, sizeof rp); memset(&rsh, 0, sizeof rsh);
     if (make_primary(s, &cam, w, h, &prim)) { fprintf(stderr, "kernel_bench: primary rays failed\n"); return -1; }
@@ -583,7 +579,7 @@ static int bench_scene(const char *path, int w, int h, int passes
     embree = 1;
     /* Packets only where Embree tests every primitive itself: our user
      * geometry callbacks take one ray at a time. */
-    packets = used.cones == 0 && user_polygon_count(s) == 0 &&
+    packets = used.cones == 0 && users == 0 &&
               rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) &&
               !pack_primary(&prim, w, h) && !pack_shadow(&shad, s->used.lights);
 #endif
@@ -611,15 +607,12 @@ static int bench_scene(const char *path, int w, int h, int passes
     rtcReleaseScene(sc);
     free(ug[1].index);
 #endif
-    {
-        uint32_t users, fan = star_triangles(s, &users);
-        printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
-               "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"star_polygons\": %u, "
-               "\"star_fan_triangles\": %u, \"user_polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
-               "\"lights\": %u, \"scene_bytes\": %zu, \"embree\": %s, \"embree_build_s\": %.6f, ",
-               name, w, h, passes, used.spheres, used.triangles, used.polygons, used.polygons - users, fan, users,
-               used.cones, used.planes, used.lights, used_bytes, embree ? "true" : "false", build_s);
-    }
+    printf("{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"passes\": %d, "
+           "\"spheres\": %u, \"triangles\": %u, \"polygons\": %u, \"star_polygons\": %u, "
+           "\"star_fan_triangles\": %u, \"user_polygons\": %u, \"cones\": %u, \"planes_skipped\": %u, "
+           "\"lights\": %u, \"scene_bytes\": %zu, \"embree\": %s, \"embree_build_s\": %.6f, ",
+           name, w, h, passes, used.spheres, used.triangles, used.polygons, used.polygons - users, fan, users,
+           used.cones, used.planes, used.lights, used_bytes, embree ? "true" : "false", build_s);
     print_set("primary", &prim, &rp, embree);
     printf(", ");
     print_set("shadow", &shad, &rsh, embree);
