@@ -49,6 +49,16 @@ TARGET_POV = 10.0      # at least 10x faster than POV-Ray
 TARGET_TACHYON = 3.0   # at least 3x faster than Tachyon
 TARGET_EMBREE = 0.7    # kernel throughput at least 0.7x Embree's
 
+# Tachyon draws each NFF light as a visible sphere of radius 1 (found by
+# moving gears' fifth light away from the eye: its image stays white up to
+# 1.0 and shows the gears from 1.01 on).  A light that close to the eye
+# hides the whole image, so for such a scene the benchmark also times both
+# renderers on a copy with that light moved back along the same line to
+# TACHYON_MOVE_TO from the eye: the same lights, the same geometry, and
+# for gears, whose light sits behind the camera, nearly the same lighting.
+TACHYON_LIGHT_RADIUS = 1.0
+TACHYON_MOVE_TO = 1.5
+
 
 def log(msg):
     print("bench: " + msg, file=sys.stderr, flush=True)
@@ -182,6 +192,8 @@ def parse_ours(text):
         counts = dict((k, int(n)) for n, k in re.findall(r"(\d+) (\w+)", m.group(1)))
         r["primitives"] = sum(counts.get(k, 0) for k in ("spheres", "planes", "triangles", "polygons", "cones"))
         r["counts"] = counts
+    m = re.search(r"^shadow_rays\s+(\d+)", text, re.M)
+    r["shadow_rays"] = int(m.group(1)) if m else None
     m = re.search(r"^scene_bytes\s+(\d+)", text, re.M)
     r["scene_bytes"] = int(m.group(1)) if m else None
     for k in ("eye_rays", "reflection_rays", "refraction_rays", "shadow_rays"):
@@ -233,6 +245,37 @@ def white_fraction(ppm):
         return white / max(1, len(range(0, 3 * n, 3 * 97)))
     except (OSError, ValueError, IndexError):
         return None
+
+
+def tachyon_comparable(nff, out_dir):
+    """A copy of nff with every light within Tachyon's light-sphere radius
+    of the eye moved back to TACHYON_MOVE_TO from it, or None if no light
+    is that close.  Returns (path, [(old, new) light positions])."""
+    lines = Path(nff).read_text().split("\n")
+    eye = None
+    for ln in lines:
+        f = ln.split()
+        if f and f[0] == "from" and len(f) >= 4:
+            eye = [float(x) for x in f[1:4]]
+    if eye is None:
+        return None
+    moved, out = [], []
+    for ln in lines:
+        f = ln.split()
+        if f and f[0] == "l" and len(f) >= 4:
+            p = [float(x) for x in f[1:4]]
+            d = [p[i] - eye[i] for i in range(3)]
+            n = math.sqrt(sum(x * x for x in d))
+            if 0 < n <= TACHYON_LIGHT_RADIUS:
+                q = [eye[i] + d[i] / n * TACHYON_MOVE_TO for i in range(3)]
+                moved.append((f[1:4], ["%.6g" % x for x in q]))
+                ln = " ".join(["l"] + moved[-1][1] + f[4:])
+        out.append(ln)
+    if not moved:
+        return None
+    path = Path(out_dir) / (Path(nff).stem + "_tachyon_comparable.nff")
+    path.write_text("\n".join(out))
+    return path, moved
 
 
 # ------------------------------------------------------------------ runners
@@ -338,6 +381,27 @@ def measure_renders(b, scenes, peers, runs):
     return res, threads
 
 
+def measure_variants(b, scenes, peers, runs):
+    """Scenes whose NFF puts a light inside Tachyon's light sphere round
+    the eye: ours and Tachyon, 1 thread, on the copy tachyon_comparable
+    writes, round-robin as above."""
+    if peers["tachyon"]:
+        return {}
+    out = {}
+    for s in scenes:
+        v = tachyon_comparable(b.spd / (s + ".nff"), b.tmp)
+        if not v:
+            continue
+        path, moved = v
+        ours, tach = [], []
+        for i in range(runs):
+            log("run %d/%d %s (Tachyon-comparable copy)" % (i + 1, runs, s))
+            ours.append(b.ours(path, 1))
+            tach.append(b.tachyon(path, 1))
+        out[s] = {"moved": moved, "ours": med_runs(ours), "tachyon": med_runs(tach)}
+    return out
+
+
 def measure_scaling(b, scenes, runs, standard):
     res = {}
     for s in scenes:
@@ -429,6 +493,42 @@ def tachyon_invalid(res):
         t = res.get("renders", {}).get("tachyon", {}).get(s, {}).get("1")
         if t and t.get("white") is not None and t["white"] > 0.9:
             out.append(s)
+    return out
+
+
+def variant_section(A, res, scenes, rt):
+    """The Tachyon-comparable copies (measure_variants): a table, and the
+    per-scene ours/Tachyon ratios with each copy's ratio in place of its
+    scene's (None when there is no copy)."""
+    var = res.get("variants") or {}
+    if not var:
+        return None
+    A("Tachyon-comparable copies: Tachyon draws every NFF light as a visible sphere of radius %g; a light "
+      "closer than that to the eye hides the whole image. These scenes were also rendered, by both "
+      "programs, 1 thread, from a copy with that light moved back along the same line to %g from the eye "
+      "(nothing else changed):" % (TACHYON_LIGHT_RADIUS, TACHYON_MOVE_TO))
+    A("")
+    A("| scene | light moved | ours trace | Tachyon trace | ours/Tachyon | Tachyon white pixels | our shadow rays: original, copy |")
+    A("|---|---|---:|---:|---:|---:|---:|")
+    out = list(rt)
+    for s in sorted(var):
+        v = var[s]
+        o, ta = v.get("ours") or {}, v.get("tachyon") or {}
+        r = ratio(o.get("trace_s"), ta.get("trace_s"))
+        if ta.get("white") is not None and ta["white"] > 0.9:
+            r = None        # still white: no comparison
+        A("| %s | %s | %s | %s | %s | %s | %s |" % (
+            s, "; ".join("(%s) to (%s)" % (" ".join(a), " ".join(b)) for a, b in v["moved"]),
+            fmt(o.get("trace_s")), fmt(ta.get("trace_s")), fmt(r, 2),
+            fmt(ta.get("white"), 2) if ta.get("white") is not None else "—",
+            "%s, %s" % (fmt(((res.get("renders", {}).get("ours", {}).get(s) or {}).get("1") or {}).get("shadow_rays")),
+                        fmt(o.get("shadow_rays")))))
+        if s in scenes:
+            out[scenes.index(s)] = r
+    A("")
+    A("Geometric mean of ours/Tachyon with these copies in place of their scenes: **%s** (worst scene %s)."
+      % (fmt(geomean(out), 2), fmt(max([x for x in out if x] or [None]), 2) if any(out) else "—"))
+    A("")
     return out
 
 
@@ -617,6 +717,7 @@ def write_report(res, md_path, png_path):
                 ", ".join(bad), fmt(geomean([rt[i] for i in keep]), 2), fmt(geomean([wt[i] for i in keep]), 2)))
         A("")
         if t == 1:
+            rt_comparable = variant_section(A, res, scenes, rt)
             # Process CPU time: what the shared machine disturbs least.
             A("Process CPU time (user + system of the whole process from `wait4`, single thread: includes "
               "start-up, parsing and image writing, excludes time spent waiting for a core):")
@@ -647,6 +748,12 @@ def write_report(res, md_path, png_path):
                                  geomean([rt[i] for i in keep]), 1 / TARGET_TACHYON))
                 verdicts.append(("trace time vs Tachyon, 1 thread, every scene but %s (worst)" % ", ".join(bad),
                                  max([rt[i] for i in keep]) if keep else None, 1.0))
+            if rt_comparable:
+                names = ", ".join(sorted(res.get("variants", {})))
+                verdicts.append(("trace time vs Tachyon, 1 thread, geometric mean, %s on the Tachyon-comparable copy"
+                                 % names, geomean(rt_comparable), 1 / TARGET_TACHYON))
+                verdicts.append(("trace time vs Tachyon, 1 thread, every scene, %s on the Tachyon-comparable copy "
+                                 "(worst)" % names, max([x for x in rt_comparable if x] or [None]), 1.0))
             verdicts.append(("process CPU vs POV-Ray, 1 thread, geometric mean", geomean(cp), 1 / TARGET_POV))
             verdicts.append(("process CPU vs Tachyon, 1 thread, geometric mean", geomean(ct), 1 / TARGET_TACHYON))
     A("What the peers render differs from ours, so these are comparisons of programs doing *about* the "
@@ -1001,6 +1108,7 @@ def main():
             make = args.make.split()
             res["kernel"] = measure_kernel(b, scenes, args.kernel_passes, make)
             res["renders"], res["threads"] = measure_renders(b, scenes, peers, args.runs)
+            res["variants"] = measure_variants(b, scenes, peers, args.runs)
             res["scaling"] = {} if args.no_scaling else measure_scaling(b, scenes, args.runs,
                                                                          res["renders"].get("ours", {}))
             res["profile"] = None if args.no_profile else measure_profile(b, args.profile_scene)
