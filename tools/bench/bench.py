@@ -440,6 +440,20 @@ def measure_kernel(b, scenes, passes, make):
     return res
 
 
+def measure_call_cost(b, passes):
+    """kernel_bench -call-cost: ns per call of a ray that misses a
+    one-triangle scene (ours and Embree's), i.e. each API's fixed cost."""
+    if not b.kernel.exists():
+        return None
+    log("kernel call cost")
+    rc, text, _, _ = run([str(b.kernel), "-passes", str(passes), "-call-cost"])
+    for line in text.splitlines():
+        if line.startswith("{") and rc == 0:
+            return json.loads(line).get("call_cost")
+    log("kernel_bench -call-cost failed: %s" % text[-500:])
+    return None
+
+
 def measure_profile(b, scene_file):
     if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
         return {"skipped": "valgrind not installed (apt-get install -y valgrind)"}
@@ -573,6 +587,10 @@ def budget_section(A, res, scenes):
             return closest / (k["primary"][key] * 1e6) + shadow / (k["shadow"][key] * 1e6)
         rows.append((s, po["trace_s"] / TARGET_POV, closest, shadow, at("embree_mrays"), at("embree8_mrays"),
                      o["trace_s"]))
+    cc = res.get("call_cost") or {}
+    call = None
+    if cc.get("embree_intersect_ns") and cc.get("embree_occluded_ns"):
+        call = (cc["embree_intersect_ns"], cc["embree_occluded_ns"])
     if not rows:
         A("Not measured: this needs POV-Ray and the Embree kernel bench in the same run.")
         A("")
@@ -587,19 +605,33 @@ def budget_section(A, res, scenes):
       "can be below 1. Scenes with cones (%s) are left out: Embree has no cone primitive, so its rate there "
       "is its traversal with our cone test." % (", ".join(skipped) if skipped else "none here"))
     A("")
+    if call:
+        A("Embree's fixed cost per call, measured in this run on rays that miss a one-triangle scene "
+          "(`kernel_bench -call-cost`), is %.1f ns for `rtcIntersect1` and %.1f ns for `rtcOccluded1` (ours: "
+          "%s and %s ns for `rt_intersect` / `rt_occluded`). *walk only* takes it off the floor: the time of "
+          "the tree walks alone, a bound no single-ray tracer goes below however thin its API." % (
+              call[0], call[1], fmt(cc.get("ours_intersect_ns"), 1), fmt(cc.get("ours_occluded_ns"), 1)))
+        A("")
     A("| scene | 10x budget (s) | closest-hit rays | shadow rays | floor at Embree single-ray speed (s) | "
-      "floor/budget | floor at Embree 8-packet speed (s) | packet floor/budget | our trace (s) | our trace/floor |")
-    A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    over, over8, measured8 = 0, 0, 0
+      "floor/budget | walk only (s) | walk only/budget | floor at Embree 8-packet speed (s) | packet floor/budget "
+      "| our trace (s) | our trace/floor |")
+    A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    over, over8, measured8, over_walk = 0, 0, 0, 0
     for s, budget, closest, shadow, emb, emb8, trace in rows:
         over += emb > budget
+        walk = emb - (closest * call[0] + shadow * call[1]) * 1e-9 if call else None
+        over_walk += walk is not None and walk > budget
         if emb8 is not None:
             measured8 += 1
             over8 += emb8 > budget
-        A("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %s |" % (
-            s, fmt(budget), closest, shadow, fmt(emb), fmt(ratio(emb, budget), 2), fmt(emb8),
-            fmt(ratio(emb8, budget), 2), fmt(trace), fmt(ratio(trace, emb), 2)))
+        A("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            s, fmt(budget), closest, shadow, fmt(emb), fmt(ratio(emb, budget), 2), fmt(walk),
+            fmt(ratio(walk, budget), 2), fmt(emb8), fmt(ratio(emb8, budget), 2), fmt(trace), fmt(ratio(trace, emb), 2)))
     A("")
+    if call:
+        A("Without Embree's call cost the walks alone still take longer than the budget on %d of the %d scenes."
+          % (over_walk, len(rows)))
+        A("")
     A("On %d of these %d scenes the floor is above the budget: a tracer as fast as Embree's single-ray kernels "
       "that walks the tree for every ray cannot meet the target there, whatever its shading costs; at "
       "Embree's 8-ray packet speed %d of %d are still above. Closing the gap needs fewer traversal steps per "
@@ -1107,6 +1139,7 @@ def main():
                    "load_start": loadavg(), "json_name": str(js.relative_to(REPO))}
             make = args.make.split()
             res["kernel"] = measure_kernel(b, scenes, args.kernel_passes, make)
+            res["call_cost"] = measure_call_cost(b, args.kernel_passes)
             res["renders"], res["threads"] = measure_renders(b, scenes, peers, args.runs)
             res["variants"] = measure_variants(b, scenes, peers, args.runs)
             res["scaling"] = {} if args.no_scaling else measure_scaling(b, scenes, args.runs,

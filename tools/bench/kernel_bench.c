@@ -1,7 +1,7 @@
 /* kernel_bench.c -- ray kernel throughput of whitted against Embree 3 on
  * exactly the same rays, single thread.
  *
- *   kernel_bench [-W 512] [-H 512] [-passes 5] scene.nff ...
+ *   kernel_bench [-W 512] [-H 512] [-passes 5] [-call-cost] scene.nff ...
  *
  * For each scene: the W x H primary rays through the pixel centres
  * (rt_camera_ray) and, from each primary hit facing a light, one shadow ray
@@ -623,6 +623,111 @@ static int bench_scene(const char *path, int w, int h, int passes
     return 0;
 }
 
+/* ------------------------------------------------------ fixed call cost */
+
+/* What one call costs before any traversal: a scene of one triangle and
+ * rays that miss its box (origins spread so no call repeats the last),
+ * ns per call, median of the passes.  Subtracted from a per-ray time it
+ * gives the tree walk alone (bench.py, "Where the 10x POV-Ray target
+ * fails").  Prints one JSON object {"call_cost": ...}. */
+#define CALL_RAYS 400000
+static int call_cost(int passes
+#ifdef WITH_EMBREE
+                     , RTCDevice dev
+#endif
+                     )
+{
+    static unsigned char mem[1 << 16];
+    double t[4][MAX_PASSES];
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    rt_material m;
+    rt_vec3 v[3];
+    rt_ray *rays = malloc(CALL_RAYS * sizeof *rays);
+    size_t hits = 0;
+    int p, i;
+#ifdef WITH_EMBREE
+    RTCScene sc = rtcNewScene(dev);
+    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *ev = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3);
+    unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), 1);
+    struct RTCIntersectContext ctx;
+#endif
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 1; cap.triangles = 1;
+    v[0].x = 0; v[0].y = 0; v[0].z = 0;
+    v[1].x = 1; v[1].y = 0; v[1].z = 0;
+    v[2].x = 0; v[2].y = 1; v[2].z = 0;
+    rt_material_default(&m);
+    if (!rays || rt_scene_bytes(&cap) > sizeof mem || rt_scene_init(mem, sizeof mem, &cap, &s) != RT_OK ||
+        rt_scene_add_material(s, &m) != 0 || rt_scene_add_triangle(s, v, NULL, 0) < 0 || rt_scene_commit(s) != RT_OK) {
+        fprintf(stderr, "kernel_bench: call-cost scene failed\n");
+        free(rays);
+        return -1;
+    }
+    for (i = 0; i < CALL_RAYS; i++) {
+        /* above the triangle's plane, going up: the root box is missed */
+        rays[i].origin.x = (float)(i % 631) / 631.0f; rays[i].origin.y = (float)(i % 479) / 479.0f;
+        rays[i].origin.z = 1.0f + (float)i * 1e-6f;
+        rays[i].dir.x = 0.1f; rays[i].dir.y = 0.2f; rays[i].dir.z = 1.0f;
+    }
+#ifdef WITH_EMBREE
+    ev[0] = 0; ev[1] = 0; ev[2] = 0; ev[3] = 1; ev[4] = 0; ev[5] = 0; ev[6] = 0; ev[7] = 1; ev[8] = 0;
+    ix[0] = 0; ix[1] = 1; ix[2] = 2;
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(sc, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(sc);
+    rtcInitIntersectContext(&ctx);
+#endif
+    for (p = 0; p < passes; p++) {
+        double t0 = now_s();
+        for (i = 0; i < CALL_RAYS; i++) hits += rt_occluded(s, &rays[i], 0.0f, INFINITY) == RT_HIT;
+        t[0][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+        t0 = now_s();
+        for (i = 0; i < CALL_RAYS; i++) {
+            rt_hit h;
+            hits += rt_intersect(s, &rays[i], 0.0f, INFINITY, &h) == RT_HIT;
+        }
+        t[1][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+#ifdef WITH_EMBREE
+        t0 = now_s();
+        for (i = 0; i < CALL_RAYS; i++) {
+            struct RTCRay r;
+            bench_ray b;
+            b.ray = rays[i]; b.tmin = 0.0f; b.tmax = INFINITY;
+            embree_ray(&b, &r);
+            rtcOccluded1(sc, &ctx, &r);
+            hits += r.tfar == -INFINITY;
+        }
+        t[2][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+        t0 = now_s();
+        for (i = 0; i < CALL_RAYS; i++) {
+            struct RTCRayHit rh;
+            bench_ray b;
+            b.ray = rays[i]; b.tmin = 0.0f; b.tmax = INFINITY;
+            embree_ray(&b, &rh.ray);
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(sc, &ctx, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+        t[3][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+#endif
+    }
+    printf("{\"call_cost\": {\"passes\": %d, \"hits\": %zu, \"ours_occluded_ns\": %.2f, \"ours_intersect_ns\": %.2f",
+           passes, hits, median(t[0], passes), median(t[1], passes));
+#ifdef WITH_EMBREE
+    printf(", \"embree_occluded_ns\": %.2f, \"embree_intersect_ns\": %.2f", median(t[2], passes),
+           median(t[3], passes));
+    rtcReleaseScene(sc);
+#endif
+    printf("}}\n");
+    fflush(stdout);
+    free(rays);
+    return hits ? -1 : 0;       /* every ray misses: a hit means the set-up is wrong */
+}
+
 int main(int argc, char **argv)
 {
     int i, w = 512, h = 512, passes = 5, bad = 0;
@@ -636,8 +741,15 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-H") && i + 1 < argc) h = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
-        else if (argv[i][0] == '-') {
-            fprintf(stderr, "usage: kernel_bench [-W n] [-H n] [-passes n] scene.nff ...\n");
+        else if (!strcmp(argv[i], "-call-cost")) {
+            if (passes < 1 || passes > MAX_PASSES) { fprintf(stderr, "kernel_bench: bad -passes\n"); return 2; }
+            bad |= call_cost(passes
+#ifdef WITH_EMBREE
+                             , dev
+#endif
+                             ) != 0;
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "usage: kernel_bench [-W n] [-H n] [-passes n] [-call-cost] scene.nff ...\n");
             return 2;
         } else {
             if (w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
