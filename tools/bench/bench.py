@@ -1045,6 +1045,15 @@ def write_chart(res, png_path):
             bars = a.bar([j + (i - 0.5) * 0.4 for j in range(len(scenes))], vals, 0.4, label=label)
             if key == "tachyon":
                 mark_invalid(a, bars, scenes, bad)
+                # The Tachyon-comparable copies (measure_variants), as points.
+                var = res.get("variants") or {}
+                pts = [(scenes.index(v), ratio((var[v].get("ours") or {}).get("trace_s"),
+                                               (var[v].get("tachyon") or {}).get("trace_s")))
+                       for v in var if v in scenes]
+                pts = [(j, r) for j, r in pts if r]
+                if pts:
+                    a.plot([j - 0.2 for j, _ in pts], [r for _, r in pts], "kD", markersize=6,
+                           label="ours / Tachyon, comparable copy")
             a.axhline(goal, color=bars.patches[0].get_facecolor(), linestyle="--", linewidth=1,
                       label="target %s" % ("1/%g" % (1 / goal)))
     a.axhline(1.0, color="black", linewidth=0.8)
