@@ -14,10 +14,13 @@ a change of load on a shared machine hits all of them alike):
   2. Tachyon (`-raydepth 5`) and POV-Ray (max_trace_level 5 through a
      wrapper file) on the same scenes and thread counts: their own parse /
      trace times and wall time; our time divided by theirs, per scene and
-     as a geometric mean;
+     as a geometric mean; where the NFF puts a light inside the sphere
+     Tachyon draws round each light (gears), also both of us on a copy with
+     that light moved out of the way (tachyon_comparable);
   3. tools/bench/kernel_bench: million rays per second of rt_intersect /
      rt_occluded against Embree's rtcIntersect1 / rtcOccluded1 on the same
      primary and shadow rays, single thread, and their hit/miss agreement;
+     and each API's fixed cost per call (`kernel_bench -call-cost`);
   4. scaling: our trace time at SPD sizes 1-3 and standard, against the
      primitive count;
   5. optionally a callgrind profile of one small scene.
@@ -192,8 +195,6 @@ def parse_ours(text):
         counts = dict((k, int(n)) for n, k in re.findall(r"(\d+) (\w+)", m.group(1)))
         r["primitives"] = sum(counts.get(k, 0) for k in ("spheres", "planes", "triangles", "polygons", "cones"))
         r["counts"] = counts
-    m = re.search(r"^shadow_rays\s+(\d+)", text, re.M)
-    r["shadow_rays"] = int(m.group(1)) if m else None
     m = re.search(r"^scene_bytes\s+(\d+)", text, re.M)
     r["scene_bytes"] = int(m.group(1)) if m else None
     for k in ("eye_rays", "reflection_rays", "refraction_rays", "shadow_rays"):
