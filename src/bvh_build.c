@@ -261,6 +261,42 @@ static void pack_blocks(rt_scene *s)
     }
 }
 
+/* A long cone lying across the axes fills little of its box, and a ray
+ * through the box's empty corners still pays for the quadric in double
+ * (rings: half its cone tests miss).  Such a cone gets two references,
+ * with the boxes of its two halves, when their areas add up to less than
+ * CONE_SPLIT_AREA of the whole box's.  Rings' cones are at 0.68-0.76:
+ * 3780 of its 4200 split took rings from 440 to 404 ms, its cone tests
+ * from 5.00M to 3.54M (SPD, 1 thread, min of 9 alternating runs).  Tree's
+ * stubbier branches are at 0.71-0.88: 426 split, 71.6 ms before and
+ * after; a threshold of 0.74 gained rings only 5%.  A ray finds the
+ * cone through either reference; a second test of it changes no closest
+ * hit (its t is not below the first) and no any-hit answer.  Only opaque
+ * cones are split: a shadow ray's transmittance would count a crossing
+ * found twice twice.  scene.c sizes the references for a second one per
+ * cone. */
+#define CONE_SPLIT_AREA 0.78f
+static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
+{
+    const prim_cone *c = &s->cones[i];
+    bvh_box whole, lo, hi;
+    cone_bounds(c, &whole);
+    s->refs[n] = REF_MAKE(RT_KIND_CONE, i);
+    s->build_boxes[n] = whole;
+    if (v_is_zero(s->materials[c->material].transmissive)) {
+        double mid = 0.5 * (double)c->height;
+        cone_part_bounds(c, 0.0, mid, &lo);
+        cone_part_bounds(c, mid, c->height, &hi);
+        if (box_area(&lo) + box_area(&hi) < CONE_SPLIT_AREA * box_area(&whole)) {
+            s->build_boxes[n] = lo;
+            s->refs[n + 1] = REF_MAKE(RT_KIND_CONE, i);
+            s->build_boxes[n + 1] = hi;
+            return n + 2;
+        }
+    }
+    return n + 1;
+}
+
 rt_status bvh_build(rt_scene *s)
 {
     build_task stack[2 * MAX_TREE_DEPTH + 8];
@@ -279,10 +315,7 @@ rt_status bvh_build(rt_scene *s)
         s->refs[n] = REF_MAKE(RT_KIND_POLYGON, i);
         polygon_bounds(&s->polygons[i], s->polygon_vertices, &s->build_boxes[n++]);
     }
-    for (i = 0; i < s->used.cones; i++) {
-        s->refs[n] = REF_MAKE(RT_KIND_CONE, i);
-        cone_bounds(&s->cones[i], &s->build_boxes[n++]);
-    }
+    for (i = 0; i < s->used.cones; i++) n = cone_refs(s, i, n);
     s->ref_count = n;
     s->node_count = 0;
     s->wide_count = 0;

@@ -89,6 +89,39 @@ void cone_bounds(const prim_cone *p, bvh_box *b)
     box_pad(b);
 }
 
+/* Box of the part of the cone with a <= s <= b (commit splits long cones
+ * in two, bvh_build.c): the end disks at a and b in double, rounded
+ * outwards to float, then padded as cone_bounds pads. */
+static float round_down(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? nextafterf(f, -INFINITY) : f;
+}
+
+static float round_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? nextafterf(f, INFINITY) : f;
+}
+
+void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box)
+{
+    const double ax[3] = {p->axis.x, p->axis.y, p->axis.z}, base[3] = {p->base.x, p->base.y, p->base.z};
+    double ra = p->r0 + p->k * a, rb = p->r0 + p->k * b;
+    int i;
+    if (ra < 0) ra = 0;
+    if (rb < 0) rb = 0;
+    for (i = 0; i < 3; i++) {
+        double e = sqrt(1.0 - ax[i] * ax[i] > 0 ? 1.0 - ax[i] * ax[i] : 0.0);
+        double ca = base[i] + ax[i] * a, cb = base[i] + ax[i] * b;
+        double lo = ca - ra * e < cb - rb * e ? ca - ra * e : cb - rb * e;
+        double hi = ca + ra * e > cb + rb * e ? ca + ra * e : cb + rb * e;
+        box->lo[i] = round_down(lo);
+        box->hi[i] = round_up(hi);
+    }
+    box_pad(box);
+}
+
 /* Gradient of |q|^2 - r(s)^2: q - r(s) k axis (outward). */
 rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
 {

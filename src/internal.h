@@ -109,6 +109,20 @@ typedef struct {
 } wide_node;
 #define NO_REF 0xffffffffu
 
+/* Wide nodes a tree over n references can need.  collapse() (bvh_build.c)
+ * stops giving a wide node children before NODE_W only when all of them
+ * are leaves.  So with B such bottom nodes (2 leaves or more each: 2B <= L
+ * for L leaves) and N full ones, and a wide node of k children taking the
+ * place of k - 1 binary interior nodes (L - 1 of them in all):
+ * B + (NODE_W - 1) N <= L - 1, and the count B + N is at most
+ * (NODE_W / 2 L - 1) / (NODE_W - 1): 4/7 of the leaves for NODE_W = 8,
+ * where one per binary interior node gives all of them (scene.c sizes by
+ * the larger of that and one per primitive). */
+static inline size_t bvh_wide_bound(uint32_t refs)
+{
+    return refs < 2 ? refs : ((size_t)(NODE_W / 2) * refs - 1) / (NODE_W - 1);
+}
+
 /* Slab tests of child boxes (bvh_traverse.c per ray, frustum.c per
  * bundle): the exit distance is scaled by 1 + 2 gamma(3) so rounding
  * never loses a box (Ize, "Robust BVH Ray Traversal", JCGT 2013).  The
@@ -348,6 +362,7 @@ int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, floa
 int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
 void cone_bounds(const prim_cone *p, bvh_box *b);
+void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box);
 rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
 
 /* ---- bvh_build.c, bvh_traverse.c */

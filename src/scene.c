@@ -23,17 +23,32 @@ static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
     return 1;
 }
 
-static uint32_t bvh_prims(const rt_capacity *c)
+/* BVH references: one per bounded primitive and a second one for each
+ * cone commit may split in two (bvh_build.c, cone_refs). */
+static uint32_t bvh_refs(const rt_capacity *c)
 {
-    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + c->cones;
+    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + 2 * (uint64_t)c->cones;
     return n > REF_INDEX_MASK ? 0xffffffffu : (uint32_t)n;
+}
+
+/* Wide nodes: bvh_wide_bound of the references is enough, but the block
+ * keeps one per primitive as it always had, so that scenes without cones
+ * are laid out as before: sizing it by the bound alone (4/7 of that) took
+ * tetra, teapot and mount 1.5-3% longer to trace, and 16 more nodes of
+ * padding took them back (alternating runs, min of 7-11): the offsets
+ * between the hot sections matter to the caches, not the block's size. */
+static size_t wide_nodes(const rt_capacity *c, uint32_t refs)
+{
+    size_t prims = (size_t)c->spheres + c->triangles + c->polygons + c->cones;
+    size_t bound = bvh_wide_bound(refs), old = prims > 1 ? prims - 1 : prims;
+    return old > bound ? old : bound;
 }
 
 static int make_layout(const rt_capacity *c, layout *l)
 {
     size_t at = (sizeof(rt_scene) + ALIGN - 1) / ALIGN * ALIGN;
-    uint32_t prims = bvh_prims(c);
-    if (prims == 0xffffffffu) return 0;
+    uint32_t refs = bvh_refs(c);
+    if (refs == 0xffffffffu) return 0;
     if (c->spheres > REF_INDEX_MASK || c->triangles > REF_INDEX_MASK ||
         c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
         c->materials > 0x7fffffffu || c->lights > 0x7fffffffu)
@@ -47,15 +62,14 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
-           /* A wide node absorbs at least one binary interior node. */
-           add_section(&at, prims > 1 ? (size_t)prims - 1 : prims, sizeof(wide_node), &l->wide) &&
-           add_section(&at, prims, sizeof(uint32_t), &l->refs) &&
+           add_section(&at, wide_nodes(c, refs), sizeof(wide_node), &l->wide) &&
+           add_section(&at, refs, sizeof(uint32_t), &l->refs) &&
            /* Commit scratch last: the binary tree and the build boxes,
             * dead once the wide tree exists, then hold the triangle
             * and sphere leaf blocks (as many as fit; other leaves keep
             * refs), so the blocks cost the caller no extra bytes. */
-           add_section(&at, prims ? 2 * (size_t)prims - 1 : 0, sizeof(bvh_node), &l->nodes) &&
-           add_section(&at, prims, sizeof(bvh_box), &l->boxes) &&
+           add_section(&at, refs ? 2 * (size_t)refs - 1 : 0, sizeof(bvh_node), &l->nodes) &&
+           add_section(&at, refs, sizeof(bvh_box), &l->boxes) &&
            (l->scratch_end = at, 1) &&
            add_section(&at, 1, ALIGN, &l->end) &&
            /* end is past the slack: aligning mem may use up to ALIGN - 1
