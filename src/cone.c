@@ -112,12 +112,10 @@ void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box)
     if (ra < 0) ra = 0;
     if (rb < 0) rb = 0;
     for (i = 0; i < 3; i++) {
-        double e = sqrt(1.0 - ax[i] * ax[i] > 0 ? 1.0 - ax[i] * ax[i] : 0.0);
+        double e = sqrt(fmax(0.0, 1.0 - ax[i] * ax[i]));
         double ca = base[i] + ax[i] * a, cb = base[i] + ax[i] * b;
-        double lo = ca - ra * e < cb - rb * e ? ca - ra * e : cb - rb * e;
-        double hi = ca + ra * e > cb + rb * e ? ca + ra * e : cb + rb * e;
-        box->lo[i] = round_down(lo);
-        box->hi[i] = round_up(hi);
+        box->lo[i] = round_down(fmin(ca - ra * e, cb - rb * e));
+        box->hi[i] = round_up(fmax(ca + ra * e, cb + rb * e));
     }
     box_pad(box);
 }

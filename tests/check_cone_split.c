@@ -10,7 +10,8 @@
  *    cones add references holds for the trees actually built, including
  *    a degenerate one. */
 #include "check_util.h"
-#include "internal.h"
+#include "internal.h"      /* static library only (Makefile: PUBLIC_TESTS) */
+#include "check_brute.h"
 
 static unsigned char big_block[1u << 24];
 
@@ -135,7 +136,6 @@ START_TEST(split_cones_hit_as_brute_force_says)
     rt_scene *s = NULL;
     int32_t m;
     int i, hits = 0, blocked = 0;
-    uint32_t k;
     memset(&cap, 0, sizeof cap);
     cap.materials = 1; cap.cones = 300; cap.spheres = 300;
     ck_assert_uint_le(rt_scene_bytes(&cap), sizeof big_block);
@@ -154,8 +154,7 @@ START_TEST(split_cones_hit_as_brute_force_says)
         rt_ray ray;
         rt_hit hit;
         ray_ctx r;
-        hit_rec tmp;
-        float best = INFINITY, tmax;
+        float best, tmax;
         const prim_cone *c = &s->cones[(uint32_t)i % s->used.cones];
         if (i % 5 == 0) {
             /* along a cone's axis from near its base: grazing its own wall */
@@ -166,10 +165,7 @@ START_TEST(split_cones_hit_as_brute_force_says)
             ray.dir = rand_unit();
         }
         ray_ctx_init(&r, ray.origin, ray.dir);
-        for (k = 0; k < s->used.spheres; k++)
-            if (sphere_intersect(&s->spheres[k], &r, 0.0f, best, &tmp)) best = tmp.t;
-        for (k = 0; k < s->used.cones; k++)
-            if (cone_intersect(&s->cones[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        best = brute_nearest(s, &r);
         ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), best < INFINITY ? RT_HIT : RT_MISS);
         if (best < INFINITY) {
             hits++;

@@ -4,7 +4,8 @@
  * and either must agree with a brute-force loop over every primitive.
  * Uses src/internal.h (static library only). */
 #include "check_util.h"
-#include "internal.h"
+#include "internal.h"      /* static library only (Makefile: PUBLIC_TESTS) */
+#include "check_brute.h"
 
 static unsigned char big_block[64u << 20];
 
@@ -71,25 +72,17 @@ START_TEST(tree_finds_the_nearest_of_all_primitives)
 {
     rt_camera cam;
     rt_scene *s = load_spd("rings2.nff", &cam, big_block, sizeof big_block);
-    uint32_t g = 7u, k;
+    uint32_t g = 7u;
     int i, hits = 0;
     for (i = 0; i < 3000; i++) {
         rt_ray ray;
         rt_hit hit;
         ray_ctx r;
-        hit_rec tmp;
-        float best = INFINITY;
+        float best;
         ray.origin = cam.from;
         ray.dir = v_add(v_norm(v_sub(cam.at, cam.from)), v_scale(rand_dir(&g), 0.4f));
         ray_ctx_init(&r, ray.origin, ray.dir);
-        for (k = 0; k < s->used.spheres; k++)
-            if (sphere_intersect(&s->spheres[k], &r, 0.0f, best, &tmp)) best = tmp.t;
-        for (k = 0; k < s->used.cones; k++)
-            if (cone_intersect(&s->cones[k], &r, 0.0f, best, &tmp)) best = tmp.t;
-        for (k = 0; k < s->used.triangles; k++)
-            if (triangle_intersect(&s->triangles[k], &r, 0.0f, best, &tmp)) best = tmp.t;
-        for (k = 0; k < s->used.planes; k++)
-            if (plane_intersect(&s->planes[k], &r, 0.0f, best, &tmp)) best = tmp.t;
+        best = brute_nearest(s, &r);
         ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), best < INFINITY ? RT_HIT : RT_MISS);
         if (best < INFINITY) {
             hits++;

@@ -526,9 +526,11 @@ def variant_section(A, res, scenes, rt):
     A("| scene | light moved | ours trace | Tachyon trace | ours/Tachyon | Tachyon white pixels | our shadow rays: original, copy |")
     A("|---|---|---:|---:|---:|---:|---:|")
     out = list(rt)
+    ours = (res.get("renders") or {}).get("ours") or {}
     for s in sorted(var):
         v = var[s]
         o, ta = v.get("ours") or {}, v.get("tachyon") or {}
+        original = (ours.get(s) or {}).get("1") or {}
         r = ratio(o.get("trace_s"), ta.get("trace_s"))
         if ta.get("white") is not None and ta["white"] > 0.9:
             r = None        # still white: no comparison
@@ -536,8 +538,7 @@ def variant_section(A, res, scenes, rt):
             s, "; ".join("(%s) to (%s)" % (" ".join(a), " ".join(b)) for a, b in v["moved"]),
             fmt(o.get("trace_s")), fmt(ta.get("trace_s")), fmt(r, 2),
             fmt(ta.get("white"), 2) if ta.get("white") is not None else "—",
-            "%s, %s" % (fmt(((res.get("renders", {}).get("ours", {}).get(s) or {}).get("1") or {}).get("shadow_rays")),
-                        fmt(o.get("shadow_rays")))))
+            "%s, %s" % (fmt(original.get("shadow_rays")), fmt(o.get("shadow_rays")))))
         if s in scenes:
             out[scenes.index(s)] = r
     A("")
