@@ -11,7 +11,6 @@
 
 #define BINS 32
 #define LEAF_MAX 4
-#define MAX_TREE_DEPTH 60     /* deeper splits become leaves: stack bound */
 
 static void box_empty(bvh_box *b)
 {
@@ -367,6 +366,7 @@ rt_status bvh_build(rt_scene *s)
     }
     collapse(s);
     pack_blocks(s);
+    sphere_mark_alone(s);
     return RT_OK;
 }
 

@@ -20,8 +20,16 @@ typedef struct {
     rt_vec3 c;
     float r;
     int32_t object, material;
-    int32_t inside_only;
+    uint32_t flags;     /* bit 0: SPHERE_INSIDE_ONLY; above: sphere_alone_block */
 } prim_sphere;
+#define SPHERE_INSIDE_ONLY 1u   /* shows only its inner side */
+static inline int sphere_inside_only(const prim_sphere *p) { return (p->flags & SPHERE_INSIDE_ONLY) != 0; }
+/* Set at commit (sphere_alone.c), what a ray inside the sphere must test
+ * for its next hit: SPHERE_SELF (nothing else reaches into the ball), or
+ * 2 + the pool unit of the four-sphere block that holds the sphere and
+ * all that reaches in; 0: the whole tree. */
+#define SPHERE_SELF 1u
+static inline uint32_t sphere_alone_block(const prim_sphere *p) { return p->flags >> 1; }
 
 typedef struct {
     rt_vec3 n;          /* unit */
@@ -80,6 +88,8 @@ typedef struct {
 #define REF_INDEX(r) ((r) & REF_INDEX_MASK)
 
 typedef struct { float lo[3], hi[3]; } bvh_box;
+
+#define MAX_TREE_DEPTH 60     /* deeper splits become leaves: stack bound */
 
 /* The rounded box of a curved (or Newell-plane) primitive can fall a few
  * ULPs inside the surface its own test accepts rays on.  Its bounds
@@ -291,12 +301,16 @@ static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx 
 }
 
 /* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
+/* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
+int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
 int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 /* All roots in (tmin, tmax) as the shadow pass needs them: count of them. */
 int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
 void sphere_bounds(const prim_sphere *p, bvh_box *b);
 rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
+/* sphere_alone.c: sets sphere_alone_block at commit, on the packed tree */
+void sphere_mark_alone(rt_scene *s);
 
 int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
@@ -338,6 +352,7 @@ int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmi
 /* ---- sphere4.c */
 void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
 int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int sph4_closest_from(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, int self, hit_rec *h);
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 /* ---- star.c: star polygons, one primitive for a fan of wedges */

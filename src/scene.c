@@ -229,7 +229,7 @@ int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, i
         return scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
     if (s->used.spheres >= s->cap.spheres) return full(s, "sphere", "spheres", s->cap.spheres);
     p = &s->spheres[s->used.spheres++];
-    p->c = c; p->r = r; p->material = material; p->inside_only = inside != 0;
+    p->c = c; p->r = r; p->material = material; p->flags = inside ? SPHERE_INSIDE_ONLY : 0u;
     p->object = s->objects;
     return s->objects++;
 }

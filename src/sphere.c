@@ -6,7 +6,7 @@
 #include "internal.h"
 
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
-static int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)
+int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)
 {
     rt_vec3 f = v_sub(r->o, p->c);
     float a = v_dot(r->d, r->d);
@@ -30,7 +30,7 @@ int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float t
 {
     float t0, t1;
     if (!sphere_roots(p, r, &t0, &t1)) return 0;
-    if (!p->inside_only && t0 > tmin && t0 < tmax) { h->t = t0; return 1; }
+    if (!sphere_inside_only(p) && t0 > tmin && t0 < tmax) { h->t = t0; return 1; }
     if (t1 > tmin && t1 < tmax) { h->t = t1; return 1; }
     return 0;
 }
@@ -40,7 +40,7 @@ int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float t
     float t0, t1;
     int n = 0;
     if (!sphere_roots(p, r, &t0, &t1)) return 0;
-    if (!p->inside_only && t0 > tmin && t0 < tmax) n++;
+    if (!sphere_inside_only(p) && t0 > tmin && t0 < tmax) n++;
     if (t1 > tmin && t1 < tmax) n++;
     return n;
 }
@@ -55,7 +55,7 @@ int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, f
     if (disc < 0) return 0;
     sq = sqrtf(disc);
     t = (-b - sq) / a;
-    if (!p->inside_only && t > tmin && t < tmax) { h->t = t; return 1; }
+    if (!sphere_inside_only(p) && t > tmin && t < tmax) { h->t = t; return 1; }
     t = (-b + sq) / a;
     if (t > tmin && t < tmax) { h->t = t; return 1; }
     return 0;

@@ -27,7 +27,7 @@ void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
         b->c[1][lane] = p ? p->c.y : 0.0f;
         b->c[2][lane] = p ? p->c.z : 0.0f;
         b->r[lane] = p ? p->r : 1.0f;
-        b->inside_only[lane] = p ? (uint32_t)(p->inside_only != 0) : 0u;
+        b->inside_only[lane] = p ? (uint32_t)sphere_inside_only(p) : 0u;
         b->sph[lane] = p ? sph[lane] : NO_REF;
     }
 }
@@ -79,34 +79,56 @@ static int sph4_roots(const sph4_block *b, const ray_ctx *r, float t0[4], float 
 }
 #endif
 
-int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+/* The lanes' roots in lane order with a shrinking tmax, as a sequential
+ * loop over the spheres would pick them. */
+static inline int pick_lanes(const sph4_block *b, const float t0[4], const float t1[4], int m, float tmin, float tmax,
+                             hit_rec *h)
 {
     int lane, found = 0;
     float t;
-#ifdef USE_SSE
-    float t0[4], t1[4];
-    int m = sph4_roots(b, r, t0, t1);
-    (void)s;
     for (lane = 0; m; lane++, m >>= 1)
         if ((m & 1) && pick_root((int)b->inside_only[lane], t0[lane], t1[lane], tmin, tmax, &t)) {
             h->t = t;
             h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[lane]);
             tmax = t; found = 1;
         }
-#else
-    for (lane = 0; lane < 4; lane++) {
-        hit_rec tmp;
-        if (b->sph[lane] == NO_REF) continue;
-        if (sphere_intersect(&s->spheres[b->sph[lane]], r, tmin, tmax, &tmp)) {
-            t = tmp.t;
-            h->t = t;
-            h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[lane]);
-            tmax = t; found = 1;
-        }
-    }
-#endif
     if (found) h->u = h->v = 0.0f;
     return found;
+}
+
+#ifndef USE_SSE
+/* sphere_roots per lane, as the SSE path gives them (mask: the lanes whose
+ * line meets their sphere). */
+static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float t0[4], float t1[4])
+{
+    int lane, m = 0;
+    for (lane = 0; lane < 4; lane++)
+        if (b->sph[lane] != NO_REF && sphere_roots(&s->spheres[b->sph[lane]], r, &t0[lane], &t1[lane]))
+            m |= 1 << lane;
+    return m;
+}
+#define ROOTS(b, s, r, t0, t1) sph4_roots(b, s, r, t0, t1)
+#else
+#define ROOTS(b, s, r, t0, t1) ((void)(s), sph4_roots(b, r, t0, t1))
+#endif
+
+int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    float t0[4], t1[4];
+    int m = ROOTS(b, s, r, t0, t1);
+    return m ? pick_lanes(b, t0, t1, m, tmin, tmax, h) : 0;
+}
+
+/* sph4_closest on (tmin, inf) for a ray that starts on (or within
+ * rounding of) the sphere in lane self: 0, with *h untouched, unless that
+ * sphere is still ahead (shade.c needs it so). */
+int sph4_closest_from(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, int self, hit_rec *h)
+{
+    float t0[4], t1[4], t;
+    int m = ROOTS(b, s, r, t0, t1);
+    if (!((m >> self) & 1) || !pick_root((int)b->inside_only[self], t0[self], t1[self], tmin, INFINITY, &t))
+        return 0;
+    return pick_lanes(b, t0, t1, m, tmin, INFINITY, h);
 }
 
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)

@@ -32,7 +32,7 @@ static int ref_root(const prim_sphere *p, rt_vec3 o, rt_vec3 d, double tmin, dou
     if (disc < 0) return 0;
     t0 = (-b - sqrt(disc)) / a;
     t1 = (-b + sqrt(disc)) / a;
-    if (!p->inside_only && t0 > tmin) { *t = t0; return 1; }
+    if (!sphere_inside_only(p) && t0 > tmin) { *t = t0; return 1; }
     if (t1 > tmin) { *t = t1; return 1; }
     return 0;
 }
@@ -75,7 +75,7 @@ START_TEST(blocks_match_the_one_sphere_test)
             ck_assert(ref_root(p, o, d, 1e-4, &tr));
             ck_assert_msg(fabs(tr - h1.t) <= 1e-4 * fabs(tr) + 1e-5, "t %g vs double %g", (double)h1.t, tr);
             checked++;
-            inside_hits += p->inside_only;
+            inside_hits += sphere_inside_only(p);
         }
     }
     ck_assert_int_gt(hits, 5000);
