@@ -5,8 +5,9 @@
  * tiling; work counts (tests, node visits) do, through the shadow cache
  * and the eye-ray bundles, which live for one tile.
  *
- * Built with -DWHITTED_NO_SHORTCUTS the renderer uses neither: every eye
- * ray is traced alone and every shadow ray walks the tree.  That build is
+ * Built with -DWHITTED_NO_SHORTCUTS the renderer uses neither, nor the
+ * inside-a-sphere shortcut (sphere_alone.c): every eye ray is traced
+ * alone and every ray walks the tree.  That build is
  * the reference `make test-reference` compares images and ray counts with
  * (mk/reference.mk). */
 #include <string.h>
