@@ -619,6 +619,7 @@ def budget_section(A, res, scenes):
       "| our trace (s) | our trace/floor |")
     A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     over, over8, measured8, over_walk = 0, 0, 0, 0
+    cols = {"floor": [], "walk": [], "packet": [], "trace": []}
     for s, budget, closest, shadow, emb, emb8, trace in rows:
         over += emb > budget
         walk = emb - (closest * call[0] + shadow * call[1]) * 1e-9 if call else None
@@ -626,10 +627,27 @@ def budget_section(A, res, scenes):
         if emb8 is not None:
             measured8 += 1
             over8 += emb8 > budget
+        for k, v in (("floor", ratio(emb, budget)), ("walk", ratio(walk, budget)),
+                     ("packet", ratio(emb8, budget)), ("trace", ratio(trace, emb))):
+            cols[k].append(v)
         A("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             s, fmt(budget), closest, shadow, fmt(emb), fmt(ratio(emb, budget), 2), fmt(walk),
             fmt(ratio(walk, budget), 2), fmt(emb8), fmt(ratio(emb8, budget), 2), fmt(trace), fmt(ratio(trace, emb), 2)))
+    # The target is a geometric mean, so the bounds are compared as one too
+    # (None where a column was not measured for every scene).
+    gm = {k: geomean(v) if v and all(x for x in v) else None for k, v in cols.items()}
+    A("| **geometric mean** | | | | | %s | | %s | | %s | | %s |" % (
+        fmt(gm["floor"], 2), fmt(gm["walk"], 2), fmt(gm["packet"], 2), fmt(gm["trace"], 2)))
     A("")
+    if gm["floor"] and gm["packet"]:
+        A("The target is a geometric mean, so compare the means: tracing the rays of these %d scenes through "
+          "Embree's single-ray API, with shading and ray set-up free, would take %.2f times the budget in "
+          "geometric mean (a ratio to POV-Ray of %.3f where the target is %.2f); through its 8-ray packet API "
+          "%.2f times (%.3f)%s." % (len(rows), gm["floor"], gm["floor"] / TARGET_POV, 1 / TARGET_POV,
+                                    gm["packet"], gm["packet"] / TARGET_POV,
+                         "; the bare tree walks alone, %.2f times (%.3f)" % (gm["walk"], gm["walk"] / TARGET_POV)
+                         if gm["walk"] else ""))
+        A("")
     if call:
         A("Without Embree's call cost the walks alone still take longer than the budget on %d of the %d scenes."
           % (over_walk, len(rows)))
