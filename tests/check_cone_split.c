@@ -152,8 +152,6 @@ START_TEST(split_cones_hit_as_brute_force_says)
     ck_assert_uint_gt(s->ref_count, 600 + 100);     /* most of the cones split */
     for (i = 0; i < 20000; i++) {
         rt_ray ray;
-        rt_hit hit;
-        ray_ctx r;
         float best, tmax;
         const prim_cone *c = &s->cones[(uint32_t)i % s->used.cones];
         if (i % 5 == 0) {
@@ -164,13 +162,8 @@ START_TEST(split_cones_hit_as_brute_force_says)
             ray.origin = V((float)(urand() * 30 - 15), (float)(urand() * 30 - 15), (float)(urand() * 30 - 15));
             ray.dir = rand_unit();
         }
-        ray_ctx_init(&r, ray.origin, ray.dir);
-        best = brute_nearest(s, &r);
-        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), best < INFINITY ? RT_HIT : RT_MISS);
-        if (best < INFINITY) {
-            hits++;
-            ck_assert(memcmp(&hit.t, &best, sizeof best) == 0);
-        }
+        best = expect_brute_nearest(s, &ray);
+        hits += best < INFINITY;
         /* Occlusion of a segment that ends short of or past the first hit. */
         tmax = (float)(urand() * 20);
         ck_assert_int_eq(rt_occluded(s, &ray, 0.0f, tmax), best < tmax ? RT_HIT : RT_MISS);

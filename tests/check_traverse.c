@@ -76,18 +76,9 @@ START_TEST(tree_finds_the_nearest_of_all_primitives)
     int i, hits = 0;
     for (i = 0; i < 3000; i++) {
         rt_ray ray;
-        rt_hit hit;
-        ray_ctx r;
-        float best;
         ray.origin = cam.from;
         ray.dir = v_add(v_norm(v_sub(cam.at, cam.from)), v_scale(rand_dir(&g), 0.4f));
-        ray_ctx_init(&r, ray.origin, ray.dir);
-        best = brute_nearest(s, &r);
-        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), best < INFINITY ? RT_HIT : RT_MISS);
-        if (best < INFINITY) {
-            hits++;
-            ck_assert(memcmp(&hit.t, &best, sizeof best) == 0);
-        }
+        hits += expect_brute_nearest(s, &ray) < INFINITY;
     }
     ck_assert_int_gt(hits, 1000);
 }
