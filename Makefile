@@ -53,13 +53,13 @@ deps:
 	  $(APT_INSTALL) libpng-dev check pkg-config >/dev/null; \
 	fi
 
-$(B)/core/%.o: src/%.c include/whitted.h src/internal.h src/vec.h | $(B)/core
+$(B)/core/%.o: src/%.c include/whitted.h $(wildcard src/*.h) | $(B)/core
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
-$(B)/core/bvh_traverse_avx2.o: src/bvh_traverse.c include/whitted.h src/internal.h src/vec.h | $(B)/core
+$(B)/core/bvh_traverse_avx2.o: src/bvh_traverse.c include/whitted.h $(wildcard src/*.h) | $(B)/core
 	$(CC) $(ALL_CFLAGS) -mavx2 -DBVH_SUFFIX=_avx2 -c $< -o $@
 $(B)/tools/%.o: tools/%.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools deps
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Itools -c $< -o $@
-$(B)/tests/%.o: tests/%.c include/whitted.h $(wildcard tests/*.h) src/internal.h | $(B)/tests deps
+$(B)/tests/%.o: tests/%.c include/whitted.h $(wildcard tests/*.h) $(wildcard src/*.h) | $(B)/tests deps
 	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Isrc -Itools -c $< -o $@
 $(B)/core $(B)/tools $(B)/tests:
 	mkdir -p $@

@@ -15,7 +15,7 @@ ACC_CSV := $(addprefix $(ACC_DIR)/,$(addsuffix .csv,$(ACC_TABLES)))
 accuracy: accuracy-plots
 accuracy-tool: $(ACC_TOOL)
 
-$(B)/accuracy-obj/%.o: tools/accuracy/%.c $(wildcard tools/accuracy/*.h) include/whitted.h src/internal.h
+$(B)/accuracy-obj/%.o: tools/accuracy/%.c $(wildcard tools/accuracy/*.h) include/whitted.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -Itools/accuracy -c $< -o $@
 $(ACC_TOOL): $(ACC_OBJ) $(STATIC)

@@ -10,7 +10,7 @@ BENCH_ARGS ?=
 $(B)/bench:
 	mkdir -p $@
 
-$(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(STATIC) include/whitted.h src/internal.h src/vec.h | $(B)/bench
+$(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(STATIC) include/whitted.h $(wildcard src/*.h) | $(B)/bench
 	$(CC) $(ALL_CFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(STATIC) $(if $(BENCH_EMBREE),-lembree3) -lm
 
 .PHONY: bench-tools

@@ -73,7 +73,7 @@ FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fno-omit-frame-pointer 
   -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Iinclude -Isrc
 FUZZ_BINS := $(addprefix $(FUZZ_B)/fuzz_,$(FUZZ_TARGETS))
 
-$(FUZZ_B)/fuzz_%: tools/fuzz/fuzz_%.c tools/fuzz/fuzz_util.h $(CORE_SRC) include/whitted.h src/internal.h src/vec.h
+$(FUZZ_B)/fuzz_%: tools/fuzz/fuzz_%.c tools/fuzz/fuzz_util.h $(CORE_SRC) include/whitted.h $(wildcard src/*.h)
 	@mkdir -p $(FUZZ_B)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(CORE_SRC) -lm
 
@@ -98,7 +98,7 @@ fuzz: fuzz-build
 REPLAY_B ?= build-replay
 REPLAY_CC ?= $(shell command -v $(FUZZ_CC) >/dev/null 2>&1 && echo $(FUZZ_CC) || echo $(HARD_CC))
 replay_flags := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(SAN_FLAGS) -Iinclude -Isrc
-$(REPLAY_B)/replay_%: tools/fuzz/fuzz_%.c tools/fuzz/replay.c tools/fuzz/fuzz_util.h $(CORE_SRC) include/whitted.h src/internal.h src/vec.h
+$(REPLAY_B)/replay_%: tools/fuzz/fuzz_%.c tools/fuzz/replay.c tools/fuzz/fuzz_util.h $(CORE_SRC) include/whitted.h $(wildcard src/*.h)
 	@mkdir -p $(REPLAY_B)
 	$(REPLAY_CC) $(replay_flags) -o $@ $< tools/fuzz/replay.c $(CORE_SRC) -lm
 

@@ -7,7 +7,7 @@
 REF_B := $(B)/reference
 REF_SCENES := balls gears mount rings teapot tetra tree
 REF_COUNTS := ^(eye_rays|eye_hits|reflection_rays|refraction_rays|shadow_rays|max_stack)
-$(REF_B)/whitted: $(CORE_SRC) $(TOOLS_LIB_SRC) tools/whitted.c include/whitted.h src/internal.h
+$(REF_B)/whitted: $(CORE_SRC) $(TOOLS_LIB_SRC) tools/whitted.c include/whitted.h $(wildcard src/*.h)
 	$(MAKE) --no-print-directory B=$(REF_B) CFLAGS="$(CFLAGS) -DWHITTED_NO_SHORTCUTS" $(REF_B)/whitted
 
 test: test-reference

@@ -1,7 +1,7 @@
 # The SSE box test and its scalar fallback must give the same images: build
 # the scalar library once (-DWHITTED_SCALAR) and compare renders bit for bit.
 SCALAR_B := $(B)/scalar
-$(SCALAR_B)/whitted: $(CORE_SRC) $(TOOLS_LIB_SRC) tools/whitted.c include/whitted.h src/internal.h
+$(SCALAR_B)/whitted: $(CORE_SRC) $(TOOLS_LIB_SRC) tools/whitted.c include/whitted.h $(wildcard src/*.h)
 	$(MAKE) --no-print-directory B=$(SCALAR_B) CFLAGS="$(CFLAGS) -DWHITTED_SCALAR" $(SCALAR_B)/whitted
 
 test: test-scalar

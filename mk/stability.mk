@@ -12,7 +12,7 @@ STAB_TOOL := $(B)/stability/stability
 .PHONY: stability
 $(B)/stability:
 	mkdir -p $@
-$(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/whitted_tools.h include/whitted.h src/internal.h src/vec.h | $(B)/stability deps
+$(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/whitted_tools.h include/whitted.h $(wildcard src/*.h) | $(B)/stability deps
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Isrc -Itools -c $< -o $@
 $(STAB_LIB): $(STAB_LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^

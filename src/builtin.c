@@ -3,7 +3,7 @@
  * ray trees).  Each is built through the public add calls like any
  * caller's scene. */
 #include <string.h>
-#include "internal.h"
+#include "scene_layout.h"
 
 typedef rt_status (*builder)(rt_scene *s, rt_camera *cam);
 

@@ -7,7 +7,7 @@
  * to a block for the SIMD primitive tests.  Planes are unbounded and stay
  * outside the tree. */
 #include <string.h>
-#include "internal.h"
+#include "scene_layout.h"
 
 #define BINS 32
 #define LEAF_MAX 4

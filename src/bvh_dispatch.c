@@ -5,10 +5,9 @@
  * images and statistics do not depend on the machine.  The CPU check is
  * GCC's/Clang's __builtin_cpu_supports: a read of a table libgcc fills
  * at load time, no state of ours. */
-#include "internal.h"
+#include "scene_layout.h"
 
-#if defined(WHITTED_AVX2_TU) && (defined(__GNUC__) || defined(__clang__)) && \
-    (defined(__x86_64__) || defined(__i386__))
+#if CONFIG_AVX2_TU
 int bvh_uses_avx2(void)
 {
     __builtin_cpu_init();

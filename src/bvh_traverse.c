@@ -9,12 +9,12 @@
  * hi = -inf) always misses.  The AVX2, SSE and scalar paths perform the
  * same IEEE operations in the same order, so they give bit-identical
  * results; build with -DWHITTED_SCALAR to get the scalar one. */
-#include "internal.h"
+#include "scene_layout.h"
 
-#if defined(__AVX2__) && !defined(WHITTED_SCALAR) && NODE_W == 8
+#if CONFIG_AVX2 && NODE_W == 8
 #include <immintrin.h>
 #define USE_AVX 1
-#elif defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#elif CONFIG_SSE2
 #include <emmintrin.h>
 #define USE_SSE 1
 #endif

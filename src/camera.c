@@ -2,7 +2,7 @@
  * centres of the outermost pixel rows, pixels are square, `up` is only a
  * hint (made orthogonal here), `hither` is a near plane along the view
  * axis. */
-#include "internal.h"
+#include "shade.h"
 
 rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size)

@@ -3,7 +3,7 @@
  *   k = (r1 - r0) / height,
  * limited to 0 <= s <= height, no caps.  Roots by the stable quadratic
  * (q = -(b + sign(b) sqrt(disc)), Numerical Recipes 5.6). */
-#include "internal.h"
+#include "geom.h"
 
 /* Roots of the cone quadric with 0 <= s <= h, sorted; returns how many.
  * In double: in float, C = |q|^2 - r^2 for an origin far from the cone

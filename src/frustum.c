@@ -12,9 +12,9 @@
  * test below is true whenever the per-ray slab test of any ray in the
  * bundle is (bvh_traverse.c, box_test, same SLAB_ROBUST factor): a bundle
  * it rejects everywhere is a bundle of misses, exactly. */
-#include "internal.h"
+#include "scene_layout.h"
 
-#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#if CONFIG_SSE2
 #include <emmintrin.h>
 #define USE_SSE 1
 #endif

@@ -1,7 +1,7 @@
 /* hit.c -- from the kernels' compact hit record to the full rt_hit:
  * point, normals facing the incoming ray, ids.  Done once per hit kept,
  * never per test. */
-#include "internal.h"
+#include "scene_layout.h"
 
 int32_t ref_material(const rt_scene *s, uint32_t ref)
 {

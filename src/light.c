@@ -3,7 +3,7 @@
  * on a regular grid (the lecture's grid of point lights), stratified
  * jitter, or a Halton (2,3) set rotated per shading point (Cranley and
  * Patterson 1976), which converges faster than both. */
-#include "internal.h"
+#include "shade.h"
 
 int light_sample_count(const rt_light *l, const rt_settings *st)
 {

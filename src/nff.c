@@ -5,7 +5,7 @@
  * documented in docs/nff.md. */
 #include <stdio.h>
 #include <string.h>
-#include "internal.h"
+#include "scene_layout.h"
 
 #define POLY_LOCAL 256          /* vertices parsed on the stack; more go to the pool */
 #define MAX_VERTS (1 << 24)

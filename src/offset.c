@@ -3,7 +3,7 @@
  * (Waechter and Binder, "A Fast and Robust Method for Avoiding
  * Self-Intersection", Ray Tracing Gems ch. 6, 2019) needs no global
  * epsilon and so works at every scene scale. */
-#include "internal.h"
+#include "shade.h"
 
 /* Unlike the chapter, the ULPs are those of the largest coordinate of p,
  * on every axis, and there is no fixed offset near the origin.  The error

@@ -1,5 +1,5 @@
 /* optics.c -- mirror reflection, Snell refraction, Fresnel reflectance. */
-#include "internal.h"
+#include "shade.h"
 
 /* r = i - 2 (i.n) n */
 rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n)

@@ -1,6 +1,6 @@
 /* plane.c -- ray/plane.  Planes are unbounded, so they live outside the
  * BVH and every ray tests them directly. */
-#include "internal.h"
+#include "geom.h"
 
 int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {

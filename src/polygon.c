@@ -4,7 +4,7 @@
  * triangles), and for those kept whole past 1024 vertices the plane hit
  * and a 2D even-odd crossing test (Haines, "Point in Polygon Strategies",
  * Graphics Gems IV) on the two axes the normal projects least onto. */
-#include "internal.h"
+#include "geom.h"
 
 int polygon_drop_axis(rt_vec3 normal)
 {

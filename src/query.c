@@ -1,5 +1,5 @@
 /* query.c -- ray queries for callers: first hit, occlusion, picking. */
-#include "internal.h"
+#include "scene_layout.h"
 
 static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, float tmax)
 {

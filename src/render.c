@@ -11,7 +11,7 @@
  * the reference `make test-reference` compares images and ray counts with
  * (mk/reference.mk). */
 #include <string.h>
-#include "internal.h"
+#include "shade.h"
 
 #define MAX_PIXELS (1u << 28)
 #define MAX_SIDE 65536

@@ -1,6 +1,6 @@
 /* rng.c -- a tiny deterministic generator.  Each pixel seeds its own from
  * (x, y, seed), so tiles and thread counts cannot change the image. */
-#include "internal.h"
+#include "shade.h"
 
 /* The "lowbias32" integer hash (Chris Wellons, 2018), chained. */
 static uint32_t mix(uint32_t x)

@@ -3,7 +3,7 @@
  * add leaves the scene exactly as it was. */
 #include <string.h>
 #include <stdio.h>
-#include "internal.h"
+#include "scene_layout.h"
 
 #define ALIGN 32u
 

@@ -1,6 +1,6 @@
 /* settings.c -- render settings: our defaults and their validation. */
 #include <string.h>
-#include "internal.h"
+#include "scene_layout.h"
 
 /* Defaults come from the speed/accuracy curves in docs/accuracy.md: each
  * at the knee of its curve. */

@@ -11,7 +11,7 @@
  *   L = ka La + sum_j S_j L_j (kd (n.s_j) + ks (v.r_j)^shininess)
  *       + kr L(reflected) + kt L(refracted)
  */
-#include "internal.h"
+#include "shade.h"
 
 enum { RAY_EYE, RAY_REFLECT, RAY_REFRACT };
 

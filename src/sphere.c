@@ -3,7 +3,7 @@
  * (Ray Tracing Gems, ch. 7, 2019): the discriminant from the distance of
  * the centre to the ray line, and the smaller root from c/q, so a small
  * sphere far away keeps its hit in float. */
-#include "internal.h"
+#include "geom.h"
 
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
 int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)

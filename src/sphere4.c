@@ -9,9 +9,9 @@
  * sphere_intersect agree bit for bit.  Which root counts is then decided
  * lane by lane in order with a shrinking tmax, as a sequential loop
  * would. */
-#include "internal.h"
+#include "scene_layout.h"
 
-#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#if CONFIG_SSE2
 #include <emmintrin.h>
 #define USE_SSE 1
 #endif

@@ -17,7 +17,7 @@
  * Decided at commit on the packed tree, and only for spheres that can
  * refract (nothing else sends a ray into a sphere), so opaque scenes pay
  * nothing. */
-#include "internal.h"
+#include "scene_layout.h"
 
 #ifdef WHITTED_NO_SHORTCUTS
 #define USE_SHORTCUT 0          /* the reference build walks every ray (mk/reference.mk) */

@@ -27,7 +27,7 @@
  *     fan, one primitive.
  *
  * tests/check_star.c compares all of it with the fan ray by ray. */
-#include "internal.h"
+#include "geom.h"
 
 #define TWO_PI 6.28318530717958647692
 #define STAR_GRAZE 0x1p-10f     /* |cos| below about this: test every wedge */

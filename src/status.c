@@ -1,5 +1,5 @@
 /* status.c -- version, ABI facts and status names. */
-#include "internal.h"
+#include "scene_layout.h"
 
 uint32_t rt_version(void)
 {

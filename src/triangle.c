@@ -3,10 +3,10 @@
  * edge functions in a ray-aligned shear space, with a double-precision
  * fallback when an edge function is exactly zero, so rays through shared
  * edges and vertices never slip between two triangles.  Its pieces are in
- * internal.h (woop_vertex, woop_edge, woop_hit): star polygons decide
+ * geom.h (woop_vertex, woop_edge, woop_hit): star polygons decide
  * their wedges with the very same operations.  Moeller-Trumbore
  * (1997) is kept for the crack comparison in the stability report. */
-#include "internal.h"
+#include "geom.h"
 
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {

@@ -11,9 +11,9 @@
  * (-DWHITTED_SCALAR) and the one-triangle test agree bit for bit.  Of
  * several hits the nearest wins and, at equal t, the lower lane: what a
  * sequential loop with a shrinking tmax keeps. */
-#include "internal.h"
+#include "scene_layout.h"
 
-#if defined(__SSE2__) && !defined(WHITTED_SCALAR)
+#if CONFIG_SSE2
 #include <emmintrin.h>
 #define USE_SSE 1
 #endif

@@ -2,6 +2,7 @@
 #ifndef WHITTED_VEC_H
 #define WHITTED_VEC_H
 
+#include "config.h"
 #include <float.h>
 #include <math.h>
 #include <stdint.h>

@@ -1,0 +1,124 @@
+/* accel.h -- the acceleration layer: the BVH's nodes, the leaf blocks
+ * of four, and the traversals. */
+#ifndef WHITTED_ACCEL_H
+#define WHITTED_ACCEL_H
+
+#include "geom.h"
+
+/* ---- BVH: 32-byte nodes, two per cache line */
+typedef struct {
+    float lo[3];
+    uint32_t index;     /* interior: left child (right = index + 1); leaf: first ref */
+    float hi[3];
+    uint32_t count;     /* 0 = interior, else refs in the leaf */
+} bvh_node;
+
+
+#define MAX_TREE_DEPTH 60     /* deeper splits become leaves: stack bound */
+
+/* The tree that is traversed: NODE_W children per node, structure of
+ * arrays so one SIMD slab test covers all child boxes (8 wide: 256 bytes,
+ * four cache lines; Wald et al., "Embree", 2014, use the same shape). */
+#define NODE_W 8
+typedef struct {
+    float b[6][NODE_W];      /* lo x, y, z then hi x, y, z of each child slot */
+    uint32_t child[NODE_W];  /* node index, or first ref of a leaf; NO_REF = empty */
+    uint32_t count[NODE_W];  /* refs in a leaf child; 0 = the child is a node */
+} wide_node;
+#define NO_REF 0xffffffffu
+
+/* Wide nodes a tree over n references can need.  collapse() (bvh_build.c)
+ * stops giving a wide node children before NODE_W only when all of them
+ * are leaves.  So with B such bottom nodes (2 leaves or more each: 2B <= L
+ * for L leaves) and N full ones, and a wide node of k children taking the
+ * place of k - 1 binary interior nodes (L - 1 of them in all):
+ * B + (NODE_W - 1) N <= L - 1, and the count B + N is at most
+ * (NODE_W / 2 L - 1) / (NODE_W - 1): 4/7 of the leaves for NODE_W = 8,
+ * where one per binary interior node gives all of them (scene.c sizes by
+ * the larger of that and one per primitive). */
+static inline size_t bvh_wide_bound(uint32_t refs)
+{
+    return refs < 2 ? refs : ((size_t)(NODE_W / 2) * refs - 1) / (NODE_W - 1);
+}
+
+/* Slab tests of child boxes (bvh_traverse.c per ray, frustum.c per
+ * bundle): the exit distance is scaled by 1 + 2 gamma(3) so rounding
+ * never loses a box (Ize, "Robust BVH Ray Traversal", JCGT 2013).  The
+ * bundle test is exact only because both use the same factor and the
+ * same running-value-second min/max: a NaN slab distance (origin on a
+ * slab plane, zero direction component) leaves the value unchanged, as
+ * _mm_max_ps / _mm_min_ps do. */
+#define SLAB_ROBUST 1.00000024f
+static inline float slab_max(float a, float b) { return a > b ? a : b; }
+static inline float slab_min(float a, float b) { return a < b ? a : b; }
+
+/* Leaves of up to four triangles or four spheres laid out for one SIMD
+ * test (triangle4.c, sphere4.c), one lane per primitive, in a pool of
+ * 16-byte units.  A leaf slot whose count has TRI4_LEAF or SPH4_LEAF set
+ * holds (count & LEAF_COUNT) primitives in blocks from pool unit child
+ * on, all full but the last; other leaves list refs. */
+typedef struct { float f[4]; } pool_unit;
+typedef struct {
+    float v[9][4];       /* v0 x, y, z, v1 x, y, z, v2 x, y, z */
+    uint32_t tri[4];     /* triangle index; NO_REF = empty lane */
+} tri4_block;
+typedef struct {
+    float c[3][4];       /* centre x, y, z */
+    float r[4];
+    uint32_t inside_only[4];
+    uint32_t sph[4];     /* sphere index; NO_REF = empty lane */
+} sph4_block;
+#define TRI4_LEAF 0x80000000u
+#define SPH4_LEAF 0x40000000u
+#define LEAF_COUNT 0x3fffffffu
+#define TRI4_UNITS (sizeof(tri4_block) / sizeof(pool_unit))
+#define SPH4_UNITS (sizeof(sph4_block) / sizeof(pool_unit))
+
+/* ---- triangle4.c */
+void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
+/* Nearest hit among the block's triangles in (tmin, tmax): 1 and *h. */
+int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
+
+/* ---- sphere4.c */
+void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
+int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int sph4_closest_from(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, int self, hit_rec *h);
+int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
+
+/* sphere_alone.c: sets sphere_alone_block at commit, on the packed tree */
+void sphere_mark_alone(rt_scene *s);
+
+/* ---- bvh_build.c, bvh_traverse.c */
+rt_status bvh_build(rt_scene *s);
+/* Closest hit; 1 if any.  stats may be NULL. */
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+/* Any hit (opaque visibility): 1 if occluded. */
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+/* A leaf, or one block of four in it, or one entry of refs: where a
+ * shadow ray was last blocked (count 0 = nothing remembered). */
+typedef struct { uint32_t first, count; } leaf_ref;
+/* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
+ * else the product of the transmittances crossed.  cache (may be NULL) is
+ * tested first and then holds the leaf that blocked, or nothing. */
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                   leaf_ref *cache);
+/* The two builds of bvh_traverse.c the three above dispatch to (same
+ * results bit for bit; _avx2 exists where the compiler can make it). */
+int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache);
+int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache);
+/* ---- frustum.c: 1 if none of n rays from o (directions dirs, each from
+ * its tmins[i] to infinity) can hit anything, proven for all at once;
+ * 0 means some may.  Node visits go to st (may be NULL). */
+int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st);
+
+/* 1 if the _avx2 build is linked in and this CPU runs it. */
+int bvh_uses_avx2(void);
+
+#endif

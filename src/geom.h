@@ -1,0 +1,260 @@
+/* geom.h -- the geometry layer: what each primitive kind stores, the
+ * per-ray context, the watertight triangle test and every kernel. */
+#ifndef WHITTED_GEOM_H
+#define WHITTED_GEOM_H
+
+#include "util.h"
+
+/* ---- primitives: what each kind stores, and no more */
+typedef struct {
+    rt_vec3 c;
+    float r;
+    int32_t object, material;
+    uint32_t flags;     /* bit 0: SPHERE_INSIDE_ONLY; above: sphere_alone_block */
+} prim_sphere;
+#define SPHERE_INSIDE_ONLY 1u   /* shows only its inner side */
+static inline int sphere_inside_only(const prim_sphere *p) { return (p->flags & SPHERE_INSIDE_ONLY) != 0; }
+/* Set at commit (sphere_alone.c), what a ray inside the sphere must test
+ * for its next hit: SPHERE_SELF (nothing else reaches into the ball), or
+ * 2 + the pool unit of the four-sphere block that holds the sphere and
+ * all that reaches in; 0: the whole tree. */
+#define SPHERE_SELF 1u
+static inline uint32_t sphere_alone_block(const prim_sphere *p) { return p->flags >> 1; }
+
+typedef struct {
+    rt_vec3 n;          /* unit */
+    float d;            /* dot(n, p) = d */
+    int32_t object, material;
+} prim_plane;
+
+typedef struct {
+    rt_vec3 v0, v1, v2;
+    rt_vec3 ng;         /* unit geometric normal, triangle_geom_normal at add:
+                         * a hit needs it and its sqrt and division were the
+                         * longest latency chain of rt_intersect */
+    int32_t object, material;
+    int32_t normals;    /* index of 3 vertex normals, -1 = flat */
+} prim_triangle;
+
+/* A polygon kept whole: either a star (a fan of n wedges (c, v_i, v_i+1)
+ * around its centre c, one primitive searched in O(log n), star.c) or a
+ * large polygon tested point-in-polygon. */
+typedef struct {
+    rt_vec3 n;          /* unit, from Newell's method */
+    float d;
+    uint32_t first;     /* into the polygon vertex pool; a star's centre comes first */
+    uint32_t count;     /* vertices, not counting a star's centre */
+    int32_t axis;       /* dropped axis: the 2D tests use the other two */
+    uint32_t half;      /* star: first vertex half a turn or more round from v_0; 0: not a star */
+    float dev;          /* star: largest distance of a vertex (or c) from the plane */
+    float graze;        /* star: test every wedge when |cos| < graze * distance (star.c) */
+    float rin;          /* star: radius of a disk round c inside every wedge (0: none) */
+    float rout;         /* star: radius of a disk round c holding every wedge */
+    int32_t object, material;
+} prim_polygon;
+static inline int polygon_is_star(const prim_polygon *p) { return p->half != 0; }
+
+typedef struct {
+    double k;           /* (r1 - r0) / height in double, as cone_roots needs it */
+    rt_vec3 base;
+    rt_vec3 axis;       /* unit, base to apex */
+    float height, r0, r1;
+    int32_t object, material;
+    int32_t inside_only;
+} prim_cone;
+
+
+#define REF_KIND_SHIFT 29u
+#define REF_INDEX_MASK ((1u << REF_KIND_SHIFT) - 1u)
+#define REF_MAKE(kind, idx) (((uint32_t)(kind) << REF_KIND_SHIFT) | (uint32_t)(idx))
+#define REF_KIND(r) ((int)((r) >> REF_KIND_SHIFT))
+#define REF_INDEX(r) ((r) & REF_INDEX_MASK)
+
+/* An axis-aligned box: what a primitive's bounds function fills. */
+typedef struct { float lo[3], hi[3]; } bvh_box;
+
+
+/* The rounded box of a curved (or Newell-plane) primitive can fall a few
+ * ULPs inside the surface its own test accepts rays on.  Its bounds
+ * function pads it by about eight ULPs of its coordinates, so every ray
+ * the primitive test accepts passes the box test too, and a primitive
+ * tested without its box (the shadow cache, bvh_traverse.c) answers as
+ * the tree walk does.  Triangles and stars are tested against their own
+ * vertices, whose min and max the box is exactly. */
+static inline void box_pad(bvh_box *b)
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        float m = (fabsf(b->lo[a]) + fabsf(b->hi[a])) * 1e-6f;
+        b->lo[a] -= m;
+        b->hi[a] += m;
+    }
+}
+
+
+/* ---- per-ray data the kernels precompute once */
+typedef struct {
+    rt_vec3 o, d, inv;
+    int near[3];                /* wide_node row of each axis' entry plane */
+    int kx, ky, kz;             /* watertight triangle test, Woop et al. 2013 */
+    float sx, sy, sz;
+} ray_ctx;
+
+typedef struct {
+    float t;
+    uint32_t ref;               /* REF_MAKE(kind, index); planes use kind PLANE */
+    float u, v;                 /* triangle barycentrics of v1, v2 */
+    uint32_t part;              /* star polygon: the wedge hit */
+} hit_rec;
+
+/* Inline: every ray sets one up, and its divisions then overlap the
+ * caller's work. */
+static inline void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
+{
+    /* Components by index, not chains of selects; sz is 1 / dz, the same
+     * IEEE division as inv's, so it is taken from there. */
+    const int next[3] = {1, 2, 0};
+    const float dv[3] = {d.x, d.y, d.z};
+    float ax = fabsf(d.x), ay = fabsf(d.y), az = fabsf(d.z), iv[3];
+    int kz = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+    int kx = next[kz], ky = next[kx];
+    float dz = dv[kz];
+    iv[0] = 1.0f / d.x; iv[1] = 1.0f / d.y; iv[2] = 1.0f / d.z;
+    rc->o = o;
+    rc->d = d;
+    rc->inv = v3(iv[0], iv[1], iv[2]);
+    /* Entry planes by direction sign (rows 0-2 lo, 3-5 hi); a -0 component
+     * gives -inf and takes the hi plane, as it must. */
+    rc->near[0] = iv[0] >= 0 ? 0 : 3;
+    rc->near[1] = iv[1] >= 0 ? 1 : 4;
+    rc->near[2] = iv[2] >= 0 ? 2 : 5;
+    if (dz < 0) { int t = kx; kx = ky; ky = t; } /* keep the winding */
+    rc->kx = kx; rc->ky = ky; rc->kz = kz;
+    rc->sx = dv[kx] / dz;
+    rc->sy = dv[ky] / dz;
+    rc->sz = iv[kz];
+}
+
+/* ---- the watertight triangle test (Woop, Benthin and Wald, JCGT 2013) in
+ * pieces, so that a star polygon decides each wedge with exactly the float
+ * operations triangle_intersect uses on the same three vertices: a wedge
+ * shares its edge functions bit for bit with the triangles around it. */
+typedef struct { float x, y, z; } woop_vert;    /* sheared; z not yet scaled by sz */
+
+static inline woop_vert woop_vertex(const ray_ctx *r, rt_vec3 p)
+{
+    /* Indexed, not v_comp: the same values without three branches each. */
+    float a[3];
+    woop_vert w;
+    a[0] = p.x - r->o.x; a[1] = p.y - r->o.y; a[2] = p.z - r->o.z;
+    w.z = a[r->kz];
+    w.x = a[r->kx] - r->sx * w.z;
+    w.y = a[r->ky] - r->sy * w.z;
+    return w;
+}
+
+/* Edge function of (p, q) at the ray: exactly the negation of (q, p)'s. */
+static inline float woop_edge(woop_vert p, woop_vert q) { return p.x * q.y - p.y * q.x; }
+static inline float woop_edge_d(woop_vert p, woop_vert q)
+{
+    return (float)((double)p.x * q.y - (double)p.y * q.x);
+}
+
+/* Triangle (a, b, c) in shear space: 1 and t, u, v on a hit in (tmin, tmax).
+ * U, V, W are the edge functions of (b, c), (c, a), (a, b); if one of them
+ * is exactly zero, all three are redone in double. */
+static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx *r,
+                           float tmin, float tmax, hit_rec *h)
+{
+    float U = woop_edge(c, b), V = woop_edge(a, c), W = woop_edge(b, a);
+    float det, T, inv;
+    if (U == 0.0f || V == 0.0f || W == 0.0f) {
+        U = woop_edge_d(c, b);
+        V = woop_edge_d(a, c);
+        W = woop_edge_d(b, a);
+    }
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return 0;
+    det = U + V + W;
+    if (det == 0.0f) return 0;
+    /* Both windings are accepted: surfaces are two-sided. */
+    T = U * (a.z * r->sz) + V * (b.z * r->sz) + W * (c.z * r->sz);
+    inv = 1.0f / det;
+    T *= inv;
+    if (!(T > tmin && T < tmax)) return 0;
+    h->t = T;
+    h->u = V * inv;
+    h->v = W * inv;
+    return 1;
+}
+
+/* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
+/* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
+int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
+int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* All roots in (tmin, tmax) as the shadow pass needs them: count of them. */
+int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
+void sphere_bounds(const prim_sphere *p, bvh_box *b);
+rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
+
+int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+
+int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+void triangle_bounds(const prim_triangle *p, bvh_box *b);
+rt_vec3 triangle_geom_normal(const prim_triangle *p);
+
+/* A star's wedges (star.c), else the even-odd test. */
+int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
+                      float tmin, float tmax, hit_rec *h);
+void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
+/* The axis the normal projects most onto: the 2D tests drop it. */
+int polygon_drop_axis(rt_vec3 normal);
+/* p on the other two axes, in a fixed order per drop (right-handed). */
+static inline void polygon_project(rt_vec3 p, int drop, float *x, float *y)
+{
+    if (drop == 0) { *x = p.y; *y = p.z; }
+    else if (drop == 1) { *x = p.z; *y = p.x; }
+    else { *x = p.x; *y = p.y; }
+}
+/* 1 if point q lies inside polygon v (even-odd rule) projected along drop. */
+int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
+/* Newell's normal (unnormalised; length = 2 * area). */
+rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
+#define POLYGON_EAR_MAX 1024   /* larger polygons keep the point-in-polygon test */
+/* Triangulates a simple polygon into tri (3 * (n - 2) indices); returns
+ * the triangle count, or -1 if not simple or too large. */
+int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
+/* 1 and the centre if the polygon is star-shaped around its vertex mean. */
+int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
+
+/* ---- star.c: star polygons, one primitive for a fan of wedges */
+#define STAR_MIN_VERTICES 8    /* fewer: triangles are cheaper */
+/* A star's pool entries: the centre, its n vertices, and the unit normal
+ * of each wedge as triangle_geom_normal gives it for the fan triangle
+ * (a hit needs it; its sqrt and division were the longest part of
+ * rt_intersect on gears). */
+#define STAR_POOL(n) (2u * (uint32_t)(n) + 1u)
+/* 1, the centre and the half-turn vertex if the polygon is stored as one
+ * star (n >= STAR_MIN_VERTICES, star-shaped, winding once round c). */
+int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half);
+/* dev and graze from the vertices and the centre (n, d and count set). */
+void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
+int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* 1 if the ray meets the star in (tmin, tmax): star_intersect's answer,
+ * faster for rays through the inner disk (shadow rays). */
+int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax);
+/* Every wedge, as the fan of triangles it stands for would be tested. */
+int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+
+int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
+void cone_bounds(const prim_cone *p, bvh_box *b);
+void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box);
+rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
+
+/* ---- hit.c: the full rt_hit of a hit_rec */
+void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
+int32_t ref_material(const rt_scene *s, uint32_t ref);
+
+#endif

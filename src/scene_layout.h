@@ -1,0 +1,50 @@
+/* scene_layout.h -- struct rt_scene (the layout behind the opaque public
+ * handle) and the helpers of the API layer. */
+#ifndef WHITTED_SCENE_LAYOUT_H
+#define WHITTED_SCENE_LAYOUT_H
+
+#include "accel.h"
+
+#define SCENE_MAGIC 0x57485454u /* "WHTT" */
+#define SCENE_ERROR_BYTES 256
+
+struct rt_scene {
+    uint32_t magic;
+    int32_t committed;
+    rt_capacity cap;
+    rt_capacity used;
+    int32_t objects;
+    rt_vec3 background, ambient;
+    float scale;                /* largest |coordinate| + extent, at commit */
+    rt_material *materials;
+    rt_light *lights;
+    prim_sphere *spheres;
+    prim_plane *planes;
+    prim_triangle *triangles;
+    rt_vec3 *normals;           /* 3 per smooth triangle */
+    prim_polygon *polygons;
+    rt_vec3 *polygon_vertices;
+    prim_cone *cones;
+    bvh_node *nodes;            /* commit scratch: the binary SAH tree */
+    wide_node *wide;            /* the traversed NODE_W-wide tree */
+    uint32_t *refs;
+    bvh_box *build_boxes;       /* commit scratch, one per ref */
+    pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
+    uint32_t pool_cap, pool_used;   /* in units */
+    int32_t use_avx2;           /* bvh_uses_avx2() at commit: which traversal runs */
+    uint32_t node_count;
+    uint32_t wide_count;
+    uint32_t ref_count;
+    size_t bytes_total;
+    char error[SCENE_ERROR_BYTES];
+};
+
+/* ---- scene.c */
+rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
+static inline int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
+size_t scene_bytes_used(const rt_scene *s);
+
+/* ---- settings.c */
+rt_status settings_check(const rt_settings *st, char *msg, size_t msg_size);
+
+#endif

@@ -1,0 +1,95 @@
+/* shade.h -- the shading layer: optics, ray offsets, the camera, random
+ * numbers, light sampling and the ray tree. */
+#ifndef WHITTED_SHADE_H
+#define WHITTED_SHADE_H
+
+#include "scene_layout.h"
+
+/* ---- optics.c */
+rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n);
+/* Refracts unit i through unit n (facing i) with eta = n1 / n2; 0 on total
+ * internal reflection. */
+int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t);
+float optics_schlick(float cos_i, float n1, float n2);
+float optics_fresnel_exact(float cos_i, float n1, float n2);
+
+/* ---- offset.c: where secondary rays start */
+rt_vec3 offset_ray_origin(rt_vec3 p, rt_vec3 n);
+
+/* ---- camera.c */
+typedef struct {
+    rt_vec3 eye, w, u, v;       /* view axis, right, up (unit) */
+    float pitch;                /* image-plane distance between pixel centres */
+    float cx, cy;               /* image-plane position of the centre point */
+    float hither;
+} camera_frame;
+rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
+                            char *msg, size_t msg_size);
+void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
+
+/* ---- rng.c: small deterministic generator (seeded per pixel) */
+typedef struct { uint32_t state; } rng_t;
+uint32_t rng_hash(uint32_t a, uint32_t b, uint32_t c);
+float rng_float(rng_t *g);
+
+/* ---- light.c */
+typedef struct {
+    rt_vec3 point;       /* sample position (or far point for directional) */
+    rt_vec3 dir;         /* unit, from the shading point to the sample */
+    float dist;          /* shadow ray tMax; INFINITY for directional */
+    rt_vec3 radiance;    /* incident intensity before visibility and cosine */
+} light_sample;
+/* Number of samples this light takes per shading point. */
+int light_sample_count(const rt_light *l, const rt_settings *st);
+void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+                      float rot_u, float rot_v, rt_vec3 p, light_sample *out);
+static inline float light_falloff(const rt_light *l, float d)
+{
+    switch (l->falloff) {
+    case RT_FALLOFF_LINEAR: return d > 0 ? 1.0f / d : INFINITY;
+    case RT_FALLOFF_QUADRATIC: return d > 0 ? 1.0f / (d * d) : INFINITY;
+    default: return 1.0f;
+    }
+}
+/* A point light (one sample), inline: the shading loop calls it per light
+ * and per hit, and its square root and division then overlap the
+ * caller's work. */
+static inline void light_sample_point(const rt_light *l, rt_vec3 p, light_sample *out)
+{
+    rt_vec3 d = v_sub(l->position, p);
+    float dist = v_len(d);
+    out->point = l->position;
+    out->dist = dist;
+    out->dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
+    /* No falloff (SPD's lights) scales by exactly 1: skip it. */
+    out->radiance = l->falloff == RT_FALLOFF_NONE ? l->color : v_scale(l->color, light_falloff(l, dist));
+}
+
+/* ---- shade.c */
+/* What an eye ray that hits nothing returns: exactly the arithmetic the
+ * ray tree does for a miss (L = 0 + w * background, w = 1), so pixels
+ * filled without a ray (bundles) match traced ones to the bit. */
+static inline rt_vec3 shade_miss(const rt_scene *s)
+{
+    return v_add(v3(0, 0, 0), v_mul(v3(1, 1, 1), s->background));
+}
+/* The last blocker per light and ray depth, for the shadow rays of one
+ * rt_render_tile call (its pixels run in order): 512 bytes on its stack.
+ * Lights past the first 16 go uncached; depths past 3 share a slot. */
+#define SHADOW_CACHE_LIGHTS 16
+#define SHADOW_CACHE_LEVELS 4
+typedef struct { leaf_ref slot[SHADOW_CACHE_LEVELS][SHADOW_CACHE_LIGHTS]; } shadow_cache;
+
+typedef struct {
+    const rt_scene *scene;
+    const rt_settings *st;
+    int max_depth;
+    int shadows;
+    int spd;
+    shadow_cache *cache;        /* may be NULL; the only state shading writes */
+} shade_ctx;
+/* Radiance along one eye ray; *rays gets the rays traced for it. */
+rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
+                      rt_stats *stats, uint32_t *rays);
+
+#endif
