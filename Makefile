@@ -17,6 +17,8 @@ CHECK_CFLAGS = $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
 CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
 
 B := build
+# The SPD scenes the tests, reports and benchmarks read (vendored, scenes/README.md).
+SCENES_DIR := $(CURDIR)/scenes
 CORE_SRC := $(wildcard src/*.c)
 CORE_OBJ := $(patsubst src/%.c,$(B)/core/%.o,$(CORE_SRC))
 # The traversal is built a second time for AVX2 where the compiler targets
@@ -97,7 +99,7 @@ test: all $(STATIC_TESTS) $(SHARED_TESTS)
 	@echo "== exported symbols are exactly the public rt_* API"
 	@! nm -D --defined-only $(SHARED) | awk '$$2 ~ /[TDBR]/ {print $$3}' | grep -v '^rt_'
 	@set -e; for t in $(STATIC_TESTS) $(SHARED_TESTS); do \
-	  echo "== $$t"; WHITTED_SCENES=$(CURDIR)/../shared/scenes $$t; done
+	  echo "== $$t"; WHITTED_SCENES=$(SCENES_DIR) $$t; done
 	@if [ -d python/tests ]; then echo "== python tests"; $(MAKE) --no-print-directory test-python; fi
 
 -include $(wildcard mk/*.mk)

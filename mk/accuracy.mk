@@ -26,7 +26,7 @@ $(B)/tests/check_accuracy.o: tools/accuracy/reference.c tools/accuracy/softscene
 
 $(ACC_DIR)/%.csv: $(ACC_TOOL)
 	@mkdir -p $(ACC_DIR)
-	WHITTED_SCENES=$(CURDIR)/../shared/scenes $(ACC_TOOL) --reps $(ACC_REPS) $* > $@.tmp && mv $@.tmp $@
+	WHITTED_SCENES=$(SCENES_DIR) $(ACC_TOOL) --reps $(ACC_REPS) $* > $@.tmp && mv $@.tmp $@
 
 accuracy-plots: $(ACC_CSV)
 	@python3 -c 'import matplotlib' 2>/dev/null || python3 -m pip install --user -q matplotlib

@@ -20,7 +20,6 @@ FUZZ_B ?= build-fuzz
 FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := nff api
-SCENES_DIR := $(CURDIR)/../shared/scenes
 
 # Check forks per test; sanitizers slow tests down, so stretch its timeouts.
 # LSan stays on: the core never allocates, so any leak is a tools or test bug.

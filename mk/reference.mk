@@ -14,9 +14,9 @@ test: test-reference
 test-reference: $(CLI) $(REF_B)/whitted
 	@echo "== shadow cache, eye-ray bundles and sphere shortcut change no pixel and no ray count"
 	@set -e; for s in $(REF_SCENES); do for m in --spd ""; do \
-	  $(CLI) render ../shared/scenes/spd/$$s.nff $$m -W 128 -H 96 -q --stats -o $(B)/fast_$$s.pfm \
+	  $(CLI) render $(SCENES_DIR)/spd/$$s.nff $$m -W 128 -H 96 -q --stats -o $(B)/fast_$$s.pfm \
 	    | grep -E '$(REF_COUNTS)' > $(B)/fast_$$s.counts; \
-	  $(REF_B)/whitted render ../shared/scenes/spd/$$s.nff $$m -W 128 -H 96 -q --stats -o $(B)/ref_$$s.pfm \
+	  $(REF_B)/whitted render $(SCENES_DIR)/spd/$$s.nff $$m -W 128 -H 96 -q --stats -o $(B)/ref_$$s.pfm \
 	    | grep -E '$(REF_COUNTS)' > $(B)/ref_$$s.counts; \
 	  cmp $(B)/fast_$$s.pfm $(B)/ref_$$s.pfm; \
 	  diff $(B)/fast_$$s.counts $(B)/ref_$$s.counts || { echo "$$s $$m: ray counts differ"; exit 1; }; \

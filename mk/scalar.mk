@@ -8,8 +8,8 @@ test: test-scalar
 test-scalar: $(CLI) $(SCALAR_B)/whitted
 	@echo "== scalar and SSE traversal give identical images"
 	@set -e; for s in balls1 rings1 gears1 tree1 mount1; do \
-	  $(CLI) render ../shared/scenes/spd/sizes/$$s.nff --spd -W 64 -H 64 -q -o $(B)/simd_$$s.pfm; \
-	  $(SCALAR_B)/whitted render ../shared/scenes/spd/sizes/$$s.nff --spd -W 64 -H 64 -q -o $(B)/scalar_$$s.pfm; \
+	  $(CLI) render $(SCENES_DIR)/spd/sizes/$$s.nff --spd -W 64 -H 64 -q -o $(B)/simd_$$s.pfm; \
+	  $(SCALAR_B)/whitted render $(SCENES_DIR)/spd/sizes/$$s.nff --spd -W 64 -H 64 -q -o $(B)/scalar_$$s.pfm; \
 	  cmp $(B)/simd_$$s.pfm $(B)/scalar_$$s.pfm; done
 	@$(CLI) render --scene default -W 64 -H 48 -q -o $(B)/simd_default.pfm
 	@$(SCALAR_B)/whitted render --scene default -W 64 -H 48 -q -o $(B)/scalar_default.pfm

@@ -26,4 +26,4 @@ $(B)/tests/static_stability: $(B)/tests/check_stability.o $(STAB_LIB) $(STATIC) 
 
 stability: all $(STAB_TOOL)
 	mkdir -p docs/stability
-	WHITTED_SCENES=$(CURDIR)/../shared/scenes $(STAB_TOOL) docs/stability.md docs/stability
+	WHITTED_SCENES=$(SCENES_DIR) $(STAB_TOOL) docs/stability.md docs/stability

@@ -64,11 +64,12 @@ static inline float *pixel_at(const rt_image *img, int x, int y)
     return img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);
 }
 
-/* Where the SPD files are: $WHITTED_SCENES or ../shared/scenes. */
+/* Where the SPD files are: $WHITTED_SCENES, or the repository's scenes/
+ * when run from its top directory (as make does). */
 static inline const char *scenes_dir(void)
 {
     const char *d = getenv("WHITTED_SCENES");
-    return d ? d : "../shared/scenes";
+    return d ? d : "scenes";
 }
 
 static inline char *slurp(const char *path, size_t *len)

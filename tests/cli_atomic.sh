@@ -4,7 +4,7 @@
 # a failed or interrupted render leaves the old file byte for byte and no
 # temporary behind.  Run by `make test-cli` (mk/hardening.mk).
 #   CLI     path of build/whitted
-#   SCENES  the shared scenes directory (holds spd/sizes/balls1.nff)
+#   SCENES  the scenes directory (holds spd/sizes/balls1.nff)
 set -u
 CLI=${1:?usage: cli_atomic.sh CLI SCENES}
 SCENES=${2:?usage: cli_atomic.sh CLI SCENES}

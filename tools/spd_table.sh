@@ -11,7 +11,7 @@
 # differs between runs.  Times depend on the machine and its load; the
 # counts do not.
 set -eu
-dir=${1:-../shared/scenes/spd}
+dir=${1:-scenes/spd}
 bin=${WHITTED:-build-nff/whitted}
 png=${PNG_DIR:-/tmp/spd_table}
 repeat=${REPEAT:-1}

@@ -21,11 +21,10 @@ def build_dir():
 
 
 def scenes_dir():
-    for d in (os.environ.get("WHITTED_SCENES"), os.path.join(REPO, "..", "shared", "scenes"),
-              "/work/shared/scenes"):
+    for d in (os.environ.get("WHITTED_SCENES"), os.path.join(REPO, "scenes")):
         if d and os.path.isdir(os.path.join(d, "spd", "sizes")):
             return os.path.abspath(d)
-    pytest.fail("SPD scenes not found: set WHITTED_SCENES to the shared/scenes directory")
+    pytest.fail("SPD scenes not found: set WHITTED_SCENES to a folder holding spd/sizes/")
 
 
 def read_pfm(path):

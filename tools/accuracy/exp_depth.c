@@ -54,7 +54,7 @@ static double *corridor_reference(void)
 static const char *scenes_dir(void)
 {
     const char *d = getenv("WHITTED_SCENES");
-    return d ? d : "../shared/scenes";
+    return d ? d : "scenes";
 }
 
 /* Scene i of the SPD-like set: 0 balls, 1 mount (SPD files), 2 the

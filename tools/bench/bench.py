@@ -288,9 +288,9 @@ class Bench:
         self.build = (REPO / args.build_dir).resolve()
         self.cli = self.build / "whitted"
         self.kernel = self.build / "bench" / "kernel_bench"
-        self.shared = Path(args.shared).resolve() if args.shared else (REPO.parent / "shared").resolve()
-        self.spd = self.shared / "scenes" / "spd"
-        self.pov = self.shared / "scenes" / "spd-pov"
+        self.scenes = Path(args.scenes_dir).resolve() if args.scenes_dir else (REPO / "scenes").resolve()
+        self.spd = self.scenes / "spd"
+        self.pov = self.scenes / "spd-pov"
         self.threads_all = os.cpu_count() or 1
         self.failures = []
 
@@ -467,7 +467,7 @@ def measure_profile(b, scene_file):
     if rc != 0:
         return {"skipped": "valgrind failed: " + text[-300:]}
     prof = {"command": " ".join(["valgrind", "--tool=callgrind", "build/whitted", "render",
-                                 "../shared/scenes/spd/sizes/" + scene_file, "--spd", "-q", "--threads", "1"])}
+                                 "scenes/spd/sizes/" + scene_file, "--spd", "-q", "--threads", "1"])}
     for mode in ("self", "inclusive"):
         rc, text, _, _ = run(["callgrind_annotate", "--inclusive=" + ("yes" if mode == "inclusive" else "no"), str(out)])
         rows = []
@@ -701,7 +701,7 @@ def write_report(res, md_path, png_path):
             A("- **%s skipped**: %s." % (k, why))
     A("- Settings: 512x512, SPD procedure for us (`whitted render X --spd -q --stats --threads N`: "
       "513x513 corner rays, ray tree depth 5 counting the eye ray); Tachyon `-raydepth 5 -numthreads N "
-      "-res 512 512`; POV-Ray `+W512 +H512 -A -D +WTN` on `../shared/scenes/spd-pov/*.pov` through a "
+      "-res 512 512`; POV-Ray `+W512 +H512 -A -D +WTN` on `scenes/spd-pov/*.pov` through a "
       "wrapper that sets `global_settings { max_trace_level 5 }` (the .pov files set none and POV-Ray has "
       "no command-line switch for it; its statistics confirm `Max Level: n/5`). `-GA` is not passed: it "
       "turns off the statistics stream that holds POV-Ray's parse and trace times.")
@@ -915,7 +915,7 @@ def write_report(res, md_path, png_path):
     sc = res.get("scaling") or {}
     A("## 4. Scaling with scene size (ours, 1 thread)")
     A("")
-    A("SPD sizes 1-3 (`../shared/scenes/spd/sizes/`) and the standard size; median of %d runs. With a "
+    A("SPD sizes 1-3 (`scenes/spd/sizes/`) and the standard size; median of %d runs. With a "
       "BVH the cost per ray should grow about like log(primitives), so trace time should grow far "
       "slower than the primitive count (the chart plots both on log axes). Trace time also depends on "
       "how much of the image the objects cover and on how many reflection rays they spawn, so it is not "
@@ -1134,7 +1134,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--build-dir", default="build", help="build directory, relative to the repo (make's B)")
     ap.add_argument("--make", default="make", help="make command used to build kernel_bench")
-    ap.add_argument("--shared", help="the shared/ folder (default: ../shared next to the repo)")
+    ap.add_argument("--scenes-dir", help="folder holding spd/ and spd-pov/ (default: the repo's scenes/)")
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median kept; >= 3)")
     # A kernel pass is ~0.1 s a tracer; on a shared machine the median of 5
     # moved gears' API/Embree ratio between 0.62 and 0.79 from run to run.
@@ -1159,7 +1159,7 @@ def main():
         with tempfile.TemporaryDirectory(prefix="whitted-bench-") as tmp:
             b = Bench(args, tmp)
             if not b.spd.is_dir():
-                sys.exit("bench: no scenes at %s (give --shared)" % b.spd)
+                sys.exit("bench: no scenes at %s (give --scenes-dir)" % b.spd)
             if not b.cli.exists():
                 sys.exit("bench: %s not built (run make B=%s)" % (b.cli, args.build_dir))
             peers = ensure_peers(not args.no_install)

@@ -301,7 +301,7 @@ static int case_cracks(FILE *md, long *default_failures)
     }
     canvas_write(&cv, "cracks.png");
     free(cv.px);
-    snprintf(path, sizeof path, "%s/spd/teapot.nff", sd ? sd : "../shared/scenes");
+    snprintf(path, sizeof path, "%s/spd/teapot.nff", sd ? sd : "scenes");
     fprintf(md, "\nThe SPD teapot (`teapot.nff`) is not closed (its patches meet the rim and the floor with gaps), "
                 "so it is judged on its interior edges only: edges shared by exactly two triangles (vertices "
                 "welded by exact bits) that are not silhouettes seen from the file's eye, and 7 rays from the eye "
