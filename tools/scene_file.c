@@ -14,7 +14,7 @@ double wt_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-static char *read_file(const char *path, size_t *len, char *err, size_t n)
+char *wt_read_file(const char *path, size_t *len, char *err, size_t n)
 {
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
@@ -38,17 +38,55 @@ static char *read_file(const char *path, size_t *len, char *err, size_t n)
     return buf;
 }
 
+static wt_file_reader reader = NULL;
+static void *reader_ud = NULL;
+
+void wt_set_file_reader(wt_file_reader fn, void *ud)
+{
+    reader = fn;
+    reader_ud = ud;
+}
+
+char *wt_read_scene_file(const char *path, size_t *len, char *err, size_t n)
+{
+    return reader ? reader(path, len, err, n, reader_ud) : wt_read_file(path, len, err, n);
+}
+
 static const char *base_name(const char *p)
 {
     const char *s = strrchr(p, '/');
     return s ? s + 1 : p;
 }
 
-static int make_block(wt_scene *ws, const rt_capacity *cap, char *err, size_t n)
+/* Bytes this machine can still give (Linux MemAvailable), or 0 if unknown.
+ * WHITTED_MEM_AVAILABLE overrides it (to test the message). */
+static unsigned long long memory_available(void)
+{
+    const char *env = getenv("WHITTED_MEM_AVAILABLE");
+    unsigned long long kb = 0;
+    char line[256];
+    FILE *f;
+    if (env && *env) return strtoull(env, NULL, 10);
+    if (!(f = fopen("/proc/meminfo", "r"))) return 0;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "MemAvailable: %llu kB", &kb) == 1) break;
+    fclose(f);
+    return kb * 1024ull;
+}
+
+static int make_block(wt_scene *ws, const rt_capacity *cap, const char *name, char *err, size_t n)
 {
     rt_status e;
+    unsigned long long avail;
     ws->bytes = rt_scene_bytes(cap);
     if (!ws->bytes) { snprintf(err, n, "scene too large to size"); return -1; }
+    /* Said before the block is touched: past this the kernel would kill the
+     * process half-way through the parse, with no message. */
+    avail = memory_available();
+    if (avail && ws->bytes > avail) {
+        snprintf(err, n, "%s: the scene needs %zu bytes, this machine has %llu available", name, ws->bytes, avail);
+        return -1;
+    }
     ws->block = malloc(ws->bytes);
     if (!ws->block) { snprintf(err, n, "out of memory for a %zu-byte scene", ws->bytes); return -1; }
     e = rt_scene_init(ws->block, ws->bytes, cap, &ws->scene);
@@ -64,7 +102,7 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     rt_status e;
     double t0, t1;
     memset(ws, 0, sizeof *ws);
-    text = read_file(path, &len, err, n);
+    text = wt_read_scene_file(path, &len, err, n);
     if (!text) return -1;
     t0 = wt_now_ms();
     e = rt_nff_capacity(text, len, &cap, err, n);
@@ -76,7 +114,7 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
         free(text);
         return -1;
     }
-    if (make_block(ws, &cap, err, n)) { free(text); return -1; }
+    if (make_block(ws, &cap, base_name(path), err, n)) { free(text); return -1; }
     e = rt_load_nff(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info);
     t1 = wt_now_ms();
     free(text);
@@ -95,7 +133,7 @@ int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t n)
     memset(ws, 0, sizeof *ws);
     e = rt_builtin_capacity(name, &cap);
     if (e) { snprintf(err, n, "no built-in scene '%s'", name); return -1; }
-    if (make_block(ws, &cap, err, n)) return -1;
+    if (make_block(ws, &cap, name, err, n)) return -1;
     e = rt_load_builtin(ws->scene, name, &ws->camera);
     if (!e) e = rt_scene_commit(ws->scene);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }

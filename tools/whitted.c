@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-#include "whitted_tools.h"
+#include "cli_frontend.h"
 
 static volatile int interrupted = 0;
 static void on_sigint(int sig) { (void)sig; interrupted = 1; }
@@ -33,7 +33,10 @@ static void usage(FILE *f)
         "  --spd              SPD benchmark procedure (513x513 corner rays, depth 5, SPD lights)\n"
         "  --stats            print ray statistics and times\n"
         "  --threads N        render threads (default: all cores)\n"
-        "  -q                 no progress line\n");
+        "  -q                 no progress line\n"
+        "  --frames FILE      render an animation: one camera per line of FILE (from x y z at x y z\n"
+        "                     up x y z fov); -o name.png writes name0000.png, name0001.png, ...\n"
+        "                     (or give the pattern: -o frame%%03d.png)\n");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -61,7 +64,7 @@ static void progress(int done, int total, void *ud)
 }
 
 typedef struct {
-    const char *scene_file, *builtin, *out;
+    const char *scene_file, *builtin, *out, *frames;
     int w, h, threads, quiet, stats, spd;
     rt_settings st;
     int px, py, have_pick;
@@ -95,6 +98,7 @@ static int parse_args(int argc, char **argv, int pick, options *o)
         else if (!strcmp(a, "--light-samples")) { NEED_VALUE(); if (!parse_int(v, 1, RT_MAX_SPP, &o->st.light_samples)) return usage_error("--light-samples expects 1..64, got '%s'", v); }
         else if (!strcmp(a, "--threads")) { NEED_VALUE(); if (!parse_int(v, 0, 256, &o->threads)) return usage_error("--threads expects 0..256, got '%s'", v); }
         else if (!strcmp(a, "--scene")) { NEED_VALUE(); o->builtin = v; }
+        else if (!strcmp(a, "--frames") && !pick) { NEED_VALUE(); o->frames = v; }
         else if (!strcmp(a, "--debug")) {
             NEED_VALUE();
             if ((k = pick_word(v, debug_names, 7)) < 0) return usage_error("--debug expects ambient, noshadow, normal, depth, object or raydepth, got '%s'", v);
@@ -143,15 +147,21 @@ static int parse_args(int argc, char **argv, int pick, options *o)
     return 0;
 }
 
-static int load(const options *o, wt_scene *ws)
+/* Loads on every rank; only rank 0 speaks.  A rank that fails makes all
+ * of them stop, with its message. */
+static int load(const options *o, wt_scene *ws, const wt_frontend *fe)
 {
     char err[512];
     int r = o->scene_file ? wt_scene_load_nff(ws, o->scene_file, o->spd, err, sizeof err)
                           : wt_scene_load_builtin(ws, o->builtin ? o->builtin : "default", err, sizeof err);
-    if (r) fprintf(stderr, "whitted: %s\n", err);
-    else if (ws->info.skipped)
+    if (fe->agree(fe, r != 0, err, sizeof err)) {
+        if (fe->rank == 0) fprintf(stderr, "whitted: %s\n", err);
+        if (!r) wt_scene_free(ws);
+        return -1;
+    }
+    if (ws->info.skipped && fe->rank == 0)
         fprintf(stderr, "whitted: note: %s: skipped %d zero-area 'pp' patches\n", o->scene_file, (int)ws->info.skipped);
-    return r;
+    return 0;
 }
 
 static void size_of(const options *o, const wt_scene *ws, int *w, int *h)
@@ -184,62 +194,122 @@ static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, 
     printf("scene_bytes        %zu\n", bytes);
 }
 
-static int cmd_render(int argc, char **argv)
+/* Renders one image on every rank and writes it on rank 0: 0, or the
+ * exit code (1 error, 130 interrupted). */
+static int render_image(const options *o, const wt_frontend *fe, const wt_scene *ws, const rt_camera *cam,
+                        rt_image *img, const char *out, int threads, rt_stats *stats, double *ms)
+{
+    char msg[256];
+    rt_status e;
+    double t0 = wt_now_ms();
+    e = fe->render(fe, ws->scene, cam, &o->st, img, threads, stats,
+                   (!o->quiet && isatty(2)) ? progress : NULL, NULL, &interrupted);
+    *ms = wt_now_ms() - t0;
+    if (interrupted) {
+        fprintf(stderr, "\nwhitted: interrupted; %s left unchanged\n", out);
+        return 1;
+    }
+    if (e) {
+        fprintf(stderr, "whitted: render failed: %s\n", rt_status_string(e));
+        return 1;
+    }
+    if (fe->rank == 0 && wt_image_write(img, out, msg, sizeof msg)) {
+        fprintf(stderr, "whitted: %s\n", msg);
+        return 1;
+    }
+    return 0;
+}
+
+/* The cameras of --frames (read through the scene reader, so whitted-mpi
+ * reads the file once), or the scene's one camera. */
+static int cameras_of(const options *o, const wt_frontend *fe, const wt_scene *ws, rt_camera **cams, int32_t *n)
+{
+    char err[512];
+    size_t len;
+    char *text;
+    int r = -1;
+    if (!o->frames) {
+        *cams = malloc(sizeof **cams);
+        if (!*cams) return -1;
+        **cams = ws->camera;
+        *n = 1;
+        return 0;
+    }
+    text = wt_read_scene_file(o->frames, &len, err, sizeof err);
+    if (text) r = wt_camera_path_parse(text, len, o->frames, &ws->camera, cams, n, err, sizeof err);
+    free(text);
+    if (fe->agree(fe, r != 0, err, sizeof err)) {
+        fprintf(stderr, "whitted: %s\n", err);
+        if (!r) free(*cams);
+        return -1;
+    }
+    return 0;
+}
+
+static int cmd_render(int argc, char **argv, const wt_frontend *fe)
 {
     options o;
     wt_scene ws;
     rt_image img;
-    rt_stats stats;
-    char msg[256];
-    int w, h, threads;
+    rt_stats stats, total;
+    rt_camera *cams = NULL;
+    char msg[256], name[4096];
+    int w, h, threads, r = 0;
+    int32_t ncam = 0, i;
     rt_status e;
-    double t0, t1;
+    double ms = 0, frame_ms;
     memset(&o, 0, sizeof o);
     rt_settings_default(&o.st);
     o.out = "out.png";
     if ((e = parse_args(argc, argv, 0, &o))) return e;
     o.st.spd = o.spd;
-    if (load(&o, &ws)) return 1;
+    if (o.frames && wt_frame_name(o.out, 0, name, sizeof name, msg, sizeof msg)) {
+        fprintf(stderr, "whitted: %s\n", msg);
+        return 2;
+    }
+    if (load(&o, &ws, fe)) return 1;
+    if (cameras_of(&o, fe, &ws, &cams, &ncam)) { wt_scene_free(&ws); return 1; }
     size_of(&o, &ws, &w, &h);
     img.width = w; img.height = h;
-    /* Validate before allocating: an oversized image is a size error, not
-     * a failed gigabyte calloc.  Any non-NULL pointer passes the check. */
+    /* Validate every camera before allocating: an oversized image is a size
+     * error, not a failed gigabyte calloc.  Any non-NULL pointer passes. */
     img.pixels = &o.st.epsilon;
-    if ((e = rt_render_check(ws.scene, &ws.camera, &o.st, &img, msg, sizeof msg))) {
+    for (i = 0; i < ncam; i++)
+        if ((e = rt_render_check(ws.scene, &cams[i], &o.st, &img, msg, sizeof msg))) {
+            if (o.frames) fprintf(stderr, "whitted: %s: camera %d: %s\n", o.frames, (int)i + 1, msg);
+            else fprintf(stderr, "whitted: %s\n", msg);
+            free(cams); wt_scene_free(&ws);
+            return 1;
+        }
+    img.pixels = calloc((size_t)w * (size_t)h * 3, sizeof(float));
+    snprintf(msg, sizeof msg, "out of memory for a %dx%d image", w, h);
+    if (fe->agree(fe, !img.pixels, msg, sizeof msg)) {
         fprintf(stderr, "whitted: %s\n", msg);
-        wt_scene_free(&ws);
+        free(img.pixels); free(cams); wt_scene_free(&ws);
         return 1;
     }
-    img.pixels = calloc((size_t)w * (size_t)h * 3, sizeof(float));
-    if (!img.pixels) { fprintf(stderr, "whitted: out of memory for a %dx%d image\n", w, h); wt_scene_free(&ws); return 1; }
     threads = o.threads ? o.threads : wt_cpu_count();
     signal(SIGINT, on_sigint);
-    t0 = wt_now_ms();
-    e = wt_render_parallel(ws.scene, &ws.camera, &o.st, &img, threads, &stats,
-                           (!o.quiet && isatty(2)) ? progress : NULL, NULL, &interrupted);
-    t1 = wt_now_ms();
-    if (interrupted) {
-        fprintf(stderr, "\nwhitted: interrupted; %s left unchanged\n", o.out);
-        free(img.pixels); wt_scene_free(&ws);
-        return 1;
+    memset(&total, 0, sizeof total);
+    for (i = 0; i < ncam && !r; i++) {
+        const char *out = o.out;
+        if (o.frames) {
+            wt_frame_name(o.out, i, name, sizeof name, msg, sizeof msg);
+            out = name;
+            if (!o.quiet) fprintf(stderr, "%sframe %d/%d -> %s\n", isatty(2) ? "\r" : "", (int)i + 1, (int)ncam, out);
+        }
+        r = render_image(&o, fe, &ws, &cams[i], &img, out, threads, &stats, &frame_ms);
+        rt_stats_add(&total, &stats);
+        ms += frame_ms;
     }
-    if (e) {
-        fprintf(stderr, "whitted: render failed: %s\n", rt_status_string(e));
-        free(img.pixels); wt_scene_free(&ws);
-        return 1;
-    }
-    if (wt_image_write(&img, o.out, msg, sizeof msg)) {
-        fprintf(stderr, "whitted: %s\n", msg);
-        free(img.pixels); wt_scene_free(&ws);
-        return 1;
-    }
-    if (o.stats) print_stats(&stats, &ws, t1 - t0, threads);
+    if (!r && o.stats && fe->rank == 0) print_stats(&total, &ws, ms, threads * fe->ranks);
     free(img.pixels);
+    free(cams);
     wt_scene_free(&ws);
-    return 0;
+    return r;
 }
 
-static int cmd_pick(int argc, char **argv)
+static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
 {
     options o;
     wt_scene ws;
@@ -250,7 +320,7 @@ static int cmd_pick(int argc, char **argv)
     memset(&o, 0, sizeof o);
     rt_settings_default(&o.st);
     if ((e = parse_args(argc, argv, 1, &o))) return e;
-    if (load(&o, &ws)) return 1;
+    if (load(&o, &ws, fe)) return 1;
     size_of(&o, &ws, &w, &h);
     e = rt_pick(ws.scene, &ws.camera, w, h, o.px, o.py, &hit);
     if (e < 0) {
@@ -268,13 +338,33 @@ static int cmd_pick(int argc, char **argv)
     return 0;
 }
 
-int main(int argc, char **argv)
+static rt_status local_render(const wt_frontend *fe, const rt_scene *s, const rt_camera *cam, const rt_settings *st,
+                              rt_image *img, int32_t threads, rt_stats *stats,
+                              void (*on_progress)(int, int, void *), void *ud, volatile int *cancel)
 {
+    (void)fe;
+    return wt_render_parallel(s, cam, st, img, threads, stats, on_progress, ud, cancel);
+}
+
+static int local_agree(const wt_frontend *fe, int failed, char *err, size_t err_size)
+{
+    (void)fe; (void)err; (void)err_size;
+    return failed ? -1 : 0;
+}
+
+int whitted_cli(int argc, char **argv, const wt_frontend *fe)
+{
+    static const wt_frontend local = {0, 1, local_render, local_agree, NULL};
+    if (!fe) fe = &local;
     if (argc < 2) { usage(stderr); return 2; }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { usage(stdout); return 0; }
     if (!strcmp(argv[1], "--version")) { printf("whitted %s\n", rt_version_string()); return 0; }
-    if (!strcmp(argv[1], "render")) return cmd_render(argc, argv);
-    if (!strcmp(argv[1], "pick")) return cmd_pick(argc, argv);
+    if (!strcmp(argv[1], "render")) return cmd_render(argc, argv, fe);
+    if (!strcmp(argv[1], "pick")) return cmd_pick(argc, argv, fe);
     fprintf(stderr, "whitted: unknown command '%s' (expected render or pick; see whitted --help)\n", argv[1]);
     return 2;
 }
+
+#ifndef WHITTED_CLI_NO_MAIN
+int main(int argc, char **argv) { return whitted_cli(argc, argv, NULL); }
+#endif

@@ -47,9 +47,30 @@ typedef struct {
 
 /* Loads an NFF file (spd as in rt_load_nff).  0 or -1 with err filled
  * ("gears.nff:17: 'p' expects 144 vertices, got 3"). */
+/* Reads a whole file into a malloc'd buffer: NULL with a message naming the
+ * file on failure. */
+char *wt_read_file(const char *path, size_t *len, char *err, size_t err_size);
+/* Replaces how the scene loaders read scene files (NULL = wt_read_file).
+ * whitted-mpi reads on rank 0 and broadcasts the bytes.  Process-wide:
+ * set it before loading, from one thread. */
+typedef char *(*wt_file_reader)(const char *path, size_t *len, char *err, size_t err_size, void *ud);
+void wt_set_file_reader(wt_file_reader fn, void *ud);
+/* Reads a scene-side file (scene, camera path) through that reader. */
+char *wt_read_scene_file(const char *path, size_t *len, char *err, size_t err_size);
+
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t err_size);
 int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t err_size);
 void wt_scene_free(wt_scene *ws);
+
+/* A camera path (`--frames`, tools/camera_path.c): one camera per line,
+ * from x y z  at x y z  up x y z  fov; '#' comments.  Each camera starts as
+ * *base (hither and any other field).  *cams is malloc'd.  0, or -1 with
+ * "path.txt:3: expected 10 numbers ..." in err. */
+int wt_camera_path_parse(const char *text, size_t len, const char *name, const rt_camera *base, rt_camera **cams,
+                         int32_t *count, char *err, size_t err_size);
+/* Output name of frame i: pattern with one %d / %04d, or name.png ->
+ * name0000.png.  0, or -1 with a message. */
+int wt_frame_name(const char *pattern, int32_t frame, char *out, size_t n, char *err, size_t err_size);
 double wt_now_ms(void);
 
 #ifdef __cplusplus

@@ -1,0 +1,32 @@
+# whitted-mpi: the CLI across the ranks of an MPI job (tools/whitted_mpi.c,
+# tools/mpi_render.c).  Built when mpicc is found (Debian: libopenmpi-dev
+# openmpi-bin), skipped with a note otherwise.
+#   make test-mpi   images and ray counts of 1, 2 and 3 ranks against `whitted`
+MPICC ?= mpicc
+HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && echo 1)
+MPI_CLI := $(B)/whitted-mpi
+.PHONY: test-mpi
+ifeq ($(HAVE_MPI),1)
+all: $(MPI_CLI)
+$(B)/tools/whitted_cli.o: tools/whitted.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
+	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Itools -DWHITTED_CLI_NO_MAIN -c $< -o $@
+$(B)/tools/mpi_%.o: tools/mpi_%.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
+	$(MPICC) $(ALL_CFLAGS) -Itools -c $< -o $@
+$(B)/tools/whitted_mpi.o: tools/whitted_mpi.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
+	$(MPICC) $(ALL_CFLAGS) -Itools -c $< -o $@
+$(MPI_CLI): $(B)/tools/whitted_mpi.o $(B)/tools/mpi_render.o $(B)/tools/whitted_cli.o $(TOOLS_LIB_OBJ) $(STATIC)
+	$(MPICC) -o $@ $^ $(PNG_LIBS) -lpthread -lm
+test-mpi: all
+	sh tests/mpi_render.sh $(CURDIR)/$(CLI) $(CURDIR)/$(MPI_CLI) $(SCENES_DIR)
+else
+test-mpi:
+	@echo "== whitted-mpi skipped: no $(MPICC) (Debian: apt-get install libopenmpi-dev openmpi-bin)"
+endif
+test: test-mpi
+ifeq ($(HAVE_MPI),1)
+install: install-mpi
+.PHONY: install-mpi
+install-mpi: $(MPI_CLI)
+	install -d $(DESTDIR)$(PREFIX)/bin
+	install -m 755 $(MPI_CLI) $(DESTDIR)$(PREFIX)/bin/
+endif
