@@ -20,6 +20,17 @@
 #include <mpi.h>
 #include "mpi_render.h"
 
+static wt_mpi_report report;
+
+const wt_mpi_report *wt_mpi_last_report(void) { return &report; }
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 #define TAG_REQUEST 1   /* worker -> 0: int32 tiles wanted */
 #define TAG_WORK    2   /* 0 -> worker: int32 count, then count tile ids; 0 = done */
 #define TAG_RESULT  3   /* worker -> 0: int32 tile, int32 status, rt_stats, pixels */
@@ -82,6 +93,9 @@ static void *master_worker(void *arg)
     master *m = arg;
     int32_t t, r[4];
     while (take_tiles(m, 1, &t)) {
+        pthread_mutex_lock(&m->lock);
+        report.tiles_rank0++;
+        pthread_mutex_unlock(&m->lock);
         tile_rect(&m->g, t, r);
         tile_finished(m, rt_render_tile(m->g.s, m->g.cam, m->g.st, m->g.img, r[0], r[1], r[2], r[3],
                                         &m->tile_stats[t]));
@@ -144,8 +158,12 @@ static rt_status run_master(master *m, int32_t ranks, int32_t threads, size_t re
         } else {
             int n;
             MPI_Get_count(&ms, MPI_BYTE, &n);
+            double t0;
             MPI_Recv(msg, n, MPI_BYTE, ms.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            t0 = now_ms();
             file_result(m, msg);
+            report.assemble_ms += now_ms() - t0;
+            report.bytes_received += (unsigned long long)n;
             pending--;
         }
     }
@@ -238,6 +256,10 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
     g.tiles_x = (img->width + tile - 1) / tile;
     g.total = g.tiles_x * ((img->height + tile - 1) / tile);
     result_max = 8 + sizeof(rt_stats) + (size_t)tile * (size_t)tile * 3 * sizeof(float);
+    memset(&report, 0, sizeof report);
+    report.ranks = ranks;
+    report.tile = tile;
+    report.tiles = g.total;
     if (rank == 0) {
         master m;
         int32_t i;

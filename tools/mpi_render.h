@@ -19,4 +19,12 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
                         int32_t tile, int32_t threads, rt_stats *stats,
                         void (*progress)(int done, int total, void *ud), void *ud, volatile int *cancel);
 
+/* What the last wt_mpi_render cost on rank 0 (--stats of whitted-mpi). */
+typedef struct {
+    int32_t ranks, tile, tiles, tiles_rank0;  /* tiles rendered by rank 0's own threads */
+    unsigned long long bytes_received;         /* result messages from the other ranks */
+    double assemble_ms;                        /* copying those into the image */
+} wt_mpi_report;
+const wt_mpi_report *wt_mpi_last_report(void);
+
 #endif

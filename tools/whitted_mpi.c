@@ -22,6 +22,8 @@
 #include "mpi_render.h"
 
 static int32_t tile_side = 0;
+static double bcast_ms = 0;             /* scene files, for --stats */
+static unsigned long long bcast_bytes = 0;
 
 static rt_status mpi_render(const wt_frontend *fe, const rt_scene *s, const rt_camera *cam, const rt_settings *st,
                             rt_image *img, int32_t threads, rt_stats *stats,
@@ -60,10 +62,12 @@ static char *bcast_reader(const char *path, size_t *len, char *err, size_t n, vo
     char *text = NULL;
     long long size = -1;
     size_t done;
+    double t0;
     if (fe->rank == 0) {
         text = wt_read_file(path, len, err, n);
         size = text ? (long long)*len : -1;
     }
+    t0 = MPI_Wtime();
     MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
     if (size < 0) {
         if (fe->rank != 0) snprintf(err, n, "%s: rank 0 could not read it", path);
@@ -84,6 +88,8 @@ static char *bcast_reader(const char *path, size_t *len, char *err, size_t n, vo
         done += piece;
     }
     *len = (size_t)size;
+    bcast_ms += (MPI_Wtime() - t0) * 1e3;
+    bcast_bytes += (unsigned long long)size;
     return text;
 }
 
@@ -125,6 +131,17 @@ int main(int argc, char **argv)
     fe.ctx = NULL;
     wt_set_file_reader(bcast_reader, &fe);
     code = whitted_cli(argc, argv, &fe);
+    for (i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--stats") && rank == 0 && code == 0) {
+            const wt_mpi_report *r = wt_mpi_last_report();
+            printf("mpi_ranks          %d\n", (int)r->ranks);
+            printf("mpi_tiles          %d of %d pixels (rank 0 rendered %d)\n", (int)r->tiles, (int)r->tile,
+                   (int)r->tiles_rank0);
+            printf("mpi_bytes_received %llu (%.0f per tile from other ranks)\n", r->bytes_received,
+                   r->tiles > r->tiles_rank0 ? (double)r->bytes_received / (r->tiles - r->tiles_rank0) : 0.0);
+            printf("mpi_assemble_ms    %.2f\n", r->assemble_ms);
+            printf("mpi_broadcast      %llu bytes in %.2f ms\n", bcast_bytes, bcast_ms);
+        }
     /* Usage errors are found on every rank alike; other exits agree on the
      * rank-0 code, so mpirun reports one status. */
     MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
