@@ -26,6 +26,6 @@ for scene in "$@"; do
     done | median > $OUT/t$np
     f=$OUT/m$np-1.txt
     t1=$(cat $OUT/t1); tn=$(cat $OUT/t$np)
-    echo "| $name | $np ranks x 1 thread | $tn | $(echo "$t1 $tn" | awk '{printf "%.2f", $1/$2}') | $(echo "$t1 $tn $np" | awk '{printf "%.2f", $1/$2/$3}') | $(awk '/^mpi_tiles/ {print $6 " of " $2}' $f | tr -d ')') | $(awk '/^mpi_bytes_received/ {print $2 ? substr($3,2) : "-"}' $f) | $(awk '/^mpi_assemble_ms/ {print $2}' $f) |"
+    echo "| $name | $np ranks x 1 thread | $tn | $(echo "$t1 $tn" | awk '{printf "%.2f", $1/$2}') | $(echo "$t1 $tn $np" | awk '{printf "%.2f", $1/$2/$3}') | $(awk '/^mpi_tiles/ {print $9 " of " $2}' $f | tr -d ")") | $(awk '/^mpi_bytes_received/ {print $2 ? substr($3,2) : "-"}' $f) | $(awk '/^mpi_assemble_ms/ {print $2}' $f) |"
   done
 done
