@@ -30,6 +30,8 @@ CORE_OBJ += $(B)/core/bvh_traverse_avx2.o
 ALL_CFLAGS += -DWHITTED_AVX2_TU
 endif
 TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/camera_path.c
+# Scene-file readers beyond NFF (issue 17): the camera of files without one.
+TOOLS_LIB_SRC += tools/camera_frame.c
 TOOLS_LIB_OBJ := $(patsubst tools/%.c,$(B)/tools/%.o,$(TOOLS_LIB_SRC))
 CLI_OBJ := $(B)/tools/whitted.o
 TEST_SRC := $(wildcard tests/check_*.c)

@@ -35,6 +35,20 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
                              void *ud, volatile int *cancel);
 int32_t wt_cpu_count(void);
 
+/* The camera of a scene file that has none (docs/formats.md, "Camera"):
+ * +Y up; it looks at the centre of the box lo..hi from azimuth
+ * WT_FRAME_AZIMUTH degrees round +Y (0 = from +Z, towards +X positive) and
+ * WT_FRAME_ELEVATION degrees above the box's centre, with a vertical fov
+ * of WT_FRAME_FOV degrees, from the distance at which the box's
+ * circumscribed sphere just touches the narrower side of a width x height
+ * image: so every point of the box is in view, whatever its shape.  A
+ * box of zero size is framed as a sphere of radius 1.  Returns 0, or -1
+ * (cam unchanged) for NULL, a non-positive size, NaN/Inf or lo > hi. */
+#define WT_FRAME_FOV 40.0
+#define WT_FRAME_AZIMUTH 30.0
+#define WT_FRAME_ELEVATION 25.0
+int wt_camera_frame(rt_vec3 lo, rt_vec3 hi, int32_t width, int32_t height, rt_camera *cam);
+
 /* A scene loaded from a file or a built-in: owns its malloc'd block. */
 typedef struct {
     void *block;
