@@ -19,10 +19,13 @@ int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
 }
 
 /* Schlick 1994: R0 + (1 - R0)(1 - cos)^5, with cos taken on the rarer side
- * (the transmitted angle when leaving the denser medium). */
+ * (the transmitted angle when leaving the denser medium).  Equal indices
+ * are no boundary at all: R = 0, where the formula would still give
+ * (1 - cos)^5 (an ior-1 sphere drew a rim up to 0.635 bright). */
 float optics_schlick(float cos_i, float n1, float n2)
 {
     float r0 = (n1 - n2) / (n1 + n2), c = cos_i, x;
+    if (n1 == n2) return 0.0f;
     r0 *= r0;
     if (n1 > n2) {
         float eta = n1 / n2, s2 = eta * eta * (1.0f - cos_i * cos_i);
@@ -33,10 +36,13 @@ float optics_schlick(float cos_i, float n1, float n2)
     return r0 + (1.0f - r0) * x * x * x * x * x;
 }
 
-/* The dielectric Fresnel equations, unpolarised: (Rs + Rp) / 2. */
+/* The dielectric Fresnel equations, unpolarised: (Rs + Rp) / 2.  Equal
+ * indices give R = 0 exactly (the equations' limit; computed, cos_t
+ * rounds a little off cos_i and grazing rays would be 0 / 0). */
 float optics_fresnel_exact(float cos_i, float n1, float n2)
 {
     double ci = cos_i, eta = (double)n1 / n2, s2 = eta * eta * (1.0 - ci * ci), ct, rs, rp;
+    if (n1 == n2) return 0.0f;
     if (s2 >= 1.0) return 1.0f;
     ct = sqrt(1.0 - s2);
     rs = (n1 * ci - n2 * ct) / (n1 * ci + n2 * ct);

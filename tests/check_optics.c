@@ -102,6 +102,73 @@ START_TEST(schlick_against_exact)
 }
 END_TEST
 
+/* Equal indices are no boundary: both Fresnel forms give R = 0 at every
+ * angle (Schlick's formula alone gives (1 - cos)^5). */
+START_TEST(no_reflection_without_index_change)
+{
+    int k;
+    for (k = 0; k <= 1000; k++) {
+        float c = (float)k / 1000.0f;
+        ck_assert_float_eq(optics_schlick(c, 1.0f, 1.0f), 0.0f);
+        ck_assert_float_eq(optics_fresnel_exact(c, 1.0f, 1.0f), 0.0f);
+        ck_assert_float_eq(optics_schlick(c, 1.7f, 1.7f), 0.0f);
+        ck_assert_float_eq(optics_fresnel_exact(c, 1.7f, 1.7f), 0.0f);
+    }
+}
+END_TEST
+
+/* A clear ior-1 sphere (kt 1, Fresnel split, no kd/ks/ka) in front of a
+ * lit floor and a coloured background must be invisible: the render
+ * equals the same scene without it, in both Fresnel modes.  The
+ * tolerance allows for the rounding of the refracted direction (Snell
+ * at eta 1 gives the incident direction to a few ULPs); the rim
+ * Schlick drew was up to 0.635. */
+static void render_glass(int with_sphere, int fresnel, float *px, int w, int h)
+{
+    rt_scene *s = test_scene(8);
+    rt_material floor = test_matte(0.7f), glass;
+    rt_camera cam;
+    rt_settings st;
+    rt_image img;
+    img.width = w; img.height = h; img.pixels = px;
+    rt_material_default(&glass);
+    glass.ambient = glass.diffuse = V(0, 0, 0);
+    glass.transmissive = V(1, 1, 1);
+    glass.ior = 1.0f;
+    glass.flags = RT_MAT_FRESNEL;
+    ck_assert_int_eq(rt_scene_add_material(s, &floor), 0);
+    ck_assert_int_eq(rt_scene_add_material(s, &glass), 1);
+    rt_scene_add_plane(s, V(0, -1, 0), V(0, 1, 0), 0);
+    if (with_sphere) rt_scene_add_sphere(s, V(0, 0, 0), 1.0f, 1, 0);
+    rt_scene_add_point_light(s, V(2, 5, 4), V(1, 1, 1), RT_FALLOFF_NONE);
+    rt_scene_set_background(s, V(0.2f, 0.4f, 0.9f));
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    cam.from = V(0, 0.5f, 5); cam.at = V(0, -0.2f, 0); cam.up = V(0, 1, 0); cam.fov = 40; cam.hither = 0;
+    rt_settings_default(&st);
+    st.fresnel = fresnel;
+    st.max_depth = 8;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+}
+
+START_TEST(ior_one_sphere_is_invisible)
+{
+    enum { W = 96, H = 72 };
+    static float with[W * H * 3], without[W * H * 3];
+    int mode, i;
+    for (mode = 0; mode < 2; mode++) {
+        int fresnel = mode ? RT_FRESNEL_EXACT : RT_FRESNEL_SCHLICK;
+        double worst = 0;
+        render_glass(1, fresnel, with, W, H);
+        render_glass(0, fresnel, without, W, H);
+        for (i = 0; i < W * H * 3; i++) {
+            double d = fabs(with[i] - without[i]);
+            if (d > worst) worst = d;
+        }
+        ck_assert_msg(worst < 1e-4, "fresnel mode %d: largest channel difference %g", fresnel, worst);
+    }
+}
+END_TEST
+
 static Suite *optics_suite(void)
 {
     Suite *s = suite_create("optics");
@@ -111,6 +178,8 @@ static Suite *optics_suite(void)
     tcase_add_test(t, total_internal_reflection_at_critical_angle);
     tcase_add_test(t, exact_fresnel_known_values);
     tcase_add_test(t, schlick_against_exact);
+    tcase_add_test(t, no_reflection_without_index_change);
+    tcase_add_test(t, ior_one_sphere_is_invisible);
     suite_add_tcase(s, t);
     return s;
 }
