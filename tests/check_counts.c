@@ -358,6 +358,131 @@ START_TEST(glass_sheet_reflects_and_refracts)
 }
 END_TEST
 
+/* Clear glass (kr 0, the gears' Ks 0) seen from inside, below the plane
+ * z = 0 with ior 1.5: past the critical angle asin(1 / 1.5) the eye ray
+ * is totally reflected.  SPD mode follows the SPD procedure and its
+ * table: a reflection ray at every hit on a transmitting surface, of
+ * weight 0 here (rule 8), a refraction ray traced below the critical
+ * angle, and at every transmitting hit one refraction counted, as the
+ * SPD's table counts the rays its transmitting surfaces generate (TIR or
+ * not).  Outside SPD mode only what carries weight is traced: the TIR
+ * reflection and the refractions.  Predicted in double from the camera
+ * model; rays within 1e-6 of the critical angle are left undecided. */
+START_TEST(clear_glass_counts_follow_spd)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m;
+    rt_camera cam;
+    rt_settings st;
+    rt_stats got;
+    int spd, w = 40, h = 30, x, y;
+    rt_material_default(&m);
+    m.diffuse = m.ambient = V(0, 0, 0);
+    m.transmissive = V(0.8f, 0.8f, 0.8f);
+    m.ior = 1.5f;
+    ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+    ck_assert_int_ge(rt_scene_add_plane(s, V(0, 0, 0), V(0, 0, 1), 0), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    cam.from = V(0, 0, -2); cam.at = V(1, 0, 0); cam.up = V(0, 0, 1); cam.fov = 60; cam.hither = 0;
+    for (spd = 0; spd <= 1; spd++) {
+        cam_model cm = model(&cam, w, h, spd);
+        uint64_t hits = 0, tir = 0, unsure = 0;
+        double sc = 1.0 / 1.5;
+        int nx = spd ? w + 1 : w, ny = spd ? h + 1 : h;
+        for (y = 0; y < ny; y++)
+            for (x = 0; x < nx; x++) {
+                d3 d = spd ? model_dir(&cm, x, y) : model_dir(&cm, x + 0.5, y + 0.5);
+                double sin_i;
+                if (d.z <= 1e-9) continue;
+                hits++;
+                sin_i = sqrt(1 - d.z * d.z);
+                if (fabs(sin_i - sc) < 1e-6) unsure++;
+                else if (sin_i > sc) tir++;
+            }
+        ck_assert_uint_gt(tir, 0);
+        ck_assert_uint_gt(hits - tir, 0);
+        rt_settings_default(&st);
+        st.spd = spd;
+        got = render_stats(s, &cam, &st, w, h);
+        NEAR64(got.eye_hits, hits, 0);
+        if (spd) {
+            EQ64(got.reflection_rays, hits);
+            EQ64(got.refraction_rays, hits);
+        } else {
+            NEAR64(got.reflection_rays, tir, unsure);
+            NEAR64(got.refraction_rays, hits - tir, unsure);
+        }
+    }
+}
+END_TEST
+
+/* The seven standard SPD scenes in SPD mode against the table their
+ * author published (the SPD's Readme.txt, section "Database Analysis",
+ * version 3.14): every count within 1 %.  The Readme says correct
+ * classical ray tracers agree "within about 10 %"; before SPD mode
+ * followed rules 8 and 9 to the letter, gears was off by 71 % (reflection)
+ * and 52 % (refraction). */
+static const struct {
+    const char *name;
+    uint64_t hits, reflect, refract, shadow;
+} spd_table[] = {
+    {"balls", 263169, 175095, 0, 954368},
+    {"gears", 245086, 304643, 207564, 2246955},
+    {"mount", 173125, 354769, 354769, 412922},
+    {"rings", 263169, 315236, 0, 1085002},
+    {"teapot", 161120, 225248, 0, 407656},
+    {"tetra", 49788, 0, 0, 46112},
+    {"tree", 169836, 0, 0, 1097419},
+};
+
+static void within_1pc(const char *scene, const char *what, uint64_t got, uint64_t want)
+{
+    double d = fabs((double)got - (double)want);
+    ck_assert_msg(d <= 0.01 * (double)want, "%s %s: %llu, published %llu (%+.2f %%)", scene, what,
+                  (unsigned long long)got, (unsigned long long)want,
+                  want ? 100.0 * ((double)got - (double)want) / (double)want : 0.0);
+}
+
+START_TEST(spd_counts_match_the_published_table)
+{
+    size_t bytes = (size_t)16 << 20;
+    void *block = malloc(bytes);
+    int k;
+    ck_assert_ptr_nonnull(block);
+    for (k = 0; k < (int)(sizeof spd_table / sizeof spd_table[0]); k++) {
+        char path[512], err[256];
+        size_t len = 0;
+        char *text;
+        rt_capacity cap;
+        rt_scene *s = NULL;
+        rt_camera cam;
+        rt_settings st;
+        rt_stats got;
+        rt_image img;
+        static float px[512 * 512 * 3];
+        snprintf(path, sizeof path, "%s/spd/%s.nff", scenes_dir(), spd_table[k].name);
+        text = slurp(path, &len);
+        ck_assert_msg(text != NULL, "cannot read %s (set WHITTED_SCENES)", path);
+        ck_assert_int_eq(rt_nff_capacity(text, len, &cap, err, sizeof err), RT_OK);
+        ck_assert_uint_le(rt_scene_bytes(&cap), bytes);
+        ck_assert_int_eq(rt_scene_init(block, bytes, &cap, &s), RT_OK);
+        ck_assert_int_eq(rt_load_nff(s, text, len, spd_table[k].name, 1, &cam, NULL), RT_OK);
+        ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+        free(text);
+        rt_settings_default(&st);
+        st.spd = 1;
+        img.width = 512; img.height = 512; img.pixels = px;
+        ck_assert_int_eq(rt_render(s, &cam, &st, &img, &got), RT_OK);
+        EQ64(got.eye_rays, 263169);
+        within_1pc(spd_table[k].name, "eye hits", got.eye_hits, spd_table[k].hits);
+        within_1pc(spd_table[k].name, "reflection rays", got.reflection_rays, spd_table[k].reflect);
+        within_1pc(spd_table[k].name, "refraction rays", got.refraction_rays, spd_table[k].refract);
+        within_1pc(spd_table[k].name, "shadow rays", got.shadow_rays, spd_table[k].shadow);
+    }
+    free(block);
+}
+END_TEST
+
 /* ------------------------------------------------------------------ tiling */
 
 /* rays_only: eye, hit, reflection, refraction and shadow rays and the
@@ -580,6 +705,8 @@ static Suite *counts_suite(void)
     tcase_add_test(tc, mirror_one_reflection_per_hit);
     tcase_add_test(tc, facing_mirrors_depth);
     tcase_add_test(tc, glass_sheet_reflects_and_refracts);
+    tcase_add_test(tc, clear_glass_counts_follow_spd);
+    tcase_add_test(tc, spd_counts_match_the_published_table);
     tcase_add_test(tc, ray_counts_do_not_depend_on_tiling);
     tcase_add_test(tc, work_counts_repeat_for_the_same_tiles);
     tcase_add_test(tc, shadow_cache_saves_work_not_rays_or_pixels);
