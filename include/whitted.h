@@ -267,6 +267,39 @@ rt_status rt_scene_commit(rt_scene *s);
 rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used,
                           size_t *bytes_used);
 
+/* ---- for loaders: what a reader of a file format needs beyond the adds
+ * (src/nff.c and src/builtin.c use the public API and nothing else). */
+
+/* What rt_scene_add_polygon(s, v, n, ...) takes of the capacity, added
+ * to *cap (in the spirit of zlib's deflateBound): with v, exactly the
+ * triangles, polygons and polygon_vertices it will store; with v NULL, a
+ * bound that holds for every polygon of n vertices.  RT_ERR_DEGENERATE
+ * (zero area) or RT_ERR_INVALID_ARG (n < 3, a vertex not finite) leave
+ * *cap unchanged. */
+rt_status rt_polygon_capacity(const rt_vec3 *v, int32_t n, rt_capacity *cap);
+/* Room for n vertices in the free part of the scene's polygon_vertices
+ * capacity, for a polygon too large for the caller's buffers: fill it and
+ * pass it to rt_scene_add_polygon.  NULL (and a message) if fewer than n
+ * are free or the scene is committed.  Valid until the next add. */
+rt_vec3 *rt_scene_polygon_buffer(rt_scene *s, int32_t n);
+/* rt_scene_add_triangle, but the triangle joins object `object`, which
+ * must be the last object added (RT_ERR_BAD_ID otherwise): a surface
+ * built of several triangles stays one object.  Returns object. */
+int32_t rt_scene_add_triangle_to(rt_scene *s, int32_t object,
+                                 const rt_vec3 v[3], const rt_vec3 *normals,
+                                 int32_t material);
+/* One savepoint per scene: rt_scene_savepoint remembers what the scene
+ * holds (every count, background, ambient); rt_scene_rollback drops all
+ * added since and restores them, keeping the last-error message, so that
+ * a loader's failing call changes nothing.  A new savepoint replaces the
+ * old one.  RT_ERR_COMMITTED once committed; rollback without a
+ * savepoint: RT_ERR_INVALID_ARG. */
+rt_status rt_scene_savepoint(rt_scene *s);
+rt_status rt_scene_rollback(rt_scene *s);
+/* Sets what rt_scene_last_error() returns and returns code: loaders report
+ * their own errors (file, line, what was expected) this way. */
+rt_status rt_scene_set_error(rt_scene *s, rt_status code, const char *message);
+
 /* ===================================================== 5. lights */
 
 #define RT_LIGHT_POINT       0

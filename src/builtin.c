@@ -1,9 +1,9 @@
 /* builtin.c -- scenes that need no file: the quick-start default, the
  * lights demo (hard vs soft shadows, RGB mixing) and facing mirrors (deep
- * ray trees).  Each is built through the public add calls like any
- * caller's scene. */
+ * ray trees).  Each is built through the public API like any caller's
+ * scene; the loader itself uses nothing else either. */
 #include <string.h>
-#include "scene_layout.h"
+#include "util.h"
 
 typedef rt_status (*builder)(rt_scene *s, rt_camera *cam);
 
@@ -152,19 +152,20 @@ rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam)
 {
     const builtin_entry *b = find(name);
     rt_camera c;
+    rt_capacity used, none;
     rt_status e;
-    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (!b) return scene_fail(s, RT_ERR_NOT_FOUND, "no built-in scene '%s'", name);
-    if (s->committed || s->objects || s->used.materials || s->used.lights)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "built-in scenes load into an empty scene");
+    char msg[96];
+    if (rt_scene_counts(s, &used, NULL)) return RT_ERR_INVALID_ARG;
+    if (!b) {
+        msg_printf(msg, sizeof msg, "no built-in scene '%s'", name);
+        return rt_scene_set_error(s, RT_ERR_NOT_FOUND, msg);
+    }
+    memset(&none, 0, sizeof none);
+    if (memcmp(&used, &none, sizeof used) || rt_scene_savepoint(s))
+        return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "built-in scenes load into an empty scene");
     e = b->build(s, &c);
     if (e < 0) {
-        /* Undo the partial build: the scene was empty. */
-        char keep[SCENE_ERROR_BYTES];
-        memcpy(keep, s->error, sizeof keep);
-        memset(&s->used, 0, sizeof s->used);
-        s->objects = 0;
-        memcpy(s->error, keep, sizeof keep);
+        rt_scene_rollback(s);   /* keeps the message of the add that failed */
         return e;
     }
     if (cam) *cam = c;

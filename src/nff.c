@@ -2,12 +2,15 @@
  * straight into a scene: no allocation, no NUL terminator needed, errors
  * name the line.  One parser serves two passes: with no scene it only
  * counts what a scene would need (rt_nff_capacity).  Our extensions are
- * documented in docs/nff.md. */
+ * documented in docs/nff.md.  A loader like any other: it uses the public
+ * API (and the util layer's vectors and messages) and nothing of the
+ * scene's insides, so a loader for another format can start from it. */
 #include <stdio.h>
 #include <string.h>
-#include "scene_layout.h"
+#include "util.h"
 
-#define POLY_LOCAL 256          /* vertices parsed on the stack; more go to the pool */
+#define POLY_LOCAL 256          /* vertices parsed on the stack; more go to rt_scene_polygon_buffer */
+#define ERR_BYTES 256
 #define MAX_VERTS (1 << 24)
 
 typedef struct {
@@ -22,7 +25,7 @@ typedef struct {
     int spd;
     int32_t material;           /* current `f`, -1 before the first */
     int lights, objects, skipped;
-    int uncoloured_first;       /* index of first light, to rescale */
+    rt_vec3 uncoloured;         /* intensity of an `l` without colour (needs the light count) */
     rt_camera *cam;
     rt_nff_info *info;
 } nff_parser;
@@ -203,11 +206,11 @@ static rt_status parse_light(nff_parser *ps)
     ps->lights++;
     if (!ps->s) { ps->cap->lights++; return RT_OK; }
     {
-        int32_t r = rt_scene_add_point_light(ps->s, v3(p[0], p[1], p[2]), v3(c[0], c[1], c[2]), RT_FALLOFF_NONE);
+        /* An uncoloured light's intensity depends on the file's light
+         * count, which rt_load_nff's counting pass found. */
+        rt_vec3 colour = coloured ? v3(c[0], c[1], c[2]) : ps->uncoloured;
+        int32_t r = rt_scene_add_point_light(ps->s, v3(p[0], p[1], p[2]), colour, RT_FALLOFF_NONE);
         if (r < 0) return perr(ps, "'l': %s", rt_scene_last_error(ps->s));
-        /* Uncoloured lights get their intensity once the count is known;
-         * mark them with a negative red channel meanwhile. */
-        if (!coloured) ps->s->lights[r].color.x = -1.0f;
     }
     return RT_OK;
 }
@@ -340,44 +343,25 @@ static rt_status parse_polygon(nff_parser *ps)
     if (e || (e = need_material(ps, "p"))) return e;
     if (n > POLY_LOCAL) {
         if (!ps->s) {
+            /* Unknown shape: room for any of rt_scene_add_polygon's ways. */
             if ((e = read_vertices(ps, "p", n, 3, NULL, NULL))) return e;
-            /* Unknown shape: room for any path (a star takes a polygon
-             * and STAR_POOL(n) pool entries, a fan or ear clipping up to n
-             * triangles, the even-odd test n pool vertices). */
-            ps->cap->triangles += (uint32_t)n;
-            ps->cap->polygons++;
-            ps->cap->polygon_vertices += STAR_POOL(n);
+            rt_polygon_capacity(NULL, n, ps->cap);
             return RT_OK;
         }
-        /* Large polygons are parsed straight into the free tail of the
-         * vertex pool (the counting pass reserved it). */
-        if (ps->s->cap.polygon_vertices - ps->s->used.polygon_vertices < (uint32_t)n)
-            return perr(ps, "'p': capacity of %u polygon vertices is used up", (unsigned)ps->s->cap.polygon_vertices);
-        v = &ps->s->polygon_vertices[ps->s->used.polygon_vertices];
+        /* Large polygons are parsed straight into the scene's free vertex
+         * room (the counting pass reserved it). */
+        if (!(v = rt_scene_polygon_buffer(ps->s, n))) return perr(ps, "'p': %s", rt_scene_last_error(ps->s));
     }
     if ((e = read_vertices(ps, "p", n, 3, v, NULL))) return e;
     if (!ps->s) {
-        rt_vec3 nn = polygon_newell(v, n);
-        float a = v_len(nn);
-        if (!(a > 0)) return perr(ps, "'p' is degenerate (zero area)");
-        if (n == 3) ps->cap->triangles++;
-        else {
-            /* The same decisions as rt_scene_add_polygon, on the same floats. */
-            uint16_t tri[3 * POLY_LOCAL];
-            rt_vec3 centre, unit = v_scale(nn, 1.0f / a);
-            uint32_t half;
-            int32_t nt;
-            if (star_setup(v, n, unit, &centre, &half)) {
-                ps->cap->polygons++;
-                ps->cap->polygon_vertices += STAR_POOL(n);
-                return RT_OK;
-            }
-            nt = n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, unit, &centre) ? n
-                 : polygon_triangulate(v, n, unit, tri);
-            if (nt > 0) ps->cap->triangles += (uint32_t)nt;
-            else if (nt == 0) return perr(ps, "'p' is degenerate (zero area)");
-            else { ps->cap->polygons++; ps->cap->polygon_vertices += (uint32_t)n; }
-        }
+        /* Exactly what the loading pass will store (rt_scene_add_triangle
+         * and rt_scene_add_polygon decide on the same floats). */
+        if (n == 3) {
+            if (v_len(v_cross(v_sub(v[1], v[0]), v_sub(v[2], v[0]))) == 0)
+                return perr(ps, "'p' is degenerate (zero area)");
+            ps->cap->triangles++;
+        } else if (rt_polygon_capacity(v, n, ps->cap) != RT_OK)
+            return perr(ps, "'p' is degenerate (zero area)");
         return RT_OK;
     }
     return add_result(ps, n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
@@ -407,11 +391,11 @@ static rt_status parse_patch(nff_parser *ps)
             if (!ps->s) { ps->cap->triangles++; ps->cap->normals++; continue; }
             tv[0] = v[0]; tv[1] = v[i]; tv[2] = v[i + 1];
             tn[0] = nrm[0]; tn[1] = nrm[i]; tn[2] = nrm[i + 1];
-            r = rt_scene_add_triangle(ps->s, tv, tn, ps->material);
+            /* One patch is one object: later fan triangles join it. */
+            r = obj < 0 ? rt_scene_add_triangle(ps->s, tv, tn, ps->material)
+                        : rt_scene_add_triangle_to(ps->s, obj, tv, tn, ps->material);
             if (r < 0) return perr(ps, "'pp': %s", rt_scene_last_error(ps->s));
-            /* One patch is one object: later fan triangles share its id. */
-            if (obj < 0) obj = r;
-            else { ps->s->triangles[ps->s->used.triangles - 1].object = obj; ps->s->objects--; }
+            obj = r;
         }
         if (obj >= 0) ps->objects++;
         else if (ps->s) ps->skipped++;
@@ -462,37 +446,41 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
                       rt_camera *cam, rt_nff_info *info)
 {
     nff_parser ps;
-    rt_capacity before;
-    int32_t objects_before;
-    rt_vec3 bg, amb;
+    rt_capacity count;
     rt_camera cam_tmp;
     rt_nff_info info_tmp;
+    char err[ERR_BYTES];
     rt_status e;
-    uint32_t i;
-    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (!text) return scene_fail(s, RT_ERR_INVALID_ARG, "rt_load_nff: NULL text");
-    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "rt_load_nff: scene is committed");
-    memset(&ps, 0, sizeof ps);
+    float I = 1.0f;
+    if (rt_scene_counts(s, NULL, NULL)) return RT_ERR_INVALID_ARG;
+    if (!text) return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff: NULL text");
+    if ((e = rt_scene_savepoint(s)))
+        return e == RT_ERR_COMMITTED ? rt_scene_set_error(s, e, "rt_load_nff: scene is committed") : e;
     memset(&info_tmp, 0, sizeof info_tmp);
     memset(&cam_tmp, 0, sizeof cam_tmp);
+    err[0] = 0;
+    /* A counting pass first: SPD's light intensity depends on how many
+     * lights the file has, and lights come before they are counted. */
+    memset(&ps, 0, sizeof ps);
+    memset(&count, 0, sizeof count);
     ps.p = text; ps.end = text + length; ps.line = 1; ps.name = name;
-    ps.err = s->error; ps.errn = sizeof s->error; ps.s = s; ps.spd = spd; ps.material = -1;
-    ps.cam = &cam_tmp; ps.info = &info_tmp;
-    ps.uncoloured_first = (int)s->used.lights;
-    before = s->used; objects_before = s->objects; bg = s->background; amb = s->ambient;
+    ps.err = err; ps.errn = sizeof err; ps.cap = &count; ps.material = -1; ps.info = &info_tmp;
     e = parse_all(&ps);
     if (!e) {
         int n = ps.lights > 0 ? ps.lights : 1;
-        float I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
-        for (i = before.lights; i < s->used.lights; i++)
-            if (s->lights[i].color.x < 0) s->lights[i].color = v3(I, I, I);
-        s->ambient = spd ? v3(I, I, I) : v3(0.1f, 0.1f, 0.1f);
+        I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
+        memset(&ps, 0, sizeof ps);
+        memset(&info_tmp, 0, sizeof info_tmp);
+        ps.p = text; ps.end = text + length; ps.line = 1; ps.name = name;
+        ps.err = err; ps.errn = sizeof err; ps.s = s; ps.spd = spd; ps.material = -1;
+        ps.cam = &cam_tmp; ps.info = &info_tmp;
+        ps.uncoloured = v3(I, I, I);
+        e = parse_all(&ps);
     }
+    if (!e) e = rt_scene_set_ambient(s, spd ? v3(I, I, I) : v3(0.1f, 0.1f, 0.1f));
     if (e) {
-        char keep[SCENE_ERROR_BYTES];
-        memcpy(keep, s->error, sizeof keep);
-        s->used = before; s->objects = objects_before; s->background = bg; s->ambient = amb;
-        memcpy(s->error, keep, sizeof keep);
+        rt_scene_rollback(s);
+        rt_scene_set_error(s, e, err);
         if (info) { info_tmp.objects = 0; *info = info_tmp; }
         return e;
     }

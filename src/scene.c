@@ -149,6 +149,35 @@ const char *rt_scene_last_error(const rt_scene *s)
     return s->error;
 }
 
+rt_status rt_scene_set_error(rt_scene *s, rt_status code, const char *message)
+{
+    return scene_fail(s, code, "%s", message ? message : "");
+}
+
+rt_status rt_scene_savepoint(rt_scene *s)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "savepoint: scene is committed");
+    s->mark.used = s->used;
+    s->mark.objects = s->objects;
+    s->mark.background = s->background;
+    s->mark.ambient = s->ambient;
+    s->mark.set = 1;
+    return RT_OK;
+}
+
+rt_status rt_scene_rollback(rt_scene *s)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "rollback: scene is committed");
+    if (!s->mark.set) return scene_fail(s, RT_ERR_INVALID_ARG, "rollback: no savepoint");
+    s->used = s->mark.used;
+    s->objects = s->mark.objects;
+    s->background = s->mark.background;
+    s->ambient = s->mark.ambient;
+    return RT_OK;
+}
+
 /* Checks shared by every add; a message and a status, or RT_OK. */
 static rt_status can_add(rt_scene *s, const char *what)
 {
@@ -264,7 +293,8 @@ static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, cons
     return RT_OK;
 }
 
-int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *normals, int32_t material)
+static int32_t add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *normals, int32_t material,
+                            int32_t object)
 {
     rt_status st = can_add(s, "triangle");
     if (st || (st = check_material(s, material, "triangle"))) return st;
@@ -281,30 +311,107 @@ int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *no
         if (s->used.normals >= s->cap.normals) return full(s, "triangle", "normals", s->cap.normals);
     }
     if (s->used.triangles >= s->cap.triangles) return full(s, "triangle", "triangles", s->cap.triangles);
-    put_triangle(s, v[0], v[1], v[2], normals, material, s->objects);
-    return s->objects++;
+    put_triangle(s, v[0], v[1], v[2], normals, material, object < 0 ? s->objects : object);
+    return object < 0 ? s->objects++ : object;
+}
+
+int32_t rt_scene_add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *normals, int32_t material)
+{
+    return add_triangle(s, v, normals, material, -1);
+}
+
+int32_t rt_scene_add_triangle_to(rt_scene *s, int32_t object, const rt_vec3 v[3], const rt_vec3 *normals,
+                                 int32_t material)
+{
+    if (scene_valid(s) && (object < 0 || object != s->objects - 1))
+        return scene_fail(s, RT_ERR_BAD_ID, "triangle: object %d is not the last one added (%d objects)",
+                          (int)object, (int)s->objects);
+    return add_triangle(s, v, normals, material, object);
+}
+
+/* The polygon decision, written once: what rt_scene_add_polygon stores
+ * and rt_polygon_capacity counts.  A star (one primitive, star.c); a
+ * star-shaped polygon that winds twice round its centre, as its fan of n
+ * triangles; a simple one by ear clipping; anything else kept whole and
+ * tested point-in-polygon (polygon.c).  s may be NULL (no message). */
+enum { PLAN_STAR, PLAN_FAN, PLAN_EARS, PLAN_WHOLE };
+typedef struct {
+    int how;
+    rt_vec3 nn, centre;     /* unit normal; star and fan centre */
+    uint32_t half;          /* star */
+    int32_t ntri;           /* ears */
+} polygon_plan;
+
+static rt_status plan_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, uint16_t *tri, polygon_plan *p)
+{
+    float area2;
+    int32_t i;
+    if (!v || n < 3) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
+    for (i = 0; i < n; i++)
+        if (!v_finite(v[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: vertex %d is not finite", (int)i);
+    p->nn = polygon_newell(v, n);
+    area2 = v_len(p->nn);
+    if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+    p->nn = v_scale(p->nn, 1.0f / area2);
+    if (star_setup(v, n, p->nn, &p->centre, &p->half)) { p->how = PLAN_STAR; return RT_OK; }
+    /* Star-shaped but not one fan (it winds twice round the centre): the
+     * fan as triangles. */
+    if (n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, p->nn, &p->centre)) { p->how = PLAN_FAN; return RT_OK; }
+    p->ntri = n <= POLYGON_EAR_MAX ? polygon_triangulate(v, n, p->nn, tri) : -1;
+    if (p->ntri == 0) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+    p->how = p->ntri > 0 ? PLAN_EARS : PLAN_WHOLE;
+    return RT_OK;
+}
+
+rt_status rt_polygon_capacity(const rt_vec3 *v, int32_t n, rt_capacity *cap)
+{
+    uint16_t tri[3 * POLYGON_EAR_MAX];
+    polygon_plan p;
+    rt_status st;
+    if (!cap || n < 3) return RT_ERR_INVALID_ARG;
+    if (!v) {
+        /* Any of the plans fits: n triangles (fan), or a polygon and
+         * STAR_POOL(n) pool entries (star; the even-odd test takes n). */
+        cap->triangles += (uint32_t)n;
+        cap->polygons++;
+        cap->polygon_vertices += STAR_POOL(n);
+        return RT_OK;
+    }
+    if ((st = plan_polygon(NULL, v, n, tri, &p))) return st;
+    switch (p.how) {
+    case PLAN_STAR: cap->polygons++; cap->polygon_vertices += STAR_POOL(n); break;
+    case PLAN_FAN: cap->triangles += (uint32_t)n; break;
+    case PLAN_EARS: cap->triangles += (uint32_t)p.ntri; break;
+    default: cap->polygons++; cap->polygon_vertices += (uint32_t)n; break;
+    }
+    return RT_OK;
+}
+
+rt_vec3 *rt_scene_polygon_buffer(rt_scene *s, int32_t n)
+{
+    if (can_add(s, "polygon")) return NULL;
+    if (n < 0 || s->cap.polygon_vertices - s->used.polygon_vertices < (uint32_t)n) {
+        full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
+        return NULL;
+    }
+    return &s->polygon_vertices[s->used.polygon_vertices];
 }
 
 int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t material)
 {
     uint16_t tri[3 * POLYGON_EAR_MAX];
-    rt_vec3 nn, centre;
-    uint32_t half;
-    float area2;
-    int32_t i, ntri;
+    polygon_plan plan;
+    rt_vec3 nn;
+    int32_t i;
     rt_status st = can_add(s, "polygon");
     if (st || (st = check_material(s, material, "polygon"))) return st;
-    if (!v || n < 3) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
-    for (i = 0; i < n; i++)
-        if (!v_finite(v[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: vertex %d is not finite", (int)i);
-    nn = polygon_newell(v, n);
-    area2 = v_len(nn);
-    if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
-    nn = v_scale(nn, 1.0f / area2);
-    if (star_setup(v, n, nn, &centre, &half)) {
+    if ((st = plan_polygon(s, v, n, tri, &plan))) return st;
+    nn = plan.nn;
+    if (plan.how == PLAN_STAR) {
         /* One primitive for the whole fan (star.c): the centre, then the
          * vertices, in the pool. */
         prim_polygon *p;
+        rt_vec3 centre = plan.centre;
         if (s->used.polygons >= s->cap.polygons) return full(s, "polygon", "polygons", s->cap.polygons);
         if (s->cap.polygon_vertices - s->used.polygon_vertices < STAR_POOL(n))
             return full(s, "polygon", "polygon vertices", s->cap.polygon_vertices);
@@ -312,7 +419,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p->n = nn; p->d = v_dot(nn, v[0]);
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
         p->axis = polygon_drop_axis(nn);
-        p->half = half;
+        p->half = plan.half;
         star_tolerances(p, v, centre);
         p->material = material; p->object = s->objects;
         memmove(&s->polygon_vertices[p->first + 1], v, (size_t)n * sizeof *v); /* v may be the pool tail */
@@ -327,23 +434,19 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         s->used.polygon_vertices += STAR_POOL(n);
         return s->objects++;
     }
-    /* Star-shaped but not one fan (it winds twice round the centre): the
-     * fan as triangles. */
-    if (n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, nn, &centre)) {
+    if (plan.how == PLAN_FAN) {
         if (s->cap.triangles - s->used.triangles < (uint32_t)n)
             return full(s, "polygon", "triangles", s->cap.triangles);
-        for (i = 0; i < n; i++) put_triangle(s, centre, v[i], v[(i + 1) % n], NULL, material, s->objects);
+        for (i = 0; i < n; i++) put_triangle(s, plan.centre, v[i], v[(i + 1) % n], NULL, material, s->objects);
         return s->objects++;
     }
-    ntri = n <= POLYGON_EAR_MAX ? polygon_triangulate(v, n, nn, tri) : -1;
-    if (ntri >= 0) {
+    if (plan.how == PLAN_EARS) {
         /* A simple polygon becomes triangles: the watertight triangle test
          * is crack-free, and the BVH culls small triangles where the
          * point-in-polygon loop would walk every edge. */
-        if (ntri == 0) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
-        if (s->cap.triangles - s->used.triangles < (uint32_t)ntri)
+        if (s->cap.triangles - s->used.triangles < (uint32_t)plan.ntri)
             return full(s, "polygon", "triangles", s->cap.triangles);
-        for (i = 0; i < ntri; i++)
+        for (i = 0; i < plan.ntri; i++)
             put_triangle(s, v[tri[3 * i]], v[tri[3 * i + 1]], v[tri[3 * i + 2]], NULL, material, s->objects);
     } else {
         prim_polygon *p;

@@ -36,6 +36,11 @@ struct rt_scene {
     uint32_t wide_count;
     uint32_t ref_count;
     size_t bytes_total;
+    struct {                    /* rt_scene_savepoint */
+        rt_capacity used;
+        int32_t objects, set;
+        rt_vec3 background, ambient;
+    } mark;
     char error[SCENE_ERROR_BYTES];
 };
 
