@@ -28,6 +28,12 @@
 extern "C" {
 #endif
 
+/* The library is compiled with -fvisibility=hidden (WHITTED_BUILD set):
+ * what this header declares is all that is visible outside it. */
+#if defined(WHITTED_BUILD) && defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
+
 /* ===================================================== 1. version and ABI */
 
 #define WHITTED_VERSION_MAJOR 0
@@ -482,6 +488,10 @@ rt_status rt_builtin_capacity(const char *name, rt_capacity *cap);
 rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam);
 /* Name of built-in scene i (0..), NULL past the end. */
 const char *rt_builtin_name(int32_t i);
+
+#if defined(WHITTED_BUILD) && defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }

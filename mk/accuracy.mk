@@ -18,8 +18,8 @@ accuracy-tool: $(ACC_TOOL)
 $(B)/accuracy-obj/%.o: tools/accuracy/%.c $(wildcard tools/accuracy/*.h) include/whitted.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -Itools/accuracy -c $< -o $@
-$(ACC_TOOL): $(ACC_OBJ) $(STATIC)
-	$(CC) -o $@ $(ACC_OBJ) $(STATIC) -lm
+$(ACC_TOOL): $(ACC_OBJ) $(INTERNAL_A)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(ACC_OBJ) $(INTERNAL_A) -lm $(LDLIBS)
 
 # The test compiles the references into itself (tools/accuracy/*.c).
 $(B)/tests/check_accuracy.o: tools/accuracy/reference.c tools/accuracy/softscene.c $(wildcard tools/accuracy/*.h)

@@ -10,8 +10,8 @@ BENCH_ARGS ?=
 $(B)/bench:
 	mkdir -p $@
 
-$(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(STATIC) include/whitted.h $(wildcard src/*.h) | $(B)/bench
-	$(CC) $(ALL_CFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(STATIC) $(if $(BENCH_EMBREE),-lembree3) -lm
+$(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(INTERNAL_A) include/whitted.h $(wildcard src/*.h) | $(B)/bench
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(INTERNAL_A) $(if $(BENCH_EMBREE),-lembree3) -lm $(LDLIBS)
 
 .PHONY: bench-tools
 bench-tools: all $(B)/bench/kernel_bench

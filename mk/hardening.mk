@@ -7,8 +7,8 @@
 #   make memcheck   the CLI under valgrind memcheck (errors or leaks fail)
 #   make fuzz       each libFuzzer target for FUZZ_SECONDS (needs clang)
 #   make test-cli   tests/cli_atomic.sh against $(CLI)
-# The instrumentation goes through CC, because the Makefile's link lines
-# use $(CC) but neither CFLAGS nor LDFLAGS.
+# The instrumentation goes through CC, so that every compile and link line
+# (the fuzz and replay ones too, which take no CFLAGS) gets it.
 
 HARD_CC ?= cc
 # float-cast-overflow is not part of GCC's "undefined" group (it is of clang's).

@@ -8,14 +8,14 @@ MPI_CLI := $(B)/whitted-mpi
 .PHONY: test-mpi
 ifeq ($(HAVE_MPI),1)
 all: $(MPI_CLI)
-$(B)/tools/whitted_cli.o: tools/whitted.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
+$(B)/tools/whitted_cli.o: tools/whitted.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools $(NEED_PNG)
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Itools -DWHITTED_CLI_NO_MAIN -c $< -o $@
 $(B)/tools/mpi_%.o: tools/mpi_%.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
 	$(MPICC) $(ALL_CFLAGS) -Itools -c $< -o $@
 $(B)/tools/whitted_mpi.o: tools/whitted_mpi.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
 	$(MPICC) $(ALL_CFLAGS) -Itools -c $< -o $@
 $(MPI_CLI): $(B)/tools/whitted_mpi.o $(B)/tools/mpi_render.o $(B)/tools/whitted_cli.o $(TOOLS_LIB_OBJ) $(STATIC)
-	$(MPICC) -o $@ $^ $(PNG_LIBS) -lpthread -lm
+	$(MPICC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lpthread -lm $(LDLIBS)
 test-mpi: all
 	sh tests/mpi_render.sh $(CURDIR)/$(CLI) $(CURDIR)/$(MPI_CLI) $(SCENES_DIR)
 else
@@ -27,6 +27,6 @@ ifeq ($(HAVE_MPI),1)
 install: install-mpi
 .PHONY: install-mpi
 install-mpi: $(MPI_CLI)
-	install -d $(DESTDIR)$(PREFIX)/bin
-	install -m 755 $(MPI_CLI) $(DESTDIR)$(PREFIX)/bin/
+	install -d $(DESTDIR)$(BINDIR)
+	install -m 755 $(MPI_CLI) $(DESTDIR)$(BINDIR)/
 endif

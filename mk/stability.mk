@@ -12,17 +12,17 @@ STAB_TOOL := $(B)/stability/stability
 .PHONY: stability
 $(B)/stability:
 	mkdir -p $@
-$(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/whitted_tools.h include/whitted.h $(wildcard src/*.h) | $(B)/stability deps
+$(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/whitted_tools.h include/whitted.h $(wildcard src/*.h) | $(B)/stability $(NEED_PNG)
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Isrc -Itools -c $< -o $@
 $(STAB_LIB): $(STAB_LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
-$(STAB_TOOL): $(B)/stability/stability.o $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC)
-	$(CC) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC) $(PNG_LIBS) -lpthread -lm
+$(STAB_TOOL): $(B)/stability/stability.o $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A) $(PNG_LIBS) -lpthread -lm $(LDLIBS)
 
 # An explicit rule wins over the Makefile's static_% pattern: the test
 # needs the experiments library too.
-$(B)/tests/static_stability: $(B)/tests/check_stability.o $(STAB_LIB) $(STATIC) $(TOOLS_LIB_OBJ)
-	$(CC) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(STATIC) $(TEST_LIBS)
+$(B)/tests/static_stability: $(B)/tests/check_stability.o $(STAB_LIB) $(INTERNAL_A) $(TOOLS_LIB_OBJ)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A) $(TEST_LIBS)
 
 stability: all $(STAB_TOOL)
 	mkdir -p docs/stability
