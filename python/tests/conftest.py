@@ -1,6 +1,13 @@
-"""Shared fixtures.  The tests import the package from this source tree
-(python/whitted) and the library from $WHITTED_LIB (make test sets it to
-<build>/libwhitted.so); the CLI and libwhitted_tools.so are beside it."""
+"""Shared fixtures.
+
+Two ways to run:
+- from the source tree (make test-python): the package is python/whitted,
+  the library $WHITTED_LIB (<build>/libwhitted.so), the CLI beside it;
+- against an installed wheel (make test-wheel): WHITTED_TEST_INSTALLED=1,
+  run from outside the source tree; the package and its libraries are the
+  installed copy, checked below, and $WHITTED_TEST_BUILD names a build
+  directory for what only it has (the CLI, libraries to link C tests with).
+"""
 import os
 import struct
 import subprocess
@@ -11,13 +18,24 @@ import pytest
 
 PYDIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REPO = os.path.dirname(PYDIR)
-sys.path.insert(0, PYDIR)
+INSTALLED = os.environ.get("WHITTED_TEST_INSTALLED") == "1"
+if not INSTALLED:
+    sys.path.insert(0, PYDIR)
 
 import whitted  # noqa: E402
 
+if INSTALLED:
+    # The point of this mode: the package is not python/whitted and its
+    # library is the copy installed inside it, not a build tree's.
+    _pkg = os.path.dirname(os.path.abspath(whitted.__file__))
+    assert not _pkg.startswith(PYDIR + os.sep), "WHITTED_TEST_INSTALLED=1 but whitted is " + _pkg
+    assert os.path.dirname(os.path.abspath(whitted.library_path)) == _pkg, whitted.library_path
+
 
 def build_dir():
-    return os.path.dirname(os.path.abspath(whitted.library_path))
+    """The directory with the CLI and the linkable libraries."""
+    return os.environ.get("WHITTED_TEST_BUILD") or \
+        os.path.dirname(os.path.abspath(whitted.library_path))
 
 
 def scenes_dir():
@@ -105,7 +123,8 @@ def cc_build(tmp_path, name, source, shared=False, link_whitted=True):
 def run_python(code, env_extra=None):
     """Runs code in a fresh interpreter that imports this source tree."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = PYDIR + os.pathsep + env.get("PYTHONPATH", "")
+    if not INSTALLED:
+        env["PYTHONPATH"] = PYDIR + os.pathsep + env.get("PYTHONPATH", "")
     env.update(env_extra or {})
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
 

@@ -6,6 +6,7 @@ Nothing else in the package touches ctypes types by name; scene.py and
 image.py go through what this module exports.
 """
 import ctypes
+import glob
 import numbers
 import os
 from ctypes import (POINTER, Structure, c_char_p, c_float, c_int, c_int32, c_size_t, c_uint32,
@@ -128,6 +129,13 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 _REPO = os.path.dirname(os.path.dirname(_HERE))
 
 
+def _installed(name):
+    """The copy of lib<name>.so a wheel put next to the package (under its
+    soname, e.g. libwhitted.so.0), or the plain name if there is none."""
+    found = sorted(glob.glob(os.path.join(_HERE, name + ".so*")), key=len)
+    return found[0] if found else os.path.join(_HERE, name + ".so")
+
+
 def _candidates():
     """(core, tools) path pairs to try, best first, each with a reason."""
     env = os.environ.get("WHITTED_LIB")
@@ -135,10 +143,8 @@ def _candidates():
         # An explicit choice is the only one tried: silently falling back to
         # another copy would hide exactly the mistake the user is fixing.
         return [(env, os.path.join(os.path.dirname(env), "libwhitted_tools.so"), "WHITTED_LIB")]
-    out = []
-    for name in ("libwhitted.so.0", "libwhitted.so"):
-        out.append((os.path.join(_HERE, name), os.path.join(_HERE, "libwhitted_tools.so"),
-                    "installed next to the package"))
+    out = [(_installed("libwhitted"), _installed("libwhitted_tools"),
+            "installed next to the package")]
     build = os.path.join(_REPO, os.environ.get("WHITTED_BUILD", "build"))
     out.append((os.path.join(build, "libwhitted.so"), os.path.join(build, "libwhitted_tools.so"),
                 "build tree"))
