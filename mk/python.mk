@@ -32,7 +32,7 @@ test-wheel: wheel
 	$(PYTHON) -m venv $(WHEEL_TEST_ENV)
 	$(WHEEL_TEST_ENV)/bin/python -m pip install -q $(WHEEL_DIR)/whitted-*.whl pytest
 	cd $(WHEEL_TEST_ENV) && env -u WHITTED_LIB -u PYTHONPATH WHITTED_TEST_INSTALLED=1 \
-	  WHITTED_TEST_BUILD=$(CURDIR)/$(B) WHITTED_SCENES=$(CURDIR)/../shared/scenes \
+	  WHITTED_TEST_BUILD=$(CURDIR)/$(B) WHITTED_SCENES=$(CURDIR)/scenes \
 	  bin/python -m pytest -q -p no:cacheprovider $(CURDIR)/python/tests
 	@set -e; for py in $(WHEEL_PYTHONS); do \
 	  echo "== wheel on $$($$py --version)"; rm -rf $(WHEEL_TEST_ENV)-other; \
