@@ -82,6 +82,7 @@ typedef int32_t rt_status;
 #define RT_ERR_DEGENERATE    (-8) /* zero-area triangle, zero-length axis, ... */
 #define RT_ERR_RANGE         (-9) /* image too large, depth/samples out of range */
 #define RT_ERR_NOT_FOUND    (-10) /* unknown built-in scene name */
+#define RT_ERR_CANCELLED    (-11) /* a progress hook stopped the render */
 
 /* A constant English name for any status ("RT_ERR_NO_MEMORY: ..."). */
 const char *rt_status_string(rt_status code);
@@ -426,6 +427,28 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam,
                          const rt_settings *st, rt_image *img,
                          int32_t x0, int32_t y0, int32_t x1, int32_t y1,
                          rt_stats *stats);
+
+/* Progress and cancellation (Lua's hook, zlib's callbacks: the caller's
+ * function, called from inside the call, on the calling thread).  done
+ * and total count the pixels of this call (the tile's for
+ * rt_render_tile_progress, the image's for rt_render_progress); the
+ * pixels counted in done are final in img.  The hook is called after
+ * every 64 to 79 pixels traced (SPD mode: corner rays, and done grows a
+ * row at a time) and always once with done == total.  Return 0 to go on;
+ * non-zero stops the render, which then returns RT_ERR_CANCELLED with
+ * the pixels finished so far in img (the others as they were) and the
+ * counts of what was traced in stats.  The hook must not edit the scene.
+ * A NULL fn is rt_render / rt_render_tile exactly, at no cost. */
+typedef int32_t (*rt_progress_fn)(void *user, int32_t done, int32_t total);
+
+rt_status rt_render_progress(const rt_scene *s, const rt_camera *cam,
+                             const rt_settings *st, rt_image *img,
+                             rt_stats *stats, rt_progress_fn fn, void *user);
+rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam,
+                                  const rt_settings *st, rt_image *img,
+                                  int32_t x0, int32_t y0, int32_t x1,
+                                  int32_t y1, rt_stats *stats,
+                                  rt_progress_fn fn, void *user);
 
 /* ===================================================== 7. queries */
 

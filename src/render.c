@@ -36,6 +36,32 @@ rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_sett
     return camera_frame_init(cam, img->width, img->height, st->spd, &f, msg, n);
 }
 
+/* The caller's progress hook and where this call stands (see
+ * rt_render_tile_progress).  Only pointers and counters: the hook costs a
+ * test of fn per run of pixels when it is NULL. */
+typedef struct {
+    rt_progress_fn fn;
+    void *user;
+    int32_t done, total;        /* finished pixels of this call, all of them */
+    int32_t work;               /* pixels or SPD corners since the last call */
+    int stop;                   /* fn asked to stop */
+} progress_state;
+
+/* Called after `work` more pixels (or corners) were traced, `finished` of
+ * them pixels now final.  Calls fn at most every PROGRESS_WORK units and
+ * at the end; returns non-zero once fn asked to stop. */
+#define PROGRESS_WORK 64
+static int progress_tick(progress_state *pg, int32_t finished, int32_t work)
+{
+    if (!pg->fn) return 0;
+    pg->done += finished;
+    pg->work += work;
+    if (pg->work < PROGRESS_WORK && pg->done < pg->total) return 0;
+    pg->work = 0;
+    if (pg->fn(pg->user, pg->done, pg->total)) pg->stop = 1;
+    return pg->stop;
+}
+
 typedef struct {
     shade_ctx sc;
     camera_frame f;
@@ -186,7 +212,7 @@ static rt_vec3 one_sample_pixel(rt_vec3 x)
 /* One row of pixel-centre samples, BUNDLE at a time: a bundle that misses
  * everything is background without a ray of its own.  A miss pixel is
  * the value pixel() computes for it, to the bit. */
-static void centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *st)
+static int centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *st, progress_state *pg)
 {
     rt_vec3 miss = one_sample_pixel(c->miss);
     backoff bo = {0, 0};
@@ -198,14 +224,15 @@ static void centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y
         if (bundle_misses(c, (float)x + 0.5f, (float)y + 0.5f, n, dirs, tmins, &bo, st)) {
             for (j = 0; j < n; j++) put(img, x + j, y, miss);
             if (st) st->eye_rays += (uint64_t)n;
-            continue;
-        }
-        for (j = 0; j < n; j++) {
-            rng_t g;
-            g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->st->seed) : 0;
-            put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, st)));
-        }
+        } else
+            for (j = 0; j < n; j++) {
+                rng_t g;
+                g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->st->seed) : 0;
+                put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, st)));
+            }
+        if (progress_tick(pg, n, n)) return 1;
     }
+    return 0;
 }
 
 /* Whether the tile ending at corner column cx1 and row y1 counts corner
@@ -218,7 +245,8 @@ static int owns_corner(const rt_image *img, int cx, int cy, int cx1, int y1)
 /* SPD mode: eye rays through pixel corners (513 x 513 for 512 x 512), each
  * pixel the mean of its four.  A tile traces the corners it shares with
  * its neighbours again but counts only its own (owns_corner). */
-static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *st)
+static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *st,
+                    progress_state *pg)
 {
     rt_vec3 rows[2][CHUNK + 1];
     rt_stats scratch;
@@ -239,6 +267,7 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
                         row[x + j - cx0] = c->miss;
                         if (st && owns_corner(img, x + j, y, cx1, y1)) st->eye_rays++;
                     }
+                    if (progress_tick(pg, 0, n)) return 1;
                     continue;
                 }
                 for (j = 0; j < n; j++) {
@@ -253,6 +282,7 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
                         if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
                     }
                 }
+                if (progress_tick(pg, 0, n)) return 1;
             }
             if (y > y0) {
                 rt_vec3 *up = rows[(y - 1 - y0) & 1];
@@ -260,22 +290,30 @@ static void spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1,
                     rt_vec3 a = v_add(up[x - cx0], up[x - cx0 + 1]), b = v_add(row[x - cx0], row[x - cx0 + 1]);
                     put(img, x, y - 1, v_scale(v_add(a, b), 0.25f));
                 }
+                if (progress_tick(pg, cx1 - cx0, 0)) return 1;
             }
         }
     }
+    return 0;
 }
 
-rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
-                         int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats)
+rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                                  int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats,
+                                  rt_progress_fn fn, void *user)
 {
     render_ctx c;
     shadow_cache cache;
     rt_stats local;
+    progress_state pg;
     rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
-    int x, y;
+    int x, y, stop = 0;
     if (e) return e;
     if (x0 < 0 || y0 < 0 || x1 > img->width || y1 > img->height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
     memset(&local, 0, sizeof local);
+    memset(&pg, 0, sizeof pg);
+    pg.fn = fn;
+    pg.user = user;
+    pg.total = (x1 - x0) * (y1 - y0);
     camera_frame_init(cam, img->width, img->height, st->spd, &c.f, NULL, 0);
     c.st = st;
     c.sc.scene = s;
@@ -295,21 +333,39 @@ rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_setti
     c.sc.cache = NULL;
 #endif
     c.miss = shade_miss(s);
-    if (st->spd) spd_tile(&c, img, x0, y0, x1, y1, &local);
+    if (st->spd) stop = spd_tile(&c, img, x0, y0, x1, y1, &local, &pg);
     else if (c.bundles && st->aa == RT_AA_CENTER)
-        for (y = y0; y < y1; y++) centre_row(&c, img, x0, x1, y, &local);
+        for (y = y0; y < y1 && !stop; y++) stop = centre_row(&c, img, x0, x1, y, &local, &pg);
     else
-        for (y = y0; y < y1; y++)
-            for (x = x0; x < x1; x++) put(img, x, y, pixel(&c, x, y, &local));
+        for (y = y0; y < y1 && !stop; y++)
+            for (x = x0; x < x1 && !stop; x++) {
+                put(img, x, y, pixel(&c, x, y, &local));
+                stop = progress_tick(&pg, 1, 1);
+            }
     if (stats) *stats = local;
-    return RT_OK;
+    /* A hook that is called at all is called once with done == total (the
+     * last tick always reaches it), even for an empty tile. */
+    if (!stop && fn && pg.total == 0) stop = fn(user, 0, 0) != 0;
+    return stop ? RT_ERR_CANCELLED : RT_OK;
+}
+
+rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                         int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats)
+{
+    return rt_render_tile_progress(s, cam, st, img, x0, y0, x1, y1, stats, NULL, NULL);
+}
+
+rt_status rt_render_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                             rt_stats *stats, rt_progress_fn fn, void *user)
+{
+    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    if (e) return e;
+    return rt_render_tile_progress(s, cam, st, img, 0, 0, img->width, img->height, stats, fn, user);
 }
 
 rt_status rt_render(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img, rt_stats *stats)
 {
-    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
-    if (e) return e;
-    return rt_render_tile(s, cam, st, img, 0, 0, img->width, img->height, stats);
+    return rt_render_progress(s, cam, st, img, stats, NULL, NULL);
 }
 
 void rt_stats_add(rt_stats *a, const rt_stats *b)

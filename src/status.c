@@ -44,6 +44,7 @@ const char *rt_status_string(rt_status code)
     case RT_ERR_DEGENERATE: return "RT_ERR_DEGENERATE: degenerate geometry (zero area or zero-length axis)";
     case RT_ERR_RANGE: return "RT_ERR_RANGE: a size, count or setting is out of range";
     case RT_ERR_NOT_FOUND: return "RT_ERR_NOT_FOUND: no built-in scene of that name";
+    case RT_ERR_CANCELLED: return "RT_ERR_CANCELLED: the render was cancelled by its progress hook";
     default: return "unknown status";
     }
 }

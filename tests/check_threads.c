@@ -223,7 +223,7 @@ START_TEST(tools_pool_equals_serial)
         ck_assert_msg(memcmp(shared_pix, ref_pix, sizeof ref_pix) == 0, "%d threads: image differs", (int)counts[i]);
         stats_equal(&stats, &ref_stats, 1);   /* the pool picks its tile size per thread count */
     }
-    ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, 4, NULL, NULL, NULL, &cancel), RT_ERR_RANGE);
+    ck_assert_int_eq(wt_render_parallel(s, &cam, &st, &img, 4, NULL, NULL, NULL, &cancel), RT_ERR_CANCELLED);
 }
 END_TEST
 

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 #include <png.h>
 #include "whitted_tools.h"
 
@@ -82,8 +83,8 @@ void wt_image_to_srgb8(const rt_image *img, unsigned char *out)
 
 static const char *ext_of(const char *path)
 {
-    const char *dot = strrchr(path, '.');
-    return dot ? dot + 1 : "";
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    return dot && !(slash && slash > dot) ? dot + 1 : "";
 }
 
 static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
@@ -114,17 +115,59 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
     return 0;
 }
 
+/* The format of path's extension, or -1. */
+static int kind_of(const char *path)
+{
+    const char *ext = ext_of(path);
+    if (!strcmp(ext, "png")) return 0;
+    if (!strcmp(ext, "ppm")) return 1;
+    if (!strcmp(ext, "pfm")) return 2;
+    return -1;
+}
+
+int wt_image_check_path(const char *path, char *err, size_t n)
+{
+    struct stat sb;
+    char *dir;
+    const char *slash;
+    if (!path || !*path) { snprintf(err, n, "no output file name"); return -1; }
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) { snprintf(err, n, "%s: is a directory", path); return -1; }
+    if (kind_of(path) < 0) {
+        if (!*ext_of(path)) snprintf(err, n, "%s: no file extension to choose the image format by (use .png, .ppm or .pfm)", path);
+        else snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext_of(path));
+        return -1;
+    }
+    slash = strrchr(path, '/');
+    dir = slash ? malloc((size_t)(slash - path) + 2) : NULL;
+    if (slash && !dir) { snprintf(err, n, "out of memory"); return -1; }
+    if (dir) {
+        memcpy(dir, path, (size_t)(slash - path) + 1);   /* keeps the '/': "/" stays the root */
+        dir[slash - path + 1] = 0;
+    }
+    /* The image is written to a temporary file in the same directory,
+     * then renamed: that directory must exist and take new files. */
+    if (stat(dir ? dir : ".", &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        snprintf(err, n, "%s: directory %s does not exist", path, dir ? dir : ".");
+        free(dir);
+        return -1;
+    }
+    if (access(dir ? dir : ".", W_OK) != 0) {
+        snprintf(err, n, "%s: cannot write in directory %s (%s)", path, dir ? dir : ".", strerror(errno));
+        free(dir);
+        return -1;
+    }
+    free(dir);
+    return 0;
+}
+
 int wt_image_write(const rt_image *img, const char *path, char *err, size_t n)
 {
     const char *ext = ext_of(path);
     char *tmp;
     FILE *f;
-    int rc = 0, y, kind;
+    int rc = 0, y, kind = kind_of(path);
     size_t plen = strlen(path);
-    if (!strcmp(ext, "png")) kind = 0;
-    else if (!strcmp(ext, "ppm")) kind = 1;
-    else if (!strcmp(ext, "pfm")) kind = 2;
-    else { snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext); return -1; }
+    if (kind < 0) { snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext); return -1; }
     tmp = malloc(plen + 32);
     if (!tmp) { snprintf(err, n, "out of memory"); return -1; }
     snprintf(tmp, plen + 32, "%s.tmp%ld", path, (long)getpid());

@@ -272,7 +272,7 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
         if (!e) e = run_master(&m, ranks, threads, result_max);
         pthread_mutex_destroy(&m.lock);
         if (!e) e = m.error;
-        if (!e && m.stop) e = RT_ERR_RANGE;    /* cancelled, as wt_render_parallel reports it */
+        if (!e && m.stop) e = RT_ERR_CANCELLED;    /* cancelled, as wt_render_parallel reports it */
         if (!e && stats) {
             memset(stats, 0, sizeof *stats);
             for (i = 0; i < g.total; i++) rt_stats_add(stats, &m.tile_stats[i]);

@@ -22,7 +22,8 @@ typedef struct {
     const rt_camera *cam;
     const rt_settings *st;
     rt_image *img;
-    int tile, tiles_x, total, next, done;
+    int tile, tiles_x, total, next;
+    int32_t pixels_done, pixels_total;
     rt_stats *tile_stats;
     rt_status error;
     pthread_mutex_t lock;
@@ -37,11 +38,33 @@ int32_t wt_cpu_count(void)
     return n > 0 ? (int32_t)n : 1;
 }
 
+/* The core's hook for one tile: adds the tile's new pixels to the pool's
+ * count, reports it and passes the cancel flag on (read under the lock, as
+ * the progress callback may set it). */
+typedef struct { pool *p; int32_t last; } tile_hook;
+
+static int32_t tile_progress(void *user, int32_t done, int32_t total)
+{
+    tile_hook *h = user;
+    pool *p = h->p;
+    int32_t stop;
+    (void)total;
+    pthread_mutex_lock(&p->lock);
+    p->pixels_done += done - h->last;
+    h->last = done;
+    if (p->progress) p->progress(p->pixels_done, p->pixels_total, p->ud);
+    stop = p->cancel && *p->cancel;
+    pthread_mutex_unlock(&p->lock);
+    return stop;
+}
+
 static void *worker(void *arg)
 {
     pool *p = arg;
+    int hooked = p->progress || p->cancel;
     for (;;) {
         int t, x0, y0;
+        tile_hook h;
         rt_status e;
         pthread_mutex_lock(&p->lock);
         t = (p->error || (p->cancel && *p->cancel)) ? p->total : p->next++;
@@ -49,14 +72,17 @@ static void *worker(void *arg)
         if (t >= p->total) break;
         x0 = (t % p->tiles_x) * p->tile;
         y0 = (t / p->tiles_x) * p->tile;
-        e = rt_render_tile(p->s, p->cam, p->st, p->img, x0, y0,
-                           x0 + p->tile < p->img->width ? x0 + p->tile : p->img->width,
-                           y0 + p->tile < p->img->height ? y0 + p->tile : p->img->height, &p->tile_stats[t]);
-        pthread_mutex_lock(&p->lock);
-        if (e && !p->error) p->error = e;
-        p->done++;
-        if (p->progress) p->progress(p->done, p->total, p->ud);
-        pthread_mutex_unlock(&p->lock);
+        h.p = p;
+        h.last = 0;
+        e = rt_render_tile_progress(p->s, p->cam, p->st, p->img, x0, y0,
+                                    x0 + p->tile < p->img->width ? x0 + p->tile : p->img->width,
+                                    y0 + p->tile < p->img->height ? y0 + p->tile : p->img->height,
+                                    &p->tile_stats[t], hooked ? tile_progress : NULL, &h);
+        if (e) {
+            pthread_mutex_lock(&p->lock);
+            if (!p->error) p->error = e;
+            pthread_mutex_unlock(&p->lock);
+        }
     }
     return NULL;
 }
@@ -80,6 +106,7 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
         p.tile /= 2;
     p.tiles_x = (img->width + p.tile - 1) / p.tile;
     p.total = p.tiles_x * ((img->height + p.tile - 1) / p.tile);
+    p.pixels_total = img->width * img->height;
     p.progress = progress; p.ud = ud; p.cancel = cancel;
     p.tile_stats = calloc((size_t)p.total, sizeof *p.tile_stats);
     tids = calloc((size_t)threads, sizeof *tids);
@@ -96,7 +123,7 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
         for (i = 0; i < p.total; i++) rt_stats_add(stats, &p.tile_stats[i]);
     }
     e = p.error;
-    if (!e && cancel && *cancel) e = RT_ERR_RANGE;
+    if (!e && cancel && *cancel) e = RT_ERR_CANCELLED;
     free(p.tile_stats);
     free(tids);
     return e;

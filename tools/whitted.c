@@ -1,5 +1,7 @@
 /* whitted.c -- the command-line renderer.  Exit codes: 0 ok, 1 render or
- * input error (one line on stderr), 2 usage error. */
+ * input error (one line on stderr), 2 usage error, 130 interrupted by
+ * SIGINT (143 by SIGTERM), as a shell reports a process killed by it, so
+ * `for f in *.nff; do whitted render "$f" || break; done` stops. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,8 +9,21 @@
 #include <unistd.h>
 #include "cli_frontend.h"
 
+/* Set by the first SIGINT/SIGTERM; the render's cancel flag.  The handler
+ * is installed with SA_RESETHAND, so a second Ctrl-C kills at once. */
 static volatile int interrupted = 0;
-static void on_sigint(int sig) { (void)sig; interrupted = 1; }
+static void on_signal(int sig) { interrupted = sig; }
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
 
 static void usage(FILE *f)
 {
@@ -33,10 +48,15 @@ static void usage(FILE *f)
         "  --spd              SPD benchmark procedure (513x513 corner rays, depth 5, SPD lights)\n"
         "  --stats            print ray statistics and times\n"
         "  --threads N        render threads (default: all cores)\n"
-        "  -q                 no progress line\n"
+        "  -q                 no progress (on a terminal a redrawn line; otherwise a\n"
+        "                     line every 10%% of renders that take over a second)\n"
+        "  --partial          on Ctrl-C, write what was rendered to OUT.partial.EXT\n"
         "  --frames FILE      render an animation: one camera per line of FILE (from x y z at x y z\n"
         "                     up x y z fov); -o name.png writes name0000.png, name0001.png, ...\n"
-        "                     (or give the pattern: -o frame%%03d.png)\n");
+        "                     (or give the pattern: -o frame%%03d.png)\n"
+        "\n"
+        "exit status: 0 done, 1 input or render error, 2 usage error, 130 interrupted\n"
+        "(Ctrl-C; 143 SIGTERM): the old output file is kept.\n");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -56,16 +76,51 @@ static int pick_word(const char *s, const char *const *words, int n)
     return -1;
 }
 
+/* Progress on stderr: on a terminal one line redrawn in place (at most
+ * ten times a second); otherwise, for logs, a line at each 10% once the
+ * render has run for a second (quick renders stay silent).  Called from
+ * one render thread at a time (the pool's lock); done / total are pixels
+ * (tiles under whitted-mpi). */
+typedef struct {
+    int tty;
+    double t0, last;            /* start and last output, ms */
+    int last_step;              /* tens of percent last logged */
+    int drawn;                  /* the terminal line is on screen */
+} progress_view;
+
+static void hms(char *buf, size_t n, double ms)
+{
+    long s = (long)(ms / 1000.0 + 0.5);
+    if (s >= 3600) snprintf(buf, n, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+    else snprintf(buf, n, "%ld:%02ld", s / 60, s % 60);
+}
+
 static void progress(int done, int total, void *ud)
 {
-    (void)ud;
-    if (done == total || done % 16 == 0) fprintf(stderr, "\rrendering %3d%%", (int)(100.0 * done / total));
-    if (done == total) fprintf(stderr, "\n");
+    progress_view *pv = ud;
+    double now = wt_now_ms(), el = now - pv->t0;
+    double frac = total > 0 ? (double)done / total : 1.0;
+    int pct = (int)(100.0 * frac);
+    char e[32], left[32];
+    hms(e, sizeof e, el);
+    if (frac > 0) hms(left, sizeof left, el * (1.0 - frac) / frac);
+    else snprintf(left, sizeof left, "?");
+    if (pv->tty) {
+        if (done < total && now - pv->last < 100.0) return;
+        pv->last = now;
+        pv->drawn = 1;
+        fprintf(stderr, "\rrendering %3d%%  %s elapsed, %s left  ", pct, e, left);
+        if (done == total) { fprintf(stderr, "\n"); pv->drawn = 0; }
+        return;
+    }
+    if (el < 1000.0 || pct / 10 <= pv->last_step || done == total) return;
+    pv->last_step = pct / 10;
+    fprintf(stderr, "whitted: rendering %d%% (%s elapsed, about %s left)\n", pct, e, left);
 }
 
 typedef struct {
     const char *scene_file, *builtin, *out, *frames;
-    int w, h, threads, quiet, stats, spd;
+    int w, h, threads, quiet, stats, spd, partial;
     rt_settings st;
     int px, py, have_pick;
 } options;
@@ -127,6 +182,7 @@ static int parse_args(int argc, char **argv, int pick, options *o)
         } else if (!strcmp(a, "--spd")) o->spd = 1;
         else if (!strcmp(a, "--stats")) o->stats = 1;
         else if (!strcmp(a, "-q")) o->quiet = 1;
+        else if (!strcmp(a, "--partial") && !pick) o->partial = 1;
         else if (a[0] == '-' && a[1] && !(pick && (a[1] >= '0' && a[1] <= '9'))) return usage_error("unknown option '%s'", a);
         else {
             /* Positionals: [scene] for render; [scene] X Y for pick. */
@@ -194,20 +250,41 @@ static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, 
     printf("scene_bytes        %zu\n", bytes);
 }
 
+/* out.png -> out.partial.png (the format stays the extension's). */
+static void partial_name(const char *out, char *buf, size_t n)
+{
+    const char *dot = strrchr(out, '.'), *slash = strrchr(out, '/');
+    if (!dot || (slash && dot < slash)) snprintf(buf, n, "%s.partial", out);
+    else snprintf(buf, n, "%.*s.partial%s", (int)(dot - out), out, dot);
+}
+
 /* Renders one image on every rank and writes it on rank 0: 0, or the
- * exit code (1 error, 130 interrupted). */
+ * exit code (1 error, 130 / 143 interrupted). */
 static int render_image(const options *o, const wt_frontend *fe, const wt_scene *ws, const rt_camera *cam,
                         rt_image *img, const char *out, int threads, rt_stats *stats, double *ms)
 {
-    char msg[256];
+    char msg[512];
     rt_status e;
+    progress_view pv;
     double t0 = wt_now_ms();
+    memset(&pv, 0, sizeof pv);
+    pv.tty = isatty(2);
+    pv.t0 = t0;
     e = fe->render(fe, ws->scene, cam, &o->st, img, threads, stats,
-                   (!o->quiet && isatty(2)) ? progress : NULL, NULL, &interrupted);
+                   (!o->quiet && fe->rank == 0) ? progress : NULL, &pv, &interrupted);
     *ms = wt_now_ms() - t0;
-    if (interrupted) {
-        fprintf(stderr, "\nwhitted: interrupted; %s left unchanged\n", out);
-        return 1;
+    if (pv.drawn) fprintf(stderr, "\n");
+    if (interrupted || e == RT_ERR_CANCELLED) {
+        if (fe->rank != 0) return 128 + (interrupted ? interrupted : SIGINT);
+        if (o->partial) {
+            char part[4096];
+            partial_name(out, part, sizeof part);
+            if (wt_image_write(img, part, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
+            else fprintf(stderr, "whitted: interrupted; wrote the pixels rendered so far to %s, %s left unchanged\n",
+                         part, out);
+        } else
+            fprintf(stderr, "whitted: interrupted; %s left unchanged\n", out);
+        return 128 + (interrupted ? interrupted : SIGINT);
     }
     if (e) {
         fprintf(stderr, "whitted: render failed: %s\n", rt_status_string(e));
@@ -253,7 +330,7 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     rt_image img;
     rt_stats stats, total;
     rt_camera *cams = NULL;
-    char msg[256], name[4096];
+    char msg[512], name[4096];
     int w, h, threads, r = 0;
     int32_t ncam = 0, i;
     rt_status e;
@@ -266,6 +343,13 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     if (o.frames && wt_frame_name(o.out, 0, name, sizeof name, msg, sizeof msg)) {
         fprintf(stderr, "whitted: %s\n", msg);
         return 2;
+    }
+    /* The output is checked before anything is loaded or rendered: a typo
+     * in the extension or a missing directory fails at once. */
+    e = fe->rank == 0 && wt_image_check_path(o.frames ? name : o.out, msg, sizeof msg);
+    if (fe->agree(fe, e != 0, msg, sizeof msg)) {
+        if (fe->rank == 0) fprintf(stderr, "whitted: %s\n", msg);
+        return 1;
     }
     if (load(&o, &ws, fe)) return 1;
     if (cameras_of(&o, fe, &ws, &cams, &ncam)) { wt_scene_free(&ws); return 1; }
@@ -289,7 +373,7 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
         return 1;
     }
     threads = o.threads ? o.threads : wt_cpu_count();
-    signal(SIGINT, on_sigint);
+    catch_signals();
     memset(&total, 0, sizeof total);
     for (i = 0; i < ncam && !r; i++) {
         const char *out = o.out;

@@ -23,13 +23,22 @@ void wt_image_to_srgb8(const rt_image *img, unsigned char *out);
  * or -1 with a message in err. */
 int wt_image_write(const rt_image *img, const char *path, char *err, size_t err_size);
 
+/* Checks, before any rendering, that wt_image_write could write path: a
+ * known extension, not a directory, its directory exists and is
+ * writable.  0, or -1 with the reason in err. */
+int wt_image_check_path(const char *path, char *err, size_t err_size);
+
 /* Reads a PFM written by wt_image_write (for tests); pixels is malloc'd. */
 int wt_pfm_read(const char *path, rt_image *img, char *err, size_t err_size);
 
 /* Renders img on `threads` threads (0 = all cores) over square tiles (16 to 64 pixels); the
  * image and the summed stats do not depend on the thread count.  progress
- * (may be NULL) is called with tiles done / total from one thread at a
- * time.  *cancel (may be NULL) set non-zero stops early (-> RT_ERR_RANGE). */
+ * (may be NULL) is called with pixels done / total (the whole image's)
+ * from one thread at a time, through the core's rt_render_tile_progress
+ * hook (at least every 64 pixels of a tile).  *cancel (may be NULL) set
+ * non-zero (from a signal handler, another thread or progress itself)
+ * stops every tile within 64 pixels: RT_ERR_CANCELLED, the finished
+ * pixels in img. */
 rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
                              int32_t threads, rt_stats *stats, void (*progress)(int done, int total, void *ud),
                              void *ud, volatile int *cancel);

@@ -200,13 +200,14 @@ def test_progress_callback_and_stopping():
     s = whitted.Scene.builtin("default")
     seen = []
     img = s.render(64, 48, threads=2, progress=lambda d, t: seen.append((d, t)))
-    total = (64 // 16) * (48 // 16)            # 16 x 16 tiles
-    assert seen[-1] == (total, total) and len(seen) == total
-    assert [d for d, _ in seen] == list(range(1, total + 1))
+    total = 64 * 48                            # pixels, reported every 64..79 of a tile
+    assert seen[-1] == (total, total) and len(seen) >= total // 80
+    done = [d for d, _ in seen]
+    assert done == sorted(done) and all(t == total for _, t in seen)
     assert np.array_equal(img, s.render(64, 48, threads=1))
 
     def stop(done, total):
-        if done == 2:
+        if done >= 128:
             raise KeyboardInterrupt
     import pytest
     with pytest.raises(KeyboardInterrupt):

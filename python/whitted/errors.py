@@ -13,6 +13,7 @@ RT_ERR_BAD_ID = -7
 RT_ERR_DEGENERATE = -8
 RT_ERR_RANGE = -9
 RT_ERR_NOT_FOUND = -10
+RT_ERR_CANCELLED = -11
 
 STATUS_NAMES = {v: k for k, v in list(globals().items()) if k.startswith("RT_ERR_")}
 

@@ -450,10 +450,10 @@ class Scene:
         epsilon, shadows, debug, spd, cutoff, seed; enums by name too,
         aa="grid", debug="normal").  threads: None or 0 = all cores.
 
-        It runs wt_render_parallel, a C pthread pool over 16x16 tiles; the
+        It runs wt_render_parallel, a C pthread pool over 16 to 64 pixel tiles; the
         GIL is released for the whole call, and the image does not depend
         on the thread count.  progress, if given, is called as
-        progress(tiles_done, tiles_total) from one C thread at a time (it
+        progress(pixels_done, pixels_total) from one C thread at a time (it
         takes the GIL); if it raises, the render stops and the exception
         propagates."""
         self.commit()

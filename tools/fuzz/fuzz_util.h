@@ -20,7 +20,7 @@ static void fuzz_bug(const char *what, const char *detail)
 /* Every status a call may return is one of the documented ones. */
 static void fuzz_status_ok(rt_status e, const char *what)
 {
-    if (e > RT_HIT || e < RT_ERR_NOT_FOUND) fuzz_bug(what, "undocumented status");
+    if (e > RT_HIT || e < RT_ERR_CANCELLED) fuzz_bug(what, "undocumented status");
 }
 
 /* Renders a w x h image (w, h <= FUZZ_SIDE) with st: rt_render must agree
