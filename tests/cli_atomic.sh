@@ -76,7 +76,7 @@ if [ $rc -eq 1 ] && [ -d "$DIR/adir.ppm" ]; then pass "rename onto a directory: 
 rmdir "$DIR/adir.ppm"
 no_temporaries "after a failed rename"
 
-# 5. SIGINT during a long render: exit 1, old file kept, no temporary.  The
+# 5. SIGINT during a long render: exit 130, old file kept, no temporary.  The
 # render would take minutes (balls1 at 2048x2048, 8x8 samples per pixel).
 # A background job of a non-interactive shell starts with SIGINT ignored
 # until the CLI installs its handler (after loading), so SIGINT is sent
@@ -92,7 +92,7 @@ while [ $i -lt 40 ] && ! grep -q interrupted "$DIR/err.txt"; do
 done
 wait $pid
 rc=$?
-if [ $rc -ne 0 ] && cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm"; then
+if [ $rc -eq 130 ] && cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm"; then
   pass "SIGINT: exit $rc, old file kept ($(tr -d '\n' < "$DIR/err.txt"))"
 else
   fail "SIGINT: rc=$rc, $(cat "$DIR/err.txt")"

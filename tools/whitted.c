@@ -48,8 +48,8 @@ static void usage(FILE *f)
         "  --spd              SPD benchmark procedure (513x513 corner rays, depth 5, SPD lights)\n"
         "  --stats            print ray statistics and times\n"
         "  --threads N        render threads (default: all cores)\n"
-        "  -q                 no progress (on a terminal a redrawn line; otherwise a\n"
-        "                     line every 10%% of renders that take over a second)\n"
+        "  -q                 no progress (on a terminal a redrawn line; otherwise, once\n"
+        "                     a render has run 1 s, a line each 10%% or minute with the time left)\n"
         "  --partial          on Ctrl-C, write what was rendered to OUT.partial.EXT\n"
         "  --frames FILE      render an animation: one camera per line of FILE (from x y z at x y z\n"
         "                     up x y z fov); -o name.png writes name0000.png, name0001.png, ...\n"
@@ -77,8 +77,9 @@ static int pick_word(const char *s, const char *const *words, int n)
 }
 
 /* Progress on stderr: on a terminal one line redrawn in place (at most
- * ten times a second); otherwise, for logs, a line at each 10% once the
- * render has run for a second (quick renders stay silent).  Called from
+ * ten times a second); otherwise, for logs, a first line after a second
+ * (quick renders stay silent), then one at each 10% and at least every
+ * minute.  Called from
  * one render thread at a time (the pool's lock); done / total are pixels
  * (tiles under whitted-mpi). */
 typedef struct {
@@ -113,8 +114,10 @@ static void progress(int done, int total, void *ud)
         if (done == total) { fprintf(stderr, "\n"); pv->drawn = 0; }
         return;
     }
-    if (el < 1000.0 || pct / 10 <= pv->last_step || done == total) return;
+    if (el < 1000.0 || done == total) return;
+    if (pv->last > 0 && pct / 10 <= pv->last_step && now - pv->last < 60000.0) return;
     pv->last_step = pct / 10;
+    pv->last = now;
     fprintf(stderr, "whitted: rendering %d%% (%s elapsed, about %s left)\n", pct, e, left);
 }
 
@@ -277,7 +280,7 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
     if (interrupted || e == RT_ERR_CANCELLED) {
         if (fe->rank != 0) return 128 + (interrupted ? interrupted : SIGINT);
         if (o->partial) {
-            char part[4096];
+            char part[4096 + 16];
             partial_name(out, part, sizeof part);
             if (wt_image_write(img, part, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
             else fprintf(stderr, "whitted: interrupted; wrote the pixels rendered so far to %s, %s left unchanged\n",

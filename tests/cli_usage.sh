@@ -1,0 +1,114 @@
+#!/bin/sh
+# cli_usage.sh CLI SCENES -- the CLI as people and scripts use it (issue
+# 21): exit codes, messages, progress, Ctrl-C, output checked before the
+# render.  Each check states what it expects and fails otherwise; run by
+# `make test-cli-usage` (mk/cli.mk), part of `make test`.
+#   CLI     path of build/whitted
+#   SCENES  the scenes directory (holds spd/sizes/balls1.nff)
+set -u
+CLI=${1:?usage: cli_usage.sh CLI SCENES}
+SCENES=${2:?usage: cli_usage.sh CLI SCENES}
+BALLS=$SCENES/spd/sizes/balls1.nff
+DIR=$(mktemp -d "${TMPDIR:-/tmp}/whitted-usage.XXXXXX")
+trap 'rm -rf "$DIR"' EXIT
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+# expect NAME RC PATTERN: the last command's exit code and stderr ($DIR/err).
+expect() {
+  if [ "$rc" -eq "$2" ] && grep -q -- "$3" "$DIR/err"; then pass "$1"
+  else fail "$1: rc=$rc (want $2), stderr: $(cat "$DIR/err")"; fi
+}
+
+# ---- --help names the new options and the exit codes
+"$CLI" --help > "$DIR/help"; rc=$?
+if [ $rc -eq 0 ] && grep -q -- '--partial' "$DIR/help" && grep -q '130 interrupted' "$DIR/help"; then
+  pass "--help lists --partial and exit 130"
+else fail "--help (rc=$rc)"; fi
+
+# ---- the output is checked before the scene is even read: the scene
+# below does not exist, yet the message is about the output.
+"$CLI" render "$DIR/missing.nff" -q -o "$DIR/out.jpg2" 2> "$DIR/err"; rc=$?
+expect "unknown extension fails first" 1 "out.jpg2: unknown image format '.jpg2'"
+"$CLI" render "$DIR/missing.nff" -q -o "$DIR/no/such/dir/out.png" 2> "$DIR/err"; rc=$?
+expect "missing directory fails first" 1 "directory $DIR/no/such/dir/ does not exist"
+"$CLI" render "$DIR/missing.nff" -q -o "$DIR" 2> "$DIR/err"; rc=$?
+expect "output is a directory" 1 "is a directory"
+"$CLI" render "$DIR/missing.nff" -q -o "$DIR/noext" 2> "$DIR/err"; rc=$?
+expect "output without extension" 1 "no file extension"
+if [ "$(id -u)" != 0 ]; then
+  mkdir "$DIR/ro"; chmod 555 "$DIR/ro"
+  "$CLI" render "$DIR/missing.nff" -q -o "$DIR/ro/out.png" 2> "$DIR/err"; rc=$?
+  expect "unwritable directory fails first" 1 "cannot write in directory"
+  chmod 755 "$DIR/ro"
+else pass "unwritable directory: skipped (root writes anywhere)"; fi
+[ "$(wc -l < "$DIR/err")" -eq 1 ] && pass "one line each" || fail "more than one line: $(cat "$DIR/err")"
+
+# ---- -q: nothing on stderr; without it a quick render also says nothing
+# (no progress for renders under a second, none of it on stdout ever).
+"$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?
+if [ $rc -eq 0 ] && [ ! -s "$DIR/err" ] && [ ! -s "$DIR/out" ]; then pass "-q is silent"; else fail "-q: rc=$rc $(cat "$DIR/err")"; fi
+
+# ---- a long render, interrupted.  Without -q and with stderr not a
+# terminal, a progress line appears after a second: it carries elapsed and
+# remaining time, and it also tells us the signal handler is in place, so
+# one SIGINT is enough.  (balls1 at 2048x2048 with 8x8 samples runs for
+# minutes on one thread.)
+long_render() {  # $1 = output, rest = extra options; leaves $pid
+  out=$1; shift
+  "$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 --threads 1 -o "$out" "$@" 2> "$DIR/err" &
+  pid=$!
+  i=0
+  while [ $i -lt 200 ] && ! grep -q 'rendering' "$DIR/err"; do sleep 0.1; i=$((i + 1)); done
+}
+"$CLI" render "$BALLS" -W 16 -H 12 -q -o "$DIR/keep.ppm" && cp "$DIR/keep.ppm" "$DIR/orig.ppm"
+
+long_render "$DIR/keep.ppm"
+if grep -qE '^whitted: rendering [0-9]+% \([0-9]+:[0-9]{2} elapsed, about [0-9:]+ left\)$' "$DIR/err"; then
+  pass "progress line in a log: $(head -1 "$DIR/err")"
+else fail "no progress line in 20 s: $(cat "$DIR/err")"; fi
+kill -INT $pid; wait $pid; rc=$?
+expect "Ctrl-C exits 130" 130 "^whitted: interrupted; $DIR/keep.ppm left unchanged$"
+cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm" && pass "Ctrl-C keeps the old file" || fail "Ctrl-C changed the old file"
+[ ! -e "$DIR/keep.partial.ppm" ] && pass "no partial file without --partial" || fail "partial file written unasked"
+
+long_render "$DIR/keep.ppm" --partial
+kill -INT $pid; wait $pid; rc=$?
+expect "--partial: exit 130" 130 "wrote the pixels rendered so far to $DIR/keep.partial.ppm, $DIR/keep.ppm left unchanged"
+cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm" && pass "--partial keeps the old file" || fail "--partial changed the old file"
+# A whole 2048x2048 P6 file; its first row is rendered (the sky is not
+# black), its last row not yet (black: the render stopped early).
+if [ "$(head -c 17 "$DIR/keep.partial.ppm" | tr '\n' ' ')" = "P6 2048 2048 255 " ] &&
+   [ "$(wc -c < "$DIR/keep.partial.ppm")" -eq $((17 + 2048 * 2048 * 3)) ]; then
+  first=$(tail -c +18 "$DIR/keep.partial.ppm" | head -c 6144 | od -An -tu1 | tr -s ' \n' '\n' | sort -n | tail -1)
+  last=$(tail -c 6144 "$DIR/keep.partial.ppm" | od -An -tu1 | tr -s ' \n' '\n' | sort -n | tail -1)
+  if [ "$first" -gt 0 ] && [ "$last" -eq 0 ]; then pass "partial image: first row rendered, last row black"
+  else fail "partial image: first row max $first, last row max $last"; fi
+else fail "partial image is not a whole 2048x2048 PPM"; fi
+
+long_render "$DIR/keep.ppm" -q
+sleep 1
+kill -TERM $pid; wait $pid; rc=$?
+expect "SIGTERM exits 143" 143 "interrupted; $DIR/keep.ppm left unchanged"
+if grep -q rendering "$DIR/err"; then fail "-q printed progress"; else pass "-q: no progress lines"; fi
+
+# ---- a shell loop over scenes stops at Ctrl-C (the exit code is what
+# `|| break` sees); the second scene is never started.
+cat > "$DIR/loop.sh" <<EOF
+for n in 1 2; do
+  "$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 --threads 1 -o "$DIR/loop\$n.ppm" 2>> "$DIR/loop.err" || exit \$?
+done
+EOF
+sh "$DIR/loop.sh" &
+lpid=$!
+i=0
+while [ $i -lt 200 ] && ! grep -q rendering "$DIR/loop.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+pkill -INT -P $lpid
+wait $lpid; rc=$?
+if [ $rc -eq 130 ] && [ "$(grep -c interrupted "$DIR/loop.err")" -eq 1 ] && [ ! -e "$DIR/loop2.ppm" ]; then
+  pass "a shell loop stops at Ctrl-C"
+else fail "shell loop: rc=$rc, $(cat "$DIR/loop.err")"; fi
+
+ls -a "$DIR" | grep -q '\.tmp' && fail "temporary left: $(ls -a "$DIR" | grep '\.tmp')" || pass "no temporaries left"
+if [ $fails -ne 0 ]; then echo "cli_usage: $fails failed"; exit 1; fi
+echo "cli_usage: all passed"
