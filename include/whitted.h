@@ -62,6 +62,19 @@ typedef enum {
     RT_STRUCT_COUNT = 11
 } rt_struct_id;
 
+/* Every public struct with its id, in id order: the one list that
+ * rt_struct_size() and RT_ABI_CHECK (section 4) are made from.  A new
+ * public struct gets an RT_STRUCT_ id above (before RT_STRUCT_COUNT), one
+ * line here and a mirror in python/whitted/_ffi.py (STRUCT_IDS); the
+ * library does not compile while the list and the ids disagree. */
+#define RT_PUBLIC_STRUCTS(X) \
+    X(RT_STRUCT_VEC3, rt_vec3) X(RT_STRUCT_CAPACITY, rt_capacity) \
+    X(RT_STRUCT_MATERIAL, rt_material) X(RT_STRUCT_CAMERA, rt_camera) \
+    X(RT_STRUCT_RAY, rt_ray) X(RT_STRUCT_HIT, rt_hit) \
+    X(RT_STRUCT_SETTINGS, rt_settings) X(RT_STRUCT_STATS, rt_stats) \
+    X(RT_STRUCT_IMAGE, rt_image) X(RT_STRUCT_NFF_INFO, rt_nff_info) \
+    X(RT_STRUCT_LIGHT, rt_light)
+
 /* sizeof() of a public struct as the library was compiled, or 0 for an
  * unknown id.  Bindings (Python) compare these against their mirrors. */
 size_t rt_struct_size(int32_t which);
@@ -188,11 +201,16 @@ size_t rt_scene_bytes(const rt_capacity *cap);
 rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
                             uint32_t abi_check, rt_scene **out);
 
-/* The ABI guard (zlib's deflateInit_ trick): the compile-time sizes of the
- * structs this header declares, folded into one number. */
-#define RT_ABI_CHECK ((uint32_t)((WHITTED_VERSION_MAJOR << 24) ^ \
-    (sizeof(rt_capacity) << 18) ^ (sizeof(rt_camera) << 12) ^ \
-    (sizeof(rt_hit) << 6) ^ sizeof(rt_stats) ^ (sizeof(rt_image) << 20)))
+/* The ABI guard (zlib's deflateInit_ trick): the major version and the
+ * compile-time size of every struct of RT_PUBLIC_STRUCTS, as
+ * (major << 24) + the sum of RT_ABI_TERM(id, sizeof) mod 2^32.  Every
+ * weight is odd, hence invertible mod 2^32, so a change in the size of any
+ * one struct always changes the number: a header with an extra field in
+ * any public struct gets RT_ERR_ABI from rt_scene_init. */
+#define RT_ABI_WEIGHT(id) ((uint32_t)(2u * (uint32_t)(id) + 1u) * 2654435761u)
+#define RT_ABI_TERM(id, size) ((uint32_t)(RT_ABI_WEIGHT(id) * (uint32_t)(size)))
+#define RT_ABI_TERM_OF_(id, type) + RT_ABI_TERM(id, sizeof(type))
+#define RT_ABI_CHECK ((uint32_t)(((uint32_t)WHITTED_VERSION_MAJOR << 24) RT_PUBLIC_STRUCTS(RT_ABI_TERM_OF_)))
 #define rt_scene_init(mem, bytes, cap, out) \
     rt_scene_init_abi((mem), (bytes), (cap), RT_ABI_CHECK, (out))
 /* The number RT_ABI_CHECK must equal (for bindings). */

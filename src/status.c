@@ -11,22 +11,19 @@ const char *rt_version_string(void) { return WHITTED_VERSION_STRING; }
 
 uint32_t rt_abi_check(void) { return RT_ABI_CHECK; }
 
+/* RT_PUBLIC_STRUCTS names every id once: a repeated id is a duplicate
+ * case below, a missing one fails this count (C99 has no static assert). */
+#define STRUCT_ONE_(id, type) + 1
+typedef char struct_list_complete_[(0 RT_PUBLIC_STRUCTS(STRUCT_ONE_)) == RT_STRUCT_COUNT ? 1 : -1];
+
 size_t rt_struct_size(int32_t which)
 {
+#define STRUCT_SIZE_CASE_(id, type) case id: return sizeof(type);
     switch (which) {
-    case RT_STRUCT_VEC3: return sizeof(rt_vec3);
-    case RT_STRUCT_CAPACITY: return sizeof(rt_capacity);
-    case RT_STRUCT_MATERIAL: return sizeof(rt_material);
-    case RT_STRUCT_CAMERA: return sizeof(rt_camera);
-    case RT_STRUCT_RAY: return sizeof(rt_ray);
-    case RT_STRUCT_HIT: return sizeof(rt_hit);
-    case RT_STRUCT_SETTINGS: return sizeof(rt_settings);
-    case RT_STRUCT_STATS: return sizeof(rt_stats);
-    case RT_STRUCT_IMAGE: return sizeof(rt_image);
-    case RT_STRUCT_NFF_INFO: return sizeof(rt_nff_info);
-    case RT_STRUCT_LIGHT: return sizeof(rt_light);
+    RT_PUBLIC_STRUCTS(STRUCT_SIZE_CASE_)
     default: return 0;
     }
+#undef STRUCT_SIZE_CASE_
 }
 
 const char *rt_status_string(rt_status code)

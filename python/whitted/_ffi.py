@@ -114,11 +114,15 @@ STRUCT_IDS = [(0, "rt_vec3", Vec3), (1, "rt_capacity", Capacity), (2, "rt_materi
               (9, "rt_nff_info", NffInfo), (10, "rt_light", Light)]
 
 
-def abi_check_value():
-    """RT_ABI_CHECK of whitted.h, computed from these mirrors."""
-    s = ctypes.sizeof
-    return ((VERSION_MAJOR << 24) ^ (s(Capacity) << 18) ^ (s(Camera) << 12) ^
-            (s(Hit) << 6) ^ s(Stats) ^ (s(Image) << 20)) & 0xFFFFFFFF
+def abi_check_value(structs=None):
+    """RT_ABI_CHECK of whitted.h, computed from these mirrors: (major << 24)
+    plus RT_ABI_TERM(id, size) = (2 id + 1) * 2654435761 * size of every
+    public struct, mod 2^32."""
+    structs = STRUCT_IDS if structs is None else structs
+    h = VERSION_MAJOR << 24
+    for sid, _, mirror in structs:
+        h += ((2 * sid + 1) * 2654435761 & 0xFFFFFFFF) * ctypes.sizeof(mirror)
+    return h & 0xFFFFFFFF
 
 
 ABI_CHECK = abi_check_value()
@@ -210,6 +214,9 @@ def check_abi(lib, path, structs=None, expect_version=VERSION, abi_check=None):
         if n != ctypes.sizeof(mirror):
             bad.append("%s is %d bytes in the library, %d in the binding" % (
                 cname, n, ctypes.sizeof(mirror)))
+    unknown = max(sid for sid, _, _ in structs) + 1
+    if lib.rt_struct_size(unknown):
+        bad.append("the library has a public struct (id %d) the binding does not mirror" % unknown)
     if bad:
         raise WhittedLibraryError(RT_ERR_ABI, "%s does not match the binding (stale build?): %s"
                                   % (path, "; ".join(bad)))
