@@ -26,9 +26,9 @@ same_as_single() { # label, then the render arguments (no -o)
   "$CLI" render "$@" -q --stats -o "$DIR/one.pfm" > "$DIR/one.txt" || { fail "$label: whitted failed"; return; }
   for np in 1 2 3; do
     for th in 1 2; do
-      if ! $RUN -np $np "$MPI" render "$@" -q --stats --threads $th -o "$DIR/m.pfm" > "$DIR/m.txt" 2> "$DIR/m.err"; then
-        fail "$label: $np ranks x $th threads: exit $? ($(head -c 300 "$DIR/m.err"))"; continue
-      fi
+      $RUN -np $np "$MPI" render "$@" -q --stats --threads $th -o "$DIR/m.pfm" > "$DIR/m.txt" 2> "$DIR/m.err"
+      st=$?
+      if [ $st -ne 0 ]; then fail "$label: $np ranks x $th threads: exit $st ($(head -c 300 "$DIR/m.err"))"; continue; fi
       if cmp -s "$DIR/one.pfm" "$DIR/m.pfm"; then pass "$label: $np ranks x $th threads: image bit-identical"
       else fail "$label: $np ranks x $th threads: image differs"; fi
       if counts "$DIR/one.txt" > "$DIR/c1" && counts "$DIR/m.txt" > "$DIR/c2" && [ -s "$DIR/c1" ] && cmp -s "$DIR/c1" "$DIR/c2"
@@ -104,13 +104,17 @@ case "$msg" in "whitted: rank 2: balls1.nff: the scene needs "*" bytes, this mac
     fail "out of memory: exit $st";;
   *) fail "out of memory message: '$msg'";; esac
 # A rank killed mid-render: the job ends non-zero, the old file is kept.
-$RUN -np 3 "$MPI" render "$SCENES/spd/sizes/balls2.nff" --spp 4 -W 600 -H 600 --threads 1 -q -o "$DIR/keep.png" \
+# The ranks carry this run's tag, so that only our own rank 2 is killed
+# when other test runs share the machine.
+TAG="mpi_render_$$_$(date +%s%N)"
+WHITTED_TEST_TAG=$TAG $RUN -x WHITTED_TEST_TAG -np 3 "$MPI" render "$SCENES/spd/sizes/balls2.nff" --spp 4 -W 600 -H 600 --threads 1 -q -o "$DIR/keep.png" \
   > "$DIR/kill.out" 2>&1 &
 job=$!
 victim=
 for _ in $(seq 1 100); do
   for p in $(pgrep -f "whitted-mpi render" 2>/dev/null); do
-    tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=2' && victim=$p
+    env=$(tr '\0' '\n' < /proc/$p/environ 2>/dev/null)
+    printf '%s\n' "$env" | grep -qx "WHITTED_TEST_TAG=$TAG" && printf '%s\n' "$env" | grep -qx 'OMPI_COMM_WORLD_RANK=2' && victim=$p
   done
   [ -n "$victim" ] && break
   sleep 0.1
