@@ -116,6 +116,15 @@ typedef struct {
     uint32_t polygon_vertices; /* their vertices (a star: 2n + 1, see rt_scene_add_polygon) */
     uint32_t cones;            /* cylinders and cones */
     uint32_t lights;
+    /* Meshes and instances (section 4b); all 0 for a scene without them,
+     * which then costs not one byte more. */
+    uint32_t meshes;           /* rt_scene_add_mesh calls */
+    uint32_t mesh_vertices;    /* their vertex positions, summed */
+    uint32_t mesh_triangles;   /* their triangles (index triplets), summed */
+    uint32_t mesh_normals;     /* vertices of meshes with per-vertex normals */
+    uint32_t mesh_uvs;         /* vertices of meshes with texture coordinates */
+    uint32_t mesh_materials;   /* triangles of meshes with a material per triangle */
+    uint32_t instances;        /* rt_scene_add_instance calls */
 } rt_capacity;
 
 /* Pinhole camera.  fov is the full vertical angle in degrees between the
@@ -147,6 +156,16 @@ typedef struct {
     int32_t material;
     int32_t kind;         /* RT_KIND_* */
     int32_t inside;       /* 1 when the ray hit the back (inner) side */
+    int32_t primitive;    /* mesh (or instance of one): the triangle's index
+                             in the index array given to rt_scene_add_mesh;
+                             star polygon: its wedge; otherwise 0 */
+    float u, v;           /* barycentrics of a triangle hit (mesh, triangle,
+                             polygon): point = (1-u-v) v0 + u v1 + v v2;
+                             0 for curved kinds */
+    float tex_u, tex_v;   /* texture coordinates interpolated with (u, v)
+                             where the object has them (a mesh added with
+                             uvs); else 0 */
+    int32_t has_tex;      /* 1 if tex_u, tex_v are meaningful */
 } rt_hit;
 
 #define RT_KIND_SPHERE   0
@@ -154,7 +173,8 @@ typedef struct {
 #define RT_KIND_TRIANGLE 2
 #define RT_KIND_POLYGON  3
 #define RT_KIND_CONE     4
-#define RT_KIND_COUNT    5
+#define RT_KIND_MESH     5  /* a triangle of a mesh or of an instance of one */
+#define RT_KIND_COUNT    6
 
 /* Linear RGB float image, caller-owned: pixels holds width*height*3 floats,
  * row 0 at the top. */
@@ -283,6 +303,44 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n,
 int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float base_radius,
                           rt_vec3 apex, float apex_radius, int32_t material,
                           int32_t inside_visible);
+
+/* ------------------------------------------- 4b. meshes and instances */
+
+/* An indexed triangle mesh, one object id.  The library copies the
+ * arrays (the caller may free them after the call):
+ *   positions  3 * vertex_count floats (x, y, z per vertex)
+ *   normals    NULL, or 3 * vertex_count floats: per-vertex shading
+ *              normals (need not be unit; stored unit)
+ *   uvs        NULL, or 2 * vertex_count floats: texture coordinates,
+ *              interpolated into rt_hit.tex_u / tex_v
+ *   indices    3 * triangle_count uint32 vertex indices, counter-clockwise
+ *              seen from the front (both sides are visible)
+ *   material   the material of every triangle, unless materials is not
+ *              NULL: then materials[i] is triangle i's material id
+ *   degenerate NULL, or receives the number of triangles skipped because
+ *              they have zero area (a repeated index, coincident or
+ *              collinear vertices): they cost no tree space and are never
+ *              hit; the others keep their index (rt_hit.primitive)
+ * Capacity: meshes 1, mesh_vertices vertex_count, mesh_triangles
+ * triangle_count, and mesh_normals / mesh_uvs vertex_count when normals /
+ * uvs are given, mesh_materials triangle_count when materials is.
+ * Bytes: rt_scene_bytes() grows by at most RT_MESH_BYTES_PER_VERTEX per
+ * vertex (plus 12 with normals, 8 with uvs) and RT_MESH_BYTES_PER_TRIANGLE
+ * per triangle (plus 4 with materials), the acceleration structure
+ * included, plus RT_MESH_BYTES_PER_MESH per mesh.
+ * Returns the object id, or RT_ERR_INVALID_ARG (NULL arrays, NaN/Inf in
+ * any array, zero-length normal, an index >= vertex_count, zero counts),
+ * RT_ERR_BAD_ID (a material), RT_ERR_NO_MEMORY (capacity),
+ * RT_ERR_COMMITTED.  On failure nothing changes (not even *degenerate). */
+int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
+                          uint32_t vertex_count, const float *normals,
+                          const float *uvs, const uint32_t *indices,
+                          uint32_t triangle_count, int32_t material,
+                          const int32_t *materials, uint32_t *degenerate);
+
+#define RT_MESH_BYTES_PER_VERTEX   12u
+#define RT_MESH_BYTES_PER_TRIANGLE 72u
+#define RT_MESH_BYTES_PER_MESH     2048u
 
 /* Builds the BVH inside the block.  After it, adds return
  * RT_ERR_COMMITTED; render and queries work.  Idempotent. */

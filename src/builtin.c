@@ -118,13 +118,13 @@ static rt_status build_mirrors(rt_scene *s, rt_camera *cam)
 typedef struct {
     const char *name;
     builder build;
-    rt_capacity cap;    /* materials, spheres, planes, triangles, normals, polygons, vertices, cones, lights */
+    rt_capacity cap;    /* materials, spheres, planes, triangles, normals, polygons, vertices, cones, lights; no meshes */
 } builtin_entry;
 
 static const builtin_entry builtins[] = {
-    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3}},
-    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5}},
-    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1}},
+    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0}},
+    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0}},
+    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0}},
 };
 #define BUILTIN_COUNT ((int32_t)(sizeof builtins / sizeof builtins[0]))
 

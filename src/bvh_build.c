@@ -315,6 +315,13 @@ rt_status bvh_build(rt_scene *s)
         polygon_bounds(&s->polygons[i], s->polygon_vertices, &s->build_boxes[n++]);
     }
     for (i = 0; i < s->used.cones; i++) n = cone_refs(s, i, n);
+    /* Each mesh is one reference with its tree's box (mesh_build.c ran
+     * first); a mesh of degenerate triangles only has none. */
+    for (i = 0; i < s->used.meshes; i++)
+        if (s->meshes[i].valid) {
+            s->refs[n] = REF_MAKE(RT_KIND_MESH, i);
+            s->build_boxes[n++] = s->meshes[i].box;
+        }
     s->ref_count = n;
     s->node_count = 0;
     s->wide_count = 0;

@@ -10,14 +10,7 @@
  * same IEEE operations in the same order, so they give bit-identical
  * results; build with -DWHITTED_SCALAR to get the scalar one. */
 #include "scene_layout.h"
-
-#if CONFIG_AVX2 && NODE_W == 8
-#include <immintrin.h>
-#define USE_AVX 1
-#elif CONFIG_SSE2
-#include <emmintrin.h>
-#define USE_SSE 1
-#endif
+#include "box_test.h"
 
 /* Compiled twice: as is (SSE2, the x86-64 baseline, or scalar) with
  * names ending in _base, and with -mavx2 -DBVH_SUFFIX=_avx2 when the
@@ -31,88 +24,9 @@
 
 #define STACK_SIZE 512          /* >= (NODE_W - 1) * max tree depth + 1 */
 
-/* The ray as the box test wants it, set up once per traversal: origin
- * and inverse direction broadcast to all lanes, entry/exit rows. */
-typedef struct {
-#if defined(USE_AVX)
-    __m256 ox, oy, oz, ix, iy, iz;
-#elif defined(USE_SSE)
-    __m128 ox, oy, oz, ix, iy, iz;
-#endif
-    const ray_ctx *r;
-    int nx, ny, nz, fx, fy, fz;
-} box_ray;
-
-static inline void box_ray_init(box_ray *b, const ray_ctx *r)
-{
-#if defined(USE_AVX)
-    b->ox = _mm256_set1_ps(r->o.x); b->oy = _mm256_set1_ps(r->o.y); b->oz = _mm256_set1_ps(r->o.z);
-    b->ix = _mm256_set1_ps(r->inv.x); b->iy = _mm256_set1_ps(r->inv.y); b->iz = _mm256_set1_ps(r->inv.z);
-#elif defined(USE_SSE)
-    b->ox = _mm_set1_ps(r->o.x); b->oy = _mm_set1_ps(r->o.y); b->oz = _mm_set1_ps(r->o.z);
-    b->ix = _mm_set1_ps(r->inv.x); b->iy = _mm_set1_ps(r->inv.y); b->iz = _mm_set1_ps(r->inv.z);
-#endif
-    b->r = r;
-    b->nx = r->near[0]; b->ny = r->near[1]; b->nz = r->near[2];
-    b->fx = 3 - b->nx; b->fy = 5 - b->ny; b->fz = 7 - b->nz;   /* 0<->3, 1<->4, 2<->5 */
-}
-
-/* Bit i set if child box i is hit in [tmin, tmax] and slot i is not empty;
- * tn[i] its entry t.  Empty slots are excluded by index too: a ray with a
- * NaN or Inf origin (from a hit point past float range) ignores the NaN
- * slab distances and "hits" them (found by tools/fuzz/fuzz_api).  AVX
- * tests all eight slots at once, SSE four at a time, the scalar path one:
- * the same operations per slot, so the same bits. */
-static inline int box_test(const wide_node *n, const box_ray *b, float tmin, float tmax, float tn[NODE_W])
-{
-#if defined(USE_AVX)
-    __m256 t0 = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->nz]), b->oz), b->iz),
-                _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->ny]), b->oy), b->iy),
-                _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->nx]), b->ox), b->ix),
-                              _mm256_set1_ps(tmin))));
-    __m256 t1 = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fz]), b->oz), b->iz),
-                _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fy]), b->oy), b->iy),
-                _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n->b[b->fx]), b->ox), b->ix),
-                              _mm256_set1_ps(tmax))));
-    __m256i empty = _mm256_cmpeq_epi32(_mm256_loadu_si256((const __m256i *)(const void *)n->child),
-                                       _mm256_set1_epi32(-1));
-    _mm256_storeu_ps(tn, t0);
-    return _mm256_movemask_ps(_mm256_andnot_ps(_mm256_castsi256_ps(empty),
-                              _mm256_cmp_ps(t0, _mm256_mul_ps(t1, _mm256_set1_ps(SLAB_ROBUST)), _CMP_LE_OQ)));
-#elif defined(USE_SSE)
-    int g, mask = 0;
-    for (g = 0; g < NODE_W; g += 4) {
-        __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nz] + g), b->oz), b->iz),
-                    _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->ny] + g), b->oy), b->iy),
-                    _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->nx] + g), b->ox), b->ix),
-                               _mm_set1_ps(tmin))));
-        __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fz] + g), b->oz), b->iz),
-                    _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fy] + g), b->oy), b->iy),
-                    _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(n->b[b->fx] + g), b->ox), b->ix),
-                               _mm_set1_ps(tmax))));
-        __m128i empty = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(const void *)(n->child + g)),
-                                        _mm_set1_epi32(-1));
-        _mm_storeu_ps(tn + g, t0);
-        mask |= _mm_movemask_ps(_mm_andnot_ps(_mm_castsi128_ps(empty),
-                                              _mm_cmple_ps(t0, _mm_mul_ps(t1, _mm_set1_ps(SLAB_ROBUST))))) << g;
-    }
-    return mask;
-#else
-    const ray_ctx *r = b->r;
-    int i, mask = 0;
-    for (i = 0; i < NODE_W; i++) {
-        float t0 = slab_max((n->b[b->nz][i] - r->o.z) * r->inv.z,
-                            slab_max((n->b[b->ny][i] - r->o.y) * r->inv.y,
-                                     slab_max((n->b[b->nx][i] - r->o.x) * r->inv.x, tmin)));
-        float t1 = slab_min((n->b[b->fz][i] - r->o.z) * r->inv.z,
-                            slab_min((n->b[b->fy][i] - r->o.y) * r->inv.y,
-                                     slab_min((n->b[b->fx][i] - r->o.x) * r->inv.x, tmax)));
-        tn[i] = t0;
-        if (t0 <= t1 * SLAB_ROBUST && n->child[i] != NO_REF) mask |= 1 << i;
-    }
-    return mask;
-#endif
-}
+/* The walks count per kind in tests[0 .. RT_KIND_COUNT - 1]; a mesh's
+ * own node visits go to tests[RT_KIND_COUNT] and join node_visits. */
+#define TEST_SLOTS (RT_KIND_COUNT + 1)
 
 static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                            hit_rec *h, uint64_t *tests)
@@ -126,6 +40,9 @@ static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, fl
         return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
     case RT_KIND_CONE: tests[RT_KIND_CONE]++; return cone_intersect(&s->cones[i], r, tmin, tmax, h);
     case RT_KIND_PLANE: tests[RT_KIND_PLANE]++; return plane_intersect(&s->planes[i], r, tmin, tmax, h);
+    case RT_KIND_MESH:
+        return BVH_NAME(mesh_closest)(s, &s->meshes[i], r, tmin, tmax, h, &tests[RT_KIND_MESH],
+                                      &tests[RT_KIND_COUNT]);
     default: return 0;
     }
 }
@@ -135,7 +52,7 @@ static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
     int k;
     if (!st) return;
     for (k = 0; k < RT_KIND_COUNT; k++) st->tests[k] += tests[k];
-    st->node_visits += visits;
+    st->node_visits += visits + tests[RT_KIND_COUNT];
 }
 
 typedef struct { uint32_t child, count; float t; } entry;
@@ -160,7 +77,7 @@ static inline int lowest_bit(int m)
 int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
     entry stack[STACK_SIZE];
-    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
+    uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
     int top = 0, found = 0;
     uint32_t i;
     hit_rec tmp;
@@ -240,6 +157,10 @@ static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float 
         tests[RT_KIND_CONE]++;
         crossings = cone_crossings(&s->cones[REF_INDEX(ref)], r, tmin, tmax);
         break;
+    case RT_KIND_MESH:
+        /* Its triangles' materials multiply themselves in. */
+        return BVH_NAME(mesh_shadow)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, trans, &tests[RT_KIND_MESH],
+                                     &tests[RT_KIND_COUNT]);
     default:
         crossings = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
     }
@@ -261,6 +182,9 @@ static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r,
             tests[RT_KIND_POLYGON]++;
             return star_occludes(&s->polygons[REF_INDEX(ref)], s->polygon_vertices, r, tmin, tmax);
         }
+        if (REF_KIND(ref) == RT_KIND_MESH)
+            return BVH_NAME(mesh_any)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
+                                      &tests[RT_KIND_COUNT]);
         return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
     }
     return shadow_prim(s, ref, r, tmin, tmax, trans, tests);
@@ -308,7 +232,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                     leaf_ref *why)
 {
     uint32_t stack[STACK_SIZE];
-    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0}, visits = 0;
+    uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
     int top = 0, blocked = 0;
     uint32_t i;
     box_ray br;
@@ -346,7 +270,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
 static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float tmin, float tmax, int opaque_only,
                         rt_stats *st)
 {
-    uint64_t tests[RT_KIND_COUNT] = {0, 0, 0, 0, 0};
+    uint64_t tests[TEST_SLOTS] = {0};
     rt_vec3 t = v3(1, 1, 1), *trans = opaque_only ? NULL : &t;
     int blocked = 0;
     uint32_t i;

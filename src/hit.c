@@ -11,6 +11,7 @@ int32_t ref_material(const rt_scene *s, uint32_t ref)
     case RT_KIND_PLANE: return s->planes[i].material;
     case RT_KIND_TRIANGLE: return s->triangles[i].material;
     case RT_KIND_POLYGON: return s->polygons[i].material;
+    case RT_KIND_MESH: return s->meshes[i].material;   /* per triangle: mesh_material */
     default: return s->cones[i].material;
     }
 }
@@ -28,6 +29,10 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
     rt_vec3 p = v_madd(r->o, r->d, h->t), ng, ns;
     int32_t object, material;
     int smooth = 0;             /* ns differs from ng: only interpolated normals */
+    out->primitive = 0;
+    out->u = out->v = 0;
+    out->tex_u = out->tex_v = 0;
+    out->has_tex = 0;
     switch (REF_KIND(h->ref)) {
     case RT_KIND_SPHERE: {
         const prim_sphere *sp = &s->spheres[i];
@@ -59,6 +64,36 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
             smooth = 1;
         }
         object = t->object; material = t->material;
+        out->u = h->u; out->v = h->v;
+        break;
+    }
+    case RT_KIND_MESH: {
+        /* The same arithmetic as a triangle added alone (above), with the
+         * normal triangle_geom_normal would have stored: the same bits. */
+        const prim_mesh *m = &s->meshes[i];
+        const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + h->part);
+        prim_triangle t;
+        t.v0 = s->mesh_vertices[ix[0]]; t.v1 = s->mesh_vertices[ix[1]]; t.v2 = s->mesh_vertices[ix[2]];
+        p = blend3(t.v0, t.v1, t.v2, h->u, h->v);
+        ng = triangle_geom_normal(&t);
+        if (m->normals >= 0) {
+            const rt_vec3 *n = s->mesh_normals + (uint32_t)m->normals;   /* by mesh-local vertex */
+            ns = v_norm(blend3(n[ix[0] - m->first_vertex], n[ix[1] - m->first_vertex], n[ix[2] - m->first_vertex],
+                               h->u, h->v));
+            smooth = 1;
+        }
+        if (m->uvs >= 0) {
+            const float *uv = s->mesh_uvs + 2 * (size_t)(uint32_t)m->uvs;
+            size_t a = 2 * (size_t)(ix[0] - m->first_vertex), b = 2 * (size_t)(ix[1] - m->first_vertex),
+                   c = 2 * (size_t)(ix[2] - m->first_vertex);
+            float w = 1.0f - h->u - h->v;
+            out->tex_u = w * uv[a] + (h->u * uv[b] + h->v * uv[c]);
+            out->tex_v = w * uv[a + 1] + (h->u * uv[b + 1] + h->v * uv[c + 1]);
+            out->has_tex = 1;
+        }
+        object = m->object; material = mesh_material(s, m, h->part);
+        out->primitive = (int32_t)h->part;
+        out->u = h->u; out->v = h->v;
         break;
     }
     case RT_KIND_POLYGON: {
@@ -69,6 +104,8 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
             const rt_vec3 *v = s->polygon_vertices + q->first;
             p = blend3(v[0], v[1 + h->part], v[1 + (h->part + 1 == q->count ? 0 : h->part + 1)], h->u, h->v);
             ng = v[1 + q->count + h->part];        /* the wedge's triangle_geom_normal, kept at add */
+            out->primitive = (int32_t)h->part;
+            out->u = h->u; out->v = h->v;
         } else {
             ng = q->n;
             p = v_madd(p, ng, q->d - v_dot(ng, p));

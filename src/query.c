@@ -25,6 +25,9 @@ static void miss(rt_hit *h)
     h->point = h->normal = h->geom_normal = v3(0, 0, 0);
     h->object = h->material = h->kind = -1;
     h->inside = 0;
+    h->primitive = 0;
+    h->u = h->v = h->tex_u = h->tex_v = 0;
+    h->has_tex = 0;
 }
 
 rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float tmax, rt_hit *hit)

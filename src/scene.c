@@ -11,7 +11,9 @@
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
 typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
-           polygons, polygon_vertices, cones, wide, refs, nodes, boxes, scratch_end, end;
+           polygons, polygon_vertices, cones, meshes, mesh_vertices, mesh_indices, mesh_normals,
+           mesh_uvs, mesh_materials, mesh_refs, mesh_heap, mesh_heap_bytes,
+           wide, refs, nodes, boxes, scratch_end, end;
 } layout;
 
 static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
@@ -27,7 +29,8 @@ static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
  * cone commit may split in two (bvh_build.c, cone_refs). */
 static uint32_t bvh_refs(const rt_capacity *c)
 {
-    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + 2 * (uint64_t)c->cones;
+    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + 2 * (uint64_t)c->cones +
+                 c->meshes + c->instances;
     return n > REF_INDEX_MASK ? 0xffffffffu : (uint32_t)n;
 }
 
@@ -39,9 +42,22 @@ static uint32_t bvh_refs(const rt_capacity *c)
  * between the hot sections matter to the caches, not the block's size. */
 static size_t wide_nodes(const rt_capacity *c, uint32_t refs)
 {
-    size_t prims = (size_t)c->spheres + c->triangles + c->polygons + c->cones;
+    size_t prims = (size_t)c->spheres + c->triangles + c->polygons + c->cones + c->meshes + c->instances;
     size_t bound = bvh_wide_bound(refs), old = prims > 1 ? prims - 1 : prims;
     return old > bound ? old : bound;
+}
+
+/* The meshes' trees: each mesh's node budget (mesh.h) and its blocks,
+ * lane-packed: sum over meshes of n_m / 16 + 1 nodes and (n_m + 3) / 4
+ * blocks is at most n / 16 + meshes and (n + 3 meshes) / 4.  0 if it
+ * overflows. */
+static size_t mesh_heap_bytes(const rt_capacity *c)
+{
+    uint64_t nodes = (uint64_t)c->mesh_triangles / MESH_NODE_RATIO + c->meshes;
+    uint64_t blocks = ((uint64_t)c->mesh_triangles + 3 * (uint64_t)c->meshes) / 4;
+    uint64_t b = nodes * sizeof(wide_node) + blocks * sizeof(tri4_block);
+    if (!c->meshes) return 0;
+    return b / MESH_UNIT > 0xffffffffu || b > (size_t)-1 / 2 ? 0 : (size_t)b;
 }
 
 static int make_layout(const rt_capacity *c, layout *l)
@@ -51,8 +67,12 @@ static int make_layout(const rt_capacity *c, layout *l)
     if (refs == 0xffffffffu) return 0;
     if (c->spheres > REF_INDEX_MASK || c->triangles > REF_INDEX_MASK ||
         c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
-        c->materials > 0x7fffffffu || c->lights > 0x7fffffffu)
+        c->materials > 0x7fffffffu || c->lights > 0x7fffffffu ||
+        c->meshes > REF_INDEX_MASK || c->instances > REF_INDEX_MASK ||
+        c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu)
         return 0;
+    l->mesh_heap_bytes = mesh_heap_bytes(c);
+    if (c->meshes && !l->mesh_heap_bytes) return 0;
     return add_section(&at, c->materials, sizeof(rt_material), &l->materials) &&
            add_section(&at, c->lights, sizeof(rt_light), &l->lights) &&
            add_section(&at, c->spheres, sizeof(prim_sphere), &l->spheres) &&
@@ -62,6 +82,14 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
+           add_section(&at, c->meshes, sizeof(prim_mesh), &l->meshes) &&
+           add_section(&at, c->mesh_vertices, sizeof(rt_vec3), &l->mesh_vertices) &&
+           add_section(&at, c->mesh_triangles, 3 * sizeof(uint32_t), &l->mesh_indices) &&
+           add_section(&at, c->mesh_normals, sizeof(rt_vec3), &l->mesh_normals) &&
+           add_section(&at, c->mesh_uvs, 2 * sizeof(float), &l->mesh_uvs) &&
+           add_section(&at, c->mesh_materials, sizeof(int32_t), &l->mesh_materials) &&
+           add_section(&at, c->meshes ? c->mesh_triangles : 0, sizeof(uint32_t), &l->mesh_refs) &&
+           add_section(&at, l->mesh_heap_bytes, 1, &l->mesh_heap) &&
            add_section(&at, wide_nodes(c, refs), sizeof(wide_node), &l->wide) &&
            add_section(&at, refs, sizeof(uint32_t), &l->refs) &&
            /* Commit scratch last: the binary tree and the build boxes,
@@ -111,6 +139,15 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->polygons = (prim_polygon *)(void *)(base + l.polygons);
     s->polygon_vertices = (rt_vec3 *)(void *)(base + l.polygon_vertices);
     s->cones = (prim_cone *)(void *)(base + l.cones);
+    s->meshes = (prim_mesh *)(void *)(base + l.meshes);
+    s->mesh_vertices = (rt_vec3 *)(void *)(base + l.mesh_vertices);
+    s->mesh_indices = (uint32_t *)(void *)(base + l.mesh_indices);
+    s->mesh_normals = (rt_vec3 *)(void *)(base + l.mesh_normals);
+    s->mesh_uvs = (float *)(void *)(base + l.mesh_uvs);
+    s->mesh_materials = (int32_t *)(void *)(base + l.mesh_materials);
+    s->mesh_refs = (uint32_t *)(void *)(base + l.mesh_refs);
+    s->mesh_heap = base + l.mesh_heap;
+    s->mesh_heap_bytes = l.mesh_heap_bytes;
     s->nodes = (bvh_node *)(void *)(base + l.nodes);
     s->wide = (wide_node *)(void *)(base + l.wide);
     s->refs = (uint32_t *)(void *)(base + l.refs);
@@ -546,6 +583,7 @@ rt_status rt_scene_commit(rt_scene *s)
     rt_status st;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed) return RT_OK;
+    mesh_build_all(s);
     st = bvh_build(s);
     if (st) return st;
     s->use_avx2 = bvh_uses_avx2();
@@ -560,7 +598,11 @@ size_t scene_bytes_used(const rt_scene *s)
            u->spheres * sizeof(prim_sphere) + u->planes * sizeof(prim_plane) +
            u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
            u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
-           u->cones * sizeof(prim_cone) + s->wide_count * sizeof(wide_node) +
+           u->cones * sizeof(prim_cone) + u->meshes * sizeof(prim_mesh) +
+           u->mesh_vertices * sizeof(rt_vec3) + u->mesh_triangles * 3 * sizeof(uint32_t) +
+           u->mesh_normals * sizeof(rt_vec3) + u->mesh_uvs * 2 * sizeof(float) +
+           u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used +
+           s->wide_count * sizeof(wide_node) +
            s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);
 }
 
@@ -570,4 +612,12 @@ rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used, size_t *bytes_us
     if (used) *used = s->used;
     if (bytes_used) *bytes_used = scene_bytes_used(s);
     return RT_OK;
+}
+
+/* The add checks, for the adds that live in their own files (mesh.c). */
+rt_status scene_can_add(rt_scene *s, const char *what) { return can_add(s, what); }
+rt_status scene_check_material(rt_scene *s, int32_t m, const char *what) { return check_material(s, m, what); }
+rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap)
+{
+    return full(s, what, field, cap);
 }

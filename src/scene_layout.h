@@ -3,7 +3,7 @@
 #ifndef WHITTED_SCENE_LAYOUT_H
 #define WHITTED_SCENE_LAYOUT_H
 
-#include "accel.h"
+#include "mesh.h"
 
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
@@ -25,6 +25,16 @@ struct rt_scene {
     prim_polygon *polygons;
     rt_vec3 *polygon_vertices;
     prim_cone *cones;
+    prim_mesh *meshes;          /* mesh.h; all the mesh arrays are empty */
+    rt_vec3 *mesh_vertices;     /* sections when the capacity has no meshes */
+    uint32_t *mesh_indices;     /* 3 per triangle, absolute vertex indices */
+    rt_vec3 *mesh_normals;      /* unit */
+    float *mesh_uvs;            /* 2 per vertex */
+    int32_t *mesh_materials;
+    uint32_t *mesh_refs;        /* commit scratch: triangles in tree order */
+    unsigned char *mesh_heap;   /* the meshes' wide nodes and leaf blocks */
+    size_t mesh_heap_bytes;
+    size_t mesh_heap_used;      /* at commit */
     bvh_node *nodes;            /* commit scratch: the binary SAH tree */
     wide_node *wide;            /* the traversed NODE_W-wide tree */
     uint32_t *refs;
@@ -48,6 +58,10 @@ struct rt_scene {
 rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
 static inline int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
 size_t scene_bytes_used(const rt_scene *s);
+/* The checks every add makes (scene.c), for the adds in other files. */
+rt_status scene_can_add(rt_scene *s, const char *what);
+rt_status scene_check_material(rt_scene *s, int32_t m, const char *what);
+rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap);
 
 /* ---- settings.c */
 rt_status settings_check(const rt_settings *st, char *msg, size_t msg_size);

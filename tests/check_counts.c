@@ -489,7 +489,7 @@ END_TEST
  * stack depth, not the work per ray (primitive tests, node visits). */
 static int stats_equal(const rt_stats *a, const rt_stats *b, int rays_only, char *why, size_t n)
 {
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone"};
+    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     int k;
 #define CMP(f) if (a->f != b->f) { snprintf(why, n, #f " %llu vs %llu", (unsigned long long)a->f, \
                                             (unsigned long long)b->f); return 0; }

@@ -16,6 +16,7 @@
 static rt_capacity base_capacity(void)
 {
     rt_capacity c;
+    memset(&c, 0, sizeof c);
     c.materials = 8; c.spheres = 8; c.planes = 2; c.triangles = 16; c.normals = 4;
     c.polygons = 3; c.polygon_vertices = 340; c.cones = 3; c.lights = 8;
     return c;

@@ -30,6 +30,7 @@ static inline rt_scene *test_scene(uint32_t n)
 {
     rt_capacity cap;
     rt_scene *s = NULL;
+    memset(&cap, 0, sizeof cap);
     cap.materials = n; cap.spheres = n; cap.planes = n; cap.triangles = n; cap.normals = n;
     cap.polygons = n; cap.polygon_vertices = 8 * n; cap.cones = n; cap.lights = n;
     ck_assert_uint_le(rt_scene_bytes(&cap), sizeof test_block);

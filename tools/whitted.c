@@ -233,7 +233,7 @@ static void size_of(const options *o, const wt_scene *ws, int *w, int *h)
 
 static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, int threads)
 {
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone"};
+    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     rt_capacity used;
     size_t bytes;
     int k;
@@ -403,7 +403,7 @@ static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
     rt_hit hit;
     int w, h;
     rt_status e;
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone"};
+    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     memset(&o, 0, sizeof o);
     rt_settings_default(&o.st);
     if ((e = parse_args(argc, argv, 1, &o))) return e;

@@ -22,7 +22,7 @@ from .errors import (RT_OK, RT_HIT, RT_MISS, RT_ERR_INVALID_ARG, RT_ERR_NO_MEMOR
 VERSION_MAJOR, VERSION_MINOR, VERSION_PATCH = 0, 1, 0
 VERSION = (VERSION_MAJOR << 16) | (VERSION_MINOR << 8) | VERSION_PATCH
 
-KIND_NAMES = ("sphere", "plane", "triangle", "polygon", "cone")
+KIND_NAMES = ("sphere", "plane", "triangle", "polygon", "cone", "mesh")
 RT_KIND_COUNT = len(KIND_NAMES)
 
 RT_MAT_FRESNEL = 1
@@ -53,7 +53,8 @@ class Vec3(Structure):
 class Capacity(Structure):
     _fields_ = [(n, c_uint32) for n in (
         "materials", "spheres", "planes", "triangles", "normals", "polygons",
-        "polygon_vertices", "cones", "lights")]
+        "polygon_vertices", "cones", "lights", "meshes", "mesh_vertices", "mesh_triangles",
+        "mesh_normals", "mesh_uvs", "mesh_materials", "instances")]
 
 
 class Camera(Structure):
@@ -68,7 +69,8 @@ class Ray(Structure):
 class Hit(Structure):
     _fields_ = [("t", c_float), ("point", Vec3), ("normal", Vec3), ("geom_normal", Vec3),
                 ("object", c_int32), ("material", c_int32), ("kind", c_int32),
-                ("inside", c_int32)]
+                ("inside", c_int32), ("primitive", c_int32), ("u", c_float), ("v", c_float),
+                ("tex_u", c_float), ("tex_v", c_float), ("has_tex", c_int32)]
 
 
 class Image(Structure):
@@ -257,6 +259,8 @@ def _declare(lib, tlib):
         ("rt_scene_add_triangle", i32, [S, P(Vec3), P(Vec3), i32]),
         ("rt_scene_add_polygon", i32, [S, P(Vec3), i32, i32]),
         ("rt_scene_add_cone", i32, [S, V, c_float, V, c_float, i32, i32]),
+        ("rt_scene_add_mesh", i32, [S, c_void_p, u32, c_void_p, c_void_p, c_void_p, u32, i32,
+                                    c_void_p, P(u32)]),
         ("rt_scene_commit", i32, [S]),
         ("rt_scene_counts", i32, [S, P(Capacity), P(c_size_t)]),
         ("rt_scene_add_point_light", i32, [S, V, V, i32]),

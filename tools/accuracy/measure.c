@@ -21,6 +21,7 @@ int acc_scene_new(acc_scene *a, uint32_t n)
 {
     rt_capacity cap;
     size_t bytes;
+    memset(&cap, 0, sizeof cap);
     cap.materials = n; cap.spheres = n; cap.planes = n; cap.triangles = 2 * n; cap.normals = 0;
     cap.polygons = n; cap.polygon_vertices = 8 * n; cap.cones = 0; cap.lights = n;
     bytes = rt_scene_bytes(&cap);

@@ -336,6 +336,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int steps = 0;
     r.p = data; r.n = size;
     memset(&w, 0, sizeof w);
+    memset(&cap, 0, sizeof cap);
     cap.materials = u8(&r) % 8; cap.spheres = u8(&r) % 8; cap.planes = u8(&r) % 4;
     cap.triangles = u8(&r) % 16; cap.normals = u8(&r) % 8; cap.polygons = u8(&r) % 4;
     cap.polygon_vertices = u8(&r) % 32; cap.cones = u8(&r) % 8; cap.lights = u8(&r) % 6;

@@ -1,0 +1,86 @@
+/* mesh.h -- indexed triangle meshes and their own trees (mesh.c,
+ * mesh_build.c, mesh_traverse.c).  A mesh is one reference of kind
+ * RT_KIND_MESH in the scene's tree; its triangles live in a tree of their
+ * own (the bottom level of a two-level hierarchy), so the scene's tree
+ * holds one box per mesh and an instance can place the same mesh again. */
+#ifndef WHITTED_MESH_H
+#define WHITTED_MESH_H
+
+#include "accel.h"
+
+typedef struct {
+    bvh_box box;            /* of the triangles that are not degenerate */
+    uint32_t first_vertex;  /* into mesh_vertices (and mesh_normals / mesh_uvs
+                               at the same offset minus the first's) */
+    uint32_t vertex_count;
+    uint32_t first_tri;     /* into mesh_indices (triplets, absolute vertex
+                               indices) and mesh_refs */
+    uint32_t tri_count;
+    uint32_t valid;         /* triangles in the tree (not degenerate) */
+    int32_t normals;        /* first of vertex_count in mesh_normals, -1 = flat */
+    int32_t uvs;            /* first of vertex_count in mesh_uvs, -1 = none */
+    int32_t materials;      /* first of tri_count in mesh_materials, -1 = one */
+    int32_t material, object;
+    uint32_t node_at;       /* its wide nodes, in 32-byte units of mesh_heap */
+    uint32_t node_count;
+    uint32_t block_at;      /* its leaf blocks, in 32-byte units of mesh_heap */
+    uint32_t block_count;
+} prim_mesh;
+
+/* A mesh tree's wide nodes are the scene's wide_node: a slot with count 0
+ * is a node (child = its index among the mesh's nodes), else a leaf of
+ * `count` triangles in lanes child .. child + count - 1 of the mesh's
+ * blocks (lane l is lane l % 4 of block l / 4).  Leaves are packed lane by
+ * lane, so a leaf may start inside a block and share it with its
+ * neighbours; the test masks the other lanes.  Blocks are tri4_block:
+ * the vertices copied, tri[] the mesh-local triangle index (NO_REF on
+ * padding lanes). */
+#define MESH_UNIT 32u
+#define MESH_NODE_UNITS (sizeof(wide_node) / MESH_UNIT)
+#define MESH_BLOCK_UNITS (sizeof(tri4_block) / MESH_UNIT)
+
+/* The node budget of a mesh of n triangles: the builder never makes more
+ * (it turns a subtree whose share of the budget is used up into one
+ * larger leaf), so the block can be sized before the tree exists.  An SAH
+ * tree with leaves of up to four needs about n / 25 (measured on the
+ * bench meshes), so 1 / 16 rarely binds. */
+#define MESH_NODE_RATIO 16u
+static inline uint32_t mesh_node_budget(uint32_t n) { return n / MESH_NODE_RATIO + 1u; }
+static inline uint32_t mesh_block_need(uint32_t n) { return (n + 3u) / 4u; }
+
+struct rt_scene;
+/* ---- mesh.c */
+/* 1 if mesh-local triangle t is in the tree (not degenerate). */
+int mesh_triangle_valid(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
+/* The three vertices of mesh-local triangle t. */
+void mesh_triangle(const struct rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3]);
+int32_t mesh_material(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
+
+/* ---- mesh_build.c: every mesh's tree, at commit, before the scene's */
+void mesh_build_all(struct rt_scene *s);
+
+/* ---- mesh_traverse.c (compiled twice like bvh_traverse.c).  r is in
+ * the mesh's own space.  Closest: 1 and h (t, u, v, part = triangle; ref
+ * left to the caller).  Any: 1 if some triangle is hit.  Shadow: the
+ * product of the transmittances of every triangle crossed, into *trans;
+ * 1 if it reached zero.  tests counts triangle tests, visits nodes. */
+int mesh_closest(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                 hit_rec *h, uint64_t *tests, uint64_t *visits);
+int mesh_any(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+             uint64_t *tests, uint64_t *visits);
+int mesh_shadow(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int mesh_closest_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                      hit_rec *h, uint64_t *tests, uint64_t *visits);
+int mesh_any_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                  uint64_t *tests, uint64_t *visits);
+int mesh_shadow_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                     rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int mesh_closest_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                      hit_rec *h, uint64_t *tests, uint64_t *visits);
+int mesh_any_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                  uint64_t *tests, uint64_t *visits);
+int mesh_shadow_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                     rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+
+#endif

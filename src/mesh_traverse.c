@@ -1,0 +1,249 @@
+/* mesh_traverse.c -- walking one mesh's tree (mesh_build.c): closest hit
+ * front to back, any hit, and the transmittance product of a shadow ray.
+ * The node test is the scene walk's (box_test.h) and the leaf test the
+ * four-lane watertight test (tri4_kernel.h) with the lanes of other
+ * leaves masked off, so a mesh triangle gives the t, u and v bits the
+ * same triangle added alone gives.  Compiled twice like bvh_traverse.c
+ * (names ending in _base and _avx2); the unsuffixed entry points pick
+ * one by s->use_avx2. */
+#include "scene_layout.h"
+#include "box_test.h"
+#include "tri4_kernel.h"
+
+#ifndef BVH_SUFFIX
+#define BVH_SUFFIX _base
+#define MESH_DISPATCH 1
+#endif
+#define MESH_CAT2(a, b) a##b
+#define MESH_CAT(a, b) MESH_CAT2(a, b)
+#define MESH_NAME(n) MESH_CAT(n, BVH_SUFFIX)
+
+#define STACK_SIZE 512          /* >= (NODE_W - 1) * MAX_TREE_DEPTH + 1 */
+
+static inline const wide_node *mesh_nodes(const rt_scene *s, const prim_mesh *m)
+{
+    return (const wide_node *)(const void *)(s->mesh_heap + (size_t)m->node_at * MESH_UNIT);
+}
+
+static inline const tri4_block *mesh_blocks(const rt_scene *s, const prim_mesh *m)
+{
+    return (const tri4_block *)(const void *)(s->mesh_heap + (size_t)m->block_at * MESH_UNIT);
+}
+
+/* Lane `lane` of a block on its own: the scalar watertight test on the
+ * block's copy of the vertices, which are the mesh's bits. */
+static int lane_test(const tri4_block *b, int lane, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    rt_vec3 a = v3(b->v[0][lane], b->v[1][lane], b->v[2][lane]);
+    rt_vec3 c1 = v3(b->v[3][lane], b->v[4][lane], b->v[5][lane]);
+    rt_vec3 c2 = v3(b->v[6][lane], b->v[7][lane], b->v[8][lane]);
+    return woop_hit(woop_vertex(r, a), woop_vertex(r, c1), woop_vertex(r, c2), r, tmin, tmax, h);
+}
+
+/* Lanes [first, first + count) of the blocks: the nearest hit below
+ * tmax into *h (part = the triangle), 1 if any.  any = 1 stops at the
+ * first hit. */
+static inline int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t count, const ray_ctx *r,
+                            float tmin, float tmax, hit_rec *h, int any)
+{
+    uint32_t bi, end = first + count;
+    int found = 0;
+    for (bi = first / 4; bi * 4 < end; bi++) {
+        const tri4_block *b = &blocks[bi];
+        uint32_t lo = bi * 4 < first ? first - bi * 4 : 0, hi = end - bi * 4 < 4 ? end - bi * 4 : 4;
+        int lanes = (0xf >> (4 - (hi - lo))) << lo, lane;
+#if CONFIG_SSE2
+        float t[4], u[4], v[4];
+        int slow, m = tri4_sse(b, r, tmin, tmax, t, u, v, &slow);
+        m &= lanes;
+        slow &= lanes;
+        if (!(m | slow)) continue;
+        for (lane = 0; lane < 4; lane++) {
+            hit_rec tmp;
+            if (m & (1 << lane)) {
+                if (!(t[lane] < tmax)) continue;
+                tmp.t = t[lane]; tmp.u = u[lane]; tmp.v = v[lane];
+            } else if (!(slow & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) {
+                continue;
+            }
+            tmp.part = b->tri[lane];
+            *h = tmp; tmax = tmp.t; found = 1;
+            if (any) return 1;
+        }
+#else
+        for (lane = 0; lane < 4; lane++) {
+            hit_rec tmp;
+            if (!(lanes & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) continue;
+            tmp.part = b->tri[lane];
+            *h = tmp; tmax = tmp.t; found = 1;
+            if (any) return 1;
+        }
+#endif
+    }
+    return found;
+}
+
+typedef struct { uint32_t child, count; float t; } entry;
+
+static inline int lowest_bit(int m)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz((unsigned)m);
+#else
+    int k = 0;
+    while (!(m & 1)) { m >>= 1; k++; }
+    return k;
+#endif
+}
+
+int MESH_NAME(mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                            hit_rec *h, uint64_t *tests, uint64_t *visits)
+{
+    entry stack[STACK_SIZE];
+    const wide_node *nodes = mesh_nodes(s, m);
+    const tri4_block *blocks = mesh_blocks(s, m);
+    int top = 1, found = 0;
+    uint64_t nt = 0, nv = 0;
+    hit_rec tmp;
+    box_ray br;
+    box_ray_init(&br, r);
+    stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin;
+    while (top > 0) {
+        entry e = stack[--top];
+        if (e.t > tmax) continue;
+        if (!e.count) {
+            const wide_node *n = &nodes[e.child];
+            float tn[NODE_W];
+            int mask = box_test(n, &br, tmin, tmax, tn), k, c = 0, order[NODE_W];
+            nv++;
+            for (k = 0; k < NODE_W; k++)
+                if (mask & (1 << k)) {
+                    int j = c++;
+                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                    order[j] = k;
+                }
+            for (k = 0; k < c; k++) {
+                stack[top].child = n->child[order[k]];
+                stack[top].count = n->count[order[k]];
+                stack[top].t = tn[order[k]];
+                top++;
+            }
+            continue;
+        }
+        nt += e.count;
+        if (leaf_test(blocks, e.child, e.count, r, tmin, tmax, &tmp, 0)) {
+            *h = tmp; tmax = tmp.t; found = 1;
+        }
+    }
+    *tests += nt;
+    *visits += nv;
+    return found;
+}
+
+int MESH_NAME(mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                        uint64_t *tests, uint64_t *visits)
+{
+    uint32_t stack[STACK_SIZE];
+    const wide_node *nodes = mesh_nodes(s, m);
+    const tri4_block *blocks = mesh_blocks(s, m);
+    int top = 1, blocked = 0;
+    uint64_t nt = 0, nv = 0;
+    hit_rec tmp;
+    box_ray br;
+    box_ray_init(&br, r);
+    stack[0] = 0;
+    while (top > 0 && !blocked) {
+        const wide_node *n = &nodes[stack[--top]];
+        float tn[NODE_W];
+        int mask = box_test(n, &br, tmin, tmax, tn), k;
+        nv++;
+        for (; mask && !blocked; mask &= mask - 1) {
+            k = lowest_bit(mask);
+            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
+            nt += n->count[k];
+            blocked = leaf_test(blocks, n->child[k], n->count[k], r, tmin, tmax, &tmp, 1);
+        }
+    }
+    *tests += nt;
+    *visits += nv;
+    return blocked;
+}
+
+int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                           rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    uint32_t stack[STACK_SIZE];
+    const wide_node *nodes = mesh_nodes(s, m);
+    const tri4_block *blocks = mesh_blocks(s, m);
+    int top = 1, blocked = 0;
+    uint64_t nt = 0, nv = 0;
+    box_ray br;
+    box_ray_init(&br, r);
+    stack[0] = 0;
+    while (top > 0 && !blocked) {
+        const wide_node *n = &nodes[stack[--top]];
+        float tn[NODE_W];
+        int mask = box_test(n, &br, tmin, tmax, tn), k;
+        nv++;
+        for (; mask && !blocked; mask &= mask - 1) {
+            uint32_t lane;
+            k = lowest_bit(mask);
+            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
+            nt += n->count[k];
+            /* Every crossing multiplies, as each triangle added alone
+             * would: lane by lane, in lane order. */
+            for (lane = n->child[k]; lane < n->child[k] + n->count[k] && !blocked; lane++) {
+                const tri4_block *b = &blocks[lane / 4];
+                hit_rec tmp;
+                if (!lane_test(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
+                *trans = v_mul(*trans, s->materials[mesh_material(s, m, b->tri[lane % 4])].transmissive);
+                blocked = v_is_zero(*trans);
+            }
+        }
+    }
+    *tests += nt;
+    *visits += nv;
+    return blocked;
+}
+
+#ifdef MESH_DISPATCH
+#if !CONFIG_AVX2_TU
+/* Never called: the names exist so the dispatch below links everywhere. */
+int mesh_closest_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                      hit_rec *h, uint64_t *tests, uint64_t *visits)
+{
+    return mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
+}
+int mesh_any_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                  uint64_t *tests, uint64_t *visits)
+{
+    return mesh_any_base(s, m, r, tmin, tmax, tests, visits);
+}
+int mesh_shadow_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                     rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    return mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
+}
+#endif
+
+int mesh_closest(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
+                 uint64_t *tests, uint64_t *visits)
+{
+    return s->use_avx2 ? mesh_closest_avx2(s, m, r, tmin, tmax, h, tests, visits)
+                       : mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
+}
+
+int mesh_any(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, uint64_t *tests,
+             uint64_t *visits)
+{
+    return s->use_avx2 ? mesh_any_avx2(s, m, r, tmin, tmax, tests, visits)
+                       : mesh_any_base(s, m, r, tmin, tmax, tests, visits);
+}
+
+int mesh_shadow(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, rt_vec3 *trans,
+                uint64_t *tests, uint64_t *visits)
+{
+    return s->use_avx2 ? mesh_shadow_avx2(s, m, r, tmin, tmax, trans, tests, visits)
+                       : mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
+}
+#endif
