@@ -37,6 +37,18 @@ static int ref_root(const prim_sphere *p, rt_vec3 o, rt_vec3 d, double tmin, dou
     return 0;
 }
 
+/* A block as the pool holds it: 16-byte aligned, which the SIMD loads
+ * (_mm_load_ps) need.  On the stack a block gets only float alignment
+ * (clang's code faults on it), so the tests take theirs from malloc,
+ * aligned for any type. */
+static sph4_block *new_sph4(void)
+{
+    sph4_block *b = malloc(sizeof *b);
+    ck_assert_ptr_nonnull(b);
+    ck_assert_uint_eq((uintptr_t)b % 16, 0);
+    return b;
+}
+
 START_TEST(blocks_match_the_one_sphere_test)
 {
     rt_scene *s = test_scene(64);
@@ -44,10 +56,10 @@ START_TEST(blocks_match_the_one_sphere_test)
     int32_t m = rt_scene_add_material(s, &mat);
     uint32_t g = 4242u, idx[4];
     int i, trial, hits = 0, checked = 0, inside_hits = 0;
+    sph4_block *b = new_sph4();
     for (i = 0; i < 64; i++)
         ck_assert_int_ge(rt_scene_add_sphere(s, test_rand_point(&g, 6.0f), 0.2f + (float)test_urand(&g), m, i % 5 == 0), 0);
     for (trial = 0; trial < 20000; trial++) {
-        sph4_block b;
         ray_ctx r;
         hit_rec h1, h2;
         int n = 1 + trial % 4, f1, f2;
@@ -59,12 +71,12 @@ START_TEST(blocks_match_the_one_sphere_test)
         d = v_sub(v_add(s->spheres[idx[0]].c, test_rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
         if (trial % 4 == 1) d = test_rand_point(&g, 2.0f);
         if (v_dot(d, d) == 0) continue;
-        sph4_fill(&b, s, idx, n);
+        sph4_fill(b, s, idx, n);
         ray_ctx_init(&r, o, d);
-        f1 = sph4_closest(&b, s, &r, 1e-4f, tmax, &h1);
+        f1 = sph4_closest(b, s, &r, 1e-4f, tmax, &h1);
         f2 = seq_closest(s, idx, n, &r, 1e-4f, tmax, &h2);
         ck_assert_int_eq(f1, f2);
-        ck_assert_int_eq(sph4_any(&b, s, &r, 1e-4f, tmax), f2);
+        ck_assert_int_eq(sph4_any(b, s, &r, 1e-4f, tmax), f2);
         if (!f1) continue;
         hits++;
         ck_assert_uint_eq(h1.ref, h2.ref);
@@ -78,6 +90,7 @@ START_TEST(blocks_match_the_one_sphere_test)
             inside_hits += sphere_inside_only(p);
         }
     }
+    free(b);
     ck_assert_int_gt(hits, 5000);
     ck_assert_int_eq(checked, hits);
     ck_assert_int_gt(inside_hits, 200);

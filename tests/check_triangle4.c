@@ -38,6 +38,18 @@ static int ref_hit(const prim_triangle *p, rt_vec3 o, rt_vec3 d, double *t)
     return *t > 0;
 }
 
+/* A block as the pool holds it: 16-byte aligned, which the SIMD loads
+ * (_mm_load_ps) need.  On the stack a block gets only float alignment
+ * (clang's code faults on it), so the tests take theirs from malloc,
+ * aligned for any type. */
+static tri4_block *new_tri4(void)
+{
+    tri4_block *b = malloc(sizeof *b);
+    ck_assert_ptr_nonnull(b);
+    ck_assert_uint_eq((uintptr_t)b % 16, 0);
+    return b;
+}
+
 static void add_tri(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, int32_t m)
 {
     rt_vec3 v[3];
@@ -52,12 +64,12 @@ START_TEST(blocks_match_the_one_triangle_test)
     int32_t m = rt_scene_add_material(s, &mat);
     uint32_t g = 12345u, idx[4];
     int i, trial, hits = 0, checked = 0;
+    tri4_block *b = new_tri4();
     for (i = 0; i < 64; i++) {
         rt_vec3 c = test_rand_point(&g, 4.0f);
         add_tri(s, c, v_add(c, test_rand_point(&g, 2.0f)), v_add(c, test_rand_point(&g, 2.0f)), m);
     }
     for (trial = 0; trial < 20000; trial++) {
-        tri4_block b;
         ray_ctx r;
         hit_rec h1, h2;
         int n = 1 + trial % 4, f1, f2;
@@ -72,12 +84,12 @@ START_TEST(blocks_match_the_one_triangle_test)
                               v_add(v_scale(t->v1, (float)wu), v_scale(t->v2, (float)wv)));
             d = v_sub(p, o);
         }
-        tri4_fill(&b, s, idx, n);
+        tri4_fill(b, s, idx, n);
         ray_ctx_init(&r, o, d);
-        f1 = tri4_closest(&b, s, &r, 0.0f, tmax, &h1);
+        f1 = tri4_closest(b, s, &r, 0.0f, tmax, &h1);
         f2 = seq_closest(s, idx, n, &r, 0.0f, tmax, &h2);
         ck_assert_int_eq(f1, f2);
-        ck_assert_int_eq(tri4_any(&b, s, &r, 0.0f, tmax), f2);
+        ck_assert_int_eq(tri4_any(b, s, &r, 0.0f, tmax), f2);
         if (!f1) continue;
         hits++;
         /* bit-identical to the one-triangle test: same IEEE operations */
@@ -96,6 +108,7 @@ START_TEST(blocks_match_the_one_triangle_test)
     }
     ck_assert_int_gt(hits, 5000);
     ck_assert_int_gt(checked, 2000);
+    free(b);
 }
 END_TEST
 
@@ -108,13 +121,13 @@ START_TEST(shared_edges_and_vertices_take_the_exact_path)
     rt_material mat = test_matte(0.5f);
     int32_t m = rt_scene_add_material(s, &mat);
     uint32_t idx[4] = {0, 1, 2, 3};
-    tri4_block b;
+    tri4_block *b = new_tri4();
     int x, y, misses = 0, rays = 0;
     add_tri(s, V(0, 0, 0), V(4, 0, 0), V(4, 4, 0), m);
     add_tri(s, V(0, 0, 0), V(4, 4, 0), V(0, 4, 0), m);
     add_tri(s, V(0, 0, 0), V(0, 4, 0), V(-4, 4, 0), m);
     add_tri(s, V(0, 0, 0), V(-4, 4, 0), V(-4, 0, 0), m);
-    tri4_fill(&b, s, idx, 4);
+    tri4_fill(b, s, idx, 4);
     for (y = 0; y <= 16; y++)
         for (x = -16; x <= 16; x++) {
             ray_ctx r;
@@ -122,10 +135,10 @@ START_TEST(shared_edges_and_vertices_take_the_exact_path)
             rt_vec3 o = V(0.37f, -0.21f, 5.0f), p = V((float)x / 4.0f, (float)y / 4.0f, 0.0f);
             int f1, f2;
             ray_ctx_init(&r, o, v_sub(p, o));
-            f1 = tri4_closest(&b, s, &r, 0.0f, INFINITY, &h1);
+            f1 = tri4_closest(b, s, &r, 0.0f, INFINITY, &h1);
             f2 = seq_closest(s, idx, 4, &r, 0.0f, INFINITY, &h2);
             ck_assert_int_eq(f1, f2);
-            ck_assert_int_eq(tri4_any(&b, s, &r, 0.0f, INFINITY), f2);
+            ck_assert_int_eq(tri4_any(b, s, &r, 0.0f, INFINITY), f2);
             if (f1) {
                 ck_assert_uint_eq(h1.ref, h2.ref);
                 ck_assert(memcmp(&h1.t, &h2.t, sizeof h1.t) == 0);
@@ -133,6 +146,7 @@ START_TEST(shared_edges_and_vertices_take_the_exact_path)
             rays++;                     /* all on or inside the fan's rectangle */
             misses += !f1;
         }
+    free(b);
     ck_assert_int_gt(rays, 500);
     ck_assert_msg(misses == 0, "%d of %d rays slipped through the fan", misses, rays);
 }

@@ -86,7 +86,7 @@ int stab_degenerate(stab_probe *out, int max)
 {
     int n = 0;
     fixture f;
-    long bad;
+    long bad = 0;   /* got_render reads it after a failed add too */
     rt_status e;
     float nanf_ = (float)NAN, inff = (float)INFINITY;
 #define PROBE(in, ex) (n < max ? (out[n].input = (in), out[n].expect = (ex), out[n].ok = 0, out[n].got[0] = 0, &out[n++]) : NULL)
