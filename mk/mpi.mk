@@ -33,4 +33,8 @@ install: install-mpi
 install-mpi: $(MPI_CLI)
 	install -d $(DESTDIR)$(BINDIR)
 	install -m 755 $(MPI_CLI) $(DESTDIR)$(BINDIR)/
+uninstall: uninstall-mpi
+.PHONY: uninstall-mpi
+uninstall-mpi:
+	rm -f $(DESTDIR)$(BINDIR)/whitted-mpi
 endif

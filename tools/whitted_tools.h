@@ -1,7 +1,19 @@
-/* whitted_tools.h -- the tools layer over the core: image files, a
- * pthread tile renderer and scene files.  Unlike the core it allocates
- * and does I/O.  Built into the CLI and into libwhitted_tools.so (which
- * the Python binding loads).  Prefix wt_. */
+/* whitted_tools.h -- libwhitted_tools, the tools layer over the core: what
+ * the CLI does, for any C program.  Unlike the core it allocates, does I/O
+ * and starts threads.  Prefix wt_.
+ *   - image files: wt_image_write (PNG via libpng, PPM, PFM; atomic: a
+ *     failed write never replaces a good file), wt_image_check_path;
+ *   - rendering on all cores: wt_render_parallel (a pthread pool over
+ *     tiles; threads 0 = wt_cpu_count(); the image does not depend on the
+ *     thread count), with a progress callback and a cancel flag;
+ *   - scene files: wt_scene_load_nff / wt_scene_load_builtin (own their
+ *     block; wt_scene_free), camera paths, framing.
+ * Installed by `make install` beside whitted.h; build with
+ *   cc app.c $(pkg-config --cflags --libs whitted_tools)
+ * (static: libwhitted_tools.a libwhitted.a $(pkg-config --libs libpng)
+ * -lpthread -lm).  tests/install_app.c is a complete example.  The
+ * Python binding loads libwhitted_tools.so too.  Functions return 0 / -1
+ * with a message in err, or an rt_status, as each says. */
 #ifndef WHITTED_TOOLS_H
 #define WHITTED_TOOLS_H
 
