@@ -56,8 +56,13 @@ CORE_OBJ += $(B)/core/bvh_traverse_avx2.o $(B)/core/mesh_traverse_avx2.o
 ALL_CFLAGS += -DWHITTED_AVX2_TU
 endif
 TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/camera_path.c
-# Scene-file readers beyond NFF (issue 17): the camera of files without one.
-TOOLS_LIB_SRC += tools/camera_frame.c
+# Scene-file readers beyond NFF (issue 17): the camera of files without one,
+# model files through Assimp.  Assimp is optional: found by pkg-config when
+# a recipe runs (so after `deps` installed it), else model_load.c builds
+# without it and says so when asked to read a model.
+TOOLS_LIB_SRC += tools/camera_frame.c tools/model_load.c
+ASSIMP_CFLAGS = $(shell $(PKG_CONFIG) --exists assimp 2>/dev/null && echo -DWT_HAVE_ASSIMP $$($(PKG_CONFIG) --cflags assimp))
+ASSIMP_LIBS = $(shell $(PKG_CONFIG) --libs assimp 2>/dev/null)
 TOOLS_LIB_OBJ := $(patsubst tools/%.c,$(B)/tools/%.o,$(TOOLS_LIB_SRC))
 CLI_OBJ := $(B)/tools/whitted.o
 TEST_SRC := $(wildcard tests/check_*.c)
@@ -95,6 +100,11 @@ deps:
 	  echo "whitted: installing build dependencies (libpng-dev check pkg-config)"; \
 	  $(APT_INSTALL) libpng-dev check pkg-config >/dev/null; \
 	fi
+	@if ! $(PKG_CONFIG) --exists assimp 2>/dev/null; then \
+	  echo "whitted: installing libassimp-dev (model files: .obj .ply .stl .gltf .glb)"; \
+	  $(APT_INSTALL) libassimp-dev >/dev/null || \
+	    echo "whitted: libassimp-dev not installed; building without model files (NFF only)"; \
+	fi
 have-png:
 	@$(PKG_CONFIG) --exists libpng 2>/dev/null || { echo "whitted: libpng not found by $(PKG_CONFIG);" \
 	  "run 'make deps' (or install libpng-dev and pkg-config)"; exit 1; }
@@ -116,7 +126,7 @@ $(B)/core/bvh_traverse_avx2.o: src/bvh_traverse.c | $(B)/core
 $(B)/core/mesh_traverse_avx2.o: src/mesh_traverse.c | $(B)/core
 	$(CC) $(CORE_CFLAGS) -mavx2 -DBVH_SUFFIX=_avx2 -c $< -o $@
 $(B)/tools/%.o: tools/%.c | $(B)/tools $(NEED_PNG)
-	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) -Itools -c $< -o $@
+	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) $(ASSIMP_CFLAGS) -Itools -c $< -o $@
 $(B)/tests/%.o: tests/%.c | $(B)/tests $(NEED_CHECK)
 	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Isrc -Itools -c $< -o $@
 $(B)/core $(B)/tools $(B)/tests:
@@ -146,11 +156,11 @@ $(TOOLS_STATIC): $(TOOLS_LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
 $(TOOLS_SHARED): $(TOOLS_LIB_OBJ) $(SHARED) tools/whitted_tools.map
 	$(CC) $(CFLAGS) $(LDFLAGS) -shared -Wl,-soname,$(TOOLS_SONAME) -Wl,--version-script=tools/whitted_tools.map \
-	  -o $@ $(TOOLS_LIB_OBJ) -L$(B) -lwhitted $(PNG_LIBS) -lpthread -lm $(LDLIBS) -Wl,-rpath,'$$ORIGIN'
+	  -o $@ $(TOOLS_LIB_OBJ) -L$(B) -lwhitted $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS) -Wl,-rpath,'$$ORIGIN'
 	ln -sf libwhitted_tools.so.$(VERSION) $(B)/$(TOOLS_SONAME)
 	ln -sf $(TOOLS_SONAME) $(B)/libwhitted_tools.so
 $(CLI): $(CLI_OBJ) $(TOOLS_LIB_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(TOOLS_LIB_OBJ) $(STATIC) $(PNG_LIBS) -lpthread -lm $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(TOOLS_LIB_OBJ) $(STATIC) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
 
 # pkg-config files, rewritten whenever the install directories change
 # (`make install PREFIX=/opt/x` after a plain `make` says /opt/x).  Paths
@@ -166,7 +176,7 @@ $(B)/whitted_tools.pc: FORCE | $(B)/core
 	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(call pc_rel,$(LIBDIR))' 'includedir=$(call pc_rel,$(INCLUDEDIR))' '' \
 	  'Name: whitted_tools' \
 	  'Description: whitted tools library: PNG/PPM/PFM files, rendering on all cores with progress, scene files' \
-	  'Version: $(VERSION)' 'Requires: whitted = $(VERSION)' 'Requires.private: libpng' \
+	  'Version: $(VERSION)' 'Requires: whitted = $(VERSION)' 'Requires.private: libpng$(if $(ASSIMP_LIBS), assimp)' \
 	  'Libs: -L$${libdir} -lwhitted_tools' 'Libs.private: -lpthread -lm' 'Cflags: -I$${includedir}' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; echo "wrote $@ (prefix $(PREFIX))"; fi
 
@@ -185,7 +195,7 @@ whitebox_re := $(src_header_re)$(if $(WHITEBOX_H),|$(call include_re,$(WHITEBOX_
 PUBLIC_TESTS := $(patsubst tests/check_%.c,%,$(shell grep -LE '$(whitebox_re)' $(TEST_SRC) /dev/null 2>/dev/null | grep tests/))
 STATIC_TESTS := $(addprefix $(B)/tests/static_,$(TEST_NAMES))
 SHARED_TESTS := $(addprefix $(B)/tests/shared_,$(PUBLIC_TESTS))
-TEST_LIBS = $(CHECK_LIBS) $(PNG_LIBS) -lpthread -lm $(LDLIBS)
+TEST_LIBS = $(CHECK_LIBS) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
 
 $(B)/tests/static_%: $(B)/tests/check_%.o $(STATIC) $(INTERNAL_A) $(TOOLS_LIB_OBJ)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(TOOLS_LIB_OBJ) $(if $(filter $*,$(PUBLIC_TESTS)),$(STATIC),$(INTERNAL_A)) $(TEST_LIBS)

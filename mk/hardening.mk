@@ -24,6 +24,7 @@ FUZZ_TARGETS := nff api
 # Check forks per test; sanitizers slow tests down, so stretch its timeouts.
 # LSan stays on: the core never allocates, so any leak is a tools or test bug.
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 CK_TIMEOUT_MULTIPLIER=10
 
 .PHONY: sanitize tsan memcheck fuzz fuzz-build fuzz-replay test-cli test-units test-threads

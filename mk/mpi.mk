@@ -19,7 +19,7 @@ $(B)/tools/mpi_%.o: tools/mpi_%.c include/whitted.h $(wildcard tools/*.h) | $(B)
 $(B)/tools/whitted_mpi.o: tools/whitted_mpi.c include/whitted.h $(wildcard tools/*.h) | $(B)/tools
 	$(CC) $(ALL_CFLAGS) $(MPI_CFLAGS) -Itools -c $< -o $@
 $(MPI_CLI): $(B)/tools/whitted_mpi.o $(B)/tools/mpi_render.o $(B)/tools/whitted_cli.o $(TOOLS_LIB_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(MPI_LIBS) -lpthread -lm $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(ASSIMP_LIBS) $(MPI_LIBS) -lpthread -lm $(LDLIBS)
 test-mpi: all
 	sh tests/mpi_render.sh $(CURDIR)/$(CLI) $(CURDIR)/$(MPI_CLI) $(SCENES_DIR)
 else

@@ -17,7 +17,7 @@ $(B)/stability/%.o: tools/stability/%.c $(wildcard tools/stability/*.h) tools/wh
 $(STAB_LIB): $(STAB_LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
 $(STAB_TOOL): $(B)/stability/stability.o $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A) $(PNG_LIBS) -lpthread -lm $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(STAB_LIB) $(TOOLS_LIB_OBJ) $(INTERNAL_A) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
 
 # An explicit rule wins over the Makefile's static_% pattern: the test
 # needs the experiments library too.

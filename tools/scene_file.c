@@ -145,3 +145,64 @@ void wt_scene_free(wt_scene *ws)
     free(ws->block);
     memset(ws, 0, sizeof *ws);
 }
+
+/* Model files (tools/model_load.c): read, size, add, commit; the notes
+ * the CLI prints go into ws->notes. */
+int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t height, char *err, size_t n)
+{
+    wt_model m;
+    wt_model_added a;
+    rt_capacity cap;
+    double t0 = wt_now_ms(), t1;
+    memset(ws, 0, sizeof *ws);
+    if (wt_model_read(&m, path, err, n)) return -1;
+    memset(&cap, 0, sizeof cap);
+    wt_model_capacity(&m, &cap);
+    if (make_block(ws, &cap, base_name(path), err, n)) { wt_model_free(&m); return -1; }
+    if (wt_model_add(&m, ws->scene, width, height, &ws->camera, &a, err, n)) {
+        /* err names no file yet. */
+        char tmp[512];
+        snprintf(tmp, sizeof tmp, "%s: %s", base_name(path), err);
+        snprintf(err, n, "%s", tmp);
+        wt_model_free(&m);
+        wt_scene_free(ws);
+        return -1;
+    }
+    snprintf(ws->notes, sizeof ws->notes, "%s", m.notes);
+    if (a.default_lights) {
+        size_t used = strlen(ws->notes);
+        snprintf(ws->notes + used, sizeof ws->notes - used, "%snote: %s has no lights; added the default rig "
+                 "(docs/formats.md)", used ? "\n" : "", base_name(path));
+    }
+    if (a.degenerate) {
+        size_t used = strlen(ws->notes);
+        snprintf(ws->notes + used, sizeof ws->notes - used, "%snote: %s: skipped %u zero-area triangles",
+                 used ? "\n" : "", base_name(path), (unsigned)a.degenerate);
+    }
+    ws->info.has_view = m.has_camera;
+    ws->info.lights = m.light_count ? m.light_count : WT_DEFAULT_LIGHT_COUNT;
+    ws->info.objects = a.objects;
+    wt_model_free(&m);
+    t1 = wt_now_ms();
+    if (rt_scene_commit(ws->scene)) {
+        snprintf(err, n, "%s: %s", base_name(path), rt_scene_last_error(ws->scene));
+        wt_scene_free(ws);
+        return -1;
+    }
+    ws->parse_ms = t1 - t0;
+    ws->build_ms = wt_now_ms() - t1;
+    return 0;
+}
+
+int wt_scene_load_file(wt_scene *ws, const char *path, int32_t spd, int32_t width, int32_t height, char *err,
+                       size_t n)
+{
+    const char *dot = strrchr(base_name(path), '.');
+    if (wt_model_format(path) != WT_MODEL_NONE) return wt_scene_load_model(ws, path, width, height, err, n);
+    /* .nff, and a name without an extension (NFF was all we read). */
+    if (!dot || !strcmp(dot, ".nff") || !strcmp(dot, ".NFF")) return wt_scene_load_nff(ws, path, spd, err, n);
+    memset(ws, 0, sizeof *ws);
+    snprintf(err, n, "%s: unknown file type '%s' (expected .nff, .obj, .ply, .stl, .gltf or .glb)%s", base_name(path),
+             dot, wt_model_have_assimp() ? "" : "; this whitted reads only .nff (built without Assimp)");
+    return -1;
+}

@@ -28,7 +28,7 @@ static void catch_signals(void)
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: whitted render [scene.nff] [-o out.png|.ppm|.pfm] [options]\n"
+        "usage: whitted render [scene.nff|model.obj|...] [-o out.png|.ppm|.pfm] [options]\n"
         "       whitted pick [scene.nff] X Y [-W w -H h] [--scene NAME]\n"
         "       whitted --help | --version\n"
         "\n"
@@ -57,6 +57,9 @@ static void usage(FILE *f)
         "\n"
         "exit status: 0 done, 1 input or render error, 2 usage error, 130 interrupted\n"
         "(Ctrl-C; 143 SIGTERM): the old output file is kept.\n");
+    fprintf(f, "\nscene files: .nff%s\n", wt_model_have_assimp()
+                   ? ", and .obj (+ .mtl), .ply, .stl, .gltf, .glb through Assimp (docs/formats.md)"
+                   : " only: this whitted was built without Assimp (no .obj/.ply/.stl/.gltf/.glb)");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -211,12 +214,22 @@ static int parse_args(int argc, char **argv, int pick, options *o)
 static int load(const options *o, wt_scene *ws, const wt_frontend *fe)
 {
     char err[512];
-    int r = o->scene_file ? wt_scene_load_nff(ws, o->scene_file, o->spd, err, sizeof err)
+    /* Model files without a camera are framed for the image's size. */
+    int r = o->scene_file ? wt_scene_load_file(ws, o->scene_file, o->spd, o->w ? o->w : o->spd ? 512 : 640,
+                                               o->h ? o->h : o->spd ? 512 : 480, err, sizeof err)
                           : wt_scene_load_builtin(ws, o->builtin ? o->builtin : "default", err, sizeof err);
     if (fe->agree(fe, r != 0, err, sizeof err)) {
         if (fe->rank == 0) fprintf(stderr, "whitted: %s\n", err);
         if (!r) wt_scene_free(ws);
         return -1;
+    }
+    if (ws->notes[0] && fe->rank == 0) {
+        const char *p = ws->notes, *e;
+        for (; *p; p = *e ? e + 1 : e) {
+            e = strchr(p, '\n');
+            if (!e) e = p + strlen(p);
+            fprintf(stderr, "whitted: %.*s\n", (int)(e - p), p);
+        }
     }
     if (ws->info.skipped && fe->rank == 0)
         fprintf(stderr, "whitted: note: %s: skipped %d zero-area 'pp' patches\n", o->scene_file, (int)ws->info.skipped);

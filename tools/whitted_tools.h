@@ -78,6 +78,7 @@ typedef struct {
     rt_camera camera;
     rt_nff_info info;
     double parse_ms, build_ms;   /* preprocessing: parse and BVH build */
+    char notes[1024];            /* model files: warnings and notes for stderr, one per line ("" = none) */
 } wt_scene;
 
 /* Loads an NFF file (spd as in rt_load_nff).  0 or -1 with err filled
@@ -96,6 +97,102 @@ char *wt_read_scene_file(const char *path, size_t *len, char *err, size_t err_si
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t err_size);
 int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t err_size);
 void wt_scene_free(wt_scene *ws);
+
+/* ---- Model files (tools/model_load.c, docs/formats.md): OBJ + MTL, PLY,
+ * STL, glTF 2.0 (.gltf, .glb), read through Assimp's C API when whitted
+ * was built with it (pkg-config assimp), added through the public API. */
+#define WT_MODEL_NONE 0   /* not a model extension */
+#define WT_MODEL_OBJ  1
+#define WT_MODEL_PLY  2
+#define WT_MODEL_STL  3
+#define WT_MODEL_GLTF 4   /* .gltf and .glb */
+#define WT_MODEL_PATH_MAX 1024
+
+/* A file's material, mapped to ours, with the texture paths as the file
+ * names them (relative to the model's directory; "*N" is embedded texture
+ * N of a .glb), "" when absent.  The paths are not read yet: they are for
+ * the texture support to pick up. */
+typedef struct {
+    char name[128];
+    rt_material material;
+    char map_kd[WT_MODEL_PATH_MAX];     /* MTL map_Kd, glTF baseColorTexture */
+    char map_bump[WT_MODEL_PATH_MAX];   /* MTL bump / map_bump (height) */
+    char map_normal[WT_MODEL_PATH_MAX]; /* MTL norm, glTF normalTexture */
+} wt_model_material;
+
+/* One indexed triangle mesh in world space (node transforms applied):
+ * exactly what rt_scene_add_mesh takes.  malloc'd arrays. */
+typedef struct {
+    uint32_t vertices, triangles;
+    float *positions;     /* 3 per vertex */
+    float *normals;       /* 3 per vertex, or NULL (flat; STL's are dropped) */
+    float *uvs;           /* 2 per vertex, or NULL */
+    uint32_t *indices;    /* 3 per triangle, each < vertices */
+    int32_t material;     /* index into wt_model.materials */
+} wt_model_mesh;
+
+typedef struct {
+    int32_t format;                 /* WT_MODEL_* */
+    wt_model_mesh *meshes;
+    int32_t mesh_count;
+    wt_model_material *materials;   /* in order of first use by meshes */
+    int32_t material_count;
+    rt_light *lights;               /* the file's lights (glTF KHR_lights_punctual) */
+    int32_t light_count;
+    int32_t has_camera;             /* 1: camera is the file's first camera */
+    rt_camera camera;
+    rt_vec3 lo, hi;                 /* bounds of every triangle's vertices */
+    uint32_t triangles;             /* summed over meshes */
+    uint32_t skipped_primitives;    /* points and lines (not surfaces) */
+    char notes[1024];               /* warnings and notes, one per line */
+} wt_model;
+
+/* WT_MODEL_* of path's extension (case-insensitive). */
+int32_t wt_model_format(const char *path);
+/* 1 if this build reads model files (was built with Assimp). */
+int wt_model_have_assimp(void);
+/* Reads a model file.  0, or -1 with one line in err naming the file
+ * ("cube.obj: cannot read: OBJ: vertex index out of range"; unknown
+ * extension; built without Assimp); on -1 *m holds nothing.  A missing
+ * MTL is not an error: a warning in m->notes and the default material.
+ * Free with wt_model_free. */
+int wt_model_read(wt_model *m, const char *path, char *err, size_t err_size);
+void wt_model_free(wt_model *m);
+/* Adds (+=) to *cap what wt_model_add will put into a scene. */
+void wt_model_capacity(const wt_model *m, rt_capacity *cap);
+
+/* What wt_model_add added. */
+typedef struct {
+    int32_t objects;         /* object ids used */
+    uint32_t degenerate;     /* zero-area triangles skipped */
+    int32_t default_lights;  /* 1: the file had no light, the rig was added */
+} wt_model_added;
+
+/* Adds the model's materials, meshes and lights to an uncommitted scene
+ * sized with wt_model_capacity; a file without lights gets the default
+ * rig (wt_default_lights), one without a camera wt_camera_frame's for a
+ * width x height image.  *cam (may be NULL) receives the camera, *added
+ * (may be NULL) the counts.  0, or -1 with a message; on -1 the scene
+ * holds part of the model (discard it). */
+int wt_model_add(const wt_model *m, rt_scene *s, int32_t width, int32_t height, rt_camera *cam,
+                 wt_model_added *added, char *err, size_t err_size);
+
+/* The default light rig (docs/formats.md): two directional lights set in
+ * the camera's frame, a key of WT_DEFAULT_KEY from above-left of the eye
+ * and a fill of WT_DEFAULT_FILL from its right.  RT_OK or an error status. */
+#define WT_DEFAULT_LIGHT_COUNT 2
+#define WT_DEFAULT_KEY 0.8f
+#define WT_DEFAULT_FILL 0.3f
+rt_status wt_default_lights(rt_scene *s, const rt_camera *cam);
+
+/* Reads a model file into a new committed scene (as wt_scene_load_nff);
+ * notes for stderr in ws->notes, among them one when the default rig was
+ * added. */
+int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t height, char *err, size_t err_size);
+/* Any scene file by extension: .nff (spd as in rt_load_nff), or a model
+ * (width x height frames it when it has no camera). */
+int wt_scene_load_file(wt_scene *ws, const char *path, int32_t spd, int32_t width, int32_t height, char *err,
+                       size_t err_size);
 
 /* A camera path (`--frames`, tools/camera_path.c): one camera per line,
  * from x y z  at x y z  up x y z  fov; '#' comments.  Each camera starts as
