@@ -1,7 +1,7 @@
-# The shadow cache, the eye-ray bundles and the inside-a-sphere shortcut
-# may save work but never change a pixel or a ray count: build the CLI once
-# without them (-DWHITTED_NO_SHORTCUTS, src/render.c, src/sphere_alone.c)
-# and compare renders bit for bit,
+# The performance shortcuts (src/config.h: shadow cache, eye-ray bundles,
+# cone split, star polygons, leaf blocks, inside-a-sphere) may save work
+# but never change a pixel or a ray count: build the CLI once with all of
+# them off (-DWHITTED_NO_SHORTCUTS) and compare renders bit for bit,
 # and the ray counts of --stats, on every standard SPD scene (SPD mode and
 # normal shading) and the built-in scenes.
 REF_B := $(B)/reference
@@ -12,7 +12,7 @@ $(REF_B)/whitted: $(CORE_SRC) $(TOOLS_LIB_SRC) tools/whitted.c include/whitted.h
 
 test: test-reference
 test-reference: $(CLI) $(REF_B)/whitted
-	@echo "== shadow cache, eye-ray bundles and sphere shortcut change no pixel and no ray count"
+	@echo "== the shortcuts of src/config.h change no pixel and no ray count"
 	@set -e; for s in $(REF_SCENES); do for m in --spd ""; do \
 	  $(CLI) render $(SCENES_DIR)/spd/$$s.nff $$m -W 128 -H 96 -q --stats -o $(B)/fast_$$s.pfm \
 	    | grep -E '$(REF_COUNTS)' > $(B)/fast_$$s.counts; \

@@ -232,6 +232,7 @@ static void pack_blocks(rt_scene *s)
     uint32_t i, j, l;
     int k;
     s->pool_used = 0;
+    if (!WHITTED_LEAF_BLOCKS) return;
     for (i = 0; i < s->wide_count; i++) {
         wide_node *n = &s->wide[i];
         for (k = 0; k < NODE_W; k++) {
@@ -282,7 +283,7 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     cone_bounds(c, &whole);
     s->refs[n] = REF_MAKE(RT_KIND_CONE, i);
     s->build_boxes[n] = whole;
-    if (v_is_zero(s->materials[c->material].transmissive)) {
+    if (WHITTED_CONE_SPLIT && v_is_zero(s->materials[c->material].transmissive)) {
         double mid = 0.5 * (double)c->height;
         cone_part_bounds(c, 0.0, mid, &lo);
         cone_part_bounds(c, mid, c->height, &hi);

@@ -49,4 +49,45 @@
 #define CONFIG_AVX2_TU 0
 #endif
 
+/* ---- performance shortcuts: one switch each, 1 = on.  None of them may
+ * change a pixel or a ray count (only work counts: tests, node visits);
+ * make test-reference builds with all of them off (-DWHITTED_NO_SHORTCUTS)
+ * and compares.  Each is tested with a plain `if`, so both paths compile
+ * in every build; -DWHITTED_<NAME>=0 turns one off to bisect.  What each
+ * gains, measured: docs/performance-notes.md. */
+#ifdef WHITTED_NO_SHORTCUTS
+#define WHITTED_SHORTCUTS_DEFAULT 0
+#else
+#define WHITTED_SHORTCUTS_DEFAULT 1
+#endif
+/* The leaf that last blocked a shadow ray towards a light is tried first
+ * (render.c, bvh_traverse.c). */
+#ifndef WHITTED_SHADOW_CACHE
+#define WHITTED_SHADOW_CACHE WHITTED_SHORTCUTS_DEFAULT
+#endif
+/* 16 eye rays of a row proven to miss everything at once (frustum.c). */
+#ifndef WHITTED_EYE_BUNDLES
+#define WHITTED_EYE_BUNDLES WHITTED_SHORTCUTS_DEFAULT
+#endif
+/* A long opaque cone gets two BVH references, one per half (bvh_build.c). */
+#ifndef WHITTED_CONE_SPLIT
+#define WHITTED_CONE_SPLIT WHITTED_SHORTCUTS_DEFAULT
+#endif
+/* A star-shaped polygon of 8 or more vertices is one primitive searched
+ * in O(log n) (star.c), not the fan of n triangles it stands for. */
+#ifndef WHITTED_STAR_POLYGONS
+#define WHITTED_STAR_POLYGONS WHITTED_SHORTCUTS_DEFAULT
+#endif
+/* Leaves of only triangles or only spheres are tested four at a time
+ * (triangle4.c, sphere4.c; bvh_build.c packs them). */
+#ifndef WHITTED_LEAF_BLOCKS
+#define WHITTED_LEAF_BLOCKS WHITTED_SHORTCUTS_DEFAULT
+#endif
+/* A ray inside a transmissive sphere that nothing else reaches into tests
+ * the sphere (or its leaf block) and the planes, not the tree
+ * (sphere_alone.c, shade.c). */
+#ifndef WHITTED_SPHERE_ALONE
+#define WHITTED_SPHERE_ALONE WHITTED_SHORTCUTS_DEFAULT
+#endif
+
 #endif

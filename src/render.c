@@ -5,11 +5,9 @@
  * tiling; work counts (tests, node visits) do, through the shadow cache
  * and the eye-ray bundles, which live for one tile.
  *
- * Built with -DWHITTED_NO_SHORTCUTS the renderer uses neither, nor the
- * inside-a-sphere shortcut (sphere_alone.c): every eye ray is traced
- * alone and every ray walks the tree.  That build is
- * the reference `make test-reference` compares images and ray counts with
- * (mk/reference.mk). */
+ * Both are switches of src/config.h (WHITTED_SHADOW_CACHE,
+ * WHITTED_EYE_BUNDLES), off in the reference build `make test-reference`
+ * compares images and ray counts with (mk/reference.mk). */
 #include <string.h>
 #include "shade.h"
 
@@ -328,10 +326,8 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     /* Bundles need a miss to be plain background: shading or the debug
      * views that colour misses otherwise are traced ray by ray. */
     c.bundles = st->debug == RT_DEBUG_NONE || st->debug == RT_DEBUG_NOSHADOW;
-#ifdef WHITTED_NO_SHORTCUTS
-    c.bundles = 0;
-    c.sc.cache = NULL;
-#endif
+    if (!WHITTED_EYE_BUNDLES) c.bundles = 0;
+    if (!WHITTED_SHADOW_CACHE) c.sc.cache = NULL;
     c.miss = shade_miss(s);
     if (st->spd) stop = spd_tile(&c, img, x0, y0, x1, y1, &local, &pg);
     else if (c.bundles && st->aa == RT_AA_CENTER)

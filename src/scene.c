@@ -390,7 +390,7 @@ static rt_status plan_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, uint16_t
     area2 = v_len(p->nn);
     if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
     p->nn = v_scale(p->nn, 1.0f / area2);
-    if (star_setup(v, n, p->nn, &p->centre, &p->half)) { p->how = PLAN_STAR; return RT_OK; }
+    if (WHITTED_STAR_POLYGONS && star_setup(v, n, p->nn, &p->centre, &p->half)) { p->how = PLAN_STAR; return RT_OK; }
     /* Star-shaped but not one fan (it winds twice round the centre): the
      * fan as triangles. */
     if (n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, p->nn, &p->centre)) { p->how = PLAN_FAN; return RT_OK; }

@@ -19,11 +19,6 @@
  * nothing. */
 #include "scene_layout.h"
 
-#ifdef WHITTED_NO_SHORTCUTS
-#define USE_SHORTCUT 0          /* the reference build walks every ray (mk/reference.mk) */
-#else
-#define USE_SHORTCUT 1
-#endif
 
 /* Squared distance from c to the box (0 inside): Arvo, Graphics Gems 1990. */
 static float box_dist2(const float lo[3], const float hi[3], rt_vec3 c)
@@ -115,7 +110,7 @@ void sphere_mark_alone(rt_scene *s)
          * with it, nothing else is on the ray's way to the exit either. */
         float margin = 1e-4f * (p->r + v_maxabs(p->c));
         p->flags &= SPHERE_INSIDE_ONLY;
-        if (USE_SHORTCUT && !v_is_zero(s->materials[p->material].transmissive))
+        if (WHITTED_SPHERE_ALONE && !v_is_zero(s->materials[p->material].transmissive))
             p->flags |= alone_block(s, i, p->c, p->r + margin) << 1;
     }
 }
