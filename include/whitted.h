@@ -175,6 +175,9 @@ typedef struct {
 #define RT_KIND_CONE     4
 #define RT_KIND_MESH     5  /* a triangle of a mesh or of an instance of one */
 #define RT_KIND_COUNT    6
+/* "sphere", "plane", "triangle", "polygon", "cone", "mesh" for
+ * RT_KIND_*; NULL for anything else. */
+const char *rt_kind_name(int32_t kind);
 
 /* Linear RGB float image, caller-owned: pixels holds width*height*3 floats,
  * row 0 at the top. */

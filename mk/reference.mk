@@ -1,5 +1,5 @@
 # The performance shortcuts (src/config.h: shadow cache, eye-ray bundles,
-# cone split, star polygons, leaf blocks, inside-a-sphere) may save work
+# cone split, star polygons, leaf blocks) may save work
 # but never change a pixel or a ray count: build the CLI once with all of
 # them off (-DWHITTED_NO_SHORTCUTS) and compare renders bit for bit,
 # and the ray counts of --stats, on every standard SPD scene (SPD mode and

@@ -83,11 +83,8 @@ int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmi
 /* ---- sphere4.c */
 void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
 int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int sph4_closest_from(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, int self, hit_rec *h);
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
-/* sphere_alone.c: sets sphere_alone_block at commit, on the packed tree */
-void sphere_mark_alone(rt_scene *s);
 
 /* ---- bvh_build.c, bvh_traverse.c */
 rt_status bvh_build(rt_scene *s);

@@ -7,7 +7,7 @@
  * to a block for the SIMD primitive tests.  Planes are unbounded and stay
  * outside the tree. */
 #include <string.h>
-#include "scene_layout.h"
+#include "kind.h"
 
 #define BINS 32
 #define LEAF_MAX 4
@@ -280,8 +280,8 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
 {
     const prim_cone *c = &s->cones[i];
     bvh_box whole, lo, hi;
-    cone_bounds(c, &whole);
     s->refs[n] = REF_MAKE(RT_KIND_CONE, i);
+    kind_bounds(s, s->refs[n], &whole);
     s->build_boxes[n] = whole;
     if (WHITTED_CONE_SPLIT && v_is_zero(s->materials[c->material].transmissive)) {
         double mid = 0.5 * (double)c->height;
@@ -303,26 +303,26 @@ rt_status bvh_build(rt_scene *s)
     int top = 0;
     uint32_t i, n = 0;
     float scale = 0;
-    for (i = 0; i < s->used.spheres; i++) {
-        s->refs[n] = REF_MAKE(RT_KIND_SPHERE, i);
-        sphere_bounds(&s->spheres[i], &s->build_boxes[n++]);
-    }
-    for (i = 0; i < s->used.triangles; i++) {
-        s->refs[n] = REF_MAKE(RT_KIND_TRIANGLE, i);
-        triangle_bounds(&s->triangles[i], &s->build_boxes[n++]);
-    }
-    for (i = 0; i < s->used.polygons; i++) {
-        s->refs[n] = REF_MAKE(RT_KIND_POLYGON, i);
-        polygon_bounds(&s->polygons[i], s->polygon_vertices, &s->build_boxes[n++]);
-    }
-    for (i = 0; i < s->used.cones; i++) n = cone_refs(s, i, n);
-    /* Each mesh is one reference with its tree's box (mesh_build.c ran
-     * first); a mesh of degenerate triangles only has none. */
-    for (i = 0; i < s->used.meshes; i++)
-        if (s->meshes[i].valid) {
-            s->refs[n] = REF_MAKE(RT_KIND_MESH, i);
-            s->build_boxes[n++] = s->meshes[i].box;
+    int k;
+    /* One reference per primitive, kind by kind in RT_KIND_* order. */
+    for (k = 0; k < RT_KIND_COUNT; k++) {
+        if (!kind_in_tree(k)) continue;
+        for (i = 0; i < kind_count(s, k); i++) {
+            if (k == RT_KIND_CONE) { n = cone_refs(s, i, n); continue; }
+            /* A mesh is one reference with its tree's box (mesh_build.c
+             * ran first); a mesh of degenerate triangles only has none. */
+            if (k == RT_KIND_MESH) {
+                if (s->meshes[i].valid) {
+                    s->refs[n] = REF_MAKE(RT_KIND_MESH, i);
+                    s->build_boxes[n++] = s->meshes[i].box;
+                }
+                continue;
+            }
+            s->refs[n] = REF_MAKE(k, i);
+            kind_bounds(s, s->refs[n], &s->build_boxes[n]);
+            n++;
         }
+    }
     s->ref_count = n;
     s->node_count = 0;
     s->wide_count = 0;
@@ -374,7 +374,6 @@ rt_status bvh_build(rt_scene *s)
     }
     collapse(s);
     pack_blocks(s);
-    sphere_mark_alone(s);
     return RT_OK;
 }
 

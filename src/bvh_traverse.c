@@ -9,7 +9,7 @@
  * hi = -inf) always misses.  The AVX2, SSE and scalar paths perform the
  * same IEEE operations in the same order, so they give bit-identical
  * results; build with -DWHITTED_SCALAR to get the scalar one. */
-#include "scene_layout.h"
+#include "kind.h"
 #include "box_test.h"
 
 /* Compiled twice: as is (SSE2, the x86-64 baseline, or scalar) with
@@ -31,20 +31,13 @@
 static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                            hit_rec *h, uint64_t *tests)
 {
-    uint32_t i = REF_INDEX(ref);
-    switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: tests[RT_KIND_SPHERE]++; return sphere_intersect(&s->spheres[i], r, tmin, tmax, h);
-    case RT_KIND_TRIANGLE: tests[RT_KIND_TRIANGLE]++; return triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
-    case RT_KIND_POLYGON:
-        tests[RT_KIND_POLYGON]++;
-        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
-    case RT_KIND_CONE: tests[RT_KIND_CONE]++; return cone_intersect(&s->cones[i], r, tmin, tmax, h);
-    case RT_KIND_PLANE: tests[RT_KIND_PLANE]++; return plane_intersect(&s->planes[i], r, tmin, tmax, h);
-    case RT_KIND_MESH:
-        return BVH_NAME(mesh_closest)(s, &s->meshes[i], r, tmin, tmax, h, &tests[RT_KIND_MESH],
+    /* A mesh is a tree of its own, walked by mesh_traverse.c (compiled
+     * per instruction set like this file, so not in kind.h). */
+    if (REF_KIND(ref) == RT_KIND_MESH)
+        return BVH_NAME(mesh_closest)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
-    default: return 0;
-    }
+    tests[REF_KIND(ref)]++;
+    return kind_intersect(s, ref, r, tmin, tmax, h);
 }
 
 static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
@@ -145,27 +138,15 @@ int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float
 static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                        rt_vec3 *trans, uint64_t *tests)
 {
-    hit_rec tmp;
     int crossings;
     rt_vec3 kt;
-    switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE:
-        tests[RT_KIND_SPHERE]++;
-        crossings = sphere_crossings(&s->spheres[REF_INDEX(ref)], r, tmin, tmax);
-        break;
-    case RT_KIND_CONE:
-        tests[RT_KIND_CONE]++;
-        crossings = cone_crossings(&s->cones[REF_INDEX(ref)], r, tmin, tmax);
-        break;
-    case RT_KIND_MESH:
-        /* Its triangles' materials multiply themselves in. */
+    if (REF_KIND(ref) == RT_KIND_MESH)   /* its triangles' materials multiply themselves in */
         return BVH_NAME(mesh_shadow)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, trans, &tests[RT_KIND_MESH],
                                      &tests[RT_KIND_COUNT]);
-    default:
-        crossings = prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
-    }
+    tests[REF_KIND(ref)]++;
+    crossings = kind_crossings(s, ref, r, tmin, tmax);
     if (!crossings) return 0;
-    kt = s->materials[ref_material(s, ref)].transmissive;
+    kt = s->materials[kind_material(s, ref)].transmissive;
     *trans = v_mul(*trans, kt);
     if (crossings == 2) *trans = v_mul(*trans, kt);
     return v_is_zero(*trans);
@@ -175,17 +156,12 @@ static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float 
 static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                               rt_vec3 *trans, uint64_t *tests)
 {
-    hit_rec tmp;
     if (!trans) {
-        /* A star needs no wedge to block: star_occludes is faster. */
-        if (REF_KIND(ref) == RT_KIND_POLYGON && polygon_is_star(&s->polygons[REF_INDEX(ref)])) {
-            tests[RT_KIND_POLYGON]++;
-            return star_occludes(&s->polygons[REF_INDEX(ref)], s->polygon_vertices, r, tmin, tmax);
-        }
         if (REF_KIND(ref) == RT_KIND_MESH)
             return BVH_NAME(mesh_any)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
-        return prim_hit(s, ref, r, tmin, tmax, &tmp, tests);
+        tests[REF_KIND(ref)]++;
+        return kind_occludes(s, ref, r, tmin, tmax);
     }
     return shadow_prim(s, ref, r, tmin, tmax, trans, tests);
 }

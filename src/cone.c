@@ -135,3 +135,14 @@ rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
     if (v_is_zero(n)) n = v_scale(p->axis, k < 0 ? 1.0f : -1.0f);
     return v_norm(n);
 }
+
+void cone_surface(const prim_cone *p, hit_surface *o)
+{
+    /* radially back onto the cone's surface at the same height */
+    rt_vec3 w = v_sub(o->p, p->base), q;
+    float a = v_dot(w, p->axis), lq;
+    q = v_madd(w, p->axis, -a);
+    lq = v_len(q);
+    if (lq > 0) o->p = v_add(v_madd(p->base, p->axis, a), v_scale(q, (p->r0 + (p->r1 - p->r0) * a / p->height) / lq));
+    o->ng = cone_normal(p, o->p);
+}

@@ -83,11 +83,5 @@
 #ifndef WHITTED_LEAF_BLOCKS
 #define WHITTED_LEAF_BLOCKS WHITTED_SHORTCUTS_DEFAULT
 #endif
-/* A ray inside a transmissive sphere that nothing else reaches into tests
- * the sphere (or its leaf block) and the planes, not the tree
- * (sphere_alone.c, shade.c). */
-#ifndef WHITTED_SPHERE_ALONE
-#define WHITTED_SPHERE_ALONE WHITTED_SHORTCUTS_DEFAULT
-#endif
 
 #endif

@@ -10,16 +10,10 @@ typedef struct {
     rt_vec3 c;
     float r;
     int32_t object, material;
-    uint32_t flags;     /* bit 0: SPHERE_INSIDE_ONLY; above: sphere_alone_block */
+    uint32_t flags;     /* SPHERE_INSIDE_ONLY */
 } prim_sphere;
 #define SPHERE_INSIDE_ONLY 1u   /* shows only its inner side */
 static inline int sphere_inside_only(const prim_sphere *p) { return (p->flags & SPHERE_INSIDE_ONLY) != 0; }
-/* Set at commit (sphere_alone.c), what a ray inside the sphere must test
- * for its next hit: SPHERE_SELF (nothing else reaches into the ball), or
- * 2 + the pool unit of the four-sphere block that holds the sphere and
- * all that reaches in; 0: the whole tree. */
-#define SPHERE_SELF 1u
-static inline uint32_t sphere_alone_block(const prim_sphere *p) { return p->flags >> 1; }
 
 typedef struct {
     rt_vec3 n;          /* unit */
@@ -204,7 +198,7 @@ int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, 
 void triangle_bounds(const prim_triangle *p, bvh_box *b);
 rt_vec3 triangle_geom_normal(const prim_triangle *p);
 
-/* A star's wedges (star.c), else the even-odd test. */
+/* The even-odd test of a polygon kept whole and not a star. */
 int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h);
 void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
@@ -253,8 +247,29 @@ void cone_bounds(const prim_cone *p, bvh_box *b);
 void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box);
 rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
 
-/* ---- hit.c: the full rt_hit of a hit_rec */
-void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
-int32_t ref_material(const rt_scene *s, uint32_t ref);
+/* ---- hit completion, per kind: the point on the surface and its normals
+ * (hit.c does the rest, the same for every kind). */
+typedef struct {
+    rt_vec3 p;          /* on entry o + t d; on return the point on the surface */
+    rt_vec3 ng, ns;     /* geometric normal; shading normal if smooth */
+    int smooth;         /* ns differs from ng: only interpolated normals */
+    int32_t material;   /* set by kind_surface; a mesh's per triangle */
+    int32_t primitive;  /* rt_hit's primitive, u, v, tex_u, tex_v, has_tex: */
+    float u, v;         /*   0 on entry, set by the kinds that have them */
+    float tex_u, tex_v;
+    int32_t has_tex;
+} hit_surface;
+/* (1 - u - v) a + u b + v c, in this order of operations (the shading of
+ * triangles and star wedges depends on the bits). */
+static inline rt_vec3 blend3(rt_vec3 a, rt_vec3 b, rt_vec3 c, float u, float v)
+{
+    return v_add(v_scale(a, 1.0f - u - v), v_add(v_scale(b, u), v_scale(c, v)));
+}
+void sphere_surface(const prim_sphere *p, hit_surface *o);
+void plane_surface(const prim_plane *p, hit_surface *o);
+void triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o);
+void polygon_surface(const prim_polygon *p, hit_surface *o);
+void star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o);
+void cone_surface(const prim_cone *p, hit_surface *o);
 
 #endif

@@ -117,26 +117,3 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions, uint32_t nv, cons
     if (degenerate) *degenerate = bad;
     return s->objects++;
 }
-
-void mesh_triangle(const rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3])
-{
-    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
-    v[0] = s->mesh_vertices[ix[0]];
-    v[1] = s->mesh_vertices[ix[1]];
-    v[2] = s->mesh_vertices[ix[2]];
-}
-
-int32_t mesh_material(const rt_scene *s, const prim_mesh *m, uint32_t t)
-{
-    return m->materials < 0 ? m->material : s->mesh_materials[(uint32_t)m->materials + t];
-}
-
-/* 1 if mesh-local triangle t is in the tree: the test of the add. */
-int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
-{
-    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
-    rt_vec3 v[3];
-    if (ix[0] == ix[1] || ix[1] == ix[2] || ix[0] == ix[2]) return 0;
-    mesh_triangle(s, m, t, v);
-    return !zero_area(v[0], v[1], v[2]);
-}

@@ -11,3 +11,9 @@ int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tma
     h->t = t;
     return 1;
 }
+
+void plane_surface(const prim_plane *p, hit_surface *o)
+{
+    o->ng = p->n;
+    o->p = v_madd(o->p, o->ng, p->d - v_dot(o->ng, o->p));   /* onto the plane, as sphere_surface */
+}

@@ -31,12 +31,11 @@ int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
     return inside;
 }
 
-/* A star's wedges (star.c), else the even-odd test. */
+/* The even-odd test (a star is tested by star.c: kind.h picks). */
 int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h)
 {
     float dn, t;
-    if (polygon_is_star(p)) return star_intersect(p, pool, r, tmin, tmax, h);
     dn = v_dot(p->n, r->d);
     if (dn == 0) return 0;
     t = (p->d - v_dot(p->n, r->o)) / dn;
@@ -165,4 +164,10 @@ int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_
         out++;
     }
     return out;
+}
+
+void polygon_surface(const prim_polygon *p, hit_surface *o)
+{
+    o->ng = p->n;
+    o->p = v_madd(o->p, o->ng, p->d - v_dot(o->ng, o->p));
 }

@@ -1,5 +1,5 @@
 /* query.c -- ray queries for callers: first hit, occlusion, picking. */
-#include "scene_layout.h"
+#include "kind.h"
 
 static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, float tmax)
 {

@@ -20,54 +20,7 @@ typedef struct {
     float tmin;
     int depth;
     int kind;
-    uint32_t within;    /* 1 + the sphere it starts inside, if sphere_alone_block, else 0 */
 } pending;
-
-/* The next hit of ray p.  Inside a sphere that nothing else of the tree
- * reaches into, or only spheres of its leaf block (sphere_alone.c), it is
- * the walk's hit, found without the walk, while the sphere is still
- * ahead: up to that hit the ray stays within the ball (or the rounding
- * margin round it), where only the sphere or its block and the planes
- * can be.  Compared as the walk compares: planes first, in order, then
- * a tree hit only if nearer.  Should rounding have left the sphere behind
- * the origin, the walk answers as for any ray. */
-static int trace_pending(const rt_scene *s, const pending *p, const ray_ctx *rc, hit_rec *h, rt_stats *st)
-{
-    if (p->within) {
-        uint32_t i = p->within - 1, b = sphere_alone_block(&s->spheres[i]), k;
-        hit_rec in, pl;
-        float tmax = INFINITY;
-        int ahead, on_plane = 0, lane = 0;
-        if (b == SPHERE_SELF) {
-            if (st) st->tests[RT_KIND_SPHERE]++;
-            ahead = sphere_intersect(&s->spheres[i], rc, p->tmin, INFINITY, &in);
-            in.ref = REF_MAKE(RT_KIND_SPHERE, i);
-            in.u = in.v = 0.0f;
-        } else {
-            const sph4_block *blk = (const sph4_block *)(const void *)&s->pool[b - 2];
-            while (lane < 3 && blk->sph[lane] != i) lane++;   /* it is there (sphere_alone.c) */
-            if (st) st->tests[RT_KIND_SPHERE] += 4;   /* as the walk counts a full block */
-            ahead = sph4_closest_from(blk, s, rc, p->tmin, lane, &in);
-        }
-        if (ahead) {
-            for (k = 0; k < s->used.planes; k++)
-                if (plane_intersect(&s->planes[k], rc, p->tmin, tmax, &pl)) {
-                    pl.ref = REF_MAKE(RT_KIND_PLANE, k);
-                    *h = pl; tmax = pl.t; on_plane = 1;
-                }
-            if (st) st->tests[RT_KIND_PLANE] += s->used.planes;
-            if (!on_plane || in.t < tmax) *h = in;
-            return 1;
-        }
-    }
-    return bvh_closest(s, rc, p->tmin, INFINITY, h, st);
-}
-
-/* pending.within of a ray that goes into the primitive ref just hit. */
-static uint32_t within(const rt_scene *s, uint32_t ref)
-{
-    return REF_KIND(ref) == RT_KIND_SPHERE && sphere_alone_block(&s->spheres[REF_INDEX(ref)]) ? REF_INDEX(ref) + 1 : 0;
-}
 
 /* Where a secondary ray leaving p towards side n (unit) starts, and its tMin. */
 static rt_vec3 spawn_origin(const shade_ctx *c, rt_vec3 p, rt_vec3 n, float *tmin)
@@ -216,7 +169,6 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
             pending *q = &stack[top++];
             q->o = spawn_origin(c, h.point, v_neg(h.geom_normal), &q->tmin);
             q->d = tdir; q->w = v_mul(w, kt); q->depth = p->depth + 1; q->kind = RAY_REFRACT;
-            q->within = h.inside ? 0 : within(s, hr->ref);
         }
     }
     /* SPD rule 8: a hit on a reflective or a transmitting surface spawns
@@ -230,7 +182,6 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
         if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p->d, h.geom_normal);
         q->o = so->o; q->tmin = so->tmin;
         q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p->depth + 1; q->kind = RAY_REFLECT;
-        q->within = h.inside ? within(s, hr->ref) : 0;
     }
     return top;
 }
@@ -263,7 +214,7 @@ static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx 
             next = stack[--top];
             counts[next.kind]++;
             ray_ctx_init(&nrc, next.o, next.d);
-            hit = trace_pending(s, &next, &nrc, &nhr, st);
+            hit = bvh_closest(s, &nrc, next.tmin, INFINITY, &nhr, st);
             if (!hit) L = v_add(L, v_mul(next.w, s->background));
         }
         if (!hit) break;
@@ -295,6 +246,6 @@ rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_
         return shade_miss(c->scene);
     }
     p.o = o; p.d = d; p.w = v3(1, 1, 1);
-    p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE; p.within = 0;
+    p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
     return shade_tree(c, &p, &rc, &hr, g, st, rays);
 }

@@ -3,7 +3,7 @@
 #ifndef WHITTED_SHADE_H
 #define WHITTED_SHADE_H
 
-#include "scene_layout.h"
+#include "kind.h"
 
 /* ---- optics.c */
 rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n);

@@ -72,3 +72,13 @@ rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point)
 {
     return v_norm(v_sub(point, p->c));
 }
+
+void sphere_surface(const prim_sphere *p, hit_surface *o)
+{
+    o->ng = sphere_normal(p, o->p);
+    /* o + t d carries the error of t, which grows with the ray's length;
+     * back on the surface the point's error is a few ULPs of its own
+     * coordinates, which is what offset.c assumes (pbrt reprojects sphere
+     * hits the same way). */
+    o->p = v_madd(p->c, o->ng, p->r);
+}

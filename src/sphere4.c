@@ -119,18 +119,6 @@ int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float
     return m ? pick_lanes(b, t0, t1, m, tmin, tmax, h) : 0;
 }
 
-/* sph4_closest on (tmin, inf) for a ray that starts on (or within
- * rounding of) the sphere in lane self: 0, with *h untouched, unless that
- * sphere is still ahead (shade.c needs it so). */
-int sph4_closest_from(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, int self, hit_rec *h)
-{
-    float t0[4], t1[4], t;
-    int m = ROOTS(b, s, r, t0, t1);
-    if (!((m >> self) & 1) || !pick_root((int)b->inside_only[self], t0[self], t1[self], tmin, INFINITY, &t))
-        return 0;
-    return pick_lanes(b, t0, t1, m, tmin, INFINITY, h);
-}
-
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
     hit_rec h;

@@ -310,3 +310,14 @@ int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, 
     }
     return star_intersect(p, pool, r, tmin, tmax, &tmp);
 }
+
+void star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o)
+{
+    /* The wedge's point and normal, exactly as its fan triangle gave
+     * them: a star shades bit for bit like the fan. */
+    const rt_vec3 *v = pool + p->first;
+    o->p = blend3(v[0], v[1 + h->part], v[1 + (h->part + 1 == p->count ? 0 : h->part + 1)], h->u, h->v);
+    o->ng = v[1 + p->count + h->part];        /* the wedge's triangle_geom_normal, kept at add */
+    o->primitive = (int32_t)h->part;
+    o->u = h->u; o->v = h->v;
+}

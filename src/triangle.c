@@ -43,3 +43,17 @@ rt_vec3 triangle_geom_normal(const prim_triangle *p)
 {
     return v_norm(v_cross(v_sub(p->v1, p->v0), v_sub(p->v2, p->v0)));
 }
+
+void triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o)
+{
+    /* The point from barycentrics lies on the triangle's plane, which
+     * keeps the offset origin on the right side. */
+    o->p = blend3(p->v0, p->v1, p->v2, h->u, h->v);
+    o->ng = p->ng;
+    if (p->normals >= 0) {
+        const rt_vec3 *n = &normals[3 * (size_t)p->normals];
+        o->ns = v_norm(blend3(n[0], n[1], n[2], h->u, h->v));
+        o->smooth = 1;
+    }
+    o->u = h->u; o->v = h->v;
+}

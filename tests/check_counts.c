@@ -489,7 +489,6 @@ END_TEST
  * stack depth, not the work per ray (primitive tests, node visits). */
 static int stats_equal(const rt_stats *a, const rt_stats *b, int rays_only, char *why, size_t n)
 {
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     int k;
 #define CMP(f) if (a->f != b->f) { snprintf(why, n, #f " %llu vs %llu", (unsigned long long)a->f, \
                                             (unsigned long long)b->f); return 0; }
@@ -497,7 +496,7 @@ static int stats_equal(const rt_stats *a, const rt_stats *b, int rays_only, char
     if (rays_only) return 1;
     for (k = 0; k < RT_KIND_COUNT; k++)
         if (a->tests[k] != b->tests[k]) {
-            snprintf(why, n, "tests[%s] %llu vs %llu", kinds[k], (unsigned long long)a->tests[k],
+            snprintf(why, n, "tests[%s] %llu vs %llu", rt_kind_name(k), (unsigned long long)a->tests[k],
                      (unsigned long long)b->tests[k]);
             return 0;
         }

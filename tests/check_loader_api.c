@@ -222,6 +222,20 @@ START_TEST(set_error_is_the_last_error)
 }
 END_TEST
 
+/* The names the CLI prints: one per kind, and nothing past them. */
+START_TEST(kind_names)
+{
+    ck_assert_str_eq(rt_kind_name(RT_KIND_SPHERE), "sphere");
+    ck_assert_str_eq(rt_kind_name(RT_KIND_PLANE), "plane");
+    ck_assert_str_eq(rt_kind_name(RT_KIND_TRIANGLE), "triangle");
+    ck_assert_str_eq(rt_kind_name(RT_KIND_POLYGON), "polygon");
+    ck_assert_str_eq(rt_kind_name(RT_KIND_CONE), "cone");
+    ck_assert_str_eq(rt_kind_name(RT_KIND_MESH), "mesh");
+    ck_assert_ptr_null(rt_kind_name(RT_KIND_COUNT));
+    ck_assert_ptr_null(rt_kind_name(-1));
+}
+END_TEST
+
 static Suite *loader_api_suite(void)
 {
     Suite *s = suite_create("loader_api");
@@ -234,6 +248,7 @@ static Suite *loader_api_suite(void)
     tcase_add_test(t, rollback_returns_to_the_savepoint);
     tcase_add_test(t, rollback_restores_the_background);
     tcase_add_test(t, set_error_is_the_last_error);
+    tcase_add_test(t, kind_names);
     suite_add_tcase(s, t);
     return s;
 }

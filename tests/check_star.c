@@ -196,7 +196,7 @@ static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally
     if (dist > 0 && urand() < 0.15) tmax = (float)dist * (1.0f + (float)urange(-3e-7, 3e-7));
     else if (dist > 0 && urand() < 0.15) tmin = (float)dist * (1.0f + (float)urange(-3e-7, 3e-7));
     ray_ctx_init(&rc, o, dir);
-    got = polygon_intersect(pp, s->polygon_vertices, &rc, tmin, tmax, &hs);
+    got = (polygon_is_star(pp) ? star_intersect : polygon_intersect)(pp, s->polygon_vertices, &rc, tmin, tmax, &hs);
     want = fan_hit(s, &rc, tmin, tmax, &hf, &fan_hits);
     ty->rays++;
     ty->hits += want;

@@ -246,7 +246,6 @@ static void size_of(const options *o, const wt_scene *ws, int *w, int *h)
 
 static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, int threads)
 {
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     rt_capacity used;
     size_t bytes;
     int k;
@@ -258,7 +257,7 @@ static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, 
     printf("reflection_rays    %llu\n", (unsigned long long)s->reflection_rays);
     printf("refraction_rays    %llu\n", (unsigned long long)s->refraction_rays);
     printf("shadow_rays        %llu\n", (unsigned long long)s->shadow_rays);
-    for (k = 0; k < RT_KIND_COUNT; k++) printf("tests_%-12s %llu\n", kinds[k], (unsigned long long)s->tests[k]);
+    for (k = 0; k < RT_KIND_COUNT; k++) printf("tests_%-12s %llu\n", rt_kind_name(k), (unsigned long long)s->tests[k]);
     printf("node_visits        %llu\n", (unsigned long long)s->node_visits);
     printf("max_stack          %llu\n", (unsigned long long)s->max_stack);
     printf("primitives         %u spheres, %u planes, %u triangles, %u polygons, %u cones, %u lights\n",
@@ -416,7 +415,6 @@ static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
     rt_hit hit;
     int w, h;
     rt_status e;
-    static const char *const kinds[RT_KIND_COUNT] = {"sphere", "plane", "triangle", "polygon", "cone", "mesh"};
     memset(&o, 0, sizeof o);
     rt_settings_default(&o.st);
     if ((e = parse_args(argc, argv, 1, &o))) return e;
@@ -431,7 +429,7 @@ static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
     if (e == RT_MISS) printf("pixel %d %d: background\n", o.px, o.py);
     else
         printf("pixel %d %d: object %d (%s) material %d t %.6g point %.6g %.6g %.6g normal %.4f %.4f %.4f\n", o.px, o.py,
-               (int)hit.object, kinds[hit.kind], (int)hit.material, (double)hit.t, (double)hit.point.x,
+               (int)hit.object, rt_kind_name(hit.kind), (int)hit.material, (double)hit.t, (double)hit.point.x,
                (double)hit.point.y, (double)hit.point.z, (double)hit.normal.x, (double)hit.normal.y,
                (double)hit.normal.z);
     wt_scene_free(&ws);

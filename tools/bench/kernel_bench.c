@@ -198,7 +198,7 @@ static int user_test(const user_geom *g, unsigned prim, const struct RTCRay *ray
     d.x = ray->dir_x; d.y = ray->dir_y; d.z = ray->dir_z;
     ray_ctx_init(&rc, o, d);
     if (g->kind == RT_KIND_CONE) return cone_intersect(&g->s->cones[prim], &rc, ray->tnear, ray->tfar, h);
-    return polygon_intersect(&g->s->polygons[g->index[prim]], g->s->polygon_vertices, &rc, ray->tnear, ray->tfar, h);
+    return kind_intersect(g->s, REF_MAKE(RT_KIND_POLYGON, g->index[prim]), &rc, ray->tnear, ray->tfar, h);
 }
 
 static void user_intersect(const struct RTCIntersectFunctionNArguments *a)

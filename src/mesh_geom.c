@@ -1,0 +1,64 @@
+/* mesh_geom.c -- a mesh's triangles as data: their vertices, material,
+ * whether the tree holds them, and the surface at a hit.  Below the
+ * acceleration layer (mesh_build.c, mesh_traverse.c and hit.c use it);
+ * the add itself is API (mesh.c). */
+#include "kind.h"
+
+/* The test rt_scene_add_triangle rejects with RT_ERR_DEGENERATE, so a
+ * mesh keeps exactly the triangles that could be added one by one. */
+static int zero_area(rt_vec3 a, rt_vec3 b, rt_vec3 c)
+{
+    return v_len(v_cross(v_sub(b, a), v_sub(c, a))) == 0;
+}
+
+void mesh_triangle(const rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3])
+{
+    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
+    v[0] = s->mesh_vertices[ix[0]];
+    v[1] = s->mesh_vertices[ix[1]];
+    v[2] = s->mesh_vertices[ix[2]];
+}
+
+int32_t mesh_material(const rt_scene *s, const prim_mesh *m, uint32_t t)
+{
+    return m->materials < 0 ? m->material : s->mesh_materials[(uint32_t)m->materials + t];
+}
+
+/* 1 if mesh-local triangle t is in the tree: the test of the add. */
+int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
+{
+    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
+    rt_vec3 v[3];
+    if (ix[0] == ix[1] || ix[1] == ix[2] || ix[0] == ix[2]) return 0;
+    mesh_triangle(s, m, t, v);
+    return !zero_area(v[0], v[1], v[2]);
+}
+
+/* The same arithmetic as a triangle added alone (triangle_surface), with
+ * the normal triangle_geom_normal would have stored: the same bits. */
+void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
+{
+    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + h->part);
+    prim_triangle t;
+    t.v0 = s->mesh_vertices[ix[0]]; t.v1 = s->mesh_vertices[ix[1]]; t.v2 = s->mesh_vertices[ix[2]];
+    o->p = blend3(t.v0, t.v1, t.v2, h->u, h->v);
+    o->ng = triangle_geom_normal(&t);
+    if (m->normals >= 0) {
+        const rt_vec3 *n = s->mesh_normals + (uint32_t)m->normals;   /* by mesh-local vertex */
+        o->ns = v_norm(blend3(n[ix[0] - m->first_vertex], n[ix[1] - m->first_vertex], n[ix[2] - m->first_vertex],
+                              h->u, h->v));
+        o->smooth = 1;
+    }
+    if (m->uvs >= 0) {
+        const float *uv = s->mesh_uvs + 2 * (size_t)(uint32_t)m->uvs;
+        size_t a = 2 * (size_t)(ix[0] - m->first_vertex), b = 2 * (size_t)(ix[1] - m->first_vertex),
+               c = 2 * (size_t)(ix[2] - m->first_vertex);
+        float w = 1.0f - h->u - h->v;
+        o->tex_u = w * uv[a] + (h->u * uv[b] + h->v * uv[c]);
+        o->tex_v = w * uv[a + 1] + (h->u * uv[b + 1] + h->v * uv[c + 1]);
+        o->has_tex = 1;
+    }
+    o->material = mesh_material(s, m, h->part);
+    o->primitive = (int32_t)h->part;
+    o->u = h->u; o->v = h->v;
+}
