@@ -202,6 +202,7 @@ rt_vec3 triangle_geom_normal(const prim_triangle *p);
 int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h);
 void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
+/* ---- planar.c: 2D geometry shared by the polygon kinds and scene.c */
 /* The axis the normal projects most onto: the 2D tests drop it. */
 int polygon_drop_axis(rt_vec3 normal);
 /* p on the other two axes, in a fixed order per drop (right-handed). */

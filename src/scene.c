@@ -161,15 +161,6 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
 }
 
 
-void msg_printf(char *msg, size_t size, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || size == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(msg, size, fmt, ap);
-    va_end(ap);
-}
-
 rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...)
 {
     va_list ap;

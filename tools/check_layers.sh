@@ -1,0 +1,71 @@
+#!/bin/sh
+# check_layers.sh OBJ... -- calls between the core's objects go down the
+# layers only (docs/architecture.md).  From nm: the file that defines each
+# global symbol, the files that use it, so the file-to-file edges; any
+# edge the table below does not allow fails, and so does a core file that
+# has no layer.  `make check-layers` runs it on the core objects; so does
+# `make test`.
+set -eu
+
+# ---- which layer each core file (object name without .o) is in
+layer_of() {
+    case "$1" in
+    util) echo util ;;
+    planar) echo planar ;;
+    sphere | plane | triangle | polygon | star | cone) echo kind ;;
+    triangle4 | sphere4) echo block ;;
+    kind | hit | bvh_build | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
+    shade | light | optics | offset | rng | camera) echo shade ;;
+    scene | render | query | settings | status) echo api ;;
+    nff | builtin) echo load ;;
+    *) echo none ;;
+    esac
+}
+
+# ---- the allowed edges: layer of the caller, layer of the callee, symbol.
+# Kinds do not call each other; loaders call the public rt_* API only.
+allowed() {
+    case "$1:$2" in
+    planar:util) return 0 ;;
+    kind:planar | kind:util) return 0 ;;
+    block:kind | block:planar | block:util) return 0 ;;
+    accel:accel | accel:block | accel:kind | accel:planar | accel:util) return 0 ;;
+    shade:shade | shade:accel | shade:util) return 0 ;;
+    api:api | api:shade | api:accel | api:block | api:kind | api:planar | api:util) return 0 ;;
+    load:util) return 0 ;;
+    load:api) case "$3" in rt_*) return 0 ;; esac ;;
+    esac
+    return 1
+}
+
+[ $# -gt 0 ] || { echo "check_layers.sh: no objects given" >&2; exit 2; }
+tmp=${TMPDIR:-/tmp}/check_layers.$$
+trap 'rm -f "$tmp".*' EXIT
+: > "$tmp.def"
+: > "$tmp.use"
+bad=0
+for o in "$@"; do
+    f=$(basename "$o" .o)
+    if [ "$(layer_of "$f")" = none ]; then
+        echo "check-layers: src/$f.c has no layer: add it to tools/check_layers.sh (and docs/architecture.md)"
+        bad=1
+    fi
+    nm --defined-only "$o" | awk -v f="$f" '$2 ~ /^[TDBRCGSV]$/ {print $3, f}' >> "$tmp.def"
+    nm --undefined-only "$o" | awk -v f="$f" '{print $NF, f}' >> "$tmp.use"
+done
+sort -o "$tmp.def" "$tmp.def"
+sort -o "$tmp.use" "$tmp.use"
+# symbol user definer, for symbols defined in another core object
+join "$tmp.use" "$tmp.def" | awk '$2 != $3' > "$tmp.edges"
+n=0
+while read -r sym from to; do
+    n=$((n + 1))
+    lf=$(layer_of "$from")
+    lt=$(layer_of "$to")
+    if ! allowed "$lf" "$lt" "$sym"; then
+        echo "check-layers: $from.o ($lf) calls $sym of $to.o ($lt): not an allowed edge"
+        bad=1
+    fi
+done < "$tmp.edges"
+[ $bad = 0 ] || exit 1
+echo "check-layers: $n uses across $# objects, all down the layers"
