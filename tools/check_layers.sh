@@ -7,16 +7,18 @@
 # `make test`.
 set -eu
 
-# ---- which layer each core file (object name without .o) is in
+# ---- which layer each core file (object name without .o) is in.  block:
+# built of other kinds (the leaf blocks of four, a mesh's triangles).
 layer_of() {
     case "$1" in
     util) echo util ;;
     planar) echo planar ;;
     sphere | plane | triangle | polygon | star | cone) echo kind ;;
-    triangle4 | sphere4) echo block ;;
+    triangle4 | sphere4 | mesh_geom) echo block ;;
     kind | hit | bvh_build | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
+    mesh_build | mesh_traverse | mesh_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera) echo shade ;;
-    scene | render | query | settings | status) echo api ;;
+    scene | mesh | render | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
     *) echo none ;;
     esac
