@@ -386,6 +386,18 @@ rt_status rt_scene_rollback(rt_scene *s);
  * their own errors (file, line, what was expected) this way. */
 rt_status rt_scene_set_error(rt_scene *s, rt_status code, const char *message);
 
+/* Commit with the build's work spread over the caller's threads.  The
+ * library starts no thread: it calls run(ud, fn, ctx, count), which must
+ * call fn(ctx, i) exactly once for every i in 0..count-1, in any order and
+ * on any threads (all at once is the point), and return when all have
+ * returned.  The tree, and so every image and count, is the same whatever
+ * the runner does.  run NULL is rt_scene_commit.  Returns as
+ * rt_scene_commit.  The tools library's wt_task_runner runs on a pthread
+ * pool. */
+typedef void (*rt_task_fn)(void *ctx, int32_t index);
+typedef void (*rt_task_runner)(void *ud, rt_task_fn fn, void *ctx, int32_t count);
+rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud);
+
 /* ===================================================== 5. lights */
 
 #define RT_LIGHT_POINT       0

@@ -86,8 +86,23 @@ int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float
 int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 
+/* ---- sah_build.c: the binary tree by binned SAH over reference boxes */
+typedef struct {
+    rt_task_runner fn;     /* NULL: every task on the calling thread */
+    void *ud;
+} sah_runner;
+typedef struct {
+    bvh_box *boxes;        /* one per reference, reordered with refs */
+    uint32_t *refs;        /* REF_MAKE(kind, index): the kind prices leaves */
+    bvh_node *nodes;       /* room for 2 n - 1; node 0 is the root */
+    uint32_t n;
+    uint32_t node_count;   /* out: nodes up to the last one used */
+} sah_tree;
+/* The same tree for any runner and any number of threads. */
+void sah_build(sah_tree *t, const sah_runner *run);
+
 /* ---- bvh_build.c, bvh_traverse.c */
-rt_status bvh_build(rt_scene *s);
+rt_status bvh_build(rt_scene *s, const sah_runner *run);
 /* Closest hit; 1 if any.  stats may be NULL. */
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
 /* Any hit (opaque visibility): 1 if occluded. */

@@ -9,150 +9,11 @@
 #include <string.h>
 #include "kind.h"
 
-#define BINS 32
-#define LEAF_MAX 4
-
-static void box_empty(bvh_box *b)
-{
-    b->lo[0] = b->lo[1] = b->lo[2] = INFINITY;
-    b->hi[0] = b->hi[1] = b->hi[2] = -INFINITY;
-}
-
-static void box_grow(bvh_box *b, const bvh_box *o)
-{
-    int i;
-    for (i = 0; i < 3; i++) {
-        if (o->lo[i] < b->lo[i]) b->lo[i] = o->lo[i];
-        if (o->hi[i] > b->hi[i]) b->hi[i] = o->hi[i];
-    }
-}
-
 static float box_area(const bvh_box *b)
 {
     float x = b->hi[0] - b->lo[0], y = b->hi[1] - b->lo[1], z = b->hi[2] - b->lo[2];
     if (!(x >= 0)) return 0;
     return x * y + y * z + z * x;
-}
-
-static float box_centre(const bvh_box *b, int axis) { return 0.5f * (b->lo[axis] + b->hi[axis]); }
-
-typedef struct { uint32_t node, begin, end, depth; } build_task;
-
-/* Bin of a centroid, clamped in float before the cast: boxes of huge
- * finite primitives reach Inf, and (Inf - lo) * 0 is NaN, whose int cast
- * is undefined (found by tools/fuzz/fuzz_api). */
-static int bin_of(float centre, float lo, float scale, int bins)
-{
-    float f = (centre - lo) * scale;
-    if (!(f > 0)) return 0;
-    return f >= (float)bins ? bins - 1 : (int)f;
-}
-
-/* SAH cost of a leaf as pack_blocks will lay it out: triangles and
- * spheres are tested four at a time (triangle4.c, sphere4.c) when a leaf
- * holds only one of the two kinds, so such a leaf costs its blocks, not
- * its primitives (Wald et al., "Embree", 2014); a four-sphere test costs
- * about SPH4_COST single ones.  Mixed leaves test every primitive. */
-#define SPH4_COST 3.0f
-/* Cones (a quadric in double) and polygons (a star's wedge search) cost
- * several triangle tests each; counting them so keeps their leaves small
- * (callgrind, 256x256 --spd: 1.0 -> 4.0 took gears 998M -> 948M and
- * rings 1340M -> 1311M instructions; 2.0 gave 954M and 1313M). */
-#define OTHER_COST 4.0f
-static float leaf_cost(uint32_t triangles, uint32_t spheres, uint32_t n)
-{
-    if (triangles == n) return (float)((n + 3) / 4);
-    if (spheres == n && n > 1 && SPH4_COST * (float)((n + 3) / 4) < (float)n) return SPH4_COST * (float)((n + 3) / 4);
-    return (float)(triangles + spheres) + OTHER_COST * (float)(n - triangles - spheres);
-}
-
-/* Binned SAH split of refs[begin,end) with bounds b and centroid bounds
- * cb (one pass bins all three axes); returns the split index, or begin
- * if a leaf is cheaper.  Reorders refs and their boxes. */
-static uint32_t sah_split(rt_scene *s, uint32_t begin, uint32_t end, const bvh_box *bounds, const bvh_box *cb)
-{
-    bvh_box bin_box[3][BINS], left_box[BINS];
-    uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS];
-    uint32_t i, mid, all_t = 0, all_s = 0;
-    float best = INFINITY, scale[3];
-    /* A node of n primitives needs no more than about n bins: the bins'
-     * fixed cost (clearing, two sweeps per axis) dominated the build of
-     * the many small nodes near the leaves. */
-    int nb = end - begin < BINS ? (int)(end - begin) + 1 : BINS;
-    int axis, best_axis = -1, best_bin = 0, b;
-    for (axis = 0; axis < 3; axis++) {
-        float ext = cb->hi[axis] - cb->lo[axis];
-        scale[axis] = ext > 0 ? (float)nb / ext : 0;
-        for (b = 0; b < nb; b++) {
-            box_empty(&bin_box[axis][b]);
-            bin_n[axis][b] = bin_t[axis][b] = bin_s[axis][b] = 0;
-        }
-    }
-    for (i = begin; i < end; i++) {
-        const bvh_box *pb = &s->build_boxes[i];
-        uint32_t tri = REF_KIND(s->refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(s->refs[i]) == RT_KIND_SPHERE;
-        all_t += tri;
-        all_s += sph;
-        for (axis = 0; axis < 3; axis++) {
-            int k = bin_of(box_centre(pb, axis), cb->lo[axis], scale[axis], nb);
-            bin_n[axis][k]++;
-            bin_t[axis][k] += tri;
-            bin_s[axis][k] += sph;
-            box_grow(&bin_box[axis][k], pb);
-        }
-    }
-    for (axis = 0; axis < 3; axis++) {
-        bvh_box acc, rb;
-        uint32_t n = 0, t = 0, sp = 0, right_n = 0, right_t = 0, right_s = 0;
-        if (scale[axis] == 0) continue;
-        box_empty(&acc);
-        for (b = 0; b < nb - 1; b++) {
-            box_grow(&acc, &bin_box[axis][b]);
-            n += bin_n[axis][b];
-            t += bin_t[axis][b];
-            sp += bin_s[axis][b];
-            left_box[b] = acc;
-            left_n[b] = n;
-            left_t[b] = t;
-            left_s[b] = sp;
-        }
-        box_empty(&rb);
-        for (b = nb - 1; b > 0; b--) {
-            float cost;
-            box_grow(&rb, &bin_box[axis][b]);
-            right_n += bin_n[axis][b];
-            right_t += bin_t[axis][b];
-            right_s += bin_s[axis][b];
-            if (left_n[b - 1] == 0 || right_n == 0) continue;
-            cost = box_area(&left_box[b - 1]) * leaf_cost(left_t[b - 1], left_s[b - 1], left_n[b - 1]) +
-                   box_area(&rb) * leaf_cost(right_t, right_s, right_n);
-            if (cost < best) { best = cost; best_axis = axis; best_bin = b; }
-        }
-    }
-    /* Leaf cost against traversal (1 * area) plus the children's cost. */
-    if (best_axis < 0) return begin;
-    if (end - begin <= LEAF_MAX &&
-        best >= box_area(bounds) * (leaf_cost(all_t, all_s, end - begin) - 1.0f))
-        return begin;
-    mid = begin;
-    for (i = begin; i < end; i++) {
-        int k = bin_of(box_centre(&s->build_boxes[i], best_axis), cb->lo[best_axis], scale[best_axis], nb);
-        if (k < best_bin) {
-            bvh_box tb = s->build_boxes[i];
-            uint32_t tr = s->refs[i];
-            s->build_boxes[i] = s->build_boxes[mid]; s->refs[i] = s->refs[mid];
-            s->build_boxes[mid] = tb; s->refs[mid] = tr;
-            mid++;
-        }
-    }
-    if (mid == begin || mid == end) mid = begin + (end - begin) / 2;
-    return mid;
-}
-
-static void set_node_box(bvh_node *n, const bvh_box *b)
-{
-    memcpy(n->lo, b->lo, sizeof n->lo);
-    memcpy(n->hi, b->hi, sizeof n->hi);
 }
 
 static void slot_empty(wide_node *n, int i)
@@ -297,10 +158,9 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     return n + 1;
 }
 
-rt_status bvh_build(rt_scene *s)
+rt_status bvh_build(rt_scene *s, const sah_runner *run)
 {
-    build_task stack[2 * MAX_TREE_DEPTH + 8];
-    int top = 0;
+    sah_tree tree;
     uint32_t i, n = 0;
     float scale = 0;
     int k;
@@ -338,40 +198,12 @@ rt_status bvh_build(rt_scene *s)
         if (fabsf(s->planes[i].d) > scale) scale = fabsf(s->planes[i].d);
     s->scale = scale > 0 ? scale : 1.0f;
     if (n == 0) return RT_OK;
-    s->node_count = 1;
-    stack[top].node = 0; stack[top].begin = 0; stack[top].end = n; stack[top].depth = 0; top++;
-    while (top > 0) {
-        build_task t = stack[--top];
-        bvh_node *node = &s->nodes[t.node];
-        bvh_box b, cb;
-        uint32_t mid;
-        box_empty(&b);
-        box_empty(&cb);
-        for (i = t.begin; i < t.end; i++) {
-            const bvh_box *pb = &s->build_boxes[i];
-            int a;
-            box_grow(&b, pb);
-            for (a = 0; a < 3; a++) {
-                float c = box_centre(pb, a);
-                if (c < cb.lo[a]) cb.lo[a] = c;
-                if (c > cb.hi[a]) cb.hi[a] = c;
-            }
-        }
-        set_node_box(node, &b);
-        mid = (t.end - t.begin <= 1 || t.depth >= MAX_TREE_DEPTH) ? t.begin : sah_split(s, t.begin, t.end, &b, &cb);
-        if (mid == t.begin) {
-            node->index = t.begin;
-            node->count = t.end - t.begin;
-            continue;
-        }
-        node->index = s->node_count;
-        node->count = 0;
-        s->node_count += 2;
-        stack[top].node = node->index; stack[top].begin = t.begin; stack[top].end = mid;
-        stack[top].depth = t.depth + 1; top++;
-        stack[top].node = node->index + 1; stack[top].begin = mid; stack[top].end = t.end;
-        stack[top].depth = t.depth + 1; top++;
-    }
+    tree.boxes = s->build_boxes;
+    tree.refs = s->refs;
+    tree.nodes = s->nodes;
+    tree.n = n;
+    sah_build(&tree, run);
+    s->node_count = tree.node_count;
     collapse(s);
     pack_blocks(s);
     return RT_OK;

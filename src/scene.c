@@ -569,13 +569,18 @@ int32_t rt_scene_add_directional_light(rt_scene *s, rt_vec3 dir, rt_vec3 color)
     return rt_scene_add_light(s, &l);
 }
 
-rt_status rt_scene_commit(rt_scene *s)
+rt_status rt_scene_commit(rt_scene *s) { return rt_scene_commit_parallel(s, NULL, NULL); }
+
+rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
 {
     rt_status st;
+    sah_runner runner;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed) return RT_OK;
+    runner.fn = run;
+    runner.ud = ud;
     mesh_build_all(s);
-    st = bvh_build(s);
+    st = bvh_build(s, &runner);
     if (st) return st;
     s->use_avx2 = bvh_uses_avx2();
     s->committed = 1;

@@ -128,3 +128,52 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
     free(tids);
     return e;
 }
+
+/* ---- rt_task_runner on pthreads: the build's tasks (rt_scene_commit_parallel) */
+
+typedef struct {
+    rt_task_fn fn;
+    void *ctx;
+    int32_t count, next;
+    pthread_mutex_t lock;
+} task_pool;
+
+static void *task_worker(void *arg)
+{
+    task_pool *p = arg;
+    for (;;) {
+        int32_t i;
+        pthread_mutex_lock(&p->lock);
+        i = p->next < p->count ? p->next++ : -1;
+        pthread_mutex_unlock(&p->lock);
+        if (i < 0) break;
+        p->fn(p->ctx, i);
+    }
+    return NULL;
+}
+
+void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
+{
+    pthread_t tids[256];
+    task_pool p;
+    int32_t threads = ud ? *(const int32_t *)ud : 0, started = 0, i;
+    if (threads <= 0) threads = wt_cpu_count();
+    if (threads > count) threads = count;
+    if (threads > 256) threads = 256;
+    p.fn = fn; p.ctx = ctx; p.count = count; p.next = 0;
+    pthread_mutex_init(&p.lock, NULL);
+    for (i = 1; i < threads; i++)
+        if (pthread_create(&tids[started], NULL, task_worker, &p) == 0) started++;
+    task_worker(&p);
+    for (i = 0; i < started; i++) pthread_join(tids[i], NULL);
+    pthread_mutex_destroy(&p.lock);
+}
+
+static int32_t build_threads = 0;
+void wt_set_build_threads(int32_t threads) { build_threads = threads; }
+
+rt_status wt_scene_commit(rt_scene *s)
+{
+    int32_t threads = build_threads > 0 ? build_threads : wt_cpu_count();
+    return threads == 1 ? rt_scene_commit(s) : rt_scene_commit_parallel(s, wt_task_runner, &threads);
+}

@@ -119,7 +119,7 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     t1 = wt_now_ms();
     free(text);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
-    e = rt_scene_commit(ws->scene);
+    e = wt_scene_commit(ws->scene);
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
@@ -135,7 +135,7 @@ int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t n)
     if (e) { snprintf(err, n, "no built-in scene '%s'", name); return -1; }
     if (make_block(ws, &cap, name, err, n)) return -1;
     e = rt_load_builtin(ws->scene, name, &ws->camera);
-    if (!e) e = rt_scene_commit(ws->scene);
+    if (!e) e = wt_scene_commit(ws->scene);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
     return 0;
 }

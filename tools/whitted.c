@@ -355,6 +355,7 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     o.out = "out.png";
     if ((e = parse_args(argc, argv, 0, &o))) return e;
     o.st.spd = o.spd;
+    wt_set_build_threads(o.threads);
     if (o.frames && wt_frame_name(o.out, 0, name, sizeof name, msg, sizeof msg)) {
         fprintf(stderr, "whitted: %s\n", msg);
         return 2;

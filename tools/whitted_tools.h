@@ -55,6 +55,14 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
                              int32_t threads, rt_stats *stats, void (*progress)(int done, int total, void *ud),
                              void *ud, volatile int *cancel);
 int32_t wt_cpu_count(void);
+/* An rt_task_runner on pthreads for rt_scene_commit_parallel: ud points
+ * to an int32_t thread count (0 or NULL = all cores). */
+void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count);
+/* Commits on wt_set_build_threads() threads (0, the default: all cores)
+ * through wt_task_runner; the scene loaders below commit through it.
+ * The tree does not depend on the thread count. */
+rt_status wt_scene_commit(rt_scene *s);
+void wt_set_build_threads(int32_t threads);
 
 /* The camera of a scene file that has none (docs/formats.md, "Camera"):
  * +Y up; it looks at the centre of the box lo..hi from azimuth

@@ -1,0 +1,416 @@
+/* scale_bench.c -- how build time, trace speed and memory grow with the
+ * number of primitives, whitted against Embree 3 on the same generated
+ * geometry, single thread.
+ *
+ *   scale_bench [-kind tri|sph] [-W 256] [-H 256] [-passes 3] N ...
+ *
+ * tri: a rolling height field of about N triangles (k x k quads, two
+ * triangles each, shared vertices: what a mesh from a scanner or a
+ * terrain holds); sph: N random spheres filling a unit cube to a fixed
+ * density (balls-like).  For each N: whitted's scene block (adds timed
+ * apart from rt_scene_commit, which is the build; the block's bytes in
+ * use) and Embree's scene (rtcCommitScene, and the bytes its device's
+ * memory monitor reports, the index and vertex buffers included), each
+ * built `passes` times (median); then W x H primary rays from a camera
+ * that frames the geometry and, from every hit, one shadow ray to a point
+ * light, traced by rt_intersect / rt_occluded and rtcIntersect1 /
+ * rtcOccluded1 (median of passes, thread CPU time).  One JSON object per
+ * N on stdout.  Built without WITH_EMBREE it measures only our side.
+ * The scenes are generated here, never stored. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "whitted.h"
+#ifdef WITH_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+#define MAX_PASSES 31
+
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* ---- generated geometry */
+
+typedef struct {
+    int sph;
+    uint32_t nv, nt, ns;
+    float *v;          /* nv x 3 */
+    uint32_t *ix;      /* nt x 3 */
+    float *s;          /* ns x 4: centre, radius */
+    rt_camera cam;
+    rt_vec3 light;
+} geometry;
+
+static float height(float x, float y)
+{
+    return 0.08f * sinf(9 * x) * cosf(7 * y) + 0.03f * sinf(31 * x + 17 * y);
+}
+
+static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+static float rnd(void)
+{
+    /* xorshift64*: repeatable across runs and platforms */
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    return (float)((rng_state * 2685821657736338717ull) >> 40) / 16777216.0f;
+}
+
+static int make_geometry(geometry *g, int sph, uint32_t n)
+{
+    memset(g, 0, sizeof *g);
+    g->sph = sph;
+    if (!sph) {
+        uint32_t k = (uint32_t)ceil(sqrt(n / 2.0)), i, j;
+        if (k < 1) k = 1;
+        g->nv = (k + 1) * (k + 1);
+        g->nt = 2 * k * k;
+        g->v = malloc(sizeof(float) * 3 * g->nv);
+        g->ix = malloc(sizeof(uint32_t) * 3 * g->nt);
+        if (!g->v || !g->ix) return -1;
+        for (i = 0; i <= k; i++)
+            for (j = 0; j <= k; j++) {
+                float *p = g->v + 3 * (i * (k + 1) + j);
+                p[0] = (float)i / (float)k;
+                p[1] = (float)j / (float)k;
+                p[2] = height(p[0], p[1]);
+            }
+        for (i = 0; i < k; i++)
+            for (j = 0; j < k; j++) {
+                uint32_t a = i * (k + 1) + j, b = a + k + 1, c = b + 1, d = a + 1, *t = g->ix + 6 * (i * k + j);
+                t[0] = a; t[1] = b; t[2] = c;
+                t[3] = a; t[4] = c; t[5] = d;
+            }
+        g->cam.from = (rt_vec3){0.5f, -0.9f, 0.9f};
+        g->cam.at = (rt_vec3){0.5f, 0.45f, 0.0f};
+        g->light = (rt_vec3){2.0f, -2.0f, 4.0f};
+    } else {
+        /* Spheres filling about a tenth of the cube, as in SPD balls'
+         * deeper levels. */
+        uint32_t i;
+        float r = cbrtf(0.1f * 3.0f / (4.0f * 3.14159265f * (float)n));
+        g->ns = n;
+        g->s = malloc(sizeof(float) * 4 * n);
+        if (!g->s) return -1;
+        for (i = 0; i < n; i++) {
+            g->s[4 * i] = rnd();
+            g->s[4 * i + 1] = rnd();
+            g->s[4 * i + 2] = rnd();
+            g->s[4 * i + 3] = r;
+        }
+        g->cam.from = (rt_vec3){2.1f, 1.3f, 1.7f};
+        g->cam.at = (rt_vec3){0.5f, 0.5f, 0.5f};
+        g->light = (rt_vec3){4.0f, 3.0f, 5.0f};
+    }
+    g->cam.up = (rt_vec3){0, 0, 1};
+    g->cam.fov = 40.0f;
+    return 0;
+}
+
+/* ---- whitted */
+
+typedef struct {
+    void *mem;
+    size_t bytes;
+    rt_scene *s;
+} ours;
+
+static int ours_build(ours *o, const geometry *g, double *add_s, double *build_s)
+{
+    rt_capacity cap;
+    rt_material m;
+    int32_t mat;
+    uint32_t i;
+    double t0, t1;
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 1;
+    cap.lights = 1;
+    cap.triangles = g->nt;
+    cap.spheres = g->ns;
+    o->bytes = rt_scene_bytes(&cap);
+    if (!o->bytes || !(o->mem = malloc(o->bytes))) return -1;
+    if (rt_scene_init(o->mem, o->bytes, &cap, &o->s) != RT_OK) return -1;
+    rt_material_default(&m);
+    mat = rt_scene_add_material(o->s, &m);
+    rt_scene_add_point_light(o->s, g->light, (rt_vec3){1, 1, 1}, RT_FALLOFF_NONE);
+    t0 = cpu_s();
+    for (i = 0; i < g->nt; i++) {
+        rt_vec3 v[3];
+        int c;
+        for (c = 0; c < 3; c++) {
+            const float *p = g->v + 3 * g->ix[3 * i + c];
+            v[c].x = p[0];
+            v[c].y = p[1];
+            v[c].z = p[2];
+        }
+        if (rt_scene_add_triangle(o->s, v, NULL, mat) < 0) return -1;
+    }
+    for (i = 0; i < g->ns; i++) {
+        const float *p = g->s + 4 * i;
+        if (rt_scene_add_sphere(o->s, (rt_vec3){p[0], p[1], p[2]}, p[3], mat, 0) < 0) return -1;
+    }
+    t1 = cpu_s();
+    if (rt_scene_commit(o->s) != RT_OK) return -1;
+    *add_s = t1 - t0;
+    *build_s = cpu_s() - t1;
+    return 0;
+}
+
+/* ---- rays: the same numbers go to both tracers */
+
+typedef struct {
+    rt_ray *ray;
+    float *tmin, *tmax;
+    size_t n;
+} ray_set;
+
+static int ray_set_alloc(ray_set *r, size_t n)
+{
+    r->ray = malloc(sizeof(rt_ray) * n);
+    r->tmin = malloc(sizeof(float) * n);
+    r->tmax = malloc(sizeof(float) * n);
+    r->n = 0;
+    return r->ray && r->tmin && r->tmax ? 0 : -1;
+}
+
+static void ray_set_free(ray_set *r)
+{
+    free(r->ray);
+    free(r->tmin);
+    free(r->tmax);
+}
+
+/* Primary rays through the pixel centres and, from each hit, a shadow ray
+ * to the light leaving from just off the surface on the light's side. */
+static int make_rays(const geometry *g, const ours *o, int w, int h, ray_set *p, ray_set *sh)
+{
+    int x, y;
+    if (ray_set_alloc(p, (size_t)w * (size_t)h) || ray_set_alloc(sh, (size_t)w * (size_t)h)) return -1;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            rt_hit hit;
+            size_t k = p->n++;
+            float t0;
+            rt_camera_ray(&g->cam, w, h, (float)x + 0.5f, (float)y + 0.5f, &p->ray[k], &t0);
+            p->tmin[k] = t0;
+            p->tmax[k] = INFINITY;
+            if (rt_intersect(o->s, &p->ray[k], t0, INFINITY, &hit) == RT_HIT) {
+                rt_vec3 d = {g->light.x - hit.point.x, g->light.y - hit.point.y, g->light.z - hit.point.z};
+                float side = d.x * hit.geom_normal.x + d.y * hit.geom_normal.y + d.z * hit.geom_normal.z;
+                float e = side > 0 ? 1e-4f : -1e-4f;
+                size_t m = sh->n++;
+                sh->ray[m].origin = (rt_vec3){hit.point.x + e * hit.geom_normal.x, hit.point.y + e * hit.geom_normal.y,
+                                              hit.point.z + e * hit.geom_normal.z};
+                sh->ray[m].dir = d;
+                sh->tmin[m] = 0;
+                sh->tmax[m] = 1;
+            }
+        }
+    return 0;
+}
+
+static double trace_ours(const ours *o, const ray_set *r, int shadow, size_t *hits)
+{
+    size_t i, h = 0;
+    double t0 = cpu_s();
+    rt_hit hit;
+    for (i = 0; i < r->n; i++)
+        h += shadow ? rt_occluded(o->s, &r->ray[i], r->tmin[i], r->tmax[i]) == RT_HIT
+                    : rt_intersect(o->s, &r->ray[i], r->tmin[i], r->tmax[i], &hit) == RT_HIT;
+    *hits = h;
+    return cpu_s() - t0;
+}
+
+#ifdef WITH_EMBREE
+static ssize_t embree_bytes = 0;
+static bool monitor(void *ud, ssize_t bytes, bool post)
+{
+    (void)ud;
+    (void)post;
+    embree_bytes += bytes;
+    return true;
+}
+
+static RTCScene embree_build(RTCDevice dev, const geometry *g, double *build_s)
+{
+    RTCScene sc = rtcNewScene(dev);
+    RTCGeometry geo;
+    double t0;
+    if (!g->sph) {
+        float *v;
+        unsigned *ix;
+        geo = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+        v = rtcSetNewGeometryBuffer(geo, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), g->nv);
+        ix = rtcSetNewGeometryBuffer(geo, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), g->nt);
+        memcpy(v, g->v, sizeof(float) * 3 * g->nv);
+        memcpy(ix, g->ix, sizeof(unsigned) * 3 * g->nt);
+    } else {
+        float *v;
+        geo = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        v = rtcSetNewGeometryBuffer(geo, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), g->ns);
+        memcpy(v, g->s, sizeof(float) * 4 * g->ns);
+    }
+    rtcCommitGeometry(geo);
+    rtcAttachGeometry(sc, geo);
+    rtcReleaseGeometry(geo);
+    t0 = cpu_s();
+    rtcCommitScene(sc);
+    *build_s = cpu_s() - t0;
+    return sc;
+}
+
+static double trace_embree(RTCScene sc, const ray_set *r, int shadow, size_t *hits)
+{
+    struct RTCIntersectContext ctx;
+    size_t i, h = 0;
+    double t0;
+    rtcInitIntersectContext(&ctx);
+    t0 = cpu_s();
+    for (i = 0; i < r->n; i++) {
+        struct RTCRayHit rh;
+        rh.ray.org_x = r->ray[i].origin.x;
+        rh.ray.org_y = r->ray[i].origin.y;
+        rh.ray.org_z = r->ray[i].origin.z;
+        rh.ray.dir_x = r->ray[i].dir.x;
+        rh.ray.dir_y = r->ray[i].dir.y;
+        rh.ray.dir_z = r->ray[i].dir.z;
+        rh.ray.tnear = r->tmin[i];
+        rh.ray.tfar = r->tmax[i];
+        rh.ray.mask = 0xffffffffu;
+        rh.ray.flags = 0;
+        rh.ray.time = 0;
+        if (shadow) {
+            rtcOccluded1(sc, &ctx, &rh.ray);
+            h += rh.ray.tfar < 0;
+        } else {
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(sc, &ctx, &rh);
+            h += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+    }
+    *hits = h;
+    return cpu_s() - t0;
+}
+#endif
+
+static int bench(int sph, uint32_t n, int w, int h, int passes
+#ifdef WITH_EMBREE
+                 , RTCDevice dev
+#endif
+                 )
+{
+    geometry g;
+    ours o;
+    ray_set pr, sr;
+    double add[MAX_PASSES], build[MAX_PASSES], tp[MAX_PASSES], ts[MAX_PASSES];
+    size_t prims, bytes_used, hp = 0, hs = 0;
+    rt_capacity used;
+    int i;
+#ifdef WITH_EMBREE
+    double eb[MAX_PASSES], ep[MAX_PASSES], es[MAX_PASSES];
+    size_t ehp = 0, ehs = 0;
+    ssize_t ebytes = 0;
+    RTCScene sc = NULL;
+#endif
+    if (make_geometry(&g, sph, n)) return -1;
+    prims = sph ? g.ns : g.nt;
+    memset(&o, 0, sizeof o);
+    for (i = 0; i < passes; i++) {
+        free(o.mem);
+        memset(&o, 0, sizeof o);
+        if (ours_build(&o, &g, &add[i], &build[i])) { fprintf(stderr, "scale_bench: whitted build failed\n"); return -1; }
+    }
+    rt_scene_counts(o.s, &used, &bytes_used);
+    if (make_rays(&g, &o, w, h, &pr, &sr)) return -1;
+#ifdef WITH_EMBREE
+    rtcSetDeviceMemoryMonitorFunction(dev, monitor, NULL);
+    for (i = 0; i < passes; i++) {
+        if (sc) rtcReleaseScene(sc);
+        embree_bytes = 0;
+        sc = embree_build(dev, &g, &eb[i]);
+        ebytes = embree_bytes;
+    }
+#endif
+    /* Passes round-robin over the tracers, so a slow spell of the shared
+     * machine falls on both. */
+    for (i = 0; i < passes; i++) {
+        tp[i] = trace_ours(&o, &pr, 0, &hp);
+        ts[i] = trace_ours(&o, &sr, 1, &hs);
+#ifdef WITH_EMBREE
+        ep[i] = trace_embree(sc, &pr, 0, &ehp);
+        es[i] = trace_embree(sc, &sr, 1, &ehs);
+#endif
+    }
+    printf("{\"kind\": \"%s\", \"n\": %zu, \"width\": %d, \"height\": %d, \"passes\": %d, "
+           "\"ours_add_s\": %.6f, \"ours_build_s\": %.6f, \"ours_bytes\": %zu, \"ours_bytes_per_prim\": %.2f, "
+           "\"primary_rays\": %zu, \"shadow_rays\": %zu, \"ours_primary_mrays\": %.4f, \"ours_shadow_mrays\": %.4f, "
+           "\"ours_primary_hits\": %zu, \"ours_shadow_hits\": %zu",
+           sph ? "sph" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
+           (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, passes) * 1e-6,
+           (double)sr.n / median(ts, passes) * 1e-6, hp, hs);
+#ifdef WITH_EMBREE
+    printf(", \"embree_build_s\": %.6f, \"embree_bytes\": %zd, \"embree_bytes_per_prim\": %.2f, "
+           "\"embree_primary_mrays\": %.4f, \"embree_shadow_mrays\": %.4f, \"embree_primary_hits\": %zu, "
+           "\"embree_shadow_hits\": %zu",
+           median(eb, passes), ebytes, (double)ebytes / (double)prims, (double)pr.n / median(ep, passes) * 1e-6,
+           (double)sr.n / median(es, passes) * 1e-6, ehp, ehs);
+    rtcReleaseScene(sc);
+    rtcSetDeviceMemoryMonitorFunction(dev, NULL, NULL);
+#endif
+    printf("}\n");
+    fflush(stdout);
+    free(o.mem);
+    free(g.v);
+    free(g.ix);
+    free(g.s);
+    ray_set_free(&pr);
+    ray_set_free(&sr);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int i, w = 256, h = 256, passes = 3, sph = 0, bad = 0;
+#ifdef WITH_EMBREE
+    RTCDevice dev = rtcNewDevice("threads=1");
+    if (!dev) { fprintf(stderr, "scale_bench: rtcNewDevice failed\n"); return 1; }
+#endif
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-H") && i + 1 < argc) h = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-kind") && i + 1 < argc) sph = !strcmp(argv[++i], "sph");
+        else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
+            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] N ...\n");
+            return 2;
+        } else
+            bad |= bench(sph, (uint32_t)atof(argv[i]), w, h, passes
+#ifdef WITH_EMBREE
+                         , dev
+#endif
+                         ) != 0;
+    }
+#ifdef WITH_EMBREE
+    rtcReleaseDevice(dev);
+#endif
+    return bad;
+}
