@@ -13,8 +13,12 @@ $(B)/bench:
 $(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(INTERNAL_A) include/whitted.h $(wildcard src/*.h) | $(B)/bench
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(INTERNAL_A) $(if $(BENCH_EMBREE),-lembree3) -lm $(LDLIBS)
 
+# Build time, trace speed and bytes against the primitive count (tools/bench/scale.py).
+$(B)/bench/scale_bench: tools/bench/scale_bench.c $(STATIC) $(TOOLS_LIB_OBJ) include/whitted.h tools/whitted_tools.h | $(B)/bench
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Itools $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(TOOLS_LIB_OBJ) $(STATIC) $(if $(BENCH_EMBREE),-lembree3) $(PNG_LIBS) -lpthread -lm $(LDLIBS)
+
 .PHONY: bench-tools
-bench-tools: all $(B)/bench/kernel_bench
+bench-tools: all $(B)/bench/kernel_bench $(B)/bench/scale_bench
 
 # The script installs missing peers first, then builds bench-tools itself
 # (so kernel_bench is compiled against Embree if it was just installed).

@@ -2,7 +2,7 @@
  * number of primitives, whitted against Embree 3 on the same generated
  * geometry, single thread.
  *
- *   scale_bench [-kind tri|sph] [-W 256] [-H 256] [-passes 3] N ...
+ *   scale_bench [-kind tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] N ...
  *
  * tri: a rolling height field of about N triangles (k x k quads, two
  * triangles each, shared vertices: what a mesh from a scanner or a
@@ -14,8 +14,12 @@
  * built `passes` times (median); then W x H primary rays from a camera
  * that frames the geometry and, from every hit, one shadow ray to a point
  * light, traced by rt_intersect / rt_occluded and rtcIntersect1 /
- * rtcOccluded1 (median of passes, thread CPU time).  One JSON object per
- * N on stdout.  Built without WITH_EMBREE it measures only our side.
+ * rtcOccluded1 (median of passes, thread CPU time).  With -threads T (> 1)
+ * the build is also timed in wall time on T threads, ours through
+ * rt_scene_commit_parallel and wt_task_runner, Embree's on a device of T
+ * threads, beside both on one thread in wall time (the speed-up is then
+ * wall against wall, on the same machine in the same run).  One JSON
+ * object per N on stdout.  Built without WITH_EMBREE it measures only our side.
  * The scenes are generated here, never stored. */
 #include <math.h>
 #include <stdio.h>
@@ -23,6 +27,7 @@
 #include <string.h>
 #include <time.h>
 #include "whitted.h"
+#include "whitted_tools.h"
 #ifdef WITH_EMBREE
 #include <embree3/rtcore.h>
 #endif
@@ -33,6 +38,13 @@ static double cpu_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -134,7 +146,9 @@ typedef struct {
     rt_scene *s;
 } ours;
 
-static int ours_build(ours *o, const geometry *g, double *add_s, double *build_s)
+/* threads 0: rt_scene_commit timed in thread CPU time; else wall time of
+ * rt_scene_commit_parallel on that many threads. */
+static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s, double *build_s)
 {
     rt_capacity cap;
     rt_material m;
@@ -169,8 +183,14 @@ static int ours_build(ours *o, const geometry *g, double *add_s, double *build_s
         if (rt_scene_add_sphere(o->s, (rt_vec3){p[0], p[1], p[2]}, p[3], mat, 0) < 0) return -1;
     }
     t1 = cpu_s();
-    if (rt_scene_commit(o->s) != RT_OK) return -1;
     *add_s = t1 - t0;
+    if (threads) {
+        double w0 = wall_s();
+        if (rt_scene_commit_parallel(o->s, wt_task_runner, &threads) != RT_OK) return -1;
+        *build_s = wall_s() - w0;
+        return 0;
+    }
+    if (rt_scene_commit(o->s) != RT_OK) return -1;
     *build_s = cpu_s() - t1;
     return 0;
 }
@@ -250,7 +270,7 @@ static bool monitor(void *ud, ssize_t bytes, bool post)
     return true;
 }
 
-static RTCScene embree_build(RTCDevice dev, const geometry *g, double *build_s)
+static RTCScene embree_build(RTCDevice dev, const geometry *g, int wall, double *build_s)
 {
     RTCScene sc = rtcNewScene(dev);
     RTCGeometry geo;
@@ -272,9 +292,9 @@ static RTCScene embree_build(RTCDevice dev, const geometry *g, double *build_s)
     rtcCommitGeometry(geo);
     rtcAttachGeometry(sc, geo);
     rtcReleaseGeometry(geo);
-    t0 = cpu_s();
+    t0 = wall ? wall_s() : cpu_s();
     rtcCommitScene(sc);
-    *build_s = cpu_s() - t0;
+    *build_s = (wall ? wall_s() : cpu_s()) - t0;
     return sc;
 }
 
@@ -312,9 +332,9 @@ static double trace_embree(RTCScene sc, const ray_set *r, int shadow, size_t *hi
 }
 #endif
 
-static int bench(int sph, uint32_t n, int w, int h, int passes
+static int bench(int sph, uint32_t n, int w, int h, int passes, int32_t threads
 #ifdef WITH_EMBREE
-                 , RTCDevice dev
+                 , RTCDevice dev, RTCDevice dev1w, RTCDevice devt
 #endif
                  )
 {
@@ -337,7 +357,7 @@ static int bench(int sph, uint32_t n, int w, int h, int passes
     for (i = 0; i < passes; i++) {
         free(o.mem);
         memset(&o, 0, sizeof o);
-        if (ours_build(&o, &g, &add[i], &build[i])) { fprintf(stderr, "scale_bench: whitted build failed\n"); return -1; }
+        if (ours_build(&o, &g, 0, &add[i], &build[i])) { fprintf(stderr, "scale_bench: whitted build failed\n"); return -1; }
     }
     rt_scene_counts(o.s, &used, &bytes_used);
     if (make_rays(&g, &o, w, h, &pr, &sr)) return -1;
@@ -346,7 +366,7 @@ static int bench(int sph, uint32_t n, int w, int h, int passes
     for (i = 0; i < passes; i++) {
         if (sc) rtcReleaseScene(sc);
         embree_bytes = 0;
-        sc = embree_build(dev, &g, &eb[i]);
+        sc = embree_build(dev, &g, 0, &eb[i]);
         ebytes = embree_bytes;
     }
 #endif
@@ -376,6 +396,34 @@ static int bench(int sph, uint32_t n, int w, int h, int passes
     rtcReleaseScene(sc);
     rtcSetDeviceMemoryMonitorFunction(dev, NULL, NULL);
 #endif
+    if (threads > 1) {
+        /* Wall time, one thread and T, alternating so a busy spell of the
+         * machine falls on both. */
+        double w1[MAX_PASSES], wt[MAX_PASSES], dummy;
+        int32_t one = 1;
+        ours p;
+#ifdef WITH_EMBREE
+        double e1[MAX_PASSES], et[MAX_PASSES];
+#endif
+        for (i = 0; i < passes; i++) {
+            memset(&p, 0, sizeof p);
+            if (ours_build(&p, &g, one, &dummy, &w1[i])) return -1;
+            free(p.mem);
+            memset(&p, 0, sizeof p);
+            if (ours_build(&p, &g, threads, &dummy, &wt[i])) return -1;
+            free(p.mem);
+#ifdef WITH_EMBREE
+            rtcReleaseScene(embree_build(dev1w, &g, 1, &e1[i]));
+            rtcReleaseScene(embree_build(devt, &g, 1, &et[i]));
+#endif
+        }
+        printf(", \"threads\": %d, \"ours_build_wall_1t_s\": %.6f, \"ours_build_wall_s\": %.6f", (int)threads,
+               median(w1, passes), median(wt, passes));
+#ifdef WITH_EMBREE
+        printf(", \"embree_build_wall_1t_s\": %.6f, \"embree_build_wall_s\": %.6f", median(e1, passes),
+               median(et, passes));
+#endif
+    }
     printf("}\n");
     fflush(stdout);
     free(o.mem);
@@ -390,27 +438,36 @@ static int bench(int sph, uint32_t n, int w, int h, int passes
 int main(int argc, char **argv)
 {
     int i, w = 256, h = 256, passes = 3, sph = 0, bad = 0;
+    int32_t threads = 0;
 #ifdef WITH_EMBREE
-    RTCDevice dev = rtcNewDevice("threads=1");
-    if (!dev) { fprintf(stderr, "scale_bench: rtcNewDevice failed\n"); return 1; }
+    char cfg[64];
+    RTCDevice dev = rtcNewDevice("threads=1"), dev1w = rtcNewDevice("threads=1"), devt;
+    if (!dev || !dev1w) { fprintf(stderr, "scale_bench: rtcNewDevice failed\n"); return 1; }
+    for (i = 1; i + 1 < argc; i++)
+        if (!strcmp(argv[i], "-threads")) threads = atoi(argv[i + 1]);
+    snprintf(cfg, sizeof cfg, "threads=%d", threads > 1 ? (int)threads : 1);
+    devt = rtcNewDevice(cfg);
 #endif
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-H") && i + 1 < argc) h = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-kind") && i + 1 < argc) sph = !strcmp(argv[++i], "sph");
+        else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
         else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
-            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] N ...\n");
+            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] N ...\n");
             return 2;
         } else
-            bad |= bench(sph, (uint32_t)atof(argv[i]), w, h, passes
+            bad |= bench(sph, (uint32_t)atof(argv[i]), w, h, passes, threads
 #ifdef WITH_EMBREE
-                         , dev
+                         , dev, dev1w, devt
 #endif
                          ) != 0;
     }
 #ifdef WITH_EMBREE
     rtcReleaseDevice(dev);
+    rtcReleaseDevice(dev1w);
+    rtcReleaseDevice(devt);
 #endif
     return bad;
 }
