@@ -63,6 +63,9 @@ TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/came
 TOOLS_LIB_SRC += tools/camera_frame.c tools/model_load.c
 ASSIMP_CFLAGS = $(shell $(PKG_CONFIG) --exists assimp 2>/dev/null && echo -DWT_HAVE_ASSIMP $$($(PKG_CONFIG) --cflags assimp))
 ASSIMP_LIBS = $(shell $(PKG_CONFIG) --libs assimp 2>/dev/null)
+# OpenEXR output (optional, mk/exr.mk): without libopenexr-dev the file
+# builds as stubs that say so.
+TOOLS_LIB_SRC += tools/image_exr.c
 TOOLS_LIB_OBJ := $(patsubst tools/%.c,$(B)/tools/%.o,$(TOOLS_LIB_SRC))
 CLI_OBJ := $(B)/tools/whitted.o
 TEST_SRC := $(wildcard tests/check_*.c)

@@ -349,6 +349,12 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
  * RT_ERR_COMMITTED; render and queries work.  Idempotent. */
 rt_status rt_scene_commit(rt_scene *s);
 
+/* The box round every finite object added so far (planes are left out),
+ * slightly padded as the BVH pads curved surfaces: RT_OK, or
+ * RT_ERR_DEGENERATE when the scene has no finite object (lo, hi then
+ * untouched).  For framing a camera on a file that has none. */
+rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi);
+
 /* What the scene holds now (objects, materials ...) and bytes in use. */
 rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used,
                           size_t *bytes_used);
@@ -540,6 +546,22 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam,
                                   int32_t x0, int32_t y0, int32_t x1,
                                   int32_t y1, rt_stats *stats,
                                   rt_progress_fn fn, void *user);
+
+/* Layers beside the colour, for compositing: per pixel of a width x
+ * height image of cam (framed as rt_render frames it with st, SPD mode
+ * included), from one eye ray through the pixel centre (rt_pick's ray):
+ * depth = distance from the eye to the first hit along the ray (+inf for
+ * the background), normal = its unit shading normal (3 floats, 0 0 0 for
+ * the background), object = its object id (-1).  Each array may be NULL
+ * (not all three) and holds width*height entries (normal: *3), row 0 at
+ * the top; only pixels x0 <= x < x1, y0 <= y < y1 are written.  Costs one
+ * eye ray per pixel, and nothing for renders that do not call it.
+ * Returns what rt_render_check would, or RT_ERR_RANGE for the region. */
+rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam,
+                           const rt_settings *st, int32_t width,
+                           int32_t height, int32_t x0, int32_t y0,
+                           int32_t x1, int32_t y1, float *depth,
+                           float *normal, int32_t *object);
 
 /* ===================================================== 7. queries */
 

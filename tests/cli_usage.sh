@@ -44,6 +44,51 @@ if [ "$(id -u)" != 0 ]; then
 else pass "unwritable directory: skipped (root writes anywhere)"; fi
 [ "$(wc -l < "$DIR/err")" -eq 1 ] && pass "one line each" || fail "more than one line: $(cat "$DIR/err")"
 
+# ---- colour encoding.  NFF files and --spd default to the file's numbers
+# as they are: the SPD sky `b 0.078 0.361 0.753` is (20, 92, 192); sRGB
+# gives (79, 162, 225).  The most common colour of tetra's image is the sky.
+TETRA=$SCENES/spd/sizes/tetra1.nff
+top_colour() {  # most common RGB triple of a binary 8-bit PPM
+  tail -c +$(( $(head -3 "$1" | wc -c) + 1 )) "$1" | od -An -v -tu1 -w3 | sort | uniq -c | sort -rn | head -1 |
+    awk '{print $2, $3, $4}'
+}
+"$CLI" render "$TETRA" --spd -W 64 -H 64 -q -o "$DIR/lin.ppm" && c=$(top_colour "$DIR/lin.ppm")
+[ "$c" = "20 92 192" ] && pass "NFF default: sky is the file's numbers ($c)" || fail "NFF default sky: $c"
+"$CLI" render "$TETRA" -W 64 -H 64 -q -o "$DIR/lin2.ppm" && c=$(top_colour "$DIR/lin2.ppm")
+[ "$c" = "20 92 192" ] && pass "NFF without --spd: the same ($c)" || fail "NFF sky without --spd: $c"
+"$CLI" render "$TETRA" --spd -W 64 -H 64 -q --encoding srgb -o "$DIR/srgb.ppm" && c=$(top_colour "$DIR/srgb.ppm")
+[ "$c" = "79 162 225" ] && pass "--encoding srgb: sky sRGB-encoded ($c)" || fail "--encoding srgb sky: $c"
+# the float image does not depend on the encoding
+"$CLI" render "$TETRA" --spd -W 32 -H 32 -q -o "$DIR/a.pfm" && "$CLI" render "$TETRA" --spd -W 32 -H 32 -q --encoding srgb -o "$DIR/b.pfm"
+cmp -s "$DIR/a.pfm" "$DIR/b.pfm" && pass "PFM identical for both encodings" || fail "PFM depends on the encoding"
+# built-in scenes stay sRGB: the default equals --encoding srgb, not linear
+"$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/d.ppm"
+"$CLI" render --scene default -W 32 -H 24 -q --encoding srgb -o "$DIR/ds.ppm"
+"$CLI" render --scene default -W 32 -H 24 -q --encoding linear -o "$DIR/dl.ppm"
+if cmp -s "$DIR/d.ppm" "$DIR/ds.ppm" && ! cmp -s "$DIR/d.ppm" "$DIR/dl.ppm"; then pass "built-in scene: sRGB by default"
+else fail "built-in scene default encoding"; fi
+"$CLI" render --scene default -q --encoding gamma -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
+expect "bad --encoding is a usage error" 2 "--encoding expects srgb or linear, got 'gamma'"
+
+# ---- 16 bits, EXR and layers; options a format cannot take fail before rendering
+"$CLI" render "$TETRA" -W 16 -H 16 -q --bits 16 -o "$DIR/t16.ppm" && [ "$(head -3 "$DIR/t16.ppm" | tail -1)" = 65535 ] &&
+  [ "$(wc -c < "$DIR/t16.ppm")" -eq $(( $(head -3 "$DIR/t16.ppm" | wc -c) + 16 * 16 * 6 )) ] &&
+  pass "--bits 16 writes a 16-bit PPM" || fail "--bits 16 PPM"
+"$CLI" render "$DIR/missing.nff" -q --bits 16 -o "$DIR/x.pfm" 2> "$DIR/err"; rc=$?
+expect "--bits 16 with .pfm fails first" 1 "16 bits is for .png and .ppm"
+"$CLI" render "$DIR/missing.nff" -q --layers depth -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
+expect "--layers with .png fails first" 1 "need an .exr file"
+"$CLI" render --scene default -q --layers depth,colour -o "$DIR/x.exr" 2> "$DIR/err"; rc=$?
+expect "--layers with an unknown layer" 2 "--layers expects a comma-separated list"
+if "$CLI" render --scene default -W 8 -H 8 -q -o "$DIR/probe.exr" 2> "$DIR/err"; then
+  "$CLI" render --scene default -W 32 -H 24 -q --layers depth,normal,object -o "$DIR/l.exr" 2> "$DIR/err"; rc=$?
+  if [ $rc -eq 0 ] && [ "$(od -An -tx1 -N4 "$DIR/l.exr" | tr -d ' ')" = 762f3101 ]; then
+    pass "EXR with layers written (magic 76 2f 31 01; channels checked in check_image_formats)"
+  else fail "EXR with layers: rc=$rc $(cat "$DIR/err")"; fi
+else
+  grep -q 'no OpenEXR support' "$DIR/err" && pass "EXR: this build says it has no OpenEXR" || fail "EXR: $(cat "$DIR/err")"
+fi
+
 # ---- -q: nothing on stderr; without it a quick render also says nothing
 # (no progress for renders under a second, none of it on stdout ever).
 "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?
@@ -86,8 +131,11 @@ if [ "$(head -c 17 "$DIR/keep.partial.ppm" | tr '\n' ' ')" = "P6 2048 2048 255 "
   else fail "partial image: first row max $first, last row max $last"; fi
 else fail "partial image is not a whole 2048x2048 PPM"; fi
 
-long_render "$DIR/keep.ppm" -q
-sleep 1
+# -q: no progress line to wait for; the handler is in place once the
+# tiny scene is loaded, well within the second.
+"$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 --threads 1 -o "$DIR/keep.ppm" -q 2> "$DIR/err" &
+pid=$!
+sleep 1.5
 kill -TERM $pid; wait $pid; rc=$?
 expect "SIGTERM exits 143" 143 "interrupted; $DIR/keep.ppm left unchanged"
 if grep -q rendering "$DIR/err"; then fail "-q printed progress"; else pass "-q: no progress lines"; fi

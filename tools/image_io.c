@@ -1,5 +1,8 @@
-/* image_io.c -- PNG (libpng), PPM and PFM output, written atomically:
- * a temporary file in the target directory, renamed on success. */
+/* image_io.c -- PNG (libpng, 8 or 16 bits), PPM and PFM output, and
+ * OpenEXR through image_exr.c, written atomically: a temporary file in
+ * the target directory, renamed on success.  The integer formats encode
+ * the linear floats by the caller's transfer choice (sRGB, or the values
+ * as they are); the float formats store them untouched. */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -81,13 +84,48 @@ void wt_image_to_srgb8(const rt_image *img, unsigned char *out)
     }
 }
 
+static int clamp_code(float x, float scale)
+{
+    if (!(x > 0)) return 0;         /* NaN too */
+    if (x >= 1) return (int)scale;
+    return (int)(x * scale + 0.5f);
+}
+
+void wt_image_to_8bit(const rt_image *img, int32_t encoding, unsigned char *out)
+{
+    size_t i, n = (size_t)img->width * (size_t)img->height * 3;
+    if (encoding != WT_ENCODING_LINEAR) { wt_image_to_srgb8(img, out); return; }
+    for (i = 0; i < n; i++) out[i] = (unsigned char)clamp_code(img->pixels[i], 255.0f);
+}
+
+/* 16-bit codes, big-endian as PNG and PPM store them. */
+static void image_to_16bit(const rt_image *img, int32_t encoding, unsigned char *out)
+{
+    size_t i, n = (size_t)img->width * (size_t)img->height * 3;
+    for (i = 0; i < n; i++) {
+        float x = img->pixels[i];
+        int c = clamp_code(encoding == WT_ENCODING_LINEAR ? x : wt_srgb_encode(x), 65535.0f);
+        out[2 * i] = (unsigned char)(c >> 8);
+        out[2 * i + 1] = (unsigned char)(c & 255);
+    }
+}
+
+void wt_write_options_default(wt_write_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->encoding = WT_ENCODING_SRGB;
+    o->bits = 8;
+}
+
+const char *wt_encoding_name(int32_t encoding) { return encoding == WT_ENCODING_LINEAR ? "linear" : "srgb"; }
+
 static const char *ext_of(const char *path)
 {
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
     return dot && !(slash && slash > dot) ? dot + 1 : "";
 }
 
-static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
+static int write_png(FILE *f, const rt_image *img, unsigned char *rgb, int bits, int32_t encoding)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     png_infop info;
@@ -96,9 +134,12 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
     info = png_create_info_struct(png);
     if (!info || setjmp(png_jmpbuf(png))) { png_destroy_write_struct(&png, info ? &info : NULL); return -1; }
     png_init_io(png, f);
-    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
+    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, bits, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    /* sRGB-encoded files say so; values written as they are carry no
+     * colour chunk, so viewers put the codes on the screen unchanged, as
+     * the NFF renderers the files were written for did. */
+    if (encoding != WT_ENCODING_LINEAR) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     /* Rendered images compress well with one filter at a fast level; the
      * defaults (adaptive filters, zlib level 6) cost a sixth of a small
      * SPD render's whole run for a few percent of file size.  Sub rather
@@ -109,7 +150,7 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb)
     png_set_filter(png, 0, PNG_FILTER_SUB);
     png_set_compression_level(png, 3);
     png_write_info(png, info);
-    for (y = 0; y < img->height; y++) png_write_row(png, rgb + (size_t)y * (size_t)img->width * 3);
+    for (y = 0; y < img->height; y++) png_write_row(png, rgb + (size_t)y * (size_t)img->width * 3 * (size_t)(bits / 8));
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
     return 0;
@@ -122,10 +163,46 @@ static int kind_of(const char *path)
     if (!strcmp(ext, "png")) return 0;
     if (!strcmp(ext, "ppm")) return 1;
     if (!strcmp(ext, "pfm")) return 2;
+    if (!strcmp(ext, "exr")) return 3;
     return -1;
 }
 
+#define FORMATS_HINT "use .png, .ppm, .pfm or .exr"
+
+/* Options a format cannot honour are errors, not silently dropped. */
+static int check_options(const char *path, int kind, const wt_write_options *o, char *err, size_t n)
+{
+    if (o->encoding != WT_ENCODING_SRGB && o->encoding != WT_ENCODING_LINEAR) {
+        snprintf(err, n, "unknown encoding %d (WT_ENCODING_SRGB or WT_ENCODING_LINEAR)", (int)o->encoding);
+        return -1;
+    }
+    if (o->bits != 0 && o->bits != 8 && o->bits != 16) {
+        snprintf(err, n, "%s: bits must be 8 or 16, got %d", path, (int)o->bits);
+        return -1;
+    }
+    if (o->bits == 16 && kind >= 2) {
+        snprintf(err, n, "%s: 16 bits is for .png and .ppm; .%s stores 32-bit floats", path, kind == 2 ? "pfm" : "exr");
+        return -1;
+    }
+    if ((o->depth || o->normal || o->object) && kind != 3) {
+        snprintf(err, n, "%s: depth, normal and object layers need an .exr file", path);
+        return -1;
+    }
+    if (kind == 3 && !wt_exr_available()) {
+        snprintf(err, n, "%s: this build has no OpenEXR support (install libopenexr-dev and rebuild)", path);
+        return -1;
+    }
+    return 0;
+}
+
 int wt_image_check_path(const char *path, char *err, size_t n)
+{
+    wt_write_options o;
+    wt_write_options_default(&o);
+    return wt_image_check_path_with(path, &o, err, n);
+}
+
+int wt_image_check_path_with(const char *path, const wt_write_options *o, char *err, size_t n)
 {
     struct stat sb;
     char *dir;
@@ -133,10 +210,11 @@ int wt_image_check_path(const char *path, char *err, size_t n)
     if (!path || !*path) { snprintf(err, n, "no output file name"); return -1; }
     if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) { snprintf(err, n, "%s: is a directory", path); return -1; }
     if (kind_of(path) < 0) {
-        if (!*ext_of(path)) snprintf(err, n, "%s: no file extension to choose the image format by (use .png, .ppm or .pfm)", path);
-        else snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext_of(path));
+        if (!*ext_of(path)) snprintf(err, n, "%s: no file extension to choose the image format by (" FORMATS_HINT ")", path);
+        else snprintf(err, n, "%s: unknown image format '.%s' (" FORMATS_HINT ")", path, ext_of(path));
         return -1;
     }
+    if (check_options(path, kind_of(path), o, err, n)) return -1;
     slash = strrchr(path, '/');
     dir = slash ? malloc((size_t)(slash - path) + 2) : NULL;
     if (slash && !dir) { snprintf(err, n, "out of memory"); return -1; }
@@ -162,15 +240,43 @@ int wt_image_check_path(const char *path, char *err, size_t n)
 
 int wt_image_write(const rt_image *img, const char *path, char *err, size_t n)
 {
-    const char *ext = ext_of(path);
+    wt_write_options o;
+    wt_write_options_default(&o);
+    return wt_image_write_with(img, path, &o, err, n);
+}
+
+int wt_image_write_with(const rt_image *img, const char *path, const wt_write_options *o, char *err, size_t n)
+{
+    const char *ext;
     char *tmp;
     FILE *f;
-    int rc = 0, y, kind = kind_of(path);
-    size_t plen = strlen(path);
-    if (kind < 0) { snprintf(err, n, "%s: unknown image format '.%s' (use .png, .ppm or .pfm)", path, ext); return -1; }
+    int rc = 0, y, kind, bits;
+    size_t plen;
+    if (!img || !img->pixels || img->width <= 0 || img->height <= 0 || !path || !o) {
+        snprintf(err, n, "wt_image_write: no image, path or options");
+        return -1;
+    }
+    ext = ext_of(path);
+    kind = kind_of(path);
+    plen = strlen(path);
+    bits = o->bits == 16 ? 16 : 8;
+    if (kind < 0) { snprintf(err, n, "%s: unknown image format '.%s' (" FORMATS_HINT ")", path, ext); return -1; }
+    if (check_options(path, kind, o, err, n)) return -1;
     tmp = malloc(plen + 32);
     if (!tmp) { snprintf(err, n, "out of memory"); return -1; }
     snprintf(tmp, plen + 32, "%s.tmp%ld", path, (long)getpid());
+    if (kind == 3) {
+        /* OpenEXR writes its own file: to the temporary name, then renamed. */
+        errno = 0;
+        rc = wt_exr_write(img, tmp, o, err, n);
+        if (rc == 0 && rename(tmp, path) != 0) {
+            snprintf(err, n, "%s: could not write image (%s)", path, strerror(errno));
+            rc = -1;
+        }
+        if (rc != 0) remove(tmp);
+        free(tmp);
+        return rc;
+    }
     f = fopen(tmp, "wb");
     if (!f) { snprintf(err, n, "%s: %s", tmp, strerror(errno)); free(tmp); return -1; }
     if (kind == 2) {
@@ -181,16 +287,16 @@ int wt_image_write(const rt_image *img, const char *path, char *err, size_t n)
                 (size_t)img->width * 3)
                 rc = -1;
     } else {
-        unsigned char *rgb = malloc((size_t)img->width * (size_t)img->height * 3);
+        size_t bytes = (size_t)img->width * (size_t)img->height * 3 * (size_t)(bits / 8);
+        unsigned char *rgb = malloc(bytes);
         if (!rgb) rc = -1;
         else {
-            wt_image_to_srgb8(img, rgb);
-            if (kind == 0) rc = write_png(f, img, rgb);
+            if (bits == 16) image_to_16bit(img, o->encoding, rgb);
+            else wt_image_to_8bit(img, o->encoding, rgb);
+            if (kind == 0) rc = write_png(f, img, rgb, bits, o->encoding);
             else {
-                fprintf(f, "P6\n%d %d\n255\n", img->width, img->height);
-                if (fwrite(rgb, 1, (size_t)img->width * (size_t)img->height * 3, f) !=
-                    (size_t)img->width * (size_t)img->height * 3)
-                    rc = -1;
+                fprintf(f, "P6\n%d %d\n%d\n", img->width, img->height, bits == 16 ? 65535 : 255);
+                if (fwrite(rgb, 1, bytes, f) != bytes) rc = -1;
             }
             free(rgb);
         }

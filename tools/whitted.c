@@ -33,7 +33,14 @@ static void usage(FILE *f)
         "       whitted --help | --version\n"
         "\n"
         "render options:\n"
-        "  -o FILE            output image (default out.png); .png, .ppm or .pfm (linear float)\n"
+        "  -o FILE            output image (default out.png): .png, .ppm, .pfm or .exr (the\n"
+        "                     last two linear float; .exr needs a build with OpenEXR)\n"
+        "  --encoding srgb|linear  how .png/.ppm store colours: sRGB, or the values as they\n"
+        "                     are (default: linear for NFF files and --spd, as NFF means its\n"
+        "                     colours; srgb for the built-in scenes)\n"
+        "  --bits 8|16        bits per channel of .png/.ppm (default 8)\n"
+        "  --layers LIST      extra .exr channels, comma-separated: depth (Z: distance from the\n"
+        "                     eye, +inf for the background), normal (N.X N.Y N.Z), object (id, -1)\n"
         "  -W N, -H N         image size (default: the file's resolution, else 640x480)\n"
         "  --scene NAME       built-in scene when no file is given: default, lights, mirrors\n"
         "  --depth N          max secondary bounces, 0..64 (default 16; 0 = direct light)\n"
@@ -127,6 +134,9 @@ static void progress(int done, int total, void *ud)
 typedef struct {
     const char *scene_file, *builtin, *out, *frames;
     int w, h, threads, quiet, stats, spd, partial;
+    int encoding;               /* WT_ENCODING_*, -1 = by the scene (see default_encoding) */
+    int layers;                 /* --layers: 1 depth, 2 normal, 4 object */
+    wt_write_options wo;
     rt_settings st;
     int px, py, have_pick;
 } options;
@@ -189,6 +199,29 @@ static int parse_args(int argc, char **argv, int pick, options *o)
         else if (!strcmp(a, "--stats")) o->stats = 1;
         else if (!strcmp(a, "-q")) o->quiet = 1;
         else if (!strcmp(a, "--partial") && !pick) o->partial = 1;
+        else if (!strcmp(a, "--encoding") && !pick) {
+            static const char *const enc_names[] = {"srgb", "linear"};
+            NEED_VALUE();
+            if ((k = pick_word(v, enc_names, 2)) < 0) return usage_error("--encoding expects srgb or linear, got '%s'", v);
+            o->encoding = k;
+        } else if (!strcmp(a, "--layers") && !pick) {
+            const char *p;
+            NEED_VALUE();
+            for (p = v; *p;) {
+                size_t len = strcspn(p, ",");
+                if (len == 5 && !strncmp(p, "depth", 5)) o->layers |= 1;
+                else if (len == 6 && !strncmp(p, "normal", 6)) o->layers |= 2;
+                else if (len == 6 && !strncmp(p, "object", 6)) o->layers |= 4;
+                else return usage_error("--layers expects a comma-separated list of depth, normal, object; got '%s'", v);
+                p += len;
+                if (*p == ',') p++;
+            }
+            if (!o->layers) return usage_error("--layers expects depth, normal and/or object, got '%s'", v);
+        } else if (!strcmp(a, "--bits") && !pick) {
+            NEED_VALUE();
+            if (strcmp(v, "8") && strcmp(v, "16")) return usage_error("--bits expects 8 or 16, got '%s'", v);
+            o->wo.bits = atoi(v);
+        }
         else if (a[0] == '-' && a[1] && !(pick && (a[1] >= '0' && a[1] <= '9'))) return usage_error("unknown option '%s'", a);
         else {
             /* Positionals: [scene] for render; [scene] X Y for pick. */
@@ -265,12 +298,62 @@ static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, 
     printf("scene_bytes        %zu\n", bytes);
 }
 
+/* NFF files (and --spd) were written for renderers that put their colours
+ * on the screen as they are: a surface lit head-on by one light, and the
+ * background, show the file's numbers.  Our built-in scenes are linear
+ * radiance and get sRGB. */
+static int is_nff_path(const char *path)
+{
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash)) return 1;
+    return !strcmp(dot, ".nff") || !strcmp(dot, ".NFF") || !strcmp(dot, ".Nff");
+}
+
+static int default_encoding(const options *o)
+{
+    if (o->encoding >= 0) return o->encoding;
+    return o->spd || (o->scene_file && is_nff_path(o->scene_file)) ? WT_ENCODING_LINEAR : WT_ENCODING_SRGB;
+}
+
 /* out.png -> out.partial.png (the format stays the extension's). */
 static void partial_name(const char *out, char *buf, size_t n)
 {
     const char *dot = strrchr(out, '.'), *slash = strrchr(out, '/');
     if (!dot || (slash && dot < slash)) snprintf(buf, n, "%s.partial", out);
     else snprintf(buf, n, "%.*s.partial%s", (int)(dot - out), out, dot);
+}
+
+/* Writes the finished image, with the --layers asked for (EXR channels
+ * from rt_render_layers: one more eye ray per pixel, on this process). */
+static int write_output(const options *o, const wt_scene *ws, const rt_camera *cam, const rt_image *img,
+                        const char *out, char *msg, size_t n)
+{
+    wt_write_options wo = o->wo;
+    size_t px = (size_t)img->width * (size_t)img->height, i;
+    float *depth = NULL, *normal = NULL, *objf = NULL;
+    int32_t *obj = NULL;
+    int r = -1;
+    rt_status e;
+    if (!o->layers) return wt_image_write_with(img, out, &wo, msg, n);
+    if (o->layers & 1) depth = malloc(px * sizeof *depth);
+    if (o->layers & 2) normal = malloc(px * 3 * sizeof *normal);
+    if (o->layers & 4) { obj = malloc(px * sizeof *obj); objf = malloc(px * sizeof *objf); }
+    if (((o->layers & 1) && !depth) || ((o->layers & 2) && !normal) || ((o->layers & 4) && (!obj || !objf)))
+        snprintf(msg, n, "out of memory for the layers of a %dx%d image", (int)img->width, (int)img->height);
+    else if ((e = rt_render_layers(ws->scene, cam, &o->st, img->width, img->height, 0, 0, img->width, img->height,
+                                   depth, normal, obj)))
+        snprintf(msg, n, "layers: %s", rt_status_string(e));
+    else {
+        /* EXR channels are float: ids are exact up to 2^24. */
+        if (obj)
+            for (i = 0; i < px; i++) objf[i] = (float)obj[i];
+        wo.depth = depth;
+        wo.normal = normal;
+        wo.object = objf;
+        r = wt_image_write_with(img, out, &wo, msg, n);
+    }
+    free(depth); free(normal); free(obj); free(objf);
+    return r;
 }
 
 /* Renders one image on every rank and writes it on rank 0: 0, or the
@@ -294,7 +377,7 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
         if (o->partial) {
             char part[4096 + 16];
             partial_name(out, part, sizeof part);
-            if (wt_image_write(img, part, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
+            if (wt_image_write_with(img, part, &o->wo, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
             else fprintf(stderr, "whitted: interrupted; wrote the pixels rendered so far to %s, %s left unchanged\n",
                          part, out);
         } else
@@ -305,7 +388,7 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
         fprintf(stderr, "whitted: render failed: %s\n", rt_status_string(e));
         return 1;
     }
-    if (fe->rank == 0 && wt_image_write(img, out, msg, sizeof msg)) {
+    if (fe->rank == 0 && write_output(o, ws, cam, img, out, msg, sizeof msg)) {
         fprintf(stderr, "whitted: %s\n", msg);
         return 1;
     }
@@ -352,6 +435,8 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     double ms = 0, frame_ms;
     memset(&o, 0, sizeof o);
     rt_settings_default(&o.st);
+    wt_write_options_default(&o.wo);
+    o.encoding = -1;
     o.out = "out.png";
     if ((e = parse_args(argc, argv, 0, &o))) return e;
     o.st.spd = o.spd;
@@ -362,7 +447,16 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     }
     /* The output is checked before anything is loaded or rendered: a typo
      * in the extension or a missing directory fails at once. */
-    e = fe->rank == 0 && wt_image_check_path(o.frames ? name : o.out, msg, sizeof msg);
+    o.wo.encoding = default_encoding(&o);
+    {
+        /* The layers are checked as they will be written (any non-NULL
+         * pointer stands for them here). */
+        wt_write_options check = o.wo;
+        if (o.layers & 1) check.depth = &o.st.epsilon;
+        if (o.layers & 2) check.normal = &o.st.epsilon;
+        if (o.layers & 4) check.object = &o.st.epsilon;
+        e = fe->rank == 0 && wt_image_check_path_with(o.frames ? name : o.out, &check, msg, sizeof msg);
+    }
     if (fe->agree(fe, e != 0, msg, sizeof msg)) {
         if (fe->rank == 0) fprintf(stderr, "whitted: %s\n", msg);
         return 1;

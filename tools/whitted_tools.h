@@ -28,17 +28,66 @@ float wt_srgb_encode(float linear);
 /* 8-bit sRGB of a linear float image: out holds w*h*3 bytes. */
 void wt_image_to_srgb8(const rt_image *img, unsigned char *out);
 
-/* Writes img to path by its extension: .png (8-bit sRGB via libpng), .ppm
- * (binary P6, 8-bit sRGB), .pfm (linear float, bottom-up as PFM says).
- * The file is written to a temporary name in the same directory and
- * renamed on success, so a failure never replaces a good file.  Returns 0
- * or -1 with a message in err. */
+/* How the integer formats (PNG, PPM) turn linear floats into codes. */
+#define WT_ENCODING_SRGB   0  /* the sRGB transfer function (IEC 61966-2-1); the
+                                 PNG is tagged sRGB.  For linear-radiance scenes
+                                 (our built-ins, model files) */
+#define WT_ENCODING_LINEAR 1  /* the values as they are: code = round(v * 255)
+                                 (or 65535), clamped; no colour chunk.  What NFF
+                                 files mean: their colours went to the screen as
+                                 written (SPD sky 0.078 0.361 0.753 -> 20 92 192) */
+
+/* What wt_image_write_with writes besides the colour. */
+typedef struct {
+    int32_t encoding;        /* WT_ENCODING_*, for PNG and PPM; PFM and EXR
+                                always store the linear floats */
+    int32_t bits;            /* PNG and PPM: 8 (or 0) or 16 */
+    /* OpenEXR only (else an error): extra float channels, each NULL or
+     * width*height values (normal: *3), row 0 at the top, as
+     * rt_render_layers fills them.  Channels Z, N.X N.Y N.Z, id. */
+    const float *depth;
+    const float *normal;
+    const float *object;
+} wt_write_options;
+
+/* sRGB, 8 bits, no layers. */
+void wt_write_options_default(wt_write_options *o);
+/* "srgb" or "linear". */
+const char *wt_encoding_name(int32_t encoding);
+/* 8-bit codes of a linear float image by encoding: out holds w*h*3 bytes. */
+void wt_image_to_8bit(const rt_image *img, int32_t encoding, unsigned char *out);
+
+/* Writes img to path by its extension: .png (8 or 16 bits via libpng),
+ * .ppm (binary P6, 8 or 16 bits), .pfm (linear float, bottom-up as PFM
+ * says), .exr (OpenEXR, 32-bit float RGB plus the layers given; needs a
+ * build with OpenEXR, see wt_exr_available).  The file is written to a
+ * temporary name in the same directory and renamed on success, so a
+ * failure never replaces a good file.  Returns 0 or -1 with a message in
+ * err (also for options the format cannot honour: 16 bits in a float
+ * file, layers outside EXR). */
+int wt_image_write_with(const rt_image *img, const char *path, const wt_write_options *o, char *err,
+                        size_t err_size);
+/* wt_image_write_with the defaults (8-bit sRGB). */
 int wt_image_write(const rt_image *img, const char *path, char *err, size_t err_size);
 
-/* Checks, before any rendering, that wt_image_write could write path: a
- * known extension, not a directory, its directory exists and is
- * writable.  0, or -1 with the reason in err. */
+/* Checks, before any rendering, that wt_image_write_with could write path
+ * with these options: a known extension, options the format takes, not a
+ * directory, its directory exists and is writable.  0, or -1 with the
+ * reason in err.  wt_image_check_path: with the defaults. */
+int wt_image_check_path_with(const char *path, const wt_write_options *o, char *err, size_t err_size);
 int wt_image_check_path(const char *path, char *err, size_t err_size);
+
+/* 1 when this build writes and reads OpenEXR (libopenexr-dev found at
+ * build time), else 0. */
+int wt_exr_available(void);
+/* Writes an EXR file (no atomic rename: wt_image_write_with does that).
+ * 0 or -1 with a message. */
+int wt_exr_write(const rt_image *img, const char *path, const wt_write_options *o, char *err, size_t err_size);
+/* Reads one float channel of an EXR file ("R", "Z", "N.X", "id" ...) into
+ * a malloc'd width*height array, row 0 at the top (for tests and tools).
+ * 0, or -1 with a message (no such channel, not EXR, built without). */
+int wt_exr_read_channel(const char *path, const char *channel, int32_t *width, int32_t *height, float **out,
+                        char *err, size_t err_size);
 
 /* Reads a PFM written by wt_image_write (for tests); pixels is malloc'd. */
 int wt_pfm_read(const char *path, rt_image *img, char *err, size_t err_size);

@@ -12,7 +12,8 @@ version or struct sizes differ from this binding's mirrors.
 """
 from .errors import STATUS_NAMES, WhittedError, WhittedLibraryError  # noqa: F401
 from . import _ffi
-from .image import PlainImage, RenderedImage, RenderStats, save_image, to_srgb8  # noqa: F401
+from .image import (PlainImage, RenderedImage, RenderStats, exr_available, read_exr_channel,  # noqa: F401
+                    save_image, to_8bit, to_srgb8)
 from .scene import DEFAULT_CAPACITY, Camera, Hit, Hits, Scene, builtin_names  # noqa: F401
 
 __version__ = _ffi.lib.rt_version_string().decode()
@@ -26,5 +27,6 @@ def cpu_count():
 
 
 __all__ = ["Scene", "Camera", "Hit", "Hits", "RenderStats", "RenderedImage", "PlainImage",
-           "WhittedError", "WhittedLibraryError", "save_image", "to_srgb8", "builtin_names",
+           "WhittedError", "WhittedLibraryError", "save_image", "to_srgb8", "to_8bit", "exr_available",
+           "read_exr_channel", "builtin_names",
            "cpu_count", "library_path", "HAVE_NUMPY", "DEFAULT_CAPACITY"]

@@ -103,6 +103,17 @@ class Settings(Structure):
                 ("debug", c_int32), ("spd", c_int32), ("cutoff", c_float), ("seed", c_uint32)]
 
 
+class WriteOptions(Structure):
+    """wt_write_options of tools/whitted_tools.h (the tools library's, not
+    an rt_ struct: no ABI id)."""
+    _fields_ = [("encoding", c_int32), ("bits", c_int32), ("depth", POINTER(c_float)),
+                ("normal", POINTER(c_float)), ("object", POINTER(c_float))]
+
+
+WT_ENCODING_SRGB, WT_ENCODING_LINEAR = 0, 1
+ENCODING_NAMES = ("srgb", "linear")
+
+
 class NffInfo(Structure):
     _fields_ = [("width", c_int32), ("height", c_int32), ("has_view", c_int32),
                 ("lights", c_int32), ("objects", c_int32), ("line", c_int32),
@@ -235,6 +246,8 @@ def _bind(lib, name, restype, *argtypes):
 
 
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_int, c_int, c_void_p)
+# rt_progress_fn: int32_t (*)(void *user, int32_t done, int32_t total); non-zero stops.
+PROGRESS_HOOK = ctypes.CFUNCTYPE(c_int32, c_void_p, c_int32, c_int32)
 
 S = c_void_p  # rt_scene *: opaque, points into the Python-owned block
 V = Vec3
@@ -269,6 +282,11 @@ def _declare(lib, tlib):
         ("rt_settings_default", None, [P(Settings)]),
         ("rt_render_check", i32, [S, P(Camera), P(Settings), P(Image), c_char_p, c_size_t]),
         ("rt_render", i32, [S, P(Camera), P(Settings), P(Image), P(Stats)]),
+        ("rt_render_progress", i32, [S, P(Camera), P(Settings), P(Image), P(Stats), PROGRESS_HOOK,
+                                     c_void_p]),
+        ("rt_render_layers", i32, [S, P(Camera), P(Settings), i32, i32, i32, i32, i32, i32,
+                                   P(c_float), P(c_float), P(c_int32)]),
+        ("rt_scene_bounds", i32, [S, P(Vec3), P(Vec3)]),
         ("rt_camera_ray", i32, [P(Camera), i32, i32, c_float, c_float, P(Ray), P(c_float)]),
         ("rt_intersect", i32, [S, P(Ray), c_float, c_float, P(Hit)]),
         ("rt_intersect_many", i32, [S, P(Ray), i32, c_float, c_float, P(Hit)]),
@@ -283,6 +301,11 @@ def _declare(lib, tlib):
     for name, res, args in [
         ("wt_image_to_srgb8", None, [P(Image), c_void_p]),
         ("wt_image_write", c_int, [P(Image), c_char_p, c_char_p, c_size_t]),
+        ("wt_image_write_with", c_int, [P(Image), c_char_p, P(WriteOptions), c_char_p, c_size_t]),
+        ("wt_image_to_8bit", None, [P(Image), i32, c_void_p]),
+        ("wt_exr_available", c_int, []),
+        ("wt_exr_read_channel", c_int, [c_char_p, c_char_p, P(c_int32), P(c_int32),
+                                        P(P(c_float)), c_char_p, c_size_t]),
         ("wt_render_parallel", i32, [S, P(Camera), P(Settings), P(Image), i32, P(Stats),
                                      PROGRESS_FN, c_void_p, c_void_p]),
         ("wt_cpu_count", i32, []),

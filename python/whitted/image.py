@@ -14,7 +14,7 @@ try:
 except ImportError:  # numpy is optional; see PlainImage
     np = None
 
-IMAGE_EXTENSIONS = (".png", ".ppm", ".pfm")
+IMAGE_EXTENSIONS = (".png", ".ppm", ".pfm", ".exr")
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,7 @@ class PlainImage:
 
     def __init__(self, width, height, pixels=None, stats=None):
         self.width, self.height = width, height
+        self.encoding = "srgb"    # what save() uses for .png/.ppm unless told
         self.pixels = pixels if pixels is not None else array("f", bytes(4 * width * height * 3))
         if len(self.pixels) != width * height * 3:
             raise ValueError("pixels must hold width*height*3 floats")
@@ -76,8 +77,8 @@ class PlainImage:
         """8-bit sRGB as bytes (height*width*3, row 0 first)."""
         return to_srgb8(self)
 
-    def save(self, path):
-        save_image(self, path)
+    def save(self, path, encoding=None, bits=8):
+        save_image(self, path, encoding=encoding, bits=bits)
 
 
 if np is not None:
@@ -86,6 +87,9 @@ if np is not None:
 
         def __array_finalize__(self, obj):
             self.stats = getattr(obj, "stats", None)
+            # What save() uses for .png/.ppm unless told: Scene.render sets
+            # "linear" for NFF scenes (their colours as they are), else "srgb".
+            self.encoding = getattr(obj, "encoding", "srgb")
 
         width = property(lambda self: self.shape[1])
         height = property(lambda self: self.shape[0])
@@ -94,9 +98,11 @@ if np is not None:
             """(H, W, 3) uint8 sRGB (IEC 61966-2-1, as the CLI writes PNGs)."""
             return to_srgb8(self)
 
-        def save(self, path):
-            """Writes .png (8-bit sRGB), .ppm or .pfm (linear float)."""
-            save_image(self, path)
+        def save(self, path, encoding=None, bits=8, layers=None):
+            """Writes .png/.ppm (8 or 16 bits, encoding "srgb" or "linear",
+            default self.encoding), .pfm or .exr (linear float; layers, a
+            dict from Scene.layers(), adds EXR channels Z, N.X/N.Y/N.Z, id)."""
+            save_image(self, path, encoding=encoding, bits=bits, layers=layers)
 else:
     RenderedImage = None
 
@@ -148,15 +154,99 @@ def to_srgb8(img):
     return out.raw[:n]
 
 
-def save_image(img, path):
-    """Writes a linear image by extension: .png (8-bit sRGB), .ppm, or .pfm
-    (linear float), atomically (wt_image_write).  ValueError for another
-    extension, OSError if the file cannot be written."""
-    path = os.fspath(path)
-    if os.path.splitext(path)[1] not in IMAGE_EXTENSIONS:
-        raise ValueError("%s: unknown image format (use .png, .ppm or .pfm)" % path)
+def _encoding(value):
+    if value is None:
+        return _ffi.WT_ENCODING_SRGB
+    try:
+        return _ffi.ENCODING_NAMES.index(str(value).lower())
+    except ValueError:
+        raise ValueError("encoding must be 'srgb' or 'linear', got %r" % (value,)) from None
+
+
+def to_8bit(img, encoding="srgb"):
+    """8-bit codes of a linear image by encoding ("srgb", or "linear": the
+    values as they are, round(255 v)): (H, W, 3) uint8 with numpy, else bytes."""
     img = _as_image(img)
     ci = _rt_image(img)
+    enc = _encoding(encoding)
+    n = ci.width * ci.height * 3
+    if np is not None:
+        out = np.empty((ci.height, ci.width, 3), np.uint8)
+        _ffi.tools.wt_image_to_8bit(ctypes.byref(ci), enc, out.ctypes.data)
+        return out
+    out = ctypes.create_string_buffer(n)
+    _ffi.tools.wt_image_to_8bit(ctypes.byref(ci), enc, out)
+    return out.raw[:n]
+
+
+def _layer_ptr(layers, key, shape, keep):
+    """POINTER(c_float) to layers[key] as float32 of shape, or None."""
+    if not layers or layers.get(key) is None:
+        return None
+    if np is None:
+        raise TypeError("layers need numpy")
+    arr = np.ascontiguousarray(layers[key], dtype=np.float32)
+    if arr.shape != shape:
+        raise ValueError("layer %r: expected shape %s, got %s" % (key, shape, arr.shape))
+    keep.append(arr)
+    return arr.ctypes.data_as(ctypes.POINTER(ctypes.c_float))
+
+
+def save_image(img, path, encoding=None, bits=8, layers=None):
+    """Writes a linear image by extension, atomically (wt_image_write_with):
+    .png / .ppm (8 or 16 bits; encoding "srgb" or "linear" = the values as
+    they are; None = the image's .encoding, else "srgb"), .pfm or .exr
+    (linear float; .exr takes layers = {"depth": (H, W), "normal": (H, W, 3),
+    "object": (H, W)} as channels Z, N.X N.Y N.Z, id).  ValueError for
+    another extension or an option the format cannot take, OSError if the
+    file cannot be written."""
+    path = os.fspath(path)
+    if os.path.splitext(path)[1] not in IMAGE_EXTENSIONS:
+        raise ValueError("%s: unknown image format (use .png, .ppm, .pfm or .exr)" % path)
+    if encoding is None:
+        encoding = getattr(img, "encoding", None)
+    img = _as_image(img)
+    ci = _rt_image(img)
+    opts = _ffi.WriteOptions()
+    opts.encoding = _encoding(encoding)
+    if bits not in (8, 16):
+        raise ValueError("bits must be 8 or 16, got %r" % (bits,))
+    opts.bits = bits
+    keep = []
+    h, w = ci.height, ci.width
+    opts.depth = _layer_ptr(layers, "depth", (h, w), keep)
+    opts.normal = _layer_ptr(layers, "normal", (h, w, 3), keep)
+    opts.object = _layer_ptr(layers, "object", (h, w), keep)
     err = ctypes.create_string_buffer(512)
-    if _ffi.tools.wt_image_write(ctypes.byref(ci), os.fsencode(path), err, len(err)) != 0:
+    if _ffi.tools.wt_image_write_with(ctypes.byref(ci), os.fsencode(path), ctypes.byref(opts), err,
+                                      len(err)) != 0:
+        msg = err.value.decode(errors="replace")
+        if "need an .exr" in msg or "16 bits is for" in msg or "no OpenEXR" in msg:
+            raise ValueError(msg)
+        raise OSError(msg)
+
+
+_libc = ctypes.CDLL(None)
+_libc.free.argtypes = [ctypes.c_void_p]
+
+
+def exr_available():
+    """True when the tools library was built with OpenEXR."""
+    return bool(_ffi.tools.wt_exr_available())
+
+
+def read_exr_channel(path, channel):
+    """One float channel ("R", "Z", "N.X", "id", ...) of an EXR file, read
+    by the OpenEXR library: an (H, W) float32 numpy array."""
+    if np is None:
+        raise TypeError("read_exr_channel needs numpy")
+    w, h = ctypes.c_int32(), ctypes.c_int32()
+    out = ctypes.POINTER(ctypes.c_float)()
+    err = ctypes.create_string_buffer(512)
+    if _ffi.tools.wt_exr_read_channel(os.fsencode(path), channel.encode(), ctypes.byref(w), ctypes.byref(h),
+                                      ctypes.byref(out), err, len(err)) != 0:
         raise OSError(err.value.decode(errors="replace"))
+    try:
+        return np.ctypeslib.as_array(out, shape=(h.value, w.value)).copy()
+    finally:
+        _libc.free(ctypes.cast(out, ctypes.c_void_p))

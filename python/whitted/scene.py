@@ -194,6 +194,7 @@ class Scene:
         self.camera = None        # Camera from a file's view or a built-in
         self.info = None          # NffInfo fields as a dict, for NFF scenes
         self.spd = False          # loaded with SPD lighting: render uses the SPD procedure
+        self.nff = False          # loaded from NFF: images save with encoding "linear" by default
         self.name = None
 
     def _check(self, r, what=None):
@@ -272,6 +273,7 @@ class Scene:
         self.info = {k: getattr(info, k) for k, _ in _ffi.NffInfo._fields_}
         self.camera = Camera._from_c(cam) if info.has_view else None
         self.spd = bool(spd)
+        self.nff = True
         self.name = name
         return self
 
@@ -488,7 +490,42 @@ class Scene:
         if e:
             raise _ffi.fail(e, "render failed")
         img.stats = RenderStats.from_c(stats, w, h, int(threads) or _ffi.tools.wt_cpu_count(), ms)
+        # NFF colours were meant to reach the screen as they are (as the CLI
+        # writes them); our own and hand-built scenes are linear radiance.
+        img.encoding = "linear" if (self.nff or self.spd) else "srgb"
         return img
+
+    def layers(self, width=None, height=None, camera=None, **settings):
+        """Per-pixel layers of the image render() would make (rt_render_layers:
+        one eye ray through each pixel centre): a dict of numpy arrays
+        depth (H, W) float32, distance from the eye (inf for the background);
+        normal (H, W, 3) float32 (zeros for the background); object (H, W)
+        int32 (-1).  Pass it to image.save("x.exr", layers=...)."""
+        if np is None:
+            raise TypeError("layers() needs numpy")
+        self.commit()
+        cam = self._camera(camera)
+        st = self.settings(**settings)
+        w, h = self._size(width, height)
+        depth = np.empty((h, w), np.float32)
+        normal = np.empty((h, w, 3), np.float32)
+        obj = np.empty((h, w), np.int32)
+        fp = ctypes.POINTER(ctypes.c_float)
+        e = _ffi.lib.rt_render_layers(self._s, byref(cam), byref(st), w, h, 0, 0, w, h,
+                                      depth.ctypes.data_as(fp), normal.ctypes.data_as(fp),
+                                      obj.ctypes.data_as(ctypes.POINTER(ctypes.c_int32)))
+        if e:
+            raise _ffi.fail(e, _render_msg(self, cam, w, h) or "layers failed")
+        return {"depth": depth, "normal": normal, "object": obj}
+
+    def bounds(self):
+        """(lo, hi) corners of the box round every finite object (planes
+        left out), or None when there is none (rt_scene_bounds)."""
+        lo, hi = _ffi.Vec3(), _ffi.Vec3()
+        e = _ffi.lib.rt_scene_bounds(self._s, byref(lo), byref(hi))
+        if e:
+            return None
+        return _ffi.tup(lo), _ffi.tup(hi)
 
     # ---------------------------------------------------------- queries
     def pick(self, x, y, width=None, height=None, camera=None):

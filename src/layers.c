@@ -1,0 +1,72 @@
+/* layers.c -- what a compositor wants beside the colour: per pixel the
+ * distance to the first surface, its shading normal and its object id,
+ * from one eye ray through the pixel centre (the ray rt_pick traces,
+ * framed as rt_render frames it, SPD mode included).  A separate pass, so
+ * a render that asks for no layers does no work for them. */
+#include "shade.h"
+
+static void grow(bvh_box *all, const bvh_box *b)
+{
+    int a;
+    for (a = 0; a < 3; a++) {
+        if (b->lo[a] < all->lo[a]) all->lo[a] = b->lo[a];
+        if (b->hi[a] > all->hi[a]) all->hi[a] = b->hi[a];
+    }
+}
+
+/* The union of the primitives' boxes (padded as the BVH pads them);
+ * planes are unbounded and left out. */
+rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
+{
+    bvh_box all, b;
+    uint32_t i, n = 0;
+    if (!scene_valid(s) || !lo || !hi) return RT_ERR_INVALID_ARG;
+    all.lo[0] = all.lo[1] = all.lo[2] = INFINITY;
+    all.hi[0] = all.hi[1] = all.hi[2] = -INFINITY;
+    for (i = 0; i < s->used.spheres; i++, n++) { sphere_bounds(&s->spheres[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.triangles; i++, n++) { triangle_bounds(&s->triangles[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.polygons; i++, n++) {
+        polygon_bounds(&s->polygons[i], s->polygon_vertices, &b);
+        grow(&all, &b);
+    }
+    for (i = 0; i < s->used.cones; i++, n++) { cone_bounds(&s->cones[i], &b); grow(&all, &b); }
+    if (n == 0) return RT_ERR_DEGENERATE;
+    *lo = v3(all.lo[0], all.lo[1], all.lo[2]);
+    *hi = v3(all.hi[0], all.hi[1], all.hi[2]);
+    return RT_OK;
+}
+
+rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_settings *st, int32_t width,
+                           int32_t height, int32_t x0, int32_t y0, int32_t x1, int32_t y1, float *depth,
+                           float *normal, int32_t *object)
+{
+    camera_frame f;
+    rt_image probe;
+    rt_status e;
+    int32_t x, y;
+    /* Whatever rt_render refuses, this refuses (any non-NULL pixels pass). */
+    probe.width = width;
+    probe.height = height;
+    probe.pixels = depth ? depth : normal ? normal : (float *)(void *)object;
+    if (!probe.pixels) return RT_ERR_INVALID_ARG;
+    if ((e = rt_render_check(s, cam, st, &probe, NULL, 0))) return e;
+    if (x0 < 0 || y0 < 0 || x1 > width || y1 > height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
+    camera_frame_init(cam, width, height, st->spd, &f, NULL, 0);
+    for (y = y0; y < y1; y++)
+        for (x = x0; x < x1; x++) {
+            size_t k = (size_t)y * (size_t)width + (size_t)x;
+            ray_ctx rc;
+            hit_rec hr;
+            rt_hit h;
+            rt_vec3 d;
+            float tmin;
+            camera_frame_ray(&f, (float)x + 0.5f, (float)y + 0.5f, &d, &tmin);
+            ray_ctx_init(&rc, f.eye, d);
+            if (bvh_closest(s, &rc, tmin, INFINITY, &hr, NULL)) hit_complete(s, &rc, &hr, &h);
+            else { h.t = INFINITY; h.normal = v3(0, 0, 0); h.object = -1; }
+            if (depth) depth[k] = h.t;
+            if (normal) { normal[3 * k] = h.normal.x; normal[3 * k + 1] = h.normal.y; normal[3 * k + 2] = h.normal.z; }
+            if (object) object[k] = h.object;
+        }
+    return RT_OK;
+}
