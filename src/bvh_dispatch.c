@@ -15,37 +15,32 @@ int bvh_uses_avx2(void)
 }
 #else
 int bvh_uses_avx2(void) { return 0; }
-/* Never called: the names exist so tests and benchmarks link everywhere. */
-int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
-{
-    return bvh_closest_base(s, r, tmin, tmax, h, st);
-}
-int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
-{
-    return bvh_any_base(s, r, tmin, tmax, st);
-}
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
-                        leaf_ref *cache)
-{
-    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
-}
 #endif
 
 /* The choice is made once, at rt_scene_commit (scene.c), and read from
- * the scene per ray: no global state, and no CPU query per ray. */
+ * the scene per ray: no global state, and no CPU query per ray.  Without
+ * the AVX2 build the _avx2 names do not exist and are not referenced. */
 int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
-    return s->use_avx2 ? bvh_closest_avx2(s, r, tmin, tmax, h, st) : bvh_closest_base(s, r, tmin, tmax, h, st);
+#if CONFIG_AVX2_TU
+    if (s->use_avx2) return bvh_closest_avx2(s, r, tmin, tmax, h, st);
+#endif
+    return bvh_closest_base(s, r, tmin, tmax, h, st);
 }
 
 int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    return s->use_avx2 ? bvh_any_avx2(s, r, tmin, tmax, st) : bvh_any_base(s, r, tmin, tmax, st);
+#if CONFIG_AVX2_TU
+    if (s->use_avx2) return bvh_any_avx2(s, r, tmin, tmax, st);
+#endif
+    return bvh_any_base(s, r, tmin, tmax, st);
 }
 
 rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
                    leaf_ref *cache)
 {
-    return s->use_avx2 ? bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st, cache)
-                       : bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
+#if CONFIG_AVX2_TU
+    if (s->use_avx2) return bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st, cache);
+#endif
+    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
 }

@@ -185,7 +185,6 @@ static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx 
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
 int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
 int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 /* All roots in (tmin, tmax) as the shadow pass needs them: count of them. */
 int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
 void sphere_bounds(const prim_sphere *p, bvh_box *b);
@@ -194,7 +193,6 @@ rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
 int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 void triangle_bounds(const prim_triangle *p, bvh_box *b);
 rt_vec3 triangle_geom_normal(const prim_triangle *p);
 

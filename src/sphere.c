@@ -45,22 +45,6 @@ int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float t
     return n;
 }
 
-/* The textbook quadratic, kept only so the stability report can show what
- * it loses (catastrophic cancellation in b*b - a*c). */
-int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
-{
-    rt_vec3 f = v_sub(r->o, p->c);
-    float a = v_dot(r->d, r->d), b = v_dot(f, r->d), c = v_dot(f, f) - p->r * p->r;
-    float disc = b * b - a * c, sq, t;
-    if (disc < 0) return 0;
-    sq = sqrtf(disc);
-    t = (-b - sq) / a;
-    if (!sphere_inside_only(p) && t > tmin && t < tmax) { h->t = t; return 1; }
-    t = (-b + sq) / a;
-    if (t > tmin && t < tmax) { h->t = t; return 1; }
-    return 0;
-}
-
 void sphere_bounds(const prim_sphere *p, bvh_box *b)
 {
     b->lo[0] = p->c.x - p->r; b->lo[1] = p->c.y - p->r; b->lo[2] = p->c.z - p->r;

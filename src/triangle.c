@@ -5,31 +5,13 @@
  * edges and vertices never slip between two triangles.  Its pieces are in
  * geom.h (woop_vertex, woop_edge, woop_hit): star polygons decide
  * their wedges with the very same operations.  Moeller-Trumbore
- * (1997) is kept for the crack comparison in the stability report. */
+ * (1997), for the crack comparison in the stability report, is in
+ * tools/stability/textbook.c: it does not ship in the core. */
 #include "geom.h"
 
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return woop_hit(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), r, tmin, tmax, h);
-}
-
-int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
-{
-    rt_vec3 e1 = v_sub(p->v1, p->v0), e2 = v_sub(p->v2, p->v0);
-    rt_vec3 pv = v_cross(r->d, e2), tv, qv;
-    float det = v_dot(e1, pv), inv, u, v, t;
-    if (det == 0.0f) return 0;
-    inv = 1.0f / det;
-    tv = v_sub(r->o, p->v0);
-    u = v_dot(tv, pv) * inv;
-    if (u < 0.0f || u > 1.0f) return 0;
-    qv = v_cross(tv, e1);
-    v = v_dot(r->d, qv) * inv;
-    if (v < 0.0f || u + v > 1.0f) return 0;
-    t = v_dot(e2, qv) * inv;
-    if (!(t > tmin && t < tmax)) return 0;
-    h->t = t; h->u = u; h->v = v;
-    return 1;
 }
 
 void triangle_bounds(const prim_triangle *p, bvh_box *b)

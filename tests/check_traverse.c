@@ -9,6 +9,25 @@
 
 static unsigned char big_block[64u << 20];
 
+#if !CONFIG_AVX2_TU
+/* Without the AVX2 build (not x86, or no -mavx2) the library has no
+ * _avx2 traversal; bvh_uses_avx2() is 0, these are never called, and the
+ * names exist only so this test links everywhere. */
+int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+{
+    return bvh_closest_base(s, r, tmin, tmax, h, st);
+}
+int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+{
+    return bvh_any_base(s, r, tmin, tmax, st);
+}
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+                        leaf_ref *cache)
+{
+    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
+}
+#endif
+
 static rt_vec3 rand_dir(uint32_t *g)
 {
     return V((float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1));

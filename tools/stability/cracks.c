@@ -12,7 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "internal.h"
+#include "textbook.h"
 #include "cases.h"
 #include "mesh.h"
 

@@ -7,7 +7,7 @@
 #include <float.h>
 #include <math.h>
 #include <string.h>
-#include "internal.h"
+#include "textbook.h"
 #include "cases.h"
 
 static uint32_t next(uint32_t *s)
