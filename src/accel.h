@@ -100,6 +100,18 @@ typedef struct {
 } sah_tree;
 /* The same tree for any runner and any number of threads. */
 void sah_build(sah_tree *t, const sah_runner *run);
+/* The pieces of one split, for builders of their own (mesh_build.c): the
+ * best binned-SAH plane of boxes[begin, end) with centroid bounds cb
+ * (axis -1: no plane separates them), leaves priced by kind from refs'
+ * REF_KIND, or as triangles when refs is NULL (tris, sphs: the range's
+ * counts); then the partition by that plane, which also gives each
+ * side's bounds, centroid bounds and kind counts (kinds 0: refs are not
+ * REF_MAKE values, every one counts as a triangle). */
+typedef struct { int axis, bin, nb; float cost, scale[3]; } sah_plane;
+void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+                    uint32_t tris, uint32_t sphs, sah_plane *p);
+uint32_t sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
+                       const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2]);
 
 /* ---- bvh_build.c, bvh_traverse.c */
 rt_status bvh_build(rt_scene *s, const sah_runner *run);

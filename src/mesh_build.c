@@ -49,16 +49,6 @@ static float box_area(const bvh_box *b)
 
 static float box_centre(const bvh_box *b, int a) { return 0.5f * (b->lo[a] + b->hi[a]); }
 
-static int bin_of(float centre, float lo, float scale, int bins)
-{
-    float f = (centre - lo) * scale;
-    if (!(f > 0)) return 0;
-    return f >= (float)bins ? bins - 1 : (int)f;
-}
-
-/* Blocks a leaf of n costs (the SAH unit, as in bvh_build.c). */
-static float leaf_cost(uint32_t n) { return (float)((n + 3) / 4); }
-
 static void range_bounds(const builder *b, uint32_t begin, uint32_t end, bvh_box *box, bvh_box *cb)
 {
     uint32_t i;
@@ -75,62 +65,27 @@ static void range_bounds(const builder *b, uint32_t begin, uint32_t end, bvh_box
     }
 }
 
-/* Binned SAH split of [begin, end) (bounds box, centroid bounds cb):
+/* Binned SAH split of [begin, end) (centroid bounds cb):
  * the split index, or begin if a leaf is cheaper.  Reorders refs and
- * boxes. */
-static uint32_t split(builder *b, uint32_t begin, uint32_t end, const bvh_box *box, const bvh_box *cb)
+ * boxes; a split that partitioned gives the two sides' bounds and
+ * centroid bounds in kid and kid_cb and returns 1 in *bounded (the
+ * halving fallbacks leave them to the caller).  The plane and partition
+ * are sah_build.c's (SIMD bins, the same arithmetic as the scalar rule). */
+static uint32_t split(builder *b, uint32_t begin, uint32_t end, const bvh_box *cb,
+                      bvh_box kid[2], bvh_box kid_cb[2], int *bounded)
 {
-    bvh_box bin_box[3][BINS], left_box[BINS];
-    uint32_t bin_n[3][BINS], left_n[BINS], i, mid, n = end - begin;
-    float best = INFINITY, scale[3];
-    int nb = n < BINS ? (int)n + 1 : BINS, axis, best_axis = -1, best_bin = 0, k;
-    if (n <= 1) return begin;
-    for (axis = 0; axis < 3; axis++) {
-        float ext = cb->hi[axis] - cb->lo[axis];
-        scale[axis] = ext > 0 ? (float)nb / ext : 0;
-        for (k = 0; k < nb; k++) { box_empty(&bin_box[axis][k]); bin_n[axis][k] = 0; }
-    }
-    for (i = begin; i < end; i++)
-        for (axis = 0; axis < 3; axis++) {
-            k = bin_of(box_centre(&b->boxes[i], axis), cb->lo[axis], scale[axis], nb);
-            bin_n[axis][k]++;
-            box_grow(&bin_box[axis][k], &b->boxes[i]);
-        }
-    for (axis = 0; axis < 3; axis++) {
-        bvh_box acc, rb;
-        uint32_t c = 0, rn = 0;
-        if (scale[axis] == 0) continue;
-        box_empty(&acc);
-        for (k = 0; k < nb - 1; k++) {
-            box_grow(&acc, &bin_box[axis][k]);
-            c += bin_n[axis][k];
-            left_box[k] = acc;
-            left_n[k] = c;
-        }
-        box_empty(&rb);
-        for (k = nb - 1; k > 0; k--) {
-            float cost;
-            box_grow(&rb, &bin_box[axis][k]);
-            rn += bin_n[axis][k];
-            if (left_n[k - 1] == 0 || rn == 0) continue;
-            cost = box_area(&left_box[k - 1]) * leaf_cost(left_n[k - 1]) + box_area(&rb) * leaf_cost(rn);
-            if (cost < best) { best = cost; best_axis = axis; best_bin = k; }
-        }
-    }
-    if (n <= LEAF_MAX && (best_axis < 0 || best >= box_area(box) * (leaf_cost(n) - 1.0f))) return begin;
-    if (best_axis < 0) return begin + n / 2;   /* every centroid equal: halve the list */
-    mid = begin;
-    for (i = begin; i < end; i++) {
-        k = bin_of(box_centre(&b->boxes[i], best_axis), cb->lo[best_axis], scale[best_axis], nb);
-        if (k < best_bin) {
-            bvh_box tb = b->boxes[i];
-            uint32_t tr = b->refs[i];
-            b->boxes[i] = b->boxes[mid]; b->refs[i] = b->refs[mid];
-            b->boxes[mid] = tb; b->refs[mid] = tr;
-            mid++;
-        }
-    }
-    if (mid == begin || mid == end) mid = begin + n / 2;
+    uint32_t mid, n = end - begin, tris[2], sphs[2];
+    sah_plane p;
+    *bounded = 0;
+    /* Up to LEAF_MAX triangles are one block (leaf cost 1): the threshold
+     * below is then 0, which no split's cost is under, so they are a leaf
+     * without binning. */
+    if (n <= LEAF_MAX) return begin;
+    sah_best_plane(b->boxes, NULL, begin, end, cb, n, 0, &p);
+    if (p.axis < 0) return begin + n / 2;   /* every centroid equal: halve the list */
+    mid = sah_partition(b->boxes, b->refs, 0, begin, end, cb, &p, kid, kid_cb, tris, sphs);
+    if (mid == begin || mid == end) return begin + n / 2;
+    *bounded = 1;
     return mid;
 }
 
@@ -151,7 +106,8 @@ static void build_node(builder *b, const task *t, task *stack, int *top)
     child_range c[NODE_W];
     wide_node *n = &b->nodes[t->node];
     uint32_t inner_tris = 0, acc = 0, spare = t->budget - 1;
-    int k = 1, i;
+    bvh_box kid[2], kid_cb[2];
+    int k = 1, i, bounded;
     c[0].begin = t->begin; c[0].end = t->end; c[0].leaf = 0;
     range_bounds(b, t->begin, t->end, &c[0].box, &c[0].cb);
     while (k < NODE_W) {
@@ -161,18 +117,23 @@ static void build_node(builder *b, const task *t, task *stack, int *top)
         for (i = 0; i < k; i++)
             if (!c[i].leaf && box_area(&c[i].box) > area) { area = box_area(&c[i].box); best = i; }
         if (best < 0) break;
-        mid = split(b, c[best].begin, c[best].end, &c[best].box, &c[best].cb);
+        mid = split(b, c[best].begin, c[best].end, &c[best].cb, kid, kid_cb, &bounded);
         if (mid == c[best].begin) { c[best].leaf = 1; continue; }
         c[k].begin = mid; c[k].end = c[best].end; c[k].leaf = 0;
         c[best].end = mid;
-        range_bounds(b, c[best].begin, c[best].end, &c[best].box, &c[best].cb);
-        range_bounds(b, c[k].begin, c[k].end, &c[k].box, &c[k].cb);
+        if (bounded) {
+            c[best].box = kid[0]; c[best].cb = kid_cb[0];
+            c[k].box = kid[1]; c[k].cb = kid_cb[1];
+        } else {
+            range_bounds(b, c[best].begin, c[best].end, &c[best].box, &c[best].cb);
+            range_bounds(b, c[k].begin, c[k].end, &c[k].box, &c[k].cb);
+        }
         k++;
     }
     /* Children the opening did not reach: small ones may be leaves. */
     for (i = 0; i < k; i++)
         if (!c[i].leaf && c[i].end - c[i].begin <= LEAF_MAX &&
-            split(b, c[i].begin, c[i].end, &c[i].box, &c[i].cb) == c[i].begin)
+            split(b, c[i].begin, c[i].end, &c[i].cb, kid, kid_cb, &bounded) == c[i].begin)
             c[i].leaf = 1;
     for (i = 0; i < k; i++)
         if (!c[i].leaf) inner_tris += c[i].end - c[i].begin;

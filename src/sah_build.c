@@ -196,42 +196,38 @@ static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task 
     b4_store(cc, &k->cb);
 }
 
-/* Binned SAH split of task k's references; returns the split index, or
- * begin if a leaf is cheaper, and the two children's bounds.  Reorders
- * the references and their boxes within [begin, end). */
-static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2])
+/* The best binned-SAH plane of boxes[begin, end) (see accel.h). */
+void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+                    uint32_t tris, uint32_t sphs, sah_plane *p)
 {
-    box4 bin_box[3][BINS], kid[2], kid_cb[2];
+    box4 bin_box[3][BINS];
     float left_area[BINS];
-    uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS];
-    uint32_t i, mid, all_t = k->tris, all_s = k->sphs, begin = k->begin, end = k->end, side_t[2], side_s[2];
+    uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS], i;
     /* One kind only (the usual case): per-bin kind counts follow from
      * the bin counts. */
-    int one_kind = all_t == end - begin || all_s == end - begin || (all_t == 0 && all_s == 0);
-    float best = INFINITY, scale[3];
-    const bvh_box *cb = &k->cb;
-    binner q;
+    int one_kind = !refs || tris == end - begin || sphs == end - begin || (tris == 0 && sphs == 0);
     /* A node of n primitives needs no more than about n bins: the bins'
      * fixed cost (clearing, two sweeps per axis) dominated the build of
      * the many small nodes near the leaves. */
     int nb = end - begin < BINS ? (int)(end - begin) + 1 : BINS;
-    int axis, best_axis = -1, best_bin = 0, b;
-    /* Up to LEAF_MAX triangles are one block: the leaf costs one test, no
-     * split can cost less than the threshold below (0), so they are a
-     * leaf without binning. */
-    if (end - begin <= LEAF_MAX && all_t == end - begin) return begin;
+    int axis, b;
+    binner q;
+    p->axis = -1;
+    p->bin = 0;
+    p->nb = nb;
+    p->cost = INFINITY;
     for (axis = 0; axis < 3; axis++) {
         float ext = cb->hi[axis] - cb->lo[axis];
-        scale[axis] = ext > 0 ? (float)nb / ext : 0;
+        p->scale[axis] = ext > 0 ? (float)nb / ext : 0;
         for (b = 0; b < nb; b++) {
             b4_empty(&bin_box[axis][b]);
             bin_n[axis][b] = bin_t[axis][b] = bin_s[axis][b] = 0;
         }
     }
-    binner_init(&q, cb, scale, nb);
+    binner_init(&q, cb, p->scale, nb);
     if (one_kind)
         for (i = begin; i < end; i++) {
-            box4 o = b4_load(&t->boxes[i]);
+            box4 o = b4_load(&boxes[i]);
             int kb[4];
             bins3(&q, o, kb);
             for (axis = 0; axis < 3; axis++) {
@@ -241,8 +237,8 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2]
         }
     else
         for (i = begin; i < end; i++) {
-            box4 o = b4_load(&t->boxes[i]);
-            uint32_t tri = REF_KIND(t->refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(t->refs[i]) == RT_KIND_SPHERE;
+            box4 o = b4_load(&boxes[i]);
+            uint32_t tri = REF_KIND(refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(refs[i]) == RT_KIND_SPHERE;
             int kb[4];
             bins3(&q, o, kb);
             for (axis = 0; axis < 3; axis++) {
@@ -255,13 +251,13 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2]
     if (one_kind)
         for (axis = 0; axis < 3; axis++)
             for (b = 0; b < nb; b++) {
-                bin_t[axis][b] = all_t ? bin_n[axis][b] : 0;
-                bin_s[axis][b] = all_s ? bin_n[axis][b] : 0;
+                bin_t[axis][b] = tris ? bin_n[axis][b] : 0;
+                bin_s[axis][b] = sphs ? bin_n[axis][b] : 0;
             }
     for (axis = 0; axis < 3; axis++) {
         box4 acc, rb;
         uint32_t n = 0, tr = 0, sp = 0, right_n = 0, right_t = 0, right_s = 0;
-        if (scale[axis] == 0) continue;
+        if (p->scale[axis] == 0) continue;
         b4_empty(&acc);
         for (b = 0; b < nb - 1; b++) {
             b4_grow(&acc, bin_box[axis][b]);
@@ -283,43 +279,78 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2]
             if (left_n[b - 1] == 0 || right_n == 0) continue;
             cost = left_area[b - 1] * leaf_cost(left_t[b - 1], left_s[b - 1], left_n[b - 1]) +
                    b4_area(rb) * leaf_cost(right_t, right_s, right_n);
-            if (cost < best) { best = cost; best_axis = axis; best_bin = b; }
+            if (cost < p->cost) { p->cost = cost; p->axis = axis; p->bin = b; }
         }
     }
-    /* Leaf cost against traversal (1 * area) plus the children's cost. */
-    if (best_axis < 0) return begin;
-    if (end - begin <= LEAF_MAX && best >= box_area(&k->b) * (leaf_cost(all_t, all_s, end - begin) - 1.0f))
-        return begin;
-    mid = begin;
+}
+
+/* Partition by plane p (see accel.h). */
+uint32_t sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
+                       const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2])
+{
+    box4 kid[2], kid_cb[2];
+    uint32_t i, mid = begin;
+    int a = p->axis;
     b4_empty(&kid[0]); b4_empty(&kid[1]);
     b4_empty(&kid_cb[0]); b4_empty(&kid_cb[1]);
-    side_t[0] = side_t[1] = side_s[0] = side_s[1] = 0;
+    tris[0] = tris[1] = sphs[0] = sphs[1] = 0;
     for (i = begin; i < end; i++) {
-        box4 o = b4_load(&t->boxes[i]);
-        int side = bin_of(box_centre(&t->boxes[i], best_axis), cb->lo[best_axis], scale[best_axis], nb) >= best_bin;
+        box4 o = b4_load(&boxes[i]);
+        int side = bin_of(box_centre(&boxes[i], a), cb->lo[a], p->scale[a], p->nb) >= p->bin;
         b4_grow(&kid[side], o);
         b4_grow_centre(&kid_cb[side], o);
-        side_t[side] += REF_KIND(t->refs[i]) == RT_KIND_TRIANGLE;
-        side_s[side] += REF_KIND(t->refs[i]) == RT_KIND_SPHERE;
+        if (kinds) {
+            tris[side] += REF_KIND(refs[i]) == RT_KIND_TRIANGLE;
+            sphs[side] += REF_KIND(refs[i]) == RT_KIND_SPHERE;
+        } else
+            tris[side]++;
         if (!side) {
-            bvh_box tb = t->boxes[i];
-            uint32_t tr = t->refs[i];
-            t->boxes[i] = t->boxes[mid]; t->refs[i] = t->refs[mid];
-            t->boxes[mid] = tb; t->refs[mid] = tr;
+            bvh_box tb = boxes[i];
+            uint32_t tr = refs[i];
+            boxes[i] = boxes[mid]; refs[i] = refs[mid];
+            boxes[mid] = tb; refs[mid] = tr;
             mid++;
         }
     }
-    if (mid == begin || mid == end) {
-        mid = begin + (end - begin) / 2;
-        bounds_of(t, begin, mid, &kids[0]);
-        bounds_of(t, mid, end, &kids[1]);
-        return mid;
-    }
     for (i = 0; i < 2; i++) {
-        b4_store(kid[i], &kids[i].b);
-        b4_store(kid_cb[i], &kids[i].cb);
-        kids[i].tris = side_t[i];
-        kids[i].sphs = side_s[i];
+        b4_store(kid[i], &b[i]);
+        b4_store(kid_cb[i], &cbs[i]);
+    }
+    return mid;
+}
+
+/* Binned SAH split of task k's references; returns the split index, or
+ * begin if a leaf is cheaper, and the two children.  Reorders the
+ * references and their boxes within [begin, end). */
+static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2])
+{
+    uint32_t begin = k->begin, end = k->end, mid, tris[2], sphs[2];
+    sah_plane p;
+    int i;
+    /* Up to LEAF_MAX triangles are one block: the leaf costs one test, no
+     * split can cost less than the threshold below (0), so they are a
+     * leaf without binning. */
+    if (end - begin <= LEAF_MAX && k->tris == end - begin) return begin;
+    sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, &p);
+    /* Leaf cost against traversal (1 * area) plus the children's cost. */
+    if (p.axis < 0) return begin;
+    if (end - begin <= LEAF_MAX && p.cost >= box_area(&k->b) * (leaf_cost(k->tris, k->sphs, end - begin) - 1.0f))
+        return begin;
+    {
+        bvh_box b[2], cbs[2];
+        mid = sah_partition(t->boxes, t->refs, 1, begin, end, &k->cb, &p, b, cbs, tris, sphs);
+        if (mid == begin || mid == end) {
+            mid = begin + (end - begin) / 2;
+            bounds_of(t, begin, mid, &kids[0]);
+            bounds_of(t, mid, end, &kids[1]);
+            return mid;
+        }
+        for (i = 0; i < 2; i++) {
+            kids[i].b = b[i];
+            kids[i].cb = cbs[i];
+            kids[i].tris = tris[i];
+            kids[i].sphs = sphs[i];
+        }
     }
     return mid;
 }

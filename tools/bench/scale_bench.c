@@ -2,11 +2,12 @@
  * number of primitives, whitted against Embree 3 on the same generated
  * geometry, single thread.
  *
- *   scale_bench [-kind tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] N ...
+ *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] N ...
  *
- * tri: a rolling height field of about N triangles (k x k quads, two
+ * mesh: a rolling height field of about N triangles (k x k quads, two
  * triangles each, shared vertices: what a mesh from a scanner or a
- * terrain holds); sph: N random spheres filling a unit cube to a fixed
+ * terrain holds) through rt_scene_add_mesh; tri: the same triangles one
+ * rt_scene_add_triangle each (how NFF files arrive); sph: N random spheres filling a unit cube to a fixed
  * density (balls-like).  For each N: whitted's scene block (adds timed
  * apart from rt_scene_commit, which is the build; the block's bytes in
  * use) and Embree's scene (rtcCommitScene, and the bytes its device's
@@ -63,7 +64,7 @@ static double median(double *v, int n)
 /* ---- generated geometry */
 
 typedef struct {
-    int sph;
+    int sph, mesh;
     uint32_t nv, nt, ns;
     float *v;          /* nv x 3 */
     uint32_t *ix;      /* nt x 3 */
@@ -158,7 +159,12 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     memset(&cap, 0, sizeof cap);
     cap.materials = 1;
     cap.lights = 1;
-    cap.triangles = g->nt;
+    if (g->mesh) {
+        cap.meshes = 1;
+        cap.mesh_vertices = g->nv;
+        cap.mesh_triangles = g->nt;
+    } else
+        cap.triangles = g->nt;
     cap.spheres = g->ns;
     o->bytes = rt_scene_bytes(&cap);
     if (!o->bytes || !(o->mem = malloc(o->bytes))) return -1;
@@ -167,7 +173,8 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     mat = rt_scene_add_material(o->s, &m);
     rt_scene_add_point_light(o->s, g->light, (rt_vec3){1, 1, 1}, RT_FALLOFF_NONE);
     t0 = cpu_s();
-    for (i = 0; i < g->nt; i++) {
+    if (g->mesh && rt_scene_add_mesh(o->s, g->v, g->nv, NULL, NULL, g->ix, g->nt, mat, NULL, NULL) < 0) return -1;
+    for (i = 0; !g->mesh && i < g->nt; i++) {
         rt_vec3 v[3];
         int c;
         for (c = 0; c < 3; c++) {
@@ -332,7 +339,7 @@ static double trace_embree(RTCScene sc, const ray_set *r, int shadow, size_t *hi
 }
 #endif
 
-static int bench(int sph, uint32_t n, int w, int h, int passes, int32_t threads
+static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_t threads
 #ifdef WITH_EMBREE
                  , RTCDevice dev, RTCDevice dev1w, RTCDevice devt
 #endif
@@ -352,6 +359,7 @@ static int bench(int sph, uint32_t n, int w, int h, int passes, int32_t threads
     RTCScene sc = NULL;
 #endif
     if (make_geometry(&g, sph, n)) return -1;
+    g.mesh = mesh && !sph;
     prims = sph ? g.ns : g.nt;
     memset(&o, 0, sizeof o);
     for (i = 0; i < passes; i++) {
@@ -384,7 +392,7 @@ static int bench(int sph, uint32_t n, int w, int h, int passes, int32_t threads
            "\"ours_add_s\": %.6f, \"ours_build_s\": %.6f, \"ours_bytes\": %zu, \"ours_bytes_per_prim\": %.2f, "
            "\"primary_rays\": %zu, \"shadow_rays\": %zu, \"ours_primary_mrays\": %.4f, \"ours_shadow_mrays\": %.4f, "
            "\"ours_primary_hits\": %zu, \"ours_shadow_hits\": %zu",
-           sph ? "sph" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
+           sph ? "sph" : g.mesh ? "mesh" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
            (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, passes) * 1e-6,
            (double)sr.n / median(ts, passes) * 1e-6, hp, hs);
 #ifdef WITH_EMBREE
@@ -437,7 +445,7 @@ static int bench(int sph, uint32_t n, int w, int h, int passes, int32_t threads
 
 int main(int argc, char **argv)
 {
-    int i, w = 256, h = 256, passes = 3, sph = 0, bad = 0;
+    int i, w = 256, h = 256, passes = 3, sph = 0, mesh = 1, bad = 0;
     int32_t threads = 0;
 #ifdef WITH_EMBREE
     char cfg[64];
@@ -452,13 +460,18 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-H") && i + 1 < argc) h = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "-kind") && i + 1 < argc) sph = !strcmp(argv[++i], "sph");
+        else if (!strcmp(argv[i], "-kind") && i + 1 < argc) {
+            i++;
+            sph = !strcmp(argv[i], "sph");
+            mesh = !strcmp(argv[i], "mesh");
+            if (!sph && !mesh && strcmp(argv[i], "tri")) { fprintf(stderr, "scale_bench: -kind mesh, tri or sph\n"); return 2; }
+        }
         else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
         else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
             fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] N ...\n");
             return 2;
         } else
-            bad |= bench(sph, (uint32_t)atof(argv[i]), w, h, passes, threads
+            bad |= bench(sph, mesh, (uint32_t)atof(argv[i]), w, h, passes, threads
 #ifdef WITH_EMBREE
                          , dev, dev1w, devt
 #endif
