@@ -639,6 +639,32 @@ int wt_model_read(wt_model *m, const char *path, char *err, size_t n)
 #endif
 }
 
+wt_model *wt_model_open(const char *path, char *err, size_t n)
+{
+    wt_model *m = malloc(sizeof *m);
+    if (!m) { snprintf(err, n, "out of memory"); return NULL; }
+    if (wt_model_read(m, path, err, n)) { free(m); return NULL; }
+    return m;
+}
+
+void wt_model_close(wt_model *m)
+{
+    wt_model_free(m);
+    free(m);
+}
+
+const char *wt_model_notes(const wt_model *m) { return m->notes; }
+
+void wt_model_counts(const wt_model *m, int32_t out[6])
+{
+    out[0] = m->format;
+    out[1] = m->mesh_count;
+    out[2] = m->material_count;
+    out[3] = m->light_count;
+    out[4] = m->has_camera;
+    out[5] = (int32_t)m->triangles;
+}
+
 /* ---------------------------------------------------------- into a scene */
 
 void wt_model_capacity(const wt_model *m, rt_capacity *cap)

@@ -215,6 +215,13 @@ int wt_model_have_assimp(void);
  * Free with wt_model_free. */
 int wt_model_read(wt_model *m, const char *path, char *err, size_t err_size);
 void wt_model_free(wt_model *m);
+/* The same for bindings, which cannot mirror wt_model: a malloc'd model
+ * (NULL with err filled on failure), its notes, its counts, and close. */
+wt_model *wt_model_open(const char *path, char *err, size_t err_size);
+void wt_model_close(wt_model *m);
+const char *wt_model_notes(const wt_model *m);
+/* format, meshes, materials, lights, has_camera, triangles in out[0..5]. */
+void wt_model_counts(const wt_model *m, int32_t out[6]);
 /* Adds (+=) to *cap what wt_model_add will put into a scene. */
 void wt_model_capacity(const wt_model *m, rt_capacity *cap);
 

@@ -289,6 +289,20 @@ class Scene:
         return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra)
 
     @classmethod
+    def from_file(cls, path, width=None, height=None, spd=False, extra=None):
+        """A scene from any file the CLI reads, by extension: .nff (as
+        from_nff), or a model (.obj with its .mtl, .ply, .stl, .gltf, .glb;
+        through libwhitted_tools.so and Assimp, docs/formats.md).  A model
+        without a camera gets one framing it for a width x height image
+        (default 640x480), one without lights the default rig.  scene.info
+        holds what was read (format, triangles, notes ...); a missing MTL
+        is a warnings.warn and the default material.  Raises WhittedError
+        naming the file (RT_ERR_PARSE: unreadable, truncated, bad indices;
+        RT_ERR_NOT_FOUND: no file, unknown extension)."""
+        from .model_file import load
+        return load(cls, path, width=width, height=height, spd=spd, extra=extra)
+
+    @classmethod
     def builtin(cls, name="default", extra=None):
         """A built-in scene (see builtin_names()) with its camera."""
         cap = _ffi.Capacity()

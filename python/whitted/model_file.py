@@ -1,0 +1,94 @@
+"""Scene.from_file: any scene file the CLI reads, by extension -- .nff
+through the core's reader, .obj (+ .mtl), .ply, .stl, .gltf and .glb
+through libwhitted_tools.so's model readers (Assimp; see docs/formats.md
+for the material mapping and the camera and lights a file without them
+gets).  Kept apart from scene.py: it needs only the tools library's five
+model calls, declared here."""
+import ctypes
+import os
+import warnings
+from ctypes import POINTER, Structure, byref, c_char_p, c_int, c_int32, c_uint32, c_void_p
+
+from . import _ffi
+from .errors import RT_ERR_NOT_FOUND, RT_ERR_PARSE, WhittedError
+
+FORMAT_NAMES = {1: "obj", 2: "ply", 3: "stl", 4: "gltf"}
+MODEL_EXTENSIONS = (".obj", ".ply", ".stl", ".gltf", ".glb")
+
+
+class ModelAdded(Structure):
+    """wt_model_added (tools/whitted_tools.h)."""
+    _fields_ = [("objects", c_int32), ("degenerate", c_uint32), ("default_lights", c_int32)]
+
+
+def _declare(t):
+    for name, res, args in [
+        ("wt_model_format", c_int32, [c_char_p]),
+        ("wt_model_have_assimp", c_int, []),
+        ("wt_model_open", c_void_p, [c_char_p, c_char_p, ctypes.c_size_t]),
+        ("wt_model_close", None, [c_void_p]),
+        ("wt_model_notes", c_char_p, [c_void_p]),
+        ("wt_model_counts", None, [c_void_p, POINTER(c_int32)]),
+        ("wt_model_capacity", None, [c_void_p, POINTER(_ffi.Capacity)]),
+        ("wt_model_add", c_int, [c_void_p, c_void_p, c_int32, c_int32, POINTER(_ffi.Camera),
+                                 POINTER(ModelAdded), c_char_p, ctypes.c_size_t]),
+    ]:
+        f = getattr(t, name)
+        f.restype = res
+        f.argtypes = args
+
+
+_declare(_ffi.tools)
+
+
+def have_assimp():
+    """True if the tools library was built with Assimp (reads models)."""
+    return bool(_ffi.tools.wt_model_have_assimp())
+
+
+def load(cls, path, width=None, height=None, spd=False, extra=None):
+    """See Scene.from_file."""
+    from .scene import Camera  # scene.py imports this module lazily
+    path = os.fspath(path)
+    name = os.path.basename(path)
+    ext = os.path.splitext(name)[1].lower()
+    if ext in ("", ".nff"):
+        return cls.from_nff(path, spd=spd, extra=extra)
+    if ext not in MODEL_EXTENSIONS:
+        raise WhittedError(RT_ERR_NOT_FOUND, "%s: unknown file type '%s' (expected .nff, %s)"
+                           % (name, ext, ", ".join(MODEL_EXTENSIONS)))
+    if not os.path.exists(path):
+        raise WhittedError(RT_ERR_NOT_FOUND, "%s: no such file" % path)
+    w = 640 if width is None else int(width)
+    h = 480 if height is None else int(height)
+    err = _ffi.errbuf()
+    t = _ffi.tools
+    m = t.wt_model_open(path.encode(), err, len(err))
+    if not m:
+        raise WhittedError(RT_ERR_PARSE, err.value.decode(errors="replace"))
+    try:
+        notes = [n for n in (t.wt_model_notes(m) or b"").decode(errors="replace").split("\n") if n]
+        counts = (c_int32 * 6)()
+        t.wt_model_counts(m, counts)
+        cap = _ffi.Capacity()
+        t.wt_model_capacity(m, byref(cap))
+        self = cls._sized(cap, extra)
+        cam = _ffi.Camera()
+        added = ModelAdded()
+        if t.wt_model_add(m, self._s, w, h, byref(cam), byref(added), err, len(err)):
+            raise WhittedError(RT_ERR_PARSE, "%s: %s" % (name, err.value.decode(errors="replace")))
+    finally:
+        t.wt_model_close(m)
+    if added.default_lights:
+        notes.append("note: %s has no lights; added the default rig (docs/formats.md)" % name)
+    for n in notes:
+        if n.startswith("warning:"):
+            warnings.warn(n, stacklevel=3)
+    self.camera = Camera._from_c(cam)
+    self.name = name
+    self.info = {"format": FORMAT_NAMES[counts[0]], "meshes": counts[1], "materials": counts[2],
+                 "lights": counts[3] or 2, "has_camera": bool(counts[4]), "triangles": counts[5],
+                 "objects": added.objects, "degenerate": added.degenerate,
+                 "default_lights": bool(added.default_lights), "notes": notes,
+                 "width": w if width is not None else 0, "height": h if height is not None else 0}
+    return self
