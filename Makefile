@@ -61,6 +61,8 @@ TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/came
 # a recipe runs (so after `deps` installed it), else model_load.c builds
 # without it and says so when asked to read a model.
 TOOLS_LIB_SRC += tools/camera_frame.c tools/model_load.c
+# Batch queries for the Python binding (python/whitted/scene.py).
+TOOLS_LIB_SRC += tools/batch.c
 ASSIMP_CFLAGS = $(shell $(PKG_CONFIG) --exists assimp 2>/dev/null && echo -DWT_HAVE_ASSIMP $$($(PKG_CONFIG) --cflags assimp))
 ASSIMP_LIBS = $(shell $(PKG_CONFIG) --libs assimp 2>/dev/null)
 # OpenEXR output (optional, mk/exr.mk): without libopenexr-dev the file

@@ -269,6 +269,22 @@ int wt_camera_path_parse(const char *text, size_t len, const char *name, const r
 int wt_frame_name(const char *pattern, int32_t frame, char *out, size_t n, char *err, size_t err_size);
 double wt_now_ms(void);
 
+/* ---- batch queries for bindings (tools/batch.c; python/ calls them in
+ * row or ray chunks from several threads, so each is one plain loop) ---- */
+
+/* First hits of the pixel-centre eye rays of rows y0 <= y < y1 of a w x h
+ * image of cam (as rt_pick gives them, tmin = the camera's hither): hits
+ * holds (y1 - y0) * w entries, row by row.  The pinhole ray is used even
+ * for a camera with an aperture.  RT_OK, or rt_pick's errors, RT_ERR_RANGE
+ * for rows outside 0..h; nothing is written on an error found up front. */
+rt_status wt_camera_hits(const rt_scene *s, const rt_camera *cam, int32_t w, int32_t h,
+                         int32_t y0, int32_t y1, rt_hit *hits);
+/* rt_occluded of n rays, each with the same tmin and tmax: occluded[i]
+ * is 1 if something lies on ray i with tmin < t < tmax, else 0.  RT_OK or
+ * the first error of rt_occluded (entries before it written). */
+rt_status wt_occluded_many(const rt_scene *s, const rt_ray *rays, int32_t n, float tmin, float tmax,
+                           int32_t *occluded);
+
 #ifdef __cplusplus
 }
 #endif

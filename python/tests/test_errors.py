@@ -92,7 +92,8 @@ def test_query_errors():
     s.add_sphere((0, 0, 0), 1, m)
     raises(-1, s.intersect, [(0, 0, 5)], [(0, 0, 0)])
     raises(-1, s.intersect, [(0, 0, math.nan)], [(0, 0, -1)])
-    with pytest.raises(ValueError, match="differ in shape"):
+    with pytest.raises(ValueError, match=r"origins \(2, 3\) and directions \(3, 3\) do not "
+                       "broadcast"):
         s.intersect(np.zeros((2, 3)), np.ones((3, 3)))
 
 
@@ -110,3 +111,72 @@ def test_bad_image_path(tmp_path):
         img.save(tmp_path / "x.jpg")
     with pytest.raises(OSError, match="No such file"):
         img.save(tmp_path / "no-dir" / "x.png")
+
+
+def test_statuses_map_to_a_small_hierarchy():
+    from whitted import errors as E
+    s, m = small()
+    cases = [
+        (lambda: s.add_sphere((0, 0, 0), math.nan, m), E.InvalidArgumentError, ValueError),
+        (lambda: s.add_sphere((0, 0, 0), 1, m + 9), E.InvalidArgumentError, ValueError),
+        (lambda: s.add_triangle((0, 0, 0), (1, 1, 1), (2, 2, 2), m), E.InvalidArgumentError,
+         ValueError),
+        (lambda: whitted.Scene.builtin().render(70000, 8), E.InvalidArgumentError, ValueError),
+        (lambda: whitted.Scene.from_nff_text("s 0 0\n", name="bad.nff"), E.ParseError, ValueError),
+        (lambda: [s.add_sphere((0, 0, i), 1, m) for i in range(5)], E.CapacityError, MemoryError),
+        (lambda: whitted.Scene.builtin("nope"), E.NotFoundError, LookupError),
+        (lambda: whitted.Scene.from_nff("/no/such.nff"), E.NotFoundError, LookupError),
+    ]
+    for fn, cls, base in cases:
+        with pytest.raises(cls) as ei:
+            fn()
+        assert isinstance(ei.value, base) and isinstance(ei.value, WhittedError)
+        assert type(ei.value) is E.error_class(ei.value.status)
+    t = whitted.Scene(spheres=1)
+    t.add_sphere((0, 0, 0), 1, t.add_material())
+    t.commit()
+    with pytest.raises(E.SceneStateError) as ei:
+        t.add_sphere((0, 0, 0), 1, 0)
+    assert isinstance(ei.value, RuntimeError) and ei.value.status == E.RT_ERR_COMMITTED
+    # Every status the library names has a class; building the base class
+    # from a status gives the subclass (so old `WhittedError(code, msg)`
+    # call sites raise the right thing).
+    for code, name in whitted.STATUS_NAMES.items():
+        e = WhittedError(code, "x")
+        assert type(e) is E.error_class(code) and e.name == name and str(e) == name + ": x"
+        assert _lib_names(code) == name
+    assert issubclass(whitted.WhittedLibraryError, ImportError)
+    assert type(WhittedError(-6, "x")) is whitted.WhittedLibraryError
+    import pickle
+    e = pickle.loads(pickle.dumps(WhittedError(-5, "a.nff:3: bad")))
+    assert type(e) is E.ParseError and e.message == "a.nff:3: bad"
+
+
+def _lib_names(code):
+    # rt_status_string names the code as the binding does.
+    from whitted import _ffi
+    return _ffi.lib.rt_status_string(code).decode().split(":")[0]
+
+
+def test_help_is_short_and_every_public_name_has_a_docstring():
+    import inspect
+    import pydoc
+    text = pydoc.render_doc(whitted, renderer=pydoc.plaintext)
+    assert len(text.splitlines()) < 900, len(text.splitlines())
+    img_help = pydoc.render_doc(whitted.Image, renderer=pydoc.plaintext)
+    assert "inherited from numpy" not in img_help and len(img_help.splitlines()) < 150
+    missing = []
+    for name in whitted.__all__:
+        obj = getattr(whitted, name)
+        if inspect.isclass(obj) or inspect.isfunction(obj):
+            if not (obj.__doc__ or "").strip():
+                missing.append(name)
+            if inspect.isclass(obj):
+                for k, v in vars(obj).items():
+                    if k.startswith("_") or not (inspect.isfunction(v) or isinstance(
+                            v, (property, classmethod, staticmethod))):
+                        continue
+                    f = v.__func__ if isinstance(v, (classmethod, staticmethod)) else v
+                    if not (f.__doc__ or "").strip():
+                        missing.append("%s.%s" % (name, k))
+    assert not missing, missing

@@ -1,12 +1,11 @@
 """Image helpers (sRGB, PNG, PFM) against formulas and independent
-decoders, and the same API without numpy."""
-import json
+decoders; the Image wrapper; what image inputs are accepted."""
 
 import numpy as np
 import pytest
 
 import whitted
-from conftest import read_pfm, read_png_rgb8, run_python
+from conftest import read_pfm, read_png_rgb8
 
 
 def srgb8_formula(x):
@@ -37,43 +36,57 @@ def test_png_and_pfm_round_trip(tmp_path):
     assert np.array_equal(read_pfm(tmp_path / "b.pfm"), img[::2, ::2])
 
 
-def test_result_is_an_ndarray_subclass_with_stats():
+def test_image_wraps_an_array_and_carries_stats():
     img = whitted.Scene.builtin().render(16, 12)
-    assert isinstance(img, np.ndarray) and isinstance(img, whitted.RenderedImage)
+    # Not an ndarray subclass (help() and dir() stay short), but numpy
+    # takes it: np.asarray gives its pixels without a copy.
+    assert not isinstance(img, np.ndarray)
+    assert np.asarray(img) is img.pixels
+    assert img.pixels.shape == (12, 16, 3) and img.pixels.dtype == np.float32
+    assert (img.shape, img.dtype, img.width, img.height) == ((12, 16, 3), np.float32, 16, 12)
     assert img.stats.eye_rays == 16 * 12
-    assert (img.width, img.height) == (16, 12)
-    assert img[2:4].stats is img.stats
+    assert np.array_equal(img[2:4], img.pixels[2:4])
+    assert np.asarray(img, dtype=np.float64).dtype == np.float64
+    assert "16x12" in repr(img) and "192 eye rays" in repr(img)
+    assert len([n for n in dir(img) if not n.startswith("_")]) < 20
 
 
-NO_NUMPY = r"""
-import sys, json
-sys.modules["numpy"] = None          # import numpy now raises ImportError
-import whitted
-assert not whitted.HAVE_NUMPY
-s = whitted.Scene.builtin("default")
-img = s.render(24, 16, threads=2)
-assert isinstance(img, whitted.PlainImage) and img.shape == (16, 24, 3)
-img.save(sys.argv[1])
-h = s.intersect([(0, 1, 10), (0, 100, 0)], [(0, 0, -1), (0, 1, 0)])
-print(json.dumps({"pixels": list(img.pixels), "srgb": list(img.srgb8()),
-                  "eye_rays": img.stats.eye_rays, "object": list(h.object), "t": h.t[0],
-                  "pick": s.pick(12, 8, width=24, height=16).object,
-                  "p00": list(img.pixel(0, 0))}))
-"""
+def test_repr_png_is_the_png_file(tmp_path):
+    img = whitted.Scene.builtin().render(20, 10)
+    data = img._repr_png_()
+    p = tmp_path / "r.png"
+    p.write_bytes(data)
+    assert np.array_equal(read_png_rgb8(p), img.srgb8())
 
 
-def test_without_numpy_same_results(tmp_path):
-    out = tmp_path / "plain.pfm"
-    r = run_python(NO_NUMPY.replace("sys.argv[1]", repr(str(out))))
-    assert r.returncode == 0, r.stderr
-    got = json.loads(r.stdout)
-    s = whitted.Scene.builtin("default")
-    ref = s.render(24, 16, threads=1)
-    assert np.array_equal(np.array(got["pixels"], np.float32).reshape(16, 24, 3), ref)
-    assert np.array_equal(np.array(got["srgb"], np.uint8).reshape(16, 24, 3), ref.srgb8())
-    assert np.array_equal(read_pfm(out), ref)
-    assert got["p00"] == pytest.approx(list(ref[0, 0]))
-    assert got["eye_rays"] == 24 * 16
-    h = s.intersect([(0, 1, 10), (0, 100, 0)], [(0, 0, -1), (0, 1, 0)])
-    assert got["object"] == list(h.object) and got["t"] == pytest.approx(float(h.t[0]))
-    assert got["pick"] == s.pick(12, 8, width=24, height=16).object
+def test_uint8_is_read_as_srgb_and_round_trips(tmp_path):
+    # Every 8-bit value, saved as PNG and read back with an independent
+    # decoder: unchanged (uint8 means 8-bit sRGB, not linear 0..255).
+    v = np.arange(256, dtype=np.uint8)
+    img8 = np.stack([v, v[::-1], (v * 7).astype(np.uint8)], axis=-1).reshape(16, 16, 3)
+    whitted.save_image(img8, tmp_path / "u8.png")
+    assert np.array_equal(read_png_rgb8(tmp_path / "u8.png"), img8)
+    assert np.array_equal(whitted.to_srgb8(img8), img8)
+    # As PFM it is the linear value the formula decodes.
+    whitted.save_image(img8, tmp_path / "u8.pfm")
+    c = img8.astype(np.float64) / 255
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    assert np.allclose(read_pfm(tmp_path / "u8.pfm"), lin, atol=1e-6)
+
+
+def test_image_inputs_are_checked(tmp_path):
+    grey = np.linspace(0, 1, 12, dtype=np.float64).reshape(3, 4)
+    whitted.save_image(grey, tmp_path / "g.pfm")          # (H, W): grey, float64 converted
+    assert np.array_equal(read_pfm(tmp_path / "g.pfm"),
+                          np.repeat(grey.astype(np.float32)[:, :, None], 3, axis=2))
+    with pytest.raises(TypeError, match="uint16 pixels have no agreed scale"):
+        whitted.save_image(np.zeros((4, 4, 3), np.uint16), tmp_path / "x.png")
+    with pytest.raises(TypeError, match="bool"):
+        whitted.save_image(np.zeros((4, 4, 3), bool), tmp_path / "x.png")
+    with pytest.raises(ValueError, match=r"\(H, W, 3\).*got \(4, 4, 4\) \(drop alpha"):
+        whitted.save_image(np.zeros((4, 4, 4), np.float32), tmp_path / "x.png")
+    with pytest.raises(ValueError, match=r"got \(2, 3, 3, 3\)"):
+        whitted.to_srgb8(np.zeros((2, 3, 3, 3)))
+    with pytest.raises(ValueError, match="empty image"):
+        whitted.save_image(np.zeros((0, 4, 3)), tmp_path / "x.png")
+    assert not (tmp_path / "x.png").exists()

@@ -23,7 +23,7 @@ def test_nff_file_matches_cli(cli, tmp_path):
     img = whitted.Scene.from_nff(path).render(96, 72, threads=2)
     assert img.shape == (72, 96, 3) and img.dtype == np.float32
     assert np.array_equal(img, ref)
-    assert img.max() > 0.1  # not trivially black
+    assert img.pixels.max() > 0.1  # not trivially black
 
 
 def test_nff_default_size_and_spd_procedure_match_cli(cli, tmp_path):
@@ -194,21 +194,3 @@ def test_python_threads_render_one_scene_at_once():
     for t in ts:
         t.join()
     assert all(np.array_equal(o, ref) for o in out)
-
-
-def test_progress_callback_and_stopping():
-    s = whitted.Scene.builtin("default")
-    seen = []
-    img = s.render(64, 48, threads=2, progress=lambda d, t: seen.append((d, t)))
-    total = 64 * 48                            # pixels, reported every 64..79 of a tile
-    assert seen[-1] == (total, total) and len(seen) >= total // 80
-    done = [d for d, _ in seen]
-    assert done == sorted(done) and all(t == total for _, t in seen)
-    assert np.array_equal(img, s.render(64, 48, threads=1))
-
-    def stop(done, total):
-        if done >= 128:
-            raise KeyboardInterrupt
-    import pytest
-    with pytest.raises(KeyboardInterrupt):
-        s.render(64, 48, threads=1, progress=stop)

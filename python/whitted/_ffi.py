@@ -15,7 +15,7 @@ from ctypes import (POINTER, Structure, c_char_p, c_float, c_int, c_int32, c_siz
 from .errors import (RT_OK, RT_HIT, RT_MISS, RT_ERR_INVALID_ARG, RT_ERR_NO_MEMORY,  # noqa: F401
                      RT_ERR_NOT_COMMITTED, RT_ERR_COMMITTED, RT_ERR_PARSE, RT_ERR_ABI,
                      RT_ERR_BAD_ID, RT_ERR_DEGENERATE, RT_ERR_RANGE, RT_ERR_NOT_FOUND,
-                     WhittedError, WhittedLibraryError)
+                     RT_ERR_CANCELLED, WhittedError, WhittedLibraryError, make_error)
 
 # ---------------------------------------------------------------- constants
 # Version of the header these mirrors were written against.
@@ -146,11 +146,14 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 _REPO = os.path.dirname(os.path.dirname(_HERE))
 
 
-def _installed(name):
-    """The copy of lib<name>.so a wheel put next to the package (under its
-    soname, e.g. libwhitted.so.0), or the plain name if there is none."""
-    found = sorted(glob.glob(os.path.join(_HERE, name + ".so*")), key=len)
-    return found[0] if found else os.path.join(_HERE, name + ".so")
+def _beside(directory, name):
+    """lib<name>.so in directory, else its soname-versioned copy there
+    (libwhitted.so.0: what a wheel holds), else the plain name."""
+    plain = os.path.join(directory, name + ".so")
+    if os.path.exists(plain):
+        return plain
+    found = sorted(glob.glob(os.path.join(directory, name + ".so.*")), key=len)
+    return found[0] if found else plain
 
 
 def _candidates():
@@ -159,8 +162,9 @@ def _candidates():
     if env:
         # An explicit choice is the only one tried: silently falling back to
         # another copy would hide exactly the mistake the user is fixing.
-        return [(env, os.path.join(os.path.dirname(env), "libwhitted_tools.so"), "WHITTED_LIB")]
-    out = [(_installed("libwhitted"), _installed("libwhitted_tools"),
+        return [(env, _beside(os.path.dirname(os.path.abspath(env)), "libwhitted_tools"),
+                 "WHITTED_LIB")]
+    out = [(_beside(_HERE, "libwhitted"), _beside(_HERE, "libwhitted_tools"),
             "installed next to the package")]
     build = os.path.join(_REPO, os.environ.get("WHITTED_BUILD", "build"))
     out.append((os.path.join(build, "libwhitted.so"), os.path.join(build, "libwhitted_tools.so"),
@@ -240,7 +244,12 @@ def check_abi(lib, path, structs=None, expect_version=VERSION, abi_check=None):
 
 # ---------------------------------------------------------------- prototypes
 def _bind(lib, name, restype, *argtypes):
-    f = getattr(lib, name)
+    try:
+        f = getattr(lib, name)
+    except AttributeError:
+        raise WhittedLibraryError(RT_ERR_ABI, "%s has no %s(): it is older than this binding "
+                                  "(rebuild it, or reinstall the package)" % (lib._name, name)) \
+            from None
     f.restype = restype
     f.argtypes = list(argtypes)
 
@@ -289,7 +298,8 @@ def _declare(lib, tlib):
         ("rt_scene_bounds", i32, [S, P(Vec3), P(Vec3)]),
         ("rt_camera_ray", i32, [P(Camera), i32, i32, c_float, c_float, P(Ray), P(c_float)]),
         ("rt_intersect", i32, [S, P(Ray), c_float, c_float, P(Hit)]),
-        ("rt_intersect_many", i32, [S, P(Ray), i32, c_float, c_float, P(Hit)]),
+        # Batches pass numpy buffers' addresses: void * here.
+        ("rt_intersect_many", i32, [S, c_void_p, i32, c_float, c_float, c_void_p]),
         ("rt_pick", i32, [S, P(Camera), i32, i32, i32, i32, P(Hit)]),
         ("rt_nff_capacity", i32, [c_char_p, c_size_t, P(Capacity), c_char_p, c_size_t]),
         ("rt_load_nff", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo)]),
@@ -309,6 +319,8 @@ def _declare(lib, tlib):
         ("wt_render_parallel", i32, [S, P(Camera), P(Settings), P(Image), i32, P(Stats),
                                      PROGRESS_FN, c_void_p, c_void_p]),
         ("wt_cpu_count", i32, []),
+        ("wt_camera_hits", i32, [S, P(Camera), i32, i32, i32, i32, c_void_p]),
+        ("wt_occluded_many", i32, [S, c_void_p, i32, c_float, c_float, c_void_p]),
     ]:
         _bind(tlib, name, res, *args)
 
@@ -319,12 +331,12 @@ _declare(lib, tools)
 
 # ---------------------------------------------------------------- helpers
 def fail(code, message=None):
-    """A WhittedError for status code; message defaults to the library's
-    description of the code."""
+    """The WhittedError subclass for status code (errors.py); message
+    defaults to the library's description of the code."""
     if message is None:
         s = lib.rt_status_string(code)
         message = s.decode().split(": ", 1)[-1] if s else "status %d" % code
-    return WhittedError(code, message)
+    return make_error(code, message)
 
 
 def errbuf(n=512):

@@ -5,17 +5,26 @@ a capacity, which rt_nff_capacity / rt_builtin_capacity compute for files
 and built-ins); the rt_scene handle points into it, so the Scene object
 keeps it alive and nothing is ever freed behind the library's back.
 """
+from __future__ import annotations
+
 import ctypes
 import math
 import os
 import threading
-import time
+from concurrent.futures import ThreadPoolExecutor
 from ctypes import byref
 from dataclasses import dataclass
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
-from . import _ffi
-from .errors import RT_ERR_INVALID_ARG, RT_ERR_NOT_FOUND, RT_ERR_RANGE, RT_HIT, WhittedError
-from .image import RenderStats, new_image, np
+import numpy as np
+
+from . import _arrays, _ffi, _run
+from .errors import (RT_ERR_INVALID_ARG, RT_ERR_NOT_FOUND, RT_ERR_RANGE,  # noqa: F401
+                     RT_HIT, WhittedError)
+from .hits import HIT_DTYPE, RAY_DTYPE, Hit, Hits
+from .image import Image, RenderStats, new_image
+
+Vec = Union[float, Sequence[float], np.ndarray]   # a 3-vector, or one number for grey
 
 # Default capacity of Scene(): room for a few thousand primitives, about
 # half a megabyte of block (the exact size is rt_scene_bytes of this).
@@ -43,82 +52,6 @@ class Camera:
     @classmethod
     def _from_c(cls, c):
         return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither)
-
-
-@dataclass(frozen=True)
-class Hit:
-    """First hit of a ray (rt_hit); kind is "sphere", "plane", ..."""
-    t: float
-    point: tuple
-    normal: tuple
-    geom_normal: tuple
-    object: int
-    material: int
-    kind: str
-    inside: bool
-
-    @classmethod
-    def _from_c(cls, h):
-        return cls(h.t, _ffi.tup(h.point), _ffi.tup(h.normal), _ffi.tup(h.geom_normal),
-                   h.object, h.material, _ffi.KIND_NAMES[h.kind], bool(h.inside))
-
-
-class Hits:
-    """Results of Scene.intersect for n rays, one entry per ray.  With numpy
-    the fields are arrays: t (n,) float32 (inf on a miss), point, normal,
-    geom_normal (n, 3), object, material, kind (n,) int32 (-1 on a miss),
-    inside (n,) bool, hit (n,) bool.  Without numpy they are lists.
-    hits[i] is a Hit, or None for a miss."""
-
-    def __init__(self, c_hits, n):
-        self._c = c_hits
-        self._n = n
-        if np is not None:
-            rec = np.frombuffer(c_hits, dtype=_HIT_DTYPE, count=n)
-            self.t = rec["t"].copy()
-            for k in ("point", "normal", "geom_normal"):
-                setattr(self, k, rec[k].copy())
-            self.object = rec["object"].copy()
-            self.material = rec["material"].copy()
-            self.kind = rec["kind"].copy()
-            self.inside = rec["inside"] != 0
-            self.hit = self.object >= 0
-        else:
-            hs = [c_hits[i] for i in range(n)]
-            self.t = [h.t for h in hs]
-            for k in ("point", "normal", "geom_normal"):
-                setattr(self, k, [_ffi.tup(getattr(h, k)) for h in hs])
-            self.object = [h.object for h in hs]
-            self.material = [h.material for h in hs]
-            self.kind = [h.kind for h in hs]
-            self.inside = [bool(h.inside) for h in hs]
-            self.hit = [h.object >= 0 for h in hs]
-
-    def __len__(self):
-        return self._n
-
-    def __getitem__(self, i):
-        if not -self._n <= i < self._n:
-            raise IndexError(i)
-        h = self._c[i % self._n]
-        return Hit._from_c(h) if h.object >= 0 else None
-
-
-def _np_dtype(struct):
-    """The numpy dtype of a ctypes struct, derived field by field from the
-    one mirror in _ffi (Vec3 -> 3 float32s)."""
-    m = {_ffi.Vec3: ("<f4", 3), ctypes.c_float: ("<f4",), ctypes.c_int32: ("<i4",),
-         ctypes.c_uint32: ("<u4",)}
-    dt = np.dtype([(n,) + m[t] for n, t in struct._fields_])
-    assert dt.itemsize == ctypes.sizeof(struct)
-    return dt
-
-
-# A NULL progress callback (ctypes wants an instance, not None).
-_NO_PROGRESS = _ffi.PROGRESS_FN()
-
-_HIT_DTYPE = _np_dtype(_ffi.Hit) if np is not None else None
-_RAY_DTYPE = _np_dtype(_ffi.Ray) if np is not None else None
 
 
 def _enum(key, value):
@@ -205,15 +138,16 @@ class Scene:
         return r
 
     @property
-    def capacity(self):
+    def capacity(self) -> Dict[str, int]:
+        """The counts the scene's block was sized for (rt_capacity fields)."""
         return {k: getattr(self._capacity, k) for k in CAPACITY_FIELDS}
 
     @property
-    def block_bytes(self):
+    def block_bytes(self) -> int:
         """Size of the memory block the scene lives in."""
         return self._bytes
 
-    def counts(self):
+    def counts(self) -> Dict[str, int]:
         """What the scene holds now: a dict like capacity plus bytes_used."""
         used = _ffi.Capacity()
         nb = ctypes.c_size_t()
@@ -223,10 +157,11 @@ class Scene:
         return d
 
     @property
-    def committed(self):
+    def committed(self) -> bool:
+        """True once the BVH is built (after commit() or a render or query)."""
         return self._committed
 
-    def commit(self):
+    def commit(self) -> "Scene":
         """Builds the BVH; idempotent.  Render and queries call it."""
         # Locked: renders from several Python threads may all find the
         # scene open, and two BVH builds in one block must not overlap.
@@ -318,10 +253,11 @@ class Scene:
         return self
 
     # ---------------------------------------------------------- editing
-    def set_background(self, color):
+    def set_background(self, color: Vec) -> None:
+        """Colour of rays that miss everything (default black)."""
         self._check(_ffi.lib.rt_scene_set_background(self._s, _ffi.vec3(color, "background")))
 
-    def set_ambient(self, color):
+    def set_ambient(self, color: Vec) -> None:
         """Ambient light La (default 0.1 grey)."""
         self._check(_ffi.lib.rt_scene_set_ambient(self._s, _ffi.vec3(color, "ambient")))
 
@@ -350,17 +286,22 @@ class Scene:
             m.flags |= _ffi.RT_MAT_FRESNEL
         return self._check(_ffi.lib.rt_scene_add_material(self._s, byref(m)), "add_material")
 
-    def add_sphere(self, center, radius, material, inside_visible=False):
+    def add_sphere(self, center: Vec, radius: float, material: int,
+                   inside_visible: bool = False) -> int:
+        """Adds a sphere and returns its object id.  inside_visible: seen
+        from inside too (for an opaque sphere a ray starts in)."""
         return self._check(_ffi.lib.rt_scene_add_sphere(
             self._s, _ffi.vec3(center, "center"), float(radius), int(material),
             int(bool(inside_visible))), "add_sphere")
 
-    def add_plane(self, point, normal, material):
+    def add_plane(self, point: Vec, normal: Vec, material: int) -> int:
+        """Adds an infinite plane through point (normal need not be unit)."""
         return self._check(_ffi.lib.rt_scene_add_plane(
             self._s, _ffi.vec3(point, "point"), _ffi.vec3(normal, "normal"), int(material)),
             "add_plane")
 
-    def add_triangle(self, a, b, c, material, normals=None):
+    def add_triangle(self, a: Vec, b: Vec, c: Vec, material: int,
+                     normals: Optional[Sequence[Vec]] = None) -> int:
         """Counter-clockwise a, b, c seen from the front; normals: None or
         3 vertex normals for smooth shading."""
         v = (_ffi.Vec3 * 3)(_ffi.vec3(a, "a"), _ffi.vec3(b, "b"), _ffi.vec3(c, "c"))
@@ -372,42 +313,47 @@ class Scene:
         return self._check(_ffi.lib.rt_scene_add_triangle(self._s, v, n, int(material)),
                            "add_triangle")
 
-    def add_polygon(self, vertices, material):
+    def add_polygon(self, vertices: Any, material: int) -> int:
         """Planar polygon of >= 3 vertices, convex or not."""
         vs = [_ffi.vec3(x, "vertex") for x in vertices]
         arr = (_ffi.Vec3 * max(len(vs), 1))(*vs)
         return self._check(_ffi.lib.rt_scene_add_polygon(self._s, arr, len(vs), int(material)),
                            "add_polygon")
 
-    def add_cone(self, base, base_radius, apex, apex_radius, material, inside_visible=False):
+    def add_cone(self, base: Vec, base_radius: float, apex: Vec, apex_radius: float,
+                 material: int, inside_visible: bool = False) -> int:
         """Open cone or cylinder (no caps)."""
         return self._check(_ffi.lib.rt_scene_add_cone(
             self._s, _ffi.vec3(base, "base"), float(base_radius), _ffi.vec3(apex, "apex"),
             float(apex_radius), int(material), int(bool(inside_visible))), "add_cone")
 
-    def add_cylinder(self, base, apex, radius, material, inside_visible=False):
+    def add_cylinder(self, base: Vec, apex: Vec, radius: float, material: int,
+                     inside_visible: bool = False) -> int:
+        """Open cylinder: a cone with equal radii."""
         return self.add_cone(base, radius, apex, radius, material, inside_visible)
 
-    def add_point_light(self, position, color=1.0, falloff="none"):
+    def add_point_light(self, position: Vec, color: Vec = 1.0, falloff: Union[str, int] = "none"
+                        ) -> int:
         """falloff: "none", "linear" or "quadratic" (or RT_FALLOFF_*)."""
         return self._check(_ffi.lib.rt_scene_add_point_light(
             self._s, _ffi.vec3(position, "position"), _ffi.vec3(color, "color"),
             _falloff(falloff)), "add_point_light")
 
-    def add_directional_light(self, direction, color=1.0):
+    def add_directional_light(self, direction: Vec, color: Vec = 1.0) -> int:
         """Light travelling along direction (need not be unit)."""
         return self._check(_ffi.lib.rt_scene_add_directional_light(
             self._s, _ffi.vec3(direction, "direction"), _ffi.vec3(color, "color")),
             "add_directional_light")
 
-    def add_rect_light(self, corner, u, v, radiance, samples=0):
+    def add_rect_light(self, corner: Vec, u: Vec, v: Vec, radiance: Vec, samples: int = 0) -> int:
         """One-sided rectangle emitter (towards u x v), area-sampled."""
         lt = _ffi.Light(kind=_ffi.RT_LIGHT_RECT, color=_ffi.vec3(radiance, "radiance"),
                         position=_ffi.vec3(corner, "corner"), u=_ffi.vec3(u, "u"),
                         v=_ffi.vec3(v, "v"), samples=int(samples))
         return self._check(_ffi.lib.rt_scene_add_light(self._s, byref(lt)), "add_rect_light")
 
-    def add_disk_light(self, center, normal, radius, radiance, samples=0):
+    def add_disk_light(self, center: Vec, normal: Vec, radius: float, radiance: Vec,
+                       samples: int = 0) -> int:
         """One-sided disk emitter (towards normal), area-sampled."""
         lt = _ffi.Light(kind=_ffi.RT_LIGHT_DISK, color=_ffi.vec3(radiance, "radiance"),
                         position=_ffi.vec3(center, "center"), u=_ffi.vec3(normal, "normal"),
@@ -455,84 +401,94 @@ class Scene:
             st.aa = _ffi.ENUMS["aa"].index("jitter")
         return st
 
-    def render(self, width=None, height=None, camera=None, spp=None, depth=None, threads=None,
-               progress=None, **settings):
-        """Renders and returns the linear RGB image: an (H, W, 3) float32
-        numpy array (a RenderedImage, with .stats, .srgb8(), .save()), or a
-        PlainImage without numpy.  width, height and camera default to the
-        NFF file's; spp is N of N x N samples per pixel, depth the maximum
-        secondary bounces; other keywords are rt_settings fields (aa,
-        filter, light_samples, light_sampling, fresnel, epsilon_mode,
-        epsilon, shadows, debug, spd, cutoff, seed; enums by name too,
-        aa="grid", debug="normal").  threads: None or 0 = all cores.
+    def render(self, width: Optional[int] = None, height: Optional[int] = None,
+               camera: Optional[Camera] = None, spp: Optional[int] = None,
+               depth: Optional[int] = None, threads: Optional[int] = None,
+               progress: _run.ProgressArg = None, aov: bool = False, **settings: Any) -> Image:
+        """Renders and returns an Image (img.pixels: (H, W, 3) float32
+        linear RGB; img.stats: RenderStats).
 
-        It runs wt_render_parallel, a C pthread pool over 16 to 64 pixel tiles; the
-        GIL is released for the whole call, and the image does not depend
-        on the thread count.  progress, if given, is called as
-        progress(pixels_done, pixels_total) from one C thread at a time (it
-        takes the GIL); if it raises, the render stops and the exception
-        propagates."""
+        width, height and camera default to the NFF file's (or built-in's);
+        spp is N of N x N samples per pixel, depth the maximum secondary
+        bounces; other keywords are rt_settings fields (aa, filter,
+        light_samples, light_sampling, fresnel, epsilon_mode, epsilon,
+        shadows, debug, spd, cutoff, seed; enums by name too: aa="grid",
+        debug="normal").  threads: None or 0 = all cores; the image does not
+        depend on it.  aov=True also fills img.depth, img.normal and
+        img.object_id from the pixel-centre eye rays (scene.camera_hits).
+
+        Ctrl-C (or Jupyter's interrupt) stops the render within a fraction
+        of a second and raises KeyboardInterrupt.  progress=True shows a
+        tqdm bar (if tqdm is installed), progress=f calls f(done, total)
+        in pixels a few times a second on the calling thread; an exception
+        from f stops the render and propagates.  The GIL is released while
+        the C threads render, so other Python threads run meanwhile."""
         self.commit()
         cam = self._camera(camera)
         st = self.settings(spp=spp, depth=depth, **settings)
         w, h = self._size(width, height)
-        if threads is None:
-            threads = 0
-        if not 0 <= int(threads) <= 1024:
-            raise WhittedError(RT_ERR_RANGE, "threads must be 0..1024, got %r" % threads)
+        nthreads = _threads(threads)
         img, ci = _checked_image(self, cam, st, w, h)
         stats = _ffi.Stats()
         cancel = ctypes.c_int(0)
-        failed = []
+        rep = _run.Reporter(progress, w * h, "render")
         cb = _NO_PROGRESS
-        if progress is not None:
-            def call(done, total, _ud):
-                if failed:
-                    return
-                try:
-                    progress(done, total)
-                except BaseException as ex:  # cannot cross C: stop and re-raise below
-                    failed.append(ex)
-                    cancel.value = 1
-            cb = _ffi.PROGRESS_FN(call)
-        t0 = time.perf_counter()
-        e = _ffi.tools.wt_render_parallel(self._s, byref(cam), byref(st), byref(ci),
-                                          int(threads), byref(stats), cb, None, byref(cancel))
-        ms = (time.perf_counter() - t0) * 1e3
-        if failed:
-            raise failed[0]
-        if e:
-            raise _ffi.fail(e, "render failed")
-        img.stats = RenderStats.from_c(stats, w, h, int(threads) or _ffi.tools.wt_cpu_count(), ms)
+        if rep.active:
+            state = rep.state
+
+            def on_progress(done, total, _ud):   # on a C thread, with the GIL: store only
+                state[0] = done
+            cb = _ffi.PROGRESS_FN(on_progress)
+
+        def work():
+            return _ffi.tools.wt_render_parallel(self._s, byref(cam), byref(st), byref(ci),
+                                                 nthreads, byref(stats), cb, None, byref(cancel))
+        try:
+            e, ms = _run.run(_run.timed(work), cancel, rep)
+            if e:
+                raise _ffi.fail(e, "render failed")
+            rep.report(final=True)
+        finally:
+            rep.close()
+        img.stats = RenderStats.from_c(stats, w, h, nthreads or _ffi.tools.wt_cpu_count(), ms)
         # NFF colours were meant to reach the screen as they are (as the CLI
         # writes them); our own and hand-built scenes are linear radiance.
         img.encoding = "linear" if (self.nff or self.spd) else "srgb"
+        if aov:
+            lay = self.layers(w, h, camera, **settings)
+            img.depth, img.normal, img.object_id = lay["depth"], lay["normal"], lay["object"]
         return img
 
-    def layers(self, width=None, height=None, camera=None, **settings):
+    def layers(self, width: Optional[int] = None, height: Optional[int] = None,
+               camera: Optional[Camera] = None, threads: Optional[int] = None,
+               **settings: Any) -> Dict[str, np.ndarray]:
         """Per-pixel layers of the image render() would make (rt_render_layers:
         one eye ray through each pixel centre): a dict of numpy arrays
         depth (H, W) float32, distance from the eye (inf for the background);
         normal (H, W, 3) float32 (zeros for the background); object (H, W)
-        int32 (-1).  Pass it to image.save("x.exr", layers=...)."""
-        if np is None:
-            raise TypeError("layers() needs numpy")
+        int32 (-1).  Pass it to image.save("x.exr", layers=...).  Row
+        blocks go to `threads` Python threads; Ctrl-C stops it between them."""
         self.commit()
         cam = self._camera(camera)
         st = self.settings(**settings)
         w, h = self._size(width, height)
+        e, msg = _render_check(self, cam, st, w, h)
+        if e:
+            raise _ffi.fail(e, msg)
         depth = np.empty((h, w), np.float32)
         normal = np.empty((h, w, 3), np.float32)
         obj = np.empty((h, w), np.int32)
         fp = ctypes.POINTER(ctypes.c_float)
-        e = _ffi.lib.rt_render_layers(self._s, byref(cam), byref(st), w, h, 0, 0, w, h,
-                                      depth.ctypes.data_as(fp), normal.ctypes.data_as(fp),
-                                      obj.ctypes.data_as(ctypes.POINTER(ctypes.c_int32)))
-        if e:
-            raise _ffi.fail(e, _render_msg(self, cam, w, h) or "layers failed")
+        dp, np_, op = (depth.ctypes.data_as(fp), normal.ctypes.data_as(fp),
+                       obj.ctypes.data_as(ctypes.POINTER(ctypes.c_int32)))
+
+        def rows(y0, y1):   # the whole image's buffers; only these rows are written
+            return _ffi.lib.rt_render_layers(self._s, byref(cam), byref(st), w, h, 0, y0, w, y1,
+                                             dp, np_, op)
+        _chunked(rows, h, max(1, _CHUNK // max(w, 1)), threads, "layers")
         return {"depth": depth, "normal": normal, "object": obj}
 
-    def bounds(self):
+    def bounds(self) -> Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]]:
         """(lo, hi) corners of the box round every finite object (planes
         left out), or None when there is none (rt_scene_bounds)."""
         lo, hi = _ffi.Vec3(), _ffi.Vec3()
@@ -542,7 +498,8 @@ class Scene:
         return _ffi.tup(lo), _ffi.tup(hi)
 
     # ---------------------------------------------------------- queries
-    def pick(self, x, y, width=None, height=None, camera=None):
+    def pick(self, x: int, y: int, width: Optional[int] = None, height: Optional[int] = None,
+             camera: Optional[Camera] = None) -> Optional[Hit]:
         """The Hit under the centre of pixel (x, y) of a width x height
         image of camera (defaults as render), or None for background."""
         self.commit()
@@ -557,7 +514,9 @@ class Scene:
             raise _ffi.fail(e, _render_msg(self, cam, w, h) or "pick failed")
         return Hit._from_c(hit) if e == RT_HIT else None
 
-    def camera_ray(self, x, y, width=None, height=None, camera=None):
+    def camera_ray(self, x: float, y: float, width: Optional[int] = None,
+                   height: Optional[int] = None, camera: Optional[Camera] = None
+                   ) -> Tuple[Tuple[float, float, float], Tuple[float, float, float], float]:
         """(origin, unit direction, tmin) of the eye ray through image point
         (x, y) (pixel centres at +0.5)."""
         cam = self._camera(camera)
@@ -569,57 +528,173 @@ class Scene:
             raise _ffi.fail(e, _render_msg(self, cam, w, h) or "camera_ray failed")
         return _ffi.tup(r.origin), _ffi.tup(r.dir), tmin.value
 
-    def intersect(self, origins, directions, tmin=0.0, tmax=math.inf):
-        """First hits of n rays in one C call (rt_intersect_many).  origins
-        and directions: (n, 3) arrays or sequences of 3-tuples, or one ray
-        as two 3-vectors (then a Hit or None is returned).  Returns Hits."""
+    def camera_hits(self, width: Optional[int] = None, height: Optional[int] = None,
+                    camera: Optional[Camera] = None, threads: Optional[int] = None) -> Hits:
+        """First hits of the eye rays through every pixel centre, as Hits
+        of shape (height, width): hits.t is the depth map (distance along
+        the unit eye ray, inf for background), hits.normal the normals,
+        hits.object the object-id map.  Same defaults as render(); as
+        pick() for every pixel (the pinhole ray, even with an aperture).
+        Ctrl-C stops it between row blocks."""
         self.commit()
-        single = _is_vec(origins) and _is_vec(directions)
-        if single:
-            origins, directions = [origins], [directions]
-        if np is not None:
-            o = np.asarray(origins, dtype=np.float32).reshape(-1, 3) if len(origins) else \
-                np.zeros((0, 3), np.float32)
-            d = np.asarray(directions, dtype=np.float32).reshape(-1, 3) if len(directions) else \
-                np.zeros((0, 3), np.float32)
-            if o.shape != d.shape:
-                raise ValueError("origins and directions differ in shape: %s vs %s"
-                                 % (o.shape, d.shape))
-            n = o.shape[0]
-            rays = np.empty(n, dtype=_RAY_DTYPE)
-            rays["origin"], rays["dir"] = o, d
-            c_rays = rays.ctypes.data_as(ctypes.POINTER(_ffi.Ray))
-        else:
-            if len(origins) != len(directions):
-                raise ValueError("%d origins but %d directions" % (len(origins), len(directions)))
-            n = len(origins)
-            rays = (_ffi.Ray * max(n, 1))(*(_ffi.Ray(_ffi.vec3(a, "origin"), _ffi.vec3(b, "dir"))
-                                            for a, b in zip(origins, directions)))
-            c_rays = rays
-        if n > 0x7fffffff:
-            raise WhittedError(RT_ERR_RANGE, "too many rays")
-        hits = (_ffi.Hit * max(n, 1))()
-        e = _ffi.lib.rt_intersect_many(self._s, c_rays, n, float(tmin), float(tmax), hits)
-        if e < 0:
-            raise _ffi.fail(e, "intersect: every ray needs finite origin and direction, "
-                               "direction not zero, and tmin/tmax not NaN")
-        res = Hits(hits, n)
+        cam = self._camera(camera)
+        w, h = self._size(width, height)
+        e, msg = _render_check(self, cam, self.settings(), w, h)
+        if e:
+            raise _ffi.fail(e, msg)
+        rec = np.zeros(w * h, dtype=HIT_DTYPE)
+        base = rec.ctypes.data
+        size = HIT_DTYPE.itemsize
+
+        def rows(y0, y1):
+            return _ffi.tools.wt_camera_hits(self._s, byref(cam), w, h, y0, y1,
+                                             base + y0 * w * size)
+        step = max(1, _CHUNK // max(w, 1))
+        _chunked(rows, h, step, threads, "camera_hits")
+        return Hits(rec, (h, w))
+
+    def intersect(self, origins: Any, directions: Any, tmin: float = 0.0,
+                  tmax: float = math.inf, threads: Optional[int] = 1) -> Union[Hits, Hit, None]:
+        """First hits of a batch of rays (rt_intersect_many).
+
+        origins, directions: (..., 3) arrays (float64 converted to float32)
+        that broadcast against each other, so one origin with (n, 3)
+        directions is n rays; any other shape is a ValueError.  Returns
+        Hits shaped like the batch ((n,) for (n, 3) input).  Directions need
+        not be unit length: t is in units of the direction, so rays from a
+        to b with directions b - a meet b at t = 1.  One ray given as two
+        3-vectors returns a Hit or None.  threads > 1 (0 = all cores)
+        splits a large batch over that many threads; Ctrl-C stops it
+        between chunks."""
+        self.commit()
+        o, d, shape = _arrays.rays(origins, directions)
+        single = shape == ()
+        rays = _ray_records(o, d)
+        n = len(rays)
+        rec = np.zeros(n, dtype=HIT_DTYPE)
+        tmin, tmax = _interval(tmin, tmax)
+        rbase, hbase = rays.ctypes.data, rec.ctypes.data
+
+        def part(i0, i1):
+            return _ffi.lib.rt_intersect_many(self._s, rbase + i0 * RAY_DTYPE.itemsize, i1 - i0,
+                                              tmin, tmax, hbase + i0 * HIT_DTYPE.itemsize)
+        _chunked(part, n, _CHUNK, threads, "intersect", _ray_msg)
+        res = Hits(rec, (1,) if single else shape)
         return res[0] if single else res
 
-    def __repr__(self):
+    def occluded(self, origins: Any, directions: Any, tmin: float = 0.0,
+                 tmax: float = math.inf, threads: Optional[int] = 1) -> np.ndarray:
+        """Whether anything lies on each ray with tmin < t < tmax (any hit,
+        cheaper than intersect): a bool array shaped like the batch.
+        Arguments as intersect()."""
+        self.commit()
+        o, d, shape = _arrays.rays(origins, directions)
+        rays = _ray_records(o, d)
+        n = len(rays)
+        out = np.zeros(n, dtype=np.int32)
+        tmin, tmax = _interval(tmin, tmax)
+        rbase, obase = rays.ctypes.data, out.ctypes.data
+
+        def part(i0, i1):
+            return _ffi.tools.wt_occluded_many(self._s, rbase + i0 * RAY_DTYPE.itemsize, i1 - i0,
+                                               tmin, tmax, obase + i0 * 4)
+        _chunked(part, n, _CHUNK, threads, "occluded", _ray_msg)
+        return (out != 0).reshape(shape)
+
+    def visible(self, a: Any, b: Any, eps: float = 1e-4, threads: Optional[int] = 1
+                ) -> np.ndarray:
+        """Line of sight between points: for (..., 3) point arrays a and b
+        (broadcast against each other), True where no surface lies on the
+        segment between a and b.  The ends are left out by eps, a fraction
+        of each segment's length, so points on surfaces see each other.
+        As occluded(a, b - a, eps, 1 - eps)."""
+        pa = _arrays.vectors(a, "a")
+        pb = _arrays.vectors(b, "b")
+        try:
+            d = pb - pa
+        except ValueError:
+            raise ValueError("a %s and b %s do not broadcast" % (pa.shape, pb.shape)) from None
+        if not 0 <= eps < 0.5:
+            raise ValueError("eps must be in [0, 0.5), got %r" % eps)
+        same = np.all(d == 0, axis=-1)
+        d = np.where(same[..., None], np.float32(1), d)   # a point sees itself
+        return ~self.occluded(pa, d, eps, 1 - eps, threads=threads) | same
+
+    def __repr__(self) -> str:
         c = self.counts()
-        return ("<whitted.Scene %s%d spheres, %d planes, %d triangles, %d polygons, %d cones, "
-                "%d lights, %s>" % ("%s: " % self.name if self.name else "", c["spheres"],
-                                    c["planes"], c["triangles"], c["polygons"], c["cones"],
-                                    c["lights"], "committed" if self._committed else "open"))
+        parts = ["%d %s" % (c[k], k) for k in ("spheres", "planes", "triangles", "polygons",
+                                                  "cones", "lights") if c.get(k)]
+        size = "%.1f MB" % (self._bytes / 1e6) if self._bytes >= 1e6 else \
+            "%.0f kB" % (self._bytes / 1e3)
+        return "<whitted.Scene %s%s, %s, %s block>" % (
+            "%r: " % self.name if self.name else "", ", ".join(parts) or "empty",
+            "committed" if self._committed else "open", size)
 
 
-def _is_vec(v):
-    """A single 3-vector (not a list of them)."""
-    try:
-        return len(v) == 3 and all(not hasattr(c, "__len__") for c in v)
-    except TypeError:
-        return False
+# Rays (or pixels) per foreign call in batch queries: small enough for
+# Ctrl-C to act within milliseconds, large enough that the per-call cost
+# (a few microseconds) does not show.
+_CHUNK = 16384
+
+# A NULL progress callback (ctypes wants an instance, not None).
+_NO_PROGRESS = _ffi.PROGRESS_FN()
+
+_ray_msg = ("every ray needs a finite origin and a finite, non-zero direction, "
+            "and tmin/tmax must not be NaN")
+
+
+def _threads(threads: Optional[int]) -> int:
+    if threads is None:
+        return 0
+    if isinstance(threads, bool) or not 0 <= int(threads) <= 1024:
+        raise WhittedError(RT_ERR_RANGE, "threads must be 0..1024, got %r" % (threads,))
+    return int(threads)
+
+
+def _interval(tmin: float, tmax: float) -> Tuple[float, float]:
+    tmin, tmax = float(tmin), float(tmax)
+    if math.isnan(tmin) or math.isnan(tmax):
+        raise ValueError("tmin and tmax must not be NaN (got %r, %r)" % (tmin, tmax))
+    return tmin, tmax
+
+
+def _ray_records(o: np.ndarray, d: np.ndarray) -> np.ndarray:
+    if len(o) > 0x7fffffff:
+        raise WhittedError(RT_ERR_RANGE, "too many rays (%d)" % len(o))
+    rays = np.empty(len(o), dtype=RAY_DTYPE)
+    rays["origin"], rays["dir"] = o, d
+    return rays
+
+
+def _chunked(part, n: int, step: int, threads: Optional[int], what: str, msg: str = "") -> None:
+    """part(i0, i1) over [0, n) in steps, on `threads` Python threads (the
+    GIL is released in each C call), interruptible: Ctrl-C stops it after
+    the chunks under way and raises KeyboardInterrupt."""
+    nthreads = _threads(threads) or _ffi.tools.wt_cpu_count()
+    chunks = [(i, min(i + step, n)) for i in range(0, n, step)]
+    cancel = ctypes.c_int(0)
+    errors = []
+
+    def one(c):
+        if cancel.value or errors:
+            return
+        e = part(*c)
+        if e < 0:
+            errors.append(e)
+
+    def work():
+        if nthreads == 1 or len(chunks) < 2:
+            for c in chunks:
+                one(c)
+        else:
+            with ThreadPoolExecutor(min(nthreads, len(chunks))) as ex:
+                list(ex.map(one, chunks))
+    if len(chunks) <= 1:
+        work()   # one call of at most _CHUNK rays: over in milliseconds
+    else:
+        _run.run(work, cancel)
+    if errors:
+        raise _ffi.fail(errors[0], "%s: %s" % (what, msg or _ffi.fail(errors[0]).message))
 
 
 def _render_check(scene, cam, st, w, h):

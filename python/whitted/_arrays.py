@@ -1,0 +1,119 @@
+"""Checking and converting numpy input before it reaches C.
+
+The library is float32 and int32 inside.  Every array argument goes
+through one of these: the shape is checked against what the call means (a
+(3, 3, 2) array is not 6 rays), the dtype must be numeric of the right kind
+(real numbers for coordinates, integers for indices; never bool, complex,
+object or strings), float64 and integer coordinates are converted to
+float32 (rounded to nearest), and the result is C-contiguous, so its
+pointer can go straight to C.  Each refusal is a ValueError (TypeError for
+a wrong kind of dtype) that names the argument, the shape or dtype
+expected and the one given.
+"""
+from typing import Any, Optional, Tuple
+
+import numpy as np
+
+FLOAT = np.float32
+
+
+def _name_dtype(a: np.ndarray) -> str:
+    return "%s array of shape %s" % (a.dtype, a.shape)
+
+
+def _asarray(x: Any, what: str) -> np.ndarray:
+    try:
+        a = np.asarray(x)
+    except Exception as e:  # ragged lists and the like
+        raise ValueError("%s: not a regular array (ragged or mixed sequence): %s"
+                         % (what, e)) from None
+    if a.dtype == object:
+        raise ValueError("%s: expected numbers, got a ragged or non-numeric sequence" % what)
+    return a
+
+
+def real(x: Any, what: str) -> np.ndarray:
+    """x as a float32 array of the same shape; refuses non-real dtypes."""
+    a = _asarray(x, what)
+    if a.dtype.kind not in "fiu":
+        raise TypeError("%s: expected real numbers (float or int), got dtype %s" % (what, a.dtype))
+    return np.ascontiguousarray(a, dtype=FLOAT)
+
+
+def vectors(x: Any, what: str, n: Optional[int] = None) -> np.ndarray:
+    """A (..., 3) float32 array of 3-vectors (points, directions, colours).
+    n, if given, is the exact number of vectors wanted ((n, 3))."""
+    a = real(x, what)
+    if a.ndim == 0 or a.shape[-1] != 3:
+        raise ValueError("%s: expected an array of 3-vectors, shape (..., 3), got shape %s"
+                         % (what, a.shape))
+    if n is not None and a.shape != (n, 3):
+        raise ValueError("%s: expected shape (%d, 3), got %s" % (what, n, a.shape))
+    return a
+
+
+def points2d(x: Any, what: str) -> np.ndarray:
+    """An (n, 3) float32 array (vertices, normals): exactly two dimensions."""
+    a = real(x, what)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError("%s: expected shape (n, 3), got %s" % (what, a.shape))
+    return a
+
+
+def indices(x: Any, what: str, count: int, width: int = 3) -> np.ndarray:
+    """An (m, width) int32 array of indices into `count` items (faces into
+    vertices); every index must be in 0..count-1."""
+    a = _asarray(x, what)
+    if a.dtype.kind not in "iu":
+        raise TypeError("%s: expected an integer array, got dtype %s" % (what, a.dtype))
+    if a.ndim != 2 or a.shape[1] != width:
+        raise ValueError("%s: expected shape (m, %d), got %s" % (what, width, a.shape))
+    if a.size and (a.min() < 0 or a.max() >= count):
+        raise ValueError("%s: indices must be in 0..%d, got %d..%d"
+                         % (what, count - 1, a.min(), a.max()))
+    return np.ascontiguousarray(a, dtype=np.int32)
+
+
+def per_item(x: Any, what: str, n: int, dtype=FLOAT) -> np.ndarray:
+    """A length-n array from a scalar (repeated) or a length-n sequence
+    (radii, material ids)."""
+    a = _asarray(x, what)
+    if a.dtype.kind not in ("fiu" if dtype == FLOAT else "iu"):
+        raise TypeError("%s: expected %s, got dtype %s"
+                        % (what, "real numbers" if dtype == FLOAT else "integers", a.dtype))
+    if a.ndim == 0:
+        return np.full(n, a, dtype=dtype)
+    if a.shape != (n,):
+        raise ValueError("%s: expected a scalar or shape (%d,), got %s" % (what, n, a.shape))
+    return np.ascontiguousarray(a, dtype=dtype)
+
+
+def rays(origins: Any, directions: Any) -> Tuple[np.ndarray, np.ndarray, Tuple[int, ...]]:
+    """(origins, directions, batch shape): two (..., 3) arrays broadcast
+    against each other (one origin for many directions is fine), flattened
+    to (n, 3) float32."""
+    o = vectors(origins, "origins")
+    d = vectors(directions, "directions")
+    try:
+        shape = np.broadcast_shapes(o.shape, d.shape)
+    except ValueError:
+        raise ValueError("origins %s and directions %s do not broadcast to one batch of rays"
+                         % (o.shape, d.shape)) from None
+    o = np.ascontiguousarray(np.broadcast_to(o, shape)).reshape(-1, 3)
+    d = np.ascontiguousarray(np.broadcast_to(d, shape)).reshape(-1, 3)
+    return o, d, shape[:-1]
+
+
+def image(x: Any, what: str = "image") -> np.ndarray:
+    """An (H, W, 3) float32 linear image from (H, W, 3) or grey (H, W)
+    real numbers.  uint8 is refused here: see image.py, which reads it as
+    8-bit sRGB."""
+    a = real(x, what)
+    if a.ndim == 2:
+        a = np.repeat(a[:, :, None], 3, axis=2)
+    if a.ndim != 3 or a.shape[2] != 3:
+        hint = " (drop alpha: img[..., :3])" if a.ndim == 3 and a.shape[2] == 4 else ""
+        raise ValueError("%s: expected shape (H, W, 3) or (H, W), got %s%s" % (what, a.shape, hint))
+    if a.shape[0] < 1 or a.shape[1] < 1:
+        raise ValueError("%s: empty image, shape %s" % (what, a.shape))
+    return np.ascontiguousarray(a)

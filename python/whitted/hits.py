@@ -1,0 +1,133 @@
+"""Results of ray queries: one Hit, or Hits for a batch as a dict of arrays."""
+import ctypes
+from dataclasses import dataclass
+from typing import Dict, Iterator, Optional, Tuple
+
+import numpy as np
+
+from . import _ffi
+
+
+def _np_dtype(struct) -> np.dtype:
+    """The numpy dtype of a ctypes struct, derived field by field from the
+    one mirror in _ffi (Vec3 -> 3 float32s)."""
+    m = {_ffi.Vec3: ("<f4", 3), ctypes.c_float: ("<f4",), ctypes.c_int32: ("<i4",),
+         ctypes.c_uint32: ("<u4",)}
+    dt = np.dtype([(n,) + m[t] for n, t in struct._fields_])
+    assert dt.itemsize == ctypes.sizeof(struct)
+    return dt
+
+
+KIND_NAMES = _ffi.KIND_NAMES   # Hits.kind value -> name
+HIT_DTYPE = _np_dtype(_ffi.Hit)   # structured dtype of rt_hit
+RAY_DTYPE = _np_dtype(_ffi.Ray)   # structured dtype of rt_ray
+
+
+@dataclass(frozen=True)
+class Hit:
+    """First hit of one ray (rt_hit); kind is "sphere", "plane", ..."""
+    t: float
+    point: Tuple[float, float, float]
+    normal: Tuple[float, float, float]
+    geom_normal: Tuple[float, float, float]
+    object: int
+    material: int
+    kind: str
+    inside: bool
+
+    @classmethod
+    def _from_c(cls, h) -> "Hit":
+        return cls(h.t, _ffi.tup(h.point), _ffi.tup(h.normal), _ffi.tup(h.geom_normal),
+                   h.object, h.material, _ffi.KIND_NAMES[h.kind], bool(h.inside))
+
+
+class Hits:
+    """First hits of a batch of rays, as a dict of arrays shaped like the
+    batch (`shape`: (n,) for n rays, (H, W) for an image's eye rays):
+
+    hit          bool     True where the ray hit something
+    t            float32  ray parameter of the hit (distance for unit
+                          directions), inf on a miss
+    point        float32  (..., 3) hit point, normal / geom_normal (..., 3)
+                          shading and geometric normal (0 on a miss)
+    object       int32    object id, -1 on a miss; material, kind likewise
+                          (kind indexes KIND_NAMES: 0 sphere, 1 plane, ...)
+    inside       bool     the ray hit the surface from inside
+
+    hits["t"] and hits.t are the same array; dict(hits) (or
+    hits.as_dict()) gives them all and copies none.  hits.records is the
+    raw structured array (rt_hit fields, HIT_DTYPE), flattened.  On a 1-D
+    batch len(hits) is the number of rays, hits[i] a Hit or None, and
+    iterating gives those.
+    """
+
+    FIELDS = ("hit", "t", "point", "normal", "geom_normal", "object", "material", "kind", "inside")
+
+    def __init__(self, records: np.ndarray, shape: Tuple[int, ...]):
+        self.records = records
+        self.shape = tuple(shape)
+        r = records
+
+        def shaped(a, tail=()):
+            return np.ascontiguousarray(a).reshape(self.shape + tail)
+        self.t = shaped(r["t"])
+        self.point = shaped(r["point"], (3,))
+        self.normal = shaped(r["normal"], (3,))
+        self.geom_normal = shaped(r["geom_normal"], (3,))
+        self.object = shaped(r["object"])
+        self.material = shaped(r["material"])
+        self.kind = shaped(r["kind"])
+        self.inside = shaped(r["inside"] != 0)
+        self.hit = self.object >= 0
+        miss = ~self.hit
+        self.t[miss] = np.inf          # rt_hit leaves t unset on a miss
+        self.material[miss] = -1
+        self.kind[miss] = -1
+        self.inside[miss] = False
+
+    def __getitem__(self, key):
+        if isinstance(key, str):
+            if key not in self.FIELDS:
+                raise KeyError(key)
+            return getattr(self, key)
+        if len(self.shape) != 1:
+            raise TypeError("hits[i] needs a 1-D batch; use the arrays (hits.t[...])")
+        n = self.shape[0]
+        if not -n <= key < n:
+            raise IndexError(key)
+        key %= n
+        return Hit(float(self.t[key]), tuple(map(float, self.point[key])),
+                   tuple(map(float, self.normal[key])), tuple(map(float, self.geom_normal[key])),
+                   int(self.object[key]), int(self.material[key]),
+                   _ffi.KIND_NAMES[self.kind[key]], bool(self.inside[key])) \
+            if self.hit[key] else None
+
+    def keys(self) -> Tuple[str, ...]:
+        """The field names (FIELDS)."""
+        return self.FIELDS
+
+    def as_dict(self) -> Dict[str, np.ndarray]:
+        """{field: array} for every field."""
+        return {k: getattr(self, k) for k in self.FIELDS}
+
+    def __iter__(self) -> Iterator[Optional[Hit]]:
+        return (self[i] for i in range(len(self)))
+
+    def __len__(self) -> int:
+        if len(self.shape) != 1:
+            raise TypeError("len() of a %d-D batch; use hits.shape" % len(self.shape))
+        return self.shape[0]
+
+    @property
+    def count(self) -> int:
+        """Number of rays that hit."""
+        return int(self.hit.sum())
+
+    def __repr__(self) -> str:
+        n = int(np.prod(self.shape))
+        return "<whitted.Hits shape=%s: %d of %d rays hit>" % (self.shape, self.count, n)
+
+
+def first(hits: Hits) -> Optional[Hit]:
+    """The only hit of a one-ray batch."""
+    return hits[0]
