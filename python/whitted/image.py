@@ -72,7 +72,8 @@ class Image:
     object_id -- (H, W) int32 object id there, -1 for background
     encoding  -- "srgb" or "linear": the default of save() and _repr_png_
 
-    np.asarray(img) is img.pixels; img[y, x] indexes it.
+    np.asarray(img) is img.pixels; img[y, x] indexes it; other ndarray
+    attributes (img.max(), img.mean(axis=2)) are the pixels'.
     """
 
     __slots__ = ("pixels", "stats", "depth", "normal", "object_id", "encoding")
@@ -113,6 +114,17 @@ class Image:
 
     def __getitem__(self, index):
         return self.pixels[index]
+
+    def __getattr__(self, name: str):
+        # Other ndarray attributes (img.max(), img.mean(axis=2), img.astype)
+        # come from the pixels, without putting numpy's hundreds of methods
+        # into help(Image) or dir(img).
+        if name.startswith("_") or name in Image.__slots__:
+            raise AttributeError(name)
+        try:
+            return getattr(self.pixels, name)
+        except AttributeError:
+            raise AttributeError("'Image' object has no attribute %r" % name) from None
 
     def __len__(self) -> int:
         return self.pixels.shape[0]
