@@ -349,6 +349,32 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
  * RT_ERR_COMMITTED; render and queries work.  Idempotent. */
 rt_status rt_scene_commit(rt_scene *s);
 
+/* ------------------------------------------- 4c. moving geometry (refit)
+ * After commit, spheres and mesh vertices may move: update them, then
+ * either rt_scene_refit (every box of the trees recomputed bottom up in
+ * linear time, the trees' shape kept: fast, but the tree fits the new
+ * geometry less well the further it moved, see docs/scaling.md) or
+ * rt_scene_commit (a full rebuild; the tree is then exactly the one a new
+ * scene with this geometry would get).  Between an update and either,
+ * renders and queries return RT_ERR_NOT_COMMITTED.  Updates, refit and
+ * commit must not run while renders or queries do.  Other kinds
+ * (triangles, polygons, cones, planes) are fixed once committed. */
+
+/* Moves sphere `object` (an id rt_scene_add_sphere returned).  Returns
+ * RT_OK, RT_ERR_NOT_COMMITTED (before commit), RT_ERR_BAD_ID (not a
+ * sphere), RT_ERR_INVALID_ARG (NaN/Inf, radius <= 0).  A failed call
+ * changes nothing. */
+rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, float radius);
+/* Replaces the vertex positions of mesh `object`: 3 * vertex_count floats,
+ * its count at add.  Shading normals and texture coordinates stay as
+ * added.  Triangles degenerate at add stay out of the tree until a
+ * rebuild; one that becomes degenerate is never hit.  Returns as
+ * rt_scene_update_sphere (RT_ERR_INVALID_ARG: NULL or NaN/Inf). */
+rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions);
+/* Refits the trees to the updates (a no-op without any).  Returns RT_OK,
+ * RT_ERR_NOT_COMMITTED (never committed), RT_ERR_INVALID_ARG. */
+rt_status rt_scene_refit(rt_scene *s);
+
 /* The box round every finite object added so far (planes are left out),
  * slightly padded as the BVH pads curved surfaces: RT_OK, or
  * RT_ERR_DEGENERATE when the scene has no finite object (lo, hi then

@@ -113,6 +113,10 @@ void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, 
 uint32_t sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
                        const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2]);
 
+/* ---- refit.c: every box of the scene's and the meshes' trees recomputed
+ * from the moved primitives, the trees' shape kept (rt_scene_refit) */
+void bvh_refit(rt_scene *s);
+
 /* ---- bvh_build.c, bvh_traverse.c */
 rt_status bvh_build(rt_scene *s, const sah_runner *run);
 /* Closest hit; 1 if any.  stats may be NULL. */

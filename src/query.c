@@ -6,7 +6,7 @@ static rt_status query_check(const rt_scene *s, const rt_ray *ray, float tmin, f
     rt_vec3 o, d;
     float dd;
     if (!scene_valid(s) || !ray) return RT_ERR_INVALID_ARG;
-    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    if (s->committed != 1) return RT_ERR_NOT_COMMITTED;   /* 2: updated, not refitted */
     o = ray->origin; d = ray->dir;
     /* The kernels square dir: a length whose square under- or overflows
      * float would miss silently (found by tools/fuzz/fuzz_api).  The same
@@ -56,7 +56,7 @@ rt_status rt_intersect_many(const rt_scene *s, const rt_ray *rays, int32_t n, fl
 {
     int32_t i;
     if (!scene_valid(s) || n < 0 || (n > 0 && (!rays || !hits))) return RT_ERR_INVALID_ARG;
-    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    if (s->committed != 1) return RT_ERR_NOT_COMMITTED;   /* 2: updated, not refitted */
     for (i = 0; i < n; i++) {
         rt_status e = rt_intersect(s, &rays[i], tmin, tmax, &hits[i]);
         if (e < 0) return e;
@@ -70,7 +70,7 @@ rt_status rt_pick(const rt_scene *s, const rt_camera *cam, int32_t w, int32_t h,
     float tmin;
     rt_status e;
     if (!scene_valid(s) || !hit) return RT_ERR_INVALID_ARG;
-    if (!s->committed) return RT_ERR_NOT_COMMITTED;
+    if (s->committed != 1) return RT_ERR_NOT_COMMITTED;   /* 2: updated, not refitted */
     if (px < 0 || py < 0 || px >= w || py >= h) return RT_ERR_RANGE;
     e = rt_camera_ray(cam, w, h, (float)px + 0.5f, (float)py + 0.5f, &r, &tmin);
     if (e) return e;

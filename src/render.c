@@ -23,6 +23,10 @@ rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_sett
     rt_status e;
     if (!scene_valid(s)) { msg_printf(msg, n, "render: not a scene"); return RT_ERR_INVALID_ARG; }
     if (!s->committed) { msg_printf(msg, n, "render: scene is not committed (call rt_scene_commit)"); return RT_ERR_NOT_COMMITTED; }
+    if (s->committed != 1) {
+        msg_printf(msg, n, "render: geometry was updated (call rt_scene_refit, or rt_scene_commit to rebuild)");
+        return RT_ERR_NOT_COMMITTED;
+    }
     if ((e = settings_check(st, msg, n))) return e;
     if (!img || !img->pixels) { msg_printf(msg, n, "render: image has no pixels"); return RT_ERR_INVALID_ARG; }
     if (img->width <= 0 || img->height <= 0 || img->width > MAX_SIDE || img->height > MAX_SIDE ||

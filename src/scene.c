@@ -576,7 +576,16 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     rt_status st;
     sah_runner runner;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (s->committed) return RT_OK;
+    if (s->committed == 1) return RT_OK;
+    /* A rebuild after updates (committed == 2): which mesh triangles are
+     * degenerate follows the new positions. */
+    if (s->committed == 2) {
+        uint32_t i, t;
+        for (i = 0; i < s->used.meshes; i++) {
+            prim_mesh *m = &s->meshes[i];
+            for (m->valid = 0, t = 0; t < m->tri_count; t++) m->valid += (uint32_t)mesh_triangle_valid(s, m, t);
+        }
+    }
     runner.fn = run;
     runner.ud = ud;
     mesh_build_all(s);

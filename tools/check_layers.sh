@@ -15,10 +15,10 @@ layer_of() {
     planar) echo planar ;;
     sphere | plane | triangle | polygon | star | cone) echo kind ;;
     triangle4 | sphere4 | mesh_geom) echo block ;;
-    kind | hit | sah_build | bvh_build | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
+    kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
     mesh_build | mesh_traverse | mesh_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera) echo shade ;;
-    scene | mesh | render | layers | query | settings | status) echo api ;;
+    scene | mesh | update | render | layers | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
     *) echo none ;;
     esac

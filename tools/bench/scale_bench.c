@@ -2,7 +2,7 @@
  * number of primitives, whitted against Embree 3 on the same generated
  * geometry, single thread.
  *
- *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] N ...
+ *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] [-refit] N ...
  *
  * mesh: a rolling height field of about N triangles (k x k quads, two
  * triangles each, shared vertices: what a mesh from a scanner or a
@@ -20,7 +20,11 @@
  * rt_scene_commit_parallel and wt_task_runner, Embree's on a device of T
  * threads, beside both on one thread in wall time (the speed-up is then
  * wall against wall, on the same machine in the same run).  One JSON
- * object per N on stdout.  Built without WITH_EMBREE it measures only our side.
+ * object per N on stdout.  With -refit (meshes and spheres): the geometry
+ * is moved by a smooth wave of 1%, 10% and 50% of the scene's size; for
+ * each, rt_scene_refit against a rebuild (rt_scene_commit after the same
+ * updates), times (median of passes) and primary-ray throughput after
+ * each, as "refit": [...].  Built without WITH_EMBREE it measures only our side.
  * The scenes are generated here, never stored. */
 #include <math.h>
 #include <stdio.h>
@@ -339,7 +343,69 @@ static double trace_embree(RTCScene sc, const ray_set *r, int shadow, size_t *hi
 }
 #endif
 
-static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_t threads
+/* Moves the geometry of o by a wave of amplitude amp (in scene units; the
+ * scenes are about 1 across), through the update calls. */
+static int move_all(ours *o, const geometry *g, float amp, float *scratch)
+{
+    uint32_t i;
+    if (g->mesh) {
+        for (i = 0; i < g->nv; i++) {
+            const float *p = g->v + 3 * i;
+            scratch[3 * i] = p[0];
+            scratch[3 * i + 1] = p[1];
+            scratch[3 * i + 2] = p[2] + amp * sinf(6.0f * p[0]) * sinf(5.0f * p[1]);
+        }
+        /* the mesh is the scene's only object after the light's material */
+        return rt_scene_update_mesh(o->s, 0, scratch) == RT_OK ? 0 : -1;
+    }
+    for (i = 0; i < g->ns; i++) {
+        const float *p = g->s + 4 * i;
+        rt_vec3 c = {p[0] + amp * sinf(6.0f * p[1]), p[1] + amp * sinf(5.0f * p[2]), p[2] + amp * sinf(7.0f * p[0])};
+        if (rt_scene_update_sphere(o->s, (int32_t)i, c, p[3]) != RT_OK) return -1;
+    }
+    return 0;
+}
+
+static void refit_rows(const geometry *g, const ray_set *pr, int passes)
+{
+    static const float amps[3] = {0.01f, 0.1f, 0.5f};
+    float *scratch = g->mesh ? malloc(sizeof(float) * 3 * g->nv) : NULL;
+    int a, i;
+    printf(", \"refit\": [");
+    for (a = 0; a < 3; a++) {
+        double tr[MAX_PASSES], tb[MAX_PASSES], pr_r[MAX_PASSES], pr_b[MAX_PASSES], dummy;
+        ours o, b;
+        size_t hits;
+        memset(&o, 0, sizeof o);
+        memset(&b, 0, sizeof b);
+        if (ours_build(&o, g, 0, &dummy, &dummy) || ours_build(&b, g, 0, &dummy, &dummy)) return;
+        for (i = 0; i < passes; i++) {
+            double t0;
+            if (move_all(&o, g, amps[a] * (i % 2 ? 1.0f : 0.999f), scratch)) return;
+            t0 = cpu_s();
+            rt_scene_refit(o.s);
+            tr[i] = cpu_s() - t0;
+            if (move_all(&b, g, amps[a] * (i % 2 ? 1.0f : 0.999f), scratch)) return;
+            t0 = cpu_s();
+            rt_scene_commit(b.s);
+            tb[i] = cpu_s() - t0;
+        }
+        /* Both hold the last (full-amplitude) geometry now. */
+        for (i = 0; i < passes; i++) {
+            pr_r[i] = trace_ours(&o, pr, 0, &hits);
+            pr_b[i] = trace_ours(&b, pr, 0, &hits);
+        }
+        printf("%s{\"amplitude\": %g, \"refit_s\": %.6f, \"rebuild_s\": %.6f, \"primary_mrays_refit\": %.4f, "
+               "\"primary_mrays_rebuild\": %.4f}", a ? ", " : "", (double)amps[a], median(tr, passes), median(tb, passes),
+               (double)pr->n / median(pr_r, passes) * 1e-6, (double)pr->n / median(pr_b, passes) * 1e-6);
+        free(o.mem);
+        free(b.mem);
+    }
+    printf("]");
+    free(scratch);
+}
+
+static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_t threads, int refit
 #ifdef WITH_EMBREE
                  , RTCDevice dev, RTCDevice dev1w, RTCDevice devt
 #endif
@@ -404,6 +470,7 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
     rtcReleaseScene(sc);
     rtcSetDeviceMemoryMonitorFunction(dev, NULL, NULL);
 #endif
+    if (refit && (g.mesh || g.sph)) refit_rows(&g, &pr, passes);
     if (threads > 1) {
         /* Wall time, one thread and T, alternating so a busy spell of the
          * machine falls on both. */
@@ -447,6 +514,7 @@ int main(int argc, char **argv)
 {
     int i, w = 256, h = 256, passes = 3, sph = 0, mesh = 1, bad = 0;
     int32_t threads = 0;
+    int refit = 0;
 #ifdef WITH_EMBREE
     char cfg[64];
     RTCDevice dev = rtcNewDevice("threads=1"), dev1w = rtcNewDevice("threads=1"), devt;
@@ -467,11 +535,12 @@ int main(int argc, char **argv)
             if (!sph && !mesh && strcmp(argv[i], "tri")) { fprintf(stderr, "scale_bench: -kind mesh, tri or sph\n"); return 2; }
         }
         else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-refit")) refit = 1;
         else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
-            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] N ...\n");
+            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] [-refit] N ...\n");
             return 2;
         } else
-            bad |= bench(sph, mesh, (uint32_t)atof(argv[i]), w, h, passes, threads
+            bad |= bench(sph, mesh, (uint32_t)atof(argv[i]), w, h, passes, threads, refit
 #ifdef WITH_EMBREE
                          , dev, dev1w, devt
 #endif

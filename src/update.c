@@ -1,0 +1,84 @@
+/* update.c -- moving geometry after commit: sphere centres and radii and
+ * mesh vertex positions change in place, then rt_scene_refit refits the
+ * trees (refit.c) or rt_scene_commit rebuilds them.  Between an update
+ * and either of those the scene is stale (committed == 2): renders and
+ * queries refuse it, so no ray ever meets boxes that no longer hold their
+ * primitives. */
+#include "kind.h"
+#include "mesh.h"
+
+static rt_status check_updatable(rt_scene *s, const char *what)
+{
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (!s->committed)
+        return scene_fail(s, RT_ERR_NOT_COMMITTED, "%s: commit the scene first; before it, change the adds", what);
+    return RT_OK;
+}
+
+/* Object ids grow with every add, so a kind's array is sorted by them. */
+static int32_t find_sphere(const rt_scene *s, int32_t object)
+{
+    uint32_t lo = 0, hi = s->used.spheres;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (s->spheres[mid].object < object) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo < s->used.spheres && s->spheres[lo].object == object ? (int32_t)lo : -1;
+}
+
+static int32_t find_mesh(const rt_scene *s, int32_t object)
+{
+    uint32_t lo = 0, hi = s->used.meshes;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (s->meshes[mid].object < object) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo < s->used.meshes && s->meshes[lo].object == object ? (int32_t)lo : -1;
+}
+
+rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, float radius)
+{
+    rt_status st = check_updatable(s, "update_sphere");
+    int32_t i;
+    if (st) return st;
+    if ((i = find_sphere(s, object)) < 0)
+        return scene_fail(s, RT_ERR_BAD_ID, "update_sphere: object %d is not a sphere of this scene", (int)object);
+    if (!v_finite(center) || !isfinite(radius) || radius <= 0)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
+                          (double)radius);
+    s->spheres[i].c = center;
+    s->spheres[i].r = radius;
+    s->committed = 2;
+    return RT_OK;
+}
+
+rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions)
+{
+    rt_status st = check_updatable(s, "update_mesh");
+    prim_mesh *m;
+    int32_t i;
+    uint32_t v;
+    if (st) return st;
+    if ((i = find_mesh(s, object)) < 0)
+        return scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
+    m = &s->meshes[i];
+    if (!positions) return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: positions is NULL");
+    for (v = 0; v < 3 * m->vertex_count; v++)
+        if (!isfinite(positions[v]))
+            return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: vertex %u is not finite", (unsigned)(v / 3));
+    for (v = 0; v < m->vertex_count; v++)
+        s->mesh_vertices[m->first_vertex + v] = v3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    s->committed = 2;
+    return RT_OK;
+}
+
+rt_status rt_scene_refit(rt_scene *s)
+{
+    rt_status st = check_updatable(s, "refit");
+    if (st) return st;
+    if (s->committed == 2) bvh_refit(s);
+    s->committed = 1;
+    return RT_OK;
+}
