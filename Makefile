@@ -182,7 +182,7 @@ $(B)/whitted_tools.pc: FORCE | $(B)/core
 	  'Name: whitted_tools' \
 	  'Description: whitted tools library: PNG/PPM/PFM files, rendering on all cores with progress, scene files' \
 	  'Version: $(VERSION)' 'Requires: whitted = $(VERSION)' 'Requires.private: libpng$(if $(ASSIMP_LIBS), assimp)' \
-	  'Libs: -L$${libdir} -lwhitted_tools' 'Libs.private: -lpthread -lm' 'Cflags: -I$${includedir}' > $@.tmp
+	  'Libs: -L$${libdir} -lwhitted_tools' 'Libs.private: $(strip $(EXR_LIBS) -lpthread -lm)' 'Cflags: -I$${includedir}' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; echo "wrote $@ (prefix $(PREFIX))"; fi
 
 # Unit tests: every tests/check_<module>.c is its own Check program.  Those

@@ -623,7 +623,12 @@ typedef struct {
     int32_t objects;         /* objects read */
     int32_t line;            /* line of the error, 0 if none */
     int32_t skipped;         /* zero-area `pp` patches skipped (they cover
-                                nothing); a zero-area `p` is an error */
+                                nothing) */
+    int32_t skipped_polygons;/* zero-area `p` polygons skipped (likewise) */
+    int32_t skipped_line;    /* line of the first one skipped, 0 if none */
+    int32_t view_line;       /* line of the `v` block, 0 if none */
+    int32_t entities;        /* keywords read: 0 for a file of only blanks
+                                and comments */
 } rt_nff_info;
 
 /* Counting pass: the capacity an NFF text needs (no scene required).

@@ -14,7 +14,7 @@
 #define MAX_VERTS (1 << 24)
 
 typedef struct {
-    const char *p, *end;
+    const char *p, *end, *start;
     int line;
     int item_line;              /* where the entity (or `v` line) being read starts */
     const char *name;
@@ -24,7 +24,9 @@ typedef struct {
     rt_capacity *cap;           /* counting pass output */
     int spd;
     int32_t material;           /* current `f`, -1 before the first */
-    int lights, objects, skipped;
+    int lights, objects, skipped, skipped_p, skipped_line;
+    int entities;               /* keywords read (an empty file has none) */
+    int view_line;              /* line of the last `v` */
     rt_vec3 uncoloured;         /* intensity of an `l` without colour (needs the light count) */
     rt_camera *cam;
     rt_nff_info *info;
@@ -178,6 +180,29 @@ static rt_status parse_view(nff_parser *ps)
     if (!(v[3][0] > 0 && v[3][0] < 180)) return perr(ps, "'angle' expects degrees in (0, 180), got %g", (double)v[3][0]);
     ps->item_line = at[4];
     if (v[4][0] < 0) return perr(ps, "'hither' expects a distance >= 0, got %g", (double)v[4][0]);
+    {
+        /* A camera the renderer would refuse is this block's error, named
+         * by its line, not a render-time "camera: ..." without a file.
+         * rt_camera_ray is the judge, so parser and renderer agree. */
+        rt_camera c;
+        rt_ray r;
+        rt_vec3 d;
+        c.from = v3(v[0][0], v[0][1], v[0][2]);
+        c.at = v3(v[1][0], v[1][1], v[1][2]);
+        c.up = v3(v[2][0], v[2][1], v[2][2]);
+        c.fov = v[3][0];
+        c.hither = v[4][0];
+        d = v_sub(c.at, c.from);
+        ps->item_line = ps->view_line;
+        if (rt_camera_ray(&c, 2, 2, 1.0f, 1.0f, &r, NULL) != RT_OK) {
+            if (d.x == 0 && d.y == 0 && d.z == 0)
+                return perr(ps, "'v': 'from' and 'at' are the same point (%g %g %g): no view direction",
+                            (double)c.from.x, (double)c.from.y, (double)c.from.z);
+            if (c.up.x == 0 && c.up.y == 0 && c.up.z == 0) return perr(ps, "'v': 'up' is zero");
+            return perr(ps, "'v': 'up' (%g %g %g) is parallel to the view direction (at - from = %g %g %g)",
+                        (double)c.up.x, (double)c.up.y, (double)c.up.z, (double)d.x, (double)d.y, (double)d.z);
+        }
+    }
     if (ps->cam) {
         ps->cam->from = v3(v[0][0], v[0][1], v[0][2]);
         ps->cam->at = v3(v[1][0], v[1][1], v[1][2]);
@@ -187,6 +212,7 @@ static rt_status parse_view(nff_parser *ps)
     }
     if (ps->info) {
         ps->info->has_view = 1;
+        ps->info->view_line = ps->view_line;
         ps->info->width = (int32_t)v[5][0];
         ps->info->height = (int32_t)v[5][1];
     }
@@ -355,17 +381,31 @@ static rt_status parse_polygon(nff_parser *ps)
     if ((e = read_vertices(ps, "p", n, 3, v, NULL))) return e;
     if (!ps->s) {
         /* Exactly what the loading pass will store (rt_scene_add_triangle
-         * and rt_scene_add_polygon decide on the same floats). */
+         * and rt_scene_add_polygon decide on the same floats); a zero-area
+         * polygon needs nothing. */
         if (n == 3) {
-            if (v_len(v_cross(v_sub(v[1], v[0]), v_sub(v[2], v[0]))) == 0)
-                return perr(ps, "'p' is degenerate (zero area)");
-            ps->cap->triangles++;
-        } else if (rt_polygon_capacity(v, n, ps->cap) != RT_OK)
-            return perr(ps, "'p' is degenerate (zero area)");
+            if (v_len(v_cross(v_sub(v[1], v[0]), v_sub(v[2], v[0]))) != 0) ps->cap->triangles++;
+        } else {
+            rt_capacity c;
+            memset(&c, 0, sizeof c);
+            if (rt_polygon_capacity(v, n, &c) == RT_OK) rt_polygon_capacity(v, n, ps->cap);
+        }
         return RT_OK;
     }
-    return add_result(ps, n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
-                                 : rt_scene_add_polygon(ps->s, v, n, ps->material), "p");
+    {
+        /* Meshes carry zero-area polygons (three equal vertices in a public
+         * 2257-triangle teapot): they cover nothing, so like zero-area
+         * patches they are skipped and counted (rt_nff_info.skipped_polygons),
+         * not a reason to refuse the file. */
+        int32_t r = n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
+                           : rt_scene_add_polygon(ps->s, v, n, ps->material);
+        if (r == RT_ERR_DEGENERATE) {
+            if (!ps->skipped_p && !ps->skipped) ps->skipped_line = ps->item_line;
+            ps->skipped_p++;
+            return RT_OK;
+        }
+        return add_result(ps, r, "p");
+    }
 }
 
 static rt_status parse_patch(nff_parser *ps)
@@ -398,18 +438,53 @@ static rt_status parse_patch(nff_parser *ps)
             obj = r;
         }
         if (obj >= 0) ps->objects++;
-        else if (ps->s) ps->skipped++;
+        else if (ps->s) {
+            if (!ps->skipped_p && !ps->skipped) ps->skipped_line = ps->item_line;
+            ps->skipped++;
+        }
     }
     return RT_OK;
+}
+
+/* Words other NFF dialects use, so that their files get a hint rather
+ * than a bare "unknown entity" (docs/nff.md, "Other dialects"). */
+static rt_status unknown_entity(nff_parser *ps, const char *w)
+{
+    const unsigned char *u = (const unsigned char *)w;
+    size_t i;
+    for (i = 0; u[i]; i++)
+        if (u[i] < 0x20 || u[i] == 0x7f)
+            return perr(ps, "binary data (byte 0x%02x), not NFF text", (unsigned)u[i]);
+    if (!strcmp(w, "nff") && ps->entities == 1)
+        return perr(ps, "'nff' header: this is Sense8's NFF (WorldToolKit), a different format of the same "
+                        "name that whitted does not read (docs/nff.md)");
+    if (!strcmp(w, "fm") || !strcmp(w, "tt") || !strcmp(w, "tpa") || !strcmp(w, "anim") || !strcmp(w, "am") ||
+        !strcmp(w, "k") || !strcmp(w, "x") || !strcmp(w, "mesh") || !strcmp(w, "i"))
+        return perr(ps, "unknown entity '%s': this is BART's NFF extension (animated scenes: fm, tt, tpa, anim, "
+                        "x, k, mesh), which whitted does not read (docs/nff.md)", w);
+    if (!strcmp(w, "L"))
+        /* L r g b power atten c0 c1 c2, emitter polygons, L 0 0 0 0: its
+         * emitters are arbitrary polygons with their own falloff model,
+         * which our rectangle and disk lights (physical cos/d^2) do not
+         * reproduce, so it is refused rather than read approximately. */
+        return perr(ps, "'L' is the course area-light extension (L r g b power atten c0 c1 c2, polygons, "
+                        "L 0 0 0 0); whitted does not read it: write the emitters as our 'lr' rectangle or "
+                        "'lk' disk lights (docs/nff-extensions.md)");
+    return perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk)", w);
 }
 
 static rt_status parse_all(nff_parser *ps)
 {
     char w[32];
     rt_status e = RT_OK;
+    /* A UTF-8 byte-order mark, as some editors write one. */
+    if (ps->p == ps->start && ps->end - ps->p >= 3 && (unsigned char)ps->p[0] == 0xef &&
+        (unsigned char)ps->p[1] == 0xbb && (unsigned char)ps->p[2] == 0xbf)
+        ps->p += 3;
     while (word(ps, w, sizeof w)) {
         ps->item_line = ps->line;
-        if (!strcmp(w, "v")) e = parse_view(ps);
+        ps->entities++;
+        if (!strcmp(w, "v")) { ps->view_line = ps->line; e = parse_view(ps); }
         else if (!strcmp(w, "b")) {
             float c[3];
             if (!(e = numbers(ps, c, 3, "b")) && ps->s && rt_scene_set_background(ps->s, v3(c[0], c[1], c[2])))
@@ -421,7 +496,7 @@ static rt_status parse_all(nff_parser *ps)
         else if (!strcmp(w, "p")) e = parse_polygon(ps);
         else if (!strcmp(w, "pp")) e = parse_patch(ps);
         else if (!strcmp(w, "ld") || !strcmp(w, "lp") || !strcmp(w, "lr") || !strcmp(w, "lk")) e = parse_light_ext(ps, w);
-        else e = perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk)", w);
+        else e = unknown_entity(ps, w);
         if (e) return e;
     }
     return RT_OK;
@@ -434,7 +509,7 @@ rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap, cha
     if (!text || !cap) { msg_printf(err, err_size, "rt_nff_capacity: NULL argument"); return RT_ERR_INVALID_ARG; }
     memset(&ps, 0, sizeof ps);
     memset(cap, 0, sizeof *cap);
-    ps.p = text; ps.end = text + length; ps.line = 1;
+    ps.p = ps.start = text; ps.end = text + length; ps.line = 1;
     ps.err = err; ps.errn = err_size; ps.cap = cap; ps.material = -1;
     if (err && err_size) err[0] = 0;
     e = parse_all(&ps);
@@ -463,7 +538,7 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
      * lights the file has, and lights come before they are counted. */
     memset(&ps, 0, sizeof ps);
     memset(&count, 0, sizeof count);
-    ps.p = text; ps.end = text + length; ps.line = 1; ps.name = name;
+    ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
     ps.err = err; ps.errn = sizeof err; ps.cap = &count; ps.material = -1; ps.info = &info_tmp;
     e = parse_all(&ps);
     if (!e) {
@@ -471,7 +546,7 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
         I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
         memset(&ps, 0, sizeof ps);
         memset(&info_tmp, 0, sizeof info_tmp);
-        ps.p = text; ps.end = text + length; ps.line = 1; ps.name = name;
+        ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
         ps.err = err; ps.errn = sizeof err; ps.s = s; ps.spd = spd; ps.material = -1;
         ps.cam = &cam_tmp; ps.info = &info_tmp;
         ps.uncoloured = v3(I, I, I);
@@ -487,6 +562,9 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
     info_tmp.lights = ps.lights;
     info_tmp.objects = ps.objects;
     info_tmp.skipped = ps.skipped;
+    info_tmp.skipped_polygons = ps.skipped_p;
+    info_tmp.skipped_line = ps.skipped_line;
+    info_tmp.entities = ps.entities;
     if (cam && info_tmp.has_view) *cam = cam_tmp;
     if (info) *info = info_tmp;
     return RT_OK;

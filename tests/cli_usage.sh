@@ -89,6 +89,60 @@ else
   grep -q 'no OpenEXR support' "$DIR/err" && pass "EXR: this build says it has no OpenEXR" || fail "EXR: $(cat "$DIR/err")"
 fi
 
+# ---- NFF input as real files have it: exit codes and the one line each gets.
+nff() { printf "$2" > "$DIR/$1"; }
+VIEWB='v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0\nresolution 32 24\n'
+nff empty.nff ''
+"$CLI" render "$DIR/empty.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "empty file is an error that says so" 1 "^whitted: empty.nff: the file is empty$"
+nff comments.nff '# nothing\n\n'
+"$CLI" render "$DIR/comments.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "comments only: empty" 1 "the file is empty (only blanks and comments)"
+nff noview.nff 'l 4 4 4\nf 1 0 0 1 0 0 0 0\ns 0 0 0 1\n'
+"$CLI" render "$DIR/noview.nff" -W 32 -H 24 -o "$DIR/nv.png" 2> "$DIR/err"; rc=$?
+expect "no 'v' block: framed, with a note" 0 "^whitted: note: noview.nff has no 'v' block: the camera frames the scene's bounding box"
+"$CLI" pick "$DIR/noview.nff" 16 12 -W 32 -H 24 > "$DIR/out" 2>/dev/null
+grep -q "object 0 (sphere)" "$DIR/out" && pass "the framed camera looks at the sphere" || fail "framed camera: $(cat "$DIR/out")"
+nff planes.nff 'l 4 4 4\np 4\n-1 0 -1\n1 0 -1\n1 0 1\n-1 0 1\n'
+nff onlyplane.nff 'l 1 1 1\n'
+"$CLI" render "$DIR/onlyplane.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "no 'v' and nothing to frame" 1 "no 'v' block, and nothing finite to frame"
+nff nolight.nff "${VIEWB}f 1 0 0 1 0 0 0 0\ns 0 0 0 1\n"
+"$CLI" render "$DIR/nolight.nff" -o "$DIR/nl.png" 2> "$DIR/err"; rc=$?
+expect "no lights: one-line warning" 0 "^whitted: warning: nolight.nff has no lights: the image is ambient light only$"
+[ "$(wc -l < "$DIR/err")" -eq 1 ] && pass "... and only that line" || fail "no-lights stderr: $(cat "$DIR/err")"
+nff mesh.nff "${VIEWB}l 1 1 1\np 3\n0 0 0\n1 0 0\n0 1 0\np 3\n2 2 2\n2 2 2\n2 2 2\n"
+"$CLI" render "$DIR/mesh.nff" -q -o "$DIR/m.png" 2> "$DIR/err"; rc=$?
+expect "zero-area p skipped with a note naming file and line" 0 "^whitted: note: mesh.nff: skipped 1 zero-area 'p' polygons (they cover nothing; first at line 13)$"
+printf '\357\273\277' > "$DIR/bom.nff"; printf "${VIEWB}l 1 1 1\ns 0 0 0 1\n" >> "$DIR/bom.nff"
+"$CLI" render "$DIR/bom.nff" -q -o "$DIR/b.png" 2> "$DIR/err"; rc=$?
+if [ $rc -eq 0 ] && [ ! -s "$DIR/err" ]; then pass "UTF-8 BOM skipped"; else fail "BOM: rc=$rc $(cat "$DIR/err")"; fi
+nff fromat.nff 'l 1 1 1\nv\nfrom 1 1 1\nat 1 1 1\nup 0 1 0\nangle 40\nhither 0\nresolution 32 24\ns 0 0 0 1\n'
+"$CLI" render "$DIR/fromat.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "from = at names file and v line" 1 "^whitted: fromat.nff:2: 'v': 'from' and 'at' are the same point (1 1 1): no view direction$"
+"$CLI" pick "$DIR/fromat.nff" 3 3 2> "$DIR/err"; rc=$?
+expect "pick reports the camera error as such" 1 "fromat.nff:2: 'v': 'from' and 'at' are the same point"
+"$CLI" pick --scene default 5000 3 2> "$DIR/err"; rc=$?
+expect "pick outside the image is still a range error" 2 "pixel (5000, 3) is outside the 640x480 image"
+nff sense8.nff 'nff\nversion 2.0\n'
+"$CLI" render "$DIR/sense8.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "Sense8 dialect hint" 1 "sense8.nff:1: 'nff' header: this is Sense8's NFF"
+nff bart.nff "${VIEWB}tt 1 2 3\n"
+"$CLI" render "$DIR/bart.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "BART dialect hint" 1 "bart.nff:8: unknown entity 'tt': this is BART's NFF extension"
+"$CLI" render "$DIR" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "a directory as the scene" 1 "is a directory, not a scene file"
+"$CLI" render --scene default -W 8 -H 8 -q -o "$DIR/pic.png"
+"$CLI" render "$DIR/pic.png" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "a PNG as the scene" 1 "pic.png: is an image, not a scene"
+cp "$DIR/pic.png" "$DIR/pic.nff"
+"$CLI" render "$DIR/pic.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "a PNG named .nff" 1 "^whitted: pic.nff: is a PNG image, not an NFF scene (did you mean -o?)$"
+head -c 2000 "$CLI" > "$DIR/bin.nff"
+"$CLI" render "$DIR/bin.nff" -q -o "$DIR/e.png" 2> "$DIR/err"; rc=$?
+expect "a binary file as the scene" 1 "bin.nff: is a program (ELF executable), not an NFF scene"
+[ ! -e "$DIR/e.png" ] && pass "no output written by any failed input" || fail "a failed input wrote e.png"
+
 # ---- -q: nothing on stderr; without it a quick render also says nothing
 # (no progress for renders under a second, none of it on stdout ever).
 "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?

@@ -63,7 +63,7 @@ LD_LIBRARY_PATH="$D$P/lib" ldd "$T/app/app" | grep libwhitted > "$T/ldd.log"
 check "app loaded the installed libraries" "[ \$(grep -c . '$T/ldd.log') -eq 2 ] && ! grep -v '$D$P/lib/' '$T/ldd.log' | grep -q ."
 check "out.png is a PNG" "[ \"\$(head -c 8 '$T/app/out.png' | od -An -tx1 | tr -d ' \n')\" = 89504e470d0a1a0a ]"
 (cd "$T/app" && ${CC:-cc} -std=c99 $CFL app.c -o app_static "$D$P/lib/libwhitted_tools.a" "$D$P/lib/libwhitted.a" \
-  $(pkg-config --libs libpng) $(pkg-config --libs assimp 2>/dev/null) -lpthread -lm) > "$T/cc2.log" 2>&1
+  $(pc --static --libs whitted_tools)) > "$T/cc2.log" 2>&1
 check "app links against the installed static archives" "[ $? -eq 0 ]" || cat "$T/cc2.log"
 "$T/app/app_static" "$T/app/out2.png" > /dev/null 2>&1
 check "static app runs" "[ $? -eq 0 ] && cmp -s '$T/app/out.png' '$T/app/out2.png'"

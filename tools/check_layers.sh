@@ -36,6 +36,8 @@ allowed() {
     api:api | api:shade | api:accel | api:block | api:kind | api:planar | api:util) return 0 ;;
     load:util) return 0 ;;
     load:api) case "$3" in rt_*) return 0 ;; esac ;;
+    # a public call that lives in a lower layer's file (rt_camera_ray in camera.c)
+    load:shade) case "$3" in rt_*) return 0 ;; esac ;;
     esac
     return 1
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include "whitted_tools.h"
 
 double wt_now_ms(void)
@@ -19,7 +20,15 @@ char *wt_read_file(const char *path, size_t *len, char *err, size_t n)
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
     size_t cap = 0, used = 0;
+    struct stat sb;
     if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return NULL; }
+    /* fopen opens a directory for reading; fread would then fail with a
+     * bare "read error". */
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        snprintf(err, n, "%s: is a directory, not a scene file", path);
+        return NULL;
+    }
     for (;;) {
         size_t got;
         if (used == cap) {
@@ -94,6 +103,37 @@ static int make_block(wt_scene *ws, const rt_capacity *cap, const char *name, ch
     return 0;
 }
 
+/* What a file that is not NFF text is, from its first bytes (the
+ * library would call it "unknown entity" with its raw bytes in the
+ * message), or NULL for text. */
+static const char *not_text(const unsigned char *b, size_t len)
+{
+    size_t i, bad = 0, k = len < 4096 ? len : 4096;
+    if (len >= 8 && !memcmp(b, "\x89PNG\r\n\x1a\n", 8)) return "a PNG image";
+    if (len >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff) return "a JPEG image";
+    if (len >= 4 && !memcmp(b, "\x76\x2f\x31\x01", 4)) return "an OpenEXR image";
+    if (len >= 3 && b[0] == 'P' && (b[1] == '6' || b[1] == 'F' || b[1] == 'f') && (b[2] == '\n' || b[2] == ' '))
+        return b[1] == '6' ? "a PPM image" : "a PFM image";
+    if (len >= 4 && !memcmp(b, "\x7f" "ELF", 4)) return "a program (ELF executable)";
+    if (len >= 2 && b[0] == 0x1f && b[1] == 0x8b) return "gzip-compressed (unpack it first)";
+    for (i = 0; i < k; i++)
+        if (b[i] == 0 || (b[i] < 0x20 && b[i] != '\n' && b[i] != '\r' && b[i] != '\t' && b[i] != '\f' &&
+                          b[i] != '\v'))
+            bad++;
+    return bad ? "a binary file" : NULL;
+}
+
+static void add_note(wt_scene *ws, const char *fmt, const char *name, long a, long b)
+{
+    size_t used = strlen(ws->notes);
+    if (used) {
+        if (used + 1 >= sizeof ws->notes) return;
+        ws->notes[used++] = '\n';
+        ws->notes[used] = 0;
+    }
+    snprintf(ws->notes + used, sizeof ws->notes - used, fmt, name, a, b);
+}
+
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
 {
     size_t len;
@@ -104,6 +144,15 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     memset(ws, 0, sizeof *ws);
     text = wt_read_scene_file(path, &len, err, n);
     if (!text) return -1;
+    {
+        const char *what = not_text((const unsigned char *)text, len);
+        if (what) {
+            snprintf(err, n, "%s: is %s, not an NFF scene%s", base_name(path), what,
+                     !strcmp(what, "a PNG image") ? " (did you mean -o?)" : "");
+            free(text);
+            return -1;
+        }
+    }
     t0 = wt_now_ms();
     e = rt_nff_capacity(text, len, &cap, err, n);
     if (e) {
@@ -119,10 +168,40 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     t1 = wt_now_ms();
     free(text);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    if (ws->info.entities == 0) {
+        snprintf(err, n, "%s: the file is empty%s", base_name(path), len ? " (only blanks and comments)" : "");
+        wt_scene_free(ws);
+        return -1;
+    }
     e = wt_scene_commit(ws->scene);
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    if (ws->info.skipped_polygons)
+        add_note(ws, "note: %s: skipped %ld zero-area 'p' polygons (they cover nothing; first at line %ld)",
+                 base_name(path), (long)ws->info.skipped_polygons, (long)ws->info.skipped_line);
+    if (ws->info.skipped)
+        add_note(ws, ws->info.skipped_polygons ? "note: %s: skipped %ld zero-area 'pp' patches (they cover nothing)"
+                                               : "note: %s: skipped %ld zero-area 'pp' patches (they cover nothing; "
+                                                 "first at line %ld)",
+                 base_name(path), (long)ws->info.skipped, (long)ws->info.skipped_line);
+    if (ws->info.lights == 0)
+        add_note(ws, "warning: %s has no lights: the image is ambient light only", base_name(path), 0L, 0L);
+    return 0;
+}
+
+/* An NFF file without a `v` block gets the camera model files get
+ * (wt_camera_frame, docs/formats.md) for the image's size. */
+static int frame_nff(wt_scene *ws, const char *path, int32_t width, int32_t height, char *err, size_t n)
+{
+    rt_vec3 lo, hi;
+    if (ws->info.has_view) return 0;
+    if (rt_scene_bounds(ws->scene, &lo, &hi) != RT_OK || wt_camera_frame(lo, hi, width, height, &ws->camera)) {
+        snprintf(err, n, "%s: no 'v' block, and nothing finite to frame a camera on (only planes)", base_name(path));
+        return -1;
+    }
+    add_note(ws, "note: %s has no 'v' block: the camera frames the scene's bounding box (docs/formats.md)",
+             base_name(path), 0L, 0L);
     return 0;
 }
 
@@ -198,10 +277,25 @@ int wt_scene_load_file(wt_scene *ws, const char *path, int32_t spd, int32_t widt
                        size_t n)
 {
     const char *dot = strrchr(base_name(path), '.');
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        memset(ws, 0, sizeof *ws);
+        snprintf(err, n, "%s: is a directory, not a scene file", path);
+        return -1;
+    }
     if (wt_model_format(path) != WT_MODEL_NONE) return wt_scene_load_model(ws, path, width, height, err, n);
     /* .nff, and a name without an extension (NFF was all we read). */
-    if (!dot || !strcmp(dot, ".nff") || !strcmp(dot, ".NFF")) return wt_scene_load_nff(ws, path, spd, err, n);
+    if (!dot || !strcmp(dot, ".nff") || !strcmp(dot, ".NFF")) {
+        if (wt_scene_load_nff(ws, path, spd, err, n)) return -1;
+        if (frame_nff(ws, path, width, height, err, n)) { wt_scene_free(ws); return -1; }
+        return 0;
+    }
     memset(ws, 0, sizeof *ws);
+    if (!strcmp(dot, ".png") || !strcmp(dot, ".ppm") || !strcmp(dot, ".pfm") || !strcmp(dot, ".exr") ||
+        !strcmp(dot, ".jpg") || !strcmp(dot, ".jpeg")) {
+        snprintf(err, n, "%s: is an image, not a scene (the output image is given with -o)", base_name(path));
+        return -1;
+    }
     snprintf(err, n, "%s: unknown file type '%s' (expected .nff, .obj, .ply, .stl, .gltf or .glb)%s", base_name(path),
              dot, wt_model_have_assimp() ? "" : "; this whitted reads only .nff (built without Assimp)");
     return -1;

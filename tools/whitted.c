@@ -264,8 +264,6 @@ static int load(const options *o, wt_scene *ws, const wt_frontend *fe)
             fprintf(stderr, "whitted: %.*s\n", (int)(e - p), p);
         }
     }
-    if (ws->info.skipped && fe->rank == 0)
-        fprintf(stderr, "whitted: note: %s: skipped %d zero-area 'pp' patches\n", o->scene_file, (int)ws->info.skipped);
     return 0;
 }
 
@@ -516,10 +514,21 @@ static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
     if (load(&o, &ws, fe)) return 1;
     size_of(&o, &ws, &w, &h);
     e = rt_pick(ws.scene, &ws.camera, w, h, o.px, o.py, &hit);
-    if (e < 0) {
+    if (e == RT_ERR_RANGE) {
         fprintf(stderr, "whitted: pixel (%d, %d) is outside the %dx%d image\n", o.px, o.py, w, h);
         wt_scene_free(&ws);
-        return e == RT_ERR_RANGE ? 2 : 1;
+        return 2;
+    }
+    if (e < 0) {
+        /* A camera (or scene) problem: say which, as render would. */
+        char msg[512];
+        rt_image probe;
+        probe.width = w; probe.height = h; probe.pixels = &o.st.epsilon;
+        if (rt_render_check(ws.scene, &ws.camera, &o.st, &probe, msg, sizeof msg) == RT_OK)
+            snprintf(msg, sizeof msg, "pick: %s", rt_status_string(e));
+        fprintf(stderr, "whitted: %s\n", msg);
+        wt_scene_free(&ws);
+        return 1;
     }
     if (e == RT_MISS) printf("pixel %d %d: background\n", o.px, o.py);
     else

@@ -117,7 +117,8 @@ ENCODING_NAMES = ("srgb", "linear")
 class NffInfo(Structure):
     _fields_ = [("width", c_int32), ("height", c_int32), ("has_view", c_int32),
                 ("lights", c_int32), ("objects", c_int32), ("line", c_int32),
-                ("skipped", c_int32)]
+                ("skipped", c_int32), ("skipped_polygons", c_int32), ("skipped_line", c_int32),
+                ("view_line", c_int32), ("entities", c_int32)]
 
 
 # rt_struct_id value -> mirror, in the header's order.
