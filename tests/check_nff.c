@@ -616,9 +616,7 @@ static const bad_case bad[] = {
     {"c\n0 0 0 1\n0 0 1 -1\n", 5, "both radii of one sign", 0},
     {"c 0 0 0 0 0 0 1 0\n", 5, "non-zero radius", 0},
     {"c\n0 0 0 1\n0 0 1\n", 5, "'c' expects 8 numbers, file ends after 7", 0},
-    {"p 3\n0 0 0\n1 0 0\n2 0 0\n", 5, "zero area", 0},
-    {"p 5\n0 0 0\n1 1 0\n2 2 0\n3 3 0\n4 4 0\n", 5, "zero area", 0},
-    {"p 3\n1 1 1\n1 1 1\n1 1 1\n", 5, "zero area", 0},
+    /* zero-area `p` is skipped and counted, not an error (check_nff_input.c) */
     {"p 4\n0 0 0\n1 0 0\n1 1 0\ns 0 0 0 1\n", 5, "'p' expects 4 vertices, got 3", 0},
     {"p 4\n0 0 0\n1 0 0\n1 1 0\n", 5, "'p' expects 4 vertices", 0},
     {"p -3\n0 0 0\n1 0 0\n1 1 0\n", 5, "'p' expects at least 3 vertices, got -3", 0},
