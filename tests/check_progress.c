@@ -204,6 +204,38 @@ START_TEST(parallel_cancel)
 }
 END_TEST
 
+/* wt_render_region: the region's pixels are the full render's, nothing
+ * outside it is written, progress counts the region. */
+START_TEST(parallel_region)
+{
+    enum { PW = 70, PH = 50 };
+    static float ref[PW * PH * 3], got[PW * PH * 3];
+    rt_camera cam;
+    rt_scene *s = builtin(&cam);
+    rt_settings st = mode(_i);
+    rt_image a = {PW, PH, ref}, b = {PW, PH, got};
+    rt_stats sb;
+    volatile int cancel = 0;
+    par_rec p;
+    int x, y;
+    memset(&p, 0, sizeof p);
+    p.cancel = &cancel;
+    ck_assert_int_eq(rt_render(s, &cam, &st, &a, NULL), RT_OK);
+    fill_nan(got, PW * PH * 3);
+    ck_assert_int_eq(wt_render_region(s, &cam, &st, &b, 9, 4, 61, 33, 2, &sb, par_progress, &p, &cancel), RT_OK);
+    ck_assert_int_eq(p.total, 52 * 29);
+    ck_assert_int_eq(p.last, 52 * 29);
+    for (y = 0; y < PH; y++)
+        for (x = 0; x < PW; x++) {
+            const float *g = got + 3 * (y * PW + x), *r = ref + 3 * (y * PW + x);
+            if (x >= 9 && x < 61 && y >= 4 && y < 33) ck_assert(!memcmp(g, r, 3 * sizeof(float)));
+            else ck_assert(isnan(g[0]) && isnan(g[1]) && isnan(g[2]));
+        }
+    ck_assert_int_eq(wt_render_region(s, &cam, &st, &b, 9, 4, 9, 33, 2, &sb, NULL, NULL, NULL), RT_ERR_RANGE);
+    ck_assert_int_eq(wt_render_region(s, &cam, &st, &b, 0, 0, PW + 1, 3, 2, &sb, NULL, NULL, NULL), RT_ERR_RANGE);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("progress");
@@ -214,6 +246,7 @@ static Suite *suite(void)
     tcase_add_test(t, tile_counts_its_own_pixels);
     tcase_add_test(t, status_has_a_name);
     tcase_add_test(t, parallel_cancel);
+    tcase_add_loop_test(t, parallel_region, 0, 3);
     suite_add_tcase(s, t);
     return s;
 }

@@ -143,6 +143,30 @@ head -c 2000 "$CLI" > "$DIR/bin.nff"
 expect "a binary file as the scene" 1 "bin.nff: is a program (ELF executable), not an NFF scene"
 [ ! -e "$DIR/e.png" ] && pass "no output written by any failed input" || fail "a failed input wrote e.png"
 
+# ---- --region: the crop of the full frame, pixel for pixel (PFM floats
+# compared with python's struct), and bad regions refused before rendering.
+"$CLI" render "$TETRA" --spd -W 48 -H 40 -q -o "$DIR/full.pfm" &&
+  "$CLI" render "$TETRA" --spd -W 48 -H 40 -q --region 5 7 30 21 -o "$DIR/crop.pfm"; rc=$?
+if [ $rc -eq 0 ] && python3 - "$DIR/full.pfm" "$DIR/crop.pfm" <<'PY'
+import sys
+def pfm(p):
+    d = open(p, "rb").read()
+    parts = d.split(b"\n", 3)
+    w, h = map(int, parts[1].split())
+    px = parts[3]
+    rows = [px[(h - 1 - y) * w * 12:(h - y) * w * 12] for y in range(h)]   # bottom-up -> top-down
+    return w, h, rows
+fw, fh, full = pfm(sys.argv[1]); cw, ch, crop = pfm(sys.argv[2])
+assert (fw, fh, cw, ch) == (48, 40, 25, 14), (fw, fh, cw, ch)
+for y in range(ch):
+    assert crop[y] == full[7 + y][5 * 12:30 * 12], y
+PY
+then pass "--region writes the crop of the full render, bit for bit"; else fail "--region crop (rc=$rc)"; fi
+"$CLI" render "$TETRA" -W 48 -H 40 -q --region 5 7 49 21 -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
+expect "--region outside the image" 2 "--region 5 7 49 21 is not inside the 48x40 image"
+"$CLI" render "$TETRA" -q --region 5 7 -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
+expect "--region with too few numbers" 2 "--region expects pixel numbers"
+
 # ---- -q: nothing on stderr; without it a quick render also says nothing
 # (no progress for renders under a second, none of it on stdout ever).
 "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?

@@ -23,6 +23,7 @@ typedef struct {
     const rt_settings *st;
     rt_image *img;
     int tile, tiles_x, total, next;
+    int32_t x0, y0, x1, y1;         /* the region tiled */
     int32_t pixels_done, pixels_total;
     rt_stats *tile_stats;
     rt_status error;
@@ -70,13 +71,13 @@ static void *worker(void *arg)
         t = (p->error || (p->cancel && *p->cancel)) ? p->total : p->next++;
         pthread_mutex_unlock(&p->lock);
         if (t >= p->total) break;
-        x0 = (t % p->tiles_x) * p->tile;
-        y0 = (t / p->tiles_x) * p->tile;
+        x0 = p->x0 + (t % p->tiles_x) * p->tile;
+        y0 = p->y0 + (t / p->tiles_x) * p->tile;
         h.p = p;
         h.last = 0;
         e = rt_render_tile_progress(p->s, p->cam, p->st, p->img, x0, y0,
-                                    x0 + p->tile < p->img->width ? x0 + p->tile : p->img->width,
-                                    y0 + p->tile < p->img->height ? y0 + p->tile : p->img->height,
+                                    x0 + p->tile < p->x1 ? x0 + p->tile : p->x1,
+                                    y0 + p->tile < p->y1 ? y0 + p->tile : p->y1,
                                     &p->tile_stats[t], hooked ? tile_progress : NULL, &h);
         if (e) {
             pthread_mutex_lock(&p->lock);
@@ -91,22 +92,35 @@ rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_s
                              int32_t threads, rt_stats *stats, void (*progress)(int, int, void *), void *ud,
                              volatile int *cancel)
 {
+    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    if (e) return e;
+    return wt_render_region(s, cam, st, img, 0, 0, img->width, img->height, threads, stats, progress, ud, cancel);
+}
+
+rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                           int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t threads, rt_stats *stats,
+                           void (*progress)(int, int, void *), void *ud, volatile int *cancel)
+{
+    int32_t rw, rh;
     pool p;
     pthread_t *tids;
     int i, started = 0;
     rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
     if (e) return e;
+    if (x0 < 0 || y0 < 0 || x1 > img->width || y1 > img->height || x0 >= x1 || y0 >= y1) return RT_ERR_RANGE;
+    rw = x1 - x0;
+    rh = y1 - y0;
     if (threads <= 0) threads = wt_cpu_count();
     if (threads > 256) threads = 256;
     memset(&p, 0, sizeof p);
     p.s = s; p.cam = cam; p.st = st; p.img = img;
+    p.x0 = x0; p.y0 = y0; p.x1 = x1; p.y1 = y1;
     p.tile = TILE_MAX;
-    while (p.tile > TILE_MIN && (long)((img->width + p.tile - 1) / p.tile) * ((img->height + p.tile - 1) / p.tile) <
-                                    8L * threads)
+    while (p.tile > TILE_MIN && (long)((rw + p.tile - 1) / p.tile) * ((rh + p.tile - 1) / p.tile) < 8L * threads)
         p.tile /= 2;
-    p.tiles_x = (img->width + p.tile - 1) / p.tile;
-    p.total = p.tiles_x * ((img->height + p.tile - 1) / p.tile);
-    p.pixels_total = img->width * img->height;
+    p.tiles_x = (rw + p.tile - 1) / p.tile;
+    p.total = p.tiles_x * ((rh + p.tile - 1) / p.tile);
+    p.pixels_total = rw * rh;
     p.progress = progress; p.ud = ud; p.cancel = cancel;
     p.tile_stats = calloc((size_t)p.total, sizeof *p.tile_stats);
     tids = calloc((size_t)threads, sizeof *tids);

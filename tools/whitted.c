@@ -25,6 +25,10 @@ static void catch_signals(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
+static rt_status local_render(const wt_frontend *fe, const rt_scene *s, const rt_camera *cam, const rt_settings *st,
+                              rt_image *img, int32_t threads, rt_stats *stats,
+                              void (*on_progress)(int, int, void *), void *ud, volatile int *cancel);
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -39,6 +43,8 @@ static void usage(FILE *f)
         "                     are (default: linear for NFF files and --spd, as NFF means its\n"
         "                     colours; srgb for the built-in scenes)\n"
         "  --bits 8|16        bits per channel of .png/.ppm (default 8)\n"
+        "  --region X0 Y0 X1 Y1  render only pixels X0 <= x < X1, Y0 <= y < Y1 of the frame\n"
+        "                     (-W x -H) and write that crop; its pixels are the full render's\n"
         "  --layers LIST      extra .exr channels, comma-separated: depth (Z: distance from the\n"
         "                     eye, +inf for the background), normal (N.X N.Y N.Z), object (id, -1)\n"
         "  -W N, -H N         image size (default: the file's resolution, else 640x480)\n"
@@ -136,6 +142,7 @@ typedef struct {
     int w, h, threads, quiet, stats, spd, partial;
     int encoding;               /* WT_ENCODING_*, -1 = by the scene (see default_encoding) */
     int layers;                 /* --layers: 1 depth, 2 normal, 4 object */
+    int region[4], have_region; /* --region x0 y0 x1 y1 */
     wt_write_options wo;
     rt_settings st;
     int px, py, have_pick;
@@ -217,6 +224,14 @@ static int parse_args(int argc, char **argv, int pick, options *o)
                 if (*p == ',') p++;
             }
             if (!o->layers) return usage_error("--layers expects depth, normal and/or object, got '%s'", v);
+        } else if (!strcmp(a, "--region") && !pick) {
+            int j;
+            for (j = 0; j < 4; j++) {
+                if (i + 1 >= argc) return usage_error("%s needs four numbers: x0 y0 x1 y1", a);
+                if (!parse_int(argv[++i], 0, 65536, &o->region[j]))
+                    return usage_error("--region expects pixel numbers 0..65536, got '%s'", argv[i]);
+            }
+            o->have_region = 1;
         } else if (!strcmp(a, "--bits") && !pick) {
             NEED_VALUE();
             if (strcmp(v, "8") && strcmp(v, "16")) return usage_error("--bits expects 8 or 16, got '%s'", v);
@@ -323,23 +338,74 @@ static void partial_name(const char *out, char *buf, size_t n)
 
 /* Writes the finished image, with the --layers asked for (EXR channels
  * from rt_render_layers: one more eye ray per pixel, on this process). */
-static int write_output(const options *o, const wt_scene *ws, const rt_camera *cam, const rt_image *img,
+/* The --region part of a w-wide array of k floats per pixel, packed. */
+static void crop(float *dst, const float *src, int w, int k, const int *r)
+{
+    int y;
+    for (y = r[1]; y < r[3]; y++)
+        memcpy(dst + (size_t)(y - r[1]) * (size_t)(r[2] - r[0]) * (size_t)k,
+               src + ((size_t)y * (size_t)w + (size_t)r[0]) * (size_t)k, (size_t)(r[2] - r[0]) * (size_t)k * sizeof *dst);
+}
+
+/* rt_render_layers for region r of a w x h frame, packed to the region's
+ * size: traced into frame-sized arrays (the layers index the whole frame),
+ * then cropped. */
+static rt_status layers_cropped(const wt_scene *ws, const rt_camera *cam, const rt_settings *st, int w, int h,
+                                const int *r, float *depth, float *normal, int32_t *obj)
+{
+    size_t px = (size_t)w * (size_t)h;
+    float *fd = depth ? malloc(px * sizeof *fd) : NULL, *fn = normal ? malloc(px * 3 * sizeof *fn) : NULL;
+    int32_t *fo = obj ? malloc(px * sizeof *fo) : NULL;
+    rt_status e = RT_ERR_NO_MEMORY;
+    int y;
+    if ((!depth || fd) && (!normal || fn) && (!obj || fo)) {
+        e = rt_render_layers(ws->scene, cam, st, w, h, r[0], r[1], r[2], r[3], fd, fn, fo);
+        if (!e) {
+            if (fd) crop(depth, fd, w, 1, r);
+            if (fn) crop(normal, fn, w, 3, r);
+            if (fo)
+                for (y = r[1]; y < r[3]; y++)
+                    memcpy(obj + (size_t)(y - r[1]) * (size_t)(r[2] - r[0]), fo + (size_t)y * (size_t)w + (size_t)r[0],
+                           (size_t)(r[2] - r[0]) * sizeof *obj);
+        }
+    }
+    free(fd); free(fn); free(fo);
+    return e;
+}
+
+static int write_output(const options *o, const wt_scene *ws, const rt_camera *cam, const rt_image *full,
                         const char *out, char *msg, size_t n)
 {
     wt_write_options wo = o->wo;
-    size_t px = (size_t)img->width * (size_t)img->height, i;
+    rt_image cropped, *img = (rt_image *)(void *)full;
+    size_t px, i;
     float *depth = NULL, *normal = NULL, *objf = NULL;
     int32_t *obj = NULL;
-    int r = -1;
+    int r = -1, whole[4];
+    const int *reg = o->have_region ? o->region : whole;
     rt_status e;
-    if (!o->layers) return wt_image_write_with(img, out, &wo, msg, n);
+    whole[0] = 0; whole[1] = 0; whole[2] = full->width; whole[3] = full->height;
+    if (o->have_region) {
+        /* The file holds the region only: a crop of the frame. */
+        cropped.width = reg[2] - reg[0];
+        cropped.height = reg[3] - reg[1];
+        cropped.pixels = malloc((size_t)cropped.width * (size_t)cropped.height * 3 * sizeof(float));
+        if (!cropped.pixels) { snprintf(msg, n, "out of memory for the region"); return -1; }
+        crop(cropped.pixels, full->pixels, full->width, 3, reg);
+        img = &cropped;
+    }
+    px = (size_t)img->width * (size_t)img->height;
+    if (!o->layers) {
+        r = wt_image_write_with(img, out, &wo, msg, n);
+        if (img != full) free(img->pixels);
+        return r;
+    }
     if (o->layers & 1) depth = malloc(px * sizeof *depth);
     if (o->layers & 2) normal = malloc(px * 3 * sizeof *normal);
     if (o->layers & 4) { obj = malloc(px * sizeof *obj); objf = malloc(px * sizeof *objf); }
     if (((o->layers & 1) && !depth) || ((o->layers & 2) && !normal) || ((o->layers & 4) && (!obj || !objf)))
         snprintf(msg, n, "out of memory for the layers of a %dx%d image", (int)img->width, (int)img->height);
-    else if ((e = rt_render_layers(ws->scene, cam, &o->st, img->width, img->height, 0, 0, img->width, img->height,
-                                   depth, normal, obj)))
+    else if ((e = layers_cropped(ws, cam, &o->st, full->width, full->height, reg, depth, normal, obj)))
         snprintf(msg, n, "layers: %s", rt_status_string(e));
     else {
         /* EXR channels are float: ids are exact up to 2^24. */
@@ -351,6 +417,7 @@ static int write_output(const options *o, const wt_scene *ws, const rt_camera *c
         r = wt_image_write_with(img, out, &wo, msg, n);
     }
     free(depth); free(normal); free(obj); free(objf);
+    if (img != full) free(img->pixels);
     return r;
 }
 
@@ -366,8 +433,12 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
     memset(&pv, 0, sizeof pv);
     pv.tty = isatty(2);
     pv.t0 = t0;
-    e = fe->render(fe, ws->scene, cam, &o->st, img, threads, stats,
-                   (!o->quiet && fe->rank == 0) ? progress : NULL, &pv, &interrupted);
+    if (o->have_region)
+        e = wt_render_region(ws->scene, cam, &o->st, img, o->region[0], o->region[1], o->region[2], o->region[3],
+                             threads, stats, o->quiet ? NULL : progress, &pv, &interrupted);
+    else
+        e = fe->render(fe, ws->scene, cam, &o->st, img, threads, stats,
+                       (!o->quiet && fe->rank == 0) ? progress : NULL, &pv, &interrupted);
     *ms = wt_now_ms() - t0;
     if (pv.drawn) fprintf(stderr, "\n");
     if (interrupted || e == RT_ERR_CANCELLED) {
@@ -375,7 +446,9 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
         if (o->partial) {
             char part[4096 + 16];
             partial_name(out, part, sizeof part);
-            if (wt_image_write_with(img, part, &o->wo, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
+            options plain = *o;
+            plain.layers = 0;           /* the colour rendered so far, without layers */
+            if (write_output(&plain, ws, cam, img, part, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
             else fprintf(stderr, "whitted: interrupted; wrote the pixels rendered so far to %s, %s left unchanged\n",
                          part, out);
         } else
@@ -462,6 +535,20 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     if (load(&o, &ws, fe)) return 1;
     if (cameras_of(&o, fe, &ws, &cams, &ncam)) { wt_scene_free(&ws); return 1; }
     size_of(&o, &ws, &w, &h);
+    if (o.have_region) {
+        const int *g = o.region;
+        if (!(g[0] < g[2] && g[1] < g[3] && g[2] <= w && g[3] <= h)) {
+            fprintf(stderr, "whitted: --region %d %d %d %d is not inside the %dx%d image (need 0 <= x0 < x1 <= %d, "
+                    "0 <= y0 < y1 <= %d)\n", g[0], g[1], g[2], g[3], w, h, w, h);
+            free(cams); wt_scene_free(&ws);
+            return 2;
+        }
+        if (fe->render != local_render) {
+            if (fe->rank == 0) fprintf(stderr, "whitted: --region is not supported by whitted-mpi\n");
+            free(cams); wt_scene_free(&ws);
+            return 2;
+        }
+    }
     img.width = w; img.height = h;
     /* Validate every camera before allocating: an oversized image is a size
      * error, not a failed gigabyte calloc.  Any non-NULL pointer passes. */

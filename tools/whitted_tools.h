@@ -103,6 +103,13 @@ int wt_pfm_read(const char *path, rt_image *img, char *err, size_t err_size);
 rt_status wt_render_parallel(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
                              int32_t threads, rt_stats *stats, void (*progress)(int done, int total, void *ud),
                              void *ud, volatile int *cancel);
+/* wt_render_parallel over pixels x0 <= x < x1, y0 <= y < y1 of img only
+ * (the camera still frames the whole img; a non-empty region inside it,
+ * else RT_ERR_RANGE); progress counts the region's pixels.  The pixels
+ * are those of the whole render, to the bit. */
+rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+                           int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t threads, rt_stats *stats,
+                           void (*progress)(int done, int total, void *ud), void *ud, volatile int *cancel);
 int32_t wt_cpu_count(void);
 /* An rt_task_runner on pthreads for rt_scene_commit_parallel: ud points
  * to an int32_t thread count (0 or NULL = all cores). */
