@@ -22,7 +22,7 @@ D=$T/dest
 fails=0
 pass() { echo "ok   $1"; }
 fail() { echo "FAIL $1"; fails=$((fails + 1)); }
-check() { if eval "$2"; then pass "$1"; else fail "$1"; fi; }
+check() { if eval "$2"; then pass "$1"; else fail "$1"; return 1; fi; }
 
 # A package manager that records being called, first in PATH.
 mkdir -p "$T/fakebin"
@@ -62,8 +62,11 @@ check "app renders on all cores with progress, equals rt_render, writes a PNG: $
 LD_LIBRARY_PATH="$D$P/lib" ldd "$T/app/app" | grep libwhitted > "$T/ldd.log"
 check "app loaded the installed libraries" "[ \$(grep -c . '$T/ldd.log') -eq 2 ] && ! grep -v '$D$P/lib/' '$T/ldd.log' | grep -q ."
 check "out.png is a PNG" "[ \"\$(head -c 8 '$T/app/out.png' | od -An -tx1 | tr -d ' \n')\" = 89504e470d0a1a0a ]"
+# Static: the archives by path, everything they need from
+# `pkg-config --static` (Requires.private, Libs.private).
+SLIBS=$(pc --static --libs whitted_tools | tr ' ' '\n' | grep -vxE -- '-lwhitted(_tools)?' | tr '\n' ' ')
 (cd "$T/app" && ${CC:-cc} -std=c99 $CFL app.c -o app_static "$D$P/lib/libwhitted_tools.a" "$D$P/lib/libwhitted.a" \
-  $(pc --static --libs whitted_tools)) > "$T/cc2.log" 2>&1
+  $SLIBS) > "$T/cc2.log" 2>&1
 check "app links against the installed static archives" "[ $? -eq 0 ]" || cat "$T/cc2.log"
 "$T/app/app_static" "$T/app/out2.png" > /dev/null 2>&1
 check "static app runs" "[ $? -eq 0 ] && cmp -s '$T/app/out.png' '$T/app/out2.png'"
