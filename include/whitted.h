@@ -365,12 +365,13 @@ rt_status rt_scene_commit(rt_scene *s);
  * sphere), RT_ERR_INVALID_ARG (NaN/Inf, radius <= 0).  A failed call
  * changes nothing. */
 rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, float radius);
-/* Replaces the vertex positions of mesh `object`: 3 * vertex_count floats,
- * its count at add.  Shading normals and texture coordinates stay as
+/* Replaces the vertex positions of mesh `object`: 3 * vertex_count floats;
+ * vertex_count must be its count at add (else RT_ERR_INVALID_ARG).  Shading normals and texture coordinates stay as
  * added.  Triangles degenerate at add stay out of the tree until a
  * rebuild; one that becomes degenerate is never hit.  Returns as
  * rt_scene_update_sphere (RT_ERR_INVALID_ARG: NULL or NaN/Inf). */
-rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions);
+rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions,
+                               uint32_t vertex_count);
 /* Refits the trees to the updates (a no-op without any).  Returns RT_OK,
  * RT_ERR_NOT_COMMITTED (never committed), RT_ERR_INVALID_ARG. */
 rt_status rt_scene_refit(rt_scene *s);

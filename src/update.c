@@ -54,7 +54,7 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
     return RT_OK;
 }
 
-rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions)
+rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions, uint32_t vertex_count)
 {
     rt_status st = check_updatable(s, "update_mesh");
     prim_mesh *m;
@@ -65,6 +65,9 @@ rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positio
         return scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
     m = &s->meshes[i];
     if (!positions) return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: positions is NULL");
+    if (vertex_count != m->vertex_count)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: mesh %d has %u vertices, got %u", (int)object,
+                          (unsigned)m->vertex_count, (unsigned)vertex_count);
     for (v = 0; v < 3 * m->vertex_count; v++)
         if (!isfinite(positions[v]))
             return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: vertex %u is not finite", (unsigned)(v / 3));

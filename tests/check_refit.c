@@ -115,7 +115,7 @@ static void apply_updates(rt_scene *s, int32_t mesh_id)
 {
     int i;
     for (i = 0; i < NS; i++) ck_assert_int_eq(rt_scene_update_sphere(s, i, centre[i], radius[i]), RT_OK);
-    ck_assert_int_eq(rt_scene_update_mesh(s, mesh_id, pos), RT_OK);
+    ck_assert_int_eq(rt_scene_update_mesh(s, mesh_id, pos, NV), RT_OK);
 }
 
 /* Nearest sphere or mesh triangle in double; cones and triangles are
@@ -263,11 +263,12 @@ START_TEST(bad_updates_change_nothing)
     ck_assert_int_eq(rt_scene_update_sphere(a, mesh_a, V(0, 0, 0), 1.0f), RT_ERR_BAD_ID);
     ck_assert_int_eq(rt_scene_update_sphere(a, 3, V(NAN, 0, 0), 1.0f), RT_ERR_INVALID_ARG);
     ck_assert_int_eq(rt_scene_update_sphere(a, 3, V(0, 0, 0), 0.0f), RT_ERR_INVALID_ARG);
-    ck_assert_int_eq(rt_scene_update_mesh(a, 3, pos), RT_ERR_BAD_ID);
-    ck_assert_int_eq(rt_scene_update_mesh(a, mesh_a, NULL), RT_ERR_INVALID_ARG);
+    ck_assert_int_eq(rt_scene_update_mesh(a, 3, pos, NV), RT_ERR_BAD_ID);
+    ck_assert_int_eq(rt_scene_update_mesh(a, mesh_a, NULL, NV), RT_ERR_INVALID_ARG);
     memcpy(bad, pos, sizeof bad);
     bad[3 * NV - 1] = INFINITY;
-    ck_assert_int_eq(rt_scene_update_mesh(a, mesh_a, bad), RT_ERR_INVALID_ARG);
+    ck_assert_int_eq(rt_scene_update_mesh(a, mesh_a, bad, NV), RT_ERR_INVALID_ARG);
+    ck_assert_int_eq(rt_scene_update_mesh(a, mesh_a, pos, NV - 1), RT_ERR_INVALID_ARG);
     /* Everything but the last-error text is as it was. */
     ck_assert_int_eq(memcmp(snapshot, block_a, offsetof(struct rt_scene, error)), 0);
     ck_assert_int_eq(memcmp(snapshot + sizeof(struct rt_scene), block_a + sizeof(struct rt_scene),

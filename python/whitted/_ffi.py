@@ -285,6 +285,9 @@ def _declare(lib, tlib):
         ("rt_scene_add_mesh", i32, [S, c_void_p, u32, c_void_p, c_void_p, c_void_p, u32, i32,
                                     c_void_p, P(u32)]),
         ("rt_scene_commit", i32, [S]),
+        ("rt_scene_update_sphere", i32, [S, i32, V, c_float]),
+        ("rt_scene_update_mesh", i32, [S, i32, c_void_p, u32]),
+        ("rt_scene_refit", i32, [S]),
         ("rt_scene_counts", i32, [S, P(Capacity), P(c_size_t)]),
         ("rt_scene_add_point_light", i32, [S, V, V, i32]),
         ("rt_scene_add_directional_light", i32, [S, V, V]),
@@ -320,6 +323,7 @@ def _declare(lib, tlib):
         ("wt_render_parallel", i32, [S, P(Camera), P(Settings), P(Image), i32, P(Stats),
                                      PROGRESS_FN, c_void_p, c_void_p]),
         ("wt_cpu_count", i32, []),
+        ("wt_scene_commit", i32, [S]),
         ("wt_camera_hits", i32, [S, P(Camera), i32, i32, i32, i32, c_void_p]),
         ("wt_occluded_many", i32, [S, c_void_p, i32, c_float, c_float, c_void_p]),
     ]:

@@ -167,8 +167,43 @@ class Scene:
         # scene open, and two BVH builds in one block must not overlap.
         with self._lock:
             if not self._committed:
-                self._check(_ffi.lib.rt_scene_commit(self._s), "commit")
+                # On every core (libwhitted_tools' thread pool through
+                # rt_scene_commit_parallel): the tree is the same as a
+                # one-thread build's.
+                self._check(_ffi.tools.wt_scene_commit(self._s), "commit")
                 self._committed = True
+        return self
+
+    # ------------------------------------------------ moving geometry
+    def update_sphere(self, sphere: int, center: Vec, radius: float) -> None:
+        """Moves a sphere of a committed scene; call refit() (or
+        rebuild()) before the next render or query, which until then raise."""
+        self.commit()
+        self._check(_ffi.lib.rt_scene_update_sphere(self._s, int(sphere), _ffi.vec3(center, "center"),
+                                                    float(radius)), "update_sphere")
+
+    def update_mesh(self, mesh: int, vertices: Any) -> None:
+        """Replaces a committed mesh's vertex positions: an (n, 3) array of
+        its n vertices (float64 is converted to float32); then refit()."""
+        v = np.ascontiguousarray(vertices, dtype=np.float32)
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise ValueError("update_mesh: vertices must have shape (n, 3), got %s" % (v.shape,))
+        self.commit()
+        self._check(_ffi.lib.rt_scene_update_mesh(self._s, int(mesh), v.ctypes.data, v.shape[0]),
+                    "update_mesh")
+
+    def refit(self) -> "Scene":
+        """Refits the trees to update_sphere / update_mesh in linear time
+        (faster than a rebuild; the tree fits large motions less well)."""
+        with self._lock:
+            self._check(_ffi.lib.rt_scene_refit(self._s), "refit")
+        return self
+
+    def rebuild(self) -> "Scene":
+        """Rebuilds the trees after updates (slower than refit(); the tree
+        is then the one a new scene with this geometry would get)."""
+        with self._lock:
+            self._check(_ffi.tools.wt_scene_commit(self._s), "rebuild")
         return self
 
     # ---------------------------------------------------------- loaders
@@ -695,6 +730,8 @@ def _chunked(part, n: int, step: int, threads: Optional[int], what: str, msg: st
     else:
         _run.run(work, cancel)
     if errors:
+        if errors[0] == _ffi.RT_ERR_NOT_COMMITTED:
+            msg = "the geometry was updated: call refit() or rebuild() first"
         raise _ffi.fail(errors[0], "%s: %s" % (what, msg or _ffi.fail(errors[0]).message))
 
 

@@ -356,7 +356,7 @@ static int move_all(ours *o, const geometry *g, float amp, float *scratch)
             scratch[3 * i + 2] = p[2] + amp * sinf(6.0f * p[0]) * sinf(5.0f * p[1]);
         }
         /* the mesh is the scene's only object after the light's material */
-        return rt_scene_update_mesh(o->s, 0, scratch) == RT_OK ? 0 : -1;
+        return rt_scene_update_mesh(o->s, 0, scratch, g->nv) == RT_OK ? 0 : -1;
     }
     for (i = 0; i < g->ns; i++) {
         const float *p = g->s + 4 * i;
