@@ -186,6 +186,20 @@ START_TEST(obj_with_mtl)
 }
 END_TEST
 
+START_TEST(degenerate_triangles_skipped_and_counted)
+{
+    /* The box plus a triangle with a repeated index and one of three
+     * collinear corners: the picture is the box's, the note counts 2. */
+    rt_material r = obj_red(), m = obj_mirror();
+    wt_scene ws;
+    char err[512];
+    same_as_hand("degenerate.obj", &r, &m, NULL);
+    ck_assert_msg(wt_scene_load_file(&ws, model_path("degenerate.obj"), 0, W, H, err, sizeof err) == 0, "%s", err);
+    ck_assert_msg(strstr(ws.notes, "degenerate.obj: skipped 2 zero-area triangles") != NULL, "notes '%s'", ws.notes);
+    wt_scene_free(&ws);
+}
+END_TEST
+
 START_TEST(ply_ascii_and_binary)
 {
     rt_material d;
@@ -428,6 +442,7 @@ static Suite *model_suite(void)
     tcase_add_test(t, formats_by_extension);
     if (wt_model_have_assimp()) {
         tcase_add_test(t, obj_with_mtl);
+        tcase_add_test(t, degenerate_triangles_skipped_and_counted);
         tcase_add_test(t, ply_ascii_and_binary);
         tcase_add_test(t, stl_ascii_and_binary);
         tcase_add_test(t, gltf_embedded_and_glb);

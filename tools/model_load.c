@@ -326,11 +326,55 @@ static void bounds_add(wt_model *m, int *have, const float *p)
     m->lo.z = fminf(m->lo.z, p[2]); m->hi.z = fmaxf(m->hi.z, p[2]);
 }
 
+/* Shared vertices stored once: equal bits of position, normal and uv
+ * (what an OBJ index or a PLY vertex shares; Assimp's OBJ and STL readers
+ * give every triangle corner its own vertex).  A hash table, in place
+ * (vertex j <= i is only written from i): Assimp's JoinIdenticalVertices
+ * does the same by a spatial sort and took 7.9 of 12.9 s on a 998000-
+ * triangle OBJ.  remap[i] is vertex i's new index; 0 or -1 (no memory). */
+static int weld(wt_model_mesh *me, uint32_t *remap)
+{
+    uint32_t n = me->vertices, size = 1, *table, i, count = 0;
+    while (size < 2 * n) size *= 2;
+    table = malloc((size_t)size * sizeof *table);
+    if (!table) return -1;
+    memset(table, 0xff, (size_t)size * sizeof *table);
+    for (i = 0; i < n; i++) {
+        uint32_t h = 2166136261u, j, slot;
+        const unsigned char *b;
+        size_t k;
+        /* FNV-1a over the attribute bytes. */
+        for (b = (const unsigned char *)(me->positions + 3 * i), k = 0; k < 12; k++) h = (h ^ b[k]) * 16777619u;
+        if (me->normals)
+            for (b = (const unsigned char *)(me->normals + 3 * i), k = 0; k < 12; k++) h = (h ^ b[k]) * 16777619u;
+        if (me->uvs)
+            for (b = (const unsigned char *)(me->uvs + 2 * i), k = 0; k < 8; k++) h = (h ^ b[k]) * 16777619u;
+        for (slot = h & (size - 1);; slot = (slot + 1) & (size - 1)) {
+            j = table[slot];
+            if (j == 0xffffffffu) break;
+            if (!memcmp(me->positions + 3 * j, me->positions + 3 * i, 12) &&
+                (!me->normals || !memcmp(me->normals + 3 * j, me->normals + 3 * i, 12)) &&
+                (!me->uvs || !memcmp(me->uvs + 2 * j, me->uvs + 2 * i, 8)))
+                break;
+        }
+        if (j == 0xffffffffu) {
+            j = table[slot] = count++;
+            memmove(me->positions + 3 * j, me->positions + 3 * i, 12);
+            if (me->normals) memmove(me->normals + 3 * j, me->normals + 3 * i, 12);
+            if (me->uvs) memmove(me->uvs + 2 * j, me->uvs + 2 * i, 8);
+        }
+        remap[i] = j;
+    }
+    free(table);
+    me->vertices = count;
+    return 0;
+}
+
 static int add_mesh(reader *r, const struct aiMesh *am, const xform *x)
 {
     wt_model *m = r->m;
     wt_model_mesh mesh;
-    uint32_t i, k, t = 0;
+    uint32_t i, k, t = 0, *remap;
     xform nx = normal_xform(x);
     /* Points and lines are not surfaces (SortByPType split them off). */
     if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
@@ -370,22 +414,29 @@ static int add_mesh(reader *r, const struct aiMesh *am, const xform *x)
             mesh.uvs[2 * i + 1] = am->mTextureCoords[0][i].y;
         }
     }
+    remap = malloc((size_t)am->mNumVertices * sizeof *remap);
+    if (!remap || weld(&mesh, remap)) {
+        free(remap); free(mesh.positions); free(mesh.indices); free(mesh.normals); free(mesh.uvs);
+        snprintf(r->err, r->n, "%s: out of memory", r->name);
+        return -1;
+    }
     for (i = 0; i < am->mNumFaces; i++) {
         const struct aiFace *f = &am->mFaces[i];
         if (f->mNumIndices != 3) { m->skipped_primitives++; continue; }
         for (k = 0; k < 3; k++) {
-            if (f->mIndices[k] >= mesh.vertices) {
-                free(mesh.positions); free(mesh.indices); free(mesh.normals); free(mesh.uvs);
+            if (f->mIndices[k] >= am->mNumVertices) {
+                free(remap); free(mesh.positions); free(mesh.indices); free(mesh.normals); free(mesh.uvs);
                 snprintf(r->err, r->n, "%s: mesh '%s' triangle %u uses vertex %u of %u", r->name, am->mName.data,
-                         (unsigned)i, (unsigned)f->mIndices[k], (unsigned)mesh.vertices);
+                         (unsigned)i, (unsigned)f->mIndices[k], (unsigned)am->mNumVertices);
                 return -1;
             }
-            mesh.indices[3 * t + k] = f->mIndices[k];
-            bounds_add(m, &r->have_bounds, mesh.positions + 3 * f->mIndices[k]);
+            mesh.indices[3 * t + k] = remap[f->mIndices[k]];
+            bounds_add(m, &r->have_bounds, mesh.positions + 3 * remap[f->mIndices[k]]);
         }
         t++;
         m->triangles++;
     }
+    free(remap);
     mesh.triangles = t;
     /* Materials in order of first use, so ids do not depend on what the
      * file defines but never uses. */
@@ -608,10 +659,10 @@ int wt_model_read(wt_model *m, const char *path, char *err, size_t n)
         if (format == WT_MODEL_OBJ) r.mtl_ok = mtl_libraries_present(&r, path);
         if (format == WT_MODEL_PLY && ply_ascii_complete(&r, path)) return -1;
         /* ValidateDataStructure catches out-of-range indices (PLY, glTF);
+         * shared vertices are found by weld(), not JoinIdenticalVertices;
          * no GenNormals: a file without normals is shaded flat, as its
          * triangles are. */
-        sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                                    aiProcess_ValidateDataStructure);
+        sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
         if (!sc) { import_error(&r); wt_model_free(m); return -1; }
         if (!sc->mRootNode || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
             snprintf(err, n, "%s: cannot read: the file holds no complete scene", r.name);

@@ -51,6 +51,11 @@ def write_obj():
         f.write(text.replace("mtllib cube.mtl", "mtllib no_such_file.mtl"))
     with open(path("bad_index.obj"), "w") as f:
         f.write(text + "f 1 2 9\n")
+    # Two zero-area triangles (a repeated index, three collinear corners
+    # along an edge) after the box: skipped and counted, the box unchanged.
+    with open(path("degenerate.obj"), "w") as f:
+        f.write(text + "v %s %s %s\n" % tuple(fmt(0.5 * (CORNERS[0][k] + CORNERS[1][k])) for k in range(3)) +
+                "f 1 1 2\nf 1 9 2\n")
     # Materials for the mapping test, one per illum model.
     with open(path("materials.mtl"), "w") as f:
         f.write("newmtl matte\nKd 0.5 0.25 0.125\nKs 0.5 0.5 0.5\nNs 10\nillum 1\n\n"
