@@ -172,6 +172,17 @@ expect "--region with too few numbers" 2 "--region expects pixel numbers"
 "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?
 if [ $rc -eq 0 ] && [ ! -s "$DIR/err" ] && [ ! -s "$DIR/out" ]; then pass "-q is silent"; else fail "-q: rc=$rc $(cat "$DIR/err")"; fi
 
+# ---- on a terminal (script(1) gives the CLI one): one line redrawn with
+# carriage returns, ending at 100% and a newline; nothing of it with -q.
+if command -v script >/dev/null 2>&1; then
+  script -qec "'$CLI' render '$BALLS' -W 300 -H 300 --spp 2 --threads 1 -o '$DIR/tty.png'" /dev/null > "$DIR/tty" 2>&1
+  if [ "$(tr -cd '\r' < "$DIR/tty" | wc -c)" -ge 2 ] && tr '\r' '\n' < "$DIR/tty" | grep -q '^rendering 100%  [0-9:]* elapsed, 0:00 left'; then
+    pass "terminal: progress redrawn in place up to 100%"
+  else fail "terminal progress: $(od -c "$DIR/tty" | head -3)"; fi
+  script -qec "'$CLI' render '$BALLS' -W 64 -H 64 -q --threads 1 -o '$DIR/tty.png'" /dev/null > "$DIR/tty" 2>&1
+  [ ! -s "$DIR/tty" ] && pass "terminal: -q prints nothing" || fail "terminal -q: $(cat "$DIR/tty")"
+else pass "terminal progress: skipped (no script(1))"; fi
+
 # ---- a long render, interrupted.  Without -q and with stderr not a
 # terminal, a progress line appears after a second: it carries elapsed and
 # remaining time, and it also tells us the signal handler is in place, so
