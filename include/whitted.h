@@ -342,7 +342,7 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
                           const int32_t *materials, uint32_t *degenerate);
 
 #define RT_MESH_BYTES_PER_VERTEX   12u
-#define RT_MESH_BYTES_PER_TRIANGLE 72u
+#define RT_MESH_BYTES_PER_TRIANGLE 78u
 #define RT_MESH_BYTES_PER_MESH     2048u
 
 /* Builds the BVH inside the block.  After it, adds return

@@ -24,3 +24,9 @@ bench-tools: all $(B)/bench/kernel_bench $(B)/bench/scale_bench
 # (so kernel_bench is compiled against Embree if it was just installed).
 bench: all
 	python3 tools/bench/bench.py --build-dir $(B) --make '$(MAKE)' $(BENCH_ARGS)
+
+# The mesh row (issue 17): an indexed 1M-triangle mesh, ours against
+# Embree, through the public API only.
+$(B)/bench/mesh_bench: tools/bench/mesh_bench.c $(STATIC) include/whitted.h | $(B)/bench
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(STATIC) $(if $(BENCH_EMBREE),-lembree3) -lm $(LDLIBS)
+bench-tools: $(B)/bench/mesh_bench

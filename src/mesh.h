@@ -44,7 +44,7 @@ typedef struct {
  * larger leaf), so the block can be sized before the tree exists.  An SAH
  * tree with leaves of up to four needs about n / 25 (measured on the
  * bench meshes), so 1 / 16 rarely binds. */
-#define MESH_NODE_RATIO 16u
+#define MESH_NODE_RATIO 12u
 static inline uint32_t mesh_node_budget(uint32_t n) { return n / MESH_NODE_RATIO + 1u; }
 static inline uint32_t mesh_block_need(uint32_t n) { return (n + 3u) / 4u; }
 
@@ -56,12 +56,19 @@ int mesh_triangle_valid(const struct rt_scene *s, const prim_mesh *m, uint32_t t
 void mesh_triangle(const struct rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3]);
 int32_t mesh_material(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
 
+/* The block holding lane `lane` of mesh m's leaves. */
+static inline const tri4_block *mesh_lane_block(const unsigned char *heap, const prim_mesh *m, uint32_t lane)
+{
+    return (const tri4_block *)(const void *)(heap + (size_t)m->block_at * MESH_UNIT) + lane / 4;
+}
+
 /* ---- mesh_build.c: every mesh's tree, at commit, before the scene's */
 void mesh_build_all(struct rt_scene *s);
 
 /* ---- mesh_traverse.c (compiled twice like bvh_traverse.c).  r is in
- * the mesh's own space.  Closest: 1 and h (t, u, v, part = triangle; ref
- * left to the caller).  Any: 1 if some triangle is hit.  Shadow: the
+ * the mesh's own space.  Closest: 1 and h (t, u, v, part = the lane of
+ * the mesh's blocks that was hit, see mesh_lane_block; ref left to the
+ * caller).  Any: 1 if some triangle is hit.  Shadow: the
  * product of the transmittances of every triangle crossed, into *trans;
  * 1 if it reached zero.  tests counts triangle tests, visits nodes. */
 int mesh_closest(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,

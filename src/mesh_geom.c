@@ -35,12 +35,19 @@ int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
 }
 
 /* The same arithmetic as a triangle added alone (triangle_surface), with
- * the normal triangle_geom_normal would have stored: the same bits. */
+ * the normal triangle_geom_normal would have stored: the same bits.  h->part
+ * is the lane of the mesh's blocks (mesh_traverse.c): the block the test
+ * just read holds the vertices and the triangle's index, still in cache. */
 void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
 {
-    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + h->part);
+    const tri4_block *b = mesh_lane_block(s->mesh_heap, m, h->part);
+    int l = (int)(h->part % 4);
+    uint32_t tri = b->tri[l];
+    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + tri);
     prim_triangle t;
-    t.v0 = s->mesh_vertices[ix[0]]; t.v1 = s->mesh_vertices[ix[1]]; t.v2 = s->mesh_vertices[ix[2]];
+    t.v0 = v3(b->v[0][l], b->v[1][l], b->v[2][l]);
+    t.v1 = v3(b->v[3][l], b->v[4][l], b->v[5][l]);
+    t.v2 = v3(b->v[6][l], b->v[7][l], b->v[8][l]);
     o->p = blend3(t.v0, t.v1, t.v2, h->u, h->v);
     o->ng = triangle_geom_normal(&t);
     if (m->normals >= 0) {
@@ -51,14 +58,14 @@ void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_s
     }
     if (m->uvs >= 0) {
         const float *uv = s->mesh_uvs + 2 * (size_t)(uint32_t)m->uvs;
-        size_t a = 2 * (size_t)(ix[0] - m->first_vertex), b = 2 * (size_t)(ix[1] - m->first_vertex),
-               c = 2 * (size_t)(ix[2] - m->first_vertex);
+        size_t ua = 2 * (size_t)(ix[0] - m->first_vertex), ub = 2 * (size_t)(ix[1] - m->first_vertex),
+               uc = 2 * (size_t)(ix[2] - m->first_vertex);
         float w = 1.0f - h->u - h->v;
-        o->tex_u = w * uv[a] + (h->u * uv[b] + h->v * uv[c]);
-        o->tex_v = w * uv[a + 1] + (h->u * uv[b + 1] + h->v * uv[c + 1]);
+        o->tex_u = w * uv[ua] + (h->u * uv[ub] + h->v * uv[uc]);
+        o->tex_v = w * uv[ua + 1] + (h->u * uv[ub + 1] + h->v * uv[uc + 1]);
         o->has_tex = 1;
     }
-    o->material = mesh_material(s, m, h->part);
-    o->primitive = (int32_t)h->part;
+    o->material = mesh_material(s, m, tri);
+    o->primitive = (int32_t)tri;
     o->u = h->u; o->v = h->v;
 }

@@ -41,9 +41,10 @@ static int lane_test(const tri4_block *b, int lane, const ray_ctx *r, float tmin
 }
 
 /* Lanes [first, first + count) of the blocks: the nearest hit below
- * tmax into *h (part = the triangle), 1 if any.  any = 1 stops at the
+ * tmax into *h (part = the lane: its block holds the triangle's index
+ * and the vertices hit_complete needs, still in cache), 1 if any.  any = 1 stops at the
  * first hit. */
-static inline int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t count, const ray_ctx *r,
+static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t count, const ray_ctx *r,
                             float tmin, float tmax, hit_rec *h, int any)
 {
     uint32_t bi, end = first + count;
@@ -66,7 +67,7 @@ static inline int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t c
             } else if (!(slow & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) {
                 continue;
             }
-            tmp.part = b->tri[lane];
+            tmp.part = 4 * bi + (uint32_t)lane;
             *h = tmp; tmax = tmp.t; found = 1;
             if (any) return 1;
         }
@@ -74,7 +75,7 @@ static inline int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t c
         for (lane = 0; lane < 4; lane++) {
             hit_rec tmp;
             if (!(lanes & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) continue;
-            tmp.part = b->tri[lane];
+            tmp.part = 4 * bi + (uint32_t)lane;
             *h = tmp; tmax = tmp.t; found = 1;
             if (any) return 1;
         }

@@ -8,7 +8,7 @@
 #include <emmintrin.h>
 /* Lanes hit in (tmin, tmax): mask; t, u, v per lane.  Lanes needing the
  * double-precision edge functions come back in *slow, untested. */
-static inline int tri4_sse(const tri4_block *b, const ray_ctx *r, float tmin, float tmax,
+static FORCE_INLINE int tri4_sse(const tri4_block *b, const ray_ctx *r, float tmin, float tmax,
                     float t[4], float u[4], float v[4], int *slow)
 {
     const int kx = r->kx, ky = r->ky, kz = r->kz;
