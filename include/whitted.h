@@ -341,6 +341,29 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
                           uint32_t triangle_count, int32_t material,
                           const int32_t *materials, uint32_t *degenerate);
 
+/* Places mesh (an object id from rt_scene_add_mesh) again, as a new
+ * object, under the affine map xf: 3 rows of 4 floats, world =
+ * A local + b with xf = {a00, a01, a02, b0,  a10, a11, a12, b1,  a20, a21,
+ * a22, b2}, each coordinate computed as ((a0 x + a1 y) + a2 z) + b in
+ * float (so geometry baked with that expression has the same vertices).
+ * Any invertible A: rotation, non-uniform scale, shear, mirroring.
+ * material -1 keeps the mesh's own materials, else every triangle of this
+ * placement takes that one.  The mesh is stored once: an instance costs
+ * RT_INSTANCE_BYTES bytes of the block (capacity: instances 1), its
+ * rays go into the mesh's space by the inverse map (a two-level tree).
+ * Hits report kind RT_KIND_MESH, the instance's object id, the triangle
+ * as primitive; points and normals in world space (normals by the
+ * inverse transpose).  Returns the object id or RT_ERR_BAD_ID (not a
+ * mesh, material), RT_ERR_INVALID_ARG (NULL, NaN/Inf), RT_ERR_DEGENERATE
+ * (A singular), RT_ERR_NO_MEMORY, RT_ERR_COMMITTED. */
+int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12],
+                              int32_t material);
+/* visible = 0: the mesh itself is not drawn where it was added, only its
+ * instances are (a mesh kept as a prototype).  RT_ERR_BAD_ID if not a
+ * mesh; before commit only. */
+rt_status rt_scene_set_mesh_visible(rt_scene *s, int32_t mesh, int32_t visible);
+#define RT_INSTANCE_BYTES 640u
+
 #define RT_MESH_BYTES_PER_VERTEX   12u
 #define RT_MESH_BYTES_PER_TRIANGLE 78u
 #define RT_MESH_BYTES_PER_MESH     2048u

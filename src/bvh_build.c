@@ -172,7 +172,7 @@ rt_status bvh_build(rt_scene *s, const sah_runner *run)
             /* A mesh is one reference with its tree's box (mesh_build.c
              * ran first); a mesh of degenerate triangles only has none. */
             if (k == RT_KIND_MESH) {
-                if (s->meshes[i].valid) {
+                if (s->meshes[i].valid && !s->meshes[i].hidden) {
                     s->refs[n] = REF_MAKE(RT_KIND_MESH, i);
                     s->build_boxes[n++] = s->meshes[i].box;
                 }
@@ -183,6 +183,13 @@ rt_status bvh_build(rt_scene *s, const sah_runner *run)
             n++;
         }
     }
+    /* Each instance is one reference with the world box of its mesh's
+     * (instance.c, after mesh_build.c). */
+    for (i = 0; i < s->used.instances; i++)
+        if (s->meshes[s->instances[i].mesh].valid) {
+            s->refs[n] = REF_MAKE(REF_KIND_INSTANCE, i);
+            s->build_boxes[n++] = s->instances[i].box;
+        }
     s->ref_count = n;
     s->node_count = 0;
     s->wide_count = 0;

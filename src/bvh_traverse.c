@@ -36,6 +36,9 @@ static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, fl
     if (REF_KIND(ref) == RT_KIND_MESH)
         return BVH_NAME(mesh_closest)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
+    if (REF_KIND(ref) == REF_KIND_INSTANCE)
+        return BVH_NAME(instance_closest)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
+                                          &tests[RT_KIND_COUNT]);
     tests[REF_KIND(ref)]++;
     return kind_intersect(s, ref, r, tmin, tmax, h);
 }
@@ -143,6 +146,9 @@ static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float 
     if (REF_KIND(ref) == RT_KIND_MESH)   /* its triangles' materials multiply themselves in */
         return BVH_NAME(mesh_shadow)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, trans, &tests[RT_KIND_MESH],
                                      &tests[RT_KIND_COUNT]);
+    if (REF_KIND(ref) == REF_KIND_INSTANCE)
+        return BVH_NAME(instance_shadow)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, trans,
+                                         &tests[RT_KIND_MESH], &tests[RT_KIND_COUNT]);
     tests[REF_KIND(ref)]++;
     crossings = kind_crossings(s, ref, r, tmin, tmax);
     if (!crossings) return 0;
@@ -160,6 +166,9 @@ static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r,
         if (REF_KIND(ref) == RT_KIND_MESH)
             return BVH_NAME(mesh_any)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
+        if (REF_KIND(ref) == REF_KIND_INSTANCE)
+            return BVH_NAME(instance_any)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
+                                          &tests[RT_KIND_COUNT]);
         tests[REF_KIND(ref)]++;
         return kind_occludes(s, ref, r, tmin, tmax);
     }

@@ -34,7 +34,7 @@ void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit 
     out->normal = ns;
     out->object = kind_object(s, h->ref);
     out->material = o.material;
-    out->kind = REF_KIND(h->ref);
+    out->kind = REF_KIND(h->ref) == REF_KIND_INSTANCE ? RT_KIND_MESH : REF_KIND(h->ref);
     out->primitive = o.primitive;
     out->u = o.u; out->v = o.v;
     out->tex_u = o.tex_u; out->tex_v = o.tex_v;

@@ -18,8 +18,11 @@
 
 #include "scene_layout.h"
 
-/* ---- mesh_geom.c: a mesh triangle's surface (mesh.h has the rest) */
+/* ---- mesh_geom.c: a mesh triangle's surface (mesh.h has the rest),
+ * and an instance's (REF_KIND_INSTANCE: refs only, not an RT_KIND_; its
+ * hits report RT_KIND_MESH) */
 void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o);
+void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o);
 
 /* How many of the kind the scene holds. */
 static inline uint32_t kind_count(const rt_scene *s, int kind)
@@ -100,6 +103,8 @@ static inline int32_t kind_material(const rt_scene *s, uint32_t ref)
     case RT_KIND_TRIANGLE: return s->triangles[i].material;
     case RT_KIND_POLYGON: return s->polygons[i].material;
     case RT_KIND_MESH: return s->meshes[i].material;   /* per triangle: mesh_material */
+    case REF_KIND_INSTANCE:
+        return s->instances[i].material >= 0 ? s->instances[i].material : s->meshes[s->instances[i].mesh].material;
     default: return s->cones[i].material;
     }
 }
@@ -113,6 +118,7 @@ static inline int32_t kind_object(const rt_scene *s, uint32_t ref)
     case RT_KIND_TRIANGLE: return s->triangles[i].object;
     case RT_KIND_POLYGON: return s->polygons[i].object;
     case RT_KIND_MESH: return s->meshes[i].object;
+    case REF_KIND_INSTANCE: return s->instances[i].object;
     default: return s->cones[i].object;
     }
 }
@@ -132,6 +138,7 @@ static inline void kind_surface(const rt_scene *s, const hit_rec *h, hit_surface
         else polygon_surface(&s->polygons[i], o);
         break;
     case RT_KIND_MESH: mesh_surface(s, &s->meshes[i], h, o); break;
+    case REF_KIND_INSTANCE: instance_surface(s, &s->instances[i], h, o); break;
     default: cone_surface(&s->cones[i], o); break;
     }
 }

@@ -21,11 +21,45 @@ typedef struct {
     int32_t uvs;            /* first of vertex_count in mesh_uvs, -1 = none */
     int32_t materials;      /* first of tri_count in mesh_materials, -1 = one */
     int32_t material, object;
+    int32_t hidden;         /* rt_scene_set_mesh_visible(.., 0): only instances show it */
     uint32_t node_at;       /* its wide nodes, in 32-byte units of mesh_heap */
     uint32_t node_count;
     uint32_t block_at;      /* its leaf blocks, in 32-byte units of mesh_heap */
     uint32_t block_count;
 } prim_mesh;
+
+/* Another placement of a mesh (instance.c): world = A local + b with A
+ * the 3 x 3 part of xf (row-major 3 x 4).  Rays go into the mesh's space
+ * by the inverse, hits come back by xf (points, vertices) and by the
+ * inverse transpose (normals). */
+typedef struct {
+    float xf[12];           /* object to world, rows (a00 a01 a02 b0) ... */
+    float inv[12];          /* world to object */
+    bvh_box box;            /* world box of the mesh's box, padded */
+    uint32_t mesh;          /* index into meshes */
+    int32_t material;       /* -1: the mesh's own */
+    int32_t object;
+} prim_instance;
+#define REF_KIND_INSTANCE 6     /* refs of instances (rt_hit.kind says RT_KIND_MESH) */
+
+/* x' = ((a0 x + a1 y) + a2 z) + b: the order of operations of every
+ * transform of a point, so a caller can bake the same bits. */
+static inline rt_vec3 xf_point(const float *m, rt_vec3 p)
+{
+    return v3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+              m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
+}
+static inline rt_vec3 xf_dir(const float *m, rt_vec3 d)
+{
+    return v3(m[0] * d.x + m[1] * d.y + m[2] * d.z, m[4] * d.x + m[5] * d.y + m[6] * d.z,
+              m[8] * d.x + m[9] * d.y + m[10] * d.z);
+}
+/* By the transpose of m's 3 x 3 part: normals go by the inverse's. */
+static inline rt_vec3 xf_normal(const float *inv, rt_vec3 n)
+{
+    return v3(inv[0] * n.x + inv[4] * n.y + inv[8] * n.z, inv[1] * n.x + inv[5] * n.y + inv[9] * n.z,
+              inv[2] * n.x + inv[6] * n.y + inv[10] * n.z);
+}
 
 /* A mesh tree's wide nodes are the scene's wide_node: a slot with count 0
  * is a node (child = its index among the mesh's nodes), else a leaf of
@@ -77,12 +111,33 @@ int mesh_any(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, flo
              uint64_t *tests, uint64_t *visits);
 int mesh_shadow(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                 rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+/* The same through an instance: the ray taken into the mesh's space
+ * (t is the same on both sides: the map is affine); shadow takes the
+ * instance's material when it has one. */
+int instance_closest_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                          float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits);
+int instance_any_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                      uint64_t *tests, uint64_t *visits);
+int instance_shadow_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                         float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int instance_closest_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                          float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits);
+int instance_any_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                      uint64_t *tests, uint64_t *visits);
+int instance_shadow_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                         float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+/* ---- instance.c: boxes at commit, after the meshes' trees */
+void instance_bounds_all(struct rt_scene *s);
 int mesh_closest_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits);
 int mesh_any_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                   uint64_t *tests, uint64_t *visits);
 int mesh_shadow_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                      rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int mesh_shadow_as_base(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+                        float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int mesh_shadow_as_avx2(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+                        float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
 int mesh_closest_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits);
 int mesh_any_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,

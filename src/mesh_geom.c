@@ -37,8 +37,13 @@ int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
 /* The same arithmetic as a triangle added alone (triangle_surface), with
  * the normal triangle_geom_normal would have stored: the same bits.  h->part
  * is the lane of the mesh's blocks (mesh_traverse.c): the block the test
- * just read holds the vertices and the triangle's index, still in cache. */
-void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
+ * just read holds the vertices and the triangle's index, still in cache.
+ * Through an instance (in not NULL) the vertices are first mapped to
+ * world space with xf_point, so the point and normals are those of the
+ * same triangle baked into world space: on its plane, as offset.c wants,
+ * whatever the map; vertex normals go by the inverse transpose, each
+ * normalised, as a baked copy's would be. */
+static void surface(const rt_scene *s, const prim_mesh *m, const prim_instance *in, const hit_rec *h, hit_surface *o)
 {
     const tri4_block *b = mesh_lane_block(s->mesh_heap, m, h->part);
     int l = (int)(h->part % 4);
@@ -48,12 +53,18 @@ void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_s
     t.v0 = v3(b->v[0][l], b->v[1][l], b->v[2][l]);
     t.v1 = v3(b->v[3][l], b->v[4][l], b->v[5][l]);
     t.v2 = v3(b->v[6][l], b->v[7][l], b->v[8][l]);
+    if (in) { t.v0 = xf_point(in->xf, t.v0); t.v1 = xf_point(in->xf, t.v1); t.v2 = xf_point(in->xf, t.v2); }
     o->p = blend3(t.v0, t.v1, t.v2, h->u, h->v);
     o->ng = triangle_geom_normal(&t);
     if (m->normals >= 0) {
         const rt_vec3 *n = s->mesh_normals + (uint32_t)m->normals;   /* by mesh-local vertex */
-        o->ns = v_norm(blend3(n[ix[0] - m->first_vertex], n[ix[1] - m->first_vertex], n[ix[2] - m->first_vertex],
-                              h->u, h->v));
+        rt_vec3 n0 = n[ix[0] - m->first_vertex], n1 = n[ix[1] - m->first_vertex], n2 = n[ix[2] - m->first_vertex];
+        if (in) {
+            n0 = v_norm(xf_normal(in->inv, n0));
+            n1 = v_norm(xf_normal(in->inv, n1));
+            n2 = v_norm(xf_normal(in->inv, n2));
+        }
+        o->ns = v_norm(blend3(n0, n1, n2, h->u, h->v));
         o->smooth = 1;
     }
     if (m->uvs >= 0) {
@@ -65,7 +76,17 @@ void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_s
         o->tex_v = w * uv[ua + 1] + (h->u * uv[ub + 1] + h->v * uv[uc + 1]);
         o->has_tex = 1;
     }
-    o->material = mesh_material(s, m, tri);
+    o->material = in && in->material >= 0 ? in->material : mesh_material(s, m, tri);
     o->primitive = (int32_t)tri;
     o->u = h->u; o->v = h->v;
+}
+
+void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
+{
+    surface(s, m, NULL, h, o);
+}
+
+void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o)
+{
+    surface(s, &s->meshes[in->mesh], in, h, o);
 }

@@ -170,8 +170,9 @@ int MESH_NAME(mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r,
     return blocked;
 }
 
-int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
-                           rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+/* material >= 0 stands for every triangle's own (an instance's). */
+int MESH_NAME(mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+                              float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
     uint32_t stack[STACK_SIZE];
     const wide_node *nodes = mesh_nodes(s, m);
@@ -196,8 +197,10 @@ int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx 
             for (lane = n->child[k]; lane < n->child[k] + n->count[k] && !blocked; lane++) {
                 const tri4_block *b = &blocks[lane / 4];
                 hit_rec tmp;
+                int32_t mat;
                 if (!lane_test(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
-                *trans = v_mul(*trans, s->materials[mesh_material(s, m, b->tri[lane % 4])].transmissive);
+                mat = material >= 0 ? material : mesh_material(s, m, b->tri[lane % 4]);
+                *trans = v_mul(*trans, s->materials[mat].transmissive);
                 blocked = v_is_zero(*trans);
             }
         }
@@ -205,6 +208,42 @@ int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx 
     *tests += nt;
     *visits += nv;
     return blocked;
+}
+
+int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                           rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    return MESH_NAME(mesh_shadow_as)(s, m, -1, r, tmin, tmax, trans, tests, visits);
+}
+
+/* The ray in the instance's mesh space: o and d by the inverse, t kept. */
+static inline void instance_ray(const prim_instance *in, const ray_ctx *r, ray_ctx *out)
+{
+    ray_ctx_init(out, xf_point(in->inv, r->o), xf_dir(in->inv, r->d));
+}
+
+int MESH_NAME(instance_closest)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                                float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits)
+{
+    ray_ctx rl;
+    instance_ray(in, r, &rl);
+    return MESH_NAME(mesh_closest)(s, &s->meshes[in->mesh], &rl, tmin, tmax, h, tests, visits);
+}
+
+int MESH_NAME(instance_any)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                            uint64_t *tests, uint64_t *visits)
+{
+    ray_ctx rl;
+    instance_ray(in, r, &rl);
+    return MESH_NAME(mesh_any)(s, &s->meshes[in->mesh], &rl, tmin, tmax, tests, visits);
+}
+
+int MESH_NAME(instance_shadow)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+                               float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    ray_ctx rl;
+    instance_ray(in, r, &rl);
+    return MESH_NAME(mesh_shadow_as)(s, &s->meshes[in->mesh], in->material, &rl, tmin, tmax, trans, tests, visits);
 }
 
 #ifdef MESH_DISPATCH
@@ -224,6 +263,26 @@ int mesh_shadow_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, fl
                      rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
     return mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
+}
+int mesh_shadow_as_avx2(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r, float tmin,
+                        float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    return mesh_shadow_as_base(s, m, material, r, tmin, tmax, trans, tests, visits);
+}
+int instance_closest_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                          hit_rec *h, uint64_t *tests, uint64_t *visits)
+{
+    return instance_closest_base(s, in, r, tmin, tmax, h, tests, visits);
+}
+int instance_any_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                      uint64_t *tests, uint64_t *visits)
+{
+    return instance_any_base(s, in, r, tmin, tmax, tests, visits);
+}
+int instance_shadow_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+                         rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
+{
+    return instance_shadow_base(s, in, r, tmin, tmax, trans, tests, visits);
 }
 #endif
 

@@ -11,7 +11,7 @@
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
 typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
-           polygons, polygon_vertices, cones, meshes, mesh_vertices, mesh_indices, mesh_normals,
+           polygons, polygon_vertices, cones, meshes, instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_refs, mesh_heap, mesh_heap_bytes,
            wide, refs, nodes, boxes, scratch_end, end;
 } layout;
@@ -83,6 +83,7 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
            add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
            add_section(&at, c->meshes, sizeof(prim_mesh), &l->meshes) &&
+           add_section(&at, c->instances, sizeof(prim_instance), &l->instances) &&
            add_section(&at, c->mesh_vertices, sizeof(rt_vec3), &l->mesh_vertices) &&
            add_section(&at, c->mesh_triangles, 3 * sizeof(uint32_t), &l->mesh_indices) &&
            add_section(&at, c->mesh_normals, sizeof(rt_vec3), &l->mesh_normals) &&
@@ -140,6 +141,7 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->polygon_vertices = (rt_vec3 *)(void *)(base + l.polygon_vertices);
     s->cones = (prim_cone *)(void *)(base + l.cones);
     s->meshes = (prim_mesh *)(void *)(base + l.meshes);
+    s->instances = (prim_instance *)(void *)(base + l.instances);
     s->mesh_vertices = (rt_vec3 *)(void *)(base + l.mesh_vertices);
     s->mesh_indices = (uint32_t *)(void *)(base + l.mesh_indices);
     s->mesh_normals = (rt_vec3 *)(void *)(base + l.mesh_normals);
@@ -589,6 +591,7 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     runner.fn = run;
     runner.ud = ud;
     mesh_build_all(s);
+    instance_bounds_all(s);
     st = bvh_build(s, &runner);
     if (st) return st;
     s->use_avx2 = bvh_uses_avx2();
@@ -606,7 +609,7 @@ size_t scene_bytes_used(const rt_scene *s)
            u->cones * sizeof(prim_cone) + u->meshes * sizeof(prim_mesh) +
            u->mesh_vertices * sizeof(rt_vec3) + u->mesh_triangles * 3 * sizeof(uint32_t) +
            u->mesh_normals * sizeof(rt_vec3) + u->mesh_uvs * 2 * sizeof(float) +
-           u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used +
+           u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used + u->instances * sizeof(prim_instance) +
            s->wide_count * sizeof(wide_node) +
            s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);
 }

@@ -26,6 +26,7 @@ struct rt_scene {
     rt_vec3 *polygon_vertices;
     prim_cone *cones;
     prim_mesh *meshes;          /* mesh.h; all the mesh arrays are empty */
+    prim_instance *instances;
     rt_vec3 *mesh_vertices;     /* sections when the capacity has no meshes */
     uint32_t *mesh_indices;     /* 3 per triangle, absolute vertex indices */
     rt_vec3 *mesh_normals;      /* unit */

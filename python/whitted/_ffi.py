@@ -284,6 +284,8 @@ def _declare(lib, tlib):
         ("rt_scene_add_cone", i32, [S, V, c_float, V, c_float, i32, i32]),
         ("rt_scene_add_mesh", i32, [S, c_void_p, u32, c_void_p, c_void_p, c_void_p, u32, i32,
                                     c_void_p, P(u32)]),
+        ("rt_scene_add_instance", i32, [S, i32, P(c_float), i32]),
+        ("rt_scene_set_mesh_visible", i32, [S, i32, i32]),
         ("rt_scene_commit", i32, [S]),
         ("rt_scene_update_sphere", i32, [S, i32, V, c_float]),
         ("rt_scene_update_mesh", i32, [S, i32, c_void_p, u32]),

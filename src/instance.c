@@ -1,0 +1,103 @@
+/* instance.c -- rt_scene_add_instance: a mesh placed again under a 3 x 4
+ * affine map, sharing the mesh's vertices and tree (the bottom level of
+ * the two-level hierarchy); only the map, its inverse and a world box are
+ * stored per instance. */
+#include <string.h>
+#include "scene_layout.h"
+
+/* Index of the mesh with object id `object`, or -1. */
+static int32_t find_mesh(const rt_scene *s, int32_t object)
+{
+    uint32_t i;
+    for (i = 0; i < s->used.meshes; i++)
+        if (s->meshes[i].object == object) return (int32_t)i;
+    return -1;
+}
+
+/* The inverse of the affine map in double, rounded once to float: 0 if
+ * it is singular or the inverse is not finite in float. */
+static int affine_inverse(const float *m, float *inv)
+{
+    double a[9], c[9], det, b[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        a[3 * i] = m[4 * i]; a[3 * i + 1] = m[4 * i + 1]; a[3 * i + 2] = m[4 * i + 2];
+        b[i] = m[4 * i + 3];
+    }
+    /* adjugate (cofactors, transposed) over the determinant */
+    c[0] = a[4] * a[8] - a[5] * a[7]; c[1] = a[2] * a[7] - a[1] * a[8]; c[2] = a[1] * a[5] - a[2] * a[4];
+    c[3] = a[5] * a[6] - a[3] * a[8]; c[4] = a[0] * a[8] - a[2] * a[6]; c[5] = a[2] * a[3] - a[0] * a[5];
+    c[6] = a[3] * a[7] - a[4] * a[6]; c[7] = a[1] * a[6] - a[0] * a[7]; c[8] = a[0] * a[4] - a[1] * a[3];
+    det = a[0] * c[0] + a[1] * c[3] + a[2] * c[6];
+    if (!(fabs(det) > 0) || !isfinite(det)) return 0;
+    for (i = 0; i < 3; i++) {
+        double r0 = c[3 * i] / det, r1 = c[3 * i + 1] / det, r2 = c[3 * i + 2] / det;
+        inv[4 * i] = (float)r0; inv[4 * i + 1] = (float)r1; inv[4 * i + 2] = (float)r2;
+        inv[4 * i + 3] = (float)-(r0 * b[0] + r1 * b[1] + r2 * b[2]);
+    }
+    for (i = 0; i < 12; i++)
+        if (!isfinite(inv[i])) return 0;
+    /* a matrix whose inverse rounds to zero in float is as good as singular */
+    return inv[0] != 0 || inv[1] != 0 || inv[2] != 0;
+}
+
+int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12], int32_t material)
+{
+    prim_instance *p;
+    float inv[12];
+    int32_t mi;
+    int i;
+    rt_status st = scene_can_add(s, "instance");
+    if (st) return st;
+    if (!xf) return scene_fail(s, RT_ERR_INVALID_ARG, "instance: NULL transform");
+    mi = find_mesh(s, mesh);
+    if (mi < 0) return scene_fail(s, RT_ERR_BAD_ID, "instance: object %d is not a mesh", (int)mesh);
+    if (material != -1 && (st = scene_check_material(s, material, "instance"))) return st;
+    for (i = 0; i < 12; i++)
+        if (!isfinite(xf[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "instance: transform entry %d is not finite", i);
+    if (!affine_inverse(xf, inv))
+        return scene_fail(s, RT_ERR_DEGENERATE, "instance: the transform is singular (its 3 x 3 part has no inverse)");
+    if (s->used.instances >= s->cap.instances) return scene_full(s, "instance", "instances", s->cap.instances);
+    p = &s->instances[s->used.instances++];
+    memcpy(p->xf, xf, sizeof p->xf);
+    memcpy(p->inv, inv, sizeof p->inv);
+    p->mesh = (uint32_t)mi;
+    p->material = material;
+    p->object = s->objects;
+    return s->objects++;
+}
+
+rt_status rt_scene_set_mesh_visible(rt_scene *s, int32_t mesh, int32_t visible)
+{
+    int32_t mi;
+    rt_status st = scene_can_add(s, "mesh visibility");
+    if (st) return st;
+    mi = find_mesh(s, mesh);
+    if (mi < 0) return scene_fail(s, RT_ERR_BAD_ID, "mesh visibility: object %d is not a mesh", (int)mesh);
+    s->meshes[mi].hidden = !visible;
+    return RT_OK;
+}
+
+/* The world box of each instance: its mesh's box corners mapped (in
+ * double, rounded outwards by box_pad) so that every world ray whose
+ * mesh-space copy meets a triangle passes the box too. */
+void instance_bounds_all(rt_scene *s)
+{
+    uint32_t i;
+    for (i = 0; i < s->used.instances; i++) {
+        prim_instance *p = &s->instances[i];
+        const bvh_box *mb = &s->meshes[p->mesh].box;
+        int c, a;
+        for (a = 0; a < 3; a++) { p->box.lo[a] = INFINITY; p->box.hi[a] = -INFINITY; }
+        if (!s->meshes[p->mesh].valid) continue;
+        for (c = 0; c < 8; c++) {
+            double q[3] = {c & 1 ? mb->hi[0] : mb->lo[0], c & 2 ? mb->hi[1] : mb->lo[1], c & 4 ? mb->hi[2] : mb->lo[2]};
+            for (a = 0; a < 3; a++) {
+                double w = p->xf[4 * a] * q[0] + p->xf[4 * a + 1] * q[1] + p->xf[4 * a + 2] * q[2] + p->xf[4 * a + 3];
+                if ((float)w < p->box.lo[a]) p->box.lo[a] = (float)w;
+                if ((float)w > p->box.hi[a]) p->box.hi[a] = (float)w;
+            }
+        }
+        box_pad(&p->box);
+    }
+}
