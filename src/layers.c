@@ -30,6 +30,12 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
         grow(&all, &b);
     }
     for (i = 0; i < s->used.cones; i++, n++) { cone_bounds(&s->cones[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.meshes; i++)
+        if (!s->meshes[i].hidden) { mesh_vertex_bounds(s, &s->meshes[i], NULL, &b); grow(&all, &b); n++; }
+    for (i = 0; i < s->used.instances; i++, n++) {
+        mesh_vertex_bounds(s, &s->meshes[s->instances[i].mesh], &s->instances[i], &b);
+        grow(&all, &b);
+    }
     if (n == 0) return RT_ERR_DEGENERATE;
     *lo = v3(all.lo[0], all.lo[1], all.lo[2]);
     *hi = v3(all.hi[0], all.hi[1], all.hi[2]);

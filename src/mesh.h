@@ -84,6 +84,9 @@ static inline uint32_t mesh_block_need(uint32_t n) { return (n + 3u) / 4u; }
 
 struct rt_scene;
 /* ---- mesh.c */
+/* The box of the mesh's vertices, or of instance in of it (in world
+ * space; in may be NULL). */
+void mesh_vertex_bounds(const struct rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b);
 /* 1 if mesh-local triangle t is in the tree (not degenerate). */
 int mesh_triangle_valid(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
 /* The three vertices of mesh-local triangle t. */

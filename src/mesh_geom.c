@@ -34,6 +34,39 @@ int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
     return !zero_area(v[0], v[1], v[2]);
 }
 
+/* The box of the mesh's vertices (before commit too), or of an instance
+ * of it in world space (the corners mapped, padded). */
+void mesh_vertex_bounds(const rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b)
+{
+    uint32_t i;
+    int a, c;
+    bvh_box v;
+    v.lo[0] = v.lo[1] = v.lo[2] = INFINITY;
+    v.hi[0] = v.hi[1] = v.hi[2] = -INFINITY;
+    for (i = 0; i < m->vertex_count; i++) {
+        rt_vec3 p = s->mesh_vertices[m->first_vertex + i];
+        float q[3];
+        q[0] = p.x; q[1] = p.y; q[2] = p.z;
+        for (a = 0; a < 3; a++) {
+            if (q[a] < v.lo[a]) v.lo[a] = q[a];
+            if (q[a] > v.hi[a]) v.hi[a] = q[a];
+        }
+    }
+    if (!in) { *b = v; return; }
+    b->lo[0] = b->lo[1] = b->lo[2] = INFINITY;
+    b->hi[0] = b->hi[1] = b->hi[2] = -INFINITY;
+    for (c = 0; c < 8; c++) {
+        rt_vec3 p = xf_point(in->xf, v3(c & 1 ? v.hi[0] : v.lo[0], c & 2 ? v.hi[1] : v.lo[1], c & 4 ? v.hi[2] : v.lo[2]));
+        float q[3];
+        q[0] = p.x; q[1] = p.y; q[2] = p.z;
+        for (a = 0; a < 3; a++) {
+            if (q[a] < b->lo[a]) b->lo[a] = q[a];
+            if (q[a] > b->hi[a]) b->hi[a] = q[a];
+        }
+    }
+    box_pad(b);
+}
+
 /* The same arithmetic as a triangle added alone (triangle_surface), with
  * the normal triangle_geom_normal would have stored: the same bits.  h->part
  * is the lane of the mesh's blocks (mesh_traverse.c): the block the test

@@ -128,7 +128,13 @@ START_TEST(instances_hit_like_baked_geometry)
     rt_scene *a, *b;
     uint32_t g = 3u;
     int i, hits = 0, edge = 0;
+    rt_vec3 lo, hi, blo, bhi;
     build(&a, &b);
+    /* rt_scene_bounds holds the instances as the baked meshes */
+    ck_assert_int_eq(rt_scene_bounds(a, &lo, &hi), RT_OK);
+    ck_assert_int_eq(rt_scene_bounds(b, &blo, &bhi), RT_OK);
+    ck_assert(lo.x <= blo.x && lo.y <= blo.y && lo.z <= blo.z && hi.x >= bhi.x && hi.y >= bhi.y && hi.z >= bhi.z);
+    ck_assert(hi.x - lo.x < 2 * (bhi.x - blo.x));
     for (i = 0; i < 30000; i++) {
         rt_ray r;
         rt_hit ha, hb;
@@ -151,6 +157,8 @@ START_TEST(instances_hit_like_baked_geometry)
         }
         if (sa != RT_HIT || ha.kind == RT_KIND_PLANE) continue;
         hits++;
+        ck_assert(ha.point.x >= lo.x && ha.point.y >= lo.y && ha.point.z >= lo.z && ha.point.x <= hi.x &&
+                  ha.point.y <= hi.y && ha.point.z <= hi.z);
         ck_assert_int_eq(ha.kind, RT_KIND_MESH);
         ck_assert_int_eq(ha.material, hb.material);
         ck_assert_int_eq(ha.inside, hb.inside);
