@@ -51,6 +51,7 @@ static inline void kind_bounds(const rt_scene *s, uint32_t ref, bvh_box *b)
     case RT_KIND_TRIANGLE: triangle_bounds(&s->triangles[i], b); break;
     case RT_KIND_POLYGON: polygon_bounds(&s->polygons[i], s->polygon_vertices, b); break;
     case RT_KIND_MESH: *b = s->meshes[i].box; break;
+    case REF_KIND_INSTANCE: *b = s->instances[i].box; break;
     default: cone_bounds(&s->cones[i], b); break;
     }
 }

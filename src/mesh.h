@@ -129,7 +129,8 @@ int instance_any_avx2(const struct rt_scene *s, const prim_instance *in, const r
                       uint64_t *tests, uint64_t *visits);
 int instance_shadow_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                          float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
-/* ---- instance.c: boxes at commit, after the meshes' trees */
+/* ---- mesh_geom.c: instance boxes, at commit and refit, after the
+ * meshes' trees */
 void instance_bounds_all(struct rt_scene *s);
 int mesh_closest_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits);

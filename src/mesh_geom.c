@@ -123,3 +123,28 @@ void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec 
 {
     surface(s, &s->meshes[in->mesh], in, h, o);
 }
+
+/* The world box of each instance (at commit and refit, after the
+ * meshes' trees): its mesh's box corners mapped (in
+ * double, rounded outwards by box_pad) so that every world ray whose
+ * mesh-space copy meets a triangle passes the box too. */
+void instance_bounds_all(rt_scene *s)
+{
+    uint32_t i;
+    for (i = 0; i < s->used.instances; i++) {
+        prim_instance *p = &s->instances[i];
+        const bvh_box *mb = &s->meshes[p->mesh].box;
+        int c, a;
+        for (a = 0; a < 3; a++) { p->box.lo[a] = INFINITY; p->box.hi[a] = -INFINITY; }
+        if (!s->meshes[p->mesh].valid) continue;
+        for (c = 0; c < 8; c++) {
+            double q[3] = {c & 1 ? mb->hi[0] : mb->lo[0], c & 2 ? mb->hi[1] : mb->lo[1], c & 4 ? mb->hi[2] : mb->lo[2]};
+            for (a = 0; a < 3; a++) {
+                double w = p->xf[4 * a] * q[0] + p->xf[4 * a + 1] * q[1] + p->xf[4 * a + 2] * q[2] + p->xf[4 * a + 3];
+                if ((float)w < p->box.lo[a]) p->box.lo[a] = (float)w;
+                if ((float)w > p->box.hi[a]) p->box.hi[a] = (float)w;
+            }
+        }
+        box_pad(&p->box);
+    }
+}

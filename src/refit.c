@@ -144,7 +144,7 @@ static int leaf_box(rt_scene *s, wide_node *n, int k, bvh_box *out)
     }
     for (i = 0; i < c; i++) {
         int kind = REF_KIND(s->refs[first + i]);
-        if (kind == RT_KIND_SPHERE || kind == RT_KIND_MESH) break;
+        if (kind == RT_KIND_SPHERE || kind == RT_KIND_MESH || kind == REF_KIND_INSTANCE) break;
     }
     if (i == c) return 0;
     for (i = 0; i < c; i++) {
@@ -165,6 +165,7 @@ void bvh_refit(rt_scene *s)
     uint32_t i;
     float scale = 0;
     for (i = 0; i < s->used.meshes; i++) refit_mesh(s, &s->meshes[i]);
+    instance_bounds_all(s);     /* their meshes' boxes moved */
     for (i = s->wide_count; i-- > 0;) {
         wide_node *n = &s->wide[i];
         int k;

@@ -293,6 +293,46 @@ START_TEST(bad_instances_change_nothing)
 }
 END_TEST
 
+/* Moving the mesh's vertices and refitting moves every instance of it:
+ * the refit scene answers as one committed from scratch with the moved
+ * vertices (same trees' triangles, so the same t bits). */
+START_TEST(refit_moves_instances)
+{
+    rt_scene *a, *b;
+    static float moved[3 * (GRID + 1) * (GRID + 1)];
+    rt_capacity c;
+    rt_scene *f;
+    uint32_t i, g = 11u;
+    int k, hits = 0;
+    build(&a, &b);
+    for (i = 0; i < 3 * nv; i++) moved[i] = pos[i] * (i % 3 == 1 ? 1.3f : 0.9f) + (i % 3 == 0 ? 0.05f : 0.0f);
+    ck_assert_int_eq(rt_scene_update_mesh(a, 1, moved), RT_OK);
+    ck_assert_int_eq(rt_scene_refit(a), RT_OK);
+    memset(&c, 0, sizeof c);
+    c.materials = 3; c.lights = 2; c.planes = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
+    c.mesh_normals = nv; c.mesh_uvs = nv; c.instances = NI;
+    ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &c, &f), RT_OK);
+    add_common(f);
+    ck_assert_int_eq(rt_scene_add_mesh(f, moved, nv, nrm, uvs, ix, nt, 0, NULL, NULL), 1);
+    ck_assert_int_eq(rt_scene_set_mesh_visible(f, 1, 0), RT_OK);
+    for (k = 0; k < NI; k++) ck_assert_int_eq(rt_scene_add_instance(f, 1, XF[k], k == 1 ? 2 : -1), 2 + k);
+    ck_assert_int_eq(rt_scene_commit(f), RT_OK);
+    for (k = 0; k < 20000; k++) {
+        rt_ray r;
+        rt_hit ha, hf;
+        rt_vec3 p = test_rand_point(&g, 4.0f);
+        r.origin = test_rand_point(&g, 14.0f);
+        r.dir = V(p.x - r.origin.x, p.y - r.origin.y, p.z - r.origin.z);
+        ck_assert_int_eq(rt_intersect(a, &r, 0, INFINITY, &ha), rt_intersect(f, &r, 0, INFINITY, &hf));
+        ck_assert_int_eq(rt_occluded(a, &r, 1e-3f, 0.7f), rt_occluded(f, &r, 1e-3f, 0.7f));
+        if (ha.object < 0) continue;
+        ck_assert(memcmp(&ha.t, &hf.t, sizeof ha.t) == 0);
+        hits += ha.kind == RT_KIND_MESH;
+    }
+    ck_assert_int_gt(hits, 3000);
+}
+END_TEST
+
 static Suite *instance_suite(void)
 {
     Suite *s = suite_create("instance");
@@ -303,6 +343,7 @@ static Suite *instance_suite(void)
     tcase_add_test(tc, picking_an_instance);
     tcase_add_test(tc, instance_bytes);
     tcase_add_test(tc, bad_instances_change_nothing);
+    tcase_add_test(tc, refit_moves_instances);
     suite_add_tcase(s, tc);
     return s;
 }
