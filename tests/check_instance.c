@@ -306,7 +306,7 @@ START_TEST(refit_moves_instances)
     int k, hits = 0;
     build(&a, &b);
     for (i = 0; i < 3 * nv; i++) moved[i] = pos[i] * (i % 3 == 1 ? 1.3f : 0.9f) + (i % 3 == 0 ? 0.05f : 0.0f);
-    ck_assert_int_eq(rt_scene_update_mesh(a, 1, moved), RT_OK);
+    ck_assert_int_eq(rt_scene_update_mesh(a, 1, moved, nv), RT_OK);
     ck_assert_int_eq(rt_scene_refit(a), RT_OK);
     memset(&c, 0, sizeof c);
     c.materials = 3; c.lights = 2; c.planes = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
