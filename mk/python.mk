@@ -4,7 +4,9 @@
 #                    (grafts libpng into whitted.libs/ and retags it manylinux).
 #   make test-wheel  installs that wheel in a second fresh venv and runs the
 #                    Python tests from outside the source tree against the
-#                    installed copy; then, for each other CPython 3.9+ found
+#                    installed copy, type-checks python/tests/typing_use.py
+#                    against it with mypy (so py.typed and the hints are
+#                    shipped); then, for each other CPython 3.9+ found
 #                    (WHEEL_PYTHONS), installs it and runs the README example.
 # auditwheel and patchelf (>= 0.14.5, newer than Debian 12's) come from PyPI
 # into the build venv.
@@ -30,10 +32,12 @@ wheel: all
 test-wheel: wheel
 	rm -rf $(WHEEL_TEST_ENV)
 	$(PYTHON) -m venv $(WHEEL_TEST_ENV)
-	$(WHEEL_TEST_ENV)/bin/python -m pip install -q $(WHEEL_DIR)/whitted-*.whl pytest
+	$(WHEEL_TEST_ENV)/bin/python -m pip install -q $(WHEEL_DIR)/whitted-*.whl pytest mypy
 	cd $(WHEEL_TEST_ENV) && env -u WHITTED_LIB -u PYTHONPATH WHITTED_TEST_INSTALLED=1 \
 	  WHITTED_TEST_BUILD=$(CURDIR)/$(B) WHITTED_SCENES=$(CURDIR)/scenes \
 	  bin/python -m pytest -q -p no:cacheprovider $(CURDIR)/python/tests
+	cd $(WHEEL_TEST_ENV) && env -u PYTHONPATH -u MYPYPATH bin/python -m mypy --no-incremental \
+	  $(CURDIR)/python/tests/typing_use.py
 	@set -e; for py in $(WHEEL_PYTHONS); do \
 	  echo "== wheel on $$($$py --version)"; rm -rf $(WHEEL_TEST_ENV)-other; \
 	  $$py -m venv $(WHEEL_TEST_ENV)-other; \

@@ -163,3 +163,29 @@ def test_progress_true_without_tqdm_prints_percent():
 def test_progress_argument_is_checked():
     with pytest.raises(TypeError, match="progress must be"):
         whitted.Scene.builtin().render(8, 8, progress="yes")
+
+
+def test_sigint_stops_a_long_batch_query():
+    # 3M rays into SPD balls3 (7382 spheres): seconds of work in chunks of
+    # 16384 rays; SIGINT as soon as the C calls are under way.
+    import threading
+    from conftest import scenes_dir
+    s = whitted.Scene.from_nff(os.path.join(scenes_dir(), "spd", "sizes", "balls3.nff"))
+    rng = np.random.default_rng(0)
+    o = rng.uniform(-1, 1, (3_000_000, 3)).astype(np.float32)
+    d = rng.normal(size=(3_000_000, 3)).astype(np.float32)
+    sent = []
+
+    def interrupt_when_under_way():
+        while not any(t.name == "whitted-call" for t in threading.enumerate()):
+            time.sleep(0.005)
+        time.sleep(0.1)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+    threading.Thread(target=interrupt_when_under_way, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        s.intersect(o, d, threads=1)
+    elapsed = time.monotonic() - sent[0]
+    assert elapsed < 1.0, elapsed
+    h = s.intersect(o[:100], d[:100])            # the scene still answers
+    assert h.shape == (100,)

@@ -43,7 +43,7 @@ class _TextBar:
 
 class _TqdmBar:
     def __init__(self, total: int, desc: str):
-        from tqdm.auto import tqdm
+        from tqdm.auto import tqdm  # type: ignore
         self.bar = tqdm(total=total, desc=desc, unit="px", unit_scale=True, leave=False)
 
     def update_to(self, done: int) -> None:

@@ -89,7 +89,7 @@ class CancelledError(WhittedError):
     """A render was stopped by its caller before the end."""
 
 
-class WhittedLibraryError(WhittedError, ImportError):
+class WhittedLibraryError(WhittedError, ImportError):  # type: ignore[misc]
     """libwhitted.so could not be found, or does not match this binding
     (version or struct sizes): raised by `import whitted`."""
 

@@ -14,7 +14,7 @@ import threading
 from concurrent.futures import ThreadPoolExecutor
 from ctypes import byref
 from dataclasses import dataclass
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -30,8 +30,8 @@ Vec = Union[float, Sequence[float], np.ndarray]   # a 3-vector, or one number fo
 # half a megabyte of block (the exact size is rt_scene_bytes of this).
 DEFAULT_CAPACITY = dict(materials=64, spheres=1024, planes=16, triangles=4096, normals=1024,
                         polygons=64, polygon_vertices=1024, cones=256, lights=16)
-CAPACITY_FIELDS = tuple(n for n, _ in _ffi.Capacity._fields_)
-SETTINGS_FIELDS = tuple(n for n, _ in _ffi.Settings._fields_)
+CAPACITY_FIELDS = tuple(f[0] for f in _ffi.Capacity._fields_)
+SETTINGS_FIELDS = tuple(f[0] for f in _ffi.Settings._fields_)
 
 
 @dataclass
@@ -90,7 +90,7 @@ class Scene:
     threads at once: every call releases the GIL while in C.
     """
 
-    def __init__(self, capacity=None, **counts):
+    def __init__(self, capacity: Optional[Dict[str, int]] = None, **counts: int):
         cap = dict(DEFAULT_CAPACITY)
         cap.update(capacity or {})
         cap.update(counts)
@@ -220,7 +220,8 @@ class Scene:
         return self
 
     @classmethod
-    def from_nff_text(cls, text, name=None, spd=False, extra=None):
+    def from_nff_text(cls, text: Union[str, bytes], name: Optional[str] = None, spd: bool = False,
+                      extra: Optional[Dict[str, int]] = None) -> "Scene":
         """A scene from NFF text (str or bytes).  name is used in error
         messages ("gears.nff:17: ..."); spd=True applies the SPD light
         intensities and makes render() follow the SPD procedure."""
@@ -240,7 +241,7 @@ class Scene:
         self._check(_ffi.lib.rt_load_nff(self._s, data, len(data),
                                          name.encode() if name else None, int(bool(spd)),
                                          byref(cam), byref(info)), name or "nff")
-        self.info = {k: getattr(info, k) for k, _ in _ffi.NffInfo._fields_}
+        self.info = {f[0]: getattr(info, f[0]) for f in _ffi.NffInfo._fields_}
         self.camera = Camera._from_c(cam) if info.has_view else None
         self.spd = bool(spd)
         self.nff = True
@@ -248,7 +249,8 @@ class Scene:
         return self
 
     @classmethod
-    def from_nff(cls, path, spd=False, extra=None):
+    def from_nff(cls, path: Union[str, "os.PathLike[str]"], spd: bool = False,
+                 extra: Optional[Dict[str, int]] = None) -> "Scene":
         """A scene from an NFF file; see from_nff_text."""
         path = os.fspath(path)
         try:
@@ -259,7 +261,9 @@ class Scene:
         return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra)
 
     @classmethod
-    def from_file(cls, path, width=None, height=None, spd=False, extra=None):
+    def from_file(cls, path: Union[str, "os.PathLike[str]"], width: Optional[int] = None,
+                  height: Optional[int] = None, spd: bool = False,
+                  extra: Optional[Dict[str, int]] = None) -> "Scene":
         """A scene from any file the CLI reads, by extension: .nff (as
         from_nff), or a model (.obj with its .mtl, .ply, .stl, .gltf, .glb;
         through libwhitted_tools.so and Assimp, docs/formats.md).  A model
@@ -273,7 +277,7 @@ class Scene:
         return load(cls, path, width=width, height=height, spd=spd, extra=extra)
 
     @classmethod
-    def builtin(cls, name="default", extra=None):
+    def builtin(cls, name: str = "default", extra: Optional[Dict[str, int]] = None) -> "Scene":
         """A built-in scene (see builtin_names()) with its camera."""
         cap = _ffi.Capacity()
         e = _ffi.lib.rt_builtin_capacity(name.encode(), byref(cap))
@@ -416,7 +420,8 @@ class Scene:
             height = 512 if self.spd else info.get("height") or 480
         return int(width), int(height)
 
-    def settings(self, spp=None, depth=None, **settings):
+    def settings(self, spp: Optional[int] = None, depth: Optional[int] = None,
+                 **settings: Any) -> "_ffi.Settings":
         """The rt_settings render() would use (a ctypes struct)."""
         st = _ffi.Settings()
         _ffi.lib.rt_settings_default(byref(st))
@@ -709,7 +714,7 @@ def _chunked(part, n: int, step: int, threads: Optional[int], what: str, msg: st
     nthreads = _threads(threads) or _ffi.tools.wt_cpu_count()
     chunks = [(i, min(i + step, n)) for i in range(0, n, step)]
     cancel = ctypes.c_int(0)
-    errors = []
+    errors: list = []
 
     def one(c):
         if cancel.value or errors:
@@ -758,9 +763,10 @@ def _checked_image(scene, cam, st, w, h):
     return new_image(w, h)
 
 
-def builtin_names():
+def builtin_names() -> List[str]:
     """Names of the built-in scenes."""
-    out, i = [], 0
+    out: List[str] = []
+    i = 0
     while True:
         n = _ffi.lib.rt_builtin_name(i)
         if not n:
