@@ -90,3 +90,18 @@ def test_image_inputs_are_checked(tmp_path):
     with pytest.raises(ValueError, match="empty image"):
         whitted.save_image(np.zeros((0, 4, 3)), tmp_path / "x.png")
     assert not (tmp_path / "x.png").exists()
+
+
+def test_jupyter_shows_images_and_scenes(tmp_path):
+    # What a notebook cell does with a value: IPython's display formatter.
+    formatters = pytest.importorskip("IPython.core.formatters")
+    scene = whitted.Scene.builtin("default")
+    img = scene.render(24, 16)
+    data, _ = formatters.DisplayFormatter().format(img)
+    assert data["image/png"][:8] == b"\x89PNG\r\n\x1a\n"
+    p = tmp_path / "cell.png"
+    p.write_bytes(data["image/png"])
+    assert np.array_equal(read_png_rgb8(p), img.srgb8())
+    assert data["text/plain"] == repr(img)
+    data, _ = formatters.DisplayFormatter().format(scene)
+    assert data["text/plain"].startswith("<whitted.Scene 'default': 3 spheres, 1 plane")
