@@ -34,11 +34,16 @@ class Hit:
     material: int
     kind: str
     inside: bool
+    primitive: int = 0          # mesh: the face index; star polygon: its wedge
+    u: float = 0.0              # barycentrics: point = (1-u-v) v0 + u v1 + v v2
+    v: float = 0.0
+    tex: Optional[Tuple[float, float]] = None   # interpolated uvs of a mesh that has them
 
     @classmethod
     def _from_c(cls, h) -> "Hit":
         return cls(h.t, _ffi.tup(h.point), _ffi.tup(h.normal), _ffi.tup(h.geom_normal),
-                   h.object, h.material, _ffi.KIND_NAMES[h.kind], bool(h.inside))
+                   h.object, h.material, _ffi.KIND_NAMES[h.kind], bool(h.inside), h.primitive,
+                   h.u, h.v, (h.tex_u, h.tex_v) if h.has_tex else None)
 
 
 class Hits:
@@ -53,6 +58,10 @@ class Hits:
     object       int32    object id, -1 on a miss; material, kind likewise
                           (kind indexes KIND_NAMES: 0 sphere, 1 plane, ...)
     inside       bool     the ray hit the surface from inside
+    primitive    int32    mesh: index of the face hit (0 for most kinds)
+    u, v         float32  barycentrics of a triangle hit
+    tex          float32  (..., 2) interpolated texture coordinates where
+                          has_tex (a mesh added with uvs), else 0
 
     hits["t"] and hits.t are the same array; dict(hits) (or
     hits.as_dict()) gives them all and copies none.  hits.records is the
@@ -61,7 +70,8 @@ class Hits:
     iterating gives those.
     """
 
-    FIELDS = ("hit", "t", "point", "normal", "geom_normal", "object", "material", "kind", "inside")
+    FIELDS = ("hit", "t", "point", "normal", "geom_normal", "object", "material", "kind", "inside",
+              "primitive", "u", "v", "tex", "has_tex")
 
     def __init__(self, records: np.ndarray, shape: Tuple[int, ...]):
         self.records = records
@@ -78,6 +88,11 @@ class Hits:
         self.material = shaped(r["material"])
         self.kind = shaped(r["kind"])
         self.inside = shaped(r["inside"] != 0)
+        self.primitive = shaped(r["primitive"])
+        self.u = shaped(r["u"])
+        self.v = shaped(r["v"])
+        self.tex = np.stack([shaped(r["tex_u"]), shaped(r["tex_v"])], axis=-1)
+        self.has_tex = shaped(r["has_tex"] != 0)
         self.hit = self.object >= 0
         miss = ~self.hit
         self.t[miss] = np.inf          # rt_hit leaves t unset on a miss
@@ -99,7 +114,9 @@ class Hits:
         return Hit(float(self.t[key]), tuple(map(float, self.point[key])),
                    tuple(map(float, self.normal[key])), tuple(map(float, self.geom_normal[key])),
                    int(self.object[key]), int(self.material[key]),
-                   _ffi.KIND_NAMES[self.kind[key]], bool(self.inside[key])) \
+                   _ffi.KIND_NAMES[self.kind[key]], bool(self.inside[key]), int(self.primitive[key]),
+                   float(self.u[key]), float(self.v[key]),
+                   tuple(map(float, self.tex[key])) if self.has_tex[key] else None) \
             if self.hit[key] else None
 
     def keys(self) -> Tuple[str, ...]:

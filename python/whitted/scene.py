@@ -19,7 +19,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _arrays, _ffi, _run
-from .errors import (RT_ERR_INVALID_ARG, RT_ERR_NOT_FOUND, RT_ERR_RANGE,  # noqa: F401
+from . import mesh as _mesh
+from .errors import (RT_ERR_INVALID_ARG, RT_ERR_NO_MEMORY, RT_ERR_NOT_FOUND, RT_ERR_RANGE,  # noqa: F401
                      RT_HIT, WhittedError)
 from .hits import HIT_DTYPE, RAY_DTYPE, Hit, Hits
 from .image import Image, RenderStats, new_image
@@ -129,6 +130,7 @@ class Scene:
         self.spd = False          # loaded with SPD lighting: render uses the SPD procedure
         self.nff = False          # loaded from NFF: images save with encoding "linear" by default
         self.name = None
+        self.skipped_triangles = {}   # mesh object id -> degenerate triangles skipped
 
     def _check(self, r, what=None):
         """r if >= 0, else raises with the scene's last error message."""
@@ -370,6 +372,74 @@ class Scene:
                      inside_visible: bool = False) -> int:
         """Open cylinder: a cone with equal radii."""
         return self.add_cone(base, radius, apex, radius, material, inside_visible)
+
+    # ------------------------------------------------- meshes, instances
+    @classmethod
+    def for_meshes(cls, *meshes: Any, smooth: bool = False, capacity=None, **counts) -> "Scene":
+        """An empty Scene with room for these meshes on top of
+        DEFAULT_CAPACITY (or capacity) and counts: each a tuple (vertices,
+        faces[, normals[, uvs[, materials]]]), a dict with those keys, a
+        trimesh.Trimesh or a trimesh.Scene (smooth as add_trimesh's)."""
+        cap = dict(DEFAULT_CAPACITY)
+        cap.update(capacity or {})
+        cap.update(counts)
+        for k, v in _mesh.mesh_capacity(*meshes, smooth=smooth).items():
+            cap[k] = cap.get(k, 0) + v
+        return cls(cap)
+
+    def add_mesh(self, vertices: Any, faces: Any, normals: Any = None, uvs: Any = None,
+                 material: int = 0, materials: Any = None) -> int:
+        """An indexed triangle mesh in one call (rt_scene_add_mesh): vertices
+        (n, 3), faces (m, 3) integer indices, counter-clockwise from the
+        front; optional per-vertex normals (n, 3) and texture coordinates
+        uvs (n, 2); one material, or materials: one id per face.  float64
+        is converted to float32.  Degenerate faces (repeated index, zero
+        area) are skipped; their count is skipped_triangles[id].  Needs
+        mesh room in the scene's capacity (Scene.for_meshes).  Returns the
+        object id; hits report the face index as `primitive`."""
+        v, f, n, uv, m = _mesh.mesh_arrays(vertices, faces, normals, uvs, materials)
+        deg = ctypes.c_uint32(0)
+        r = _ffi.lib.rt_scene_add_mesh(
+            self._s, v.ctypes.data, len(v), None if n is None else n.ctypes.data,
+            None if uv is None else uv.ctypes.data, f.ctypes.data, len(f), int(material),
+            None if m is None else m.ctypes.data, byref(deg))
+        if r == RT_ERR_NO_MEMORY:
+            msg = _ffi.lib.rt_scene_last_error(self._s).decode(errors="replace")
+            raise _ffi.fail(r, msg + " (size the scene for its meshes: Scene.for_meshes(...), or "
+                            "Scene(meshes=, mesh_vertices=, mesh_triangles=, ...))")
+        self._check(r, "add_mesh")
+        self.skipped_triangles[r] = deg.value
+        return r
+
+    def add_instance(self, mesh: int, transform: Any, material: Optional[int] = None) -> int:
+        """Places mesh (an id from add_mesh) again under an affine map, a
+        (3, 4) or (4, 4) array (world = A local + b), any invertible A:
+        rotation, non-uniform scale, mirroring.  The mesh is stored once;
+        an instance costs a few hundred bytes (capacity: instances).
+        material None keeps the mesh's own.  Returns the object id."""
+        xf = _mesh.affine(transform)
+        return self._check(_ffi.lib.rt_scene_add_instance(
+            self._s, int(mesh), xf.ctypes.data_as(ctypes.POINTER(ctypes.c_float)),
+            -1 if material is None else int(material)), "add_instance")
+
+    def set_mesh_visible(self, mesh: int, visible: bool) -> None:
+        """visible False: the mesh itself is not drawn, only its instances."""
+        self._check(_ffi.lib.rt_scene_set_mesh_visible(self._s, int(mesh), int(bool(visible))),
+                    "set_mesh_visible")
+
+    def add_trimesh(self, mesh: Any, material: Optional[int] = None, smooth: bool = False) -> List[int]:
+        """A trimesh.Trimesh (one mesh) or trimesh.Scene (each geometry
+        once, an instance per node that shows it) without a Python loop per
+        face.  material None: matte in the mesh's main colour.  smooth:
+        trimesh's vertex normals for smooth shading.  Returns the ids."""
+        return _mesh.add_trimesh(self, mesh, material, smooth)
+
+    def _add_trimesh_one(self, g: Any, material: Optional[int], smooth: bool) -> int:
+        if material is None:
+            c = _mesh._trimesh_colour(g)
+            material = self.add_material(c if c is not None else 0.8)
+        return self.add_mesh(g.vertices, g.faces, normals=g.vertex_normals if smooth else None,
+                             uvs=_mesh._trimesh_uvs(g), material=material)
 
     def add_point_light(self, position: Vec, color: Vec = 1.0, falloff: Union[str, int] = "none"
                         ) -> int:
