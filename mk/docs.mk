@@ -12,7 +12,9 @@ SPD_SCENE_DIR := $(SCENES_DIR)/spd
 SPD_ROWS = awk -F'|' 'NF == 19 && $$2 ~ /^ [a-z]+ $$/ && $$3 ~ /^ [0-9]+ $$/ { $$5 = $$6 = $$7 = ""; print }' OFS='|'
 
 .PHONY: check-docs
-check-docs: all $(STAB_TOOL)
+# The tool by its path: mk/stability.mk, which names it STAB_TOOL, is read
+# after this file, and a prerequisite is expanded when it is read.
+check-docs: all $(B)/stability/stability
 	@rm -rf $(DOCS_CHECK) && mkdir -p $(DOCS_CHECK)/stability
 	@echo "== docs/stability.md: its tables as tools/stability prints them now"
 	@WHITTED_SCENES=$(SCENES_DIR) $(STAB_TOOL) $(DOCS_CHECK)/stability.md $(DOCS_CHECK)/stability >/dev/null
