@@ -363,6 +363,8 @@ START_TEST(errors)
     expect_error("truncated.ply", "cannot read");
     expect_error("truncated_ascii.ply", "truncated");
     expect_error("truncated.stl", "cannot read");
+    expect_error("truncated_ascii.stl", "truncated: an ASCII STL ends with 'endsolid'");
+    expect_error("truncated.gltf", "(truncated, or not glTF?)");
     expect_error("truncated.glb", "cannot read");
     expect_error("unknown.xyz", "unknown file type");
     expect_error("no_such_file.obj", "No such file");

@@ -619,13 +619,53 @@ static int ply_ascii_complete(reader *r, const char *path)
     return 0;
 }
 
+/* ASCII STL: Assimp reads one cut at a facet boundary as a smaller model;
+ * a complete one ends with `endsolid`.  (A binary STL may also begin with
+ * "solid": it is the one whose size is 84 + 50 n for its count n.) */
+static int stl_ascii_complete(reader *r, const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char head[84];
+    char tail[512];
+    long size, n;
+    size_t got, i;
+    uint32_t count;
+    if (!f) return 0;
+    got = fread(head, 1, sizeof head, f);
+    fseek(f, 0, SEEK_END);
+    size = ftell(f);
+    if (got < 5 || memcmp(head, "solid", 5)) { fclose(f); return 0; }
+    if (got == sizeof head) {
+        count = (uint32_t)head[80] | (uint32_t)head[81] << 8 | (uint32_t)head[82] << 16 | (uint32_t)head[83] << 24;
+        if (size == 84 + 50 * (long)count) { fclose(f); return 0; }
+    }
+    n = size < (long)sizeof tail - 1 ? size : (long)sizeof tail - 1;
+    fseek(f, size - n, SEEK_SET);
+    got = fread(tail, 1, (size_t)n, f);
+    fclose(f);
+    tail[got] = 0;
+    for (i = got; i > 0 && isspace((unsigned char)tail[i - 1]); i--) tail[i - 1] = 0;
+    {
+        const char *last = strrchr(tail, '\n');
+        last = last ? last + 1 : tail;
+        while (isspace((unsigned char)*last)) last++;
+        if (strncmp(last, "endsolid", 8)) {
+            snprintf(r->err, r->n, "%s: truncated: an ASCII STL ends with 'endsolid', this one with '%.40s'", r->name, last);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Assimp's messages name no file and sometimes end in a newline. */
 static void import_error(reader *r)
 {
     const char *e = aiGetErrorString();
     size_t len = strlen(e);
     while (len && isspace((unsigned char)e[len - 1])) len--;
-    snprintf(r->err, r->n, "%s: cannot read: %.*s", r->name, (int)len, e);
+    /* A .gltf cut inside its JSON is not recognised as glTF at all. */
+    snprintf(r->err, r->n, "%s: cannot read: %.*s%s", r->name, (int)len, e,
+             r->m->format == WT_MODEL_GLTF && strstr(e, "No suitable reader") ? " (truncated, or not glTF?)" : "");
 }
 #endif /* WT_HAVE_ASSIMP */
 
@@ -658,6 +698,7 @@ int wt_model_read(wt_model *m, const char *path, char *err, size_t n)
         m->format = format;
         if (format == WT_MODEL_OBJ) r.mtl_ok = mtl_libraries_present(&r, path);
         if (format == WT_MODEL_PLY && ply_ascii_complete(&r, path)) return -1;
+        if (format == WT_MODEL_STL && stl_ascii_complete(&r, path)) return -1;
         /* ValidateDataStructure catches out-of-range indices (PLY, glTF);
          * shared vertices are found by weld(), not JoinIdenticalVertices;
          * no GenNormals: a file without normals is shaded flat, as its

@@ -101,6 +101,8 @@ def test_missing_mtl_warns_and_loads():
     ("truncated.ply", "RT_ERR_PARSE", "cannot read"),
     ("truncated_ascii.ply", "RT_ERR_PARSE", "truncated"),
     ("truncated.stl", "RT_ERR_PARSE", "cannot read"),
+    ("truncated_ascii.stl", "RT_ERR_PARSE", "truncated"),
+    ("truncated.gltf", "RT_ERR_PARSE", "truncated, or not glTF"),
     ("truncated.glb", "RT_ERR_PARSE", "cannot read"),
     ("unknown.xyz", "RT_ERR_NOT_FOUND", "unknown file type"),
     ("no_such_file.glb", "RT_ERR_NOT_FOUND", "no such file"),

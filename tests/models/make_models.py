@@ -115,6 +115,9 @@ def write_stl():
                 f.write("      vertex %s %s %s\n" % tuple(fmt(x) for x in CORNERS[i]))
             f.write("    endloop\n  endfacet\n")
         f.write("endsolid box\n")
+    # Cut after the ninth facet: no endsolid (Assimp alone reads 9 facets).
+    with open(path("truncated_ascii.stl"), "w") as f:
+        f.write("".join(open(path("cube_ascii.stl")).readlines()[:1 + 7 * 9]))
     data = b"box of 12 triangles (tests/models/make_models.py)".ljust(80, b" ")
     data += struct.pack("<I", len(ORDERED))
     for t in ORDERED:
@@ -177,6 +180,8 @@ def write_gltf():
         f.write(glb)
     with open(path("truncated.glb"), "wb") as f:
         f.write(glb[:len(glb) - 40])
+    with open(path("truncated.gltf"), "w") as f:
+        f.write(open(path("cube.gltf")).read()[:300])
     # A node transform that scales unevenly and mirrors (det < 0), under a
     # parent that translates: column-major as glTF stores it.
     doc, buf = gltf_doc()
