@@ -22,8 +22,12 @@ bench-tools: all $(B)/bench/kernel_bench $(B)/bench/scale_bench
 
 # The script installs missing peers first, then builds bench-tools itself
 # (so kernel_bench is compiled against Embree if it was just installed).
+# SCALE_ARGS passes options to tools/bench/scale.py (e.g. --max 1e7).
+SCALE_ARGS ?=
 bench: all
 	python3 tools/bench/bench.py --build-dir $(B) --make '$(MAKE)' $(BENCH_ARGS)
+	$(MAKE) --no-print-directory $(B)/bench/scale_bench
+	python3 tools/bench/scale.py --build-dir $(B) $(SCALE_ARGS)
 
 # The mesh row (issue 17): an indexed 1M-triangle mesh, ours against
 # Embree, through the public API only.
