@@ -127,17 +127,24 @@ typedef struct {
     uint32_t instances;        /* rt_scene_add_instance calls */
 } rt_capacity;
 
-/* Pinhole camera.  fov is the full vertical angle in degrees between the
- * centres of the top and bottom pixel rows (NFF's `angle`); pixels are
- * square.  `up` need not be orthogonal to at - from.  hither is the tMin of
- * eye rays (0 = start at the eye). */
+/* Camera.  Pinhole (fov > 0): fov is the full vertical angle in degrees
+ * between the centres of the top and bottom pixel rows (NFF's `angle`);
+ * pixels are square.  `up` need not be orthogonal to at - from.  hither
+ * is the tMin of eye rays (0 = start at the eye).
+ * Orthographic (the kind chosen by fov == 0, a value no pinhole camera
+ * takes, so code that never sets ortho_height is never read there): eye
+ * rays parallel to at - from, starting on the plane through `from`
+ * perpendicular to it, ortho_height scene units between the centres of
+ * the top and bottom pixel rows (> 0); hither as above. */
 typedef struct {
     rt_vec3 from;
     rt_vec3 at;
     rt_vec3 up;
-    float fov;
+    float fov;            /* degrees; 0 = orthographic */
     float hither;
+    float ortho_height;   /* orthographic only */
 } rt_camera;
+#define RT_CAMERA_ORTHO_FOV 0.0f  /* fov value that selects the orthographic kind */
 
 typedef struct {
     rt_vec3 origin;

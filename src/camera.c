@@ -15,7 +15,13 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
         msg_printf(msg, msg_size, "camera: from, at, up, fov and hither must be finite");
         return RT_ERR_INVALID_ARG;
     }
-    if (!(cam->fov > 0 && cam->fov < 180)) {
+    if (cam->fov == RT_CAMERA_ORTHO_FOV) {
+        if (!(isfinite(cam->ortho_height) && cam->ortho_height > 0)) {
+            msg_printf(msg, msg_size, "camera: fov 0 (orthographic) needs ortho_height > 0, got %g",
+                       (double)cam->ortho_height);
+            return RT_ERR_INVALID_ARG;
+        }
+    } else if (!(cam->fov > 0 && cam->fov < 180)) {
         msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
         return RT_ERR_INVALID_ARG;
     }
@@ -48,7 +54,10 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
     f->w = fwd;
     f->u = v_norm(right);
     f->v = v_cross(f->u, f->w);
-    half = tanf(cam->fov * 3.14159265358979f / 360.0f);
+    f->ortho = cam->fov == RT_CAMERA_ORTHO_FOV;
+    /* The image plane at distance 1 (pinhole) spans 2 tan(fov / 2); an
+     * orthographic one spans ortho_height, at the eye. */
+    half = f->ortho ? 0.5f * cam->ortho_height : tanf(cam->fov * 3.14159265358979f / 360.0f);
     /* Normal mode: outermost pixel centres at +-half (h - 1 pitches).
      * SPD mode: the 513 corner rays of 512 rows span it (h pitches). */
     span = spd ? (float)h : (h > 1 ? (float)(h - 1) : 1.0f);
@@ -62,11 +71,19 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
 /* Image point (px, py), y down, to a unit direction and the eye-ray tMin. */
 void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin)
 {
+    if (f->ortho) { *dir = f->w; *tmin = f->hither; return; }
     float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
     rt_vec3 d = v_add(f->w, v_add(v_scale(f->u, x), v_scale(f->v, y)));
     float len = v_len(d);
     *dir = v_scale(d, 1.0f / len);
     *tmin = f->hither * len;
+}
+
+rt_vec3 camera_frame_origin(const camera_frame *f, float px, float py)
+{
+    float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
+    if (!f->ortho) return f->eye;
+    return v_add(f->eye, v_add(v_scale(f->u, x), v_scale(f->v, y)));
 }
 
 rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, float py, rt_ray *ray, float *tmin)
@@ -78,7 +95,7 @@ rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, fl
     st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
     if (st) return st;
     camera_frame_ray(&f, px, py, &ray->dir, &tm);
-    ray->origin = f.eye;
+    ray->origin = camera_frame_origin(&f, px, py);
     if (tmin) *tmin = tm;
     return RT_OK;
 }

@@ -103,7 +103,7 @@ static rt_vec3 heat(uint32_t rays, int max_depth)
 }
 
 /* The debug views of one camera sample. */
-static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
 {
     const rt_scene *s = c->sc.scene;
     ray_ctx rc;
@@ -111,10 +111,10 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 d, float tmin
     rt_hit h;
     if (mode == RT_DEBUG_RAYDEPTH) {
         uint32_t rays = 0;
-        shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, &rays);
+        shade_eye_ray(&c->sc, o, d, tmin, g, st, &rays);
         return heat(rays, c->sc.max_depth);
     }
-    ray_ctx_init(&rc, c->f.eye, d);
+    ray_ctx_init(&rc, o, d);
     if (st) st->eye_rays++;
     if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, st)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
     if (st) st->eye_hits++;
@@ -132,12 +132,18 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 d, float tmin
 }
 
 /* Radiance (or debug colour) of the camera sample with direction d. */
-static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+static inline rt_vec3 sample_ray(const render_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
 {
     int mode = c->st->debug;
     if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
-        return shade_eye_ray(&c->sc, c->f.eye, d, tmin, g, st, NULL);
-    return debug_sample(c, mode, d, tmin, g, st);
+        return shade_eye_ray(&c->sc, o, d, tmin, g, st, NULL);
+    return debug_sample(c, mode, o, d, tmin, g, st);
+}
+
+/* A pinhole camera's eye ray starts at the eye. */
+static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+{
+    return sample_ray(c, c->f.eye, d, tmin, g, st);
 }
 
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
@@ -146,7 +152,7 @@ static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, 
     rt_vec3 d;
     float tmin;
     camera_frame_ray(&c->f, px, py, &d, &tmin);
-    return sample_dir(c, d, tmin, g, st);
+    return sample_ray(c, camera_frame_origin(&c->f, px, py), d, tmin, g, st);
 }
 
 /* When bundles keep meeting geometry the test is pure cost (balls: +1%
@@ -277,10 +283,11 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
                     rng_t g;
                     g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->st->seed) : 0;
                     if (!c->bundles) camera_frame_ray(&c->f, (float)xj, (float)y, &dirs[j], &tmins[j]);
-                    if (own) row[xj - cx0] = sample_dir(c, dirs[j], tmins[j], &g, st);
+                    rt_vec3 o = camera_frame_origin(&c->f, (float)xj, (float)y);
+                    if (own) row[xj - cx0] = sample_ray(c, o, dirs[j], tmins[j], &g, st);
                     else {
                         memset(&scratch, 0, sizeof scratch);
-                        row[xj - cx0] = sample_dir(c, dirs[j], tmins[j], &g, &scratch);
+                        row[xj - cx0] = sample_ray(c, o, dirs[j], tmins[j], &g, &scratch);
                         if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
                     }
                 }
@@ -331,6 +338,8 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
      * views that colour misses otherwise are traced ray by ray. */
     c.bundles = st->debug == RT_DEBUG_NONE || st->debug == RT_DEBUG_NOSHADOW;
     if (!WHITTED_EYE_BUNDLES) c.bundles = 0;
+    /* Bundles are frusta from one eye; orthographic rays have none. */
+    if (c.f.ortho) c.bundles = 0;
     if (!WHITTED_SHADOW_CACHE) c.sc.cache = NULL;
     c.miss = shade_miss(s);
     if (st->spd) stop = spd_tile(&c, img, x0, y0, x1, y1, &local, &pg);

@@ -22,10 +22,14 @@ typedef struct {
     float pitch;                /* image-plane distance between pixel centres */
     float cx, cy;               /* image-plane position of the centre point */
     float hither;
+    int ortho;                  /* parallel rays from the image plane through eye */
 } camera_frame;
 rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size);
 void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
+/* Where the eye ray through (px, py) starts: eye, or for an orthographic
+ * camera its point on the image plane. */
+rt_vec3 camera_frame_origin(const camera_frame *f, float px, float py);
 
 /* ---- rng.c: small deterministic generator (seeded per pixel) */
 typedef struct { uint32_t state; } rng_t;

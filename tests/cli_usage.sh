@@ -167,6 +167,20 @@ expect "--region outside the image" 2 "--region 5 7 49 21 is not inside the 48x4
 "$CLI" render "$TETRA" -q --region 5 7 -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
 expect "--region with too few numbers" 2 "--region expects pixel numbers"
 
+# ---- --ortho: parallel rays; the sphere's silhouette does not shrink with
+# distance.  Pitch 4/40 = 0.1: pixel 29 of 41 is x = 0.9 (a hit at
+# t = z - sqrt(1 - 0.81)), pixel 31 is x = 1.1 (background).
+for z in 5 50; do
+  nff "ortho$z.nff" "v\nfrom 0 0 $z\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0\nresolution 41 41\nl 1 1 5\ns 0 0 0 1\n"
+  t=$("$CLI" pick "$DIR/ortho$z.nff" 29 20 --ortho 4 | sed -n 's/.* t \([0-9.]*\) .*/\1/p')
+  bg=$("$CLI" pick "$DIR/ortho$z.nff" 31 20 --ortho 4)
+  if python3 -c "import sys; sys.exit(abs($t - ($z - 0.19 ** 0.5)) > 1e-4)" && [ "$bg" = "pixel 31 20: background" ]; then
+    pass "--ortho from z=$z: hit at t=$t, x=1.1 is background"
+  else fail "--ortho from z=$z: t='$t' bg='$bg'"; fi
+done
+"$CLI" render --scene default --ortho -1 -q -o "$DIR/x.png" 2> "$DIR/err"; rc=$?
+expect "--ortho needs a positive height" 2 "--ortho expects a view height > 0"
+
 # ---- -q: nothing on stderr; without it a quick render also says nothing
 # (no progress for renders under a second, none of it on stdout ever).
 "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/q.png" > "$DIR/out" 2> "$DIR/err"; rc=$?

@@ -43,6 +43,7 @@ static void usage(FILE *f)
         "                     are (default: linear for NFF files and --spd, as NFF means its\n"
         "                     colours; srgb for the built-in scenes)\n"
         "  --bits 8|16        bits per channel of .png/.ppm (default 8)\n"
+        "  --ortho HEIGHT     orthographic camera along the scene's view, HEIGHT scene units tall\n"
         "  --region X0 Y0 X1 Y1  render only pixels X0 <= x < X1, Y0 <= y < Y1 of the frame\n"
         "                     (-W x -H) and write that crop; its pixels are the full render's\n"
         "  --layers LIST      extra .exr channels, comma-separated: depth (Z: distance from the\n"
@@ -143,6 +144,7 @@ typedef struct {
     int encoding;               /* WT_ENCODING_*, -1 = by the scene (see default_encoding) */
     int layers;                 /* --layers: 1 depth, 2 normal, 4 object */
     int region[4], have_region; /* --region x0 y0 x1 y1 */
+    float ortho;                /* --ortho HEIGHT: orthographic camera, 0 = the scene's */
     wt_write_options wo;
     rt_settings st;
     int px, py, have_pick;
@@ -224,6 +226,11 @@ static int parse_args(int argc, char **argv, int pick, options *o)
                 if (*p == ',') p++;
             }
             if (!o->layers) return usage_error("--layers expects depth, normal and/or object, got '%s'", v);
+        } else if (!strcmp(a, "--ortho")) {
+            char *end;
+            NEED_VALUE();
+            o->ortho = strtof(v, &end);
+            if (*end || !(o->ortho > 0 && o->ortho < 3e38f)) return usage_error("--ortho expects a view height > 0, got '%s'", v);
         } else if (!strcmp(a, "--region") && !pick) {
             int j;
             for (j = 0; j < 4; j++) {
@@ -270,6 +277,11 @@ static int load(const options *o, wt_scene *ws, const wt_frontend *fe)
         if (fe->rank == 0) fprintf(stderr, "whitted: %s\n", err);
         if (!r) wt_scene_free(ws);
         return -1;
+    }
+    if (o->ortho > 0) {
+        /* The scene's view (from, at, up), looked along in parallel. */
+        ws->camera.fov = RT_CAMERA_ORTHO_FOV;
+        ws->camera.ortho_height = o->ortho;
     }
     if (ws->notes[0] && fe->rank == 0) {
         const char *p = ws->notes, *e;

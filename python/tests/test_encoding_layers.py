@@ -91,3 +91,16 @@ def test_bounds():
     s = whitted.Scene.builtin("default")
     lo, hi = s.bounds()
     assert all(a < b for a, b in zip(lo, hi))
+
+
+def test_orthographic_camera():
+    s = whitted.Scene()
+    m = s.add_material(0.5)
+    s.add_sphere((0, 0, 0), 1.0, m)
+    for z in (5.0, 50.0):
+        cam = whitted.Camera(eye=(0, 0, z), fov=0, ortho_height=4.0)
+        h = s.pick(29, 20, 41, 41, camera=cam)          # x = 0.9 on a 0.1 pitch
+        assert h is not None and abs(h.t - (z - 0.19 ** 0.5)) < 1e-4
+        assert s.pick(31, 20, 41, 41, camera=cam) is None   # x = 1.1
+    with pytest.raises(whitted.WhittedError):
+        s.render(8, 8, camera=whitted.Camera(fov=0))        # no ortho_height

@@ -59,7 +59,7 @@ class Capacity(Structure):
 
 class Camera(Structure):
     _fields_ = [("from_", Vec3), ("at", Vec3), ("up", Vec3), ("fov", c_float),
-                ("hither", c_float)]
+                ("hither", c_float), ("ortho_height", c_float)]
 
 
 class Ray(Structure):

@@ -45,14 +45,16 @@ class Camera:
     up: tuple = (0.0, 1.0, 0.0)
     fov: float = 45.0
     hither: float = 0.0
+    ortho_height: float = 0.0   # fov=0: orthographic, this many scene units tall
 
     def _c(self):
         return _ffi.Camera(_ffi.vec3(self.eye, "camera eye"), _ffi.vec3(self.at, "camera at"),
-                           _ffi.vec3(self.up, "camera up"), float(self.fov), float(self.hither))
+                           _ffi.vec3(self.up, "camera up"), float(self.fov), float(self.hither),
+                           float(self.ortho_height))
 
     @classmethod
     def _from_c(cls, c):
-        return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither)
+        return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither, c.ortho_height)
 
 
 def _enum(key, value):

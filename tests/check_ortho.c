@@ -1,0 +1,131 @@
+/* check_ortho.c -- the orthographic camera kind (fov == 0): eye rays
+ * parallel to the view from the image plane.  Against the analytic
+ * sphere (which pixels hit, at what distance) and against itself moved
+ * back along the view (the image must not change). */
+#include "check_util.h"
+
+enum { N = 41 };
+
+static rt_camera ortho(float z)
+{
+    rt_camera c;
+    memset(&c, 0, sizeof c);
+    c.from = V(0, 0, z); c.at = V(0, 0, 0); c.up = V(0, 1, 0);
+    c.fov = RT_CAMERA_ORTHO_FOV;
+    c.ortho_height = 4;   /* 40 pitches of 0.1 between the outer pixel centres */
+    return c;
+}
+
+static rt_scene *one_sphere(void)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m = test_matte(0.7f);
+    rt_scene_add_material(s, &m);
+    rt_scene_add_sphere(s, V(0, 0, 0), 1.05f, 0, 0);
+    rt_scene_add_directional_light(s, V(-0.3f, -0.5f, -0.8f), V(1, 1, 1));
+    rt_scene_set_background(s, V(0.2f, 0.3f, 0.4f));
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    return s;
+}
+
+START_TEST(rays_are_parallel_from_the_image_plane)
+{
+    rt_camera c = ortho(10);
+    int i, j;
+    for (j = 0; j < N; j += 5)
+        for (i = 0; i < N; i += 4) {
+            rt_ray r;
+            float tmin = -1;
+            ck_assert_int_eq(rt_camera_ray(&c, N, N, (float)i + 0.5f, (float)j + 0.5f, &r, &tmin), RT_OK);
+            ck_assert_float_eq_tol(r.origin.x, (float)(i - 20) * 0.1f, 1e-5f);
+            ck_assert_float_eq_tol(r.origin.y, (float)(20 - j) * 0.1f, 1e-5f);
+            ck_assert_float_eq(r.origin.z, 10);
+            ck_assert(r.dir.x == 0 && r.dir.y == 0 && r.dir.z == -1);
+            ck_assert_float_eq(tmin, 0);
+        }
+}
+END_TEST
+
+START_TEST(sphere_depth_is_analytic)
+{
+    rt_scene *s = one_sphere();
+    rt_camera c = ortho(10);
+    rt_settings st;
+    static float depth[N * N];
+    static int32_t obj[N * N];
+    int i, j, hits = 0;
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render_layers(s, &c, &st, N, N, 0, 0, N, N, depth, NULL, obj), RT_OK);
+    for (j = 0; j < N; j++)
+        for (i = 0; i < N; i++) {
+            double x = (i - 20) * 0.1, y = (20 - j) * 0.1, q = 1.05 * 1.05 - x * x - y * y;
+            if (fabs(q) < 1e-3) continue;   /* grazing */
+            if (q < 0) { ck_assert_int_eq(obj[j * N + i], -1); continue; }
+            ck_assert_int_eq(obj[j * N + i], 0);
+            ck_assert_msg(fabs(depth[j * N + i] - (10 - sqrt(q))) < 1e-4, "pixel %d %d: %g vs %g", i, j,
+                          (double)depth[j * N + i], 10 - sqrt(q));
+            hits++;
+        }
+    /* pi r^2 / pitch^2 = 346 pixel centres inside the disk */
+    ck_assert_int_gt(hits, 330);
+    ck_assert_int_lt(hits, 350);
+}
+END_TEST
+
+START_TEST(image_does_not_depend_on_distance)
+{
+    rt_scene *s = one_sphere();
+    rt_camera a = ortho(10), b = ortho(40);
+    rt_settings st;
+    static float pa[N * N * 3], pb[N * N * 3];
+    rt_image ia = {N, N, pa}, ib = {N, N, pb};
+    int k, lit = 0;
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render(s, &a, &st, &ia, NULL), RT_OK);
+    ck_assert_int_eq(rt_render(s, &b, &st, &ib, NULL), RT_OK);
+    for (k = 0; k < N * N * 3; k++) {
+        ck_assert_float_eq_tol(pa[k], pb[k], 1e-4f);
+        if (pa[k] > 0.45f) lit++;
+    }
+    ck_assert_int_gt(lit, 100);
+    /* SPD's corner grid and the antialiased path take the same camera */
+    st.spd = 1;
+    ck_assert_int_eq(rt_render(s, &a, &st, &ia, NULL), RT_OK);
+    st.spd = 0; st.aa = RT_AA_GRID; st.spp = 2;
+    ck_assert_int_eq(rt_render(s, &a, &st, &ia, NULL), RT_OK);
+}
+END_TEST
+
+START_TEST(needs_a_height)
+{
+    rt_scene *s = one_sphere();
+    rt_camera c = ortho(10);
+    rt_settings st;
+    static float px[4 * 4 * 3];
+    rt_image img = {4, 4, px};
+    char msg[200];
+    rt_settings_default(&st);
+    c.ortho_height = 0;
+    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(msg, "camera: fov 0 (orthographic) needs ortho_height > 0, got 0");
+    c.ortho_height = NAN;
+    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_ERR_INVALID_ARG);
+    /* a pinhole camera never reads ortho_height */
+    c.fov = 40;
+    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_OK);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("ortho");
+    TCase *t = tcase_create("ortho");
+    tcase_add_test(t, rays_are_parallel_from_the_image_plane);
+    tcase_add_test(t, sphere_depth_is_analytic);
+    tcase_add_test(t, image_does_not_depend_on_distance);
+    tcase_add_test(t, needs_a_height);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+RUN_SUITE(suite)
