@@ -71,7 +71,6 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
 /* Image point (px, py), y down, to a unit direction and the eye-ray tMin. */
 void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin)
 {
-    if (f->ortho) { *dir = f->w; *tmin = f->hither; return; }
     float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
     rt_vec3 d = v_add(f->w, v_add(v_scale(f->u, x), v_scale(f->v, y)));
     float len = v_len(d);
@@ -79,11 +78,15 @@ void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, f
     *tmin = f->hither * len;
 }
 
-rt_vec3 camera_frame_origin(const camera_frame *f, float px, float py)
+void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin)
 {
-    float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
-    if (!f->ortho) return f->eye;
-    return v_add(f->eye, v_add(v_scale(f->u, x), v_scale(f->v, y)));
+    float x, y;
+    if (!f->ortho) { *origin = f->eye; camera_frame_ray(f, px, py, dir, tmin); return; }
+    x = (px - f->cx) * f->pitch;
+    y = (f->cy - py) * f->pitch;
+    *origin = v_add(f->eye, v_add(v_scale(f->u, x), v_scale(f->v, y)));
+    *dir = f->w;
+    *tmin = f->hither;
 }
 
 rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, float py, rt_ray *ray, float *tmin)
@@ -94,8 +97,7 @@ rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, fl
     if (!ray || !isfinite(px) || !isfinite(py)) return RT_ERR_INVALID_ARG;
     st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
     if (st) return st;
-    camera_frame_ray(&f, px, py, &ray->dir, &tm);
-    ray->origin = camera_frame_origin(&f, px, py);
+    camera_frame_eye_ray(&f, px, py, &ray->origin, &ray->dir, &tm);
     if (tmin) *tmin = tm;
     return RT_OK;
 }

@@ -66,8 +66,9 @@ rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_set
             rt_hit h;
             rt_vec3 d;
             float tmin;
-            camera_frame_ray(&f, (float)x + 0.5f, (float)y + 0.5f, &d, &tmin);
-            ray_ctx_init(&rc, camera_frame_origin(&f, (float)x + 0.5f, (float)y + 0.5f), d);
+            rt_vec3 o;
+            camera_frame_eye_ray(&f, (float)x + 0.5f, (float)y + 0.5f, &o, &d, &tmin);
+            ray_ctx_init(&rc, o, d);
             if (bvh_closest(s, &rc, tmin, INFINITY, &hr, NULL)) hit_complete(s, &rc, &hr, &h);
             else { h.t = INFINITY; h.normal = v3(0, 0, 0); h.object = -1; }
             if (depth) depth[k] = h.t;

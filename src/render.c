@@ -149,10 +149,10 @@ static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
 static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
 {
-    rt_vec3 d;
+    rt_vec3 o, d;
     float tmin;
-    camera_frame_ray(&c->f, px, py, &d, &tmin);
-    return sample_ray(c, camera_frame_origin(&c->f, px, py), d, tmin, g, st);
+    camera_frame_eye_ray(&c->f, px, py, &o, &d, &tmin);
+    return sample_ray(c, o, d, tmin, g, st);
 }
 
 /* When bundles keep meeting geometry the test is pure cost (balls: +1%
@@ -281,13 +281,17 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
                 for (j = 0; j < n; j++) {
                     int xj = x + j, own = owns_corner(img, xj, y, cx1, y1);
                     rng_t g;
+                    rt_vec3 own_o;
+                    const rt_vec3 *o = &c->f.eye;   /* bundles: pinhole rays from the eye */
                     g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->st->seed) : 0;
-                    if (!c->bundles) camera_frame_ray(&c->f, (float)xj, (float)y, &dirs[j], &tmins[j]);
-                    rt_vec3 o = camera_frame_origin(&c->f, (float)xj, (float)y);
-                    if (own) row[xj - cx0] = sample_ray(c, o, dirs[j], tmins[j], &g, st);
+                    if (!c->bundles) {
+                        camera_frame_eye_ray(&c->f, (float)xj, (float)y, &own_o, &dirs[j], &tmins[j]);
+                        o = &own_o;
+                    }
+                    if (own) row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, st);
                     else {
                         memset(&scratch, 0, sizeof scratch);
-                        row[xj - cx0] = sample_ray(c, o, dirs[j], tmins[j], &g, &scratch);
+                        row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, &scratch);
                         if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
                     }
                 }

@@ -26,10 +26,12 @@ typedef struct {
 } camera_frame;
 rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size);
+/* The pinhole ray (from f->eye) through (px, py): what the eye-ray bundles
+ * use, which are never built for an orthographic camera. */
 void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
-/* Where the eye ray through (px, py) starts: eye, or for an orthographic
- * camera its point on the image plane. */
-rt_vec3 camera_frame_origin(const camera_frame *f, float px, float py);
+/* Any kind: where the eye ray through (px, py) starts (the eye, or its
+ * point on the orthographic image plane), its direction and tMin. */
+void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin);
 
 /* ---- rng.c: small deterministic generator (seeded per pixel) */
 typedef struct { uint32_t state; } rng_t;
