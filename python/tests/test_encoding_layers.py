@@ -104,3 +104,16 @@ def test_orthographic_camera():
         assert s.pick(31, 20, 41, 41, camera=cam) is None   # x = 1.1
     with pytest.raises(whitted.WhittedError):
         s.render(8, 8, camera=whitted.Camera(fov=0))        # no ortho_height
+
+
+def test_nff_without_view_is_framed_like_the_cli(cli, tmp_path):
+    nff = tmp_path / "noview.nff"
+    nff.write_text("l 4 4 4\nf 1 0 0 1 0 0 0 0\ns 0 0 0 1\n")
+    out = str(tmp_path / "c.pfm")
+    import subprocess
+    from conftest import read_pfm
+    subprocess.run([cli, "render", str(nff), "-W", "40", "-H", "30", "-q", "--threads", "1", "-o", out],
+                   check=True, stderr=subprocess.DEVNULL)
+    img = whitted.Scene.from_nff(str(nff)).render(40, 30, threads=1)
+    assert np.array_equal(np.asarray(img), read_pfm(out))
+    assert whitted.Scene.from_nff(str(nff)).pick(20, 15, 40, 30).object == 0

@@ -472,8 +472,17 @@ class Scene:
         return self._check(_ffi.lib.rt_scene_add_light(self._s, byref(lt)), "add_disk_light")
 
     # ---------------------------------------------------------- rendering
-    def _camera(self, camera):
+    def _camera(self, camera, width=None, height=None):
         cam = camera if camera is not None else self.camera
+        if cam is None and getattr(self, "nff", False):
+            # An NFF file without a `v` block: the camera the CLI gives it
+            # (wt_camera_frame on the scene's bounds, docs/formats.md).
+            lo, hi = _ffi.Vec3(), _ffi.Vec3()
+            c = _ffi.Camera()
+            w, h = self._size(width, height)
+            if (_ffi.lib.rt_scene_bounds(self._s, byref(lo), byref(hi)) == 0 and
+                    _ffi.tools.wt_camera_frame(lo, hi, w, h, byref(c)) == 0):
+                return c
         if cam is None:
             raise WhittedError(RT_ERR_INVALID_ARG, "no camera: pass camera=Camera(...) or set "
                                "scene.camera (only NFF files with a `v` block and built-ins "
@@ -536,7 +545,7 @@ class Scene:
         from f stops the render and propagates.  The GIL is released while
         the C threads render, so other Python threads run meanwhile."""
         self.commit()
-        cam = self._camera(camera)
+        cam = self._camera(camera, width, height)
         st = self.settings(spp=spp, depth=depth, **settings)
         w, h = self._size(width, height)
         nthreads = _threads(threads)
@@ -581,7 +590,7 @@ class Scene:
         int32 (-1).  Pass it to image.save("x.exr", layers=...).  Row
         blocks go to `threads` Python threads; Ctrl-C stops it between them."""
         self.commit()
-        cam = self._camera(camera)
+        cam = self._camera(camera, width, height)
         st = self.settings(**settings)
         w, h = self._size(width, height)
         e, msg = _render_check(self, cam, st, w, h)
@@ -615,7 +624,7 @@ class Scene:
         """The Hit under the centre of pixel (x, y) of a width x height
         image of camera (defaults as render), or None for background."""
         self.commit()
-        cam = self._camera(camera)
+        cam = self._camera(camera, width, height)
         w, h = self._size(width, height)
         if not (0 <= x < w and 0 <= y < h):
             raise WhittedError(RT_ERR_RANGE, "pixel (%d, %d) is outside the %dx%d image"
@@ -631,7 +640,7 @@ class Scene:
                    ) -> Tuple[Tuple[float, float, float], Tuple[float, float, float], float]:
         """(origin, unit direction, tmin) of the eye ray through image point
         (x, y) (pixel centres at +0.5)."""
-        cam = self._camera(camera)
+        cam = self._camera(camera, width, height)
         w, h = self._size(width, height)
         r = _ffi.Ray()
         tmin = ctypes.c_float()
@@ -649,7 +658,7 @@ class Scene:
         pick() for every pixel (the pinhole ray, even with an aperture).
         Ctrl-C stops it between row blocks."""
         self.commit()
-        cam = self._camera(camera)
+        cam = self._camera(camera, width, height)
         w, h = self._size(width, height)
         e, msg = _render_check(self, cam, self.settings(), w, h)
         if e:
