@@ -208,3 +208,17 @@ def test_trimesh_scene_becomes_instances():
     assert np.abs(ha.t[both] - hb.t[both]).max() < 1e-4
     assert np.abs(ha.point[both] - hb.point[both]).max() < 1e-4
     assert (np.abs(ha.geom_normal[both] - hb.geom_normal[both]).max(axis=-1) < 1e-4).mean() > 0.99
+
+
+def test_top_readme_mesh_example_runs():
+    import os
+    from conftest import REPO, run_python
+    with open(os.path.join(REPO, "README.md")) as fh:
+        text = fh.read()
+    section = text[text.index("## Meshes and instances"):]
+    code = section[section.index("```python\n") + 10:]
+    code = code[:code.index("```")]
+    code = code.replace("render(320, 240", "render(32, 24") + "\nprint(img.shape, scene.counts()['instances'])\n"
+    r = run_python(code, {"WHITTED_LIB": whitted.library_path})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split()[-4:] == ["(24,", "32,", "3)", "1"]

@@ -441,6 +441,62 @@ def measure_kernel(b, scenes, passes, make):
     return res
 
 
+MESH_PY = r"""
+import json, sys, time
+import numpy as np
+import whitted
+n = 500                                   # the torus of mesh_bench.c: 1M faces, 500k vertices
+u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 2 * n, endpoint=False), np.linspace(0, 2 * np.pi, n, endpoint=False))
+r = 0.35 * (1 + 0.08 * np.sin(17 * u) * np.sin(11 * v))
+V = np.stack([(1 + r * np.cos(v)) * np.cos(u), r * np.sin(v), (1 + r * np.cos(v)) * np.sin(u)], -1).reshape(-1, 3)
+i, j = np.meshgrid(np.arange(2 * n), np.arange(n))
+a, b = j * 2 * n + i, j * 2 * n + (i + 1) % (2 * n)
+c, d = ((j + 1) % n) * 2 * n + i, ((j + 1) % n) * 2 * n + (i + 1) % (2 * n)
+F = np.concatenate([np.stack([a, c, d], -1).reshape(-1, 3), np.stack([a, d, b], -1).reshape(-1, 3)])
+times, times32 = [], []
+V32, F32 = V.astype(np.float32), F.astype(np.uint32)
+for k in range(int(sys.argv[1])):
+    for arr, out in ((V, times), (V32, times32)):
+        s = whitted.Scene.for_meshes((V, F))
+        m = s.add_material(0.7)
+        t0 = time.perf_counter()
+        s.add_mesh(arr, F if arr is V else F32, material=m)
+        out.append(time.perf_counter() - t0)
+        del s
+print(json.dumps({"faces": len(F), "add_mesh_s": sorted(times)[len(times) // 2],
+                  "add_mesh_f32_s": sorted(times32)[len(times32) // 2]}))
+"""
+
+
+def measure_mesh(b, passes):
+    """The mesh row: build/bench/mesh_bench (a 1M-triangle indexed torus,
+    ours against Embree: bytes per triangle, build, single-ray speed) and
+    Scene.add_mesh from Python on the same mesh (median wall seconds)."""
+    tool = b.build / "bench" / "mesh_bench"
+    if not tool.exists():
+        log("mesh_bench not built")
+        return None
+    log("mesh row: mesh_bench (1M triangles)")
+    rc, text, _, _ = run([str(tool), "-passes", str(max(3, min(passes, 7)))], timeout=3600)
+    res = None
+    for line in text.splitlines():
+        if line.startswith("{"):
+            res = json.loads(line)
+    if res is None:
+        log("mesh_bench failed: %s" % text[-500:])
+        return None
+    env = dict(os.environ, WHITTED_LIB=str(b.build / "libwhitted.so"),
+               PYTHONPATH=str(REPO / "python") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    p = subprocess.run([sys.executable, "-c", MESH_PY, "5"], capture_output=True, text=True, env=env,
+                       timeout=1800)
+    for line in p.stdout.splitlines():
+        if line.startswith("{"):
+            res["python"] = json.loads(line)
+    if "python" not in res:
+        log("Python add_mesh timing failed: %s" % p.stderr[-500:])
+    return res
+
+
 def measure_call_cost(b, passes):
     """kernel_bench -call-cost: ns per call of a ray that misses a
     one-triangle scene (ours and Embree's), i.e. each API's fixed cost."""
@@ -667,6 +723,49 @@ def budget_section(A, res, scenes):
           "there our trace takes %s times the floor and %s times the budget: the rest is our kernels' "
           "distance from Embree's (section 3) plus shading." % (
               ", ".join(u[0] for u in under), span([u[1] for u in under]), span([u[2] for u in under])))
+    A("")
+
+
+def mesh_section(A, m):
+    A("## 3b. Mesh row: a 1M-triangle indexed mesh against Embree")
+    A("")
+    if not m:
+        A("Not measured (mesh_bench could not be built or run, or `--no-mesh`).")
+        A("")
+        return
+    A("`build/bench/mesh_bench` (`tools/bench/mesh_bench.c`): a bumpy torus of %d triangles and %d "
+      "shared vertices given to `rt_scene_add_mesh` and to an Embree 3 triangle geometry "
+      "(`rtcSetNewGeometryBuffer`, so both hold their own copy). Bytes: ours is `rt_scene_bytes`, the "
+      "whole block the caller allocates before the tree exists (tree, leaf blocks and build scratch "
+      "included); Embree's from its device memory-monitor callback, after `rtcCommitScene` and at the "
+      "peak during it. Speed: one thread, single-ray `rt_intersect` / `rt_occluded` (public API, full "
+      "`rt_hit`) against `rtcIntersect1` / `rtcOccluded1` on the same rays, median of alternating "
+      "passes (CPU time of the thread)." % (m["triangles"], m["vertices"]))
+    A("")
+    A("| | whitted | Embree 3 | ratio |")
+    A("|---|---|---|---|")
+    if "embree_bytes_per_tri" in m:
+        A("| bytes per triangle | %.1f (block) | %.1f (final), %.1f (peak) | %.2f of final |"
+          % (m["ours_bytes_per_tri"], m["embree_bytes_per_tri"], m["embree_peak_per_tri"],
+             m["ours_bytes_per_tri"] / m["embree_bytes_per_tri"]))
+        A("| build (s, 1 thread) | %.3f | %.3f | %.2f |" % (m["ours_commit_s"], m["embree_build_s"],
+                                                         m["embree_build_s"] / m["ours_commit_s"]))
+        for k, label in (("eye_intersect", "eye rays, intersect"), ("eye_occluded", "eye rays, occluded (t < 1)"),
+                         ("random_intersect", "random rays, intersect"),
+                         ("random_occluded", "random segments, occluded")):
+            r = m.get(k)
+            if r:
+                A("| %s (Mrays/s) | %.2f | %.2f | %.2f |" % (label, r["ours_mrays"], r["embree_mrays"], r["ratio"]))
+    else:
+        A("| bytes per triangle | %.1f | not measured | |" % m["ours_bytes_per_tri"])
+    A("| C `rt_scene_add_mesh` (s) | %.4f | | |" % m["ours_add_s"])
+    py = m.get("python")
+    if py:
+        A("| Python `Scene.add_mesh` (s, float64 / float32 input) | %.3f / %.3f | | |"
+          % (py["add_mesh_s"], py["add_mesh_f32_s"]))
+    A("")
+    A("Ratio: Embree's time over ours for speed (above 1: we are faster), ours over Embree's for bytes "
+      "(below 1: we use less).")
     A("")
 
 
@@ -914,6 +1013,9 @@ def write_report(res, md_path, png_path):
 
     budget_section(A, res, scenes)
 
+    # -- 3b. mesh row
+    mesh_section(A, res.get("mesh"))
+
     # -- 4. scaling
     sc = res.get("scaling") or {}
     A("## 4. Scaling with scene size (ours, 1 thread)")
@@ -1147,6 +1249,7 @@ def main():
     ap.add_argument("--no-profile", action="store_true", help="skip the callgrind profile")
     ap.add_argument("--profile-scene", default="rings2.nff")
     ap.add_argument("--no-scaling", action="store_true")
+    ap.add_argument("--no-mesh", action="store_true", help="skip the mesh row (1M-triangle mesh against Embree)")
     ap.add_argument("--out", default=str(REPO / "docs" / "benchmarks.md"))
     ap.add_argument("--report-only", action="store_true", help="rewrite the report from the saved JSON")
     args = ap.parse_args()
@@ -1172,6 +1275,7 @@ def main():
             make = args.make.split()
             res["kernel"] = measure_kernel(b, scenes, args.kernel_passes, make)
             res["call_cost"] = measure_call_cost(b, args.kernel_passes)
+            res["mesh"] = None if args.no_mesh else measure_mesh(b, args.kernel_passes)
             res["renders"], res["threads"] = measure_renders(b, scenes, peers, args.runs)
             res["variants"] = measure_variants(b, scenes, peers, args.runs)
             res["scaling"] = {} if args.no_scaling else measure_scaling(b, scenes, args.runs,
