@@ -372,7 +372,7 @@ rt_status rt_scene_set_mesh_visible(rt_scene *s, int32_t mesh, int32_t visible);
 #define RT_INSTANCE_BYTES 640u
 
 #define RT_MESH_BYTES_PER_VERTEX   12u
-#define RT_MESH_BYTES_PER_TRIANGLE 78u
+#define RT_MESH_BYTES_PER_TRIANGLE 74u
 #define RT_MESH_BYTES_PER_MESH     2048u
 
 /* Builds the BVH inside the block.  After it, adds return

@@ -14,7 +14,7 @@ typedef struct {
                                at the same offset minus the first's) */
     uint32_t vertex_count;
     uint32_t first_tri;     /* into mesh_indices (triplets, absolute vertex
-                               indices) and mesh_refs */
+                               indices) */
     uint32_t tri_count;
     uint32_t valid;         /* triangles in the tree (not degenerate) */
     int32_t normals;        /* first of vertex_count in mesh_normals, -1 = flat */

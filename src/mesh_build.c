@@ -7,9 +7,13 @@
  * lane (40 bytes) per triangle and at most mesh_node_budget() nodes,
  * sized before the tree exists.  The budget is handed down the tree in
  * proportion to triangle counts; a subtree whose share is used up becomes
- * one larger leaf.  The SAH boxes of the build live, for the build only,
- * in the heap space the mesh's blocks take afterwards; the triangle order
- * (mesh_refs) is the only other scratch. */
+ * one larger leaf.  The build needs no scratch of its own: the triangle
+ * order (refs, 4 bytes each) and the SAH boxes (24) live in the space the
+ * blocks (40 bytes a lane) take once the tree is done, and lane i is the
+ * i-th triangle of that order, so a leaf is the lane range of its refs
+ * (leaves share blocks; the test masks the other lanes).  fill_blocks
+ * writes the blocks from the last down, which never overwrites a ref not
+ * yet read. */
 #include <string.h>
 #include "scene_layout.h"
 
@@ -19,8 +23,8 @@
 typedef struct {
     rt_scene *s;
     const prim_mesh *m;
-    uint32_t *refs;         /* mesh-local triangle indices, tree order */
-    bvh_box *boxes;         /* boxes[i] is refs[i]'s */
+    uint32_t *refs;         /* mesh-local triangle indices, tree order (in the blocks' space) */
+    bvh_box *boxes;         /* boxes[i] is refs[i]'s (in the blocks' space too) */
     wide_node *nodes;
     uint32_t node_count, node_cap;
 } builder;
@@ -150,7 +154,7 @@ static void build_node(builder *b, const task *t, task *stack, int *top)
             acc += cnt;
         }
         if (c[i].leaf || share == 0 || t->depth + 1 >= MAX_TREE_DEPTH) {
-            n->child[i] = c[i].begin;   /* a ref position until lanes are laid out */
+            n->child[i] = c[i].begin;   /* its first lane */
             n->count[i] = cnt;
             continue;
         }
@@ -165,46 +169,34 @@ static void build_node(builder *b, const task *t, task *stack, int *top)
     }
 }
 
-/* Leaves to lanes, depth first.  A leaf that would straddle one block
- * more than it needs starts at the next block instead, while the heap
- * has room for the padding (limit: blocks this mesh may use). */
-static uint32_t lay_out(builder *b, tri4_block *blocks, uint32_t limit)
+/* The tree is built: lane i of the blocks gets triangle refs[i]; lanes
+ * past the last triangle stay empty.  Last block first: block k covers
+ * bytes [160 k, 160 k + 160) of the space where refs[j] sits at byte 4 j,
+ * so it holds only refs of lanes >= 40 k, all read already (k >= 1), or
+ * its own four (k = 0), read before it is written.  The boxes (after the
+ * refs) are dead by now. */
+static void fill_blocks(builder *b, tri4_block *blocks, uint32_t n, uint32_t count)
 {
-    uint32_t stack[(NODE_W - 1) * MAX_TREE_DEPTH + 8];
-    uint32_t lane = 0, left = b->m->valid, started = 0;
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        wide_node *n = &b->nodes[stack[--top]];
-        int k;
-        for (k = NODE_W - 1; k >= 0; k--) {
-            uint32_t first = n->child[k], cnt = n->count[k], i;
-            if (first == NO_REF) continue;
-            if (!cnt) { stack[top++] = first; continue; }
-            if ((lane % 4 + cnt + 3) / 4 > (cnt + 3) / 4 && (lane + 3) / 4 + (left + 3) / 4 <= limit)
-                lane = (lane + 3) / 4 * 4;
-            n->child[k] = lane;
-            for (i = 0; i < cnt; i++, lane++) {
-                tri4_block *bl = &blocks[lane / 4];
-                rt_vec3 v[3];
-                int a, l = (int)(lane % 4);
-                while (started <= lane / 4) {
-                    tri4_block *z = &blocks[started++];
-                    memset(z, 0, sizeof *z);
-                    for (a = 0; a < 4; a++) z->tri[a] = NO_REF;
-                }
-                mesh_triangle(b->s, b->m, b->refs[first + i], v);
-                for (a = 0; a < 3; a++) {
-                    bl->v[3 * a][l] = v[a].x;
-                    bl->v[3 * a + 1][l] = v[a].y;
-                    bl->v[3 * a + 2][l] = v[a].z;
-                }
-                bl->tri[l] = b->refs[first + i];
+    uint32_t k;
+    for (k = count; k-- > 0;) {
+        uint32_t tri[4];
+        tri4_block blk;
+        int l, a;
+        for (l = 0; l < 4; l++) tri[l] = 4 * k + (uint32_t)l < n ? b->refs[4 * k + (uint32_t)l] : NO_REF;
+        memset(&blk, 0, sizeof blk);
+        for (l = 0; l < 4; l++) {
+            rt_vec3 v[3];
+            blk.tri[l] = tri[l];
+            if (tri[l] == NO_REF) continue;
+            mesh_triangle(b->s, b->m, tri[l], v);
+            for (a = 0; a < 3; a++) {
+                blk.v[3 * a][l] = v[a].x;
+                blk.v[3 * a + 1][l] = v[a].y;
+                blk.v[3 * a + 2][l] = v[a].z;
             }
-            left -= cnt;
         }
+        memcpy(&blocks[k], &blk, sizeof blk);
     }
-    return started;
 }
 
 /* Units of the heap a mesh of n valid triangles may need at most. */
@@ -213,32 +205,36 @@ static uint64_t mesh_units(uint32_t n)
     return n ? (uint64_t)mesh_node_budget(n) * MESH_NODE_UNITS + (uint64_t)mesh_block_need(n) * MESH_BLOCK_UNITS : 0;
 }
 
-static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, uint64_t limit)
+static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at)
 {
     task stack[(NODE_W - 1) * MAX_TREE_DEPTH + 8];
     builder b;
+    tri4_block *blocks;
     uint32_t i, n = 0, budget = mesh_node_budget(m->valid);
     int top = 0;
     b.s = s; b.m = m;
-    b.refs = s->mesh_refs + m->first_tri;
     b.nodes = (wide_node *)(void *)(s->mesh_heap + (size_t)at * MESH_UNIT);
-    b.boxes = (bvh_box *)(void *)(s->mesh_heap + ((size_t)at + (size_t)budget * MESH_NODE_UNITS) * MESH_UNIT);
+    m->node_at = at;
+    m->block_at = at + budget * (uint32_t)MESH_NODE_UNITS;
+    m->block_count = mesh_block_need(m->valid);
+    blocks = (tri4_block *)(void *)(s->mesh_heap + (size_t)m->block_at * MESH_UNIT);
+    b.refs = (uint32_t *)(void *)blocks;
+    b.boxes = (bvh_box *)(void *)(b.refs + m->valid);   /* 28 bytes a triangle of the blocks' 40 */
     b.node_count = 1;
     b.node_cap = budget;
     box_empty(&m->box);
     for (i = 0; i < m->tri_count; i++) {
         rt_vec3 v[3];
-        bvh_box *bx;
+        bvh_box bx;
         if (!mesh_triangle_valid(s, m, i)) continue;
         mesh_triangle(s, m, i, v);
-        bx = &b.boxes[n];
-        bx->lo[0] = fminf(v[0].x, fminf(v[1].x, v[2].x)); bx->hi[0] = fmaxf(v[0].x, fmaxf(v[1].x, v[2].x));
-        bx->lo[1] = fminf(v[0].y, fminf(v[1].y, v[2].y)); bx->hi[1] = fmaxf(v[0].y, fmaxf(v[1].y, v[2].y));
-        bx->lo[2] = fminf(v[0].z, fminf(v[1].z, v[2].z)); bx->hi[2] = fmaxf(v[0].z, fmaxf(v[1].z, v[2].z));
-        box_grow(&m->box, bx);
+        bx.lo[0] = fminf(v[0].x, fminf(v[1].x, v[2].x)); bx.hi[0] = fmaxf(v[0].x, fmaxf(v[1].x, v[2].x));
+        bx.lo[1] = fminf(v[0].y, fminf(v[1].y, v[2].y)); bx.hi[1] = fmaxf(v[0].y, fmaxf(v[1].y, v[2].y));
+        bx.lo[2] = fminf(v[0].z, fminf(v[1].z, v[2].z)); bx.hi[2] = fmaxf(v[0].z, fmaxf(v[1].z, v[2].z));
+        box_grow(&m->box, &bx);
+        b.boxes[n] = bx;
         b.refs[n++] = i;
     }
-    m->node_at = at;
     stack[0].node = 0; stack[0].begin = 0; stack[0].end = n; stack[0].budget = budget; stack[0].depth = 0;
     top = 1;
     while (top > 0) {
@@ -246,23 +242,21 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, uint64_t limit)
         build_node(&b, &t, stack, &top);
     }
     m->node_count = b.node_count;
-    m->block_at = at + b.node_count * (uint32_t)MESH_NODE_UNITS;
-    m->block_count = lay_out(&b, (tri4_block *)(void *)(s->mesh_heap + (size_t)m->block_at * MESH_UNIT),
-                             (uint32_t)((limit - m->block_at) / MESH_BLOCK_UNITS));
-    s->mesh_heap_used = ((size_t)m->block_at + (size_t)m->block_count * MESH_BLOCK_UNITS) * MESH_UNIT;
+    fill_blocks(&b, blocks, n, m->block_count);
 }
 
+/* Each mesh takes its whole node budget and then its blocks: the blocks
+ * are where the build keeps its working set, so they sit at a fixed place
+ * before the tree exists.  What the tree leaves of the budget is unused. */
 void mesh_build_all(rt_scene *s)
 {
-    uint64_t reserve = 0, heap_units = s->mesh_heap_bytes / MESH_UNIT;
     uint32_t i, at = 0;
-    for (i = 0; i < s->used.meshes; i++) reserve += mesh_units(s->meshes[i].valid);
     s->mesh_heap_used = 0;
     for (i = 0; i < s->used.meshes; i++) {
         prim_mesh *m = &s->meshes[i];
-        reserve -= mesh_units(m->valid);
         if (!m->valid) { box_empty(&m->box); m->node_count = m->block_count = 0; continue; }
-        build_mesh(s, m, at, heap_units - reserve);
-        at = (uint32_t)(s->mesh_heap_used / MESH_UNIT);
+        build_mesh(s, m, at);
+        at += (uint32_t)mesh_units(m->valid);
+        s->mesh_heap_used = (size_t)at * MESH_UNIT;
     }
 }

@@ -12,7 +12,7 @@
 typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
            polygons, polygon_vertices, cones, meshes, instances, mesh_vertices, mesh_indices, mesh_normals,
-           mesh_uvs, mesh_materials, mesh_refs, mesh_heap, mesh_heap_bytes,
+           mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
            wide, refs, nodes, boxes, scratch_end, end;
 } layout;
 
@@ -89,7 +89,6 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->mesh_normals, sizeof(rt_vec3), &l->mesh_normals) &&
            add_section(&at, c->mesh_uvs, 2 * sizeof(float), &l->mesh_uvs) &&
            add_section(&at, c->mesh_materials, sizeof(int32_t), &l->mesh_materials) &&
-           add_section(&at, c->meshes ? c->mesh_triangles : 0, sizeof(uint32_t), &l->mesh_refs) &&
            add_section(&at, l->mesh_heap_bytes, 1, &l->mesh_heap) &&
            add_section(&at, wide_nodes(c, refs), sizeof(wide_node), &l->wide) &&
            add_section(&at, refs, sizeof(uint32_t), &l->refs) &&
@@ -147,7 +146,6 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->mesh_normals = (rt_vec3 *)(void *)(base + l.mesh_normals);
     s->mesh_uvs = (float *)(void *)(base + l.mesh_uvs);
     s->mesh_materials = (int32_t *)(void *)(base + l.mesh_materials);
-    s->mesh_refs = (uint32_t *)(void *)(base + l.mesh_refs);
     s->mesh_heap = base + l.mesh_heap;
     s->mesh_heap_bytes = l.mesh_heap_bytes;
     s->nodes = (bvh_node *)(void *)(base + l.nodes);

@@ -32,7 +32,6 @@ struct rt_scene {
     rt_vec3 *mesh_normals;      /* unit */
     float *mesh_uvs;            /* 2 per vertex */
     int32_t *mesh_materials;
-    uint32_t *mesh_refs;        /* commit scratch: triangles in tree order */
     unsigned char *mesh_heap;   /* the meshes' wide nodes and leaf blocks */
     size_t mesh_heap_bytes;
     size_t mesh_heap_used;      /* at commit */
