@@ -242,6 +242,9 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at)
         build_node(&b, &t, stack, &top);
     }
     m->node_count = b.node_count;
+    /* The budget the tree left unused is cleared, so the heap's bytes are
+     * a function of the mesh alone (a rebuild equals a fresh build). */
+    memset(b.nodes + b.node_count, 0, (size_t)(budget - b.node_count) * sizeof(wide_node));
     fill_blocks(&b, blocks, n, m->block_count);
 }
 
