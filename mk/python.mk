@@ -6,7 +6,8 @@
 #                    Python tests from outside the source tree against the
 #                    installed copy, type-checks python/tests/typing_use.py
 #                    against it with mypy (so py.typed and the hints are
-#                    shipped); then, for each other CPython 3.9+ found
+#                    shipped); `pip install ./python` in a third venv runs
+#                    the README example too; then, for each other CPython 3.9+ found
 #                    (WHEEL_PYTHONS), installs it and runs the README example.
 # auditwheel and patchelf (>= 0.14.5, newer than Debian 12's) come from PyPI
 # into the build venv.
@@ -38,6 +39,13 @@ test-wheel: wheel
 	  bin/python -m pytest -q -p no:cacheprovider $(CURDIR)/python/tests
 	cd $(WHEEL_TEST_ENV) && env -u PYTHONPATH -u MYPYPATH bin/python -m mypy --no-incremental \
 	  $(CURDIR)/python/tests/typing_use.py
+	@echo "== pip install ./python, the README's way"; rm -rf $(WHEEL_TEST_ENV)-src; \
+	  $(PYTHON) -m venv $(WHEEL_TEST_ENV)-src && \
+	  WHITTED_LIB=$(CURDIR)/$(B)/libwhitted.so $(WHEEL_TEST_ENV)-src/bin/python -m pip install -q ./python && \
+	  mkdir -p $(WHEEL_TEST_ENV)-src/run/docs && \
+	  (cd $(WHEEL_TEST_ENV)-src/run && env -u WHITTED_LIB -u PYTHONPATH ../bin/python \
+	    $(CURDIR)/python/examples/readme_example.py) | tee $(WHEEL_TEST_ENV)-src/out.txt && \
+	  grep -qx '(320, 480, 3) float32 614400 eye rays' $(WHEEL_TEST_ENV)-src/out.txt
 	@set -e; for py in $(WHEEL_PYTHONS); do \
 	  echo "== wheel on $$($$py --version)"; rm -rf $(WHEEL_TEST_ENV)-other; \
 	  $$py -m venv $(WHEEL_TEST_ENV)-other; \
