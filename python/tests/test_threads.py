@@ -53,45 +53,77 @@ def test_renders_and_queries_from_many_threads_on_one_scene():
                                                                            ref_gbuf.object)
 
 
-def test_the_gil_is_released_while_c_renders():
-    # A pure-Python loop on this thread keeps running while another thread
-    # is inside a render: if the C call held the GIL it could not.
-    s = whitted.Scene.builtin("default")
-    s.commit()
-    inside = threading.Event()
-    done = threading.Event()
-    spins_inside = [0]
+def _spins_during(fn):
+    """Iterations of a pure-Python loop on this thread while fn runs on
+    another: near zero if fn holds the GIL, large if it lets go."""
+    inside, done = threading.Event(), threading.Event()
+    spins = 0
 
-    def render():
+    def run():
         inside.set()
-        s.render(160, 120, threads=1)
+        fn()
         done.set()
-    t = threading.Thread(target=render)
+    t = threading.Thread(target=run)
     t.start()
     inside.wait()
     while not done.is_set():
-        spins_inside[0] += 1
+        spins += 1
     t.join()
-    # The render takes tens of milliseconds at least; a held GIL would
-    # allow only the few switches before C is entered.
-    assert spins_inside[0] > 10000, spins_inside[0]
+    return spins
+
+
+class _GilHeld:
+    """A library loaded again with ctypes.PyDLL, which keeps the GIL
+    during calls: the control that shows the test can tell the difference."""
+
+    def __init__(self, tools):
+        import ctypes
+        self._held, self._tools = ctypes.PyDLL(tools._name), tools
+
+    def __getattr__(self, name):
+        f, g = getattr(self._held, name), getattr(self._tools, name)
+        f.restype, f.argtypes = g.restype, g.argtypes
+        return f
+
+
+def test_the_gil_is_released_while_c_renders(monkeypatch):
+    from whitted import _ffi
+    s = whitted.Scene.builtin("default")
+    s.commit()
+
+    def render():
+        s.render(160, 120, spp=3, threads=1)
+    released = _spins_during(render)
+    monkeypatch.setattr(_ffi, "tools", _GilHeld(_ffi.tools))
+    held = _spins_during(render)
+    monkeypatch.undo()
+    # Held, the loop runs only around the C call (thread start, Python
+    # set-up); released, all through it.
+    assert released > 5 * held, (released, held)
 
 
 def test_queries_release_the_gil_too():
-    s = whitted.Scene.builtin("mirrors")
+    # One foreign call of the kind Scene.intersect makes per chunk, on a
+    # batch large enough for the C part to dominate: the functions the
+    # binding calls let go of the GIL, the PyDLL control does not.  (Through
+    # Scene.intersect the chunks give the GIL back between calls anyway.)
+    import os
+    from conftest import scenes_dir
+    from whitted import _ffi
+    from whitted.hits import HIT_DTYPE, RAY_DTYPE
+    s = whitted.Scene.from_nff(os.path.join(scenes_dir(), "spd", "sizes", "balls3.nff"))
     s.commit()
-    o = RNG.uniform(-3, 3, (16000, 3))      # one chunk: called on the calling thread
-    d = RNG.normal(size=(16000, 3))
-    done = threading.Event()
-    spins = [0]
+    n = 300000
+    rays = np.zeros(n, RAY_DTYPE)
+    rays["origin"] = RNG.uniform(-1, 1, (n, 3))
+    rays["dir"] = RNG.normal(size=(n, 3))
+    hits = np.zeros(n, HIT_DTYPE)
 
-    def query():
-        for _ in range(20):
-            s.intersect(o, d)
-        done.set()
-    t = threading.Thread(target=query)
-    t.start()
-    while not done.is_set():
-        spins[0] += 1
-    t.join()
-    assert spins[0] > 10000, spins[0]
+    def call(lib):
+        def go():
+            assert lib.rt_intersect_many(s._s, rays.ctypes.data, n, 0.0, np.inf,
+                                         hits.ctypes.data) == 0
+        return go
+    released = _spins_during(call(_ffi.lib))
+    held = _spins_during(call(_GilHeld(_ffi.lib)))
+    assert released > 5 * held, (released, held)
