@@ -136,7 +136,9 @@ int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float
 
 /* One primitive on a shadow ray that carries transmittance: multiplies
  * the transmittance of each crossing in (spheres and cones can be crossed
- * twice); 1 = blocks, when that reaches zero.  Opaque visibility uses
+ * twice); 1 = blocks, when that reaches zero.  Triangles and star wedges
+ * count a ray through an edge or vertex they share once, not once per
+ * primitive there (woop_hit_rule, geom.h).  Opaque visibility uses
  * prim_hit directly and keeps this rarer path out of its loop. */
 static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax,
                        rt_vec3 *trans, uint64_t *tests)

@@ -154,19 +154,47 @@ static inline float woop_edge_d(woop_vert p, woop_vert q)
     return (float)((double)p.x * q.y - (double)p.y * q.x);
 }
 
-/* Triangle (a, b, c) in shear space: 1 and t, u, v on a hit in (tmin, tmax).
- * U, V, W are the edge functions of (b, c), (c, a), (a, b); if one of them
- * is exactly zero, all three are redone in double. */
-static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx *r,
-                           float tmin, float tmax, hit_rec *h)
+/* Which of the triangles sharing an edge or a vertex a ray exactly through
+ * it crosses, for counting crossings (shadow transmittance): the closed
+ * test accepts the ray in every one of them, so a glass shadow ray through
+ * a shared edge was dimmed by kt^2, through a vertex of valence 6 by kt^6.
+ *
+ * The rule is the half-open (top-left) edge rule of rasterisers, in the
+ * ray's shear plane, where the ray is the point (0, 0): an edge whose edge
+ * function is exactly zero claims the ray only if the ray, moved by an
+ * infinitesimal e w with w = (-1, -delta) (delta infinitesimal in turn),
+ * lies on the triangle's side of it.  With d the edge's direction as the
+ * triangle winds round its inside (p -> q where the edge function of
+ * (p, q) has the sign s of the others, reversed if s < 0), that side is
+ * cross(d, w) > 0, which is d.y > 0, or d.y == 0 and d.x < 0.
+ *
+ * Why it is exact: every triangle decides as if the ray were that moved
+ * ray, and the moved ray passes through no edge or vertex, so it crosses
+ * each sheet of surface around the shared point exactly once (or a fold,
+ * a silhouette, twice or not at all, as rays next to it do).  It needs
+ * only what the watertight test already guarantees: each shear-space
+ * vertex is computed once per ray, the same bits in every triangle; the
+ * edge function of (q, p) is exactly the negation of (p, q)'s, in float
+ * and in the double fallback (products of floats are exact in double),
+ * so neighbours agree on which edges are exactly zero; and d.x, d.y are
+ * float differences of the same vertices, whose signs are exact.  Two
+ * triangles on either side of a shared edge wind it in opposite
+ * directions, so exactly one of them claims it; around a vertex the moved
+ * ray lies in exactly one triangle's corner.  It costs nothing unless an
+ * edge function is exactly zero (the fallback branch), and only the
+ * crossing count takes it: closest-hit and opaque shadow tests keep the
+ * closed test, so no image or opaque ray changes. */
+static inline int woop_edge_claims(woop_vert p, woop_vert q, float s)
 {
-    float U = woop_edge(c, b), V = woop_edge(a, c), W = woop_edge(b, a);
+    float dx = s * (q.x - p.x), dy = s * (q.y - p.y);
+    return dy > 0 || (dy == 0 && dx < 0);
+}
+
+/* The end of the test, from the edge functions on. */
+static FORCE_INLINE int woop_finish(woop_vert a, woop_vert b, woop_vert c, const ray_ctx *r, float tmin,
+                                    float tmax, hit_rec *h, float U, float V, float W)
+{
     float det, T, inv;
-    if (U == 0.0f || V == 0.0f || W == 0.0f) {
-        U = woop_edge_d(c, b);
-        V = woop_edge_d(a, c);
-        W = woop_edge_d(b, a);
-    }
     if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return 0;
     det = U + V + W;
     if (det == 0.0f) return 0;
@@ -181,6 +209,42 @@ static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx 
     return 1;
 }
 
+/* woop_hit_rule once an edge function is exactly zero and the half-open
+ * rule applies (triangle.c), from the triangle's vertices pa, pb, pc
+ * (sheared again, to the same bits): out of line and handed only
+ * pointers, so the common path of the crossing test keeps nothing more
+ * than the closed test's. */
+int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
+                       float tmax, hit_rec *h);
+
+/* Triangle (a, b, c) in shear space: 1 and t, u, v on a hit in (tmin, tmax).
+ * U, V, W are the edge functions of (b, c), (c, a), (a, b); if one of them
+ * is exactly zero, all three are redone in double.  once = 1 (a constant:
+ * each caller gets its own copy) then applies the half-open rule above to
+ * the edges that are still exactly zero; pa, pb, pc are the vertices a, b,
+ * c were sheared from (unused when once = 0). */
+static FORCE_INLINE int woop_hit_rule(woop_vert a, woop_vert b, woop_vert c, const rt_vec3 *pa,
+                                      const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
+                                      float tmax, hit_rec *h, int once)
+{
+    float U = woop_edge(c, b), V = woop_edge(a, c), W = woop_edge(b, a);
+    if (U == 0.0f || V == 0.0f || W == 0.0f) {
+        if (once) return woop_hit_half_open(pa, pb, pc, r, tmin, tmax, h);
+        U = woop_edge_d(c, b);
+        V = woop_edge_d(a, c);
+        W = woop_edge_d(b, a);
+    }
+    return woop_finish(a, b, c, r, tmin, tmax, h, U, V, W);
+}
+
+/* The closed test: rays through shared edges and vertices hit every
+ * triangle there (closest hit, opaque shadows). */
+static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx *r,
+                           float tmin, float tmax, hit_rec *h)
+{
+    return woop_hit_rule(a, b, c, NULL, NULL, NULL, r, tmin, tmax, h, 0);
+}
+
 /* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
 int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
@@ -193,6 +257,11 @@ rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
 int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
 int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* triangle_intersect with the half-open rule (woop_hit_rule): how many
+ * times (0 or 1) the ray crosses the triangle, for the shadow
+ * transmittance product, so that a ray through an edge or vertex shared
+ * by several triangles crosses the surface there once. */
+int triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 void triangle_bounds(const prim_triangle *p, bvh_box *b);
 rt_vec3 triangle_geom_normal(const prim_triangle *p);
 
@@ -234,6 +303,10 @@ int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uin
 /* dev and graze from the vertices and the centre (n, d and count set). */
 void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
 int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* star_intersect with every wedge decided by the half-open rule: a ray
+ * through a rim edge or vertex shared with a neighbour crosses one of the
+ * two (woop_hit_rule). */
+int star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 /* 1 if the ray meets the star in (tmin, tmax): star_intersect's answer,
  * faster for rays through the inner disk (shadow rays). */
 int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax);

@@ -84,13 +84,22 @@ static inline int kind_occludes(const rt_scene *s, uint32_t ref, const ray_ctx *
 }
 
 /* How often a shadow ray crosses ref's surface in (tmin, tmax): a closed
- * quadric can be crossed twice, anything else once or not at all. */
+ * quadric can be crossed twice, anything else once or not at all.
+ * Triangles and star wedges decide a ray exactly through an edge or
+ * vertex they share by the half-open rule (woop_hit_rule, geom.h), so
+ * that one of them, not each, counts it; the even-odd polygon test is
+ * not made exact against its neighbours. */
 static inline int kind_crossings(const rt_scene *s, uint32_t ref, const ray_ctx *r, float tmin, float tmax)
 {
     hit_rec tmp;
+    uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: return sphere_crossings(&s->spheres[REF_INDEX(ref)], r, tmin, tmax);
-    case RT_KIND_CONE: return cone_crossings(&s->cones[REF_INDEX(ref)], r, tmin, tmax);
+    case RT_KIND_SPHERE: return sphere_crossings(&s->spheres[i], r, tmin, tmax);
+    case RT_KIND_CONE: return cone_crossings(&s->cones[i], r, tmin, tmax);
+    case RT_KIND_TRIANGLE: return triangle_crossing(&s->triangles[i], r, tmin, tmax, &tmp);
+    case RT_KIND_POLYGON:
+        if (polygon_is_star(&s->polygons[i])) return star_crossing(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
+        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
     default: return kind_intersect(s, ref, r, tmin, tmax, &tmp);
     }
 }

@@ -40,6 +40,18 @@ static int lane_test(const tri4_block *b, int lane, const ray_ctx *r, float tmin
     return woop_hit(woop_vertex(r, a), woop_vertex(r, c1), woop_vertex(r, c2), r, tmin, tmax, h);
 }
 
+/* lane_test counting crossings: a ray exactly through an edge or vertex
+ * the mesh's triangles share crosses one of them (the half-open rule of
+ * woop_hit_rule, geom.h), as separate triangles do. */
+static int lane_crossing(const tri4_block *b, int lane, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    rt_vec3 a = v3(b->v[0][lane], b->v[1][lane], b->v[2][lane]);
+    rt_vec3 c1 = v3(b->v[3][lane], b->v[4][lane], b->v[5][lane]);
+    rt_vec3 c2 = v3(b->v[6][lane], b->v[7][lane], b->v[8][lane]);
+    return woop_hit_rule(woop_vertex(r, a), woop_vertex(r, c1), woop_vertex(r, c2), &a, &c1, &c2, r, tmin, tmax,
+                         h, 1);
+}
+
 /* Lanes [first, first + count) of the blocks: the nearest hit below
  * tmax into *h (part = the lane: its block holds the triangle's index
  * and the vertices hit_complete needs, still in cache), 1 if any.  any = 1 stops at the
@@ -198,7 +210,7 @@ int MESH_NAME(mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t mat
                 const tri4_block *b = &blocks[lane / 4];
                 hit_rec tmp;
                 int32_t mat;
-                if (!lane_test(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
+                if (!lane_crossing(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
                 mat = material >= 0 ? material : mesh_material(s, m, b->tri[lane % 4]);
                 *trans = v_mul(*trans, s->materials[mat].transmissive);
                 blocked = v_is_zero(*trans);

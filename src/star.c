@@ -124,16 +124,18 @@ void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c)
 /* ---- intersection */
 
 /* Wedge k, tested as the fan triangle (c, v_k, v_k+1). */
-static int star_wedge(const prim_polygon *p, const rt_vec3 *v, woop_vert c, uint32_t k, const ray_ctx *r,
-                      float tmin, float tmax, hit_rec *h)
+static FORCE_INLINE int star_wedge(const prim_polygon *p, const rt_vec3 *v, woop_vert c, uint32_t k,
+                                   const ray_ctx *r, float tmin, float tmax, hit_rec *h, int once)
 {
     uint32_t k1 = k + 1 == p->count ? 0 : k + 1;
-    if (!woop_hit(c, woop_vertex(r, v[k]), woop_vertex(r, v[k1]), r, tmin, tmax, h)) return 0;
+    if (!woop_hit_rule(c, woop_vertex(r, v[k]), woop_vertex(r, v[k1]), v - 1, &v[k], &v[k1], r, tmin, tmax, h, once))
+        return 0;
     h->part = k;
     return 1;
 }
 
-int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+static FORCE_INLINE int scan_rule(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin,
+                                  float tmax, hit_rec *h, int once)
 {
     const rt_vec3 *v = pool + p->first + 1;
     woop_vert c = woop_vertex(r, pool[p->first]), a = woop_vertex(r, v[0]), first = a, b;
@@ -142,13 +144,19 @@ int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, floa
     hit_rec tmp;
     for (k = 0; k < p->count; k++) {
         b = k + 1 < p->count ? woop_vertex(r, v[k + 1]) : first;
-        if (woop_hit(c, a, b, r, tmin, tmax, &tmp)) {
+        if (woop_hit_rule(c, a, b, &pool[p->first], &v[k], &v[k + 1 < p->count ? k + 1 : 0], r, tmin, tmax, &tmp,
+                          once)) {
             tmp.part = k;
             *h = tmp; tmax = tmp.t; found = 1;
         }
         a = b;
     }
     return found;
+}
+
+int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    return scan_rule(p, pool, r, tmin, tmax, h, 0);
 }
 
 /* 1 if edge function e = p.x q.y - p.y q.x is within a few roundings of
@@ -212,7 +220,9 @@ static FORCE_INLINE uint32_t star_guess(const prim_polygon *p, const rt_vec3 *v,
     return k;
 }
 
-int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+/* once = 1: every wedge decided by the half-open rule (star_crossing). */
+static FORCE_INLINE int star_rule(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin,
+                                  float tmax, hit_rec *h, int once)
 {
     const rt_vec3 *v = pool + p->first + 1, c = pool[p->first];
     const uint32_t n = p->count;
@@ -226,7 +236,7 @@ int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
      * agree: every wedge, as the fan.  |dn sz| is |cos| |d| / |d_kz|, in
      * [|cos|, 3^(1/2) |cos|]. */
     far = v_maxabs(v_sub(c, r->o)) * p->graze;
-    if (fabsf(dn * r->sz) < (far > STAR_GRAZE ? far : STAR_GRAZE)) return star_scan(p, pool, r, tmin, tmax, h);
+    if (fabsf(dn * r->sz) < (far > STAR_GRAZE ? far : STAR_GRAZE)) return scan_rule(p, pool, r, tmin, tmax, h, once);
     /* The plane's t only rules out what is clearly out of range (by 2^-12
      * of the magnitudes involved, and by the vertices' distance from the
      * plane); the wedge's own t decides. */
@@ -260,7 +270,7 @@ int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
     wa = woop_vertex(r, v[k]); ea = woop_edge(wa, wc);
     wb = woop_vertex(r, v[k1]); eb = woop_edge(wb, wc);
     for (steps = 0; !(s * ea >= 0 && !(s * eb >= 0)); steps++) {
-        if (steps == STAR_STEPS) return star_scan(p, pool, r, tmin, tmax, h);
+        if (steps == STAR_STEPS) return scan_rule(p, pool, r, tmin, tmax, h, once);
         if (!(s * ea >= 0)) {
             k1 = k; wb = wa; eb = ea;
             k = k == 0 ? n - 1 : k - 1;
@@ -271,17 +281,27 @@ int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
             wb = woop_vertex(r, v[k1]); eb = woop_edge(wb, wc);
         }
     }
-    found = woop_hit(wc, wa, wb, r, tmin, tmax, h);
+    found = woop_hit_rule(wc, wa, wb, &pool[p->first], &v[k], &v[k1], r, tmin, tmax, h, once);
     if (found) h->part = k;
     /* A spoke within rounding of the ray: the wedge across it may be the
      * fan's answer (or a closer one, on the spoke itself). */
-    if (near_zero(wa, wc, ea) && star_wedge(p, v, wc, k == 0 ? n - 1 : k - 1, r, tmin, found ? h->t : tmax, &tmp)) {
+    if (near_zero(wa, wc, ea) && star_wedge(p, v, wc, k == 0 ? n - 1 : k - 1, r, tmin, found ? h->t : tmax, &tmp, once)) {
         *h = tmp; found = 1;
     }
-    if (near_zero(wb, wc, eb) && star_wedge(p, v, wc, k1, r, tmin, found ? h->t : tmax, &tmp)) {
+    if (near_zero(wb, wc, eb) && star_wedge(p, v, wc, k1, r, tmin, found ? h->t : tmax, &tmp, once)) {
         *h = tmp; found = 1;
     }
     return found;
+}
+
+int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    return star_rule(p, pool, r, tmin, tmax, h, 0);
+}
+
+int star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    return star_rule(p, pool, r, tmin, tmax, h, 1);
 }
 
 /* Shadow rays: a plane hit well inside the inner disk and well inside
