@@ -37,9 +37,12 @@ rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float t
     rt_status e = query_check(s, ray, tmin, tmax);
     if (e) return e;
     if (!hit) return RT_ERR_INVALID_ARG;
-    ray_ctx_init(&rc, ray->origin, ray->dir);
+    /* Rays and hit points are in world coordinates; a recentred scene
+     * (recentre.c) is traced in its own. */
+    ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
     if (!bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
     hit_complete(s, &rc, &hr, hit);
+    if (s->recentred) hit->point = v_add(hit->point, s->origin);
     return RT_HIT;
 }
 
@@ -48,7 +51,7 @@ rt_status rt_occluded(const rt_scene *s, const rt_ray *ray, float tmin, float tm
     ray_ctx rc;
     rt_status e = query_check(s, ray, tmin, tmax);
     if (e) return e;
-    ray_ctx_init(&rc, ray->origin, ray->dir);
+    ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
     return bvh_any(s, &rc, tmin, tmax, NULL) ? RT_HIT : RT_MISS;
 }
 

@@ -328,6 +328,9 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     pg.user = user;
     pg.total = (x1 - x0) * (y1 - y0);
     camera_frame_init(cam, img->width, img->height, st->spd, &c.f, NULL, 0);
+    /* A recentred scene (recentre.c) is seen from the eye moved with it;
+     * the view axes come from at - from, which the move does not change. */
+    if (s->recentred) c.f.eye = v_sub(c.f.eye, s->origin);
     c.st = st;
     c.sc.scene = s;
     c.sc.st = st;

@@ -588,6 +588,9 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     }
     runner.fn = run;
     runner.ud = ud;
+    /* Before anything is built from the coordinates; bvh_build cannot
+     * fail once the scene is valid, so the shift needs no undo. */
+    scene_recentre(s);
     mesh_build_all(s);
     instance_bounds_all(s);
     st = bvh_build(s, &runner);

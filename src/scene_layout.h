@@ -16,6 +16,8 @@ struct rt_scene {
     int32_t objects;
     rt_vec3 background, ambient;
     float scale;                /* largest |coordinate| + extent, at commit */
+    rt_vec3 origin;             /* world position of the coordinates' origin (recentre.c) */
+    int32_t recentred;          /* origin is not 0: move rays in and hit points out */
     rt_material *materials;
     rt_light *lights;
     prim_sphere *spheres;
@@ -62,6 +64,11 @@ size_t scene_bytes_used(const rt_scene *s);
 rt_status scene_can_add(rt_scene *s, const char *what);
 rt_status scene_check_material(rt_scene *s, int32_t m, const char *what);
 rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap);
+
+/* ---- recentre.c: at commit, a scene far from the origin is moved next
+ * to it exactly (per axis by a multiple of a power of two above its
+ * extent, only where it is 4 or more such steps away); sets origin. */
+void scene_recentre(rt_scene *s);
 
 /* ---- settings.c */
 rt_status settings_check(const rt_settings *st, char *msg, size_t msg_size);

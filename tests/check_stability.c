@@ -1,4 +1,4 @@
-/* check_stability.c -- issue 7: the six stability cases of
+/* check_stability.c -- issue 7: the seven stability cases of
  * docs/stability.md, asserted.  The experiments live in tools/stability/
  * (linked as a library, see mk/stability.mk) so the report and this test
  * run the same code; every expectation here comes from outside the code
@@ -254,11 +254,37 @@ START_TEST(degenerate_inputs_have_defined_results)
 }
 END_TEST
 
+/* ---- case 7 */
+
+/* The SPD scenes, unit-sized and moved by 1e3 and 1e4, render exactly as
+ * the same float geometry at the origin (rt_scene_commit re-centres
+ * them, src/recentre.c).  With the shift disabled thousands of pixels of
+ * each changed (docs/stability.md, case 7). */
+START_TEST(far_scenes_render_as_at_the_origin)
+{
+    static const char *scenes[7] = {"balls", "gears", "mount", "rings", "teapot", "tetra", "tree"};
+    static const double moves[2] = {1e3, 1e4};
+    int k, m;
+    for (k = 0; k < 7; k++)
+        for (m = 0; m < 2; m++) {
+            char path[512];
+            stab_far_result r;
+            snprintf(path, sizeof path, "%s/spd/%s.nff", scenes_dir(), scenes[k]);
+            ck_assert_int_eq(stab_far(path, moves[m], 128, 128, &r), 0);
+            ck_assert_int_eq(r.pixels, 128 * 128);
+            ck_assert_msg(r.differ == 0 && r.nonfinite == 0, "%s moved by %g: %ld pixels differ (%ld by > 1/255), largest %g",
+                          scenes[k], moves[m], r.differ, r.visible, (double)r.worst);
+            /* most of the scene is still there */
+            if (m == 0) ck_assert_int_eq(r.dropped, 0);
+        }
+}
+END_TEST
+
 static Suite *stability_suite(void)
 {
     Suite *s = suite_create("stability");
     TCase *t = tcase_create("cases");
-    tcase_set_timeout(t, 60);
+    tcase_set_timeout(t, 180);
     tcase_add_test(t, acne_references_agree_with_a_scaled_fixed_epsilon);
     tcase_add_test(t, acne_default_offset_is_clean_at_every_condition);
     tcase_add_test(t, acne_global_epsilons_fail_where_predicted);
@@ -272,6 +298,7 @@ static Suite *stability_suite(void)
     tcase_add_test(t, refraction_critical_angle_direct);
     tcase_add_test(t, deep_trees_follow_the_closed_forms);
     tcase_add_test(t, degenerate_inputs_have_defined_results);
+    tcase_add_test(t, far_scenes_render_as_at_the_origin);
     suite_add_tcase(s, t);
     return s;
 }

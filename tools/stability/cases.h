@@ -7,6 +7,7 @@
 #ifndef STAB_CASES_H
 #define STAB_CASES_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "whitted.h"
 
@@ -132,5 +133,21 @@ typedef struct {
 } stab_probe;
 /* Runs every probe; fills at most max, returns how many. */
 int stab_degenerate(stab_probe *p, int max);
+
+/* ---- case 7: scenes far from the origin */
+typedef struct {
+    long pixels;
+    long differ;         /* pixels with any channel different from the reference */
+    long visible;        /* ...by more than 1/255 */
+    long nonfinite;
+    float worst;         /* largest channel difference */
+    long dropped;        /* primitives float made degenerate at D (in either scene), left out of both */
+} stab_far_result;
+/* The SPD file at path made unit-sized and moved by (move, move, move),
+ * as NFF text (malloc'd; back = 1: the same floats moved back to the
+ * origin, the reference); NULL if it cannot be read. */
+char *stab_far_nff(const char *text, size_t len, double move, int back, size_t *out_len);
+/* Renders both (w x h, default settings, the file's camera) and compares. */
+int stab_far(const char *path, double move, int w, int h, stab_far_result *r);
 
 #endif

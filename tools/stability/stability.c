@@ -125,17 +125,19 @@ static int case_acne(FILE *md, long *default_failures)
         fprintf(md, "\n");
     }
     fprintf(md, "\nReading it: a fixed tMin of 1e-4 spans the whole 1e-4 scene (contact shadows and nearby "
-                "reflections skipped) and is smaller than the float error of hit points from scale 1e4 on, or "
-                "wherever coordinates are large (acne).  The relative tMin, 1e-4 max(1, |p|), is floored at 1e-4 "
-                "absolute and so leaks in the small scene like the fixed one; it holds where the scene is about "
-                "as large as its coordinates, and fails for small detail far from the origin (last row).  The "
-                "offset holds everywhere listed because it scales with the coordinates themselves and starts "
-                "from a point on the surface.\n");
-    fprintf(md, "\n\\* Not a listed condition, shown to mark where float itself ends: a scene 5 units wide "
-                "moved 1e5 from the origin has float spacing 2^-7 = 0.0078 there (7 bits across an object), its "
-                "hit points are off their surfaces by a step or two, and every secondary ray must start several "
-                "steps away (the default: 2^-19 x 1e5 = 0.19, 24 steps) - so contact shadows and shadow edges "
-                "within that distance move, by any float method (the global epsilons fail there too).\n\n");
+                "reflections skipped) and is smaller than the float error of hit points from scale 1e4 on (acne).  "
+                "The relative tMin, 1e-4 max(1, |p|), is floored at 1e-4 absolute and so leaks in the small scene "
+                "like the fixed one; it holds where the scene is about as large as its coordinates.  The offset "
+                "holds everywhere listed because it scales with the coordinates themselves and starts from a "
+                "point on the surface.  The moved scenes (scale 100 and scale 1, moved by 1e5) are 4 or more "
+                "extents from the origin, so `rt_scene_commit` re-centres them exactly (src/recentre.c, case 7): "
+                "they are traced in coordinates as small as at the origin, and every method holds there.  Before "
+                "that, the fixed tMin had acne on the scale-100 row (239 pixels) and every method failed on the "
+                "scale-1 row (ULP offset 15 / 7, fixed 272 / 0, relative 67 / 206), where float spacing at 1e5 "
+                "is 2^-7, 7 bits across the object; the scale-10000 scene moved by 1e5 is not 4 extents away "
+                "and is not moved.\n");
+    fprintf(md, "\n\\* Not a listed condition, shown to mark where float itself ended before re-centring: a "
+                "scene 5 units wide moved 1e5 from the origin.\n\n");
     /* the strip: rows = conditions, columns = reference and the methods */
     if (canvas_new(&cv, 4 * (AW * ZOOM + 6) + 6, ns * (AH * ZOOM + 6) + 6, 0.02f) < 0) return -1;
     for (i = 0; i < ns; i++)
@@ -427,11 +429,55 @@ static int case_degenerate(FILE *md, long *fails)
     return 0;
 }
 
+/* ---- case 7 */
+static const char *far_scenes[7] = {"balls", "gears", "mount", "rings", "teapot", "tetra", "tree"};
+static int case_far(FILE *md, long *fails)
+{
+    static const double moves[2] = {1e3, 1e4};
+    const char *dir = getenv("WHITTED_SCENES");
+    int k, m;
+    fprintf(md, "## 7. Scenes far from the origin\n\n"
+                "The seven standard SPD scenes, each scaled by a power of two to fit a box at most 1 wide "
+                "(exact), then moved by (D, D, D): every point becomes float(p / 2^k + D), and the reference is "
+                "the same floats moved back, q - D (exact in float), so the two scenes hold the same shape to the "
+                "bit (tools/stability/far.c).  128x128 pixels, default settings, the file's camera and lights "
+                "moved with it.  At D = 1e4 float spacing is 2^-10 of the unit scene, and primitives it makes "
+                "degenerate (a load error) are left out of both scenes; the count is in brackets.  Cells: pixels "
+                "changed by more than 1/255 in some channel / changed at all, of 16384, and the largest channel "
+                "difference.\n\n"
+                "`rt_scene_commit` re-centres a scene 4 or more extents from the origin, exactly "
+                "(src/recentre.c), so each moved scene is traced in the coordinates of its reference and renders "
+                "bit for bit as it.  Before that (measured at the commit that added it, with the shift disabled), "
+                "the moved renders changed by more than 1/255: at D = 1e3 balls 5478, gears 4580, mount 5489, "
+                "rings 6056, teapot 1945, tetra 590, tree 2314 pixels (3.6-37%%), at D = 1e4 10091, 7357, 6347, "
+                "10834, 3314, 555, 3861 (3.4-66%%): hit points, offsets, sphere normals and light vectors computed "
+                "in coordinates 1e3-1e4 large lose what the scene's own floats still hold.\n\n"
+                "| scene | D = 1e3: > 1/255 / changed / largest | D = 1e4: > 1/255 / changed / largest |\n|---|---|---|\n");
+    *fails = 0;
+    for (k = 0; k < 7; k++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/spd/%s.nff", dir ? dir : "scenes", far_scenes[k]);
+        fprintf(md, "| %s |", far_scenes[k]);
+        for (m = 0; m < 2; m++) {
+            stab_far_result r;
+            if (stab_far(path, moves[m], 128, 128, &r) != 0) return -1;
+            fprintf(md, " %s%ld%s / %ld / %.2g", r.visible ? "**" : "", r.visible, r.visible ? "**" : "", r.differ,
+                    (double)r.worst);
+            if (r.dropped) fprintf(md, " (%ld dropped)", r.dropped);
+            fprintf(md, " |");
+            *fails += r.visible + r.nonfinite;
+        }
+        fprintf(md, "\n");
+    }
+    fprintf(md, "\n");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *out = argc > 1 ? argv[1] : "docs/stability.md";
     FILE *md;
-    long f1 = 0, f2 = 0, f3 = 0, f6 = 0;
+    long f1 = 0, f2 = 0, f3 = 0, f6 = 0, f7 = 0;
     char tmp[512];
     if (argc > 2) pic_dir = argv[2];
     snprintf(tmp, sizeof tmp, "%s.tmp", out);
@@ -455,16 +501,17 @@ int main(int argc, char **argv)
                 "axis, with no near-origin constant.  With that, cases 1-3 show no failure at any listed "
                 "condition; the weaker methods fail where the literature says.\n\n");
     if (case_acne(md, &f1) < 0 || case_sphere(md, &f2) < 0 || case_cracks(md, &f3) < 0 || case_refraction(md) < 0 ||
-        case_deep(md) < 0 || case_degenerate(md, &f6) < 0) {
+        case_deep(md) < 0 || case_degenerate(md, &f6) < 0 || case_far(md, &f7) < 0) {
         fprintf(stderr, "stability: an experiment failed to run\n");
         fclose(md);
         return 1;
     }
     fprintf(md, "## Summary\n\nDefault configuration (ULP offset, stable sphere, watertight triangles): %ld failing "
                 "pixels in case 1, %ld lost resolvable sphere hits in case 2, %ld leaks in case 3, %ld failed "
-                "probes in case 6.\n", f1, f2, f3, f6);
+                "probes in case 6, %ld changed pixels in case 7.\n", f1, f2, f3, f6, f7);
     fclose(md);
     if (rename(tmp, out) != 0) { perror(out); return 1; }
-    printf("stability: wrote %s (default failures: case 1 %ld, case 2 %ld, case 3 %ld, case 6 %ld)\n", out, f1, f2, f3, f6);
-    return f1 + f2 + f3 + f6 ? 2 : 0;
+    printf("stability: wrote %s (default failures: case 1 %ld, case 2 %ld, case 3 %ld, case 6 %ld, case 7 %ld)\n", out,
+           f1, f2, f3, f6, f7);
+    return f1 + f2 + f3 + f6 + f7 ? 2 : 0;
 }
