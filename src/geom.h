@@ -210,7 +210,7 @@ static FORCE_INLINE int woop_finish(woop_vert a, woop_vert b, woop_vert c, const
 }
 
 /* woop_hit_rule once an edge function is exactly zero and the half-open
- * rule applies (triangle.c), from the triangle's vertices pa, pb, pc
+ * rule applies (planar.c), from the triangle's vertices pa, pb, pc
  * (sheared again, to the same bits): out of line and handed only
  * pointers, so the common path of the crossing test keeps nothing more
  * than the closed test's. */

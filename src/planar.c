@@ -1,8 +1,27 @@
 /* planar.c -- the 2D geometry of planar polygons that the polygon kinds
  * (polygon.c, star.c) and the polygon decision (scene.c) share: the
  * dropped axis, point in polygon, Newell's normal, star-shape test, ear
- * clipping.  Below the kinds: it calls none of them. */
+ * clipping; and the half-open branch of the watertight test in the ray's
+ * shear plane (geom.h), which triangles, star wedges and mesh triangles
+ * share.  Below the kinds: it calls none of them. */
 #include "geom.h"
+
+/* woop_hit_rule's rare branch, with the half-open edge rule (geom.h). */
+int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
+                       float tmax, hit_rec *h)
+{
+    woop_vert a = woop_vertex(r, *pa), b = woop_vertex(r, *pb), c = woop_vertex(r, *pc);
+    float U = woop_edge_d(c, b), V = woop_edge_d(a, c), W = woop_edge_d(b, a);
+    if (U == 0.0f || V == 0.0f || W == 0.0f) {
+        /* U, V, W > 0 wind c -> b, a -> c, b -> a round the inside (geom.h). */
+        float sg = U > 0 || V > 0 || W > 0 ? 1.0f : -1.0f;
+        if ((U == 0.0f && !woop_edge_claims(c, b, sg)) || (V == 0.0f && !woop_edge_claims(a, c, sg)) ||
+            (W == 0.0f && !woop_edge_claims(b, a, sg)))
+            return 0;
+    }
+    return woop_finish(a, b, c, r, tmin, tmax, h, U, V, W);
+}
+
 
 int polygon_drop_axis(rt_vec3 normal)
 {

@@ -123,7 +123,9 @@ void scene_recentre(rt_scene *s)
     double sh[3];
     rt_vec3 o;
     uint32_t i, k;
-    if (!choose_shift(s, sh)) return;
+    /* Chosen once, at the first commit that applies one: later updates
+     * (update.c) arrive in world coordinates and are moved by origin. */
+    if (s->recentred || !choose_shift(s, sh)) return;
     o = v3((float)sh[0], (float)sh[1], (float)sh[2]);
     for (i = 0; i < s->used.spheres; i++) s->spheres[i].c = moved(s->spheres[i].c, o);
     for (i = 0; i < s->used.triangles; i++) {

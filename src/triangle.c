@@ -14,21 +14,6 @@ int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, flo
     return woop_hit(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), r, tmin, tmax, h);
 }
 
-int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
-                       float tmax, hit_rec *h)
-{
-    woop_vert a = woop_vertex(r, *pa), b = woop_vertex(r, *pb), c = woop_vertex(r, *pc);
-    float U = woop_edge_d(c, b), V = woop_edge_d(a, c), W = woop_edge_d(b, a);
-    if (U == 0.0f || V == 0.0f || W == 0.0f) {
-        /* U, V, W > 0 wind c -> b, a -> c, b -> a round the inside (geom.h). */
-        float sg = U > 0 || V > 0 || W > 0 ? 1.0f : -1.0f;
-        if ((U == 0.0f && !woop_edge_claims(c, b, sg)) || (V == 0.0f && !woop_edge_claims(a, c, sg)) ||
-            (W == 0.0f && !woop_edge_claims(b, a, sg)))
-            return 0;
-    }
-    return woop_finish(a, b, c, r, tmin, tmax, h, U, V, W);
-}
-
 int triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return woop_hit_rule(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), &p->v0, &p->v1,

@@ -48,7 +48,8 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
     if (!v_finite(center) || !isfinite(radius) || radius <= 0)
         return scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
                           (double)radius);
-    s->spheres[i].c = center;
+    /* In the scene's own coordinates if commit re-centred it (recentre.c). */
+    s->spheres[i].c = s->recentred ? v_sub(center, s->origin) : center;
     s->spheres[i].r = radius;
     s->committed = 2;
     return RT_OK;
@@ -71,8 +72,10 @@ rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positio
     for (v = 0; v < 3 * m->vertex_count; v++)
         if (!isfinite(positions[v]))
             return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: vertex %u is not finite", (unsigned)(v / 3));
-    for (v = 0; v < m->vertex_count; v++)
-        s->mesh_vertices[m->first_vertex + v] = v3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    for (v = 0; v < m->vertex_count; v++) {
+        rt_vec3 p = v3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+        s->mesh_vertices[m->first_vertex + v] = s->recentred ? v_sub(p, s->origin) : p;
+    }
     s->committed = 2;
     return RT_OK;
 }

@@ -18,7 +18,7 @@ layer_of() {
     kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
     mesh_build | mesh_traverse | mesh_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera) echo shade ;;
-    scene | mesh | instance | update | render | layers | query | settings | status) echo api ;;
+    scene | recentre | mesh | instance | update | render | layers | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
     *) echo none ;;
     esac
