@@ -17,6 +17,7 @@ static rt_scene *scene_in(void *mem)
     memset(&cap, 0, sizeof cap);
     cap.materials = 8; cap.spheres = 8; cap.planes = 4; cap.triangles = 32; cap.normals = 8;
     cap.polygons = 4; cap.polygon_vertices = 64; cap.cones = 4; cap.lights = 4;
+    cap.meshes = 1; cap.mesh_vertices = 4; cap.mesh_triangles = 2;
     ck_assert_int_eq(rt_scene_init(mem, TEST_BLOCK_BYTES, &cap, &s), RT_OK);
     return s;
 }
@@ -59,6 +60,15 @@ static void build(rt_scene *s, rt_vec3 c, int back, rt_camera *cam)
     ck_assert_int_ge(rt_scene_add_polygon(s, star, 8, 0), 0);
     ck_assert_int_ge(rt_scene_add_cone(s, P(-0.1, 0, 0.25), 0.06f, P(-0.05, 0.3, 0.25), 0.02f, 0, 0), 0);
     ck_assert_int_ge(rt_scene_add_plane(s, P(0, -0.0625, 0), V(0, 1, 0), 0), 0);
+    {
+        /* a mirror quad as an indexed mesh, standing behind the rest */
+        static const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+        rt_vec3 q[4];
+        float pos[12];
+        q[0] = P(-0.5, 0, -0.6); q[1] = P(0.5, 0, -0.62); q[2] = P(0.5, 0.5, -0.6); q[3] = P(-0.5, 0.5, -0.58);
+        for (i = 0; i < 4; i++) { pos[3 * i] = q[i].x; pos[3 * i + 1] = q[i].y; pos[3 * i + 2] = q[i].z; }
+        ck_assert_int_ge(rt_scene_add_mesh(s, pos, 4, NULL, NULL, idx, 2, 1, NULL, NULL), 0);
+    }
     ck_assert_int_ge(rt_scene_add_point_light(s, P(1, 2, 1.5), V(0.8f, 0.8f, 0.8f), RT_FALLOFF_NONE), 0);
     memset(&rect, 0, sizeof rect);
     rect.kind = RT_LIGHT_RECT;

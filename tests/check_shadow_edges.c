@@ -146,11 +146,10 @@ static rt_scene *grid_cube(int m)
  * again), through points of the cube's own edges and through its corners:
  * each enters once and leaves once, kt^2 (the line through the open box,
  * checked in double, is what makes it two). */
-START_TEST(closed_mesh_edges_and_vertices_twice)
+static void cube_rays(const rt_scene *s, int m)
 {
-    int m = 4, i, j, k, rays = 0;
+    int i, j, k, rays = 0;
     float h = 2.0f / (float)m;
-    rt_scene *s = grid_cube(m);
     rt_vec3 pts[256];
     int np = 0;
     for (j = 1; j < 2 * m; j++)
@@ -191,6 +190,62 @@ START_TEST(closed_mesh_edges_and_vertices_twice)
         }
     }
     ck_assert_int_gt(rays, 200);
+}
+
+/* The same cube as one indexed mesh (rt_scene_add_mesh): its triangles
+ * go through the mesh's own tree and mesh_shadow, and must count a
+ * shared edge or vertex once as well. */
+static rt_scene *mesh_cube(int m)
+{
+    static float pos[3 * 6 * 9 * 9];
+    static uint32_t idx[3 * 12 * 8 * 8];
+    rt_capacity cap;
+    rt_scene *s = NULL;
+    int f, i, j, nv = 0, nt = 0;
+    float h = 2.0f / (float)m;
+    int32_t g;
+    ck_assert_int_le(m, 8);
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 1; cap.meshes = 1;
+    cap.mesh_vertices = (uint32_t)(6 * (m + 1) * (m + 1)); cap.mesh_triangles = (uint32_t)(12 * m * m);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    g = glass_material(s);
+    for (f = 0; f < 6; f++) {
+        int ax = f / 2, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3, base = nv;
+        float side = f & 1 ? 1.0f : -1.0f;
+        for (j = 0; j <= m; j++)
+            for (i = 0; i <= m; i++) {
+                float u = -1 + h * (float)i, v = -1 + h * (float)j;
+                pos[3 * nv + ax] = side;
+                pos[3 * nv + a1] = side > 0 ? u : v;
+                pos[3 * nv + a2] = side > 0 ? v : u;
+                nv++;
+            }
+        for (j = 0; j < m; j++)
+            for (i = 0; i < m; i++) {
+                uint32_t a = (uint32_t)(base + j * (m + 1) + i), b = a + 1, c = b + (uint32_t)(m + 1), d = a + (uint32_t)(m + 1);
+                uint32_t t[6];
+                int k;
+                if ((i + j) & 1) { t[0] = a; t[1] = b; t[2] = d; t[3] = b; t[4] = c; t[5] = d; }
+                else { t[0] = a; t[1] = b; t[2] = c; t[3] = a; t[4] = c; t[5] = d; }
+                for (k = 0; k < 6; k++) idx[3 * nt + k] = t[k];
+                nt += 2;
+            }
+    }
+    ck_assert_int_ge(rt_scene_add_mesh(s, pos, (uint32_t)nv, NULL, NULL, idx, (uint32_t)nt, g, NULL, NULL), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    return s;
+}
+
+START_TEST(closed_mesh_edges_and_vertices_twice)
+{
+    cube_rays(grid_cube(4), 4);
+}
+END_TEST
+
+START_TEST(indexed_mesh_edges_and_vertices_twice)
+{
+    cube_rays(mesh_cube(4), 4);
 }
 END_TEST
 
@@ -326,6 +381,7 @@ static Suite *shadow_edges_suite(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, sheet_edges_and_vertices_once);
     tcase_add_test(tc, closed_mesh_edges_and_vertices_twice);
+    tcase_add_test(tc, indexed_mesh_edges_and_vertices_twice);
     tcase_add_test(tc, star_polygons_once);
     tcase_add_test(tc, opaque_shadows_unchanged);
     tcase_add_test(tc, symmetric_grid_has_no_dark_line);
