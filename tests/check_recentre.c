@@ -151,6 +151,35 @@ START_TEST(queries_answer_in_world_coordinates)
 }
 END_TEST
 
+/* Updates after commit take world coordinates too: moving a sphere (and
+ * refitting, or rebuilding) gives the image of the reference moved the
+ * same way. */
+START_TEST(updates_take_world_coordinates)
+{
+    enum { W = 64, H = 48 };
+    static float a[W * H * 3], b[W * H * 3];
+    rt_scene *s0 = scene_in(test_block), *s1 = scene_in(block2);
+    rt_camera c0, c1;
+    rt_vec3 o = V(2048, 1024, -4096);
+    int i, pass, differ;
+    build(s0, o, 1, &c0);
+    build(s1, o, 0, &c1);
+    ck_assert_int_eq(s1->recentred, 1);
+    for (pass = 0; pass < 2; pass++) {
+        ck_assert_int_eq(rt_scene_update_sphere(s0, 0, V(at(o.x, 0.1, 1), at(o.y, 0.2, 1), at(o.z, 0.05, 1)), 0.1f),
+                         RT_OK);
+        ck_assert_int_eq(rt_scene_update_sphere(s1, 0, V(at(o.x, 0.1, 0), at(o.y, 0.2, 0), at(o.z, 0.05, 0)), 0.1f),
+                         RT_OK);
+        if (pass) { ck_assert_int_eq(rt_scene_commit(s0), RT_OK); ck_assert_int_eq(rt_scene_commit(s1), RT_OK); }
+        else { ck_assert_int_eq(rt_scene_refit(s0), RT_OK); ck_assert_int_eq(rt_scene_refit(s1), RT_OK); }
+        render(s0, &c0, a, W, H);
+        render(s1, &c1, b, W, H);
+        for (differ = 0, i = 0; i < W * H * 3; i++) differ += a[i] != b[i];
+        ck_assert_msg(differ == 0, "after %s: %d channels differ", pass ? "commit" : "refit", differ);
+    }
+}
+END_TEST
+
 /* Within 4 extents of the origin nothing moves, on any axis; an axis near
  * 0 stays where another is moved. */
 START_TEST(near_scenes_stay)
@@ -176,6 +205,7 @@ static Suite *recentre_suite(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, far_scene_renders_as_at_the_origin);
     tcase_add_test(tc, queries_answer_in_world_coordinates);
+    tcase_add_test(tc, updates_take_world_coordinates);
     tcase_add_test(tc, near_scenes_stay);
     tcase_set_timeout(tc, 60);
     suite_add_tcase(s, tc);
