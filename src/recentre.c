@@ -82,7 +82,7 @@ static int choose_shift(const rt_scene *s, double shift[3])
         double c = 0.5 * (lo[a] + hi[a]), m = floor(c / step + 0.5) * step;
         /* The box lies within m +- P, inside [m / 2, 2 m] once |m| >= 4 P;
          * m must be a float itself. */
-        if (fabs(m) >= 4 * step && (double)(float)m == m) { shift[a] = m; any = 1; }
+        if (fabs(m) >= 4 * step && fabs(m) <= FLT_MAX && (double)(float)m == m) { shift[a] = m; any = 1; }
     }
     return any;
 }
