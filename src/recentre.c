@@ -27,6 +27,7 @@
  *  - Lights move with the scene; the camera's eye is moved per render
  *    (render.c), and queries move their rays in and their hit points out
  *    (query.c), so the API still speaks world coordinates.
+ * Scenes with instances (instance.c) are not moved yet (see below).
  * Cost: nothing per ray; 16 bytes of struct rt_scene; the commit pass is
  * one loop over the primitives, run only when a shift applies. */
 #include "scene_layout.h"
@@ -126,6 +127,10 @@ void scene_recentre(rt_scene *s)
     /* Chosen once, at the first commit that applies one: later updates
      * (update.c) arrive in world coordinates and are moved by origin. */
     if (s->recentred || !choose_shift(s, sh)) return;
+    /* Not yet with instances: their maps take mesh space (which moves with
+     * the mesh's vertices) to world space, and moving both exactly needs
+     * b - o + A o, which rounds.  Such a scene stays where it is. */
+    if (s->used.instances) return;
     o = v3((float)sh[0], (float)sh[1], (float)sh[2]);
     for (i = 0; i < s->used.spheres; i++) s->spheres[i].c = moved(s->spheres[i].c, o);
     for (i = 0; i < s->used.triangles; i++) {
