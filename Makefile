@@ -200,6 +200,9 @@ whitebox_re := $(src_header_re)$(if $(WHITEBOX_H),|$(call include_re,$(WHITEBOX_
 PUBLIC_TESTS := $(patsubst tests/check_%.c,%,$(shell grep -LE '$(whitebox_re)' $(TEST_SRC) /dev/null 2>/dev/null | grep tests/))
 STATIC_TESTS := $(addprefix $(B)/tests/static_,$(TEST_NAMES))
 SHARED_TESTS := $(addprefix $(B)/tests/shared_,$(PUBLIC_TESTS))
+# Check's per-test timeouts guard against hangs, not speed: stretched so a
+# loaded machine (CI, shared hosts) does not fail a correct test.
+CK_TIMEOUT_MULTIPLIER ?= 10
 TEST_LIBS = $(CHECK_LIBS) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
 
 $(B)/tests/static_%: $(B)/tests/check_%.o $(STATIC) $(INTERNAL_A) $(TOOLS_LIB_OBJ)
@@ -211,7 +214,7 @@ test: all $(STATIC_TESTS) $(SHARED_TESTS)
 	@echo "== core objects: no allocator symbols"
 	@! nm -u $(CORE_OBJ) | grep -wE 'malloc|calloc|realloc|free|aligned_alloc|posix_memalign'
 	@set -e; for t in $(STATIC_TESTS) $(SHARED_TESTS); do \
-	  echo "== $$t"; WHITTED_SCENES=$(SCENES_DIR) $$t; done
+	  echo "== $$t"; WHITTED_SCENES=$(SCENES_DIR) CK_TIMEOUT_MULTIPLIER=$(CK_TIMEOUT_MULTIPLIER) $$t; done
 	@if [ -d python/tests ]; then echo "== python tests"; $(MAKE) --no-print-directory test-python; fi
 
 -include $(wildcard mk/*.mk)
