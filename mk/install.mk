@@ -5,5 +5,6 @@
 # line, and that neither make nor make install runs a package manager.
 .PHONY: test-install
 test: test-install
+# Not under `make -n`: the line names $(MAKE), so make would run it.
 test-install: all
-	sh tests/install.sh "$(MAKE)" $(B)
+	$(if $(findstring n,$(firstword -$(MAKEFLAGS))),@echo "test-install: not run under make -n",sh tests/install.sh "$(MAKE)" $(B))
