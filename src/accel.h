@@ -120,31 +120,31 @@ void bvh_refit(rt_scene *s);
 /* ---- bvh_build.c, bvh_traverse.c */
 rt_status bvh_build(rt_scene *s, const sah_runner *run);
 /* Closest hit; 1 if any.  stats may be NULL. */
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
 /* Any hit (opaque visibility): 1 if occluded. */
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
 /* A leaf, or one block of four in it, or one entry of refs: where a
  * shadow ray was last blocked (count 0 = nothing remembered). */
 typedef struct { uint32_t first, count; } leaf_ref;
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
  * else the product of the transmittances crossed.  cache (may be NULL) is
  * tested first and then holds the leaf that blocked, or nothing. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                    leaf_ref *cache);
 /* The two builds of bvh_traverse.c the three above dispatch to (same
  * results bit for bit; _avx2 exists where the compiler can make it). */
-int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
-int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
+int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                         leaf_ref *cache);
-int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st);
-int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st);
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
+int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                         leaf_ref *cache);
 /* ---- frustum.c: 1 if none of n rays from o (directions dirs, each from
  * its tmins[i] to infinity) can hit anything, proven for all at once;
- * 0 means some may.  Node visits go to st (may be NULL). */
-int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st);
+ * 0 means some may.  Node visits go to stats (may be NULL). */
+int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats);
 
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
 int bvh_uses_avx2(void);

@@ -126,11 +126,8 @@ static void pack_blocks(rt_scene *s)
  * through the box's empty corners still pays for the quadric in double
  * (rings: half its cone tests miss).  Such a cone gets two references,
  * with the boxes of its two halves, when their areas add up to less than
- * CONE_SPLIT_AREA of the whole box's.  Rings' cones are at 0.68-0.76:
- * 3780 of its 4200 split took rings from 440 to 404 ms, its cone tests
- * from 5.00M to 3.54M (SPD, 1 thread, min of 9 alternating runs).  Tree's
- * stubbier branches are at 0.71-0.88: 426 split, 71.6 ms before and
- * after; a threshold of 0.74 gained rings only 5%.  A ray finds the
+ * CONE_SPLIT_AREA of the whole box's (WHITTED_CONE_SPLIT; the threshold
+ * and the gain are in docs/performance-notes.md).  A ray finds the
  * cone through either reference; a second test of it changes no closest
  * hit (its t is not below the first) and no any-hit answer.  Only opaque
  * cones are split: a shadow ray's transmittance would count a crossing

@@ -20,27 +20,27 @@ int bvh_uses_avx2(void) { return 0; }
 /* The choice is made once, at rt_scene_commit (scene.c), and read from
  * the scene per ray: no global state, and no CPU query per ray.  Without
  * the AVX2 build the _avx2 names do not exist and are not referenced. */
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_closest_avx2(s, r, tmin, tmax, h, st);
+    if (s->use_avx2) return bvh_closest_avx2(s, r, tmin, tmax, h, stats);
 #endif
-    return bvh_closest_base(s, r, tmin, tmax, h, st);
+    return bvh_closest_base(s, r, tmin, tmax, h, stats);
 }
 
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_any_avx2(s, r, tmin, tmax, st);
+    if (s->use_avx2) return bvh_any_avx2(s, r, tmin, tmax, stats);
 #endif
-    return bvh_any_base(s, r, tmin, tmax, st);
+    return bvh_any_base(s, r, tmin, tmax, stats);
 }
 
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                    leaf_ref *cache)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, st, cache);
+    if (s->use_avx2) return bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, stats, cache);
 #endif
-    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
+    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, stats, cache);
 }

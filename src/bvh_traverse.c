@@ -43,12 +43,12 @@ static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, fl
     return kind_intersect(s, ref, r, tmin, tmax, h);
 }
 
-static void flush_counts(rt_stats *st, const uint64_t *tests, uint64_t visits)
+static void flush_counts(rt_stats *stats, const uint64_t *tests, uint64_t visits)
 {
     int k;
-    if (!st) return;
-    for (k = 0; k < RT_KIND_COUNT; k++) st->tests[k] += tests[k];
-    st->node_visits += visits + tests[RT_KIND_COUNT];
+    if (!stats) return;
+    for (k = 0; k < RT_KIND_COUNT; k++) stats->tests[k] += tests[k];
+    stats->node_visits += visits + tests[RT_KIND_COUNT];
 }
 
 typedef struct { uint32_t child, count; float t; } entry;
@@ -70,7 +70,7 @@ static inline int lowest_bit(int m)
  * slot first).  Entering the nearest child directly, or special-casing
  * one or two hits, saves instructions but took longer here: the extra
  * data-dependent branches mispredict (measured, commit log). */
-int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
     entry stack[STACK_SIZE];
     uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
@@ -130,7 +130,7 @@ int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float
                 }
         }
     }
-    flush_counts(st, tests, visits);
+    flush_counts(stats, tests, visits);
     return found;
 }
 
@@ -215,7 +215,7 @@ static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count,
 /* Any-hit walk: with trans == NULL the first hit blocks (opaque
  * visibility); otherwise transmittances multiply until zero.  On a block
  * in the tree, *why (may be NULL) gets the leaf that blocked. */
-static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st, rt_vec3 *trans,
+static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats, rt_vec3 *trans,
                     leaf_ref *why)
 {
     uint32_t stack[STACK_SIZE];
@@ -247,7 +247,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
                 }
         }
     }
-    flush_counts(st, tests, visits);
+    flush_counts(stats, tests, visits);
     return blocked;
 }
 
@@ -255,7 +255,7 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
  * it must take them to zero on its own; then the whole product is zero
  * too, so the answer is the walk's. */
 static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float tmin, float tmax, int opaque_only,
-                        rt_stats *st)
+                        rt_stats *stats)
 {
     uint64_t tests[TEST_SLOTS] = {0};
     rt_vec3 t = v3(1, 1, 1), *trans = opaque_only ? NULL : &t;
@@ -266,25 +266,25 @@ static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float t
     else
         for (i = c.first; i < c.first + c.count && !blocked; i++)
             blocked = shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests);
-    flush_counts(st, tests, 0);
+    flush_counts(stats, tests, 0);
     return blocked;
 }
 
-int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
-    return any_walk(s, r, tmin, tmax, st, NULL, NULL);
+    return any_walk(s, r, tmin, tmax, stats, NULL, NULL);
 }
 
 /* Shadow rays of neighbouring pixels towards one light are mostly
  * blocked by the same few primitives (Haines and Greenberg's shadow cache,
  * 1986): the leaf that blocked the last one is tried first.  Only a block
  * is remembered; a lit ray clears the cache, so lit areas pay nothing. */
-rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                              leaf_ref *cache)
 {
     rt_vec3 t = v3(1, 1, 1);
-    if (cache && cache->count && cache_blocks(s, *cache, r, tmin, tmax, opaque_only, st)) return v3(0, 0, 0);
+    if (cache && cache->count && cache_blocks(s, *cache, r, tmin, tmax, opaque_only, stats)) return v3(0, 0, 0);
     if (cache) cache->count = 0;
-    if (any_walk(s, r, tmin, tmax, st, opaque_only ? NULL : &t, cache)) return v3(0, 0, 0);
+    if (any_walk(s, r, tmin, tmax, stats, opaque_only ? NULL : &t, cache)) return v3(0, 0, 0);
     return t;
 }

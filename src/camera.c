@@ -93,10 +93,10 @@ rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, fl
 {
     camera_frame f;
     float tm;
-    rt_status st;
+    rt_status e;
     if (!ray || !isfinite(px) || !isfinite(py)) return RT_ERR_INVALID_ARG;
-    st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
-    if (st) return st;
+    e = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
+    if (e) return e;
     camera_frame_eye_ray(&f, px, py, &ray->origin, &ray->dir, &tm);
     if (tmin) *tmin = tm;
     return RT_OK;

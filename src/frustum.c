@@ -102,7 +102,7 @@ static int bundle_box_test(const wide_node *nd, const bundle *b)
     return mask;
 }
 
-int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *st)
+int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats)
 {
     uint32_t stack[FRUSTUM_STACK];
     uint64_t visits = 0;
@@ -123,6 +123,6 @@ int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, con
                 stack[top++] = nd->child[k];
             }
     }
-    if (st) st->node_visits += visits;
+    if (stats) stats->node_visits += visits;
     return !reached;
 }

@@ -42,7 +42,7 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
     return RT_OK;
 }
 
-rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_settings *st, int32_t width,
+rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_settings *set, int32_t width,
                            int32_t height, int32_t x0, int32_t y0, int32_t x1, int32_t y1, float *depth,
                            float *normal, int32_t *object)
 {
@@ -55,9 +55,9 @@ rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_set
     probe.height = height;
     probe.pixels = depth ? depth : normal ? normal : (float *)(void *)object;
     if (!probe.pixels) return RT_ERR_INVALID_ARG;
-    if ((e = rt_render_check(s, cam, st, &probe, NULL, 0))) return e;
+    if ((e = rt_render_check(s, cam, set, &probe, NULL, 0))) return e;
     if (x0 < 0 || y0 < 0 || x1 > width || y1 > height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
-    camera_frame_init(cam, width, height, st->spd, &f, NULL, 0);
+    camera_frame_init(cam, width, height, set->spd, &f, NULL, 0);
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++) {
             size_t k = (size_t)y * (size_t)width + (size_t)x;

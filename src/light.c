@@ -1,13 +1,15 @@
 /* light.c -- light sampling.  Point and directional lights are one sample.
  * Area lights (rectangle, disk) are N x N samples per shading point, placed
- * on a regular grid (the lecture's grid of point lights), stratified
- * jitter, or a Halton (2,3) set rotated per shading point (Cranley and
- * Patterson 1976), which converges faster than both. */
+ * on a regular grid (the lecture's grid of point lights), by stratified
+ * jitter, as a Halton (2,3) set rotated per shading point (Cranley and
+ * Patterson 1976), or as the Sobol' (0,2)-sequence with Owen scrambling
+ * per shading point (Burley 2020), the default (rt_settings_default);
+ * docs/accuracy.md compares their errors. */
 #include "shade.h"
 
-int light_sample_count(const rt_light *l, const rt_settings *st)
+int light_sample_count(const rt_light *l, const rt_settings *set)
 {
-    int n = l->samples > 0 ? l->samples : st->light_samples;
+    int n = l->samples > 0 ? l->samples : set->light_samples;
     if (l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK) return n * n;
     return 1;
 }
@@ -55,10 +57,10 @@ static uint32_t owen_reversed(uint32_t x, uint32_t seed)
 }
 
 /* Sample k of n in the unit square. */
-static void square_point(const rt_settings *st, int k, int n, float ru, float rv, float *u, float *v)
+static void square_point(const rt_settings *set, int k, int n, float ru, float rv, float *u, float *v)
 {
     int side = (int)(sqrtf((float)n) + 0.5f), i = k % side, j = k / side;
-    switch (st->light_sampling) {
+    switch (set->light_sampling) {
     case RT_SAMPLE_JITTER:
         *u = ((float)i + ru) / (float)side;
         *v = ((float)j + rv) / (float)side;
@@ -109,14 +111,14 @@ static void concentric(float u, float v, float *x, float *y)
  * static, so the compiler keeps it out of line (a static function called
  * once is inlined): the point-light path of light_sample_get then needs no
  * stack frame.  Hidden from the shared library like every non-rt_ name. */
-void light_area_sample(const rt_light *l, const rt_settings *st, int k, int n,
+void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
                        float ru, float rv, rt_vec3 p, light_sample *out);
-void light_area_sample(const rt_light *l, const rt_settings *st, int k, int n,
+void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
                        float ru, float rv, rt_vec3 p, light_sample *out)
 {
     rt_vec3 q, nl, d;
     float area, dist, cosl, u, v;
-    square_point(st, k, n, ru, rv, &u, &v);
+    square_point(set, k, n, ru, rv, &u, &v);
     if (l->kind == RT_LIGHT_RECT) {
         rt_vec3 c = v_cross(l->u, l->v);
         q = v_add(l->position, v_add(v_scale(l->u, u), v_scale(l->v, v)));
@@ -143,7 +145,7 @@ void light_area_sample(const rt_light *l, const rt_settings *st, int k, int n,
     out->radiance = v_scale(l->color, cosl * area / ((float)n * dist * dist));
 }
 
-void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+void light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
                       float ru, float rv, rt_vec3 p, light_sample *out)
 {
     if (l->kind == RT_LIGHT_POINT) {
@@ -157,5 +159,5 @@ void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
         out->radiance = l->color;
         return;
     }
-    light_area_sample(l, st, k, n, ru, rv, p, out);
+    light_area_sample(l, set, k, n, ru, rv, p, out);
 }

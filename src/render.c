@@ -16,7 +16,7 @@
 #define CHUNK 256               /* SPD corner rows are buffered this wide */
 #define BUNDLE 16               /* eye rays of a row tested as one bundle first */
 
-rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_settings *st,
+rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_settings *set,
                           const rt_image *img, char *msg, size_t n)
 {
     camera_frame f;
@@ -27,7 +27,7 @@ rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_sett
         msg_printf(msg, n, "render: geometry was updated (call rt_scene_refit, or rt_scene_commit to rebuild)");
         return RT_ERR_NOT_COMMITTED;
     }
-    if ((e = settings_check(st, msg, n))) return e;
+    if ((e = settings_check(set, msg, n))) return e;
     if (!img || !img->pixels) { msg_printf(msg, n, "render: image has no pixels"); return RT_ERR_INVALID_ARG; }
     if (img->width <= 0 || img->height <= 0 || img->width > MAX_SIDE || img->height > MAX_SIDE ||
         (uint64_t)img->width * (uint64_t)img->height > MAX_PIXELS) {
@@ -35,7 +35,7 @@ rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_sett
                    (int)img->height, MAX_SIDE, (unsigned)MAX_PIXELS);
         return RT_ERR_RANGE;
     }
-    return camera_frame_init(cam, img->width, img->height, st->spd, &f, msg, n);
+    return camera_frame_init(cam, img->width, img->height, set->spd, &f, msg, n);
 }
 
 /* The caller's progress hook and where this call stands (see
@@ -67,7 +67,7 @@ static int progress_tick(progress_state *pg, int32_t finished, int32_t work)
 typedef struct {
     shade_ctx sc;
     camera_frame f;
-    const rt_settings *st;
+    const rt_settings *set;
     uint32_t object_count;
     int seeded;                 /* the pixel generators are ever drawn from */
     int bundles;                /* misses are plain background: test runs of eye rays as bundles */
@@ -77,12 +77,12 @@ typedef struct {
 /* Shading draws random numbers only for area lights of more than one
  * sample placed other than on the fixed grid (shade.c, direct_light);
  * without them the per-pixel seed is never read and is not computed. */
-static int shading_draws_random(const rt_scene *s, const rt_settings *st)
+static int shading_draws_random(const rt_scene *s, const rt_settings *set)
 {
     uint32_t j;
-    if (st->light_sampling == RT_SAMPLE_GRID) return 0;
+    if (set->light_sampling == RT_SAMPLE_GRID) return 0;
     for (j = 0; j < s->used.lights; j++)
-        if (light_sample_count(&s->lights[j], st) > 1) return 1;
+        if (light_sample_count(&s->lights[j], set) > 1) return 1;
     return 0;
 }
 
@@ -103,7 +103,7 @@ static rt_vec3 heat(uint32_t rays, int max_depth)
 }
 
 /* The debug views of one camera sample. */
-static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *stats)
 {
     const rt_scene *s = c->sc.scene;
     ray_ctx rc;
@@ -111,13 +111,13 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d,
     rt_hit h;
     if (mode == RT_DEBUG_RAYDEPTH) {
         uint32_t rays = 0;
-        shade_eye_ray(&c->sc, o, d, tmin, g, st, &rays);
+        shade_eye_ray(&c->sc, o, d, tmin, g, stats, &rays);
         return heat(rays, c->sc.max_depth);
     }
     ray_ctx_init(&rc, o, d);
-    if (st) st->eye_rays++;
-    if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, st)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
-    if (st) st->eye_hits++;
+    if (stats) stats->eye_rays++;
+    if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, stats)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
+    if (stats) stats->eye_hits++;
     hit_complete(s, &rc, &hr, &h);
     switch (mode) {
     case RT_DEBUG_AMBIENT: return s->materials[h.material].ambient;
@@ -132,27 +132,27 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d,
 }
 
 /* Radiance (or debug colour) of the camera sample with direction d. */
-static inline rt_vec3 sample_ray(const render_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+static inline rt_vec3 sample_ray(const render_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g, rt_stats *stats)
 {
-    int mode = c->st->debug;
+    int mode = c->set->debug;
     if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
-        return shade_eye_ray(&c->sc, o, d, tmin, g, st, NULL);
-    return debug_sample(c, mode, o, d, tmin, g, st);
+        return shade_eye_ray(&c->sc, o, d, tmin, g, stats, NULL);
+    return debug_sample(c, mode, o, d, tmin, g, stats);
 }
 
 /* A pinhole camera's eye ray starts at the eye. */
-static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng_t *g, rt_stats *st)
+static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng_t *g, rt_stats *stats)
 {
-    return sample_ray(c, c->f.eye, d, tmin, g, st);
+    return sample_ray(c, c->f.eye, d, tmin, g, stats);
 }
 
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
-static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *st)
+static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *stats)
 {
     rt_vec3 o, d;
     float tmin;
     camera_frame_eye_ray(&c->f, px, py, &o, &d, &tmin);
-    return sample_ray(c, o, d, tmin, g, st);
+    return sample_ray(c, o, d, tmin, g, stats);
 }
 
 /* When bundles keep meeting geometry the test is pure cost (balls: +1%
@@ -165,13 +165,13 @@ typedef struct { int skip, wait; } backoff;
 /* The eye rays through (px0 + i, py), i < n: their directions, and whether
  * the bundle provably misses everything (then each is background). */
 static int bundle_misses(const render_ctx *c, float px0, float py, int n, rt_vec3 *dirs, float *tmins, backoff *bo,
-                         rt_stats *st)
+                         rt_stats *stats)
 {
     int i;
     for (i = 0; i < n; i++) camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
     if (n < 2) return 0;
     if (bo->wait > 0) { bo->wait--; return 0; }
-    if (frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, st)) { bo->skip = 0; return 1; }
+    if (frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, stats)) { bo->skip = 0; return 1; }
     bo->skip = bo->skip ? (bo->skip < BACKOFF_MAX ? 2 * bo->skip : BACKOFF_MAX) : 1;
     bo->wait = bo->skip;
     return 0;
@@ -186,24 +186,24 @@ static void put(rt_image *img, int x, int y, rt_vec3 c)
 /* One pixel in normal mode: centre, grid or jitter, box or tent filter.
  * The tent filter spreads the same N x N pattern over a 2 x 2 pixel
  * footprint weighted (1 - |dx|)(1 - |dy|). */
-static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *st)
+static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *stats)
 {
-    const rt_settings *s = c->st;
+    const rt_settings *set = c->set;
     rng_t g;
     rt_vec3 sum = v3(0, 0, 0);
     float wsum = 0;
-    int n = s->aa == RT_AA_CENTER ? 1 : s->spp, i, j;
-    float span = s->filter == RT_FILTER_TENT ? 2.0f : 1.0f;
-    g.state = c->seeded || s->aa == RT_AA_JITTER ? rng_hash((uint32_t)x, (uint32_t)y, s->seed) : 0;
+    int n = set->aa == RT_AA_CENTER ? 1 : set->spp, i, j;
+    float span = set->filter == RT_FILTER_TENT ? 2.0f : 1.0f;
+    g.state = c->seeded || set->aa == RT_AA_JITTER ? rng_hash((uint32_t)x, (uint32_t)y, set->seed) : 0;
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
             float ox = 0.5f, oy = 0.5f, w = 1.0f, dx, dy;
-            if (s->aa == RT_AA_GRID) { ox = ((float)i + 0.5f) / (float)n; oy = ((float)j + 0.5f) / (float)n; }
-            else if (s->aa == RT_AA_JITTER) { ox = ((float)i + rng_float(&g)) / (float)n; oy = ((float)j + rng_float(&g)) / (float)n; }
+            if (set->aa == RT_AA_GRID) { ox = ((float)i + 0.5f) / (float)n; oy = ((float)j + 0.5f) / (float)n; }
+            else if (set->aa == RT_AA_JITTER) { ox = ((float)i + rng_float(&g)) / (float)n; oy = ((float)j + rng_float(&g)) / (float)n; }
             dx = (ox - 0.5f) * span;
             dy = (oy - 0.5f) * span;
-            if (s->filter == RT_FILTER_TENT && n > 1) w = (1.0f - fabsf(dx)) * (1.0f - fabsf(dy));
-            sum = v_add(sum, v_scale(sample(c, (float)x + 0.5f + dx, (float)y + 0.5f + dy, &g, st), w));
+            if (set->filter == RT_FILTER_TENT && n > 1) w = (1.0f - fabsf(dx)) * (1.0f - fabsf(dy));
+            sum = v_add(sum, v_scale(sample(c, (float)x + 0.5f + dx, (float)y + 0.5f + dy, &g, stats), w));
             wsum += w;
         }
     return wsum > 0 ? v_scale(sum, 1.0f / wsum) : sum;
@@ -220,7 +220,7 @@ static rt_vec3 one_sample_pixel(rt_vec3 x)
 /* One row of pixel-centre samples, BUNDLE at a time: a bundle that misses
  * everything is background without a ray of its own.  A miss pixel is
  * the value pixel() computes for it, to the bit. */
-static int centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *st, progress_state *pg)
+static int centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y, rt_stats *stats, progress_state *pg)
 {
     rt_vec3 miss = one_sample_pixel(c->miss);
     backoff bo = {0, 0};
@@ -229,14 +229,14 @@ static int centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y,
         rt_vec3 dirs[BUNDLE];
         float tmins[BUNDLE];
         n = x1 - x < BUNDLE ? x1 - x : BUNDLE;
-        if (bundle_misses(c, (float)x + 0.5f, (float)y + 0.5f, n, dirs, tmins, &bo, st)) {
+        if (bundle_misses(c, (float)x + 0.5f, (float)y + 0.5f, n, dirs, tmins, &bo, stats)) {
             for (j = 0; j < n; j++) put(img, x + j, y, miss);
-            if (st) st->eye_rays += (uint64_t)n;
+            if (stats) stats->eye_rays += (uint64_t)n;
         } else
             for (j = 0; j < n; j++) {
                 rng_t g;
-                g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->st->seed) : 0;
-                put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, st)));
+                g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->set->seed) : 0;
+                put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, stats)));
             }
         if (progress_tick(pg, n, n)) return 1;
     }
@@ -253,7 +253,7 @@ static int owns_corner(const rt_image *img, int cx, int cy, int cx1, int y1)
 /* SPD mode: eye rays through pixel corners (513 x 513 for 512 x 512), each
  * pixel the mean of its four.  A tile traces the corners it shares with
  * its neighbours again but counts only its own (owns_corner). */
-static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *st,
+static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, int y1, rt_stats *stats,
                     progress_state *pg)
 {
     rt_vec3 rows[2][CHUNK + 1];
@@ -270,10 +270,10 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
                 int j;
                 n = cx1 + 1 - x < BUNDLE ? cx1 + 1 - x : BUNDLE;
                 if (!c->bundles) n = 1;
-                if (c->bundles && bundle_misses(c, (float)x, (float)y, n, dirs, tmins, &bo, st)) {
+                if (c->bundles && bundle_misses(c, (float)x, (float)y, n, dirs, tmins, &bo, stats)) {
                     for (j = 0; j < n; j++) {
                         row[x + j - cx0] = c->miss;
-                        if (st && owns_corner(img, x + j, y, cx1, y1)) st->eye_rays++;
+                        if (stats && owns_corner(img, x + j, y, cx1, y1)) stats->eye_rays++;
                     }
                     if (progress_tick(pg, 0, n)) return 1;
                     continue;
@@ -283,16 +283,16 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
                     rng_t g;
                     rt_vec3 own_o;
                     const rt_vec3 *o = &c->f.eye;   /* bundles: pinhole rays from the eye */
-                    g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->st->seed) : 0;
+                    g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->set->seed) : 0;
                     if (!c->bundles) {
                         camera_frame_eye_ray(&c->f, (float)xj, (float)y, &own_o, &dirs[j], &tmins[j]);
                         o = &own_o;
                     }
-                    if (own) row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, st);
+                    if (own) row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, stats);
                     else {
                         memset(&scratch, 0, sizeof scratch);
                         row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, &scratch);
-                        if (st && scratch.max_stack > st->max_stack) st->max_stack = scratch.max_stack;
+                        if (stats && scratch.max_stack > stats->max_stack) stats->max_stack = scratch.max_stack;
                     }
                 }
                 if (progress_tick(pg, 0, n)) return 1;
@@ -310,7 +310,7 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
     return 0;
 }
 
-rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *set, rt_image *img,
                                   int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats,
                                   rt_progress_fn fn, void *user)
 {
@@ -318,7 +318,7 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     shadow_cache cache;
     rt_stats local;
     progress_state pg;
-    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    rt_status e = rt_render_check(s, cam, set, img, NULL, 0);
     int x, y, stop = 0;
     if (e) return e;
     if (x0 < 0 || y0 < 0 || x1 > img->width || y1 > img->height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
@@ -327,30 +327,30 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     pg.fn = fn;
     pg.user = user;
     pg.total = (x1 - x0) * (y1 - y0);
-    camera_frame_init(cam, img->width, img->height, st->spd, &c.f, NULL, 0);
+    camera_frame_init(cam, img->width, img->height, set->spd, &c.f, NULL, 0);
     /* A recentred scene (recentre.c) is seen from the eye moved with it;
      * the view axes come from at - from, which the move does not change. */
     if (s->recentred) c.f.eye = v_sub(c.f.eye, s->origin);
-    c.st = st;
+    c.set = set;
     c.sc.scene = s;
-    c.sc.st = st;
+    c.sc.set = set;
     /* SPD: depth 5 counting the eye ray as 1 is four bounces. */
-    c.sc.max_depth = st->spd ? 4 : st->max_depth;
-    c.sc.shadows = st->shadows && st->debug != RT_DEBUG_NOSHADOW;
-    c.sc.spd = st->spd != 0;
+    c.sc.max_depth = set->spd ? 4 : set->max_depth;
+    c.sc.shadows = set->shadows && set->debug != RT_DEBUG_NOSHADOW;
+    c.sc.spd = set->spd != 0;
     memset(&cache, 0, sizeof cache);
     c.sc.cache = &cache;
-    c.seeded = shading_draws_random(s, st);
+    c.seeded = shading_draws_random(s, set);
     /* Bundles need a miss to be plain background: shading or the debug
      * views that colour misses otherwise are traced ray by ray. */
-    c.bundles = st->debug == RT_DEBUG_NONE || st->debug == RT_DEBUG_NOSHADOW;
+    c.bundles = set->debug == RT_DEBUG_NONE || set->debug == RT_DEBUG_NOSHADOW;
     if (!WHITTED_EYE_BUNDLES) c.bundles = 0;
     /* Bundles are frusta from one eye; orthographic rays have none. */
     if (c.f.ortho) c.bundles = 0;
     if (!WHITTED_SHADOW_CACHE) c.sc.cache = NULL;
     c.miss = shade_miss(s);
-    if (st->spd) stop = spd_tile(&c, img, x0, y0, x1, y1, &local, &pg);
-    else if (c.bundles && st->aa == RT_AA_CENTER)
+    if (set->spd) stop = spd_tile(&c, img, x0, y0, x1, y1, &local, &pg);
+    else if (c.bundles && set->aa == RT_AA_CENTER)
         for (y = y0; y < y1 && !stop; y++) stop = centre_row(&c, img, x0, x1, y, &local, &pg);
     else
         for (y = y0; y < y1 && !stop; y++)
@@ -365,23 +365,23 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     return stop ? RT_ERR_CANCELLED : RT_OK;
 }
 
-rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+rt_status rt_render_tile(const rt_scene *s, const rt_camera *cam, const rt_settings *set, rt_image *img,
                          int32_t x0, int32_t y0, int32_t x1, int32_t y1, rt_stats *stats)
 {
-    return rt_render_tile_progress(s, cam, st, img, x0, y0, x1, y1, stats, NULL, NULL);
+    return rt_render_tile_progress(s, cam, set, img, x0, y0, x1, y1, stats, NULL, NULL);
 }
 
-rt_status rt_render_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img,
+rt_status rt_render_progress(const rt_scene *s, const rt_camera *cam, const rt_settings *set, rt_image *img,
                              rt_stats *stats, rt_progress_fn fn, void *user)
 {
-    rt_status e = rt_render_check(s, cam, st, img, NULL, 0);
+    rt_status e = rt_render_check(s, cam, set, img, NULL, 0);
     if (e) return e;
-    return rt_render_tile_progress(s, cam, st, img, 0, 0, img->width, img->height, stats, fn, user);
+    return rt_render_tile_progress(s, cam, set, img, 0, 0, img->width, img->height, stats, fn, user);
 }
 
-rt_status rt_render(const rt_scene *s, const rt_camera *cam, const rt_settings *st, rt_image *img, rt_stats *stats)
+rt_status rt_render(const rt_scene *s, const rt_camera *cam, const rt_settings *set, rt_image *img, rt_stats *stats)
 {
-    return rt_render_progress(s, cam, st, img, stats, NULL, NULL);
+    return rt_render_progress(s, cam, set, img, stats, NULL, NULL);
 }
 
 void rt_stats_add(rt_stats *a, const rt_stats *b)

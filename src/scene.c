@@ -35,11 +35,9 @@ static uint32_t bvh_refs(const rt_capacity *c)
 }
 
 /* Wide nodes: bvh_wide_bound of the references is enough, but the block
- * keeps one per primitive as it always had, so that scenes without cones
- * are laid out as before: sizing it by the bound alone (4/7 of that) took
- * tetra, teapot and mount 1.5-3% longer to trace, and 16 more nodes of
- * padding took them back (alternating runs, min of 7-11): the offsets
- * between the hot sections matter to the caches, not the block's size. */
+ * keeps one per primitive where that is more: the offsets between the hot
+ * sections matter to the caches, not the block's size (measured:
+ * docs/performance-notes.md, "Wide-node capacity"). */
 static size_t wide_nodes(const rt_capacity *c, uint32_t refs)
 {
     size_t prims = (size_t)c->spheres + c->triangles + c->polygons + c->cones + c->meshes + c->instances;
@@ -259,8 +257,8 @@ void rt_material_default(rt_material *m)
 
 int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
 {
-    rt_status st = can_add(s, "material");
-    if (st) return st;
+    rt_status e = can_add(s, "material");
+    if (e) return e;
     if (!m) return scene_fail(s, RT_ERR_INVALID_ARG, "material: NULL");
     if (!nonneg3(m->ambient) || !nonneg3(m->diffuse) || !nonneg3(m->specular) ||
         !nonneg3(m->reflective) || !nonneg3(m->transmissive) || !nonneg3(m->absorption))
@@ -280,8 +278,8 @@ int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
 int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, int32_t inside)
 {
     prim_sphere *p;
-    rt_status st = can_add(s, "sphere");
-    if (st || (st = check_material(s, material, "sphere"))) return st;
+    rt_status e = can_add(s, "sphere");
+    if (e || (e = check_material(s, material, "sphere"))) return e;
     if (!v_finite(c) || !isfinite(r) || r <= 0)
         return scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
     if (s->used.spheres >= s->cap.spheres) return full(s, "sphere", "spheres", s->cap.spheres);
@@ -294,8 +292,8 @@ int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, i
 int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 n, int32_t material)
 {
     prim_plane *p;
-    rt_status st = can_add(s, "plane");
-    if (st || (st = check_material(s, material, "plane"))) return st;
+    rt_status e = can_add(s, "plane");
+    if (e || (e = check_material(s, material, "plane"))) return e;
     if (!v_finite(point) || !v_finite(n) || v_len(n) == 0 || !isfinite(v_len(n)))
         return scene_fail(s, RT_ERR_INVALID_ARG, "plane: point and normal must be finite, normal non-zero");
     if (s->used.planes >= s->cap.planes) return full(s, "plane", "planes", s->cap.planes);
@@ -324,8 +322,8 @@ static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, cons
 static int32_t add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *normals, int32_t material,
                             int32_t object)
 {
-    rt_status st = can_add(s, "triangle");
-    if (st || (st = check_material(s, material, "triangle"))) return st;
+    rt_status e = can_add(s, "triangle");
+    if (e || (e = check_material(s, material, "triangle"))) return e;
     if (!v) return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: NULL vertices");
     if (!v_finite(v[0]) || !v_finite(v[1]) || !v_finite(v[2]))
         return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertices must be finite");
@@ -395,7 +393,7 @@ rt_status rt_polygon_capacity(const rt_vec3 *v, int32_t n, rt_capacity *cap)
 {
     uint16_t tri[3 * POLYGON_EAR_MAX];
     polygon_plan p;
-    rt_status st;
+    rt_status e;
     if (!cap || n < 3) return RT_ERR_INVALID_ARG;
     if (!v) {
         /* Any of the plans fits: n triangles (fan), or a polygon and
@@ -405,7 +403,7 @@ rt_status rt_polygon_capacity(const rt_vec3 *v, int32_t n, rt_capacity *cap)
         cap->polygon_vertices += STAR_POOL(n);
         return RT_OK;
     }
-    if ((st = plan_polygon(NULL, v, n, tri, &p))) return st;
+    if ((e = plan_polygon(NULL, v, n, tri, &p))) return e;
     switch (p.how) {
     case PLAN_STAR: cap->polygons++; cap->polygon_vertices += STAR_POOL(n); break;
     case PLAN_FAN: cap->triangles += (uint32_t)n; break;
@@ -431,9 +429,9 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
     polygon_plan plan;
     rt_vec3 nn;
     int32_t i;
-    rt_status st = can_add(s, "polygon");
-    if (st || (st = check_material(s, material, "polygon"))) return st;
-    if ((st = plan_polygon(s, v, n, tri, &plan))) return st;
+    rt_status e = can_add(s, "polygon");
+    if (e || (e = check_material(s, material, "polygon"))) return e;
+    if ((e = plan_polygon(s, v, n, tri, &plan))) return e;
     nn = plan.nn;
     if (plan.how == PLAN_STAR) {
         /* One primitive for the whole fan (star.c): the centre, then the
@@ -499,8 +497,8 @@ int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float r0, rt_vec3 apex, flo
 {
     prim_cone *p;
     float h;
-    rt_status st = can_add(s, "cone");
-    if (st || (st = check_material(s, material, "cone"))) return st;
+    rt_status e = can_add(s, "cone");
+    if (e || (e = check_material(s, material, "cone"))) return e;
     if (!v_finite(base) || !v_finite(apex) || !isfinite(r0) || !isfinite(r1))
         return scene_fail(s, RT_ERR_INVALID_ARG, "cone: points and radii must be finite");
     if (r0 < 0 || r1 < 0 || (r0 == 0 && r1 == 0))
@@ -520,8 +518,8 @@ int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float r0, rt_vec3 apex, flo
 int32_t rt_scene_add_light(rt_scene *s, const rt_light *l)
 {
     rt_light c;
-    rt_status st = can_add(s, "light");
-    if (st) return st;
+    rt_status e = can_add(s, "light");
+    if (e) return e;
     if (!l) return scene_fail(s, RT_ERR_INVALID_ARG, "light: NULL");
     c = *l;
     if (!nonneg3(c.color)) return scene_fail(s, RT_ERR_INVALID_ARG, "light: colour must be finite and >= 0");
@@ -573,7 +571,7 @@ rt_status rt_scene_commit(rt_scene *s) { return rt_scene_commit_parallel(s, NULL
 
 rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
 {
-    rt_status st;
+    rt_status e;
     sah_runner runner;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed == 1) return RT_OK;
@@ -593,8 +591,8 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     scene_recentre(s);
     mesh_build_all(s);
     instance_bounds_all(s);
-    st = bvh_build(s, &runner);
-    if (st) return st;
+    e = bvh_build(s, &runner);
+    if (e) return e;
     s->use_avx2 = bvh_uses_avx2();
     s->committed = 1;
     return RT_OK;

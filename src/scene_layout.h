@@ -71,6 +71,6 @@ rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t 
 void scene_recentre(rt_scene *s);
 
 /* ---- settings.c */
-rt_status settings_check(const rt_settings *st, char *msg, size_t msg_size);
+rt_status settings_check(const rt_settings *set, char *msg, size_t msg_size);
 
 #endif

@@ -46,8 +46,8 @@ typedef struct {
     rt_vec3 radiance;    /* incident intensity before visibility and cosine */
 } light_sample;
 /* Number of samples this light takes per shading point. */
-int light_sample_count(const rt_light *l, const rt_settings *st);
-void light_sample_get(const rt_light *l, const rt_settings *st, int k, int n,
+int light_sample_count(const rt_light *l, const rt_settings *set);
+void light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
                       float rot_u, float rot_v, rt_vec3 p, light_sample *out);
 static inline float light_falloff(const rt_light *l, float d)
 {
@@ -88,7 +88,7 @@ typedef struct { leaf_ref slot[SHADOW_CACHE_LEVELS][SHADOW_CACHE_LIGHTS]; } shad
 
 typedef struct {
     const rt_scene *scene;
-    const rt_settings *st;
+    const rt_settings *set;
     int max_depth;
     int shadows;
     int spd;

@@ -40,9 +40,9 @@ static int32_t find_mesh(const rt_scene *s, int32_t object)
 
 rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, float radius)
 {
-    rt_status st = check_updatable(s, "update_sphere");
+    rt_status e = check_updatable(s, "update_sphere");
     int32_t i;
-    if (st) return st;
+    if (e) return e;
     if ((i = find_sphere(s, object)) < 0)
         return scene_fail(s, RT_ERR_BAD_ID, "update_sphere: object %d is not a sphere of this scene", (int)object);
     if (!v_finite(center) || !isfinite(radius) || radius <= 0)
@@ -57,11 +57,11 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
 
 rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positions, uint32_t vertex_count)
 {
-    rt_status st = check_updatable(s, "update_mesh");
+    rt_status e = check_updatable(s, "update_mesh");
     prim_mesh *m;
     int32_t i;
     uint32_t v;
-    if (st) return st;
+    if (e) return e;
     if ((i = find_mesh(s, object)) < 0)
         return scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
     m = &s->meshes[i];
@@ -82,8 +82,8 @@ rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positio
 
 rt_status rt_scene_refit(rt_scene *s)
 {
-    rt_status st = check_updatable(s, "refit");
-    if (st) return st;
+    rt_status e = check_updatable(s, "refit");
+    if (e) return e;
     if (s->committed == 2) bvh_refit(s);
     s->committed = 1;
     return RT_OK;

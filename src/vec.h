@@ -33,8 +33,7 @@ static inline rt_vec3 v_norm(rt_vec3 a)
     if (l2 >= FLT_MIN && l2 <= FLT_MAX) return v_scale(a, 1.0f / sqrtf(l2));
     /* |a|^2 under- or overflows float (components beyond ~1e-19..1e19,
      * found by tools/fuzz/fuzz_api): scale by the largest component first.
-     * Zero and NaN vectors come back unchanged, as before; one with an Inf
-     * component now does too (it was scaled to zeros and NaN). */
+     * Zero, NaN and Inf vectors come back unchanged. */
     m = fabsf(a.x) > fabsf(a.y) ? fabsf(a.x) : fabsf(a.y);
     m = fabsf(a.z) > m ? fabsf(a.z) : m;
     if (!(m > 0.0f) || !isfinite(m)) return a;
