@@ -33,7 +33,7 @@ wheel: all
 test-wheel: wheel
 	rm -rf $(WHEEL_TEST_ENV)
 	$(PYTHON) -m venv $(WHEEL_TEST_ENV)
-	$(WHEEL_TEST_ENV)/bin/python -m pip install -q $(WHEEL_DIR)/whitted-*.whl pytest mypy
+	$(WHEEL_TEST_ENV)/bin/python -m pip install -q $(WHEEL_DIR)/whitted-*.whl pytest mypy trimesh tqdm
 	cd $(WHEEL_TEST_ENV) && env -u WHITTED_LIB -u PYTHONPATH WHITTED_TEST_INSTALLED=1 \
 	  WHITTED_TEST_BUILD=$(CURDIR)/$(B) WHITTED_SCENES=$(CURDIR)/scenes \
 	  bin/python -m pytest -q -p no:cacheprovider $(CURDIR)/python/tests

@@ -1,6 +1,7 @@
 """python/README.md: the example is the example file and runs as written;
 every other Python block runs too, and a `# <whitted...>` comment after an
 expression is what its repr prints."""
+import importlib.util
 import os
 import re
 
@@ -29,7 +30,13 @@ def test_readme_example_is_the_example_file_and_runs(tmp_path):
 def test_every_other_block_runs_and_its_reprs_are_true(tmp_path):
     others = blocks()[1:]
     assert len(others) >= 4
+    ran = 0
     for code in others:
+        # A block for an optional package (trimesh) runs where it is installed.
+        needs = re.findall(r"^(?:import|from) (\w+)", code, re.M)
+        if any(importlib.util.find_spec(m) is None for m in needs):
+            continue
+        ran += 1
         # An expression line with `# <whitted...>` must print exactly that.
         lines = []
         for line in code.splitlines():
@@ -39,3 +46,4 @@ def test_every_other_block_runs_and_its_reprs_are_true(tmp_path):
             lines.append(line)
         r = run_python("\n".join(lines), {"WHITTED_LIB": whitted.library_path})
         assert r.returncode == 0, code + "\n" + r.stderr
+    assert ran >= 4
