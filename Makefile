@@ -38,7 +38,13 @@ ALL_CFLAGS := $(WARN) $(CPPFLAGS) $(CFLAGS) -Iinclude -fPIC -D_POSIX_C_SOURCE=20
 CORE_CFLAGS = $(ALL_CFLAGS) -fvisibility=hidden -DWHITTED_BUILD
 PKG_CONFIG ?= pkg-config
 PNG_CFLAGS = $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
-PNG_LIBS = $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null)
+PNG_LIBS = $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null) $(JPEG_LIBS)
+# JPEG textures (tools/texture_file.c) when libjpeg(-turbo) is installed;
+# without it the tools say so for .jpg files.  Folded into the PNG
+# variables, which every tools link line already uses.
+JPEG_FOUND := $(shell $(PKG_CONFIG) --exists libjpeg 2>/dev/null && echo 1)
+JPEG_LIBS = $(if $(JPEG_FOUND),$(shell $(PKG_CONFIG) --libs libjpeg))
+PNG_CFLAGS += $(if $(JPEG_FOUND),-DWT_HAVE_JPEG $(shell $(PKG_CONFIG) --cflags libjpeg))
 CHECK_CFLAGS = $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
 CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
 
@@ -55,7 +61,7 @@ ifeq ($(AVX2_TU),1)
 CORE_OBJ += $(B)/core/bvh_traverse_avx2.o $(B)/core/mesh_traverse_avx2.o
 ALL_CFLAGS += -DWHITTED_AVX2_TU
 endif
-TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/camera_path.c
+TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/texture_file.c tools/camera_path.c
 # Scene-file readers beyond NFF (issue 17): the camera of files without one,
 # model files through Assimp.  Assimp is optional: found by pkg-config when
 # a recipe runs (so after `deps` installed it), else model_load.c builds

@@ -59,7 +59,8 @@ typedef enum {
     RT_STRUCT_IMAGE = 8,
     RT_STRUCT_NFF_INFO = 9,
     RT_STRUCT_LIGHT = 10,
-    RT_STRUCT_COUNT = 11
+    RT_STRUCT_TEXTURE = 11,
+    RT_STRUCT_COUNT = 12
 } rt_struct_id;
 
 /* Every public struct with its id, in id order: the one list that
@@ -73,7 +74,7 @@ typedef enum {
     X(RT_STRUCT_RAY, rt_ray) X(RT_STRUCT_HIT, rt_hit) \
     X(RT_STRUCT_SETTINGS, rt_settings) X(RT_STRUCT_STATS, rt_stats) \
     X(RT_STRUCT_IMAGE, rt_image) X(RT_STRUCT_NFF_INFO, rt_nff_info) \
-    X(RT_STRUCT_LIGHT, rt_light)
+    X(RT_STRUCT_LIGHT, rt_light) X(RT_STRUCT_TEXTURE, rt_texture)
 
 /* sizeof() of a public struct as the library was compiled, or 0 for an
  * unknown id.  Bindings (Python) compare these against their mirrors. */
@@ -125,6 +126,7 @@ typedef struct {
     uint32_t mesh_uvs;         /* vertices of meshes with texture coordinates */
     uint32_t mesh_materials;   /* triangles of meshes with a material per triangle */
     uint32_t instances;        /* rt_scene_add_instance calls */
+    uint32_t textures;         /* 0: no texture sections in the block at all */
 } rt_capacity;
 
 /* Camera.  Pinhole (fov > 0): fov is the full vertical angle in degrees
@@ -135,7 +137,21 @@ typedef struct {
  * takes, so code that never sets ortho_height is never read there): eye
  * rays parallel to at - from, starting on the plane through `from`
  * perpendicular to it, ortho_height scene units between the centres of
- * the top and bottom pixel rows (> 0); hither as above. */
+ * the top and bottom pixel rows (> 0); hither as above.
+ *
+ * Depth of field (pinhole kind only; thin lens, Cook, Porter and Carpenter
+ * 1984): aperture is the lens radius in scene units, 0 = the pinhole (bit
+ * for bit the image of a camera without these fields).  focal_distance is
+ * the distance along the view axis of the plane in focus, 0 = |at - from|.
+ * The eye ray of an image point and lens point l (on the disk of radius
+ * aperture round `from`, in the camera's right/up plane) goes from l
+ * through the point where the pinhole ray of that image point crosses the
+ * focal plane: a point on that plane is sharp, and one at depth z along
+ * the view axis is spread over a disk of diameter 2 aperture |1/focal -
+ * 1/z| in units of the image plane at distance 1 (divide by the pixel
+ * pitch 2 tan(fov/2) / (height - 1) for pixels).  rt_settings.lens_samples
+ * sets how many lens points each camera sample takes.  Orthographic
+ * cameras ignore the lens. */
 typedef struct {
     rt_vec3 from;
     rt_vec3 at;
@@ -143,6 +159,8 @@ typedef struct {
     float fov;            /* degrees; 0 = orthographic */
     float hither;
     float ortho_height;   /* orthographic only */
+    float aperture;       /* lens radius, >= 0; 0 = pinhole */
+    float focal_distance; /* >= 0; 0 = |at - from| */
 } rt_camera;
 #define RT_CAMERA_ORTHO_FOV 0.0f  /* fov value that selects the orthographic kind */
 
@@ -273,6 +291,14 @@ typedef struct {
     float ior;            /* index of refraction (inside / outside) */
     rt_vec3 absorption;
     uint32_t flags;       /* RT_MAT_* */
+    float gloss_reflect;  /* glossy reflection: Phong exponent e of a lobe
+                             (e + 1)/(2 pi) cos^e round the mirror direction,
+                             sampled by rt_settings.glossy_samples rays;
+                             0 = the perfect mirror (one ray).  Larger is
+                             sharper: e = 10 is brushed metal, 1e4 nearly a
+                             mirror. */
+    float gloss_refract;  /* the same round the Snell direction (frosted
+                             glass); 0 = clear refraction */
 } rt_material;
 
 /* Fills m with a matte grey material (kd 0.8, ka 0.8, no ks/kr/kt, ior 1). */
@@ -281,6 +307,10 @@ void rt_material_default(rt_material *m);
 /* Adds a material; returns its id (>= 0) or RT_ERR_INVALID_ARG (NaN/Inf,
  * negative weights, ior <= 0 with kt > 0), RT_ERR_NO_MEMORY, RT_ERR_COMMITTED. */
 int32_t rt_scene_add_material(rt_scene *s, const rt_material *m);
+/* Replaces material id with *m before commit (its texture maps stay), as
+ * rt_scene_add_material checks it: RT_OK, RT_ERR_BAD_ID,
+ * RT_ERR_INVALID_ARG, RT_ERR_COMMITTED. */
+rt_status rt_scene_set_material(rt_scene *s, int32_t id, const rt_material *m);
 
 /* Object adds return the object id (>= 0, one id space over all kinds, in
  * order of adding) or a negative status; on failure the scene is unchanged.
@@ -461,6 +491,96 @@ typedef void (*rt_task_fn)(void *ctx, int32_t index);
 typedef void (*rt_task_runner)(void *ud, rt_task_fn fn, void *ctx, int32_t count);
 rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud);
 
+/* ---- textures (any colour of a material, bump and normal maps) */
+
+#define RT_TEX_IMAGE   0  /* texels in caller memory */
+#define RT_TEX_CHECKER 1  /* color0 / color1 in unit squares of (s, t) */
+#define RT_TEX_NOISE   2  /* Perlin noise (2002) of the hit point: a sum of
+                             `octaves` octaves (0 = 1) at `frequency`
+                             features per scene unit, mapped from [-1, 1]
+                             to color0 .. color1; a solid texture, no uv */
+
+#define RT_TEXEL_U8_SRGB   0  /* bytes, colour channels sRGB-encoded (decoded
+                                 by IEC 61966-2-1 to linear), alpha linear */
+#define RT_TEXEL_U8_LINEAR 1  /* bytes, value / 255 (height, normal maps) */
+#define RT_TEXEL_F32       2  /* floats, linear */
+
+#define RT_WRAP_REPEAT 0      /* the texture tiles the plane */
+#define RT_WRAP_CLAMP  1      /* edge texels extend outwards */
+
+#define RT_TEXFILTER_BILINEAR 0
+#define RT_TEXFILTER_NEAREST  1
+
+/* A texture.  Images are referenced, not copied: pixels (row 0 = t = 0,
+ * the top; `stride` bytes apart, 0 = packed) must stay valid and unchanged
+ * as long as the scene is used.  1 channel = grey, 2 = grey + alpha,
+ * 3 = RGB, 4 = RGBA; alpha is not used.
+ *
+ * Texture coordinates: (s, t) = (u scale_u + offset_u, v scale_v +
+ * offset_v) (scale 0 = 1) from the surface's (u, v):
+ *   sphere    u = 1/2 + atan2(x, z) / 2 pi, v = acos(y) / pi, for (x, y, z)
+ *             the unit vector from the centre (v = 0 at the +y pole)
+ *   plane, polygon, and triangles without texture coordinates:
+ *             u = p . t1, v = p . t2 (scene units) for the frame (t1, t2,
+ *             n) of Duff et al. 2017 round the unit normal as given (a
+ *             floor with normal +y: u = x, v = -z)
+ *   mesh      its texture coordinates (rt_scene_add_mesh uvs), else as
+ *             a plane of the triangle's geometric normal
+ *   cone      u = 1/2 + atan2(q . t2, q . t1) / 2 pi round the axis (same
+ *             frame of the unit axis, q the point's offset from the axis),
+ *             v = 0 at the base to 1 at the apex
+ * An image texel (i, j) is centred on ((i + 1/2) / width, (j + 1/2) /
+ * height); bilinear filtering weights the four nearest centres. */
+typedef struct {
+    int32_t kind;         /* RT_TEX_* */
+    int32_t width, height;
+    int32_t channels;     /* 1..4 */
+    int32_t format;       /* RT_TEXEL_* */
+    int32_t wrap;         /* RT_WRAP_* */
+    int32_t filter;       /* RT_TEXFILTER_* */
+    int32_t stride;       /* bytes from row to row; 0 = width * channels * texel */
+    const void *pixels;   /* image texels, caller-owned */
+    float scale_u, scale_v, offset_u, offset_v;
+    rt_vec3 color0, color1;  /* checker, noise */
+    float frequency;      /* noise */
+    int32_t octaves;      /* noise */
+} rt_texture;
+
+/* Adds a texture; returns its id (>= 0) or RT_ERR_INVALID_ARG (unknown
+ * kind, format, wrap or filter, size < 1 or over 65536, channels outside
+ * 1..4, NULL pixels, a stride shorter than a row, NaN or infinite
+ * numbers), RT_ERR_NO_MEMORY (capacity.textures), RT_ERR_COMMITTED. */
+int32_t rt_scene_add_texture(rt_scene *s, const rt_texture *t);
+
+/* What a material takes from a texture.  Colour maps multiply the
+ * material's colour (so kd = 1 shows the texture as it is); strength is
+ * then ignored. */
+#define RT_MAP_AMBIENT      0
+#define RT_MAP_DIFFUSE      1
+#define RT_MAP_SPECULAR     2
+#define RT_MAP_REFLECTIVE   3
+#define RT_MAP_TRANSMISSIVE 4
+#define RT_MAP_BUMP         5  /* height h = strength * (first channel), in
+                                  scene units: the shading normal of the
+                                  surface p + h n (Blinn 1978) */
+#define RT_MAP_NORMAL       6  /* tangent-space normal map, RGB in [0, 1] ->
+                                  [-1, 1] along (dp/du, dp/dv, n); strength
+                                  scales its x, y (1 = as given) */
+#define RT_MAP_COUNT        7
+
+/* Binds texture (or -1: none) to one slot of material.  Bump and normal
+ * maps bend only the shading normal, and never so far that the viewer
+ * would see it from behind: it is bent back towards the geometric normal
+ * n_g, as n + t n_g with the least t >= 0 that leaves both n . n_g and
+ * n . v at 0.01 or more once renormalised (v towards the viewer; when the
+ * viewer grazes the surface itself, within 0.01, only n . n_g is kept).
+ * Shadow, reflected and refracted rays still start from the geometric
+ * surface (the offset of rt_settings.epsilon_mode).  Returns RT_OK,
+ * RT_ERR_BAD_ID, RT_ERR_INVALID_ARG (slot, NaN strength), RT_ERR_NO_MEMORY
+ * (a scene of capacity.textures 0), RT_ERR_COMMITTED. */
+rt_status rt_scene_set_material_map(rt_scene *s, int32_t material, int32_t slot,
+                                    int32_t texture, float strength);
+
 /* ===================================================== 5. lights */
 
 #define RT_LIGHT_POINT       0
@@ -532,7 +652,9 @@ int32_t rt_scene_add_light(rt_scene *s, const rt_light *l);
 #define RT_DEBUG_RAYDEPTH 6 /* heat map of rays per pixel */
 
 #define RT_MAX_DEPTH 64     /* largest max_depth accepted */
-#define RT_MAX_SPP   64     /* largest spp and light_samples accepted */
+#define RT_MAX_SPP   64     /* largest spp, light_samples and lens_samples accepted */
+#define RT_MAX_GLOSSY 16    /* largest glossy_samples accepted (the shading
+                               stack holds one split of N x N rays) */
 
 typedef struct {
     int32_t max_depth;      /* secondary bounces; 0 = direct light only */
@@ -549,6 +671,12 @@ typedef struct {
     int32_t spd;            /* 1 = SPD benchmark procedure (see README) */
     float cutoff;           /* drop rays whose weight < cutoff; 0 = off */
     uint32_t seed;          /* jitter seed; the image is a function of it */
+    int32_t lens_samples;   /* N of the N x N lens points per camera sample
+                               (cameras with an aperture only), placed by
+                               light_sampling; 1..RT_MAX_SPP */
+    int32_t glossy_samples; /* N of the N x N rays of a glossy reflection or
+                               refraction (see rt_material.gloss_*), placed
+                               by light_sampling; 1..RT_MAX_GLOSSY */
 } rt_settings;
 
 /* Our defaults, each at the knee of its measured speed/accuracy curve
@@ -625,9 +753,18 @@ rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam,
 /* The camera ray through image point (px, py) of a w x h image: pixel
  * (i, j) spans [i, i+1) x [j, j+1), its centre is (i + 0.5, j + 0.5).
  * ray->dir is unit length; the eye ray's tMin is cam->hither / (dir . view
- * axis), which rt_camera_ray returns in *tmin if tmin is not NULL. */
+ * axis), which rt_camera_ray returns in *tmin if tmin is not NULL.
+ * A camera with an aperture gives the ray through the lens centre (the
+ * pinhole ray). */
 rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h,
                         float px, float py, rt_ray *ray, float *tmin);
+/* The same through lens point (lu, lv) in [0, 1]^2, mapped to the lens
+ * disk by Shirley and Chiu's concentric map ((0.5, 0.5) is the centre):
+ * the ray starts on the lens and passes the focal-plane point of (px, py).
+ * With aperture 0 it is rt_camera_ray's ray for any (lu, lv). */
+rt_status rt_camera_ray_lens(const rt_camera *cam, int32_t w, int32_t h,
+                             float px, float py, float lu, float lv,
+                             rt_ray *ray, float *tmin);
 
 /* First hit with tmin < t < tmax.  Returns RT_HIT or RT_MISS (hit->object
  * = -1), or an error.  Opaque one-sided culling does not apply: every
@@ -678,9 +815,26 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length,
                       const char *name, int32_t spd, rt_camera *cam,
                       rt_nff_info *info);
 
+/* An image an NFF file's `ft ... image PATH` names, decoded by the caller
+ * (the core opens no files): path as written in the file, texture an
+ * RT_TEX_IMAGE whose pixels stay valid as long as the scene. */
+typedef struct {
+    const char *path;
+    rt_texture texture;
+} rt_nff_image;
+
+/* rt_load_nff with the decoded images of the file's `ft ... image` lines
+ * (docs/nff-extensions.md); a path not among them is an RT_ERR_PARSE
+ * naming the line.  rt_load_nff is this with no images. */
+rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length,
+                             const char *name, int32_t spd, rt_camera *cam,
+                             rt_nff_info *info, const rt_nff_image *images,
+                             int32_t n_images);
+
 /* Built-in scenes: "default" (mirror, glass and diffuse spheres on a plane,
  * red/green/blue lights), "lights" (hard vs soft shadows, RGB mixing),
- * "mirrors" (two facing mirrors).  capacity first, then load into an empty
+ * "mirrors" (two facing mirrors), "extensions" (textures, bump mapping,
+ * glossy metal, frosted glass, depth of field).  capacity first, then load into an empty
  * scene, then rt_scene_commit. */
 rt_status rt_builtin_capacity(const char *name, rt_capacity *cap);
 rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam);

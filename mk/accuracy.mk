@@ -8,7 +8,7 @@ ACC_OBJ := $(patsubst tools/accuracy/%.c,$(B)/accuracy-obj/%.o,$(ACC_SRC))
 ACC_TOOL := $(B)/accuracy
 ACC_DIR := docs/accuracy
 ACC_REPS ?= 5
-ACC_TABLES := soft profile precision aa fresnel fresnel-cost depth cutoff
+ACC_TABLES := soft profile precision aa fresnel fresnel-cost depth cutoff lens glossy texfilter
 ACC_CSV := $(addprefix $(ACC_DIR)/,$(addsuffix .csv,$(ACC_TABLES)))
 
 .PHONY: accuracy accuracy-tool accuracy-plots

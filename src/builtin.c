@@ -115,6 +115,73 @@ static rt_status build_mirrors(rt_scene *s, rt_camera *cam)
     return RT_OK;
 }
 
+/* The lecture's "what else", all at once: a checker-textured floor, a
+ * sphere bump-mapped with noise, a marble (noise-coloured) sphere, glossy
+ * metal, frosted glass, under an area light, seen through a thin lens
+ * focused on the middle row. */
+static rt_status build_extensions(rt_scene *s, rt_camera *cam)
+{
+    rt_material floor = matte(1, 1, 1), bumpy = matte(0.85f, 0.3f, 0.15f), marble = matte(1, 1, 1), metal, frost;
+    rt_texture checker, noise, veins;
+    rt_light l;
+    int32_t mf, mb, mm, mt, mg, tc, tn, tv;
+    memset(&checker, 0, sizeof checker);
+    checker.kind = RT_TEX_CHECKER;
+    checker.color0 = v3(0.75f, 0.72f, 0.65f); checker.color1 = v3(0.18f, 0.2f, 0.26f);
+    checker.scale_u = checker.scale_v = 0.8f;
+    noise = checker;
+    noise.kind = RT_TEX_NOISE; noise.frequency = 2.5f; noise.octaves = 4;
+    noise.color0 = v3(0, 0, 0); noise.color1 = v3(1, 1, 1);
+    veins = noise;
+    veins.frequency = 1.2f; veins.octaves = 5;
+    veins.color0 = v3(0.05f, 0.25f, 0.55f); veins.color1 = v3(1.0f, 0.97f, 0.9f);
+    bumpy.specular = v3(0.4f, 0.4f, 0.4f); bumpy.shininess = 60;
+    marble.specular = v3(0.3f, 0.3f, 0.3f); marble.shininess = 80;
+    rt_material_default(&metal);
+    metal.ambient = metal.diffuse = v3(0.05f, 0.04f, 0.02f);
+    metal.specular = v3(0.5f, 0.45f, 0.3f); metal.shininess = 30;
+    metal.reflective = v3(0.85f, 0.65f, 0.3f);
+    metal.gloss_reflect = 60;
+    rt_material_default(&frost);
+    frost.ambient = frost.diffuse = v3(0, 0, 0);
+    frost.specular = v3(0.4f, 0.4f, 0.4f); frost.shininess = 200;
+    frost.transmissive = v3(0.9f, 0.95f, 1.0f); frost.ior = 1.5f; frost.flags = RT_MAT_FRESNEL;
+    frost.gloss_refract = 25; frost.gloss_reflect = 200;
+    TRY(tc = rt_scene_add_texture(s, &checker));
+    TRY(tn = rt_scene_add_texture(s, &noise));
+    TRY(tv = rt_scene_add_texture(s, &veins));
+    TRY(mf = rt_scene_add_material(s, &floor));
+    TRY(mb = rt_scene_add_material(s, &bumpy));
+    TRY(mm = rt_scene_add_material(s, &marble));
+    TRY(mt = rt_scene_add_material(s, &metal));
+    TRY(mg = rt_scene_add_material(s, &frost));
+    TRY(rt_scene_set_material_map(s, mf, RT_MAP_DIFFUSE, tc, 1));
+    TRY(rt_scene_set_material_map(s, mf, RT_MAP_AMBIENT, tc, 1));
+    TRY(rt_scene_set_material_map(s, mb, RT_MAP_BUMP, tn, 0.06f));
+    TRY(rt_scene_set_material_map(s, mm, RT_MAP_DIFFUSE, tv, 1));
+    TRY(rt_scene_set_material_map(s, mm, RT_MAP_AMBIENT, tv, 1));
+    TRY(rt_scene_add_plane(s, v3(0, 0, 0), v3(0, 1, 0), mf));
+    TRY(rt_scene_add_sphere(s, v3(-2.6f, 1.0f, 0.2f), 1.0f, mt, 0));
+    TRY(rt_scene_add_sphere(s, v3(0.0f, 1.0f, -0.4f), 1.0f, mg, 0));
+    TRY(rt_scene_add_sphere(s, v3(2.6f, 1.0f, 0.2f), 1.0f, mb, 0));
+    TRY(rt_scene_add_sphere(s, v3(-1.2f, 0.55f, 2.9f), 0.55f, mm, 0));    /* near: out of focus */
+    TRY(rt_scene_add_sphere(s, v3(1.8f, 1.4f, -6.0f), 1.4f, mm, 0));     /* far: out of focus */
+    memset(&l, 0, sizeof l);
+    l.kind = RT_LIGHT_RECT;
+    l.position = v3(-3.0f, 6.0f, 1.0f); l.u = v3(2, 0, 0); l.v = v3(0, 0, 2);
+    l.color = v3(5.5f, 5.2f, 4.8f);
+    l.samples = 4;      /* the lens rays average the penumbra further */
+    TRY(rt_scene_add_light(s, &l));
+    TRY(rt_scene_add_point_light(s, v3(6, 5, 7), v3(0.35f, 0.38f, 0.45f), RT_FALLOFF_NONE));
+    TRY(rt_scene_set_background(s, v3(0.55f, 0.7f, 0.9f)));
+    TRY(rt_scene_set_ambient(s, v3(0.12f, 0.12f, 0.14f)));
+    cam->from = v3(0, 2.2f, 8.0f); cam->at = v3(0, 0.9f, 0); cam->up = v3(0, 1, 0);
+    cam->fov = 40; cam->hither = 0;
+    cam->aperture = 0.12f;
+    cam->focal_distance = 8.0f;
+    return RT_OK;
+}
+
 typedef struct {
     const char *name;
     builder build;
@@ -122,9 +189,10 @@ typedef struct {
 } builtin_entry;
 
 static const builtin_entry builtins[] = {
-    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0}},
-    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0}},
-    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0}},
+    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"extensions", build_extensions, {5, 5, 1, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 3}},
 };
 #define BUILTIN_COUNT ((int32_t)(sizeof builtins / sizeof builtins[0]))
 
@@ -163,6 +231,7 @@ rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam)
     memset(&none, 0, sizeof none);
     if (memcmp(&used, &none, sizeof used) || rt_scene_savepoint(s))
         return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "built-in scenes load into an empty scene");
+    memset(&c, 0, sizeof c);    /* a pinhole: no aperture */
     e = b->build(s, &c);
     if (e < 0) {
         rt_scene_rollback(s);   /* keeps the message of the add that failed */

@@ -1,7 +1,7 @@
 /* camera.c -- pinhole camera with NFF's conventions: `angle` spans the
  * centres of the outermost pixel rows, pixels are square, `up` is only a
  * hint (made orthogonal here), `hither` is a near plane along the view
- * axis. */
+ * axis; and the thin lens round it (depth of field). */
 #include "shade.h"
 
 rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
@@ -23,6 +23,12 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
         }
     } else if (!(cam->fov > 0 && cam->fov < 180)) {
         msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
+        return RT_ERR_INVALID_ARG;
+    }
+    if (!isfinite(cam->aperture) || !isfinite(cam->focal_distance) || cam->aperture < 0 ||
+        cam->focal_distance < 0) {
+        msg_printf(msg, msg_size, "camera: aperture and focal_distance must be finite and >= 0, got %g and %g",
+                   (double)cam->aperture, (double)cam->focal_distance);
         return RT_ERR_INVALID_ARG;
     }
     if (cam->hither < 0) {
@@ -65,6 +71,8 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
     f->cx = 0.5f * (float)w;
     f->cy = 0.5f * (float)h;
     f->hither = cam->hither;
+    f->aperture = cam->aperture;
+    f->focal = cam->focal_distance > 0 ? cam->focal_distance : v_len(v_sub(cam->at, cam->from));
     return RT_OK;
 }
 
@@ -87,6 +95,40 @@ void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *or
     *origin = v_add(f->eye, v_add(v_scale(f->u, x), v_scale(f->v, y)));
     *dir = f->w;
     *tmin = f->hither;
+}
+
+/* Thin lens (Cook et al. 1984): from lens point (lx, ly) on the unit disk
+ * through the point where pinhole ray d (unit) meets the focal plane
+ * w . (q - eye) = focal.  The hither plane is measured from the lens. */
+void camera_lens_ray(const camera_frame *f, rt_vec3 d, float lx, float ly, rt_vec3 *o, rt_vec3 *dir, float *tmin)
+{
+    rt_vec3 focus = v_madd(f->eye, d, f->focal / v_dot(d, f->w));
+    rt_vec3 l = v_add(f->eye, v_add(v_scale(f->u, lx * f->aperture), v_scale(f->v, ly * f->aperture)));
+    rt_vec3 nd = v_norm(v_sub(focus, l));
+    *o = l;
+    *dir = nd;
+    *tmin = f->hither / v_dot(nd, f->w);
+}
+
+rt_status rt_camera_ray_lens(const rt_camera *cam, int32_t w, int32_t h, float px, float py, float lu, float lv,
+                             rt_ray *ray, float *tmin)
+{
+    camera_frame f;
+    float tm, x, y;
+    rt_vec3 d;
+    rt_status st;
+    if (!ray || !isfinite(px) || !isfinite(py) || !(lu >= 0 && lu <= 1) || !(lv >= 0 && lv <= 1))
+        return RT_ERR_INVALID_ARG;
+    st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
+    if (st) return st;
+    camera_frame_eye_ray(&f, px, py, &ray->origin, &d, &tm);
+    ray->dir = d;
+    if (f.aperture > 0 && !f.ortho) {
+        sample_concentric(lu, lv, &x, &y);
+        camera_lens_ray(&f, d, x, y, &ray->origin, &ray->dir, &tm);
+    }
+    if (tmin) *tmin = tm;
+    return RT_OK;
 }
 
 rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, float py, rt_ray *ray, float *tmin)

@@ -57,7 +57,7 @@ static uint32_t owen_reversed(uint32_t x, uint32_t seed)
 }
 
 /* Sample k of n in the unit square. */
-static void square_point(const rt_settings *set, int k, int n, float ru, float rv, float *u, float *v)
+void sample_square(const rt_settings *set, int k, int n, float ru, float rv, float *u, float *v)
 {
     int side = (int)(sqrtf((float)n) + 0.5f), i = k % side, j = k / side;
     switch (set->light_sampling) {
@@ -96,7 +96,7 @@ static void square_point(const rt_settings *set, int k, int n, float ru, float r
 
 /* Concentric square-to-disk map (Shirley and Chiu 1997): keeps the
  * stratification of the square. */
-static void concentric(float u, float v, float *x, float *y)
+void sample_concentric(float u, float v, float *x, float *y)
 {
     float a = 2.0f * u - 1.0f, b = 2.0f * v - 1.0f, r, phi;
     const float q = 0.78539816339f;
@@ -118,7 +118,7 @@ void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
 {
     rt_vec3 q, nl, d;
     float area, dist, cosl, u, v;
-    square_point(set, k, n, ru, rv, &u, &v);
+    sample_square(set, k, n, ru, rv, &u, &v);
     if (l->kind == RT_LIGHT_RECT) {
         rt_vec3 c = v_cross(l->u, l->v);
         q = v_add(l->position, v_add(v_scale(l->u, u), v_scale(l->v, v)));
@@ -128,7 +128,7 @@ void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
         rt_vec3 t = fabsf(l->u.x) < 0.9f ? v3(1, 0, 0) : v3(0, 1, 0);
         rt_vec3 a = v_norm(v_cross(l->u, t)), b = v_cross(l->u, a);
         float x, y;
-        concentric(u, v, &x, &y);
+        sample_concentric(u, v, &x, &y);
         q = v_add(l->position, v_add(v_scale(a, x * l->radius), v_scale(b, y * l->radius)));
         area = 3.14159265358979f * l->radius * l->radius;
         nl = l->u;

@@ -24,12 +24,15 @@ typedef struct {
     rt_capacity *cap;           /* counting pass output */
     int spd;
     int32_t material;           /* current `f`, -1 before the first */
+    rt_material fill;           /* what it holds (load pass) */
     int lights, objects, skipped, skipped_p, skipped_line;
     int entities;               /* keywords read (an empty file has none) */
     int view_line;              /* line of the last `v` */
     rt_vec3 uncoloured;         /* intensity of an `l` without colour (needs the light count) */
     rt_camera *cam;
     rt_nff_info *info;
+    const rt_nff_image *images; /* decoded by the caller, found by path */
+    int32_t n_images;
 } nff_parser;
 
 static rt_status perr(nff_parser *ps, const char *fmt, ...)
@@ -149,6 +152,7 @@ static rt_status need_material(nff_parser *ps, const char *what)
         /* Objects before any `f` get a matte white default. */
         rt_material m;
         rt_material_default(&m);
+        ps->fill = m;
         ps->material = rt_scene_add_material(ps->s, &m);
         if (ps->material < 0) return perr(ps, "'%s': %s", what, rt_scene_last_error(ps->s));
     } else if (ps->material < 0) {
@@ -284,6 +288,113 @@ static rt_status parse_light_ext(nff_parser *ps, const char *w)
     return RT_OK;
 }
 
+/* Our camera and material extensions (docs/nff-extensions.md):
+ *   vl aperture focal_distance        thin lens of the view (0 focal = |at - from|)
+ *   fg reflect_exponent refract_exponent   glossy lobes of the current `f` (0 = sharp) */
+static rt_status parse_lens(nff_parser *ps)
+{
+    float f[2];
+    rt_status e = numbers(ps, f, 2, "vl");
+    if (e) return e;
+    if (!(f[0] >= 0) || !(f[1] >= 0) || !isfinite(f[0]) || !isfinite(f[1]))
+        return perr(ps, "'vl' expects aperture and focal distance >= 0, got %g %g", (double)f[0], (double)f[1]);
+    if (ps->cam) { ps->cam->aperture = f[0]; ps->cam->focal_distance = f[1]; }
+    return RT_OK;
+}
+
+
+static rt_status parse_gloss(nff_parser *ps)
+{
+    float f[2];
+    rt_status e = numbers(ps, f, 2, "fg");
+    if (e || (e = need_material(ps, "fg"))) return e;
+    if (!(f[0] >= 0) || !(f[1] >= 0) || !isfinite(f[0]) || !isfinite(f[1]))
+        return perr(ps, "'fg' expects Phong exponents >= 0 (0 = sharp), got %g %g", (double)f[0], (double)f[1]);
+    if (!ps->s) return RT_OK;
+    ps->fill.gloss_reflect = f[0];
+    ps->fill.gloss_refract = f[1];
+    if (rt_scene_set_material(ps->s, ps->material, &ps->fill)) return perr(ps, "'fg': %s", rt_scene_last_error(ps->s));
+    return RT_OK;
+}
+
+/* The next word if it is on this line. */
+static int line_word(nff_parser *ps, char *w, size_t n)
+{
+    skip(ps, 0);
+    if (ps->p >= ps->end || *ps->p == '\n' || *ps->p == '#') return 0;
+    return word(ps, w, n);
+}
+
+/* Our texture extension (docs/nff-extensions.md), for the material of the
+ * last `f`:
+ *   ft SLOT checker r0 g0 b0 r1 g1 b1 scale_u scale_v [strength]
+ *   ft SLOT noise   r0 g0 b0 r1 g1 b1 frequency octaves [strength]
+ *   ft SLOT image   PATH [repeat|clamp] [strength]
+ * SLOT is color (ambient and diffuse), ambient, diffuse, specular,
+ * reflective, transmissive, bump or normal.  Images come decoded from the
+ * caller (rt_load_nff_images); the core never opens a file. */
+static rt_status parse_texture(nff_parser *ps)
+{
+    static const char *const slots[] = {"ambient", "diffuse", "specular", "reflective", "transmissive",
+                                        "bump", "normal", "color"};
+    char slot[32], kind[32], path[1024];
+    float f[8], strength = 1;
+    rt_texture t;
+    int sl = -1, k, img = -1, wrap = -1;
+    rt_status e = need_material(ps, "ft");
+    if (e) return e;
+    if (!line_word(ps, slot, sizeof slot) || !line_word(ps, kind, sizeof kind))
+        return perr(ps, "'ft' expects a slot and a kind (checker, noise or image)");
+    for (k = 0; k < 8; k++)
+        if (!strcmp(slot, slots[k])) sl = k;
+    if (sl < 0)
+        return perr(ps, "'ft' slot '%s' unknown (expected color, ambient, diffuse, specular, reflective, transmissive, "
+                    "bump or normal)", slot);
+    memset(&t, 0, sizeof t);
+    if (!strcmp(kind, "checker") || !strcmp(kind, "noise")) {
+        if ((e = numbers(ps, f, 8, "ft"))) return e;
+        t.kind = kind[0] == 'c' ? RT_TEX_CHECKER : RT_TEX_NOISE;
+        t.color0 = v3(f[0], f[1], f[2]);
+        t.color1 = v3(f[3], f[4], f[5]);
+        if (t.kind == RT_TEX_CHECKER) { t.scale_u = f[6]; t.scale_v = f[7]; }
+        else {
+            if (!(f[6] > 0) || f[7] < 1 || f[7] > 16 || f[7] != floorf(f[7]))
+                return perr(ps, "'ft' noise expects frequency > 0 and octaves 1..16, got %g %g", (double)f[6], (double)f[7]);
+            t.frequency = f[6];
+            t.octaves = (int32_t)f[7];
+        }
+    } else if (!strcmp(kind, "image")) {
+        char w[32];
+        if (!line_word(ps, path, sizeof path)) return perr(ps, "'ft' image expects a file name");
+        skip(ps, 0);
+        if (ps->p < ps->end && ((*ps->p >= 'a' && *ps->p <= 'z') || (*ps->p >= 'A' && *ps->p <= 'Z'))) {
+            line_word(ps, w, sizeof w);
+            if (!strcmp(w, "repeat")) wrap = RT_WRAP_REPEAT;
+            else if (!strcmp(w, "clamp")) wrap = RT_WRAP_CLAMP;
+            else return perr(ps, "'ft' image wrap '%s' unknown (expected repeat or clamp)", w);
+        }
+        for (k = 0; k < ps->n_images && img < 0; k++)
+            if (ps->images[k].path && !strcmp(ps->images[k].path, path)) img = k;
+        if (ps->s && img < 0)
+            return perr(ps, "'ft' image '%s' was not decoded by the caller (rt_load_nff_images; the CLI and "
+                        "wt_scene_load_nff do it)", path);
+    } else return perr(ps, "'ft' kind '%s' unknown (expected checker, noise or image)", kind);
+    if (number_on_line(ps) && (e = numbers(ps, &strength, 1, "ft strength"))) return e;
+    if (!ps->s) { ps->cap->textures++; return RT_OK; }
+    if (img >= 0) {
+        t = ps->images[img].texture;
+        if (wrap >= 0) t.wrap = wrap;
+    }
+    {
+        int32_t id = rt_scene_add_texture(ps->s, &t);
+        if (id < 0) return perr(ps, "'ft': %s", rt_scene_last_error(ps->s));
+        for (k = sl == 7 ? 0 : sl; k <= (sl == 7 ? 1 : sl); k++)
+            if (rt_scene_set_material_map(ps->s, ps->material, k, id, strength))
+                return perr(ps, "'ft': %s", rt_scene_last_error(ps->s));
+    }
+    return RT_OK;
+}
+
 static rt_status parse_fill(nff_parser *ps)
 {
     float f[8];
@@ -301,6 +412,7 @@ static rt_status parse_fill(nff_parser *ps)
     m.reflective = m.specular;
     m.transmissive = v3(f[6], f[6], f[6]);
     m.ior = f[7] > 0 ? f[7] : 1.0f;  /* real files say 0 on opaque materials */
+    ps->fill = m;
     ps->material = rt_scene_add_material(ps->s, &m);
     if (ps->material < 0) return perr(ps, "'f': %s", rt_scene_last_error(ps->s));
     return RT_OK;
@@ -470,7 +582,7 @@ static rt_status unknown_entity(nff_parser *ps, const char *w)
         return perr(ps, "'L' is the course area-light extension (L r g b power atten c0 c1 c2, polygons, "
                         "L 0 0 0 0); whitted does not read it: write the emitters as our 'lr' rectangle or "
                         "'lk' disk lights (docs/nff-extensions.md)");
-    return perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk)", w);
+    return perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk, vl, fg, ft)", w);
 }
 
 static rt_status parse_all(nff_parser *ps)
@@ -496,6 +608,9 @@ static rt_status parse_all(nff_parser *ps)
         else if (!strcmp(w, "p")) e = parse_polygon(ps);
         else if (!strcmp(w, "pp")) e = parse_patch(ps);
         else if (!strcmp(w, "ld") || !strcmp(w, "lp") || !strcmp(w, "lr") || !strcmp(w, "lk")) e = parse_light_ext(ps, w);
+        else if (!strcmp(w, "vl")) e = parse_lens(ps);
+        else if (!strcmp(w, "fg")) e = parse_gloss(ps);
+        else if (!strcmp(w, "ft")) e = parse_texture(ps);
         else e = unknown_entity(ps, w);
         if (e) return e;
     }
@@ -520,6 +635,12 @@ rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap, cha
 rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
                       rt_camera *cam, rt_nff_info *info)
 {
+    return rt_load_nff_images(s, text, length, name, spd, cam, info, NULL, 0);
+}
+
+rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
+                             rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images)
+{
     nff_parser ps;
     rt_capacity count;
     rt_camera cam_tmp;
@@ -540,6 +661,8 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
     memset(&count, 0, sizeof count);
     ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
     ps.err = err; ps.errn = sizeof err; ps.cap = &count; ps.material = -1; ps.info = &info_tmp;
+    if (n_images < 0 || (n_images > 0 && !images))
+        return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff_images: a negative count or NULL images");
     e = parse_all(&ps);
     if (!e) {
         int n = ps.lights > 0 ? ps.lights : 1;
@@ -549,6 +672,7 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
         ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
         ps.err = err; ps.errn = sizeof err; ps.s = s; ps.spd = spd; ps.material = -1;
         ps.cam = &cam_tmp; ps.info = &info_tmp;
+        ps.images = images; ps.n_images = n_images;
         ps.uncoloured = v3(I, I, I);
         e = parse_all(&ps);
     }

@@ -1,4 +1,5 @@
-/* optics.c -- mirror reflection, Snell refraction, Fresnel reflectance. */
+/* optics.c -- mirror reflection, Snell refraction, Fresnel reflectance,
+ * glossy lobes. */
 #include "shade.h"
 
 /* r = i - 2 (i.n) n */
@@ -48,4 +49,24 @@ float optics_fresnel_exact(float cos_i, float n1, float n2)
     rs = (n1 * ci - n2 * ct) / (n1 * ci + n2 * ct);
     rp = (n2 * ci - n1 * ct) / (n2 * ci + n1 * ct);
     return (float)(0.5 * (rs * rs + rp * rp));
+}
+
+/* An orthonormal frame (t, b, n) round unit n without a branch on n's
+ * direction (Duff et al., "Building an Orthonormal Basis, Revisited",
+ * JCGT 2017). */
+void optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b)
+{
+    float sign = copysignf(1.0f, n.z), a = -1.0f / (sign + n.z), c = n.x * n.y * a;
+    *t = v3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+    *b = v3(c, sign + n.y * n.y * a, -n.y);
+}
+
+/* The Phong lobe p(d) = (e + 1) / (2 pi) cos^e(alpha) round unit axis n
+ * (frame t, b): inverting its CDF, P(cos alpha <= c) = c^(e + 1), gives
+ * cos alpha = u^(1 / (e + 1)), and the azimuth is 2 pi v (Lafortune and
+ * Willems 1994; Shirley's sampling of a Phong lobe). */
+rt_vec3 optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float v)
+{
+    float ca = powf(u, 1.0f / (e + 1.0f)), sa = sqrtf(fmaxf(0.0f, 1.0f - ca * ca)), phi = 6.28318530718f * v;
+    return v_norm(v_add(v_scale(n, ca), v_scale(v_add(v_scale(t, cosf(phi)), v_scale(b, sinf(phi))), sa)));
 }

@@ -71,6 +71,7 @@ typedef struct {
     uint32_t object_count;
     int seeded;                 /* the pixel generators are ever drawn from */
     int bundles;                /* misses are plain background: test runs of eye rays as bundles */
+    int lens;                   /* thin lens: lens_samples^2 eye rays per camera sample */
     rt_vec3 miss;               /* what shade_eye_ray returns for a miss */
 } render_ctx;
 
@@ -119,6 +120,12 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d,
     if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, stats)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
     if (stats) stats->eye_hits++;
     hit_complete(s, &rc, &hr, &h);
+    if (s->materials[h.material].flags & MAT_MAPPED) {
+        /* The views show the mapped colour and the bent normal. */
+        rt_material m = s->materials[h.material];
+        texture_shade(s, &hr, &h, v_neg(d), &m);
+        if (mode == RT_DEBUG_AMBIENT) return m.ambient;
+    }
     switch (mode) {
     case RT_DEBUG_AMBIENT: return s->materials[h.material].ambient;
     case RT_DEBUG_NORMAL:
@@ -146,12 +153,35 @@ static inline rt_vec3 sample_dir(const render_ctx *c, rt_vec3 d, float tmin, rng
     return sample_ray(c, c->f.eye, d, tmin, g, stats);
 }
 
+/* A thin-lens camera sample of pinhole direction d: the mean of N x N eye
+ * rays from lens points placed by the area-light sampler (one rotation
+ * per camera sample), through d's point on the focal plane. */
+static rt_vec3 lens_sample(const render_ctx *c, rt_vec3 d, rng_t *g, rt_stats *stats)
+{
+    const rt_settings *set = c->set;
+    int n = set->lens_samples * set->lens_samples, k;
+    float ru = 0.5f, rv = 0.5f;
+    rt_vec3 sum = v3(0, 0, 0);
+    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+    for (k = 0; k < n; k++) {
+        float u, v, x, y, tmin;
+        rt_vec3 o, dir;
+        if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
+        sample_square(set, k, n, ru, rv, &u, &v);
+        sample_concentric(u, v, &x, &y);
+        camera_lens_ray(&c->f, d, x, y, &o, &dir, &tmin);
+        sum = v_add(sum, sample_ray(c, o, dir, tmin, g, stats));
+    }
+    return v_scale(sum, 1.0f / (float)n);
+}
+
 /* Radiance (or debug colour) of one camera sample at image point (px, py). */
 static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, rt_stats *stats)
 {
     rt_vec3 o, d;
     float tmin;
     camera_frame_eye_ray(&c->f, px, py, &o, &d, &tmin);
+    if (c->lens) return lens_sample(c, d, g, stats);
     return sample_ray(c, o, d, tmin, g, stats);
 }
 
@@ -340,10 +370,16 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     c.sc.spd = set->spd != 0;
     memset(&cache, 0, sizeof cache);
     c.sc.cache = &cache;
-    c.seeded = shading_draws_random(s, set);
+    /* SPD mode is the pinhole procedure (as it ignores depth and cutoff). */
+    c.lens = !set->spd && cam->aperture > 0 && !c.f.ortho;
+    /* Glossy lobes and maps: not in SPD mode (its procedure is the lecture's). */
+    c.sc.extended = !set->spd && shade_scene_extended(s);
+    c.seeded = shading_draws_random(s, set) || (c.sc.extended && c.sc.max_depth > 0) ||
+               (c.lens && set->lens_samples > 1 && set->light_sampling != RT_SAMPLE_GRID);
     /* Bundles need a miss to be plain background: shading or the debug
-     * views that colour misses otherwise are traced ray by ray. */
-    c.bundles = set->debug == RT_DEBUG_NONE || set->debug == RT_DEBUG_NOSHADOW;
+     * views that colour misses otherwise are traced ray by ray.  Lens rays
+     * do not share an origin, which the bundle test needs. */
+    c.bundles = (set->debug == RT_DEBUG_NONE || set->debug == RT_DEBUG_NOSHADOW) && !c.lens;
     if (!WHITTED_EYE_BUNDLES) c.bundles = 0;
     /* Bundles are frusta from one eye; orthographic rays have none. */
     if (c.f.ortho) c.bundles = 0;

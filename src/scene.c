@@ -13,7 +13,7 @@ typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
            polygons, polygon_vertices, cones, meshes, instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
-           wide, refs, nodes, boxes, scratch_end, end;
+           textures, maps, wide, refs, nodes, boxes, scratch_end, end;
 } layout;
 
 static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
@@ -67,7 +67,7 @@ static int make_layout(const rt_capacity *c, layout *l)
         c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
         c->materials > 0x7fffffffu || c->lights > 0x7fffffffu ||
         c->meshes > REF_INDEX_MASK || c->instances > REF_INDEX_MASK ||
-        c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu)
+        c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu || c->textures > 0x7fffffffu)
         return 0;
     l->mesh_heap_bytes = mesh_heap_bytes(c);
     if (c->meshes && !l->mesh_heap_bytes) return 0;
@@ -88,6 +88,10 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->mesh_uvs, 2 * sizeof(float), &l->mesh_uvs) &&
            add_section(&at, c->mesh_materials, sizeof(int32_t), &l->mesh_materials) &&
            add_section(&at, l->mesh_heap_bytes, 1, &l->mesh_heap) &&
+           /* Textures and the material slots only where textures can be
+            * added: other scenes keep their layout to the byte. */
+           add_section(&at, c->textures, sizeof(prim_texture), &l->textures) &&
+           add_section(&at, c->textures ? c->materials : 0, sizeof(material_maps), &l->maps) &&
            add_section(&at, wide_nodes(c, refs), sizeof(wide_node), &l->wide) &&
            add_section(&at, refs, sizeof(uint32_t), &l->refs) &&
            /* Commit scratch last: the binary tree and the build boxes,
@@ -146,6 +150,8 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->mesh_materials = (int32_t *)(void *)(base + l.mesh_materials);
     s->mesh_heap = base + l.mesh_heap;
     s->mesh_heap_bytes = l.mesh_heap_bytes;
+    s->textures = cap->textures ? (prim_texture *)(void *)(base + l.textures) : NULL;
+    s->maps = cap->textures ? (material_maps *)(void *)(base + l.maps) : NULL;
     s->nodes = (bvh_node *)(void *)(base + l.nodes);
     s->wide = (wide_node *)(void *)(base + l.wide);
     s->refs = (uint32_t *)(void *)(base + l.refs);
@@ -255,23 +261,53 @@ void rt_material_default(rt_material *m)
     m->ior = 1.0f;
 }
 
-int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
+static rt_status material_check(rt_scene *s, const rt_material *m)
 {
-    rt_status e = can_add(s, "material");
-    if (e) return e;
     if (!m) return scene_fail(s, RT_ERR_INVALID_ARG, "material: NULL");
     if (!nonneg3(m->ambient) || !nonneg3(m->diffuse) || !nonneg3(m->specular) ||
         !nonneg3(m->reflective) || !nonneg3(m->transmissive) || !nonneg3(m->absorption))
         return scene_fail(s, RT_ERR_INVALID_ARG, "material: colours and weights must be finite and >= 0");
     if (!isfinite(m->shininess) || m->shininess < 0)
         return scene_fail(s, RT_ERR_INVALID_ARG, "material: shininess must be finite and >= 0");
+    if (!isfinite(m->gloss_reflect) || m->gloss_reflect < 0 || !isfinite(m->gloss_refract) || m->gloss_refract < 0)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material: gloss_reflect and gloss_refract must be finite and >= 0 (0 = sharp)");
     if (!isfinite(m->ior) || (m->ior <= 0 && !v_is_zero(m->transmissive)))
         return scene_fail(s, RT_ERR_INVALID_ARG, "material: ior must be > 0 when transmissive");
     if (m->flags & ~(uint32_t)RT_MAT_FRESNEL)
         return scene_fail(s, RT_ERR_INVALID_ARG, "material: unknown flags 0x%x", (unsigned)m->flags);
+    return RT_OK;
+}
+
+rt_status rt_scene_set_material(rt_scene *s, int32_t id, const rt_material *m)
+{
+    rt_status st;
+    uint32_t mapped;
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "material: scene is committed; set before rt_scene_commit");
+    if (id < 0 || (uint32_t)id >= s->used.materials)
+        return scene_fail(s, RT_ERR_BAD_ID, "material: material %d does not exist (%u materials)", (int)id,
+                          (unsigned)s->used.materials);
+    if ((st = material_check(s, m))) return st;
+    mapped = s->materials[id].flags & MAT_MAPPED;   /* its maps stay */
+    s->materials[id] = *m;
+    s->materials[id].flags |= mapped;
+    if (s->materials[id].ior <= 0) s->materials[id].ior = 1.0f;
+    return RT_OK;
+}
+
+int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
+{
+    rt_status st = can_add(s, "material");
+    if (st || (st = material_check(s, m))) return st;
     if (s->used.materials >= s->cap.materials) return full(s, "material", "materials", s->cap.materials);
     s->materials[s->used.materials] = *m;
     if (s->materials[s->used.materials].ior <= 0) s->materials[s->used.materials].ior = 1.0f;
+    if (s->maps) {
+        material_maps *mm = &s->maps[s->used.materials];
+        int k;
+        for (k = 0; k < RT_MAP_COUNT; k++) mm->tex[k] = -1;
+        mm->bump = mm->normal = 0;
+    }
     return (int32_t)s->used.materials++;
 }
 
@@ -609,6 +645,7 @@ size_t scene_bytes_used(const rt_scene *s)
            u->mesh_vertices * sizeof(rt_vec3) + u->mesh_triangles * 3 * sizeof(uint32_t) +
            u->mesh_normals * sizeof(rt_vec3) + u->mesh_uvs * 2 * sizeof(float) +
            u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used + u->instances * sizeof(prim_instance) +
+           u->textures * sizeof(prim_texture) + (s->maps ? u->materials * sizeof(material_maps) : 0) +
            s->wide_count * sizeof(wide_node) +
            s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);
 }
@@ -627,4 +664,80 @@ rt_status scene_check_material(rt_scene *s, int32_t m, const char *what) { retur
 rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap)
 {
     return full(s, what, field, cap);
+}
+
+/* ---- textures */
+static size_t texel_bytes(int32_t format) { return format == RT_TEXEL_F32 ? sizeof(float) : 1u; }
+
+int32_t rt_scene_add_texture(rt_scene *s, const rt_texture *t)
+{
+    prim_texture p;
+    rt_status st = can_add(s, "texture");
+    if (st) return st;
+    if (!t) return scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL");
+    if (t->kind < RT_TEX_IMAGE || t->kind > RT_TEX_NOISE)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown kind %d (expected RT_TEX_IMAGE, _CHECKER or _NOISE)",
+                          (int)t->kind);
+    if (!isfinite(t->scale_u) || !isfinite(t->scale_v) || !isfinite(t->offset_u) || !isfinite(t->offset_v) ||
+        !v_finite(t->color0) || !v_finite(t->color1) || !isfinite(t->frequency))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: scales, offsets, colours and frequency must be finite");
+    if (t->wrap < RT_WRAP_REPEAT || t->wrap > RT_WRAP_CLAMP || t->filter < RT_TEXFILTER_BILINEAR ||
+        t->filter > RT_TEXFILTER_NEAREST)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown wrap %d or filter %d", (int)t->wrap, (int)t->filter);
+    if (t->kind == RT_TEX_NOISE && (!(t->frequency > 0) || t->octaves < 0 || t->octaves > 16))
+        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: noise needs frequency > 0 and octaves 0..16 (got %g, %d)",
+                          (double)t->frequency, (int)t->octaves);
+    p.t = *t;
+    p.row_bytes = 0;
+    if (t->kind == RT_TEX_IMAGE) {
+        size_t row;
+        if (t->width < 1 || t->height < 1 || t->width > 65536 || t->height > 65536)
+            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: image size %dx%d outside 1..65536 per side",
+                              (int)t->width, (int)t->height);
+        if (t->channels < 1 || t->channels > 4)
+            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: %d channels (expected 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA)",
+                              (int)t->channels);
+        if (t->format < RT_TEXEL_U8_SRGB || t->format > RT_TEXEL_F32)
+            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown texel format %d", (int)t->format);
+        if (!t->pixels) return scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL pixels");
+        row = (size_t)t->width * (size_t)t->channels * texel_bytes(t->format);
+        if (t->stride < 0 || (t->stride > 0 && (size_t)t->stride < row))
+            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: stride %d shorter than a row of %zu bytes", (int)t->stride, row);
+        p.row_bytes = t->stride ? (size_t)t->stride : row;
+        if (t->format == RT_TEXEL_F32 && (((uintptr_t)t->pixels % sizeof(float)) || p.row_bytes % sizeof(float)))
+            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: float texels and stride must be 4-byte aligned");
+    }
+    if (s->used.textures >= s->cap.textures) return full(s, "texture", "textures", s->cap.textures);
+    if (p.t.scale_u == 0) p.t.scale_u = 1;
+    if (p.t.scale_v == 0) p.t.scale_v = 1;
+    if (p.t.octaves == 0) p.t.octaves = 1;
+    s->textures[s->used.textures] = p;
+    return (int32_t)s->used.textures++;
+}
+
+rt_status rt_scene_set_material_map(rt_scene *s, int32_t material, int32_t slot, int32_t texture, float strength)
+{
+    material_maps *mm;
+    int k, any = 0;
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed)
+        return scene_fail(s, RT_ERR_COMMITTED, "material map: scene is committed; set maps before rt_scene_commit");
+    if (!s->maps) return scene_fail(s, RT_ERR_NO_MEMORY, "material map: the scene has no texture capacity");
+    if (material < 0 || (uint32_t)material >= s->used.materials)
+        return scene_fail(s, RT_ERR_BAD_ID, "material map: material %d does not exist (%u materials)", (int)material,
+                          (unsigned)s->used.materials);
+    if (slot < 0 || slot >= RT_MAP_COUNT)
+        return scene_fail(s, RT_ERR_INVALID_ARG, "material map: unknown slot %d (expected RT_MAP_*)", (int)slot);
+    if (texture < -1 || texture >= (int32_t)s->used.textures)
+        return scene_fail(s, RT_ERR_BAD_ID, "material map: texture %d does not exist (%u textures)", (int)texture,
+                          (unsigned)s->used.textures);
+    if (!isfinite(strength)) return scene_fail(s, RT_ERR_INVALID_ARG, "material map: strength must be finite");
+    mm = &s->maps[material];
+    mm->tex[slot] = texture;
+    if (slot == RT_MAP_BUMP) mm->bump = strength;
+    if (slot == RT_MAP_NORMAL) mm->normal = strength;
+    for (k = 0; k < RT_MAP_COUNT; k++) any |= mm->tex[k] >= 0;
+    if (any) s->materials[material].flags |= MAT_MAPPED;
+    else s->materials[material].flags &= ~MAT_MAPPED;
+    return RT_OK;
 }

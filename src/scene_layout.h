@@ -8,6 +8,21 @@
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
 
+/* ---- textures: only scenes of capacity.textures > 0 have these sections */
+typedef struct {
+    rt_texture t;               /* as added (scale 0 already made 1) */
+    size_t row_bytes;           /* stride, or the packed row */
+} prim_texture;
+/* A material's texture slots (RT_MAP_*; -1 = none) and the strengths of
+ * its bump and normal maps. */
+typedef struct {
+    int32_t tex[RT_MAP_COUNT];
+    float bump, normal;
+} material_maps;
+/* Set in a stored material's flags (never in a caller's: add_material
+ * refuses unknown flags) when one of its slots holds a texture. */
+#define MAT_MAPPED 0x80000000u
+
 struct rt_scene {
     uint32_t magic;
     int32_t committed;
@@ -37,6 +52,8 @@ struct rt_scene {
     unsigned char *mesh_heap;   /* the meshes' wide nodes and leaf blocks */
     size_t mesh_heap_bytes;
     size_t mesh_heap_used;      /* at commit */
+    prim_texture *textures;     /* NULL without capacity.textures */
+    material_maps *maps;        /* one per material capacity; NULL without textures */
     bvh_node *nodes;            /* commit scratch: the binary SAH tree */
     wide_node *wide;            /* the traversed NODE_W-wide tree */
     uint32_t *refs;

@@ -20,6 +20,8 @@ void rt_settings_default(rt_settings *set)
     set->shadows = 1;
     set->debug = RT_DEBUG_NONE;
     set->cutoff = 1e-3f;             /* adds <= 6e-4 error, 85% fewer rays on mount at depth 12 */
+    set->lens_samples = 4;           /* docs/accuracy.md: lens chart */
+    set->glossy_samples = 4;         /* docs/accuracy.md: glossy chart */
 }
 
 rt_status settings_check(const rt_settings *set, char *msg, size_t n)
@@ -35,6 +37,14 @@ rt_status settings_check(const rt_settings *set, char *msg, size_t n)
     }
     if (set->light_samples < 1 || set->light_samples > RT_MAX_SPP) {
         msg_printf(msg, n, "settings: light_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->light_samples);
+        return RT_ERR_RANGE;
+    }
+    if (set->lens_samples < 1 || set->lens_samples > RT_MAX_SPP) {
+        msg_printf(msg, n, "settings: lens_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->lens_samples);
+        return RT_ERR_RANGE;
+    }
+    if (set->glossy_samples < 1 || set->glossy_samples > RT_MAX_GLOSSY) {
+        msg_printf(msg, n, "settings: glossy_samples must be 1..%d, got %d", RT_MAX_GLOSSY, (int)set->glossy_samples);
         return RT_ERR_RANGE;
     }
     if (set->aa < RT_AA_CENTER || set->aa > RT_AA_JITTER || set->filter < RT_FILTER_BOX ||

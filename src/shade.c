@@ -6,6 +6,8 @@
  * never holds more than one waiting sibling per level plus the ray being
  * expanded: max_depth + 1 entries.  RT_MAX_DEPTH + 2 is therefore enough
  * for any accepted setting; the work, not the memory, grows as 2^depth.
+ * Glossy lobes push N x N rays at once, so the extended tree (glossy
+ * lobes and texture maps, shade_tree_ext) has a larger stack of its own.
  *
  * Model (the lecture's, per colour channel):
  *   L = ka La + sum_j S_j L_j (kd (n.s_j) + ks (v.r_j)^shininess)
@@ -58,7 +60,7 @@ static const outer_origin *outer(const shade_ctx *c, const rt_hit *h, outer_orig
 
 /* Direct light at a hit: ambient plus every light sample the surface faces,
  * times its shadow-ray visibility. */
-static rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view, int depth,
+static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view, int depth,
                             rng_t *g, rt_stats *stats, outer_origin *oo)
 {
     const rt_scene *s = c->scene;
@@ -122,19 +124,73 @@ static int worth(const shade_ctx *c, rt_vec3 w)
     return c->spd || (m > 0 && m >= c->set->cutoff);
 }
 
+/* The glossy tree's stack (shade_tree_ext): the plain bound for the
+ * rays round a split, one split's rays of two lobes, and the waiting
+ * siblings below its rays' own trees. */
+#define GLOSSY_STACK (2 * RT_MAX_DEPTH + 2 + 2 * RT_MAX_GLOSSY * RT_MAX_GLOSSY)
+
+/* Pushes the rays of a Phong lobe of exponent e round unit axis, each a
+ * copy of proto: n of them placed by the area-light sampler, or with
+ * n == 1 one drawn at random.  Rays that would leave on the wrong side of
+ * the surface (side * (d . ng) <= 0) are dropped and the kept ones share
+ * proto's weight, so the lobe's rays always carry exactly kr (or kt); if
+ * none is kept the axis itself is traced. */
+static int push_lobe(const shade_ctx *c, pending *stack, int top, int n, rt_vec3 axis, float e, rt_vec3 ng,
+                     float side, const pending *proto, rng_t *g)
+{
+    const rt_settings *set = c->set;
+    float ru = 0.5f, rv = 0.5f, share;
+    int k, first = top;
+    rt_vec3 t, b;
+    optics_frame(axis, &t, &b);
+    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+    for (k = 0; k < n; k++) {
+        float u, v;
+        rt_vec3 d;
+        if (n == 1) { u = rng_float(g); v = rng_float(g); }
+        else {
+            if (set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
+            sample_square(set, k, n, ru, rv, &u, &v);
+        }
+        d = optics_lobe(axis, t, b, e, u, v);
+        if (side * v_dot(d, ng) <= 0) continue;
+        stack[top] = *proto;
+        stack[top].d = d;
+        top++;
+    }
+    if (top == first) {
+        stack[top] = *proto;
+        stack[top].d = axis;
+        return top + 1;
+    }
+    share = 1.0f / (float)(top - first);
+    for (k = first; k < top; k++) stack[k].w = v_scale(stack[k].w, share);
+    return top;
+}
+
 /* Shades the hit of ray p: adds its direct light to *L and pushes its
  * reflected and refracted rays, the reflected last so it is traced next.
- * Returns the new stack top. */
-static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, const hit_rec *hr,
-                     pending *stack, int top, rt_vec3 *L, rng_t *g, rt_stats *stats)
+ * Returns the new stack top.  ext is a constant: 0 builds the plain
+ * Whitted tree (no lobe or map is looked at), 1 the tree with glossy
+ * lobes and texture maps, whose ray budget policy is in shade_tree_ext. */
+static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, const hit_rec *hr,
+                                  pending *stack, int top, rt_vec3 *L, rng_t *g, rt_stats *stats, const int ext,
+                                  int *split_base)
 {
     const rt_scene *s = c->scene;
     rt_hit h;
     outer_origin oo;
     const rt_material *m;
+    rt_material mapped;
+    int entry = top, lobe_n = 1, split = 0;
     rt_vec3 kr, kt, w = p->w;
     hit_complete(s, rc, hr, &h);
     m = &s->materials[h.material];
+    if (ext && (m->flags & MAT_MAPPED)) {
+        mapped = *m;
+        texture_shade(s, hr, &h, v_neg(p->d), &mapped);
+        m = &mapped;
+    }
     /* Beer-Lambert inside a coloured dielectric: the ray reaching the
      * inner side travelled t through it.  Free when absorption is 0. */
     if (h.inside && !v_is_zero(m->absorption))
@@ -145,6 +201,11 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
     if (p->depth >= c->max_depth) return top;
     kr = m->reflective;
     kt = m->transmissive;
+    if (ext && entry < *split_base) {
+        /* Outside any split: this hit may split its lobes N x N. */
+        lobe_n = c->set->glossy_samples * c->set->glossy_samples;
+        if (lobe_n > (GLOSSY_STACK - 2 * RT_MAX_DEPTH - 2) / 2) lobe_n = (GLOSSY_STACK - 2 * RT_MAX_DEPTH - 2) / 2;
+    }
     if (!v_is_zero(kt)) {
         /* Entering or leaving: the side hit decides the ior ratio. */
         float n1 = h.inside ? m->ior : 1.0f, n2 = h.inside ? 1.0f : m->ior;
@@ -169,6 +230,11 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
             pending *q = &stack[top++];
             q->o = spawn_origin(c, h.point, v_neg(h.geom_normal), &q->tmin);
             q->d = tdir; q->w = v_mul(w, kt); q->depth = p->depth + 1; q->kind = RAY_REFRACT;
+            if (ext && m->gloss_refract > 0) {
+                pending proto = *q;
+                top = push_lobe(c, stack, top - 1, lobe_n, tdir, m->gloss_refract, h.geom_normal, -1.0f, &proto, g);
+                split |= lobe_n > 1;
+            }
         }
     }
     /* SPD rule 8: a hit on a reflective or a transmitting surface spawns
@@ -182,18 +248,26 @@ static int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, co
         if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p->d, h.geom_normal);
         q->o = so->o; q->tmin = so->tmin;
         q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p->depth + 1; q->kind = RAY_REFLECT;
+        if (ext && m->gloss_reflect > 0) {
+            pending proto = *q;
+            top = push_lobe(c, stack, top - 1, lobe_n, proto.d, m->gloss_reflect, h.geom_normal, 1.0f, &proto, g);
+            split |= lobe_n > 1;
+        }
     }
+    if (ext && split) *split_base = entry;
     return top;
 }
 
 /* Everything after the eye ray *eye hit (rc, hr): its shading and the tree
  * of rays it spawns, traced depth first.  The stack holds the rays still
- * waiting, exactly as if the ray being traced had been popped from it. */
-static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr,
-                          rng_t *g, rt_stats *stats, uint32_t *rays)
+ * waiting, exactly as if the ray being traced had been popped from it.
+ * ext: a constant, as in shade_hit. */
+static FORCE_INLINE rt_vec3 shade_tree_with(const shade_ctx *c, const pending *eye, const ray_ctx *erc,
+                                            const hit_rec *ehr, rng_t *g, rt_stats *stats, uint32_t *rays,
+                                            pending *stack, const int ext)
 {
     const rt_scene *s = c->scene;
-    pending stack[RT_MAX_DEPTH + 2];
+    int split_base = GLOSSY_STACK + 1;
     rt_vec3 L = v3(0, 0, 0);
     /* Counted here and added once: rays by kind. */
     uint32_t counts[3] = {1, 0, 0};
@@ -208,7 +282,7 @@ static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx 
      * trace waiting rays until one hits (adding the misses) or none is left. */
     for (;;) {
         int hit = 0;
-        top = shade_hit(c, p, rc, hr, stack, top, &L, g, stats);
+        top = shade_hit(c, p, rc, hr, stack, top, &L, g, stats, ext, &split_base);
         if (top > max_top) max_top = top;
         while (top > 0 && !hit) {
             next = stack[--top];
@@ -231,6 +305,44 @@ static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx 
     return L;
 }
 
+static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr,
+                          rng_t *g, rt_stats *stats, uint32_t *rays)
+{
+    pending stack[RT_MAX_DEPTH + 2];
+    return shade_tree_with(c, eye, erc, ehr, g, stats, rays, stack, 0);
+}
+
+/* The extended tree: glossy lobes and texture maps.  Ray budget of lobes: a hit splits its lobes into
+ * N x N rays (rt_settings.glossy_samples) only when no ray above it on
+ * its path was split; below a split every glossy hit traces one ray drawn
+ * from its lobe.  So a pixel costs at most N^2 times the plain tree's rays
+ * per glossy split (not (N^2)^depth), the first glossy bounce -- the one
+ * seen sharpest -- gets the stratified samples, and deeper ones, already
+ * averaged over N^2 paths, get the noise.  A ray is below a split exactly
+ * when it was popped from the stack at or above the split's first ray
+ * (split_base): depth first, those rays are the split's until the stack
+ * drops under it, so no per-ray flag is needed and at most one split is
+ * live at a time (GLOSSY_STACK).  Out of line and not static, so its
+ * 30 kB stack is never part of the plain tree's frame. */
+rt_vec3 shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
+                          rt_stats *stats, uint32_t *rays);
+rt_vec3 shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
+                          rt_stats *stats, uint32_t *rays)
+{
+    pending stack[GLOSSY_STACK];
+    return shade_tree_with(c, eye, erc, ehr, g, stats, rays, stack, 1);
+}
+
+int shade_scene_extended(const rt_scene *s)
+{
+    uint32_t j;
+    for (j = 0; j < s->used.materials; j++)
+        if (s->materials[j].gloss_reflect > 0 || s->materials[j].gloss_refract > 0 ||
+            (s->materials[j].flags & MAT_MAPPED))
+            return 1;
+    return 0;
+}
+
 /* The eye ray first: a miss (most of many SPD images) needs none of the
  * shading machinery. */
 rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
@@ -247,5 +359,6 @@ rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_
     }
     p.o = o; p.d = d; p.w = v3(1, 1, 1);
     p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
+    if (c->extended) return shade_tree_ext(c, &p, &rc, &hr, g, stats, rays);
     return shade_tree(c, &p, &rc, &hr, g, stats, rays);
 }

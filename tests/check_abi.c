@@ -24,7 +24,7 @@ static rt_status init_with(uint32_t check, int *no_scene)
 {
     enum { N = 4096 };
     static unsigned char before[N];
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s = (rt_scene *)&c;
     rt_status e;
     memset(&c, 0, sizeof c);

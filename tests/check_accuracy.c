@@ -181,7 +181,7 @@ END_TEST
  * centre ray hits the plane where soft_pixel_point says. */
 START_TEST(soft_pixel_point_is_the_camera_ray)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     int i, j;
     soft_camera(&cam);
     for (j = 0; j < 24; j += 5)
@@ -405,7 +405,7 @@ START_TEST(renderer_converges_to_irradiance)
     static float px[CONV_W * CONV_W * 3];
     static const char *names[] = {"grid", "jitter", "halton", "sobol"};
     rt_image img;
-    rt_camera cam;
+    rt_camera cam = {0};
     int kind, occ, smp, i, j;
     img.width = img.height = CONV_W;
     img.pixels = px;
@@ -476,7 +476,7 @@ static double soft_rmse(const rt_scene *s, int kind, int occ, int smp, int n, in
     static unsigned char pen[64 * 64];
     static float px[64 * 64 * 3];
     rt_image img;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     double sum = 0;
     int k, count = 0;

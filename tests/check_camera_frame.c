@@ -59,7 +59,7 @@ static double rendered_span(rt_vec3 lo, rt_vec3 hi, int w, int h)
 {
     rt_scene *s = test_scene(16);
     rt_material m = test_matte(0.5f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_hit hit;
     int x, y, x0 = w, x1 = -1, y0 = h, y1 = -1;
     add_box(s, lo, hi, rt_scene_add_material(s, &m));
@@ -88,7 +88,7 @@ START_TEST(frames_boxes_of_any_shape)
         for (k = 0; k < 3; k++) {
             rt_vec3 lo = V(boxes[b][0], boxes[b][1], boxes[b][2]), hi = V(boxes[b][3], boxes[b][4], boxes[b][5]);
             int w = sizes[k][0], h = sizes[k][1];
-            rt_camera cam;
+            rt_camera cam = {0};
             double reach, span;
             ck_assert_int_eq(wt_camera_frame(lo, hi, w, h, &cam), 0);
             reach = corners_in_view(&cam, lo, hi, w, h);
@@ -105,7 +105,7 @@ START_TEST(rule_as_documented)
 {
     /* A unit cube at the origin, square image: eye on the 30 deg azimuth /
      * 25 deg elevation ray at d = r / sin(20 deg), r = sqrt(3). */
-    rt_camera cam;
+    rt_camera cam = {0};
     double d = sqrt(3.0) / sin(20 * PI / 180), el = 25 * PI / 180, az = 30 * PI / 180;
     ck_assert_int_eq(wt_camera_frame(V(-1, -1, -1), V(1, 1, 1), 101, 101, &cam), 0);
     ck_assert_float_eq_tol(cam.from.x, d * cos(el) * sin(az), 1e-4);

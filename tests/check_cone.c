@@ -353,7 +353,7 @@ static int acne_pixels(rt_vec3 base, rt_vec3 apex, float radius, rt_vec3 light, 
  * hit points were also put back onto the surface). */
 START_TEST(far_thin_cylinder_has_no_acne)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     int on, bad;
     cam.from = V(3, 2.25f, 25); cam.at = V(3, 2.25f, 0.5f); cam.up = V(0, 1, 0);
     cam.fov = 5.0f; cam.hither = 0;
@@ -370,7 +370,7 @@ END_TEST
  * were acne even with hit points put back onto the surface). */
 START_TEST(long_thin_cylinder_has_no_acne)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     int on, bad;
     cam.from = V(8, -0.15f, 2); cam.at = V(8, -0.15f, 0); cam.up = V(0, 1, 0);
     cam.fov = 8.0f; cam.hither = 0;

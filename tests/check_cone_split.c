@@ -132,7 +132,7 @@ END_TEST
  * the axes, against every primitive tested one by one. */
 START_TEST(split_cones_hit_as_brute_force_says)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     int32_t m;
     int i, hits = 0, blocked = 0;
@@ -181,12 +181,12 @@ START_TEST(wide_nodes_stay_within_the_bound)
 {
     static const char *names[] = {"balls1.nff", "gears1.nff", "mount1.nff", "rings1.nff", "teapot1.nff",
                                   "tetra1.nff", "tree1.nff", "balls2.nff", "rings2.nff", "tree2.nff"};
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     int32_t m;
     size_t i;
     for (i = 0; i < sizeof names / sizeof *names; i++) {
-        rt_camera cam;
+        rt_camera cam = {0};
         s = load_spd(names[i], &cam, big_block, sizeof big_block);
         ck_assert_msg(s->wide_count <= bvh_wide_bound(s->ref_count), "%s: %u wide nodes for %u refs", names[i],
                       s->wide_count, s->ref_count);

@@ -126,7 +126,7 @@ START_TEST(one_sphere_pixel_centres)
     for (nl = 1; nl <= 2; nl++)
         for (k = 0; k < 3; k++) {
             int w = sizes[k][0], h = sizes[k][1], x, y;
-            rt_camera cam;
+            rt_camera cam = {0};
             rt_scene *s = sphere_scene(nl, &cam);
             rt_settings st;
             rt_stats got;
@@ -161,7 +161,7 @@ END_TEST
 START_TEST(one_sphere_grid_samples)
 {
     int w = 30, h = 30, x, y, a, b;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = sphere_scene(2, &cam);
     rt_settings st;
     rt_stats got;
@@ -193,7 +193,7 @@ START_TEST(spd_corner_rays)
     int k;
     for (k = 0; k < 3; k++) {
         int w = sizes[k][0], h = sizes[k][1], x, y;
-        rt_camera cam;
+        rt_camera cam = {0};
         rt_scene *s = sphere_scene(2, &cam);
         rt_settings st;
         rt_stats got;
@@ -221,7 +221,7 @@ START_TEST(mirror_one_reflection_per_hit)
 {
     rt_scene *s = test_scene(4);
     rt_material m;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_stats got;
     /* The square: centre origin, normal (0, 1, 1)/sqrt2, side 2. */
@@ -282,7 +282,7 @@ START_TEST(facing_mirrors_depth)
 {
     rt_scene *s = test_scene(4);
     rt_material m;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_stats got;
     int depth, w = 20, h = 16;
@@ -321,7 +321,7 @@ START_TEST(glass_sheet_reflects_and_refracts)
 {
     rt_scene *s = test_scene(4);
     rt_material m;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_stats got;
     int spd, w = 24, h = 18;
@@ -372,7 +372,7 @@ START_TEST(clear_glass_counts_follow_spd)
 {
     rt_scene *s = test_scene(4);
     rt_material m;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_stats got;
     int spd, w = 40, h = 30, x, y;
@@ -453,9 +453,9 @@ START_TEST(spd_counts_match_the_published_table)
         char path[512], err[256];
         size_t len = 0;
         char *text;
-        rt_capacity cap;
+        rt_capacity cap = {0};
         rt_scene *s = NULL;
-        rt_camera cam;
+        rt_camera cam = {0};
         rt_settings st;
         rt_stats got;
         rt_image img;
@@ -556,7 +556,7 @@ static rt_stats tiled(const rt_scene *s, const rt_camera *cam, const rt_settings
 static void tiling_invariance(int rays_only)
 {
     static const int tiles[][2] = {{1, 1}, {3, 5}, {16, 16}, {37, 1}, {1, 29}, {8, 29}, {37, 29}, {100, 100}};
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = busy_scene(&cam);
     int spd, k, w = 37, h = 29;
     for (spd = 0; spd <= 1; spd++) {
@@ -590,7 +590,7 @@ END_TEST
 START_TEST(work_counts_repeat_for_the_same_tiles)
 {
     static const int tiles[][2] = {{3, 5}, {16, 16}, {37, 29}};
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = busy_scene(&cam);
     int spd, k, w = 37, h = 29;
     for (spd = 0; spd <= 1; spd++) {
@@ -620,7 +620,7 @@ START_TEST(shadow_cache_saves_work_not_rays_or_pixels)
     rt_scene *s = test_scene(600);
     rt_material matte = test_matte(0.7f);
     rt_vec3 floor0[3] = {{-20, 0, -20}, {20, 0, -20}, {20, 0, 20}}, floor1[3] = {{-20, 0, -20}, {20, 0, 20}, {-20, 0, 20}};
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     rt_stats whole, ones;
@@ -676,7 +676,7 @@ END_TEST
 /* Tiles out of range or inverted are refused; an empty tile counts 0. */
 START_TEST(tile_bounds)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = busy_scene(&cam);
     rt_settings st;
     rt_image img;

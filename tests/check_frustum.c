@@ -17,7 +17,7 @@ static float urand_sym(uint32_t *g) { return (float)(test_urand(g) * 2 - 1); }
 
 static void check_bundles(const char *name)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     rt_vec3 view = v_norm(v_sub(cam.at, cam.from));
     uint32_t g = 4242u;
@@ -86,7 +86,7 @@ static uint64_t eye_hits_one_by_one(const rt_scene *s, const rt_camera *cam, int
  * eye rays traced one by one. */
 static void compare_with_single_rays(const char *name, int spd)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     rt_settings st;
     rt_image img;

@@ -15,7 +15,7 @@
 
 static rt_capacity base_capacity(void)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     memset(&c, 0, sizeof c);
     c.materials = 8; c.spheres = 8; c.planes = 2; c.triangles = 16; c.normals = 4;
     c.polygons = 3; c.polygon_vertices = 340; c.cones = 3; c.lights = 8;
@@ -119,7 +119,7 @@ static void assert_twins(rt_scene *a, rt_scene *b)
 {
     rt_capacity ua, ub;
     size_t ba, bb;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image ia, ib;
     rt_material m = test_matte(0.3f);
@@ -226,7 +226,7 @@ END_TEST
 
 START_TEST(full_capacity_changes_no_byte)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     size_t bytes;
     rt_scene *s;
     snapshot sn;
@@ -289,7 +289,7 @@ START_TEST(committed_scene_is_read_only)
     rt_scene *s = make_scene(test_block, cap, &bytes);
     snapshot sn;
     rt_material m = test_matte(0.5f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     rt_ray r;

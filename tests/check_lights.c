@@ -9,7 +9,7 @@ static float ground(const rt_light *l, float gx, int blockers, rt_vec3 kt)
     static float px[3];
     rt_scene *s = test_scene(8);
     rt_material m = test_matte(1.0f), glass = test_matte(0.0f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img = {1, 1, px};
     int i;
@@ -116,7 +116,7 @@ START_TEST(coloured_lights_mix)
     static float px[3];
     rt_scene *s = test_scene(8);
     rt_material m = test_matte(1.0f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img = {1, 1, px};
     m.ambient = V(0, 0, 0);
@@ -144,7 +144,7 @@ START_TEST(beer_lambert_through_a_sphere)
     static float px[3];
     rt_scene *s = test_scene(4);
     rt_material m;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img = {1, 1, px};
     rt_material_default(&m);

@@ -75,7 +75,7 @@ static long double lower_bound(const rt_capacity *c)
 START_TEST(huge_capacities_size_to_zero_or_honestly)
 {
     static const uint32_t big[] = {0xffffffffu, 0x80000000u, 0x7fffffffu, 0x20000000u, 0x1fffffffu, 0x10000000u};
-    rt_capacity c;
+    rt_capacity c = {0};
     size_t k, field;
     for (field = 0; field < sizeof c / sizeof(uint32_t); field++)
         for (k = 0; k < sizeof big / sizeof big[0]; k++) {
@@ -97,7 +97,7 @@ END_TEST
 
 START_TEST(every_field_at_max_does_not_wrap)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s = (rt_scene *)1;
     size_t bytes;
     memset(&c, 0xff, sizeof c);
@@ -262,7 +262,7 @@ START_TEST(light_samples_per_light_out_of_range_are_refused)
 {
     rt_scene *s = test_scene(4);
     rt_light l;
-    rt_capacity used;
+    rt_capacity used = {0};
     memset(&l, 0, sizeof l);
     l.kind = RT_LIGHT_RECT; l.color = V(1, 1, 1); l.u = V(1, 0, 0); l.v = V(0, 0, 1);
     l.samples = RT_MAX_SPP + 1;
@@ -380,9 +380,9 @@ END_TEST
 START_TEST(nff_resolution_limit_matches_render_limit)
 {
     const char *text = "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 0\nresolution 65536 1\ns 0 0 0 1\n";
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_nff_info info;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     float pix[3];

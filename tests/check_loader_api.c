@@ -4,12 +4,12 @@
  * checked against what the scene itself then does. */
 #include "check_util.h"
 
-static const rt_material mat = {{0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {0, 0, 0}, 1, {0, 0, 0}, {0, 0, 0}, 1, {0, 0, 0}, 0};
+static const rt_material mat = {{0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {0, 0, 0}, 1, {0, 0, 0}, {0, 0, 0}, 1, {0, 0, 0}, 0, 0, 0};
 
 /* What an add took of the capacity: counts after minus counts before. */
 static rt_capacity taken(const rt_capacity *a, const rt_capacity *b)
 {
-    rt_capacity d;
+    rt_capacity d = {0};
     d.materials = b->materials - a->materials;
     d.spheres = b->spheres - a->spheres;
     d.planes = b->planes - a->planes;
@@ -19,6 +19,7 @@ static rt_capacity taken(const rt_capacity *a, const rt_capacity *b)
     d.polygon_vertices = b->polygon_vertices - a->polygon_vertices;
     d.cones = b->cones - a->cones;
     d.lights = b->lights - a->lights;
+    d.textures = b->textures - a->textures;
     return d;
 }
 
@@ -102,7 +103,7 @@ END_TEST
 START_TEST(polygon_capacity_sizes_a_scene)
 {
     rt_vec3 v[40];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
     ring(v, 40, 1);
     memset(&cap, 0, sizeof cap);
@@ -193,7 +194,7 @@ END_TEST
 START_TEST(rollback_restores_the_background)
 {
     rt_scene *s = test_scene(2);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     float px[3 * 4];
     rt_image img;

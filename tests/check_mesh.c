@@ -75,7 +75,7 @@ static int zero_area(const test_mesh *m, uint32_t t)
 
 static rt_capacity mesh_cap(const test_mesh *m, int normals, int uvs, int mats)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     memset(&c, 0, sizeof c);
     c.materials = 4; c.lights = 2; c.planes = 1;
     c.meshes = 1; c.mesh_vertices = m->nv; c.mesh_triangles = m->nt;
@@ -185,7 +185,7 @@ static void same_hits(int normals, int mats)
     {
         /* renders: shading, reflection, refraction through the glass
          * triangles (mats), shadows: the same pixels and ray counts */
-        rt_camera cam;
+        rt_camera cam = {0};
         rt_settings st;
         rt_image ia, ib;
         rt_stats ta, tb;
@@ -242,9 +242,9 @@ START_TEST(barycentrics_and_picking_match_double_reference)
 {
     rt_material mat = test_matte(0.8f);
     test_mesh m;
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     uint32_t g = 7u, t;
     int i, checked = 0, picked = 0;
     double worst = 0;
@@ -334,7 +334,7 @@ START_TEST(bad_meshes_change_nothing)
     float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, bad[12], nrm[12], uv[8] = {0, 0, 1, 0, 0, 1, 1, 1};
     uint32_t ix[6] = {0, 1, 2, 1, 3, 2}, bix[6], deg = 77;
     int32_t mats[2] = {0, 5};
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
     size_t bytes;
     int k;
@@ -407,7 +407,7 @@ START_TEST(degenerate_triangles_skipped_and_counted)
     /* 0: good; 1: repeated index; 2: collinear (0, 1, 3 on the x axis);
      * 3: coincident vertices 0 and 4; 4: good (reversed) */
     uint32_t ix[15] = {0, 1, 2, 0, 0, 2, 0, 1, 3, 0, 4, 2, 2, 1, 0}, deg = 0;
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
     rt_ray r;
     rt_hit h;
@@ -436,7 +436,7 @@ END_TEST
  * triangle and mesh, and by nothing for a capacity without meshes. */
 START_TEST(bytes_per_triangle_as_documented)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     size_t base, with;
     uint32_t nt;
     memset(&c, 0, sizeof c);
@@ -467,7 +467,7 @@ START_TEST(random_soup_matches_brute_force)
     enum { NT = 6000 };
     static float pos[9 * NT];
     static uint32_t ix[3 * NT];
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s, *b;
     uint32_t g = 5u, i;
     int k, hits = 0;

@@ -10,7 +10,7 @@
  * of everything (so tests can add objects of their own first). */
 static rt_scene *scene_for(const char *text, size_t len, uint32_t extra)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     char err[256];
     ck_assert_msg(rt_nff_capacity(text, len, &cap, err, sizeof err) == RT_OK, "capacity: %s", err);
@@ -82,7 +82,7 @@ static const char *view_text =
 
 START_TEST(view_all_six_lines)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_nff_info info;
     rt_scene *s;
     rt_ray r;
@@ -131,7 +131,7 @@ START_TEST(hither_is_eye_tmin)
     int i;
     for (i = 0; i < 3; i++) {
         char text[512];
-        rt_camera cam;
+        rt_camera cam = {0};
         rt_scene *s;
         rt_hit h;
         rt_vec3 c;
@@ -160,7 +160,7 @@ END_TEST
 static rt_vec3 floor_with_lights(const char *lights, int32_t spd)
 {
     char text[1024];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s;
     snprintf(text, sizeof text,
              "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\nhither 0\nresolution 1 1\n%s"
@@ -192,7 +192,7 @@ END_TEST
 
 START_TEST(background)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_ok("b 0.25 0.5 0.75\nv\nfrom 0 0 0\nat 0 0 1\nup 0 1 0\nangle 45\nhither 0\n"
                           "resolution 4 4\nl 0 0 -10\ns 0 0 -5 1\n", 0, &cam, NULL);
     /* The view misses the sphere behind the eye: background. */
@@ -207,7 +207,7 @@ START_TEST(fill_diffuse_is_kd_times_colour)
 {
     rt_vec3 c;
     char text[512];
-    rt_camera cam;
+    rt_camera cam = {0};
     snprintf(text, sizeof text, "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\nhither 0\nresolution 1 1\n"
              "l 0 0 10\nf 0.5 0.25 1 0.8 0 0 0 1\np 4\n-9 -9 0\n9 -9 0\n9 9 0\n-9 9 0\n");
     c = render_centre(load_ok(text, 0, &cam, NULL), &cam);
@@ -222,7 +222,7 @@ END_TEST
 START_TEST(fill_specular_shininess_and_mirror)
 {
     rt_vec3 c;
-    rt_camera cam;
+    rt_camera cam = {0};
     c = render_centre(load_ok("b 0.2 0.4 0.6\nv\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\nhither 0\nresolution 1 1\n"
                               "l 0 10 10\nf 1 1 1 0 0.5 4 0 1\np 4\n-9 -9 0\n9 -9 0\n9 9 0\n-9 9 0\n",
                               0, &cam, NULL), &cam);
@@ -238,7 +238,7 @@ END_TEST
 static rt_vec3 through_glass(const char *ior)
 {
     char text[1024];
-    rt_camera cam;
+    rt_camera cam = {0};
     snprintf(text, sizeof text,
              "v\nfrom 0 0 1\nat 1 0 0\nup 0 0 1\nangle 10\nhither 0\nresolution 1 1\n"
              "l 1 0 -10\n"
@@ -301,7 +301,7 @@ END_TEST
 START_TEST(cones_and_cylinders)
 {
     rt_nff_info info;
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     /* A cylinder in the two-line form, a cone in the one-line form (as
      * rings.nff writes it), an inside-visible cylinder. */
@@ -338,7 +338,7 @@ END_TEST
 START_TEST(polygons_any_count_and_concave)
 {
     rt_nff_info info;
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     /* A triangle, a convex quad, and a concave L (a 2x2 square missing its
      * top-right quarter). */
@@ -380,7 +380,7 @@ START_TEST(polygons_with_300_vertices)
     size_t n = 0;
     int i;
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_capacity used, cap;
     size_t bytes;
     rt_hit h;
@@ -491,7 +491,7 @@ START_TEST(odd_but_legal_text)
         "\t\r\n"
         "# end";
     rt_nff_info info;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_ok(text, 0, &cam, &info);
     rt_hit h;
     ck_assert_int_eq(info.objects, 2);
@@ -566,7 +566,7 @@ END_TEST
 START_TEST(two_files_append)
 {
     rt_scene *s = test_scene(8);
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     rt_nff_info info;
     const char *a = "l 0 0 10\nf 1 1 1 1 0 0 0 1\ns 0 0 0 1\n", *b = "l 0 0 20\ns 5 0 0 1\ns 9 0 0 1\n";
@@ -704,6 +704,7 @@ START_TEST(errors_name_the_line_and_change_nothing)
     ck_assert_float_eq_tol(h.t, 49.0f, 1e-4f);
     shoot(s, V(0, 0, 0), V(0, 0, 1), RT_MISS);
     cam.from = V(0, 0, 0); cam.at = V(0, 0, 1); cam.up = V(0, 1, 0); cam.fov = 30; cam.hither = 0;
+    cam.aperture = 0; cam.focal_distance = 0;
     assert_rgb(render_centre(s, &cam), 0.3f, 0.2f, 0.1f, 0);
 }
 END_TEST
@@ -762,7 +763,7 @@ END_TEST
 START_TEST(null_and_committed)
 {
     rt_scene *s = test_scene(4);
-    rt_capacity cap;
+    rt_capacity cap = {0};
     char err[64];
     ck_assert_int_eq(rt_load_nff(s, NULL, 3, "t.nff", 0, NULL, NULL), RT_ERR_INVALID_ARG);
     ck_assert_int_eq(rt_load_nff(NULL, "s 0 0 0 1", 9, "t.nff", 0, NULL, NULL), RT_ERR_INVALID_ARG);

@@ -5,7 +5,7 @@
 
 static rt_scene *load(const char *text, rt_status want, rt_camera *cam)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
     char err[256];
     rt_status e = rt_nff_capacity(text, strlen(text), &cap, err, sizeof err);
@@ -24,7 +24,7 @@ static float floor_value(const char *light)
 {
     static float px[3];
     char text[1024];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img = {1, 1, px};
     rt_scene *s;
@@ -56,7 +56,7 @@ END_TEST
 
 START_TEST(extension_errors_name_the_line)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load("b 0 0 0\nlp 0 1 0 1 1 1 3\n", RT_ERR_PARSE, &cam);
     if (s) ck_assert_ptr_nonnull(strstr(rt_scene_last_error(s), "x.nff:2: 'lp' expects falloff"));
     s = load("lr 0 1 0 1 0 0 0 0 1 1 1 1 99\n", RT_ERR_PARSE, &cam);

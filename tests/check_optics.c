@@ -127,7 +127,7 @@ static void render_glass(int with_sphere, int fresnel, float *px, int w, int h)
 {
     rt_scene *s = test_scene(8);
     rt_material floor = test_matte(0.7f), glass;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     img.width = w; img.height = h; img.pixels = px;

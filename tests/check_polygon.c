@@ -157,7 +157,7 @@ static void world(const poly *p, double x, double y, double out[3])
 
 static rt_scene *poly_scene(const poly *p, int32_t *id)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     rt_material m = test_matte(0.5f);
     rt_vec3 v[MAXV];
@@ -267,7 +267,7 @@ START_TEST(convex_polygons_storage)
         poly p;
         int32_t id;
         rt_scene *s;
-        rt_capacity used;
+        rt_capacity used = {0};
         size_t bytes;
         random_plane(&p);
         random_convex(&p, 3 + k % 40);
@@ -297,7 +297,7 @@ START_TEST(collinear_vertices)
     poly p;
     int32_t id;
     rt_scene *s;
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     static const double sx[8] = {-1, 0, 1, 1, 1, 0, -1, -1}, sy[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
     static const double tx[6] = {-1, 0, 1, 1, -1, -1}, ty[6] = {-1, -1, -1, 1, 1, 0};
@@ -329,7 +329,7 @@ START_TEST(large_polygons)
     poly p;
     int32_t id;
     rt_scene *s;
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     random_plane(&p);
     comb(&p, 275);

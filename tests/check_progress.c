@@ -36,7 +36,7 @@ static void recorder_init(recorder *r, int stop_after)
 
 static rt_scene *builtin(rt_camera *cam)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     ck_assert_int_eq(rt_builtin_capacity("default", &cap), RT_OK);
     ck_assert_uint_le(rt_scene_bytes(&cap), sizeof test_block);
@@ -68,7 +68,7 @@ static rt_settings mode(int i)
 START_TEST(hook_that_goes_on_changes_nothing)
 {
     static float ref[W * H * 3], got[W * H * 3];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = builtin(&cam);
     rt_settings st = mode(_i);
     rt_image a = {W, H, ref}, b = {W, H, got};
@@ -96,7 +96,7 @@ END_TEST
 START_TEST(hook_that_stops_leaves_finished_pixels_only)
 {
     static float ref[W * H * 3], got[W * H * 3];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = builtin(&cam);
     rt_settings st = mode(_i);
     rt_image a = {W, H, ref}, b = {W, H, got};
@@ -126,7 +126,7 @@ END_TEST
 START_TEST(tile_counts_its_own_pixels)
 {
     static float px[W * H * 3];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = builtin(&cam);
     rt_settings st = mode(0);
     rt_image img = {W, H, px};
@@ -171,7 +171,7 @@ START_TEST(parallel_cancel)
 {
     enum { PW = 160, PH = 120 };
     static float ref[PW * PH * 3], got[PW * PH * 3];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = builtin(&cam);
     rt_settings st = mode(0);
     rt_image a = {PW, PH, ref}, b = {PW, PH, got};

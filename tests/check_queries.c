@@ -133,7 +133,7 @@ START_TEST(pick_finds_the_object_under_the_pixel)
 {
     rt_scene *s = test_scene(4);
     rt_material m = test_matte(0.5f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_hit h;
     rt_scene_add_material(s, &m);
     rt_scene_add_plane(s, V(0, -1, 0), V(0, 1, 0), 0);
@@ -157,7 +157,7 @@ END_TEST
  * makes fov/2 with the view axis. */
 START_TEST(camera_fov_spans_outer_pixel_centres)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_ray r;
     float tmin;
     cam.from = V(0, 0, 0); cam.at = V(0, 0, -1); cam.up = V(0, 1, 0.3f); cam.fov = 60; cam.hither = 2;

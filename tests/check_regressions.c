@@ -39,7 +39,7 @@ END_TEST
 START_TEST(bvh_build_with_denormal_extent)
 {
     const char *text = "f 1 1 1 1 0 0 0 0\np 4\n50 52 0\n-50 50 0\n-50 -50 0\n50 -5 1e-38\n";
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
     ck_assert_int_eq(rt_nff_capacity(text, strlen(text), &cap, NULL, 0), RT_OK);
     ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
@@ -133,7 +133,7 @@ START_TEST(huge_and_tiny_ray_directions)
     ck_assert_int_eq(rt_occluded(s, &r, 0, INFINITY), RT_ERR_INVALID_ARG);
     /* rt_camera_ray returns unit directions whatever the camera's scale. */
     {
-        rt_camera cam;
+        rt_camera cam = {0};
         memset(&cam, 0, sizeof cam);
         cam.from = V(0, 0, 1e25f); cam.at = V(0, 0, -1e25f); cam.up = V(0, 1, 0); cam.fov = 30;
         ck_assert_int_eq(rt_camera_ray(&cam, 8, 8, 4, 4, &r, &t), RT_OK);
@@ -149,7 +149,7 @@ START_TEST(camera_whose_view_overflows_is_refused)
 {
     rt_scene *s = test_scene(2);
     rt_material m = test_matte(0.5f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     rt_ray r;

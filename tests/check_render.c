@@ -7,7 +7,7 @@
 
 static rt_camera look(rt_vec3 from, rt_vec3 at, float fov)
 {
-    rt_camera c;
+    rt_camera c = {0};
     c.from = from; c.at = at; c.up = V(0, 1, 0); c.fov = fov; c.hither = 0;
     return c;
 }
@@ -185,10 +185,10 @@ END_TEST
 START_TEST(branching_tree_stack_bound)
 {
     static float px[8 * 8 * 3];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     static unsigned char block[1 << 16];
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st = plain();
     rt_image img = {8, 8, px};
     rt_stats stats;
@@ -208,10 +208,10 @@ END_TEST
 
 static void render_default(int threads, float *px, rt_stats *stats, int w, int h)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     static unsigned char block[1 << 16];
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st = plain();
     rt_image img;
     img.width = w; img.height = h; img.pixels = px;

@@ -15,7 +15,7 @@ END_TEST
 
 START_TEST(small_block_is_no_memory)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s = (rt_scene *)1;
     memset(&c, 0, sizeof c);
     c.spheres = 10;
@@ -26,7 +26,7 @@ END_TEST
 
 START_TEST(abi_mismatch_is_refused)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
     memset(&c, 0, sizeof c);
     ck_assert_int_eq(rt_scene_init_abi(test_block, sizeof test_block, &c, rt_abi_check() ^ 1u, &s), RT_ERR_ABI);
@@ -36,7 +36,7 @@ END_TEST
 /* A failed add of every kind leaves the block byte-for-byte unchanged. */
 START_TEST(failed_add_changes_nothing)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
     size_t bytes;
     unsigned char *snap;

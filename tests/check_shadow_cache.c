@@ -65,7 +65,7 @@ static int same_vec(rt_vec3 a, rt_vec3 b) { return memcmp(&a, &b, sizeof a) == 0
 
 static void check_scene(const char *name)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     int n = list_leaves(s), i, mode, cached_blocks = 0, cached_misses = 0, blocked = 0;
     uint32_t g = 77u;

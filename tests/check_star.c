@@ -123,7 +123,7 @@ static double edge_distance(const poly2 *p, double px, double py)
 /* The scene of one polygon; NULL if the library did not make it a star. */
 static rt_scene *star_scene(const poly2 *p, rt_vec3 *v)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     rt_material m = test_matte(0.5f);
     int i;
@@ -360,7 +360,7 @@ START_TEST(closed_prism_has_no_cracks)
     for (trial = 0; trial < 24; trial++) {
         poly2 p;
         rt_vec3 top[MAXN], bot[MAXN], rev[MAXN];
-        rt_capacity cap;
+        rt_capacity cap = {0};
         rt_scene *s = NULL;
         rt_material m = test_matte(0.5f);
         int i, j, n = trial % 3 == 0 ? 144 : 8 + (int)(urand() * 60);
@@ -436,7 +436,7 @@ START_TEST(coplanar_ring_has_no_cracks)
     for (trial = 0; trial < 30; trial++) {
         poly2 p;
         rt_vec3 v[MAXN], out[MAXN];
-        rt_capacity cap;
+        rt_capacity cap = {0};
         rt_scene *s = NULL;
         rt_material m = test_matte(0.5f);
         int i, n, star_id;
@@ -502,7 +502,7 @@ END_TEST
  * a spoke.  The fan multiplied kt once per wedge that reported a hit. */
 START_TEST(transmittance_counts_one_crossing)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     rt_material m = test_matte(0.5f);
     rt_vec3 v[16], targets[4];
@@ -544,7 +544,7 @@ START_TEST(which_polygons_are_stars)
     rt_vec3 oct[8], hept[7];
     rt_scene *s;
     rt_material m = test_matte(0.5f);
-    rt_capacity used;
+    rt_capacity used = {0};
     size_t bytes;
     int i;
     for (i = 0; i < 8; i++) oct[i] = V((float)cos(2 * PI * 3 * i / 8), (float)sin(2 * PI * 3 * i / 8), 0);

@@ -112,9 +112,9 @@ static worker workers[THREADS];
  * THREADS workers at once and compares. */
 static void concurrent_equals_serial(const char *name, const rt_settings *st)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_image ref, shared, small;
     rt_stats ref_stats, ref_tiles, sum;
     pthread_t tid[THREADS];
@@ -200,9 +200,9 @@ END_TEST
 START_TEST(tools_pool_equals_serial)
 {
     static const int32_t counts[] = {1, 3, 8};
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image ref, img;
     rt_stats ref_stats, stats;

@@ -35,7 +35,7 @@ static rt_vec3 rand_dir(uint32_t *g)
 
 static void compare_builds(const char *name)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
     uint32_t g = 2024u;
     int i, hits = 0, blocked = 0;
@@ -89,7 +89,7 @@ END_TEST
 /* Brute force over every primitive of a mixed scene: the nearest t. */
 START_TEST(tree_finds_the_nearest_of_all_primitives)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = load_spd("rings2.nff", &cam, big_block, sizeof big_block);
     uint32_t g = 7u;
     int i, hits = 0;

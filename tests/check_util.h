@@ -28,7 +28,7 @@ static unsigned char test_block[TEST_BLOCK_BYTES];
 
 static inline rt_scene *test_scene(uint32_t n)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     memset(&cap, 0, sizeof cap);
     cap.materials = n; cap.spheres = n; cap.planes = n; cap.triangles = n; cap.normals = n;
@@ -96,7 +96,7 @@ static inline rt_scene *load_spd(const char *name, rt_camera *cam, void *block, 
     char path[512];
     size_t len = 0;
     char *text;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     char err[256];
     snprintf(path, sizeof path, "%s/spd/sizes/%s", scenes_dir(), name);

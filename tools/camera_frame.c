@@ -9,7 +9,7 @@ int wt_camera_frame(rt_vec3 lo, rt_vec3 hi, int32_t width, int32_t height, rt_ca
     const double pi = 3.14159265358979323846;
     const double fov = WT_FRAME_FOV, az = WT_FRAME_AZIMUTH * pi / 180, el = WT_FRAME_ELEVATION * pi / 180;
     double c[3], r, tv, th, t, dist, dx, dy, dz;
-    rt_camera k;
+    rt_camera k = {0};
     if (!cam || width <= 0 || height <= 0) return -1;
     if (!isfinite(lo.x) || !isfinite(lo.y) || !isfinite(lo.z) || !isfinite(hi.x) || !isfinite(hi.y) ||
         !isfinite(hi.z) || !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))

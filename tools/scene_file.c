@@ -134,11 +134,13 @@ static void add_note(wt_scene *ws, const char *fmt, const char *name, long a, lo
     snprintf(ws->notes + used, sizeof ws->notes - used, fmt, name, a, b);
 }
 
+static int load_images(wt_scene *ws, const char *nff_path, const char *text, size_t len, char *err, size_t n);
+
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
 {
     size_t len;
     char *text;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_status e;
     double t0, t1;
     memset(ws, 0, sizeof *ws);
@@ -163,8 +165,10 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
         free(text);
         return -1;
     }
-    if (make_block(ws, &cap, base_name(path), err, n)) { free(text); return -1; }
-    e = rt_load_nff(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info);
+    if (cap.textures && load_images(ws, path, text, len, err, n)) { free(text); wt_scene_free(ws); return -1; }
+    if (make_block(ws, &cap, base_name(path), err, n)) { free(text); wt_scene_free(ws); return -1; }
+    e = rt_load_nff_images(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info, ws->images,
+                           ws->n_images);
     t1 = wt_now_ms();
     free(text);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
@@ -207,7 +211,7 @@ static int frame_nff(wt_scene *ws, const char *path, int32_t width, int32_t heig
 
 int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t n)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_status e;
     memset(ws, 0, sizeof *ws);
     e = rt_builtin_capacity(name, &cap);
@@ -221,6 +225,12 @@ int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t n)
 
 void wt_scene_free(wt_scene *ws)
 {
+    int32_t i;
+    for (i = 0; i < ws->n_images; i++) {
+        free((void *)ws->images[i].path);
+        free((void *)ws->images[i].texture.pixels);
+    }
+    free(ws->images);
     free(ws->block);
     memset(ws, 0, sizeof *ws);
 }
@@ -299,4 +309,54 @@ int wt_scene_load_file(wt_scene *ws, const char *path, int32_t spd, int32_t widt
     snprintf(err, n, "%s: unknown file type '%s' (expected .nff, .obj, .ply, .stl, .gltf or .glb)%s", base_name(path),
              dot, wt_model_have_assimp() ? "" : "; this whitted reads only .nff (built without Assimp)");
     return -1;
+}
+
+/* The images the NFF text names on `ft SLOT image PATH` lines, decoded,
+ * PATH taken relative to the file's directory.  0, or -1 with err. */
+static int load_images(wt_scene *ws, const char *nff_path, const char *text, size_t len, char *err, size_t n)
+{
+    const char *p = text, *end = text + len;
+    int line = 1;
+    while (p < end) {
+        const char *eol = memchr(p, '\n', (size_t)(end - p)), *q = p;
+        char tok[4][1024];
+        int k = 0;
+        if (!eol) eol = end;
+        while (k < 4 && q < eol) {
+            size_t m = 0;
+            while (q < eol && (*q == ' ' || *q == '\t' || *q == '\r')) q++;
+            if (q >= eol || *q == '#') break;
+            while (q < eol && *q != ' ' && *q != '\t' && *q != '\r' && *q != '#') {
+                if (m + 1 < sizeof tok[k]) tok[k][m++] = *q;
+                q++;
+            }
+            tok[k++][m] = 0;
+        }
+        if (k == 4 && !strcmp(tok[0], "ft") && !strcmp(tok[2], "image")) {
+            int32_t i, seen = 0;
+            for (i = 0; i < ws->n_images; i++) seen |= !strcmp(ws->images[i].path, tok[3]);
+            if (!seen) {
+                char full[2048];
+                const char *slash = strrchr(nff_path, '/');
+                rt_nff_image *ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
+                if (!ni) { snprintf(err, n, "out of memory for textures"); return -1; }
+                ws->images = ni;
+                if (tok[3][0] == '/' || !slash) snprintf(full, sizeof full, "%s", tok[3]);
+                else snprintf(full, sizeof full, "%.*s/%s", (int)(slash - nff_path), nff_path, tok[3]);
+                memset(&ni[ws->n_images], 0, sizeof *ni);
+                if (wt_texture_read(full, &ni[ws->n_images].texture, err, n)) {
+                    char tmp[512];
+                    snprintf(tmp, sizeof tmp, "%s:%d: %s", base_name(nff_path), line, err);
+                    snprintf(err, n, "%s", tmp);
+                    return -1;
+                }
+                ni[ws->n_images].path = strdup(tok[3]);
+                ws->n_images++;
+                if (!ni[ws->n_images - 1].path) { snprintf(err, n, "out of memory for textures"); return -1; }
+            }
+        }
+        p = eol + 1;
+        line++;
+    }
+    return 0;
 }

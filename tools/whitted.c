@@ -58,6 +58,10 @@ static void usage(FILE *f)
         "  --sampling grid|jitter|halton|sobol  area-light sampling (default sobol)\n"
         "  --fresnel schlick|exact         Fresnel for glass materials (default exact)\n"
         "  --cutoff W         drop rays of weight < W (adaptive depth; default 0.001, 0 = off)\n"
+        "  --aperture R       thin-lens radius (depth of field; default the scene's, 0 = pinhole)\n"
+        "  --focal-distance D distance of the plane in focus (default the scene's, 0 = |at - from|)\n"
+        "  --lens-samples N   N x N lens points per camera sample (default 4)\n"
+        "  --glossy-samples N N x N rays per glossy reflection or refraction (default 4, 1..16)\n"
         "  --debug MODE       ambient, noshadow, normal, depth, object, raydepth\n"
         "  --spd              SPD benchmark procedure (513x513 corner rays, depth 5, SPD lights)\n"
         "  --stats            print ray statistics and times\n"
@@ -148,6 +152,7 @@ typedef struct {
     wt_write_options wo;
     rt_settings st;
     int px, py, have_pick;
+    float aperture, focal;      /* < 0: the scene's */
 } options;
 
 static int usage_error(const char *fmt, const char *arg)
@@ -204,7 +209,16 @@ static int parse_args(int argc, char **argv, int pick, options *o)
             NEED_VALUE();
             o->st.cutoff = strtof(v, &end);
             if (*end || !(o->st.cutoff >= 0 && o->st.cutoff <= 1)) return usage_error("--cutoff expects 0..1, got '%s'", v);
-        } else if (!strcmp(a, "--spd")) o->spd = 1;
+        } else if (!strcmp(a, "--aperture") || !strcmp(a, "--focal-distance")) {
+            char *end;
+            float x;
+            NEED_VALUE();
+            x = strtof(v, &end);
+            if (!*v || *end || !(x >= 0 && x < 1e30f)) return usage_error("--aperture and --focal-distance expect a distance >= 0, got '%s'", v);
+            if (a[2] == 'a') o->aperture = x; else o->focal = x;
+        } else if (!strcmp(a, "--lens-samples")) { NEED_VALUE(); if (!parse_int(v, 1, RT_MAX_SPP, &o->st.lens_samples)) return usage_error("--lens-samples expects 1..64, got '%s'", v); }
+        else if (!strcmp(a, "--glossy-samples")) { NEED_VALUE(); if (!parse_int(v, 1, RT_MAX_GLOSSY, &o->st.glossy_samples)) return usage_error("--glossy-samples expects 1..16, got '%s'", v); }
+        else if (!strcmp(a, "--spd")) o->spd = 1;
         else if (!strcmp(a, "--stats")) o->stats = 1;
         else if (!strcmp(a, "-q")) o->quiet = 1;
         else if (!strcmp(a, "--partial") && !pick) o->partial = 1;
@@ -517,6 +531,7 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     rt_status e;
     double ms = 0, frame_ms;
     memset(&o, 0, sizeof o);
+    o.aperture = o.focal = -1;
     rt_settings_default(&o.st);
     wt_write_options_default(&o.wo);
     o.encoding = -1;
@@ -545,7 +560,13 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
         return 1;
     }
     if (load(&o, &ws, fe)) return 1;
+    if (o.aperture >= 0) ws.camera.aperture = o.aperture;
+    if (o.focal >= 0) ws.camera.focal_distance = o.focal;
     if (cameras_of(&o, fe, &ws, &cams, &ncam)) { wt_scene_free(&ws); return 1; }
+    for (i = 0; i < ncam; i++) {
+        if (o.aperture >= 0) cams[i].aperture = o.aperture;
+        if (o.focal >= 0) cams[i].focal_distance = o.focal;
+    }
     size_of(&o, &ws, &w, &h);
     if (o.have_region) {
         const int *g = o.region;
@@ -608,6 +629,7 @@ static int cmd_pick(int argc, char **argv, const wt_frontend *fe)
     int w, h;
     rt_status e;
     memset(&o, 0, sizeof o);
+    o.aperture = o.focal = -1;
     rt_settings_default(&o.st);
     if ((e = parse_args(argc, argv, 1, &o))) return e;
     if (load(&o, &ws, fe)) return 1;

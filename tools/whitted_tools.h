@@ -134,7 +134,13 @@ void wt_set_build_threads(int32_t threads);
 #define WT_FRAME_ELEVATION 25.0
 int wt_camera_frame(rt_vec3 lo, rt_vec3 hi, int32_t width, int32_t height, rt_camera *cam);
 
-/* A scene loaded from a file or a built-in: owns its malloc'd block. */
+/* Decodes a PNG or JPEG file into an RT_TEX_IMAGE texture (8-bit sRGB,
+ * the file's 1-4 channels, other fields zero): t->pixels is malloc'd,
+ * free((void *)t->pixels) when done.  0 or -1 with a message in err. */
+int wt_texture_read(const char *path, rt_texture *t, char *err, size_t err_size);
+
+/* A scene loaded from a file or a built-in: owns its malloc'd block and
+ * the decoded texture images an NFF file named (`ft ... image`). */
 typedef struct {
     void *block;
     size_t bytes;
@@ -143,6 +149,8 @@ typedef struct {
     rt_nff_info info;
     double parse_ms, build_ms;   /* preprocessing: parse and BVH build */
     char notes[1024];            /* model files: warnings and notes for stderr, one per line ("" = none) */
+    rt_nff_image *images;
+    int32_t n_images;
 } wt_scene;
 
 /* Loads an NFF file (spd as in rt_load_nff).  0 or -1 with err filled

@@ -54,12 +54,13 @@ class Capacity(Structure):
     _fields_ = [(n, c_uint32) for n in (
         "materials", "spheres", "planes", "triangles", "normals", "polygons",
         "polygon_vertices", "cones", "lights", "meshes", "mesh_vertices", "mesh_triangles",
-        "mesh_normals", "mesh_uvs", "mesh_materials", "instances")]
+        "mesh_normals", "mesh_uvs", "mesh_materials", "instances", "textures")]
 
 
 class Camera(Structure):
     _fields_ = [("from_", Vec3), ("at", Vec3), ("up", Vec3), ("fov", c_float),
-                ("hither", c_float), ("ortho_height", c_float)]
+                ("hither", c_float), ("ortho_height", c_float),
+                ("aperture", c_float), ("focal_distance", c_float)]
 
 
 class Ray(Structure):
@@ -87,7 +88,8 @@ class Stats(Structure):
 class Material(Structure):
     _fields_ = [("ambient", Vec3), ("diffuse", Vec3), ("specular", Vec3), ("shininess", c_float),
                 ("reflective", Vec3), ("transmissive", Vec3), ("ior", c_float),
-                ("absorption", Vec3), ("flags", c_uint32)]
+                ("absorption", Vec3), ("flags", c_uint32), ("gloss_reflect", c_float),
+                ("gloss_refract", c_float)]
 
 
 class Light(Structure):
@@ -100,7 +102,23 @@ class Settings(Structure):
     _fields_ = [("max_depth", c_int32), ("aa", c_int32), ("spp", c_int32), ("filter", c_int32),
                 ("light_samples", c_int32), ("light_sampling", c_int32), ("fresnel", c_int32),
                 ("epsilon_mode", c_int32), ("epsilon", c_float), ("shadows", c_int32),
-                ("debug", c_int32), ("spd", c_int32), ("cutoff", c_float), ("seed", c_uint32)]
+                ("debug", c_int32), ("spd", c_int32), ("cutoff", c_float), ("seed", c_uint32),
+                ("lens_samples", c_int32), ("glossy_samples", c_int32)]
+
+
+class Texture(Structure):
+    _fields_ = [("kind", c_int32), ("width", c_int32), ("height", c_int32), ("channels", c_int32),
+                ("format", c_int32), ("wrap", c_int32), ("filter", c_int32), ("stride", c_int32),
+                ("pixels", c_void_p), ("scale_u", c_float), ("scale_v", c_float),
+                ("offset_u", c_float), ("offset_v", c_float), ("color0", Vec3), ("color1", Vec3),
+                ("frequency", c_float), ("octaves", c_int32)]
+
+
+RT_TEX_IMAGE, RT_TEX_CHECKER, RT_TEX_NOISE = 0, 1, 2
+TEXEL_FORMATS = ("u8_srgb", "u8_linear", "f32")
+WRAP_NAMES = ("repeat", "clamp")
+TEXFILTER_NAMES = ("bilinear", "nearest")
+MAP_SLOTS = ("ambient", "diffuse", "specular", "reflective", "transmissive", "bump", "normal")
 
 
 class WriteOptions(Structure):
@@ -125,7 +143,7 @@ class NffInfo(Structure):
 STRUCT_IDS = [(0, "rt_vec3", Vec3), (1, "rt_capacity", Capacity), (2, "rt_material", Material),
               (3, "rt_camera", Camera), (4, "rt_ray", Ray), (5, "rt_hit", Hit),
               (6, "rt_settings", Settings), (7, "rt_stats", Stats), (8, "rt_image", Image),
-              (9, "rt_nff_info", NffInfo), (10, "rt_light", Light)]
+              (9, "rt_nff_info", NffInfo), (10, "rt_light", Light), (11, "rt_texture", Texture)]
 
 
 def abi_check_value(structs=None):
@@ -277,6 +295,8 @@ def _declare(lib, tlib):
         ("rt_scene_set_ambient", i32, [S, V]),
         ("rt_material_default", None, [P(Material)]),
         ("rt_scene_add_material", i32, [S, P(Material)]),
+        ("rt_scene_add_texture", i32, [S, P(Texture)]),
+        ("rt_scene_set_material_map", i32, [S, i32, i32, i32, c_float]),
         ("rt_scene_add_sphere", i32, [S, V, c_float, i32, i32]),
         ("rt_scene_add_plane", i32, [S, V, V, i32]),
         ("rt_scene_add_triangle", i32, [S, P(Vec3), P(Vec3), i32]),
@@ -303,6 +323,8 @@ def _declare(lib, tlib):
                                    P(c_float), P(c_float), P(c_int32)]),
         ("rt_scene_bounds", i32, [S, P(Vec3), P(Vec3)]),
         ("rt_camera_ray", i32, [P(Camera), i32, i32, c_float, c_float, P(Ray), P(c_float)]),
+        ("rt_camera_ray_lens", i32, [P(Camera), i32, i32, c_float, c_float, c_float, c_float, P(Ray),
+                                     P(c_float)]),
         ("rt_intersect", i32, [S, P(Ray), c_float, c_float, P(Hit)]),
         # Batches pass numpy buffers' addresses: void * here.
         ("rt_intersect_many", i32, [S, c_void_p, i32, c_float, c_float, c_void_p]),

@@ -30,7 +30,7 @@ Vec = Union[float, Sequence[float], np.ndarray]   # a 3-vector, or one number fo
 # Default capacity of Scene(): room for a few thousand primitives, about
 # half a megabyte of block (the exact size is rt_scene_bytes of this).
 DEFAULT_CAPACITY = dict(materials=64, spheres=1024, planes=16, triangles=4096, normals=1024,
-                        polygons=64, polygon_vertices=1024, cones=256, lights=16)
+                        polygons=64, polygon_vertices=1024, cones=256, lights=16, textures=16)
 CAPACITY_FIELDS = tuple(f[0] for f in _ffi.Capacity._fields_)
 SETTINGS_FIELDS = tuple(f[0] for f in _ffi.Settings._fields_)
 
@@ -46,15 +46,19 @@ class Camera:
     fov: float = 45.0
     hither: float = 0.0
     ortho_height: float = 0.0   # fov=0: orthographic, this many scene units tall
+    aperture: float = 0.0          # thin-lens radius; 0 = pinhole
+    focal_distance: float = 0.0    # 0 = |at - eye|
 
     def _c(self):
         return _ffi.Camera(_ffi.vec3(self.eye, "camera eye"), _ffi.vec3(self.at, "camera at"),
                            _ffi.vec3(self.up, "camera up"), float(self.fov), float(self.hither),
-                           float(self.ortho_height))
+                           float(self.ortho_height), float(self.aperture),
+                           float(self.focal_distance))
 
     @classmethod
     def _from_c(cls, c):
-        return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither, c.ortho_height)
+        return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither, c.ortho_height,
+                   c.aperture, c.focal_distance)
 
 
 def _enum(key, value):
@@ -295,6 +299,62 @@ class Scene:
         self.name = name
         return self
 
+    # ---------------------------------------------------------- textures
+    def add_texture(self, pixels=None, *, kind="image", srgb=None, wrap="repeat", filter="bilinear",
+                    scale=(1.0, 1.0), offset=(0.0, 0.0), colors=((0, 0, 0), (1, 1, 1)),
+                    frequency=1.0, octaves=1):
+        """Adds a texture and returns its id.  kind "image": pixels is a
+        numpy array (H, W) or (H, W, C) with C in 1..4, uint8 (sRGB colour
+        unless srgb=False: height and normal maps) or float32 (linear);
+        row 0 is the top (v = 0).  The scene keeps a reference to the
+        array, whose memory the library reads while rendering.  kind
+        "checker" / "noise": two colours, noise frequency (features per
+        scene unit) and octaves.  scale and offset map the surface's (u, v)
+        to texture coordinates (see rt_texture in whitted.h)."""
+        t = _ffi.Texture()
+        t.wrap = _ffi.WRAP_NAMES.index(wrap)
+        t.filter = _ffi.TEXFILTER_NAMES.index(filter)
+        t.scale_u, t.scale_v = float(scale[0]), float(scale[1])
+        t.offset_u, t.offset_v = float(offset[0]), float(offset[1])
+        t.color0 = _ffi.vec3(colors[0], "texture color0")
+        t.color1 = _ffi.vec3(colors[1], "texture color1")
+        t.frequency, t.octaves = float(frequency), int(octaves)
+        keep = None
+        if kind == "image":
+            if np is None:
+                raise WhittedError(RT_ERR_INVALID_ARG, "image textures need numpy")
+            a = np.asarray(pixels)
+            if a.ndim == 2:
+                a = a[:, :, None]
+            if a.ndim != 3:
+                raise WhittedError(RT_ERR_INVALID_ARG, "texture pixels must be (H, W) or (H, W, C), got shape %r"
+                                   % (a.shape,))
+            if a.dtype == np.uint8:
+                t.format = 1 if srgb is False else 0
+            else:
+                a = a.astype(np.float32)
+                t.format = 2
+            keep = np.ascontiguousarray(a)
+            t.kind = _ffi.RT_TEX_IMAGE
+            t.height, t.width, t.channels = keep.shape
+            t.pixels = keep.ctypes.data
+        else:
+            t.kind = {"checker": _ffi.RT_TEX_CHECKER, "noise": _ffi.RT_TEX_NOISE}[kind]
+        tid = self._check(_ffi.lib.rt_scene_add_texture(self._s, byref(t)), "add_texture")
+        if keep is not None:
+            if not hasattr(self, "_texture_arrays"):
+                self._texture_arrays = []
+            self._texture_arrays.append(keep)
+        return tid
+
+    def set_material_map(self, material, slot, texture, strength=1.0):
+        """Takes a material's colour (slot "ambient", "diffuse", "specular",
+        "reflective", "transmissive"; multiplied) or its bump ("bump",
+        height = strength x texture) or normal map ("normal") from a
+        texture; texture -1 removes it."""
+        self._check(_ffi.lib.rt_scene_set_material_map(self._s, int(material), _ffi.MAP_SLOTS.index(slot),
+                                                       int(texture), float(strength)), "set_material_map")
+
     # ---------------------------------------------------------- editing
     def set_background(self, color: Vec) -> None:
         """Colour of rays that miss everything (default black)."""
@@ -306,11 +366,12 @@ class Scene:
 
     def add_material(self, color=None, *, ambient=None, diffuse=None, specular=None,
                      shininess=None, reflective=None, transmissive=None, ior=None,
-                     absorption=None, fresnel=False):
+                     absorption=None, fresnel=False, gloss_reflect=None, gloss_refract=None):
         """Adds a material and returns its id.  Unset fields keep
         rt_material_default (matte grey: kd = ka = 0.8).  color, when
         given, is the diffuse and ambient colour unless those are given.
-        Colours are 3 numbers or one number for grey."""
+        Colours are 3 numbers or one number for grey.  gloss_reflect and
+        gloss_refract are Phong exponents of glossy lobes (0 = sharp)."""
         m = _ffi.Material()
         _ffi.lib.rt_material_default(byref(m))
         if color is not None:
@@ -325,6 +386,10 @@ class Scene:
             m.shininess = float(shininess)
         if ior is not None:
             m.ior = float(ior)
+        if gloss_reflect is not None:
+            m.gloss_reflect = float(gloss_reflect)
+        if gloss_refract is not None:
+            m.gloss_refract = float(gloss_refract)
         if fresnel:
             m.flags |= _ffi.RT_MAT_FRESNEL
         return self._check(_ffi.lib.rt_scene_add_material(self._s, byref(m)), "add_material")

@@ -1,7 +1,7 @@
 /* accuracy.c -- the accuracy study's measuring tool: renders scenes whose
  * right answer is known in closed form (or by a far finer method) through
  * the static library and prints one CSV table per experiment.
- *   accuracy [--reps N] soft|profile|precision|aa|fresnel|fresnel-cost|depth|cutoff
+ *   accuracy [--reps N] soft|profile|precision|aa|fresnel|fresnel-cost|depth|cutoff|lens|glossy|texfilter
  * Times are the median of N renders (default 3) on one thread. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +14,7 @@ typedef struct { const char *name; void (*run)(void); } experiment;
 static const experiment experiments[] = {
     {"soft", exp_soft}, {"profile", exp_profile}, {"precision", exp_precision}, {"aa", exp_aa}, {"fresnel", exp_fresnel},
     {"fresnel-cost", exp_fresnel_cost}, {"depth", exp_depth}, {"cutoff", exp_cutoff},
+    {"lens", exp_lens}, {"glossy", exp_glossy}, {"texfilter", exp_texfilter},
 };
 
 int main(int argc, char **argv)

@@ -81,7 +81,7 @@ void exp_aa(void)
     double *ref = malloc(sizeof(double) * AA_W * AA_H * 3);
     unsigned char *edge = malloc(AA_W * AA_H);
     rt_image img = acc_image(AA_W, AA_H);
-    rt_camera cam;
+    rt_camera cam = {0};
     int f, aa, sc;
     size_t i;
     cam.from.x = 0; cam.from.y = 0; cam.from.z = (float)AA_D;

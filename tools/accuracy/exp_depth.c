@@ -89,7 +89,7 @@ void exp_depth(void)
     static const int depths[] = {0, 1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 24, 32, 48, 64};
     static const int spd_ref_depth[] = {16, 12, 16};
     acc_scene a;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_image img = acc_image(COR_W, COR_H);
     double *ref = corridor_reference();
     size_t i;
@@ -158,7 +158,7 @@ void exp_cutoff(void)
     for (s = 0; s < 4; s++)
         for (pass = 0; pass < 2; pass++) {
             acc_scene a;
-            rt_camera cam;
+            rt_camera cam = {0};
             rt_settings st;
             rt_image img;
             double *base, *exact = NULL, peak;

@@ -81,7 +81,7 @@ void exp_fresnel_cost(void)
      * equations' image is the reference. */
     for (m = 0; m < 2; m++) {
         acc_scene a;
-        rt_camera cam;
+        rt_camera cam = {0};
         rt_image img[2];
         acc_timing t[2];
         double *ref;

@@ -22,7 +22,7 @@ void exp_soft(void)
     double *ref = malloc(sizeof(double) * SOFT_W * SOFT_H * 3);
     unsigned char *pen = malloc(SOFT_W * SOFT_H);
     rt_image img = acc_image(SOFT_W, SOFT_H);
-    rt_camera cam;
+    rt_camera cam = {0};
     int kind, occ, smp;
     size_t k;
     soft_camera(&cam);
@@ -89,7 +89,7 @@ void exp_profile(void)
     enum { W = 256 };
     static float px[W * W * 3];
     rt_image img;
-    rt_camera cam;
+    rt_camera cam = {0};
     int occ, smp, i, c;
     img.width = img.height = W;
     img.pixels = px;

@@ -10,5 +10,8 @@ void exp_fresnel(void);    /* Schlick and the library's exact Fresnel vs referen
 void exp_fresnel_cost(void); /* per-call cost and render-level difference */
 void exp_depth(void);      /* max_depth vs the closed-form mirror corridor, and on SPD scenes */
 void exp_cutoff(void);     /* adaptive depth cut-off: time saved, error added */
+void exp_lens(void);       /* lens samples per camera sample vs a converged depth-of-field image */
+void exp_glossy(void);     /* glossy samples per lobe vs a converged glossy floor */
+void exp_texfilter(void);  /* nearest vs bilinear texture lookups, with pixel supersampling */
 
 #endif

@@ -19,7 +19,7 @@ void acc_check(rt_status e, const char *what)
 
 int acc_scene_new(acc_scene *a, uint32_t n)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     size_t bytes;
     memset(&cap, 0, sizeof cap);
     cap.materials = n; cap.spheres = n; cap.planes = n; cap.triangles = 2 * n; cap.normals = 0;
@@ -126,7 +126,7 @@ void acc_scene_load_nff(acc_scene *a, const char *path, rt_camera *cam)
 {
     FILE *f = fopen(path, "rb");
     char err[256];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     char *text;
     long n;
     if (!f) { fprintf(stderr, "accuracy: cannot open %s\n", path); exit(1); }
@@ -148,7 +148,7 @@ void acc_scene_load_nff(acc_scene *a, const char *path, rt_camera *cam)
 
 void acc_scene_load_builtin(acc_scene *a, const char *name, rt_camera *cam)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     acc_check(rt_builtin_capacity(name, &cap), name);
     a->block = block_for(&cap, &a->scene);
     acc_check(rt_load_builtin(a->scene, name, cam), name);

@@ -265,9 +265,51 @@ def precision(d):
     save(fig, d, "precision.png")
 
 
+def knob(d, name, key, styles, title, fname, default, nlabel):
+    """Error against time of one sampling knob (issue 18 tables), one line
+    per value of `key`; the default setting is ringed."""
+    try:
+        data = rows(d, name)
+    except FileNotFoundError:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (col, mk) in styles.items():
+        sel = [r for r in data if r[key] == k]
+        if not sel:
+            continue
+        xs = [fl(r, TIME) for r in sel]
+        ns = [fl(r, "samples") for r in sel]
+        ys = [fl(r, "rmse") for r in sel]
+        for ax, x in ((axes[0], xs), (axes[1], ns)):
+            ax.plot(x, ys, marker=mk, color=col, label=k)
+            label_points(ax, x, ys, [r["n"] if "n" in r else r["spp"] for r in sel])
+            for r, xx, y in zip(sel, x, ys):
+                if (r.get("n") or r.get("spp")) == str(default[1]) and k == default[0]:
+                    ax.plot([xx], [y], "o", ms=14, mfc="none", mec="black")
+    for ax, xl in ((axes[0], TIME_LABEL + " per 96x72 render (ms)"), (axes[1], nlabel)):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(xl)
+        ax.set_ylabel("RMSE vs converged reference")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title + " (ringed: the default)", fontsize=10)
+    save(fig, d, fname)
+
+
+def extensions(d):
+    knob(d, "lens", "sampling", SAMPLER_STYLE, "Depth of field: lens samples N x N per camera sample",
+         "lens.png", ("sobol", 4), "lens samples per camera sample (N x N)")
+    knob(d, "glossy", "sampling", SAMPLER_STYLE, "Glossy floor (Phong exponent 60): rays per lobe N x N",
+         "glossy.png", ("sobol", 4), "rays per glossy lobe (N x N)")
+    knob(d, "texfilter", "filter", {"bilinear": ("tab:red", "D"), "nearest": ("tab:blue", "s")},
+         "Texture filtering on a floor to the horizon, N x N jittered pixel samples", "texfilter.png",
+         ("bilinear", 1), "pixel samples (N x N)")
+
+
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "docs/accuracy"
-    for f in (soft, profile, aa, fresnel, depth, cutoff, precision):
+    for f in (soft, profile, aa, fresnel, depth, cutoff, precision, extensions):
         f(d)
     print("plot.py: charts written to", d)
 

@@ -80,7 +80,7 @@ rt_status soft_build(rt_scene *s, int kind, int occluder)
 
 ref_vec soft_pixel_point(int w, int h, int i, int j)
 {
-    rt_camera cam;
+    rt_camera cam = {0};
     double pitch, x, y;
     soft_camera(&cam);
     /* whitted.h: fov spans the centres of the top and bottom rows; square

@@ -535,7 +535,7 @@ static int bench_scene(const char *path, int w, int h, int passes
     size_t len, bytes, used_bytes;
     char *text = read_all(path, &len), err[256];
     rt_capacity cap, used;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s;
     void *mem;
     rt_status e;
@@ -639,7 +639,7 @@ static int call_cost(int passes
 {
     static unsigned char mem[1 << 16];
     double t[4][MAX_PASSES];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     rt_material m;
     rt_vec3 v[3];

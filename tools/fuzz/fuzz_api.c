@@ -133,7 +133,7 @@ static void settings_from(reader *r, rt_settings *st)
 
 static void check_hit(const world *w, const rt_hit *h, float tmin, float tmax, const char *what)
 {
-    rt_capacity used;
+    rt_capacity used = {0};
     float nl;
     rt_scene_counts(w->s, &used, NULL);
     if (!(h->t > tmin && h->t < tmax)) fuzz_bug("hit outside (tmin, tmax)", what);
@@ -330,7 +330,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     reader r;
     world w;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     unsigned char *mem;
     size_t off;
     int steps = 0;
@@ -388,7 +388,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         case 17: {
             rt_ray ray;
             float tmin = -1;
-            rt_camera cam;
+            rt_camera cam = {0};
             rt_status e;
             cam.from = vec(&r); cam.at = vec(&r); cam.up = vec(&r); cam.fov = fl(&r); cam.hither = fl(&r);
             {

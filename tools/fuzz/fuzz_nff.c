@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *text = (const char *)data;
     rt_capacity cap, used, used_after;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_nff_info info;
     rt_settings st;
     rt_scene *s;

@@ -105,9 +105,9 @@ static int build(rt_scene *s, const stab_acne_cond *c, rt_camera *cam)
 
 int stab_acne_render(const stab_acne_cond *c, int mode, float eps, int w, int h, float *rgb, int32_t *ids)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     stab_scene ss;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     int x, y, rc = 0;

@@ -150,9 +150,9 @@ int stab_teapot_cracks(const char *path, int method, long *edges, long *rays, lo
     FILE *fp = fopen(path, "rb");
     char *text;
     long len, i, nt, nh = 0, k;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     stab_scene ss;
-    rt_camera cam;
+    rt_camera cam = {0};
     vkey *keys;
     int *vid;
     half *hs;

@@ -38,9 +38,9 @@ static int facing(rt_scene *s, int splitters, rt_camera *cam)
 
 int stab_deep(int scene, int depth, int w, int h, stab_deep_row *row)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     stab_scene ss;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     int rc = 0;

@@ -24,7 +24,7 @@ static rt_vec3 V3(float x, float y, float z)
 
 static int fx_new(fixture *f)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_material m;
     memset(&cap, 0, sizeof cap);
     cap.materials = 4; cap.spheres = 4200; cap.planes = 4; cap.triangles = 8; cap.polygons = 2;
@@ -313,7 +313,7 @@ int stab_degenerate(stab_probe *out, int max)
         static const char *names[3] = {"NFF sphere radius `nan`", "NFF sphere radius `inf`", "NFF coordinate 1e39 (past float)"};
         int k;
         for (k = 0; k < 3; k++) {
-            rt_capacity cap;
+            rt_capacity cap = {0};
             char err[128];
             rt_status e2;
             NEW();
@@ -323,7 +323,7 @@ int stab_degenerate(stab_probe *out, int max)
             /* the loading pass must refuse it too, on its own */
             e2 = rt_load_nff(f.ss.s, texts[k], strlen(texts[k]), "x.nff", 0, NULL, NULL);
             if (p) {
-                rt_capacity used;
+                rt_capacity used = {0};
                 rt_scene_counts(f.ss.s, &used, NULL);
                 snprintf(p->got, sizeof p->got, "%.70s", rt_scene_last_error(f.ss.s));
                 p->ok = e == RT_ERR_PARSE && e2 == RT_ERR_PARSE && used.spheres == 0 && err[0];

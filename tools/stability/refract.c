@@ -128,10 +128,10 @@ static int add_glass_cube(rt_scene *s, int32_t m)
 
 static int furnace(int mode, int which, stab_row *r)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     stab_scene ss;
     rt_material g;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     rt_vec3 one = {1, 1, 1}, zero = {0, 0, 0};
