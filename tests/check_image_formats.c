@@ -270,9 +270,9 @@ END_TEST
 START_TEST(layers_match_pick)
 {
     enum { W = 40, H = 30 };
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     float depth[W * H], normal[W * H * 3];
     int32_t obj[W * H];

@@ -91,7 +91,7 @@ static rt_material gltf_mirror(void)
 
 typedef struct {
     rt_scene *s;
-    rt_camera cam;
+    rt_camera cam = {0};
     void *block;
 } hand_scene;
 
@@ -101,7 +101,7 @@ typedef struct {
 static hand_scene hand_box(const rt_material *a, const rt_material *b, void (*xf)(rt_vec3 *))
 {
     hand_scene h;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_vec3 lo, hi;
     int32_t ma, mb;
     int t, k;

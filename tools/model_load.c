@@ -851,7 +851,7 @@ int wt_model_add(const wt_model *m, rt_scene *s, int32_t width, int32_t height, 
 {
     int32_t *ids, i;
     wt_model_added a;
-    rt_camera c;
+    rt_camera c = {0};
     memset(&a, 0, sizeof a);
     if (m->has_camera) c = m->camera;
     else if (wt_camera_frame(m->lo, m->hi, width, height, &c)) {
