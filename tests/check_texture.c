@@ -6,6 +6,7 @@
  * fields, a tangent-space normal map, the normal clamp, and bad input. */
 #include "check_util.h"
 #include "internal.h"
+#include "whitted_tools.h"
 
 static rt_scene *tex_scene(void)
 {
@@ -468,6 +469,52 @@ START_TEST(nff_texture_errors_name_the_line)
 }
 END_TEST
 
+/* The model hand-over: an OBJ whose MTL names a map_Kd PNG loads with
+ * the texture bound to its material's diffuse and ambient, OBJ's v
+ * flipped to our top-down rows; a missing file is an error naming it. */
+START_TEST(model_map_kd_is_bound)
+{
+    const char *dir = "/tmp/whitted_check_texture";
+    char path[256], err[512];
+    float px[2 * 2 * 3] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+    rt_image im = {2, 2, px};
+    wt_scene ws;
+    FILE *f;
+    if (!wt_model_have_assimp()) return;
+    ck_assert_int_eq(system("mkdir -p /tmp/whitted_check_texture"), 0);
+    snprintf(path, sizeof path, "%s/t.png", dir);
+    ck_assert_int_eq(wt_image_write(&im, path, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/q.mtl", dir);
+    f = fopen(path, "w");
+    fputs("newmtl t\nKd 1 1 1\nmap_Kd t.png\n", f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/q.obj", dir);
+    f = fopen(path, "w");
+    fputs("mtllib q.mtl\nv -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\n"
+          "usemtl t\nf 1/1 4/4 3/3\nf 1/1 3/3 2/2\n", f);
+    fclose(f);
+    ck_assert_msg(wt_scene_load_file(&ws, path, 0, 64, 48, err, sizeof err) == 0, "%s", err);
+    ck_assert_uint_eq(ws.scene->used.textures, 1);
+    ck_assert(ws.scene->materials[0].flags & MAT_MAPPED);
+    ck_assert_int_eq(ws.scene->maps[0].tex[RT_MAP_DIFFUSE], 0);
+    ck_assert_int_eq(ws.scene->maps[0].tex[RT_MAP_AMBIENT], 0);
+    ck_assert(ws.scene->textures[0].t.width == 2 && ws.scene->textures[0].t.scale_v == -1);
+    /* OBJ (u, v) = (0, 1) is the top-left texel: red */
+    {
+        rt_vec3 c = texture_eval(&ws.scene->textures[0], 0.25f, 0.75f, v3(0, 0, 0));
+        ck_assert_msg(c.x > 0.99f && c.y < 0.01f && c.z < 0.01f, "%g %g %g", (double)c.x, (double)c.y, (double)c.z);
+    }
+    wt_scene_free(&ws);
+    snprintf(path, sizeof path, "%s/q.mtl", dir);
+    f = fopen(path, "w");
+    fputs("newmtl t\nKd 1 1 1\nmap_Kd gone.png\n", f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/q.obj", dir);
+    ck_assert_int_eq(wt_scene_load_file(&ws, path, 0, 64, 48, err, sizeof err), -1);
+    ck_assert_msg(strstr(err, "gone.png") != NULL, "%s", err);
+}
+END_TEST
+
 static Suite *texture_suite(void)
 {
     Suite *s = suite_create("texture");
@@ -485,6 +532,7 @@ static Suite *texture_suite(void)
     tcase_add_test(t, no_texture_capacity_no_bytes);
     tcase_add_test(t, nff_forms_match_the_api);
     tcase_add_test(t, nff_texture_errors_name_the_line);
+    tcase_add_test(t, model_map_kd_is_bound);
     suite_add_tcase(s, t);
     return s;
 }

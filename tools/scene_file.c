@@ -1,6 +1,7 @@
 /* scene_file.c -- scenes from files for the tools: read the file, size the
  * block with the counting pass, allocate it, parse, commit; time both. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -235,6 +236,66 @@ void wt_scene_free(wt_scene *ws)
     memset(ws, 0, sizeof *ws);
 }
 
+/* The texture hand-over of model files (issue 18): the MTL map_Kd /
+ * glTF base colour, MTL bump and normal maps wt_model_read found, decoded
+ * (PNG, JPEG) into ws->images relative to the model's directory.  With s
+ * NULL it counts them into cap->textures and decodes; with s it binds them
+ * to the model's materials, whose ids are 0.. in order (wt_model_add into
+ * an empty scene): base colour to diffuse and ambient, bump to a height
+ * of 0.002 of the model's bounding-box diagonal per unit of the map (the
+ * file gives no scale we read), normal maps as they are.  OBJ's v runs up
+ * from the bottom of the image, ours down from the top: flipped.
+ * Embedded textures ("*N" of a .glb) are skipped (the importer's scene
+ * is gone by now, tools/model_load.c). */
+static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_scene *s, rt_capacity *cap,
+                          char *err, size_t n)
+{
+    int32_t i, k, next = 0;
+    const char *slash = strrchr(path, '/');
+    rt_vec3 d = {m->hi.x - m->lo.x, m->hi.y - m->lo.y, m->hi.z - m->lo.z};
+    float diag = sqrtf(d.x * d.x + d.y * d.y + d.z * d.z);
+    for (i = 0; i < m->material_count; i++) {
+        const char *maps[3];
+        maps[0] = m->materials[i].map_kd; maps[1] = m->materials[i].map_bump; maps[2] = m->materials[i].map_normal;
+        for (k = 0; k < 3; k++) {
+            char full[2 * WT_MODEL_PATH_MAX];
+            rt_texture t;
+            int32_t id;
+            if (!maps[k][0]) continue;
+            if (maps[k][0] == '*') continue;
+            if (!s) {
+                rt_nff_image *ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
+                if (!ni) { snprintf(err, n, "out of memory for textures"); return -1; }
+                ws->images = ni;
+                if (maps[k][0] == '/' || !slash) snprintf(full, sizeof full, "%s", maps[k]);
+                else snprintf(full, sizeof full, "%.*s/%s", (int)(slash - path), path, maps[k]);
+                memset(&ni[ws->n_images], 0, sizeof *ni);
+                if (wt_texture_read(full, &ni[ws->n_images].texture, err, n)) {
+                    char tmp[512];
+                    snprintf(tmp, sizeof tmp, "%s: material '%s': %s", base_name(path), m->materials[i].name, err);
+                    snprintf(err, n, "%s", tmp);
+                    return -1;
+                }
+                ws->n_images++;
+                cap->textures++;
+                continue;
+            }
+            t = ws->images[next++].texture;
+            if (k) t.format = RT_TEXEL_U8_LINEAR;   /* heights and normals are data, not colour */
+            if (m->format == WT_MODEL_OBJ) { t.scale_v = -1; t.offset_v = 1; }
+            if ((id = rt_scene_add_texture(s, &t)) < 0 ||
+                (k == 0 && (rt_scene_set_material_map(s, i, RT_MAP_DIFFUSE, id, 1) ||
+                            rt_scene_set_material_map(s, i, RT_MAP_AMBIENT, id, 1))) ||
+                (k == 1 && rt_scene_set_material_map(s, i, RT_MAP_BUMP, id, 0.002f * diag)) ||
+                (k == 2 && rt_scene_set_material_map(s, i, RT_MAP_NORMAL, id, 1))) {
+                snprintf(err, n, "material '%s': %s", m->materials[i].name, rt_scene_last_error(s));
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* Model files (tools/model_load.c): read, size, add, commit; the notes
  * the CLI prints go into ws->notes. */
 int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t height, char *err, size_t n)
@@ -247,8 +308,10 @@ int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t h
     if (wt_model_read(&m, path, err, n)) return -1;
     memset(&cap, 0, sizeof cap);
     wt_model_capacity(&m, &cap);
-    if (make_block(ws, &cap, base_name(path), err, n)) { wt_model_free(&m); return -1; }
-    if (wt_model_add(&m, ws->scene, width, height, &ws->camera, &a, err, n)) {
+    if (model_textures(ws, &m, path, NULL, &cap, err, n)) { wt_model_free(&m); wt_scene_free(ws); return -1; }
+    if (make_block(ws, &cap, base_name(path), err, n)) { wt_model_free(&m); wt_scene_free(ws); return -1; }
+    if (wt_model_add(&m, ws->scene, width, height, &ws->camera, &a, err, n) ||
+        model_textures(ws, &m, path, ws->scene, NULL, err, n)) {
         /* err names no file yet. */
         char tmp[512];
         snprintf(tmp, sizeof tmp, "%s: %s", base_name(path), err);
