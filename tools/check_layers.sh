@@ -17,7 +17,7 @@ layer_of() {
     triangle4 | sphere4 | mesh_geom) echo block ;;
     kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
     mesh_build | mesh_traverse | mesh_traverse_avx2) echo accel ;;
-    shade | light | optics | offset | rng | camera) echo shade ;;
+    shade | light | optics | offset | rng | camera | texture) echo shade ;;
     scene | recentre | mesh | instance | update | render | layers | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
     *) echo none ;;
