@@ -91,7 +91,7 @@ static rt_material gltf_mirror(void)
 
 typedef struct {
     rt_scene *s;
-    rt_camera cam = {0};
+    rt_camera cam;
     void *block;
 } hand_scene;
 

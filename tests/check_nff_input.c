@@ -7,7 +7,7 @@
 
 static rt_status load(const char *text, rt_scene **out, rt_camera *cam, rt_nff_info *info, char *err, size_t n)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_status e = rt_nff_capacity(text, strlen(text), &cap, err, n);
     rt_scene *s = NULL;
     *out = NULL;
@@ -27,7 +27,7 @@ START_TEST(bom_is_skipped)
     char text[512], err[256];
     rt_scene *s;
     rt_nff_info info;
-    rt_capacity used;
+    rt_capacity used = {0};
     snprintf(text, sizeof text, "\xef\xbb\xbf%sl 1 1 1\ns 0 0 0 1\n", VIEW);
     ck_assert_msg(load(text, &s, NULL, &info, err, sizeof err) == RT_OK, "%s", err);
     ck_assert_int_eq(info.has_view, 1);
@@ -81,7 +81,7 @@ START_TEST(bad_cameras_name_the_v_line)
     char err[256];
     rt_scene *s;
     rt_nff_info info;
-    rt_camera cam;
+    rt_camera cam = {0};
     const char *same = "l 1 1 1\n\nv\nfrom 1 2 3\nat 1 2 3\nup 0 1 0\nangle 40\nhither 0\nresolution 8 6\n";
     const char *par = "# c\nv\nfrom 0 0 5\nat 0 0 0\nup 0 0 -2\nangle 40\nhither 0\nresolution 8 6\n";
     const char *zero = "v\nfrom 0 0 5\nat 0 0 0\nup 0 0 0\nangle 40\nhither 0\nresolution 8 6\n";
@@ -104,7 +104,7 @@ END_TEST
 START_TEST(other_dialects_get_a_hint)
 {
     char err[256];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     const char *sense8 = "nff\nversion 2.0\nviewpos 0 0 0\n";
     const char *bart = "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0\nresolution 8 6\nfm 1 1 1\n";
     const char *bin = "s 0 0 0 1\n\x01\x02\x03\n";

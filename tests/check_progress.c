@@ -210,7 +210,7 @@ START_TEST(parallel_region)
 {
     enum { PW = 70, PH = 50 };
     static float ref[PW * PH * 3], got[PW * PH * 3];
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_scene *s = builtin(&cam);
     rt_settings st = mode(_i);
     rt_image a = {PW, PH, ref}, b = {PW, PH, got};

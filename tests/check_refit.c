@@ -53,7 +53,7 @@ static void make_geometry(uint32_t seed)
  * leaves.  Object ids: spheres 0..NS-1, then the mesh, cones, triangles. */
 static rt_scene *build(unsigned char *mem, int32_t *mesh_id)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s;
     rt_material m;
     int32_t mat, i;
@@ -232,7 +232,7 @@ START_TEST(stale_scene_is_refused_until_refit)
     rt_hit h;
     static float px[8 * 8 * 3];
     rt_image img = {8, 8, px};
-    rt_camera cam = {{0, -6, 3}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f};
+    rt_camera cam = {{0, -6, 3}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     rt_settings st;
     char msg[200];
     make_geometry(4u);
@@ -254,7 +254,7 @@ START_TEST(bad_updates_change_nothing)
 {
     int32_t mesh_a;
     rt_scene *a, *fresh;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     static float bad[3 * NV];
     make_geometry(5u);
     a = build(block_a, &mesh_a);

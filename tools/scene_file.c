@@ -302,7 +302,7 @@ int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t h
 {
     wt_model m;
     wt_model_added a;
-    rt_capacity cap;
+    rt_capacity cap = {0};
     double t0 = wt_now_ms(), t1;
     memset(ws, 0, sizeof *ws);
     if (wt_model_read(&m, path, err, n)) return -1;
