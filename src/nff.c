@@ -188,7 +188,7 @@ static rt_status parse_view(nff_parser *ps)
         /* A camera the renderer would refuse is this block's error, named
          * by its line, not a render-time "camera: ..." without a file.
          * rt_camera_ray is the judge, so parser and renderer agree. */
-        rt_camera c;
+        rt_camera c = {0};
         rt_ray r;
         rt_vec3 d;
         c.from = v3(v[0][0], v[0][1], v[0][2]);
