@@ -49,7 +49,7 @@ static void usage(FILE *f)
         "  --layers LIST      extra .exr channels, comma-separated: depth (Z: distance from the\n"
         "                     eye, +inf for the background), normal (N.X N.Y N.Z), object (id, -1)\n"
         "  -W N, -H N         image size (default: the file's resolution, else 640x480)\n"
-        "  --scene NAME       built-in scene when no file is given: default, lights, mirrors\n"
+        "  --scene NAME       built-in scene when no file is given: default, lights, mirrors, extensions\n"
         "  --depth N          max secondary bounces, 0..64 (default 16; 0 = direct light)\n"
         "  --spp N            N x N samples per pixel (default 1 = pixel centre)\n"
         "  --aa grid|jitter   sub-pixel pattern when spp > 1 (default jitter)\n"
