@@ -187,7 +187,7 @@ $(B)/whitted_tools.pc: FORCE | $(B)/core
 	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(call pc_rel,$(LIBDIR))' 'includedir=$(call pc_rel,$(INCLUDEDIR))' '' \
 	  'Name: whitted_tools' \
 	  'Description: whitted tools library: image files (PNG/PPM/PFM/EXR), rendering on all cores with progress, scene and model files' \
-	  'Version: $(VERSION)' 'Requires: whitted = $(VERSION)' 'Requires.private: libpng$(if $(ASSIMP_LIBS), assimp)' \
+	  'Version: $(VERSION)' 'Requires: whitted = $(VERSION)' 'Requires.private: libpng$(if $(JPEG_FOUND), libjpeg)$(if $(ASSIMP_LIBS), assimp)' \
 	  'Libs: -L$${libdir} -lwhitted_tools' 'Libs.private: $(strip $(EXR_LIBS) -lpthread -lm)' 'Cflags: -I$${includedir}' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; echo "wrote $@ (prefix $(PREFIX))"; fi
 
