@@ -185,9 +185,14 @@ static void planar(rt_vec3 n, rt_vec3 p, surface_uv *o)
  * them, or where the uv triangle is degenerate, the planar frame. */
 static void mesh_uv_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o)
 {
-    const prim_mesh *m = &s->meshes[REF_INDEX(h->ref)];
-    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + h->part);
-    rt_vec3 p0 = s->mesh_vertices[ix[0]], e1 = v_sub(s->mesh_vertices[ix[1]], p0), e2 = v_sub(s->mesh_vertices[ix[2]], p0);
+    const prim_instance *in = REF_KIND(h->ref) == REF_KIND_INSTANCE ? &s->instances[REF_INDEX(h->ref)] : NULL;
+    const prim_mesh *m = in ? &s->meshes[in->mesh] : &s->meshes[REF_INDEX(h->ref)];
+    /* hit->primitive: the mesh-local triangle (mesh_geom.c) */
+    const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + (uint32_t)hit->primitive);
+    rt_vec3 p0 = s->mesh_vertices[ix[0]], p1 = s->mesh_vertices[ix[1]], p2 = s->mesh_vertices[ix[2]], e1, e2;
+    if (in) { p0 = xf_point(in->xf, p0); p1 = xf_point(in->xf, p1); p2 = xf_point(in->xf, p2); }
+    e1 = v_sub(p1, p0);
+    e2 = v_sub(p2, p0);
     planar(hit->geom_normal, hit->point, o);
     if (hit->has_tex && m->uvs >= 0) {
         const float *uv = s->mesh_uvs + 2 * (size_t)(uint32_t)m->uvs;
@@ -212,7 +217,8 @@ void texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, sur
     uint32_t i = REF_INDEX(h->ref);
     rt_vec3 p = hit->point;
     switch (REF_KIND(h->ref)) {
-    case RT_KIND_MESH: mesh_uv_surface(s, h, hit, o); return;
+    case RT_KIND_MESH:
+    case REF_KIND_INSTANCE: mesh_uv_surface(s, h, hit, o); return;
     case RT_KIND_SPHERE: {
         const prim_sphere *sp = &s->spheres[i];
         rt_vec3 d = v_scale(v_sub(p, sp->c), 1.0f / sp->r);

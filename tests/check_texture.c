@@ -515,6 +515,80 @@ START_TEST(model_map_kd_is_bound)
 }
 END_TEST
 
+/* A mesh quad with texture coordinates (and an instance of it moved and
+ * scaled): each pixel's checker colour is the parity of the uv that
+ * rt_intersect reports at its hit, and a constant tangent-space normal
+ * map follows dp/du solved from the uvs (u runs along -x here). */
+START_TEST(mesh_and_instance_uv_textures)
+{
+    enum { W = 48, H = 36 };
+    static float px[W * H * 3], nm[3];
+    static const float pos[] = {-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1};
+    static const float uv[] = {1, 0, 0, 0, 0, 1, 1, 1};      /* u = (1 - x) / 2, v = (z + 1) / 2 */
+    static const uint32_t ix[] = {0, 2, 1, 0, 3, 2};
+    const float xf[12] = {0.5f, 0, 0, 3, 0, 0.5f, 0, 0, 0, 0, 0.5f, 0};
+    rt_capacity cap = {0};
+    rt_scene *s = NULL;
+    rt_material m;
+    rt_texture t;
+    rt_camera cam = {0};
+    rt_settings st;
+    rt_image img = {W, H, px};
+    int32_t mesh, x, y, checked = 0, k;
+    cap.materials = 4; cap.meshes = 1; cap.mesh_vertices = 4; cap.mesh_triangles = 2; cap.mesh_uvs = 4;
+    cap.instances = 1; cap.textures = 2;
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    rt_material_default(&m);
+    m.diffuse = V(0, 0, 0); m.ambient = V(1, 1, 1);
+    rt_scene_add_material(s, &m);
+    memset(&t, 0, sizeof t);
+    t.kind = RT_TEX_CHECKER; t.color0 = V(1, 0, 0); t.color1 = V(0, 0, 1); t.scale_u = 4; t.scale_v = 4;
+    ck_assert_int_eq(rt_scene_add_texture(s, &t), 0);
+    ck_assert_int_eq(rt_scene_set_material_map(s, 0, RT_MAP_AMBIENT, 0, 1), RT_OK);
+    mesh = rt_scene_add_mesh(s, pos, 4, NULL, uv, ix, 2, 0, NULL, NULL);
+    ck_assert_int_ge(mesh, 0);
+    ck_assert_int_ge(rt_scene_add_instance(s, mesh, xf, -1), 0);
+    rt_scene_set_ambient(s, V(1, 1, 1));
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    cam.from = V(1.5f, 4, 3); cam.at = V(1.5f, 0, 0); cam.up = V(0, 1, 0); cam.fov = 50;
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            rt_ray r;
+            rt_hit h;
+            float *p = px + 3 * (y * W + x);
+            rt_camera_ray(&cam, W, H, x + 0.5f, y + 0.5f, &r, NULL);
+            if (rt_intersect(s, &r, 0, INFINITY, &h) != RT_HIT) continue;
+            ck_assert(h.has_tex);
+            if (near_edge(h.tex_u, h.tex_v, 4, 4) < 0.03) continue;
+            checked++;
+            ck_assert_msg(parity(h.tex_u, h.tex_v, 4, 4) ? (p[2] == 1 && p[0] == 0) : (p[0] == 1 && p[2] == 0),
+                          "pixel (%d %d) uv (%g %g): %g %g %g", x, y, (double)h.tex_u, (double)h.tex_v, (double)p[0],
+                          (double)p[1], (double)p[2]);
+        }
+    ck_assert_int_gt(checked, W * H / 10);
+    /* normal map (0.6, 0, 0.8) in (dp/du, dp/dv, n): dp/du = -x / 2 per unit u on the mesh */
+    nm[0] = 0.8f; nm[1] = 0.5f; nm[2] = 0.9f;
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    rt_scene_add_material(s, &m);
+    t = image_tex(1, 1, 3, RT_TEXEL_F32, nm);
+    rt_scene_add_texture(s, &t);
+    rt_scene_set_material_map(s, 0, RT_MAP_NORMAL, 0, 1);
+    mesh = rt_scene_add_mesh(s, pos, 4, NULL, uv, ix, 2, 0, NULL, NULL);
+    rt_scene_add_instance(s, mesh, xf, -1);
+    rt_scene_commit(s);
+    for (k = 0; k < 2; k++) {
+        rt_vec3 n;
+        cam.from = V(k ? 3.0f : 0.0f, 3, 0.01f); cam.at = V(k ? 3.0f : 0.0f, 0, 0); cam.up = V(0, 0, -1); cam.fov = 5;
+        n = debug_normal_at_centre(s, &cam);
+        ck_assert_msg(fabsf(n.x + 0.6f) < 3e-3f && fabsf(n.y - 0.8f) < 3e-3f && fabsf(n.z) < 3e-3f,
+                      "%s: normal (%g %g %g), want (-0.6 0.8 0)", k ? "instance" : "mesh", (double)n.x, (double)n.y,
+                      (double)n.z);
+    }
+}
+END_TEST
+
 static Suite *texture_suite(void)
 {
     Suite *s = suite_create("texture");
@@ -533,6 +607,7 @@ static Suite *texture_suite(void)
     tcase_add_test(t, nff_forms_match_the_api);
     tcase_add_test(t, nff_texture_errors_name_the_line);
     tcase_add_test(t, model_map_kd_is_bound);
+    tcase_add_test(t, mesh_and_instance_uv_textures);
     suite_add_tcase(s, t);
     return s;
 }
