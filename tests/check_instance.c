@@ -82,7 +82,7 @@ static void add_common(rt_scene *s)
  * NI meshes baked with xf_point, normals by the inverse transpose. */
 static void build(rt_scene **a, rt_scene **b)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     static float bp[3 * (GRID + 1) * (GRID + 1)], bn[3 * (GRID + 1) * (GRID + 1)];
     int k;
     uint32_t i;
@@ -185,7 +185,7 @@ END_TEST
 START_TEST(instances_render_like_baked_geometry)
 {
     rt_scene *a, *b;
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image ia, ib;
     rt_stats sa, sb;
@@ -220,7 +220,7 @@ END_TEST
 START_TEST(picking_an_instance)
 {
     rt_scene *a, *b;
-    rt_camera cam;
+    rt_camera cam = {0};
     int x, y, agree = 0;
     build(&a, &b);
     memset(&cam, 0, sizeof cam);
@@ -243,7 +243,7 @@ END_TEST
  * RT_INSTANCE_BYTES per instance. */
 START_TEST(instance_bytes)
 {
-    rt_capacity c;
+    rt_capacity c = {0};
     size_t one, many;
     memset(&c, 0, sizeof c);
     c.materials = 1; c.meshes = 1; c.mesh_vertices = 50000; c.mesh_triangles = 100000; c.instances = 1;
@@ -262,7 +262,7 @@ START_TEST(bad_instances_change_nothing)
     static unsigned char before[1u << 20];
     float p3[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, xf[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}, bad[12];
     uint32_t t3[3] = {0, 1, 2};
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *s;
     rt_material m = test_matte(0.5f);
     size_t bytes, off;
@@ -300,7 +300,7 @@ START_TEST(refit_moves_instances)
 {
     rt_scene *a, *b;
     static float moved[3 * (GRID + 1) * (GRID + 1)];
-    rt_capacity c;
+    rt_capacity c = {0};
     rt_scene *f;
     uint32_t i, g = 11u;
     int k, hits = 0;

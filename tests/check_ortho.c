@@ -8,7 +8,7 @@ enum { N = 41 };
 
 static rt_camera ortho(float z)
 {
-    rt_camera c;
+    rt_camera c = {0};
     memset(&c, 0, sizeof c);
     c.from = V(0, 0, z); c.at = V(0, 0, 0); c.up = V(0, 1, 0);
     c.fov = RT_CAMERA_ORTHO_FOV;

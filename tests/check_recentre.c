@@ -12,7 +12,7 @@ static unsigned char block2[TEST_BLOCK_BYTES];
 
 static rt_scene *scene_in(void *mem)
 {
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     memset(&cap, 0, sizeof cap);
     cap.materials = 8; cap.spheres = 8; cap.planes = 4; cap.triangles = 32; cap.normals = 8;
@@ -79,6 +79,7 @@ static void build(rt_scene *s, rt_vec3 c, int back, rt_camera *cam)
     rect.samples = 2;
     ck_assert_int_ge(rt_scene_add_light(s, &rect), 0);
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    memset(cam, 0, sizeof *cam);
     cam->from = P(0.3, 0.6, 1.5); cam->at = P(0, 0.1, 0); cam->up = V(0, 1, 0); cam->fov = 45; cam->hither = 0;
 #undef P
 }
@@ -185,7 +186,7 @@ END_TEST
 START_TEST(near_scenes_stay)
 {
     rt_scene *s = scene_in(test_block);
-    rt_camera c;
+    rt_camera c = {0};
     build(s, V(3, -2, 3.5f), 0, &c);
     ck_assert_int_eq(s->recentred, 0);
     ck_assert_float_eq(s->spheres[0].c.x, at(3, -0.25, 0));

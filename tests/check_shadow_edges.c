@@ -199,7 +199,7 @@ static rt_scene *mesh_cube(int m)
 {
     static float pos[3 * 6 * 9 * 9];
     static uint32_t idx[3 * 12 * 8 * 8];
-    rt_capacity cap;
+    rt_capacity cap = {0};
     rt_scene *s = NULL;
     int f, i, j, nv = 0, nt = 0;
     float h = 2.0f / (float)m;
@@ -318,7 +318,7 @@ START_TEST(symmetric_grid_has_no_dark_line)
     static float px[W * H * 3];
     rt_scene *s = test_scene(256);
     rt_material floor = test_matte(0.8f);
-    rt_camera cam;
+    rt_camera cam = {0};
     rt_settings st;
     rt_image img;
     int32_t g, fm;
