@@ -122,8 +122,10 @@ done
 sleep 0.5
 [ -n "$victim" ] && kill -9 "$victim"
 wait $job; st=$?
-if [ -n "$victim" ] && [ $st -ne 0 ] && [ "$(cat "$DIR/keep.png")" = old ] && ! ls -a "$DIR" | grep -q '\.tmp'
-then pass "rank 2 killed: job exit $st, old file kept, no temporary"
-else fail "rank 2 killed: victim '$victim', exit $st"; fi
+msg=$(grep -c . "$DIR/kill.out")
+if [ -n "$victim" ] && [ $st -ne 0 ] && [ "$(cat "$DIR/keep.png")" = old ] && ! ls -a "$DIR" | grep -q '\.tmp' &&
+   [ "$msg" = 1 ] && grep -q "^whitted: stopped by SIGTERM (a rank died, or the job was killed); .*keep.png left unchanged$" "$DIR/kill.out"
+then pass "rank 2 killed: job exit $st, one line from rank 0 ($(cat "$DIR/kill.out")), old file kept, no temporary"
+else fail "rank 2 killed: victim '$victim', exit $st, output: $(head -c 300 "$DIR/kill.out")"; fi
 
 [ $fails = 0 ] && echo "mpi_render: all passed" || { echo "mpi_render: $fails failed"; exit 1; }

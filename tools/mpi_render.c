@@ -144,6 +144,9 @@ static rt_status run_master(master *m, int32_t ranks, int32_t threads, size_t re
     while (workers > 0 || pending > 0) {
         int flag;
         MPI_Status ms;
+        /* Interrupted (Ctrl-C, or mpirun's SIGTERM when another rank died):
+         * stop at once, without waiting for tiles that may never come. */
+        if (m->cancel && *m->cancel) { m->stop = 1; break; }
         MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &ms);
         if (!flag) { nap(); continue; }
         if (ms.MPI_TAG == TAG_REQUEST) {
@@ -292,7 +295,9 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
     } else {
         e = run_worker(&g, threads, result_max, img);
     }
-    /* Every rank returns the same status. */
+    /* Rank 0 interrupted returns at once (whitted-mpi then ends the job
+     * with MPI_Abort); otherwise every rank returns the same status. */
+    if (rank == 0 && e == RT_ERR_CANCELLED) return e;
     MPI_Allreduce(&e, &worst, 1, MPI_INT32_T, MPI_MIN, MPI_COMM_WORLD);
     return worst;
 }

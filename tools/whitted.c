@@ -477,7 +477,11 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
             if (write_output(&plain, ws, cam, img, part, msg, sizeof msg)) fprintf(stderr, "whitted: %s\n", msg);
             else fprintf(stderr, "whitted: interrupted; wrote the pixels rendered so far to %s, %s left unchanged\n",
                          part, out);
-        } else
+        } else if (interrupted == SIGTERM && fe->ranks > 1)
+            /* mpirun sends SIGTERM to the survivors when a rank dies. */
+            fprintf(stderr, "whitted: stopped by SIGTERM (a rank died, or the job was killed); %s left unchanged\n",
+                    out);
+        else
             fprintf(stderr, "whitted: interrupted; %s left unchanged\n", out);
         return 128 + (interrupted ? interrupted : SIGINT);
     }

@@ -142,6 +142,12 @@ int main(int argc, char **argv)
             printf("mpi_assemble_ms    %.2f\n", r->assemble_ms);
             printf("mpi_broadcast      %llu bytes in %.2f ms\n", bcast_bytes, bcast_ms);
         }
+    /* Interrupted on rank 0 (it has said so in one line): the other ranks
+     * may be mid-tile or dead, so end the job here. */
+    if (rank == 0 && (code == 130 || code == 143)) {
+        fflush(NULL);
+        MPI_Abort(MPI_COMM_WORLD, code);
+    }
     /* Usage errors are found on every rank alike; other exits agree on the
      * rank-0 code, so mpirun reports one status. */
     MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
