@@ -32,7 +32,7 @@ static rt_status local_render(const wt_frontend *fe, const rt_scene *s, const rt
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: whitted render [scene.nff|model.obj|...] [-o out.png|.ppm|.pfm] [options]\n"
+        "usage: whitted render [scene.nff|model.obj|...] [-o out.png|.ppm|.pfm|.exr] [options]\n"
         "       whitted pick [scene.nff] X Y [-W w -H h] [--scene NAME]\n"
         "       whitted --help | --version\n"
         "\n"
@@ -69,8 +69,9 @@ static void usage(FILE *f)
         "  -q                 no progress (on a terminal a redrawn line; otherwise, once\n"
         "                     a render has run 1 s, a line each 10%% or minute with the time left)\n"
         "  --partial          on Ctrl-C, write what was rendered to OUT.partial.EXT\n"
-        "  --frames FILE      render an animation: one camera per line of FILE (from x y z at x y z\n"
-        "                     up x y z fov); -o name.png writes name0000.png, name0001.png, ...\n"
+        "  --frames FILE      render an animation: one camera per line of FILE, 10 numbers, no\n"
+        "                     keywords (from_xyz at_xyz up_xyz fov, e.g. 0 2 6 0 1 0 0 1 0 40);\n"
+        "                     -o name.png writes name0000.png, name0001.png, ...\n"
         "                     (or give the pattern: -o frame%%03d.png)\n"
         "\n"
         "exit status: 0 done, 1 input or render error, 2 usage error, 130 interrupted\n"
