@@ -75,15 +75,15 @@ typedef struct {
 #define SPH4_UNITS (sizeof(sph4_block) / sizeof(pool_unit))
 
 /* ---- triangle4.c */
-void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
+void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
 /* Nearest hit among the block's triangles in (tmin, tmax): 1 and *h. */
-int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
+int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 /* ---- sphere4.c */
-void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
-int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
+void rti_sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
+int rti_sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 
 /* ---- sah_build.c: the binary tree by binned SAH over reference boxes */
@@ -99,7 +99,7 @@ typedef struct {
     uint32_t node_count;   /* out: nodes up to the last one used */
 } sah_tree;
 /* The same tree for any runner and any number of threads. */
-void sah_build(sah_tree *t, const sah_runner *run);
+void rti_sah_build(sah_tree *t, const sah_runner *run);
 /* The pieces of one split, for builders of their own (mesh_build.c): the
  * best binned-SAH plane of boxes[begin, end) with centroid bounds cb
  * (axis -1: no plane separates them), leaves priced by kind from refs'
@@ -108,45 +108,45 @@ void sah_build(sah_tree *t, const sah_runner *run);
  * side's bounds, centroid bounds and kind counts (kinds 0: refs are not
  * REF_MAKE values, every one counts as a triangle). */
 typedef struct { int axis, bin, nb; float cost, scale[3]; } sah_plane;
-void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
                     uint32_t tris, uint32_t sphs, sah_plane *p);
-uint32_t sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
+uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
                        const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2]);
 
 /* ---- refit.c: every box of the scene's and the meshes' trees recomputed
  * from the moved primitives, the trees' shape kept (rt_scene_refit) */
-void bvh_refit(rt_scene *s);
+void rti_bvh_refit(rt_scene *s);
 
 /* ---- bvh_build.c, bvh_traverse.c */
-rt_status bvh_build(rt_scene *s, const sah_runner *run);
+rt_status rti_bvh_build(rt_scene *s, const sah_runner *run);
 /* Closest hit; 1 if any.  stats may be NULL. */
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
+int rti_bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
 /* Any hit (opaque visibility): 1 if occluded. */
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+int rti_bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
 /* A leaf, or one block of four in it, or one entry of refs: where a
  * shadow ray was last blocked (count 0 = nothing remembered). */
 typedef struct { uint32_t first, count; } leaf_ref;
 /* Visibility along a shadow ray: opaque_only = any hit blocks (SPD),
  * else the product of the transmittances crossed.  cache (may be NULL) is
  * tested first and then holds the leaf that blocked, or nothing. */
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
+rt_vec3 rti_bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                    leaf_ref *cache);
 /* The two builds of bvh_traverse.c the three above dispatch to (same
  * results bit for bit; _avx2 exists where the compiler can make it). */
-int bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
-int bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
-rt_vec3 bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
+int rti_bvh_closest_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
+int rti_bvh_any_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+rt_vec3 rti_bvh_shadow_base(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                         leaf_ref *cache);
-int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
-int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
+int rti_bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats);
+int rti_bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+rt_vec3 rti_bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                         leaf_ref *cache);
 /* ---- frustum.c: 1 if none of n rays from o (directions dirs, each from
  * its tmins[i] to infinity) can hit anything, proven for all at once;
  * 0 means some may.  Node visits go to stats (may be NULL). */
-int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats);
+int rti_frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats);
 
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
-int bvh_uses_avx2(void);
+int rti_bvh_uses_avx2(void);
 
 #endif

@@ -225,7 +225,7 @@ rt_status rt_load_builtin(rt_scene *s, const char *name, rt_camera *cam)
     char msg[96];
     if (rt_scene_counts(s, &used, NULL)) return RT_ERR_INVALID_ARG;
     if (!b) {
-        msg_printf(msg, sizeof msg, "no built-in scene '%s'", name);
+        rti_msg_printf(msg, sizeof msg, "no built-in scene '%s'", name);
         return rt_scene_set_error(s, RT_ERR_NOT_FOUND, msg);
     }
     memset(&none, 0, sizeof none);

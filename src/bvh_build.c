@@ -111,9 +111,9 @@ static void pack_blocks(rt_scene *s)
                 uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
                 for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
                 if (kind == RT_KIND_TRIANGLE)
-                    tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used + j * TRI4_UNITS], s, idx, (int)m);
+                    rti_tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used + j * TRI4_UNITS], s, idx, (int)m);
                 else
-                    sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used + j * SPH4_UNITS], s, idx, (int)m);
+                    rti_sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used + j * SPH4_UNITS], s, idx, (int)m);
             }
             n->child[k] = s->pool_used;
             n->count[k] = (kind == RT_KIND_TRIANGLE ? TRI4_LEAF : SPH4_LEAF) | c;
@@ -143,8 +143,8 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     s->build_boxes[n] = whole;
     if (WHITTED_CONE_SPLIT && v_is_zero(s->materials[c->material].transmissive)) {
         double mid = 0.5 * (double)c->height;
-        cone_part_bounds(c, 0.0, mid, &lo);
-        cone_part_bounds(c, mid, c->height, &hi);
+        rti_cone_part_bounds(c, 0.0, mid, &lo);
+        rti_cone_part_bounds(c, mid, c->height, &hi);
         if (box_area(&lo) + box_area(&hi) < CONE_SPLIT_AREA * box_area(&whole)) {
             s->build_boxes[n] = lo;
             s->refs[n + 1] = REF_MAKE(RT_KIND_CONE, i);
@@ -155,7 +155,7 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     return n + 1;
 }
 
-rt_status bvh_build(rt_scene *s, const sah_runner *run)
+rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
 {
     sah_tree tree;
     uint32_t i, n = 0;
@@ -206,7 +206,7 @@ rt_status bvh_build(rt_scene *s, const sah_runner *run)
     tree.refs = s->refs;
     tree.nodes = s->nodes;
     tree.n = n;
-    sah_build(&tree, run);
+    rti_sah_build(&tree, run);
     s->node_count = tree.node_count;
     collapse(s);
     pack_blocks(s);

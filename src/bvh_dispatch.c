@@ -8,39 +8,39 @@
 #include "scene_layout.h"
 
 #if CONFIG_AVX2_TU
-int bvh_uses_avx2(void)
+int rti_bvh_uses_avx2(void)
 {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2");
 }
 #else
-int bvh_uses_avx2(void) { return 0; }
+int rti_bvh_uses_avx2(void) { return 0; }
 #endif
 
 /* The choice is made once, at rt_scene_commit (scene.c), and read from
  * the scene per ray: no global state, and no CPU query per ray.  Without
  * the AVX2 build the _avx2 names do not exist and are not referenced. */
-int bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
+int rti_bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_closest_avx2(s, r, tmin, tmax, h, stats);
+    if (s->use_avx2) return rti_bvh_closest_avx2(s, r, tmin, tmax, h, stats);
 #endif
-    return bvh_closest_base(s, r, tmin, tmax, h, stats);
+    return rti_bvh_closest_base(s, r, tmin, tmax, h, stats);
 }
 
-int bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
+int rti_bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_any_avx2(s, r, tmin, tmax, stats);
+    if (s->use_avx2) return rti_bvh_any_avx2(s, r, tmin, tmax, stats);
 #endif
-    return bvh_any_base(s, r, tmin, tmax, stats);
+    return rti_bvh_any_base(s, r, tmin, tmax, stats);
 }
 
-rt_vec3 bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
+rt_vec3 rti_bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                    leaf_ref *cache)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2) return bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, stats, cache);
+    if (s->use_avx2) return rti_bvh_shadow_avx2(s, r, tmin, tmax, opaque_only, stats, cache);
 #endif
-    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, stats, cache);
+    return rti_bvh_shadow_base(s, r, tmin, tmax, opaque_only, stats, cache);
 }

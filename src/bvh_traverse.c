@@ -34,10 +34,10 @@ static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, fl
     /* A mesh is a tree of its own, walked by mesh_traverse.c (compiled
      * per instruction set like this file, so not in kind.h). */
     if (REF_KIND(ref) == RT_KIND_MESH)
-        return BVH_NAME(mesh_closest)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
+        return BVH_NAME(rti_mesh_closest)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
     if (REF_KIND(ref) == REF_KIND_INSTANCE)
-        return BVH_NAME(instance_closest)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
+        return BVH_NAME(rti_instance_closest)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, h, &tests[RT_KIND_MESH],
                                           &tests[RT_KIND_COUNT]);
     tests[REF_KIND(ref)]++;
     return kind_intersect(s, ref, r, tmin, tmax, h);
@@ -70,7 +70,7 @@ static inline int lowest_bit(int m)
  * slot first).  Entering the nearest child directly, or special-casing
  * one or two hits, saves instructions but took longer here: the extra
  * data-dependent branches mispredict (measured, commit log). */
-int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
+int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
     entry stack[STACK_SIZE];
     uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
@@ -112,14 +112,14 @@ int BVH_NAME(bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)TRI4_UNITS;
             tests[RT_KIND_TRIANGLE] += count & LEAF_COUNT;
             for (i = child; i < end; i += (uint32_t)TRI4_UNITS)
-                if (tri4_closest((const tri4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
+                if (rti_tri4_closest((const tri4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
                     *h = tmp; tmax = tmp.t; found = 1;
                 }
         } else if (count & SPH4_LEAF) {
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)SPH4_UNITS;
             tests[RT_KIND_SPHERE] += count & LEAF_COUNT;
             for (i = child; i < end; i += (uint32_t)SPH4_UNITS)
-                if (sph4_closest((const sph4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
+                if (rti_sph4_closest((const sph4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
                     *h = tmp; tmax = tmp.t; found = 1;
                 }
         } else {
@@ -146,10 +146,10 @@ static int shadow_prim(const rt_scene *s, uint32_t ref, const ray_ctx *r, float 
     int crossings;
     rt_vec3 kt;
     if (REF_KIND(ref) == RT_KIND_MESH)   /* its triangles' materials multiply themselves in */
-        return BVH_NAME(mesh_shadow)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, trans, &tests[RT_KIND_MESH],
+        return BVH_NAME(rti_mesh_shadow)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, trans, &tests[RT_KIND_MESH],
                                      &tests[RT_KIND_COUNT]);
     if (REF_KIND(ref) == REF_KIND_INSTANCE)
-        return BVH_NAME(instance_shadow)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, trans,
+        return BVH_NAME(rti_instance_shadow)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, trans,
                                          &tests[RT_KIND_MESH], &tests[RT_KIND_COUNT]);
     tests[REF_KIND(ref)]++;
     crossings = kind_crossings(s, ref, r, tmin, tmax);
@@ -166,10 +166,10 @@ static inline int shadow_test(const rt_scene *s, uint32_t ref, const ray_ctx *r,
 {
     if (!trans) {
         if (REF_KIND(ref) == RT_KIND_MESH)
-            return BVH_NAME(mesh_any)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
+            return BVH_NAME(rti_mesh_any)(s, &s->meshes[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
                                       &tests[RT_KIND_COUNT]);
         if (REF_KIND(ref) == REF_KIND_INSTANCE)
-            return BVH_NAME(instance_any)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
+            return BVH_NAME(rti_instance_any)(s, &s->instances[REF_INDEX(ref)], r, tmin, tmax, &tests[RT_KIND_MESH],
                                           &tests[RT_KIND_COUNT]);
         tests[REF_KIND(ref)]++;
         return kind_occludes(s, ref, r, tmin, tmax);
@@ -193,8 +193,8 @@ static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count,
         const uint32_t *ids = tri ? ((const tri4_block *)b)->tri : ((const sph4_block *)b)->sph;
         int blocked = 0;
         if (!trans)
-            blocked = tri ? tri4_any((const tri4_block *)b, s, r, tmin, tmax)
-                          : sph4_any((const sph4_block *)b, s, r, tmin, tmax);
+            blocked = tri ? rti_tri4_any((const tri4_block *)b, s, r, tmin, tmax)
+                          : rti_sph4_any((const sph4_block *)b, s, r, tmin, tmax);
         else
             for (lane = 0; lane < 4 && !blocked; lane++)
                 blocked = ids[lane] != NO_REF &&
@@ -270,7 +270,7 @@ static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float t
     return blocked;
 }
 
-int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
+int BVH_NAME(rti_bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
     return any_walk(s, r, tmin, tmax, stats, NULL, NULL);
 }
@@ -279,7 +279,7 @@ int BVH_NAME(bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tma
  * blocked by the same few primitives (Haines and Greenberg's shadow cache,
  * 1986): the leaf that blocked the last one is tried first.  Only a block
  * is remembered; a lit ray clears the cache, so lit areas pay nothing. */
-rt_vec3 BVH_NAME(bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
+rt_vec3 BVH_NAME(rti_bvh_shadow)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                              leaf_ref *cache)
 {
     rt_vec3 t = v3(1, 1, 1);

@@ -4,56 +4,56 @@
  * axis; and the thin lens round it (depth of field). */
 #include "shade.h"
 
-rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
+rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size)
 {
     rt_vec3 fwd, right;
     float half, span;
-    if (!cam) { msg_printf(msg, msg_size, "camera: NULL"); return RT_ERR_INVALID_ARG; }
+    if (!cam) { rti_msg_printf(msg, msg_size, "camera: NULL"); return RT_ERR_INVALID_ARG; }
     if (!v_finite(cam->from) || !v_finite(cam->at) || !v_finite(cam->up) || !isfinite(cam->fov) ||
         !isfinite(cam->hither)) {
-        msg_printf(msg, msg_size, "camera: from, at, up, fov and hither must be finite");
+        rti_msg_printf(msg, msg_size, "camera: from, at, up, fov and hither must be finite");
         return RT_ERR_INVALID_ARG;
     }
     if (cam->fov == RT_CAMERA_ORTHO_FOV) {
         if (!(isfinite(cam->ortho_height) && cam->ortho_height > 0)) {
-            msg_printf(msg, msg_size, "camera: fov 0 (orthographic) needs ortho_height > 0, got %g",
+            rti_msg_printf(msg, msg_size, "camera: fov 0 (orthographic) needs ortho_height > 0, got %g",
                        (double)cam->ortho_height);
             return RT_ERR_INVALID_ARG;
         }
     } else if (!(cam->fov > 0 && cam->fov < 180)) {
-        msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
+        rti_msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
         return RT_ERR_INVALID_ARG;
     }
     if (!isfinite(cam->aperture) || !isfinite(cam->focal_distance) || cam->aperture < 0 ||
         cam->focal_distance < 0) {
-        msg_printf(msg, msg_size, "camera: aperture and focal_distance must be finite and >= 0, got %g and %g",
+        rti_msg_printf(msg, msg_size, "camera: aperture and focal_distance must be finite and >= 0, got %g and %g",
                    (double)cam->aperture, (double)cam->focal_distance);
         return RT_ERR_INVALID_ARG;
     }
     if (cam->hither < 0) {
-        msg_printf(msg, msg_size, "camera: hither must be >= 0, got %g", (double)cam->hither);
+        rti_msg_printf(msg, msg_size, "camera: hither must be >= 0, got %g", (double)cam->hither);
         return RT_ERR_INVALID_ARG;
     }
     fwd = v_sub(cam->at, cam->from);
     if (!v_finite(fwd)) {
         /* from and at near opposite ends of float range (found by
          * tools/fuzz/fuzz_api): the view direction overflows. */
-        msg_printf(msg, msg_size, "camera: at - from overflows float");
+        rti_msg_printf(msg, msg_size, "camera: at - from overflows float");
         return RT_ERR_INVALID_ARG;
     }
     if (v_len(fwd) == 0) {
-        msg_printf(msg, msg_size, "camera: from and at coincide");
+        rti_msg_printf(msg, msg_size, "camera: from and at coincide");
         return RT_ERR_INVALID_ARG;
     }
     fwd = v_norm(fwd);
     right = v_cross(fwd, cam->up);
     if (!(v_len(right) > 1e-6f * v_len(cam->up))) {
-        msg_printf(msg, msg_size, "camera: up is zero or parallel to the view direction");
+        rti_msg_printf(msg, msg_size, "camera: up is zero or parallel to the view direction");
         return RT_ERR_INVALID_ARG;
     }
     if (w <= 0 || h <= 0) {
-        msg_printf(msg, msg_size, "camera: image size must be positive, got %dx%d", (int)w, (int)h);
+        rti_msg_printf(msg, msg_size, "camera: image size must be positive, got %dx%d", (int)w, (int)h);
         return RT_ERR_INVALID_ARG;
     }
     f->eye = cam->from;
@@ -77,7 +77,7 @@ rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd,
 }
 
 /* Image point (px, py), y down, to a unit direction and the eye-ray tMin. */
-void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin)
+void rti_camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin)
 {
     float x = (px - f->cx) * f->pitch, y = (f->cy - py) * f->pitch;
     rt_vec3 d = v_add(f->w, v_add(v_scale(f->u, x), v_scale(f->v, y)));
@@ -86,10 +86,10 @@ void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, f
     *tmin = f->hither * len;
 }
 
-void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin)
+void rti_camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin)
 {
     float x, y;
-    if (!f->ortho) { *origin = f->eye; camera_frame_ray(f, px, py, dir, tmin); return; }
+    if (!f->ortho) { *origin = f->eye; rti_camera_frame_ray(f, px, py, dir, tmin); return; }
     x = (px - f->cx) * f->pitch;
     y = (f->cy - py) * f->pitch;
     *origin = v_add(f->eye, v_add(v_scale(f->u, x), v_scale(f->v, y)));
@@ -100,7 +100,7 @@ void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *or
 /* Thin lens (Cook et al. 1984): from lens point (lx, ly) on the unit disk
  * through the point where pinhole ray d (unit) meets the focal plane
  * w . (q - eye) = focal.  The hither plane is measured from the lens. */
-void camera_lens_ray(const camera_frame *f, rt_vec3 d, float lx, float ly, rt_vec3 *o, rt_vec3 *dir, float *tmin)
+void rti_camera_lens_ray(const camera_frame *f, rt_vec3 d, float lx, float ly, rt_vec3 *o, rt_vec3 *dir, float *tmin)
 {
     rt_vec3 focus = v_madd(f->eye, d, f->focal / v_dot(d, f->w));
     rt_vec3 l = v_add(f->eye, v_add(v_scale(f->u, lx * f->aperture), v_scale(f->v, ly * f->aperture)));
@@ -119,13 +119,13 @@ rt_status rt_camera_ray_lens(const rt_camera *cam, int32_t w, int32_t h, float p
     rt_status st;
     if (!ray || !isfinite(px) || !isfinite(py) || !(lu >= 0 && lu <= 1) || !(lv >= 0 && lv <= 1))
         return RT_ERR_INVALID_ARG;
-    st = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
+    st = rti_camera_frame_init(cam, w, h, 0, &f, NULL, 0);
     if (st) return st;
-    camera_frame_eye_ray(&f, px, py, &ray->origin, &d, &tm);
+    rti_camera_frame_eye_ray(&f, px, py, &ray->origin, &d, &tm);
     ray->dir = d;
     if (f.aperture > 0 && !f.ortho) {
-        sample_concentric(lu, lv, &x, &y);
-        camera_lens_ray(&f, d, x, y, &ray->origin, &ray->dir, &tm);
+        rti_sample_concentric(lu, lv, &x, &y);
+        rti_camera_lens_ray(&f, d, x, y, &ray->origin, &ray->dir, &tm);
     }
     if (tmin) *tmin = tm;
     return RT_OK;
@@ -137,9 +137,9 @@ rt_status rt_camera_ray(const rt_camera *cam, int32_t w, int32_t h, float px, fl
     float tm;
     rt_status e;
     if (!ray || !isfinite(px) || !isfinite(py)) return RT_ERR_INVALID_ARG;
-    e = camera_frame_init(cam, w, h, 0, &f, NULL, 0);
+    e = rti_camera_frame_init(cam, w, h, 0, &f, NULL, 0);
     if (e) return e;
-    camera_frame_eye_ray(&f, px, py, &ray->origin, &ray->dir, &tm);
+    rti_camera_frame_eye_ray(&f, px, py, &ray->origin, &ray->dir, &tm);
     if (tmin) *tmin = tm;
     return RT_OK;
 }

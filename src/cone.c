@@ -44,10 +44,10 @@ static int cone_roots(const prim_cone *p, const ray_ctx *r, float t[2])
 /* 1 if the ray at t moves away from the axis (hits the inner side). */
 static int hits_inside(const prim_cone *p, const ray_ctx *r, float t)
 {
-    return v_dot(cone_normal(p, v_madd(r->o, r->d, t)), r->d) > 0;
+    return v_dot(rti_cone_normal(p, v_madd(r->o, r->d, t)), r->d) > 0;
 }
 
-int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     float t[2];
     int n = cone_roots(p, r, t), i;
@@ -60,7 +60,7 @@ int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax,
     return 0;
 }
 
-int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax)
+int rti_cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax)
 {
     float t[2];
     int n = cone_roots(p, r, t), i, c = 0;
@@ -71,7 +71,7 @@ int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax)
 
 /* Tight box of the two end disks: per axis, the disk extends by
  * r * sqrt(1 - axis_i^2). */
-void cone_bounds(const prim_cone *p, bvh_box *b)
+void rti_cone_bounds(const prim_cone *p, bvh_box *b)
 {
     rt_vec3 apex = v_madd(p->base, p->axis, p->height);
     float e[3];
@@ -91,7 +91,7 @@ void cone_bounds(const prim_cone *p, bvh_box *b)
 
 /* Box of the part of the cone with a <= s <= b (commit splits long cones
  * in two, bvh_build.c): the end disks at a and b in double, rounded
- * outwards to float, then padded as cone_bounds pads. */
+ * outwards to float, then padded as rti_cone_bounds pads. */
 static float round_down(double x)
 {
     float f = (float)x;
@@ -104,7 +104,7 @@ static float round_up(double x)
     return (double)f < x ? nextafterf(f, INFINITY) : f;
 }
 
-void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box)
+void rti_cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box)
 {
     const double ax[3] = {p->axis.x, p->axis.y, p->axis.z}, base[3] = {p->base.x, p->base.y, p->base.z};
     double ra = p->r0 + p->k * a, rb = p->r0 + p->k * b;
@@ -121,7 +121,7 @@ void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box)
 }
 
 /* Gradient of |q|^2 - r(s)^2: q - r(s) k axis (outward). */
-rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
+rt_vec3 rti_cone_normal(const prim_cone *p, rt_vec3 point)
 {
     float k = (p->r1 - p->r0) / p->height;
     rt_vec3 w = v_sub(point, p->base);
@@ -136,7 +136,7 @@ rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point)
     return v_norm(n);
 }
 
-void cone_surface(const prim_cone *p, hit_surface *o)
+void rti_cone_surface(const prim_cone *p, hit_surface *o)
 {
     /* radially back onto the cone's surface at the same height */
     rt_vec3 w = v_sub(o->p, p->base), q;
@@ -144,5 +144,5 @@ void cone_surface(const prim_cone *p, hit_surface *o)
     q = v_madd(w, p->axis, -a);
     lq = v_len(q);
     if (lq > 0) o->p = v_add(v_madd(p->base, p->axis, a), v_scale(q, (p->r0 + (p->r1 - p->r0) * a / p->height) / lq));
-    o->ng = cone_normal(p, o->p);
+    o->ng = rti_cone_normal(p, o->p);
 }

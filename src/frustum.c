@@ -102,7 +102,7 @@ static int bundle_box_test(const wide_node *nd, const bundle *b)
     return mask;
 }
 
-int frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats)
+int rti_frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs, const float *tmins, int n, rt_stats *stats)
 {
     uint32_t stack[FRUSTUM_STACK];
     uint64_t visits = 0;

@@ -23,7 +23,7 @@ typedef struct {
 
 typedef struct {
     rt_vec3 v0, v1, v2;
-    rt_vec3 ng;         /* unit geometric normal, triangle_geom_normal at add:
+    rt_vec3 ng;         /* unit geometric normal, rti_triangle_geom_normal at add:
                          * a hit needs it and its sqrt and division were the
                          * longest latency chain of rt_intersect */
     int32_t object, material;
@@ -131,7 +131,7 @@ static inline void ray_ctx_init(ray_ctx *rc, rt_vec3 o, rt_vec3 d)
 
 /* ---- the watertight triangle test (Woop, Benthin and Wald, JCGT 2013) in
  * pieces, so that a star polygon decides each wedge with exactly the float
- * operations triangle_intersect uses on the same three vertices: a wedge
+ * operations rti_triangle_intersect uses on the same three vertices: a wedge
  * shares its edge functions bit for bit with the triangles around it. */
 typedef struct { float x, y, z; } woop_vert;    /* sheared; z not yet scaled by sz */
 
@@ -214,7 +214,7 @@ static FORCE_INLINE int woop_finish(woop_vert a, woop_vert b, woop_vert c, const
  * (sheared again, to the same bits): out of line and handed only
  * pointers, so the common path of the crossing test keeps nothing more
  * than the closed test's. */
-int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
+int rti_woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
                        float tmax, hit_rec *h);
 
 /* Triangle (a, b, c) in shear space: 1 and t, u, v on a hit in (tmin, tmax).
@@ -229,7 +229,7 @@ static FORCE_INLINE int woop_hit_rule(woop_vert a, woop_vert b, woop_vert c, con
 {
     float U = woop_edge(c, b), V = woop_edge(a, c), W = woop_edge(b, a);
     if (U == 0.0f || V == 0.0f || W == 0.0f) {
-        if (once) return woop_hit_half_open(pa, pb, pc, r, tmin, tmax, h);
+        if (once) return rti_woop_hit_half_open(pa, pb, pc, r, tmin, tmax, h);
         U = woop_edge_d(c, b);
         V = woop_edge_d(a, c);
         W = woop_edge_d(b, a);
@@ -247,31 +247,31 @@ static inline int woop_hit(woop_vert a, woop_vert b, woop_vert c, const ray_ctx 
 
 /* ---- kernels: 1 and fill *h (t, u, v) on a hit in (tmin, tmax) */
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
-int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
-int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1);
+int rti_sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 /* All roots in (tmin, tmax) as the shadow pass needs them: count of them. */
-int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
-void sphere_bounds(const prim_sphere *p, bvh_box *b);
-rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point);
+int rti_sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax);
+void rti_sphere_bounds(const prim_sphere *p, bvh_box *b);
+rt_vec3 rti_sphere_normal(const prim_sphere *p, rt_vec3 point);
 
-int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
-int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-/* triangle_intersect with the half-open rule (woop_hit_rule): how many
+int rti_triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* rti_triangle_intersect with the half-open rule (woop_hit_rule): how many
  * times (0 or 1) the ray crosses the triangle, for the shadow
  * transmittance product, so that a ray through an edge or vertex shared
  * by several triangles crosses the surface there once. */
-int triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-void triangle_bounds(const prim_triangle *p, bvh_box *b);
-rt_vec3 triangle_geom_normal(const prim_triangle *p);
+int rti_triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+void rti_triangle_bounds(const prim_triangle *p, bvh_box *b);
+rt_vec3 rti_triangle_geom_normal(const prim_triangle *p);
 
 /* The even-odd test of a polygon kept whole and not a star. */
-int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
+int rti_polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h);
-void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
+void rti_polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b);
 /* ---- planar.c: 2D geometry shared by the polygon kinds and scene.c */
 /* The axis the normal projects most onto: the 2D tests drop it. */
-int polygon_drop_axis(rt_vec3 normal);
+int rti_polygon_drop_axis(rt_vec3 normal);
 /* p on the other two axes, in a fixed order per drop (right-handed). */
 static inline void polygon_project(rt_vec3 p, int drop, float *x, float *y)
 {
@@ -280,44 +280,44 @@ static inline void polygon_project(rt_vec3 p, int drop, float *x, float *y)
     else { *x = p.x; *y = p.y; }
 }
 /* 1 if point q lies inside polygon v (even-odd rule) projected along drop. */
-int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
+int rti_polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q);
 /* Newell's normal (unnormalised; length = 2 * area). */
-rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n);
+rt_vec3 rti_polygon_newell(const rt_vec3 *v, int32_t n);
 #define POLYGON_EAR_MAX 1024   /* larger polygons keep the point-in-polygon test */
 /* Triangulates a simple polygon into tri (3 * (n - 2) indices); returns
  * the triangle count, or -1 if not simple or too large. */
-int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
+int32_t rti_polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri);
 /* 1 and the centre if the polygon is star-shaped around its vertex mean. */
-int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
+int rti_polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre);
 
 /* ---- star.c: star polygons, one primitive for a fan of wedges */
 #define STAR_MIN_VERTICES 8    /* fewer: triangles are cheaper */
 /* A star's pool entries: the centre, its n vertices, and the unit normal
- * of each wedge as triangle_geom_normal gives it for the fan triangle
+ * of each wedge as rti_triangle_geom_normal gives it for the fan triangle
  * (a hit needs it; its sqrt and division were the longest part of
  * rt_intersect on gears). */
 #define STAR_POOL(n) (2u * (uint32_t)(n) + 1u)
 /* 1, the centre and the half-turn vertex if the polygon is stored as one
  * star (n >= STAR_MIN_VERTICES, star-shaped, winding once round c). */
-int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half);
+int rti_star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half);
 /* dev and graze from the vertices and the centre (n, d and count set). */
-void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
-int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-/* star_intersect with every wedge decided by the half-open rule: a ray
+void rti_star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c);
+int rti_star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* rti_star_intersect with every wedge decided by the half-open rule: a ray
  * through a rim edge or vertex shared with a neighbour crosses one of the
  * two (woop_hit_rule). */
-int star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-/* 1 if the ray meets the star in (tmin, tmax): star_intersect's answer,
+int rti_star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+/* 1 if the ray meets the star in (tmin, tmax): rti_star_intersect's answer,
  * faster for rays through the inner disk (shadow rays). */
-int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax);
+int rti_star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax);
 /* Every wedge, as the fan of triangles it stands for would be tested. */
-int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
-int cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-int cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
-void cone_bounds(const prim_cone *p, bvh_box *b);
-void cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box);
-rt_vec3 cone_normal(const prim_cone *p, rt_vec3 point);
+int rti_cone_intersect(const prim_cone *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
+int rti_cone_crossings(const prim_cone *p, const ray_ctx *r, float tmin, float tmax);
+void rti_cone_bounds(const prim_cone *p, bvh_box *b);
+void rti_cone_part_bounds(const prim_cone *p, double a, double b, bvh_box *box);
+rt_vec3 rti_cone_normal(const prim_cone *p, rt_vec3 point);
 
 /* ---- hit completion, per kind: the point on the surface and its normals
  * (hit.c does the rest, the same for every kind). */
@@ -337,11 +337,11 @@ static inline rt_vec3 blend3(rt_vec3 a, rt_vec3 b, rt_vec3 c, float u, float v)
 {
     return v_add(v_scale(a, 1.0f - u - v), v_add(v_scale(b, u), v_scale(c, v)));
 }
-void sphere_surface(const prim_sphere *p, hit_surface *o);
-void plane_surface(const prim_plane *p, hit_surface *o);
-void triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o);
-void polygon_surface(const prim_polygon *p, hit_surface *o);
-void star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o);
-void cone_surface(const prim_cone *p, hit_surface *o);
+void rti_sphere_surface(const prim_sphere *p, hit_surface *o);
+void rti_plane_surface(const prim_plane *p, hit_surface *o);
+void rti_triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o);
+void rti_polygon_surface(const prim_polygon *p, hit_surface *o);
+void rti_star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o);
+void rti_cone_surface(const prim_cone *p, hit_surface *o);
 
 #endif

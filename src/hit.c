@@ -5,7 +5,7 @@
 #include <string.h>
 #include "kind.h"
 
-void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
+void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
     hit_surface o;
     rt_vec3 ng, ns;

@@ -47,17 +47,17 @@ int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12], int
     float inv[12];
     int32_t mi;
     int i;
-    rt_status e = scene_can_add(s, "instance");
+    rt_status e = rti_scene_can_add(s, "instance");
     if (e) return e;
-    if (!xf) return scene_fail(s, RT_ERR_INVALID_ARG, "instance: NULL transform");
+    if (!xf) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "instance: NULL transform");
     mi = find_mesh(s, mesh);
-    if (mi < 0) return scene_fail(s, RT_ERR_BAD_ID, "instance: object %d is not a mesh", (int)mesh);
-    if (material != -1 && (e = scene_check_material(s, material, "instance"))) return e;
+    if (mi < 0) return rti_scene_fail(s, RT_ERR_BAD_ID, "instance: object %d is not a mesh", (int)mesh);
+    if (material != -1 && (e = rti_scene_check_material(s, material, "instance"))) return e;
     for (i = 0; i < 12; i++)
-        if (!isfinite(xf[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "instance: transform entry %d is not finite", i);
+        if (!isfinite(xf[i])) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "instance: transform entry %d is not finite", i);
     if (!affine_inverse(xf, inv))
-        return scene_fail(s, RT_ERR_DEGENERATE, "instance: the transform is singular (its 3 x 3 part has no inverse)");
-    if (s->used.instances >= s->cap.instances) return scene_full(s, "instance", "instances", s->cap.instances);
+        return rti_scene_fail(s, RT_ERR_DEGENERATE, "instance: the transform is singular (its 3 x 3 part has no inverse)");
+    if (s->used.instances >= s->cap.instances) return rti_scene_full(s, "instance", "instances", s->cap.instances);
     p = &s->instances[s->used.instances++];
     memcpy(p->xf, xf, sizeof p->xf);
     memcpy(p->inv, inv, sizeof p->inv);
@@ -70,10 +70,10 @@ int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12], int
 rt_status rt_scene_set_mesh_visible(rt_scene *s, int32_t mesh, int32_t visible)
 {
     int32_t mi;
-    rt_status e = scene_can_add(s, "mesh visibility");
+    rt_status e = rti_scene_can_add(s, "mesh visibility");
     if (e) return e;
     mi = find_mesh(s, mesh);
-    if (mi < 0) return scene_fail(s, RT_ERR_BAD_ID, "mesh visibility: object %d is not a mesh", (int)mesh);
+    if (mi < 0) return rti_scene_fail(s, RT_ERR_BAD_ID, "mesh visibility: object %d is not a mesh", (int)mesh);
     s->meshes[mi].hidden = !visible;
     return RT_OK;
 }

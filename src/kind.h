@@ -21,8 +21,8 @@
 /* ---- mesh_geom.c: a mesh triangle's surface (mesh.h has the rest),
  * and an instance's (REF_KIND_INSTANCE: refs only, not an RT_KIND_; its
  * hits report RT_KIND_MESH) */
-void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o);
-void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o);
+void rti_mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o);
+void rti_instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o);
 
 /* How many of the kind the scene holds. */
 static inline uint32_t kind_count(const rt_scene *s, int kind)
@@ -47,12 +47,12 @@ static inline void kind_bounds(const rt_scene *s, uint32_t ref, bvh_box *b)
 {
     uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: sphere_bounds(&s->spheres[i], b); break;
-    case RT_KIND_TRIANGLE: triangle_bounds(&s->triangles[i], b); break;
-    case RT_KIND_POLYGON: polygon_bounds(&s->polygons[i], s->polygon_vertices, b); break;
+    case RT_KIND_SPHERE: rti_sphere_bounds(&s->spheres[i], b); break;
+    case RT_KIND_TRIANGLE: rti_triangle_bounds(&s->triangles[i], b); break;
+    case RT_KIND_POLYGON: rti_polygon_bounds(&s->polygons[i], s->polygon_vertices, b); break;
     case RT_KIND_MESH: *b = s->meshes[i].box; break;
     case REF_KIND_INSTANCE: *b = s->instances[i].box; break;
-    default: cone_bounds(&s->cones[i], b); break;
+    default: rti_cone_bounds(&s->cones[i], b); break;
     }
 }
 
@@ -62,13 +62,13 @@ static inline int kind_intersect(const rt_scene *s, uint32_t ref, const ray_ctx 
 {
     uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: return sphere_intersect(&s->spheres[i], r, tmin, tmax, h);
-    case RT_KIND_TRIANGLE: return triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
+    case RT_KIND_SPHERE: return rti_sphere_intersect(&s->spheres[i], r, tmin, tmax, h);
+    case RT_KIND_TRIANGLE: return rti_triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
     case RT_KIND_POLYGON:
-        if (polygon_is_star(&s->polygons[i])) return star_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
-        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
-    case RT_KIND_CONE: return cone_intersect(&s->cones[i], r, tmin, tmax, h);
-    case RT_KIND_PLANE: return plane_intersect(&s->planes[i], r, tmin, tmax, h);
+        if (polygon_is_star(&s->polygons[i])) return rti_star_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
+        return rti_polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, h);
+    case RT_KIND_CONE: return rti_cone_intersect(&s->cones[i], r, tmin, tmax, h);
+    case RT_KIND_PLANE: return rti_plane_intersect(&s->planes[i], r, tmin, tmax, h);
     default: return 0;
     }
 }
@@ -79,7 +79,7 @@ static inline int kind_occludes(const rt_scene *s, uint32_t ref, const ray_ctx *
 {
     hit_rec tmp;
     if (REF_KIND(ref) == RT_KIND_POLYGON && polygon_is_star(&s->polygons[REF_INDEX(ref)]))
-        return star_occludes(&s->polygons[REF_INDEX(ref)], s->polygon_vertices, r, tmin, tmax);
+        return rti_star_occludes(&s->polygons[REF_INDEX(ref)], s->polygon_vertices, r, tmin, tmax);
     return kind_intersect(s, ref, r, tmin, tmax, &tmp);
 }
 
@@ -94,12 +94,12 @@ static inline int kind_crossings(const rt_scene *s, uint32_t ref, const ray_ctx 
     hit_rec tmp;
     uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
-    case RT_KIND_SPHERE: return sphere_crossings(&s->spheres[i], r, tmin, tmax);
-    case RT_KIND_CONE: return cone_crossings(&s->cones[i], r, tmin, tmax);
-    case RT_KIND_TRIANGLE: return triangle_crossing(&s->triangles[i], r, tmin, tmax, &tmp);
+    case RT_KIND_SPHERE: return rti_sphere_crossings(&s->spheres[i], r, tmin, tmax);
+    case RT_KIND_CONE: return rti_cone_crossings(&s->cones[i], r, tmin, tmax);
+    case RT_KIND_TRIANGLE: return rti_triangle_crossing(&s->triangles[i], r, tmin, tmax, &tmp);
     case RT_KIND_POLYGON:
-        if (polygon_is_star(&s->polygons[i])) return star_crossing(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
-        return polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
+        if (polygon_is_star(&s->polygons[i])) return rti_star_crossing(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
+        return rti_polygon_intersect(&s->polygons[i], s->polygon_vertices, r, tmin, tmax, &tmp);
     default: return kind_intersect(s, ref, r, tmin, tmax, &tmp);
     }
 }
@@ -112,7 +112,7 @@ static inline int32_t kind_material(const rt_scene *s, uint32_t ref)
     case RT_KIND_PLANE: return s->planes[i].material;
     case RT_KIND_TRIANGLE: return s->triangles[i].material;
     case RT_KIND_POLYGON: return s->polygons[i].material;
-    case RT_KIND_MESH: return s->meshes[i].material;   /* per triangle: mesh_material */
+    case RT_KIND_MESH: return s->meshes[i].material;   /* per triangle: rti_mesh_material */
     case REF_KIND_INSTANCE:
         return s->instances[i].material >= 0 ? s->instances[i].material : s->meshes[s->instances[i].mesh].material;
     default: return s->cones[i].material;
@@ -140,20 +140,20 @@ static inline void kind_surface(const rt_scene *s, const hit_rec *h, hit_surface
     uint32_t i = REF_INDEX(h->ref);
     o->material = kind_material(s, h->ref);
     switch (REF_KIND(h->ref)) {
-    case RT_KIND_SPHERE: sphere_surface(&s->spheres[i], o); break;
-    case RT_KIND_PLANE: plane_surface(&s->planes[i], o); break;
-    case RT_KIND_TRIANGLE: triangle_surface(&s->triangles[i], s->normals, h, o); break;
+    case RT_KIND_SPHERE: rti_sphere_surface(&s->spheres[i], o); break;
+    case RT_KIND_PLANE: rti_plane_surface(&s->planes[i], o); break;
+    case RT_KIND_TRIANGLE: rti_triangle_surface(&s->triangles[i], s->normals, h, o); break;
     case RT_KIND_POLYGON:
-        if (polygon_is_star(&s->polygons[i])) star_surface(&s->polygons[i], s->polygon_vertices, h, o);
-        else polygon_surface(&s->polygons[i], o);
+        if (polygon_is_star(&s->polygons[i])) rti_star_surface(&s->polygons[i], s->polygon_vertices, h, o);
+        else rti_polygon_surface(&s->polygons[i], o);
         break;
-    case RT_KIND_MESH: mesh_surface(s, &s->meshes[i], h, o); break;
-    case REF_KIND_INSTANCE: instance_surface(s, &s->instances[i], h, o); break;
-    default: cone_surface(&s->cones[i], o); break;
+    case RT_KIND_MESH: rti_mesh_surface(s, &s->meshes[i], h, o); break;
+    case REF_KIND_INSTANCE: rti_instance_surface(s, &s->instances[i], h, o); break;
+    default: rti_cone_surface(&s->cones[i], o); break;
     }
 }
 
 /* ---- hit.c: the full rt_hit of a hit_rec */
-void hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
+void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
 
 #endif

@@ -23,17 +23,17 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
     if (!scene_valid(s) || !lo || !hi) return RT_ERR_INVALID_ARG;
     all.lo[0] = all.lo[1] = all.lo[2] = INFINITY;
     all.hi[0] = all.hi[1] = all.hi[2] = -INFINITY;
-    for (i = 0; i < s->used.spheres; i++, n++) { sphere_bounds(&s->spheres[i], &b); grow(&all, &b); }
-    for (i = 0; i < s->used.triangles; i++, n++) { triangle_bounds(&s->triangles[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.spheres; i++, n++) { rti_sphere_bounds(&s->spheres[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.triangles; i++, n++) { rti_triangle_bounds(&s->triangles[i], &b); grow(&all, &b); }
     for (i = 0; i < s->used.polygons; i++, n++) {
-        polygon_bounds(&s->polygons[i], s->polygon_vertices, &b);
+        rti_polygon_bounds(&s->polygons[i], s->polygon_vertices, &b);
         grow(&all, &b);
     }
-    for (i = 0; i < s->used.cones; i++, n++) { cone_bounds(&s->cones[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.cones; i++, n++) { rti_cone_bounds(&s->cones[i], &b); grow(&all, &b); }
     for (i = 0; i < s->used.meshes; i++)
-        if (!s->meshes[i].hidden) { mesh_vertex_bounds(s, &s->meshes[i], NULL, &b); grow(&all, &b); n++; }
+        if (!s->meshes[i].hidden) { rti_mesh_vertex_bounds(s, &s->meshes[i], NULL, &b); grow(&all, &b); n++; }
     for (i = 0; i < s->used.instances; i++, n++) {
-        mesh_vertex_bounds(s, &s->meshes[s->instances[i].mesh], &s->instances[i], &b);
+        rti_mesh_vertex_bounds(s, &s->meshes[s->instances[i].mesh], &s->instances[i], &b);
         grow(&all, &b);
     }
     if (n == 0) return RT_ERR_DEGENERATE;
@@ -57,7 +57,7 @@ rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_set
     if (!probe.pixels) return RT_ERR_INVALID_ARG;
     if ((e = rt_render_check(s, cam, set, &probe, NULL, 0))) return e;
     if (x0 < 0 || y0 < 0 || x1 > width || y1 > height || x0 > x1 || y0 > y1) return RT_ERR_RANGE;
-    camera_frame_init(cam, width, height, set->spd, &f, NULL, 0);
+    rti_camera_frame_init(cam, width, height, set->spd, &f, NULL, 0);
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++) {
             size_t k = (size_t)y * (size_t)width + (size_t)x;
@@ -67,9 +67,9 @@ rt_status rt_render_layers(const rt_scene *s, const rt_camera *cam, const rt_set
             rt_vec3 d;
             float tmin;
             rt_vec3 o;
-            camera_frame_eye_ray(&f, (float)x + 0.5f, (float)y + 0.5f, &o, &d, &tmin);
+            rti_camera_frame_eye_ray(&f, (float)x + 0.5f, (float)y + 0.5f, &o, &d, &tmin);
             ray_ctx_init(&rc, o, d);
-            if (bvh_closest(s, &rc, tmin, INFINITY, &hr, NULL)) hit_complete(s, &rc, &hr, &h);
+            if (rti_bvh_closest(s, &rc, tmin, INFINITY, &hr, NULL)) rti_hit_complete(s, &rc, &hr, &h);
             else { h.t = INFINITY; h.normal = v3(0, 0, 0); h.object = -1; }
             if (depth) depth[k] = h.t;
             if (normal) { normal[3 * k] = h.normal.x; normal[3 * k + 1] = h.normal.y; normal[3 * k + 2] = h.normal.z; }

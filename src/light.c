@@ -7,7 +7,7 @@
  * docs/accuracy.md compares their errors. */
 #include "shade.h"
 
-int light_sample_count(const rt_light *l, const rt_settings *set)
+int rti_light_sample_count(const rt_light *l, const rt_settings *set)
 {
     int n = l->samples > 0 ? l->samples : set->light_samples;
     if (l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK) return n * n;
@@ -57,7 +57,7 @@ static uint32_t owen_reversed(uint32_t x, uint32_t seed)
 }
 
 /* Sample k of n in the unit square. */
-void sample_square(const rt_settings *set, int k, int n, float ru, float rv, float *u, float *v)
+void rti_sample_square(const rt_settings *set, int k, int n, float ru, float rv, float *u, float *v)
 {
     int side = (int)(sqrtf((float)n) + 0.5f), i = k % side, j = k / side;
     switch (set->light_sampling) {
@@ -96,7 +96,7 @@ void sample_square(const rt_settings *set, int k, int n, float ru, float rv, flo
 
 /* Concentric square-to-disk map (Shirley and Chiu 1997): keeps the
  * stratification of the square. */
-void sample_concentric(float u, float v, float *x, float *y)
+void rti_sample_concentric(float u, float v, float *x, float *y)
 {
     float a = 2.0f * u - 1.0f, b = 2.0f * v - 1.0f, r, phi;
     const float q = 0.78539816339f;
@@ -109,16 +109,16 @@ void sample_concentric(float u, float v, float *x, float *y)
 
 /* Sample k of n on an area light (rectangle or disk), seen from p.  Not
  * static, so the compiler keeps it out of line (a static function called
- * once is inlined): the point-light path of light_sample_get then needs no
+ * once is inlined): the point-light path of rti_light_sample_get then needs no
  * stack frame.  Hidden from the shared library like every non-rt_ name. */
-void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
+void rti_light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
                        float ru, float rv, rt_vec3 p, light_sample *out);
-void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
+void rti_light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
                        float ru, float rv, rt_vec3 p, light_sample *out)
 {
     rt_vec3 q, nl, d;
     float area, dist, cosl, u, v;
-    sample_square(set, k, n, ru, rv, &u, &v);
+    rti_sample_square(set, k, n, ru, rv, &u, &v);
     if (l->kind == RT_LIGHT_RECT) {
         rt_vec3 c = v_cross(l->u, l->v);
         q = v_add(l->position, v_add(v_scale(l->u, u), v_scale(l->v, v)));
@@ -128,7 +128,7 @@ void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
         rt_vec3 t = fabsf(l->u.x) < 0.9f ? v3(1, 0, 0) : v3(0, 1, 0);
         rt_vec3 a = v_norm(v_cross(l->u, t)), b = v_cross(l->u, a);
         float x, y;
-        sample_concentric(u, v, &x, &y);
+        rti_sample_concentric(u, v, &x, &y);
         q = v_add(l->position, v_add(v_scale(a, x * l->radius), v_scale(b, y * l->radius)));
         area = 3.14159265358979f * l->radius * l->radius;
         nl = l->u;
@@ -145,7 +145,7 @@ void light_area_sample(const rt_light *l, const rt_settings *set, int k, int n,
     out->radiance = v_scale(l->color, cosl * area / ((float)n * dist * dist));
 }
 
-void light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
+void rti_light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
                       float ru, float rv, rt_vec3 p, light_sample *out)
 {
     if (l->kind == RT_LIGHT_POINT) {
@@ -159,5 +159,5 @@ void light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
         out->radiance = l->color;
         return;
     }
-    light_area_sample(l, set, k, n, ru, rv, p, out);
+    rti_light_area_sample(l, set, k, n, ru, rv, p, out);
 }

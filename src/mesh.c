@@ -28,58 +28,58 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions, uint32_t nv, cons
 {
     prim_mesh *m;
     uint32_t i, bad = 0, k;
-    rt_status st = scene_can_add(s, "mesh");
+    rt_status st = rti_scene_can_add(s, "mesh");
     if (st) return st;
     if (!positions || !indices || nv == 0 || nt == 0)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "mesh: needs positions and indices (%u vertices, %u triangles)",
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "mesh: needs positions and indices (%u vertices, %u triangles)",
                           (unsigned)nv, (unsigned)nt);
     if (nt > REF_INDEX_MASK)
-        return scene_fail(s, RT_ERR_RANGE, "mesh: %u triangles, at most %u per mesh", (unsigned)nt,
+        return rti_scene_fail(s, RT_ERR_RANGE, "mesh: %u triangles, at most %u per mesh", (unsigned)nt,
                           (unsigned)REF_INDEX_MASK);
     if (materials) {
         for (i = 0; i < nt; i++)
             if (materials[i] < 0 || (uint32_t)materials[i] >= s->used.materials)
-                return scene_fail(s, RT_ERR_BAD_ID, "mesh: triangle %u: material %d does not exist (%u materials)",
+                return rti_scene_fail(s, RT_ERR_BAD_ID, "mesh: triangle %u: material %d does not exist (%u materials)",
                                   (unsigned)i, (int)materials[i], (unsigned)s->used.materials);
-    } else if ((st = scene_check_material(s, material, "mesh")))
+    } else if ((st = rti_scene_check_material(s, material, "mesh")))
         return st;
     if (!finite_n(positions, 3 * (size_t)nv)) {
         for (i = 0; i < nv && finite_n(positions + 3 * (size_t)i, 3); i++) {}
-        return scene_fail(s, RT_ERR_INVALID_ARG, "mesh: vertex %u is not finite", (unsigned)i);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "mesh: vertex %u is not finite", (unsigned)i);
     }
     if (normals)
         for (i = 0; i < nv; i++) {
             rt_vec3 n = load3(normals + 3 * (size_t)i);
             float l = v_len(n);
             if (!v_finite(n) || !(l > 0) || !isfinite(l))
-                return scene_fail(s, RT_ERR_INVALID_ARG, "mesh: normal %u must be finite and non-zero", (unsigned)i);
+                return rti_scene_fail(s, RT_ERR_INVALID_ARG, "mesh: normal %u must be finite and non-zero", (unsigned)i);
         }
     if (uvs && !finite_n(uvs, 2 * (size_t)nv)) {
         for (i = 0; i < nv && finite_n(uvs + 2 * (size_t)i, 2); i++) {}
-        return scene_fail(s, RT_ERR_INVALID_ARG, "mesh: texture coordinate %u is not finite", (unsigned)i);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "mesh: texture coordinate %u is not finite", (unsigned)i);
     }
     for (i = 0; i < nt; i++) {
         const uint32_t *t = indices + 3 * (size_t)i;
         for (k = 0; k < 3; k++)
             if (t[k] >= nv)
-                return scene_fail(s, RT_ERR_INVALID_ARG, "mesh: triangle %u: index %u is out of range (%u vertices)",
+                return rti_scene_fail(s, RT_ERR_INVALID_ARG, "mesh: triangle %u: index %u is out of range (%u vertices)",
                                   (unsigned)i, (unsigned)t[k], (unsigned)nv);
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
             zero_area(load3(positions + 3 * (size_t)t[0]), load3(positions + 3 * (size_t)t[1]),
                       load3(positions + 3 * (size_t)t[2])))
             bad++;
     }
-    if (s->used.meshes >= s->cap.meshes) return scene_full(s, "mesh", "meshes", s->cap.meshes);
+    if (s->used.meshes >= s->cap.meshes) return rti_scene_full(s, "mesh", "meshes", s->cap.meshes);
     if (s->cap.mesh_vertices - s->used.mesh_vertices < nv)
-        return scene_full(s, "mesh", "mesh vertices", s->cap.mesh_vertices);
+        return rti_scene_full(s, "mesh", "mesh vertices", s->cap.mesh_vertices);
     if (s->cap.mesh_triangles - s->used.mesh_triangles < nt)
-        return scene_full(s, "mesh", "mesh triangles", s->cap.mesh_triangles);
+        return rti_scene_full(s, "mesh", "mesh triangles", s->cap.mesh_triangles);
     if (normals && s->cap.mesh_normals - s->used.mesh_normals < nv)
-        return scene_full(s, "mesh", "mesh normals", s->cap.mesh_normals);
+        return rti_scene_full(s, "mesh", "mesh normals", s->cap.mesh_normals);
     if (uvs && s->cap.mesh_uvs - s->used.mesh_uvs < nv)
-        return scene_full(s, "mesh", "mesh uvs", s->cap.mesh_uvs);
+        return rti_scene_full(s, "mesh", "mesh uvs", s->cap.mesh_uvs);
     if (materials && s->cap.mesh_materials - s->used.mesh_materials < nt)
-        return scene_full(s, "mesh", "mesh materials", s->cap.mesh_materials);
+        return rti_scene_full(s, "mesh", "mesh materials", s->cap.mesh_materials);
 
     /* Everything checked: from here on nothing fails. */
     m = &s->meshes[s->used.meshes];

@@ -86,12 +86,12 @@ struct rt_scene;
 /* ---- mesh.c */
 /* The box of the mesh's vertices, or of instance in of it (in world
  * space; in may be NULL). */
-void mesh_vertex_bounds(const struct rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b);
+void rti_mesh_vertex_bounds(const struct rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b);
 /* 1 if mesh-local triangle t is in the tree (not degenerate). */
-int mesh_triangle_valid(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
+int rti_mesh_triangle_valid(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
 /* The three vertices of mesh-local triangle t. */
-void mesh_triangle(const struct rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3]);
-int32_t mesh_material(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
+void rti_mesh_triangle(const struct rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3]);
+int32_t rti_mesh_material(const struct rt_scene *s, const prim_mesh *m, uint32_t t);
 
 /* The block holding lane `lane` of mesh m's leaves. */
 static inline const tri4_block *mesh_lane_block(const unsigned char *heap, const prim_mesh *m, uint32_t lane)
@@ -100,7 +100,7 @@ static inline const tri4_block *mesh_lane_block(const unsigned char *heap, const
 }
 
 /* ---- mesh_build.c: every mesh's tree, at commit, before the scene's */
-void mesh_build_all(struct rt_scene *s);
+void rti_mesh_build_all(struct rt_scene *s);
 
 /* ---- mesh_traverse.c (compiled twice like bvh_traverse.c).  r is in
  * the mesh's own space.  Closest: 1 and h (t, u, v, part = the lane of
@@ -108,45 +108,45 @@ void mesh_build_all(struct rt_scene *s);
  * caller).  Any: 1 if some triangle is hit.  Shadow: the
  * product of the transmittances of every triangle crossed, into *trans;
  * 1 if it reached zero.  tests counts triangle tests, visits nodes. */
-int mesh_closest(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_closest(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                  hit_rec *h, uint64_t *tests, uint64_t *visits);
-int mesh_any(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_any(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
              uint64_t *tests, uint64_t *visits);
-int mesh_shadow(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_shadow(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                 rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
 /* The same through an instance: the ray taken into the mesh's space
  * (t is the same on both sides: the map is affine); shadow takes the
  * instance's material when it has one. */
-int instance_closest_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int rti_instance_closest_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                           float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits);
-int instance_any_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int rti_instance_any_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                       uint64_t *tests, uint64_t *visits);
-int instance_shadow_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int rti_instance_shadow_base(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                          float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
-int instance_closest_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int rti_instance_closest_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                           float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits);
-int instance_any_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int rti_instance_any_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                       uint64_t *tests, uint64_t *visits);
-int instance_shadow_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int rti_instance_shadow_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                          float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
 /* ---- mesh_geom.c: instance boxes, at commit and refit, after the
  * meshes' trees */
-void instance_bounds_all(struct rt_scene *s);
-int mesh_closest_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+void rti_instance_bounds_all(struct rt_scene *s);
+int rti_mesh_closest_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits);
-int mesh_any_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_any_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                   uint64_t *tests, uint64_t *visits);
-int mesh_shadow_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_shadow_base(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                      rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
-int mesh_shadow_as_base(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+int rti_mesh_shadow_as_base(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
                         float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
-int mesh_shadow_as_avx2(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+int rti_mesh_shadow_as_avx2(const struct rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
                         float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
-int mesh_closest_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_closest_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits);
-int mesh_any_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_any_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                   uint64_t *tests, uint64_t *visits);
-int mesh_shadow_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_shadow_avx2(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                      rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
 
 #endif

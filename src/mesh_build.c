@@ -85,9 +85,9 @@ static uint32_t split(builder *b, uint32_t begin, uint32_t end, const bvh_box *c
      * below is then 0, which no split's cost is under, so they are a leaf
      * without binning. */
     if (n <= LEAF_MAX) return begin;
-    sah_best_plane(b->boxes, NULL, begin, end, cb, n, 0, &p);
+    rti_sah_best_plane(b->boxes, NULL, begin, end, cb, n, 0, &p);
     if (p.axis < 0) return begin + n / 2;   /* every centroid equal: halve the list */
-    mid = sah_partition(b->boxes, b->refs, 0, begin, end, cb, &p, kid, kid_cb, tris, sphs);
+    mid = rti_sah_partition(b->boxes, b->refs, 0, begin, end, cb, &p, kid, kid_cb, tris, sphs);
     if (mid == begin || mid == end) return begin + n / 2;
     *bounded = 1;
     return mid;
@@ -188,7 +188,7 @@ static void fill_blocks(builder *b, tri4_block *blocks, uint32_t n, uint32_t cou
             rt_vec3 v[3];
             blk.tri[l] = tri[l];
             if (tri[l] == NO_REF) continue;
-            mesh_triangle(b->s, b->m, tri[l], v);
+            rti_mesh_triangle(b->s, b->m, tri[l], v);
             for (a = 0; a < 3; a++) {
                 blk.v[3 * a][l] = v[a].x;
                 blk.v[3 * a + 1][l] = v[a].y;
@@ -226,8 +226,8 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at)
     for (i = 0; i < m->tri_count; i++) {
         rt_vec3 v[3];
         bvh_box bx;
-        if (!mesh_triangle_valid(s, m, i)) continue;
-        mesh_triangle(s, m, i, v);
+        if (!rti_mesh_triangle_valid(s, m, i)) continue;
+        rti_mesh_triangle(s, m, i, v);
         bx.lo[0] = fminf(v[0].x, fminf(v[1].x, v[2].x)); bx.hi[0] = fmaxf(v[0].x, fmaxf(v[1].x, v[2].x));
         bx.lo[1] = fminf(v[0].y, fminf(v[1].y, v[2].y)); bx.hi[1] = fmaxf(v[0].y, fmaxf(v[1].y, v[2].y));
         bx.lo[2] = fminf(v[0].z, fminf(v[1].z, v[2].z)); bx.hi[2] = fmaxf(v[0].z, fmaxf(v[1].z, v[2].z));
@@ -251,7 +251,7 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at)
 /* Each mesh takes its whole node budget and then its blocks: the blocks
  * are where the build keeps its working set, so they sit at a fixed place
  * before the tree exists.  What the tree leaves of the budget is unused. */
-void mesh_build_all(rt_scene *s)
+void rti_mesh_build_all(rt_scene *s)
 {
     uint32_t i, at = 0;
     s->mesh_heap_used = 0;

@@ -11,7 +11,7 @@ static int zero_area(rt_vec3 a, rt_vec3 b, rt_vec3 c)
     return v_len(v_cross(v_sub(b, a), v_sub(c, a))) == 0;
 }
 
-void mesh_triangle(const rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3])
+void rti_mesh_triangle(const rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[3])
 {
     const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
     v[0] = s->mesh_vertices[ix[0]];
@@ -19,24 +19,24 @@ void mesh_triangle(const rt_scene *s, const prim_mesh *m, uint32_t t, rt_vec3 v[
     v[2] = s->mesh_vertices[ix[2]];
 }
 
-int32_t mesh_material(const rt_scene *s, const prim_mesh *m, uint32_t t)
+int32_t rti_mesh_material(const rt_scene *s, const prim_mesh *m, uint32_t t)
 {
     return m->materials < 0 ? m->material : s->mesh_materials[(uint32_t)m->materials + t];
 }
 
 /* 1 if mesh-local triangle t is in the tree: the test of the add. */
-int mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
+int rti_mesh_triangle_valid(const rt_scene *s, const prim_mesh *m, uint32_t t)
 {
     const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + t);
     rt_vec3 v[3];
     if (ix[0] == ix[1] || ix[1] == ix[2] || ix[0] == ix[2]) return 0;
-    mesh_triangle(s, m, t, v);
+    rti_mesh_triangle(s, m, t, v);
     return !zero_area(v[0], v[1], v[2]);
 }
 
 /* The box of the mesh's vertices (before commit too), or of an instance
  * of it in world space (the corners mapped, padded). */
-void mesh_vertex_bounds(const rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b)
+void rti_mesh_vertex_bounds(const rt_scene *s, const prim_mesh *m, const prim_instance *in, bvh_box *b)
 {
     uint32_t i;
     int a, c;
@@ -67,8 +67,8 @@ void mesh_vertex_bounds(const rt_scene *s, const prim_mesh *m, const prim_instan
     box_pad(b);
 }
 
-/* The same arithmetic as a triangle added alone (triangle_surface), with
- * the normal triangle_geom_normal would have stored: the same bits.  h->part
+/* The same arithmetic as a triangle added alone (rti_triangle_surface), with
+ * the normal rti_triangle_geom_normal would have stored: the same bits.  h->part
  * is the lane of the mesh's blocks (mesh_traverse.c): the block the test
  * just read holds the vertices and the triangle's index, still in cache.
  * Through an instance (in not NULL) the vertices are first mapped to
@@ -88,7 +88,7 @@ static void surface(const rt_scene *s, const prim_mesh *m, const prim_instance *
     t.v2 = v3(b->v[6][l], b->v[7][l], b->v[8][l]);
     if (in) { t.v0 = xf_point(in->xf, t.v0); t.v1 = xf_point(in->xf, t.v1); t.v2 = xf_point(in->xf, t.v2); }
     o->p = blend3(t.v0, t.v1, t.v2, h->u, h->v);
-    o->ng = triangle_geom_normal(&t);
+    o->ng = rti_triangle_geom_normal(&t);
     if (m->normals >= 0) {
         const rt_vec3 *n = s->mesh_normals + (uint32_t)m->normals;   /* by mesh-local vertex */
         rt_vec3 n0 = n[ix[0] - m->first_vertex], n1 = n[ix[1] - m->first_vertex], n2 = n[ix[2] - m->first_vertex];
@@ -109,17 +109,17 @@ static void surface(const rt_scene *s, const prim_mesh *m, const prim_instance *
         o->tex_v = w * uv[ua + 1] + (h->u * uv[ub + 1] + h->v * uv[uc + 1]);
         o->has_tex = 1;
     }
-    o->material = in && in->material >= 0 ? in->material : mesh_material(s, m, tri);
+    o->material = in && in->material >= 0 ? in->material : rti_mesh_material(s, m, tri);
     o->primitive = (int32_t)tri;
     o->u = h->u; o->v = h->v;
 }
 
-void mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
+void rti_mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, hit_surface *o)
 {
     surface(s, m, NULL, h, o);
 }
 
-void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o)
+void rti_instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o)
 {
     surface(s, &s->meshes[in->mesh], in, h, o);
 }
@@ -128,7 +128,7 @@ void instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec 
  * meshes' trees): its mesh's box corners mapped (in
  * double, rounded outwards by box_pad) so that every world ray whose
  * mesh-space copy meets a triangle passes the box too. */
-void instance_bounds_all(rt_scene *s)
+void rti_instance_bounds_all(rt_scene *s)
 {
     uint32_t i;
     for (i = 0; i < s->used.instances; i++) {

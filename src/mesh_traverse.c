@@ -54,7 +54,7 @@ static int lane_crossing(const tri4_block *b, int lane, const ray_ctx *r, float 
 
 /* Lanes [first, first + count) of the blocks: the nearest hit below
  * tmax into *h (part = the lane: its block holds the triangle's index
- * and the vertices hit_complete needs, still in cache), 1 if any.  any = 1 stops at the
+ * and the vertices rti_hit_complete needs, still in cache), 1 if any.  any = 1 stops at the
  * first hit. */
 static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint32_t count, const ray_ctx *r,
                             float tmin, float tmax, hit_rec *h, int any)
@@ -109,7 +109,7 @@ static inline int lowest_bit(int m)
 #endif
 }
 
-int MESH_NAME(mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                             hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
     entry stack[STACK_SIZE];
@@ -153,7 +153,7 @@ int MESH_NAME(mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx
     return found;
 }
 
-int MESH_NAME(mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                         uint64_t *tests, uint64_t *visits)
 {
     uint32_t stack[STACK_SIZE];
@@ -183,7 +183,7 @@ int MESH_NAME(mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r,
 }
 
 /* material >= 0 stands for every triangle's own (an instance's). */
-int MESH_NAME(mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
+int MESH_NAME(rti_mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
                               float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
     uint32_t stack[STACK_SIZE];
@@ -211,7 +211,7 @@ int MESH_NAME(mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t mat
                 hit_rec tmp;
                 int32_t mat;
                 if (!lane_crossing(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
-                mat = material >= 0 ? material : mesh_material(s, m, b->tri[lane % 4]);
+                mat = material >= 0 ? material : rti_mesh_material(s, m, b->tri[lane % 4]);
                 *trans = v_mul(*trans, s->materials[mat].transmissive);
                 blocked = v_is_zero(*trans);
             }
@@ -222,10 +222,10 @@ int MESH_NAME(mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t mat
     return blocked;
 }
 
-int MESH_NAME(mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int MESH_NAME(rti_mesh_shadow)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                            rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    return MESH_NAME(mesh_shadow_as)(s, m, -1, r, tmin, tmax, trans, tests, visits);
+    return MESH_NAME(rti_mesh_shadow_as)(s, m, -1, r, tmin, tmax, trans, tests, visits);
 }
 
 /* The ray in the instance's mesh space: o and d by the inverse, t kept. */
@@ -234,88 +234,88 @@ static inline void instance_ray(const prim_instance *in, const ray_ctx *r, ray_c
     ray_ctx_init(out, xf_point(in->inv, r->o), xf_dir(in->inv, r->d));
 }
 
-int MESH_NAME(instance_closest)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int MESH_NAME(rti_instance_closest)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                                 float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
-    return MESH_NAME(mesh_closest)(s, &s->meshes[in->mesh], &rl, tmin, tmax, h, tests, visits);
+    return MESH_NAME(rti_mesh_closest)(s, &s->meshes[in->mesh], &rl, tmin, tmax, h, tests, visits);
 }
 
-int MESH_NAME(instance_any)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int MESH_NAME(rti_instance_any)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                             uint64_t *tests, uint64_t *visits)
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
-    return MESH_NAME(mesh_any)(s, &s->meshes[in->mesh], &rl, tmin, tmax, tests, visits);
+    return MESH_NAME(rti_mesh_any)(s, &s->meshes[in->mesh], &rl, tmin, tmax, tests, visits);
 }
 
-int MESH_NAME(instance_shadow)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
+int MESH_NAME(rti_instance_shadow)(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                                float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
-    return MESH_NAME(mesh_shadow_as)(s, &s->meshes[in->mesh], in->material, &rl, tmin, tmax, trans, tests, visits);
+    return MESH_NAME(rti_mesh_shadow_as)(s, &s->meshes[in->mesh], in->material, &rl, tmin, tmax, trans, tests, visits);
 }
 
 #ifdef MESH_DISPATCH
 #if !CONFIG_AVX2_TU
 /* Never called: the names exist so the dispatch below links everywhere. */
-int mesh_closest_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_closest_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                       hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
-    return mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
+    return rti_mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
 }
-int mesh_any_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_any_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                   uint64_t *tests, uint64_t *visits)
 {
-    return mesh_any_base(s, m, r, tmin, tmax, tests, visits);
+    return rti_mesh_any_base(s, m, r, tmin, tmax, tests, visits);
 }
-int mesh_shadow_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+int rti_mesh_shadow_avx2(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                      rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    return mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
+    return rti_mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
 }
-int mesh_shadow_as_avx2(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r, float tmin,
+int rti_mesh_shadow_as_avx2(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r, float tmin,
                         float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    return mesh_shadow_as_base(s, m, material, r, tmin, tmax, trans, tests, visits);
+    return rti_mesh_shadow_as_base(s, m, material, r, tmin, tmax, trans, tests, visits);
 }
-int instance_closest_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int rti_instance_closest_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                           hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
-    return instance_closest_base(s, in, r, tmin, tmax, h, tests, visits);
+    return rti_instance_closest_base(s, in, r, tmin, tmax, h, tests, visits);
 }
-int instance_any_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int rti_instance_any_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                       uint64_t *tests, uint64_t *visits)
 {
-    return instance_any_base(s, in, r, tmin, tmax, tests, visits);
+    return rti_instance_any_base(s, in, r, tmin, tmax, tests, visits);
 }
-int instance_shadow_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
+int rti_instance_shadow_avx2(const rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin, float tmax,
                          rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    return instance_shadow_base(s, in, r, tmin, tmax, trans, tests, visits);
+    return rti_instance_shadow_base(s, in, r, tmin, tmax, trans, tests, visits);
 }
 #endif
 
-int mesh_closest(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
+int rti_mesh_closest(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
                  uint64_t *tests, uint64_t *visits)
 {
-    return s->use_avx2 ? mesh_closest_avx2(s, m, r, tmin, tmax, h, tests, visits)
-                       : mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
+    return s->use_avx2 ? rti_mesh_closest_avx2(s, m, r, tmin, tmax, h, tests, visits)
+                       : rti_mesh_closest_base(s, m, r, tmin, tmax, h, tests, visits);
 }
 
-int mesh_any(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, uint64_t *tests,
+int rti_mesh_any(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, uint64_t *tests,
              uint64_t *visits)
 {
-    return s->use_avx2 ? mesh_any_avx2(s, m, r, tmin, tmax, tests, visits)
-                       : mesh_any_base(s, m, r, tmin, tmax, tests, visits);
+    return s->use_avx2 ? rti_mesh_any_avx2(s, m, r, tmin, tmax, tests, visits)
+                       : rti_mesh_any_base(s, m, r, tmin, tmax, tests, visits);
 }
 
-int mesh_shadow(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, rt_vec3 *trans,
+int rti_mesh_shadow(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax, rt_vec3 *trans,
                 uint64_t *tests, uint64_t *visits)
 {
-    return s->use_avx2 ? mesh_shadow_avx2(s, m, r, tmin, tmax, trans, tests, visits)
-                       : mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
+    return s->use_avx2 ? rti_mesh_shadow_avx2(s, m, r, tmin, tmax, trans, tests, visits)
+                       : rti_mesh_shadow_base(s, m, r, tmin, tmax, trans, tests, visits);
 }
 #endif

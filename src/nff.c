@@ -45,7 +45,7 @@ static rt_status perr(nff_parser *ps, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
-    msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", line, body);
+    rti_msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", line, body);
     if (ps->info) ps->info->line = line;
     return RT_ERR_PARSE;
 }
@@ -621,7 +621,7 @@ rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap, cha
 {
     nff_parser ps;
     rt_status e;
-    if (!text || !cap) { msg_printf(err, err_size, "rt_nff_capacity: NULL argument"); return RT_ERR_INVALID_ARG; }
+    if (!text || !cap) { rti_msg_printf(err, err_size, "rt_nff_capacity: NULL argument"); return RT_ERR_INVALID_ARG; }
     memset(&ps, 0, sizeof ps);
     memset(cap, 0, sizeof *cap);
     ps.p = ps.start = text; ps.end = text + length; ps.line = 1;

@@ -20,7 +20,7 @@
 #define MIN_OFFSET 1e-30f            /* p exactly at the origin */
 
 /* n is the unit normal on the side the new ray leaves towards. */
-rt_vec3 offset_ray_origin(rt_vec3 p, rt_vec3 n)
+rt_vec3 rti_offset_ray_origin(rt_vec3 p, rt_vec3 n)
 {
     float e = REL_OFFSET * v_maxabs(p);
     if (!(e > MIN_OFFSET)) e = MIN_OFFSET;

@@ -3,14 +3,14 @@
 #include "shade.h"
 
 /* r = i - 2 (i.n) n */
-rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n)
+rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n)
 {
     return v_madd(i, n, -2.0f * v_dot(i, n));
 }
 
 /* Snell: eta = n1/n2, cos_t^2 = 1 - eta^2 (1 - cos_i^2); total internal
  * reflection when that is negative (sin^2 theta_t > 1). */
-int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
+int rti_optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
 {
     float ci = -v_dot(i, n);
     float k = 1.0f - eta * eta * (1.0f - ci * ci);
@@ -23,7 +23,7 @@ int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
  * (the transmitted angle when leaving the denser medium).  Equal indices
  * are no boundary at all: R = 0, where the formula would still give
  * (1 - cos)^5 (an ior-1 sphere drew a rim up to 0.635 bright). */
-float optics_schlick(float cos_i, float n1, float n2)
+float rti_optics_schlick(float cos_i, float n1, float n2)
 {
     float r0 = (n1 - n2) / (n1 + n2), c = cos_i, x;
     if (n1 == n2) return 0.0f;
@@ -40,7 +40,7 @@ float optics_schlick(float cos_i, float n1, float n2)
 /* The dielectric Fresnel equations, unpolarised: (Rs + Rp) / 2.  Equal
  * indices give R = 0 exactly (the equations' limit; computed, cos_t
  * rounds a little off cos_i and grazing rays would be 0 / 0). */
-float optics_fresnel_exact(float cos_i, float n1, float n2)
+float rti_optics_fresnel_exact(float cos_i, float n1, float n2)
 {
     double ci = cos_i, eta = (double)n1 / n2, s2 = eta * eta * (1.0 - ci * ci), ct, rs, rp;
     if (n1 == n2) return 0.0f;
@@ -54,7 +54,7 @@ float optics_fresnel_exact(float cos_i, float n1, float n2)
 /* An orthonormal frame (t, b, n) round unit n without a branch on n's
  * direction (Duff et al., "Building an Orthonormal Basis, Revisited",
  * JCGT 2017). */
-void optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b)
+void rti_optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b)
 {
     float sign = copysignf(1.0f, n.z), a = -1.0f / (sign + n.z), c = n.x * n.y * a;
     *t = v3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
@@ -65,7 +65,7 @@ void optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b)
  * (frame t, b): inverting its CDF, P(cos alpha <= c) = c^(e + 1), gives
  * cos alpha = u^(1 / (e + 1)), and the azimuth is 2 pi v (Lafortune and
  * Willems 1994; Shirley's sampling of a Phong lobe). */
-rt_vec3 optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float v)
+rt_vec3 rti_optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float v)
 {
     float ca = powf(u, 1.0f / (e + 1.0f)), sa = sqrtf(fmaxf(0.0f, 1.0f - ca * ca)), phi = 6.28318530718f * v;
     return v_norm(v_add(v_scale(n, ca), v_scale(v_add(v_scale(t, cosf(phi)), v_scale(b, sinf(phi))), sa)));

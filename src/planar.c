@@ -7,7 +7,7 @@
 #include "geom.h"
 
 /* woop_hit_rule's rare branch, with the half-open edge rule (geom.h). */
-int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
+int rti_woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, const ray_ctx *r, float tmin,
                        float tmax, hit_rec *h)
 {
     woop_vert a = woop_vertex(r, *pa), b = woop_vertex(r, *pb), c = woop_vertex(r, *pc);
@@ -23,13 +23,13 @@ int woop_hit_half_open(const rt_vec3 *pa, const rt_vec3 *pb, const rt_vec3 *pc, 
 }
 
 
-int polygon_drop_axis(rt_vec3 normal)
+int rti_polygon_drop_axis(rt_vec3 normal)
 {
     rt_vec3 a = v3(fabsf(normal.x), fabsf(normal.y), fabsf(normal.z));
     return a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
 }
 
-int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
+int rti_polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
 {
     float qx, qy, x0, y0, x1, y1;
     uint32_t i;
@@ -50,7 +50,7 @@ int polygon_contains(const rt_vec3 *v, uint32_t n, int drop, rt_vec3 q)
 
 
 /* Newell's method: robust for concave and slightly non-planar polygons. */
-rt_vec3 polygon_newell(const rt_vec3 *v, int32_t n)
+rt_vec3 rti_polygon_newell(const rt_vec3 *v, int32_t n)
 {
     rt_vec3 s = v3(0, 0, 0);
     int32_t i;
@@ -84,10 +84,10 @@ static int in_triangle(const rt_vec3 *v, int drop, int a, int b, int c, int p, d
  * is star-shaped around c, and the fan (c, v_i, v_i+1) triangulates it
  * with wedges far more compact than ear clipping's slivers (a gear face
  * becomes one wedge per tooth edge). */
-int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre)
+int rti_polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre)
 {
     rt_vec3 c = v3(0, 0, 0);
-    int drop = polygon_drop_axis(normal);
+    int drop = rti_polygon_drop_axis(normal);
     double sign = v_comp(normal, drop) >= 0 ? 1.0 : -1.0;
     float cx, cy;
     int32_t i;
@@ -110,10 +110,10 @@ int polygon_star_centre(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *ce
  * gears' toothed faces), unlike a fan.  Triangles keep the polygon's
  * winding.  Collinear corners are dropped without a triangle.  Returns
  * the triangle count, or -1 if the polygon is not simple (no ear left). */
-int32_t polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri)
+int32_t rti_polygon_triangulate(const rt_vec3 *v, int32_t n, rt_vec3 normal, uint16_t *tri)
 {
     uint16_t idx[POLYGON_EAR_MAX];
-    int drop = polygon_drop_axis(normal);
+    int drop = rti_polygon_drop_axis(normal);
     double sign = v_comp(normal, drop) >= 0 ? 1.0 : -1.0;
     int32_t count = n, out = 0, i, misses = 0, at = 0;
     if (n < 3 || n > POLYGON_EAR_MAX) return -1;

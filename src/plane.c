@@ -2,7 +2,7 @@
  * BVH and every ray tests them directly. */
 #include "geom.h"
 
-int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     float dn = v_dot(p->n, r->d), t;
     if (dn == 0) return 0;
@@ -12,8 +12,8 @@ int plane_intersect(const prim_plane *p, const ray_ctx *r, float tmin, float tma
     return 1;
 }
 
-void plane_surface(const prim_plane *p, hit_surface *o)
+void rti_plane_surface(const prim_plane *p, hit_surface *o)
 {
     o->ng = p->n;
-    o->p = v_madd(o->p, o->ng, p->d - v_dot(o->ng, o->p));   /* onto the plane, as sphere_surface */
+    o->p = v_madd(o->p, o->ng, p->d - v_dot(o->ng, o->p));   /* onto the plane, as rti_sphere_surface */
 }

@@ -7,7 +7,7 @@
 #include "geom.h"
 
 /* The even-odd test (a star is tested by star.c: kind.h picks). */
-int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
+int rti_polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,
                       float tmin, float tmax, hit_rec *h)
 {
     float dn, t;
@@ -15,12 +15,12 @@ int polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx 
     if (dn == 0) return 0;
     t = (p->d - v_dot(p->n, r->o)) / dn;
     if (!(t > tmin && t < tmax)) return 0;
-    if (!polygon_contains(pool + p->first, p->count, p->axis, v_madd(r->o, r->d, t))) return 0;
+    if (!rti_polygon_contains(pool + p->first, p->count, p->axis, v_madd(r->o, r->d, t))) return 0;
     h->t = t;
     return 1;
 }
 
-void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b)
+void rti_polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b)
 {
     rt_vec3 lo = pool[p->first], hi = lo;
     uint32_t i, m = p->count + (uint32_t)polygon_is_star(p);   /* a star's centre too, as its wedges had */
@@ -33,7 +33,7 @@ void polygon_bounds(const prim_polygon *p, const rt_vec3 *pool, bvh_box *b)
     if (!polygon_is_star(p)) box_pad(b);
 }
 
-void polygon_surface(const prim_polygon *p, hit_surface *o)
+void rti_polygon_surface(const prim_polygon *p, hit_surface *o)
 {
     o->ng = p->n;
     o->p = v_madd(o->p, o->ng, p->d - v_dot(o->ng, o->p));

@@ -40,8 +40,8 @@ rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float t
     /* Rays and hit points are in world coordinates; a recentred scene
      * (recentre.c) is traced in its own. */
     ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
-    if (!bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
-    hit_complete(s, &rc, &hr, hit);
+    if (!rti_bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
+    rti_hit_complete(s, &rc, &hr, hit);
     if (s->recentred) hit->point = v_add(hit->point, s->origin);
     return RT_HIT;
 }
@@ -52,7 +52,7 @@ rt_status rt_occluded(const rt_scene *s, const rt_ray *ray, float tmin, float tm
     rt_status e = query_check(s, ray, tmin, tmax);
     if (e) return e;
     ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
-    return bvh_any(s, &rc, tmin, tmax, NULL) ? RT_HIT : RT_MISS;
+    return rti_bvh_any(s, &rc, tmin, tmax, NULL) ? RT_HIT : RT_MISS;
 }
 
 rt_status rt_intersect_many(const rt_scene *s, const rt_ray *rays, int32_t n, float tmin, float tmax, rt_hit *hits)

@@ -98,28 +98,28 @@ static void star_again(rt_scene *s, prim_polygon *p)
     rt_vec3 *pool = s->polygon_vertices + p->first, *v = pool + 1, nn, centre;
     uint32_t half, i, n = p->count;
     float len;
-    nn = polygon_newell(v, (int32_t)n);
+    nn = rti_polygon_newell(v, (int32_t)n);
     len = v_len(nn);
     if (!(len > 0) || !isfinite(len)) nn = v3(0, 0, 0);
     else nn = v_scale(nn, 1.0f / len);
-    if (v_is_zero(nn) || !star_setup(v, (int32_t)n, nn, &centre, &half)) {
+    if (v_is_zero(nn) || !rti_star_setup(v, (int32_t)n, nn, &centre, &half)) {
         p->d = v_dot(p->n, v[0]);
-        star_tolerances(p, v, pool[0]);
+        rti_star_tolerances(p, v, pool[0]);
         return;
     }
     p->n = nn; p->d = v_dot(nn, v[0]);
-    p->axis = polygon_drop_axis(nn);
+    p->axis = rti_polygon_drop_axis(nn);
     p->half = half;
-    star_tolerances(p, v, centre);
+    rti_star_tolerances(p, v, centre);
     pool[0] = centre;
     for (i = 0; i < n; i++) {
         prim_triangle t;
         t.v0 = centre; t.v1 = v[i]; t.v2 = v[i + 1 == n ? 0 : i + 1];
-        v[n + i] = triangle_geom_normal(&t);
+        v[n + i] = rti_triangle_geom_normal(&t);
     }
 }
 
-void scene_recentre(rt_scene *s)
+void rti_scene_recentre(rt_scene *s)
 {
     double sh[3];
     rt_vec3 o;
@@ -136,7 +136,7 @@ void scene_recentre(rt_scene *s)
     for (i = 0; i < s->used.triangles; i++) {
         prim_triangle *t = &s->triangles[i];
         t->v0 = moved(t->v0, o); t->v1 = moved(t->v1, o); t->v2 = moved(t->v2, o);
-        t->ng = triangle_geom_normal(t);
+        t->ng = rti_triangle_geom_normal(t);
     }
     for (i = 0; i < s->used.polygons; i++) {
         prim_polygon *p = &s->polygons[i];

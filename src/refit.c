@@ -99,7 +99,7 @@ static void refit_mesh(rt_scene *s, prim_mesh *m)
                 int l = (int)(lane % 4), a;
                 rt_vec3 v[3];
                 bvh_box tb;
-                mesh_triangle(s, m, bl->tri[l], v);
+                rti_mesh_triangle(s, m, bl->tri[l], v);
                 for (a = 0; a < 3; a++) {
                     bl->v[3 * a][l] = v[a].x;
                     bl->v[3 * a + 1][l] = v[a].y;
@@ -132,10 +132,10 @@ static int leaf_box(rt_scene *s, wide_node *n, int k, bvh_box *out)
             uint32_t idx[4];
             int m = left < 4 ? (int)left : 4, l;
             for (l = 0; l < m; l++) idx[l] = bl->sph[l];
-            sph4_fill(bl, s, idx, m);
+            rti_sph4_fill(bl, s, idx, m);
             for (l = 0; l < m; l++) {
                 bvh_box b;
-                sphere_bounds(&s->spheres[idx[l]], &b);
+                rti_sphere_bounds(&s->spheres[idx[l]], &b);
                 box_grow(out, &b);
             }
             left -= (uint32_t)m;
@@ -160,12 +160,12 @@ static int leaf_box(rt_scene *s, wide_node *n, int k, bvh_box *out)
     return 1;
 }
 
-void bvh_refit(rt_scene *s)
+void rti_bvh_refit(rt_scene *s)
 {
     uint32_t i;
     float scale = 0;
     for (i = 0; i < s->used.meshes; i++) refit_mesh(s, &s->meshes[i]);
-    instance_bounds_all(s);     /* their meshes' boxes moved */
+    rti_instance_bounds_all(s);     /* their meshes' boxes moved */
     for (i = s->wide_count; i-- > 0;) {
         wide_node *n = &s->wide[i];
         int k;
@@ -177,7 +177,7 @@ void bvh_refit(rt_scene *s)
             set_slot_box(n, k, &b);
         }
     }
-    /* The largest coordinate, as bvh_build takes it: over every box (their
+    /* The largest coordinate, as rti_bvh_build takes it: over every box (their
      * union, the root's slots) and the planes. */
     if (s->wide_count) {
         bvh_box all;

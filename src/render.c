@@ -21,21 +21,21 @@ rt_status rt_render_check(const rt_scene *s, const rt_camera *cam, const rt_sett
 {
     camera_frame f;
     rt_status e;
-    if (!scene_valid(s)) { msg_printf(msg, n, "render: not a scene"); return RT_ERR_INVALID_ARG; }
-    if (!s->committed) { msg_printf(msg, n, "render: scene is not committed (call rt_scene_commit)"); return RT_ERR_NOT_COMMITTED; }
+    if (!scene_valid(s)) { rti_msg_printf(msg, n, "render: not a scene"); return RT_ERR_INVALID_ARG; }
+    if (!s->committed) { rti_msg_printf(msg, n, "render: scene is not committed (call rt_scene_commit)"); return RT_ERR_NOT_COMMITTED; }
     if (s->committed != 1) {
-        msg_printf(msg, n, "render: geometry was updated (call rt_scene_refit, or rt_scene_commit to rebuild)");
+        rti_msg_printf(msg, n, "render: geometry was updated (call rt_scene_refit, or rt_scene_commit to rebuild)");
         return RT_ERR_NOT_COMMITTED;
     }
-    if ((e = settings_check(set, msg, n))) return e;
-    if (!img || !img->pixels) { msg_printf(msg, n, "render: image has no pixels"); return RT_ERR_INVALID_ARG; }
+    if ((e = rti_settings_check(set, msg, n))) return e;
+    if (!img || !img->pixels) { rti_msg_printf(msg, n, "render: image has no pixels"); return RT_ERR_INVALID_ARG; }
     if (img->width <= 0 || img->height <= 0 || img->width > MAX_SIDE || img->height > MAX_SIDE ||
         (uint64_t)img->width * (uint64_t)img->height > MAX_PIXELS) {
-        msg_printf(msg, n, "render: image size %dx%d outside 1..%d per side and %u pixels", (int)img->width,
+        rti_msg_printf(msg, n, "render: image size %dx%d outside 1..%d per side and %u pixels", (int)img->width,
                    (int)img->height, MAX_SIDE, (unsigned)MAX_PIXELS);
         return RT_ERR_RANGE;
     }
-    return camera_frame_init(cam, img->width, img->height, set->spd, &f, msg, n);
+    return rti_camera_frame_init(cam, img->width, img->height, set->spd, &f, msg, n);
 }
 
 /* The caller's progress hook and where this call stands (see
@@ -72,7 +72,7 @@ typedef struct {
     int seeded;                 /* the pixel generators are ever drawn from */
     int bundles;                /* misses are plain background: test runs of eye rays as bundles */
     int lens;                   /* thin lens: lens_samples^2 eye rays per camera sample */
-    rt_vec3 miss;               /* what shade_eye_ray returns for a miss */
+    rt_vec3 miss;               /* what rti_shade_eye_ray returns for a miss */
 } render_ctx;
 
 /* Shading draws random numbers only for area lights of more than one
@@ -83,13 +83,13 @@ static int shading_draws_random(const rt_scene *s, const rt_settings *set)
     uint32_t j;
     if (set->light_sampling == RT_SAMPLE_GRID) return 0;
     for (j = 0; j < s->used.lights; j++)
-        if (light_sample_count(&s->lights[j], set) > 1) return 1;
+        if (rti_light_sample_count(&s->lights[j], set) > 1) return 1;
     return 0;
 }
 
 static rt_vec3 id_colour(int32_t id)
 {
-    uint32_t h = rng_hash((uint32_t)id, 17u, 0u);
+    uint32_t h = rti_rng_hash((uint32_t)id, 17u, 0u);
     return v3(0.2f + 0.8f * (float)(h & 255u) / 255.0f, 0.2f + 0.8f * (float)((h >> 8) & 255u) / 255.0f,
               0.2f + 0.8f * (float)((h >> 16) & 255u) / 255.0f);
 }
@@ -112,18 +112,18 @@ static rt_vec3 debug_sample(const render_ctx *c, int mode, rt_vec3 o, rt_vec3 d,
     rt_hit h;
     if (mode == RT_DEBUG_RAYDEPTH) {
         uint32_t rays = 0;
-        shade_eye_ray(&c->sc, o, d, tmin, g, stats, &rays);
+        rti_shade_eye_ray(&c->sc, o, d, tmin, g, stats, &rays);
         return heat(rays, c->sc.max_depth);
     }
     ray_ctx_init(&rc, o, d);
     if (stats) stats->eye_rays++;
-    if (!bvh_closest(s, &rc, tmin, INFINITY, &hr, stats)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
+    if (!rti_bvh_closest(s, &rc, tmin, INFINITY, &hr, stats)) return mode == RT_DEBUG_AMBIENT ? s->background : v3(0, 0, 0);
     if (stats) stats->eye_hits++;
-    hit_complete(s, &rc, &hr, &h);
+    rti_hit_complete(s, &rc, &hr, &h);
     if (s->materials[h.material].flags & MAT_MAPPED) {
         /* The views show the mapped colour and the bent normal. */
         rt_material m = s->materials[h.material];
-        texture_shade(s, &hr, &h, v_neg(d), &m);
+        rti_texture_shade(s, &hr, &h, v_neg(d), &m);
         if (mode == RT_DEBUG_AMBIENT) return m.ambient;
     }
     switch (mode) {
@@ -143,7 +143,7 @@ static inline rt_vec3 sample_ray(const render_ctx *c, rt_vec3 o, rt_vec3 d, floa
 {
     int mode = c->set->debug;
     if (mode == RT_DEBUG_NONE || mode == RT_DEBUG_NOSHADOW)
-        return shade_eye_ray(&c->sc, o, d, tmin, g, stats, NULL);
+        return rti_shade_eye_ray(&c->sc, o, d, tmin, g, stats, NULL);
     return debug_sample(c, mode, o, d, tmin, g, stats);
 }
 
@@ -162,14 +162,14 @@ static rt_vec3 lens_sample(const render_ctx *c, rt_vec3 d, rng_t *g, rt_stats *s
     int n = set->lens_samples * set->lens_samples, k;
     float ru = 0.5f, rv = 0.5f;
     rt_vec3 sum = v3(0, 0, 0);
-    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
     for (k = 0; k < n; k++) {
         float u, v, x, y, tmin;
         rt_vec3 o, dir;
-        if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
-        sample_square(set, k, n, ru, rv, &u, &v);
-        sample_concentric(u, v, &x, &y);
-        camera_lens_ray(&c->f, d, x, y, &o, &dir, &tmin);
+        if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
+        rti_sample_square(set, k, n, ru, rv, &u, &v);
+        rti_sample_concentric(u, v, &x, &y);
+        rti_camera_lens_ray(&c->f, d, x, y, &o, &dir, &tmin);
         sum = v_add(sum, sample_ray(c, o, dir, tmin, g, stats));
     }
     return v_scale(sum, 1.0f / (float)n);
@@ -180,7 +180,7 @@ static inline rt_vec3 sample(const render_ctx *c, float px, float py, rng_t *g, 
 {
     rt_vec3 o, d;
     float tmin;
-    camera_frame_eye_ray(&c->f, px, py, &o, &d, &tmin);
+    rti_camera_frame_eye_ray(&c->f, px, py, &o, &d, &tmin);
     if (c->lens) return lens_sample(c, d, g, stats);
     return sample_ray(c, o, d, tmin, g, stats);
 }
@@ -198,10 +198,10 @@ static int bundle_misses(const render_ctx *c, float px0, float py, int n, rt_vec
                          rt_stats *stats)
 {
     int i;
-    for (i = 0; i < n; i++) camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
+    for (i = 0; i < n; i++) rti_camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
     if (n < 2) return 0;
     if (bo->wait > 0) { bo->wait--; return 0; }
-    if (frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, stats)) { bo->skip = 0; return 1; }
+    if (rti_frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, stats)) { bo->skip = 0; return 1; }
     bo->skip = bo->skip ? (bo->skip < BACKOFF_MAX ? 2 * bo->skip : BACKOFF_MAX) : 1;
     bo->wait = bo->skip;
     return 0;
@@ -224,12 +224,12 @@ static rt_vec3 pixel(const render_ctx *c, int x, int y, rt_stats *stats)
     float wsum = 0;
     int n = set->aa == RT_AA_CENTER ? 1 : set->spp, i, j;
     float span = set->filter == RT_FILTER_TENT ? 2.0f : 1.0f;
-    g.state = c->seeded || set->aa == RT_AA_JITTER ? rng_hash((uint32_t)x, (uint32_t)y, set->seed) : 0;
+    g.state = c->seeded || set->aa == RT_AA_JITTER ? rti_rng_hash((uint32_t)x, (uint32_t)y, set->seed) : 0;
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
             float ox = 0.5f, oy = 0.5f, w = 1.0f, dx, dy;
             if (set->aa == RT_AA_GRID) { ox = ((float)i + 0.5f) / (float)n; oy = ((float)j + 0.5f) / (float)n; }
-            else if (set->aa == RT_AA_JITTER) { ox = ((float)i + rng_float(&g)) / (float)n; oy = ((float)j + rng_float(&g)) / (float)n; }
+            else if (set->aa == RT_AA_JITTER) { ox = ((float)i + rti_rng_float(&g)) / (float)n; oy = ((float)j + rti_rng_float(&g)) / (float)n; }
             dx = (ox - 0.5f) * span;
             dy = (oy - 0.5f) * span;
             if (set->filter == RT_FILTER_TENT && n > 1) w = (1.0f - fabsf(dx)) * (1.0f - fabsf(dy));
@@ -265,7 +265,7 @@ static int centre_row(const render_ctx *c, rt_image *img, int x0, int x1, int y,
         } else
             for (j = 0; j < n; j++) {
                 rng_t g;
-                g.state = c->seeded ? rng_hash((uint32_t)(x + j), (uint32_t)y, c->set->seed) : 0;
+                g.state = c->seeded ? rti_rng_hash((uint32_t)(x + j), (uint32_t)y, c->set->seed) : 0;
                 put(img, x + j, y, one_sample_pixel(sample_dir(c, dirs[j], tmins[j], &g, stats)));
             }
         if (progress_tick(pg, n, n)) return 1;
@@ -313,9 +313,9 @@ static int spd_tile(const render_ctx *c, rt_image *img, int x0, int y0, int x1, 
                     rng_t g;
                     rt_vec3 own_o;
                     const rt_vec3 *o = &c->f.eye;   /* bundles: pinhole rays from the eye */
-                    g.state = c->seeded ? rng_hash((uint32_t)xj, (uint32_t)y, c->set->seed) : 0;
+                    g.state = c->seeded ? rti_rng_hash((uint32_t)xj, (uint32_t)y, c->set->seed) : 0;
                     if (!c->bundles) {
-                        camera_frame_eye_ray(&c->f, (float)xj, (float)y, &own_o, &dirs[j], &tmins[j]);
+                        rti_camera_frame_eye_ray(&c->f, (float)xj, (float)y, &own_o, &dirs[j], &tmins[j]);
                         o = &own_o;
                     }
                     if (own) row[xj - cx0] = sample_ray(c, *o, dirs[j], tmins[j], &g, stats);
@@ -357,7 +357,7 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     pg.fn = fn;
     pg.user = user;
     pg.total = (x1 - x0) * (y1 - y0);
-    camera_frame_init(cam, img->width, img->height, set->spd, &c.f, NULL, 0);
+    rti_camera_frame_init(cam, img->width, img->height, set->spd, &c.f, NULL, 0);
     /* A recentred scene (recentre.c) is seen from the eye moved with it;
      * the view axes come from at - from, which the move does not change. */
     if (s->recentred) c.f.eye = v_sub(c.f.eye, s->origin);
@@ -373,7 +373,7 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     /* SPD mode is the pinhole procedure (as it ignores depth and cutoff). */
     c.lens = !set->spd && cam->aperture > 0 && !c.f.ortho;
     /* Glossy lobes and maps: not in SPD mode (its procedure is the lecture's). */
-    c.sc.extended = !set->spd && shade_scene_extended(s);
+    c.sc.extended = !set->spd && rti_shade_scene_extended(s);
     c.seeded = shading_draws_random(s, set) || (c.sc.extended && c.sc.max_depth > 0) ||
                (c.lens && set->lens_samples > 1 && set->light_sampling != RT_SAMPLE_GRID);
     /* Bundles need a miss to be plain background: shading or the debug

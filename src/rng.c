@@ -11,13 +11,13 @@ static uint32_t mix(uint32_t x)
     return x;
 }
 
-uint32_t rng_hash(uint32_t a, uint32_t b, uint32_t c)
+uint32_t rti_rng_hash(uint32_t a, uint32_t b, uint32_t c)
 {
     return mix(a ^ mix(b ^ mix(c + 0x9e3779b9u)));
 }
 
 /* Uniform in [0, 1) with 24 bits. */
-float rng_float(rng_t *g)
+float rti_rng_float(rng_t *g)
 {
     g->state = mix(g->state + 0x9e3779b9u);
     return (float)(g->state >> 8) * (1.0f / 16777216.0f);

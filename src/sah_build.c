@@ -197,7 +197,7 @@ static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task 
 }
 
 /* The best binned-SAH plane of boxes[begin, end) (see accel.h). */
-void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
                     uint32_t tris, uint32_t sphs, sah_plane *p)
 {
     box4 bin_box[3][BINS];
@@ -285,7 +285,7 @@ void sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, 
 }
 
 /* Partition by plane p (see accel.h). */
-uint32_t sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
+uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
                        const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2])
 {
     box4 kid[2], kid_cb[2];
@@ -331,14 +331,14 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2]
      * split can cost less than the threshold below (0), so they are a
      * leaf without binning. */
     if (end - begin <= LEAF_MAX && k->tris == end - begin) return begin;
-    sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, &p);
+    rti_sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, &p);
     /* Leaf cost against traversal (1 * area) plus the children's cost. */
     if (p.axis < 0) return begin;
     if (end - begin <= LEAF_MAX && p.cost >= box_area(&k->b) * (leaf_cost(k->tris, k->sphs, end - begin) - 1.0f))
         return begin;
     {
         bvh_box b[2], cbs[2];
-        mid = sah_partition(t->boxes, t->refs, 1, begin, end, &k->cb, &p, b, cbs, tris, sphs);
+        mid = rti_sah_partition(t->boxes, t->refs, 1, begin, end, &k->cb, &p, b, cbs, tris, sphs);
         if (mid == begin || mid == end) {
             mid = begin + (end - begin) / 2;
             bounds_of(t, begin, mid, &kids[0]);
@@ -435,7 +435,7 @@ static void run_tasks(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t c
     for (i = 0; i < count; i++) fn(ctx, i);
 }
 
-void sah_build(sah_tree *t, const sah_runner *run)
+void rti_sah_build(sah_tree *t, const sah_runner *run)
 {
     /* A level of the top has at most SAH_SUBTREES nodes: twice that for
      * the children of a level's splits. */

@@ -165,7 +165,7 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
 }
 
 
-rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...)
+rt_status rti_scene_fail(rt_scene *s, rt_status code, const char *fmt, ...)
 {
     va_list ap;
     if (!scene_valid(s)) return code;
@@ -183,13 +183,13 @@ const char *rt_scene_last_error(const rt_scene *s)
 
 rt_status rt_scene_set_error(rt_scene *s, rt_status code, const char *message)
 {
-    return scene_fail(s, code, "%s", message ? message : "");
+    return rti_scene_fail(s, code, "%s", message ? message : "");
 }
 
 rt_status rt_scene_savepoint(rt_scene *s)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "savepoint: scene is committed");
+    if (s->committed) return rti_scene_fail(s, RT_ERR_COMMITTED, "savepoint: scene is committed");
     s->mark.used = s->used;
     s->mark.objects = s->objects;
     s->mark.background = s->background;
@@ -201,8 +201,8 @@ rt_status rt_scene_savepoint(rt_scene *s)
 rt_status rt_scene_rollback(rt_scene *s)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "rollback: scene is committed");
-    if (!s->mark.set) return scene_fail(s, RT_ERR_INVALID_ARG, "rollback: no savepoint");
+    if (s->committed) return rti_scene_fail(s, RT_ERR_COMMITTED, "rollback: scene is committed");
+    if (!s->mark.set) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "rollback: no savepoint");
     s->used = s->mark.used;
     s->objects = s->mark.objects;
     s->background = s->mark.background;
@@ -215,22 +215,22 @@ static rt_status can_add(rt_scene *s, const char *what)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed)
-        return scene_fail(s, RT_ERR_COMMITTED, "%s: scene is committed; add before rt_scene_commit", what);
-    if (s->objects == 0x7fffffff) return scene_fail(s, RT_ERR_RANGE, "%s: too many objects", what);
+        return rti_scene_fail(s, RT_ERR_COMMITTED, "%s: scene is committed; add before rt_scene_commit", what);
+    if (s->objects == 0x7fffffff) return rti_scene_fail(s, RT_ERR_RANGE, "%s: too many objects", what);
     return RT_OK;
 }
 
 static rt_status check_material(rt_scene *s, int32_t m, const char *what)
 {
     if (m < 0 || (uint32_t)m >= s->used.materials)
-        return scene_fail(s, RT_ERR_BAD_ID, "%s: material %d does not exist (%u materials)", what,
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "%s: material %d does not exist (%u materials)", what,
                           (int)m, (unsigned)s->used.materials);
     return RT_OK;
 }
 
 static rt_status full(rt_scene *s, const char *what, const char *field, uint32_t cap)
 {
-    return scene_fail(s, RT_ERR_NO_MEMORY, "%s: capacity of %u %s is used up", what, (unsigned)cap, field);
+    return rti_scene_fail(s, RT_ERR_NO_MEMORY, "%s: capacity of %u %s is used up", what, (unsigned)cap, field);
 }
 
 static int nonneg3(rt_vec3 a) { return v_finite(a) && a.x >= 0 && a.y >= 0 && a.z >= 0; }
@@ -238,7 +238,7 @@ static int nonneg3(rt_vec3 a) { return v_finite(a) && a.x >= 0 && a.y >= 0 && a.
 rt_status rt_scene_set_background(rt_scene *s, rt_vec3 c)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (!nonneg3(c)) return scene_fail(s, RT_ERR_INVALID_ARG, "background: colour must be finite and >= 0");
+    if (!nonneg3(c)) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "background: colour must be finite and >= 0");
     s->background = c;
     return RT_OK;
 }
@@ -246,7 +246,7 @@ rt_status rt_scene_set_background(rt_scene *s, rt_vec3 c)
 rt_status rt_scene_set_ambient(rt_scene *s, rt_vec3 c)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (!nonneg3(c)) return scene_fail(s, RT_ERR_INVALID_ARG, "ambient: colour must be finite and >= 0");
+    if (!nonneg3(c)) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "ambient: colour must be finite and >= 0");
     s->ambient = c;
     return RT_OK;
 }
@@ -263,18 +263,18 @@ void rt_material_default(rt_material *m)
 
 static rt_status material_check(rt_scene *s, const rt_material *m)
 {
-    if (!m) return scene_fail(s, RT_ERR_INVALID_ARG, "material: NULL");
+    if (!m) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: NULL");
     if (!nonneg3(m->ambient) || !nonneg3(m->diffuse) || !nonneg3(m->specular) ||
         !nonneg3(m->reflective) || !nonneg3(m->transmissive) || !nonneg3(m->absorption))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material: colours and weights must be finite and >= 0");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: colours and weights must be finite and >= 0");
     if (!isfinite(m->shininess) || m->shininess < 0)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material: shininess must be finite and >= 0");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: shininess must be finite and >= 0");
     if (!isfinite(m->gloss_reflect) || m->gloss_reflect < 0 || !isfinite(m->gloss_refract) || m->gloss_refract < 0)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material: gloss_reflect and gloss_refract must be finite and >= 0 (0 = sharp)");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: gloss_reflect and gloss_refract must be finite and >= 0 (0 = sharp)");
     if (!isfinite(m->ior) || (m->ior <= 0 && !v_is_zero(m->transmissive)))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material: ior must be > 0 when transmissive");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: ior must be > 0 when transmissive");
     if (m->flags & ~(uint32_t)RT_MAT_FRESNEL)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material: unknown flags 0x%x", (unsigned)m->flags);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material: unknown flags 0x%x", (unsigned)m->flags);
     return RT_OK;
 }
 
@@ -283,9 +283,9 @@ rt_status rt_scene_set_material(rt_scene *s, int32_t id, const rt_material *m)
     rt_status st;
     uint32_t mapped;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
-    if (s->committed) return scene_fail(s, RT_ERR_COMMITTED, "material: scene is committed; set before rt_scene_commit");
+    if (s->committed) return rti_scene_fail(s, RT_ERR_COMMITTED, "material: scene is committed; set before rt_scene_commit");
     if (id < 0 || (uint32_t)id >= s->used.materials)
-        return scene_fail(s, RT_ERR_BAD_ID, "material: material %d does not exist (%u materials)", (int)id,
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "material: material %d does not exist (%u materials)", (int)id,
                           (unsigned)s->used.materials);
     if ((st = material_check(s, m))) return st;
     mapped = s->materials[id].flags & MAT_MAPPED;   /* its maps stay */
@@ -317,7 +317,7 @@ int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, i
     rt_status e = can_add(s, "sphere");
     if (e || (e = check_material(s, material, "sphere"))) return e;
     if (!v_finite(c) || !isfinite(r) || r <= 0)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
     if (s->used.spheres >= s->cap.spheres) return full(s, "sphere", "spheres", s->cap.spheres);
     p = &s->spheres[s->used.spheres++];
     p->c = c; p->r = r; p->material = material; p->flags = inside ? SPHERE_INSIDE_ONLY : 0u;
@@ -331,7 +331,7 @@ int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 n, int32_t materi
     rt_status e = can_add(s, "plane");
     if (e || (e = check_material(s, material, "plane"))) return e;
     if (!v_finite(point) || !v_finite(n) || v_len(n) == 0 || !isfinite(v_len(n)))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "plane: point and normal must be finite, normal non-zero");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "plane: point and normal must be finite, normal non-zero");
     if (s->used.planes >= s->cap.planes) return full(s, "plane", "planes", s->cap.planes);
     p = &s->planes[s->used.planes++];
     p->n = v_norm(n); p->d = v_dot(p->n, point); p->material = material;
@@ -345,7 +345,7 @@ static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, cons
 {
     prim_triangle *t = &s->triangles[s->used.triangles++];
     t->v0 = a; t->v1 = b; t->v2 = c;
-    t->ng = triangle_geom_normal(t);
+    t->ng = rti_triangle_geom_normal(t);
     t->material = material; t->object = object; t->normals = -1;
     if (nrm) {
         rt_vec3 *dst = &s->normals[3 * (size_t)s->used.normals];
@@ -360,16 +360,16 @@ static int32_t add_triangle(rt_scene *s, const rt_vec3 v[3], const rt_vec3 *norm
 {
     rt_status e = can_add(s, "triangle");
     if (e || (e = check_material(s, material, "triangle"))) return e;
-    if (!v) return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: NULL vertices");
+    if (!v) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "triangle: NULL vertices");
     if (!v_finite(v[0]) || !v_finite(v[1]) || !v_finite(v[2]))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertices must be finite");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertices must be finite");
     if (v_len(v_cross(v_sub(v[1], v[0]), v_sub(v[2], v[0]))) == 0)
-        return scene_fail(s, RT_ERR_DEGENERATE, "triangle: zero area");
+        return rti_scene_fail(s, RT_ERR_DEGENERATE, "triangle: zero area");
     if (normals) {
         int i;
         for (i = 0; i < 3; i++)
             if (!v_finite(normals[i]) || v_len(normals[i]) == 0 || !isfinite(v_len(normals[i])))
-                return scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertex normal %d must be finite and non-zero", i);
+                return rti_scene_fail(s, RT_ERR_INVALID_ARG, "triangle: vertex normal %d must be finite and non-zero", i);
         if (s->used.normals >= s->cap.normals) return full(s, "triangle", "normals", s->cap.normals);
     }
     if (s->used.triangles >= s->cap.triangles) return full(s, "triangle", "triangles", s->cap.triangles);
@@ -386,7 +386,7 @@ int32_t rt_scene_add_triangle_to(rt_scene *s, int32_t object, const rt_vec3 v[3]
                                  int32_t material)
 {
     if (scene_valid(s) && (object < 0 || object != s->objects - 1))
-        return scene_fail(s, RT_ERR_BAD_ID, "triangle: object %d is not the last one added (%d objects)",
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "triangle: object %d is not the last one added (%d objects)",
                           (int)object, (int)s->objects);
     return add_triangle(s, v, normals, material, object);
 }
@@ -408,19 +408,19 @@ static rt_status plan_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, uint16_t
 {
     float area2;
     int32_t i;
-    if (!v || n < 3) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
+    if (!v || n < 3) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "polygon: needs at least 3 vertices, got %d", (int)n);
     for (i = 0; i < n; i++)
-        if (!v_finite(v[i])) return scene_fail(s, RT_ERR_INVALID_ARG, "polygon: vertex %d is not finite", (int)i);
-    p->nn = polygon_newell(v, n);
+        if (!v_finite(v[i])) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "polygon: vertex %d is not finite", (int)i);
+    p->nn = rti_polygon_newell(v, n);
     area2 = v_len(p->nn);
-    if (!(area2 > 0) || !isfinite(area2)) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+    if (!(area2 > 0) || !isfinite(area2)) return rti_scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
     p->nn = v_scale(p->nn, 1.0f / area2);
-    if (WHITTED_STAR_POLYGONS && star_setup(v, n, p->nn, &p->centre, &p->half)) { p->how = PLAN_STAR; return RT_OK; }
+    if (WHITTED_STAR_POLYGONS && rti_star_setup(v, n, p->nn, &p->centre, &p->half)) { p->how = PLAN_STAR; return RT_OK; }
     /* Star-shaped but not one fan (it winds twice round the centre): the
      * fan as triangles. */
-    if (n >= STAR_MIN_VERTICES && polygon_star_centre(v, n, p->nn, &p->centre)) { p->how = PLAN_FAN; return RT_OK; }
-    p->ntri = n <= POLYGON_EAR_MAX ? polygon_triangulate(v, n, p->nn, tri) : -1;
-    if (p->ntri == 0) return scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
+    if (n >= STAR_MIN_VERTICES && rti_polygon_star_centre(v, n, p->nn, &p->centre)) { p->how = PLAN_FAN; return RT_OK; }
+    p->ntri = n <= POLYGON_EAR_MAX ? rti_polygon_triangulate(v, n, p->nn, tri) : -1;
+    if (p->ntri == 0) return rti_scene_fail(s, RT_ERR_DEGENERATE, "polygon: zero area");
     p->how = p->ntri > 0 ? PLAN_EARS : PLAN_WHOLE;
     return RT_OK;
 }
@@ -480,9 +480,9 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p = &s->polygons[s->used.polygons++];
         p->n = nn; p->d = v_dot(nn, v[0]);
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
-        p->axis = polygon_drop_axis(nn);
+        p->axis = rti_polygon_drop_axis(nn);
         p->half = plan.half;
-        star_tolerances(p, v, centre);
+        rti_star_tolerances(p, v, centre);
         p->material = material; p->object = s->objects;
         memmove(&s->polygon_vertices[p->first + 1], v, (size_t)n * sizeof *v); /* v may be the pool tail */
         s->polygon_vertices[p->first] = centre;
@@ -491,7 +491,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
             t.v0 = centre;
             t.v1 = s->polygon_vertices[p->first + 1 + (uint32_t)i];
             t.v2 = s->polygon_vertices[p->first + 1 + (uint32_t)((i + 1) % n)];
-            s->polygon_vertices[p->first + 1 + (uint32_t)n + (uint32_t)i] = triangle_geom_normal(&t);
+            s->polygon_vertices[p->first + 1 + (uint32_t)n + (uint32_t)i] = rti_triangle_geom_normal(&t);
         }
         s->used.polygon_vertices += STAR_POOL(n);
         return s->objects++;
@@ -518,7 +518,7 @@ int32_t rt_scene_add_polygon(rt_scene *s, const rt_vec3 *v, int32_t n, int32_t m
         p = &s->polygons[s->used.polygons++];
         p->n = nn; p->d = v_dot(nn, v[0]);
         p->first = s->used.polygon_vertices; p->count = (uint32_t)n;
-        p->axis = polygon_drop_axis(nn);
+        p->axis = rti_polygon_drop_axis(nn);
         p->half = 0;
         p->dev = p->graze = p->rin = p->rout = 0;
         p->material = material; p->object = s->objects;
@@ -536,12 +536,12 @@ int32_t rt_scene_add_cone(rt_scene *s, rt_vec3 base, float r0, rt_vec3 apex, flo
     rt_status e = can_add(s, "cone");
     if (e || (e = check_material(s, material, "cone"))) return e;
     if (!v_finite(base) || !v_finite(apex) || !isfinite(r0) || !isfinite(r1))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "cone: points and radii must be finite");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "cone: points and radii must be finite");
     if (r0 < 0 || r1 < 0 || (r0 == 0 && r1 == 0))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "cone: radii must be >= 0 and not both 0 (got %g, %g)",
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "cone: radii must be >= 0 and not both 0 (got %g, %g)",
                           (double)r0, (double)r1);
     h = v_len(v_sub(apex, base));
-    if (!(h > 0) || !isfinite(h)) return scene_fail(s, RT_ERR_DEGENERATE, "cone: base and apex coincide (zero-length axis)");
+    if (!(h > 0) || !isfinite(h)) return rti_scene_fail(s, RT_ERR_DEGENERATE, "cone: base and apex coincide (zero-length axis)");
     if (s->used.cones >= s->cap.cones) return full(s, "cone", "cones", s->cap.cones);
     p = &s->cones[s->used.cones++];
     p->base = base; p->axis = v_scale(v_sub(apex, base), 1.0f / h); p->height = h;
@@ -556,31 +556,31 @@ int32_t rt_scene_add_light(rt_scene *s, const rt_light *l)
     rt_light c;
     rt_status e = can_add(s, "light");
     if (e) return e;
-    if (!l) return scene_fail(s, RT_ERR_INVALID_ARG, "light: NULL");
+    if (!l) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: NULL");
     c = *l;
-    if (!nonneg3(c.color)) return scene_fail(s, RT_ERR_INVALID_ARG, "light: colour must be finite and >= 0");
+    if (!nonneg3(c.color)) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: colour must be finite and >= 0");
     if (!v_finite(c.position) || !v_finite(c.direction) || !v_finite(c.u) || !v_finite(c.v) || !isfinite(c.radius))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "light: position, direction and edges must be finite");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: position, direction and edges must be finite");
     if (c.samples < 0 || c.samples > RT_MAX_SPP)
-        return scene_fail(s, RT_ERR_RANGE, "light: samples must be 0..%d, got %d", RT_MAX_SPP, (int)c.samples);
+        return rti_scene_fail(s, RT_ERR_RANGE, "light: samples must be 0..%d, got %d", RT_MAX_SPP, (int)c.samples);
     if (c.falloff < RT_FALLOFF_NONE || c.falloff > RT_FALLOFF_QUADRATIC)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown falloff %d (0 none, 1 linear, 2 quadratic)", (int)c.falloff);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown falloff %d (0 none, 1 linear, 2 quadratic)", (int)c.falloff);
     switch (c.kind) {
     case RT_LIGHT_POINT: break;
     case RT_LIGHT_DIRECTIONAL:
-        if (v_len(c.direction) == 0) return scene_fail(s, RT_ERR_INVALID_ARG, "light: directional light needs a non-zero direction");
+        if (v_len(c.direction) == 0) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: directional light needs a non-zero direction");
         c.direction = v_norm(c.direction);
         break;
     case RT_LIGHT_RECT:
-        if (v_len(v_cross(c.u, c.v)) == 0) return scene_fail(s, RT_ERR_DEGENERATE, "light: rectangle edges are parallel or zero");
+        if (v_len(v_cross(c.u, c.v)) == 0) return rti_scene_fail(s, RT_ERR_DEGENERATE, "light: rectangle edges are parallel or zero");
         break;
     case RT_LIGHT_DISK:
         if (v_len(c.u) == 0 || !(c.radius > 0))
-            return scene_fail(s, RT_ERR_DEGENERATE, "light: disk needs a non-zero normal (u) and radius > 0");
+            return rti_scene_fail(s, RT_ERR_DEGENERATE, "light: disk needs a non-zero normal (u) and radius > 0");
         c.u = v_norm(c.u);
         break;
     default:
-        return scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown kind %d", (int)c.kind);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "light: unknown kind %d", (int)c.kind);
     }
     if (s->used.lights >= s->cap.lights) return full(s, "light", "lights", s->cap.lights);
     s->lights[s->used.lights] = c;
@@ -617,24 +617,24 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
         uint32_t i, t;
         for (i = 0; i < s->used.meshes; i++) {
             prim_mesh *m = &s->meshes[i];
-            for (m->valid = 0, t = 0; t < m->tri_count; t++) m->valid += (uint32_t)mesh_triangle_valid(s, m, t);
+            for (m->valid = 0, t = 0; t < m->tri_count; t++) m->valid += (uint32_t)rti_mesh_triangle_valid(s, m, t);
         }
     }
     runner.fn = run;
     runner.ud = ud;
-    /* Before anything is built from the coordinates; bvh_build cannot
+    /* Before anything is built from the coordinates; rti_bvh_build cannot
      * fail once the scene is valid, so the shift needs no undo. */
-    scene_recentre(s);
-    mesh_build_all(s);
-    instance_bounds_all(s);
-    e = bvh_build(s, &runner);
+    rti_scene_recentre(s);
+    rti_mesh_build_all(s);
+    rti_instance_bounds_all(s);
+    e = rti_bvh_build(s, &runner);
     if (e) return e;
-    s->use_avx2 = bvh_uses_avx2();
+    s->use_avx2 = rti_bvh_uses_avx2();
     s->committed = 1;
     return RT_OK;
 }
 
-size_t scene_bytes_used(const rt_scene *s)
+size_t rti_scene_bytes_used(const rt_scene *s)
 {
     const rt_capacity *u = &s->used;
     return sizeof(rt_scene) + u->materials * sizeof(rt_material) + u->lights * sizeof(rt_light) +
@@ -654,14 +654,14 @@ rt_status rt_scene_counts(const rt_scene *s, rt_capacity *used, size_t *bytes_us
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (used) *used = s->used;
-    if (bytes_used) *bytes_used = scene_bytes_used(s);
+    if (bytes_used) *bytes_used = rti_scene_bytes_used(s);
     return RT_OK;
 }
 
 /* The add checks, for the adds that live in their own files (mesh.c). */
-rt_status scene_can_add(rt_scene *s, const char *what) { return can_add(s, what); }
-rt_status scene_check_material(rt_scene *s, int32_t m, const char *what) { return check_material(s, m, what); }
-rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap)
+rt_status rti_scene_can_add(rt_scene *s, const char *what) { return can_add(s, what); }
+rt_status rti_scene_check_material(rt_scene *s, int32_t m, const char *what) { return check_material(s, m, what); }
+rt_status rti_scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap)
 {
     return full(s, what, field, cap);
 }
@@ -674,38 +674,38 @@ int32_t rt_scene_add_texture(rt_scene *s, const rt_texture *t)
     prim_texture p;
     rt_status st = can_add(s, "texture");
     if (st) return st;
-    if (!t) return scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL");
+    if (!t) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL");
     if (t->kind < RT_TEX_IMAGE || t->kind > RT_TEX_NOISE)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown kind %d (expected RT_TEX_IMAGE, _CHECKER or _NOISE)",
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown kind %d (expected RT_TEX_IMAGE, _CHECKER or _NOISE)",
                           (int)t->kind);
     if (!isfinite(t->scale_u) || !isfinite(t->scale_v) || !isfinite(t->offset_u) || !isfinite(t->offset_v) ||
         !v_finite(t->color0) || !v_finite(t->color1) || !isfinite(t->frequency))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: scales, offsets, colours and frequency must be finite");
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: scales, offsets, colours and frequency must be finite");
     if (t->wrap < RT_WRAP_REPEAT || t->wrap > RT_WRAP_CLAMP || t->filter < RT_TEXFILTER_BILINEAR ||
         t->filter > RT_TEXFILTER_NEAREST)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown wrap %d or filter %d", (int)t->wrap, (int)t->filter);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown wrap %d or filter %d", (int)t->wrap, (int)t->filter);
     if (t->kind == RT_TEX_NOISE && (!(t->frequency > 0) || t->octaves < 0 || t->octaves > 16))
-        return scene_fail(s, RT_ERR_INVALID_ARG, "texture: noise needs frequency > 0 and octaves 0..16 (got %g, %d)",
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: noise needs frequency > 0 and octaves 0..16 (got %g, %d)",
                           (double)t->frequency, (int)t->octaves);
     p.t = *t;
     p.row_bytes = 0;
     if (t->kind == RT_TEX_IMAGE) {
         size_t row;
         if (t->width < 1 || t->height < 1 || t->width > 65536 || t->height > 65536)
-            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: image size %dx%d outside 1..65536 per side",
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: image size %dx%d outside 1..65536 per side",
                               (int)t->width, (int)t->height);
         if (t->channels < 1 || t->channels > 4)
-            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: %d channels (expected 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA)",
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: %d channels (expected 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA)",
                               (int)t->channels);
         if (t->format < RT_TEXEL_U8_SRGB || t->format > RT_TEXEL_F32)
-            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown texel format %d", (int)t->format);
-        if (!t->pixels) return scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL pixels");
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: unknown texel format %d", (int)t->format);
+        if (!t->pixels) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: NULL pixels");
         row = (size_t)t->width * (size_t)t->channels * texel_bytes(t->format);
         if (t->stride < 0 || (t->stride > 0 && (size_t)t->stride < row))
-            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: stride %d shorter than a row of %zu bytes", (int)t->stride, row);
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: stride %d shorter than a row of %zu bytes", (int)t->stride, row);
         p.row_bytes = t->stride ? (size_t)t->stride : row;
         if (t->format == RT_TEXEL_F32 && (((uintptr_t)t->pixels % sizeof(float)) || p.row_bytes % sizeof(float)))
-            return scene_fail(s, RT_ERR_INVALID_ARG, "texture: float texels and stride must be 4-byte aligned");
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "texture: float texels and stride must be 4-byte aligned");
     }
     if (s->used.textures >= s->cap.textures) return full(s, "texture", "textures", s->cap.textures);
     if (p.t.scale_u == 0) p.t.scale_u = 1;
@@ -721,17 +721,17 @@ rt_status rt_scene_set_material_map(rt_scene *s, int32_t material, int32_t slot,
     int k, any = 0;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed)
-        return scene_fail(s, RT_ERR_COMMITTED, "material map: scene is committed; set maps before rt_scene_commit");
-    if (!s->maps) return scene_fail(s, RT_ERR_NO_MEMORY, "material map: the scene has no texture capacity");
+        return rti_scene_fail(s, RT_ERR_COMMITTED, "material map: scene is committed; set maps before rt_scene_commit");
+    if (!s->maps) return rti_scene_fail(s, RT_ERR_NO_MEMORY, "material map: the scene has no texture capacity");
     if (material < 0 || (uint32_t)material >= s->used.materials)
-        return scene_fail(s, RT_ERR_BAD_ID, "material map: material %d does not exist (%u materials)", (int)material,
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "material map: material %d does not exist (%u materials)", (int)material,
                           (unsigned)s->used.materials);
     if (slot < 0 || slot >= RT_MAP_COUNT)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "material map: unknown slot %d (expected RT_MAP_*)", (int)slot);
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material map: unknown slot %d (expected RT_MAP_*)", (int)slot);
     if (texture < -1 || texture >= (int32_t)s->used.textures)
-        return scene_fail(s, RT_ERR_BAD_ID, "material map: texture %d does not exist (%u textures)", (int)texture,
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "material map: texture %d does not exist (%u textures)", (int)texture,
                           (unsigned)s->used.textures);
-    if (!isfinite(strength)) return scene_fail(s, RT_ERR_INVALID_ARG, "material map: strength must be finite");
+    if (!isfinite(strength)) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "material map: strength must be finite");
     mm = &s->maps[material];
     mm->tex[slot] = texture;
     if (slot == RT_MAP_BUMP) mm->bump = strength;

@@ -60,7 +60,7 @@ struct rt_scene {
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
     uint32_t pool_cap, pool_used;   /* in units */
-    int32_t use_avx2;           /* bvh_uses_avx2() at commit: which traversal runs */
+    int32_t use_avx2;           /* rti_bvh_uses_avx2() at commit: which traversal runs */
     uint32_t node_count;
     uint32_t wide_count;
     uint32_t ref_count;
@@ -74,20 +74,20 @@ struct rt_scene {
 };
 
 /* ---- scene.c */
-rt_status scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
+rt_status rti_scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);
 static inline int scene_valid(const rt_scene *s) { return s && s->magic == SCENE_MAGIC; }
-size_t scene_bytes_used(const rt_scene *s);
+size_t rti_scene_bytes_used(const rt_scene *s);
 /* The checks every add makes (scene.c), for the adds in other files. */
-rt_status scene_can_add(rt_scene *s, const char *what);
-rt_status scene_check_material(rt_scene *s, int32_t m, const char *what);
-rt_status scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap);
+rt_status rti_scene_can_add(rt_scene *s, const char *what);
+rt_status rti_scene_check_material(rt_scene *s, int32_t m, const char *what);
+rt_status rti_scene_full(rt_scene *s, const char *what, const char *field, uint32_t cap);
 
 /* ---- recentre.c: at commit, a scene far from the origin is moved next
  * to it exactly (per axis by a multiple of a power of two above its
  * extent, only where it is 4 or more such steps away); sets origin. */
-void scene_recentre(rt_scene *s);
+void rti_scene_recentre(rt_scene *s);
 
 /* ---- settings.c */
-rt_status settings_check(const rt_settings *set, char *msg, size_t msg_size);
+rt_status rti_settings_check(const rt_settings *set, char *msg, size_t msg_size);
 
 #endif

@@ -24,27 +24,27 @@ void rt_settings_default(rt_settings *set)
     set->glossy_samples = 4;         /* docs/accuracy.md: glossy chart */
 }
 
-rt_status settings_check(const rt_settings *set, char *msg, size_t n)
+rt_status rti_settings_check(const rt_settings *set, char *msg, size_t n)
 {
-    if (!set) { msg_printf(msg, n, "settings: NULL"); return RT_ERR_INVALID_ARG; }
+    if (!set) { rti_msg_printf(msg, n, "settings: NULL"); return RT_ERR_INVALID_ARG; }
     if (set->max_depth < 0 || set->max_depth > RT_MAX_DEPTH) {
-        msg_printf(msg, n, "settings: max_depth must be 0..%d, got %d", RT_MAX_DEPTH, (int)set->max_depth);
+        rti_msg_printf(msg, n, "settings: max_depth must be 0..%d, got %d", RT_MAX_DEPTH, (int)set->max_depth);
         return RT_ERR_RANGE;
     }
     if (set->spp < 1 || set->spp > RT_MAX_SPP) {
-        msg_printf(msg, n, "settings: spp must be 1..%d, got %d", RT_MAX_SPP, (int)set->spp);
+        rti_msg_printf(msg, n, "settings: spp must be 1..%d, got %d", RT_MAX_SPP, (int)set->spp);
         return RT_ERR_RANGE;
     }
     if (set->light_samples < 1 || set->light_samples > RT_MAX_SPP) {
-        msg_printf(msg, n, "settings: light_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->light_samples);
+        rti_msg_printf(msg, n, "settings: light_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->light_samples);
         return RT_ERR_RANGE;
     }
     if (set->lens_samples < 1 || set->lens_samples > RT_MAX_SPP) {
-        msg_printf(msg, n, "settings: lens_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->lens_samples);
+        rti_msg_printf(msg, n, "settings: lens_samples must be 1..%d, got %d", RT_MAX_SPP, (int)set->lens_samples);
         return RT_ERR_RANGE;
     }
     if (set->glossy_samples < 1 || set->glossy_samples > RT_MAX_GLOSSY) {
-        msg_printf(msg, n, "settings: glossy_samples must be 1..%d, got %d", RT_MAX_GLOSSY, (int)set->glossy_samples);
+        rti_msg_printf(msg, n, "settings: glossy_samples must be 1..%d, got %d", RT_MAX_GLOSSY, (int)set->glossy_samples);
         return RT_ERR_RANGE;
     }
     if (set->aa < RT_AA_CENTER || set->aa > RT_AA_JITTER || set->filter < RT_FILTER_BOX ||
@@ -52,11 +52,11 @@ rt_status settings_check(const rt_settings *set, char *msg, size_t n)
         set->light_sampling > RT_SAMPLE_SOBOL || set->fresnel < RT_FRESNEL_SCHLICK ||
         set->fresnel > RT_FRESNEL_EXACT || set->epsilon_mode < RT_EPS_OFFSET ||
         set->epsilon_mode > RT_EPS_RELATIVE || set->debug < RT_DEBUG_NONE || set->debug > RT_DEBUG_RAYDEPTH) {
-        msg_printf(msg, n, "settings: unknown aa, filter, light_sampling, fresnel, epsilon_mode or debug value");
+        rti_msg_printf(msg, n, "settings: unknown aa, filter, light_sampling, fresnel, epsilon_mode or debug value");
         return RT_ERR_RANGE;
     }
     if (!isfinite(set->epsilon) || set->epsilon < 0 || !isfinite(set->cutoff) || set->cutoff < 0) {
-        msg_printf(msg, n, "settings: epsilon and cutoff must be finite and >= 0");
+        rti_msg_printf(msg, n, "settings: epsilon and cutoff must be finite and >= 0");
         return RT_ERR_RANGE;
     }
     return RT_OK;

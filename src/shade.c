@@ -7,7 +7,7 @@
  * expanded: max_depth + 1 entries.  RT_MAX_DEPTH + 2 is therefore enough
  * for any accepted setting; the work, not the memory, grows as 2^depth.
  * Glossy lobes push N x N rays at once, so the extended tree (glossy
- * lobes and texture maps, shade_tree_ext) has a larger stack of its own.
+ * lobes and texture maps, rti_shade_tree_ext) has a larger stack of its own.
  *
  * Model (the lecture's, per colour channel):
  *   L = ka La + sum_j S_j L_j (kd (n.s_j) + ks (v.r_j)^shininess)
@@ -36,7 +36,7 @@ static rt_vec3 spawn_origin(const shade_ctx *c, rt_vec3 p, rt_vec3 n, float *tmi
         return p;
     default:
         *tmin = 0.0f;
-        return offset_ray_origin(p, n);
+        return rti_offset_ray_origin(p, n);
     }
 }
 
@@ -76,16 +76,16 @@ static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, co
     if (!c->spd && !has_spec && v_is_zero(m->diffuse)) return L;
     for (; l < end; l++) {
         /* Point and directional lights are one sample (light.c). */
-        int n = l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK ? light_sample_count(l, set) : 1, k;
+        int n = l->kind == RT_LIGHT_RECT || l->kind == RT_LIGHT_DISK ? rti_light_sample_count(l, set) : 1, k;
         float ru = 0.5f, rv = 0.5f;
-        if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+        if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
         for (k = 0; k < n; k++) {
             light_sample ls;
             rt_vec3 vis = v3(1, 1, 1), contrib;
             float ndl, f;
-            if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
+            if (n > 1 && set->light_sampling == RT_SAMPLE_JITTER) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
             if (l->kind == RT_LIGHT_POINT) light_sample_point(l, h->point, &ls);
-            else light_sample_get(l, set, k, n, ru, rv, h->point, &ls);
+            else rti_light_sample_get(l, set, k, n, ru, rv, h->point, &ls);
             ndl = v_dot(h->normal, ls.dir);
             /* A light behind the surface cannot light it: no shadow ray
              * (SPD rule 10, and work that cannot change the image). */
@@ -96,13 +96,13 @@ static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, co
                 float tmax = isfinite(ls.dist) ? v_len(v_sub(ls.point, o->o)) : ls.dist;
                 ray_ctx_init(&rc, o->o, ls.dir);
                 shadow_rays++;
-                vis = bvh_shadow(s, &rc, o->tmin, tmax, c->spd, stats,
+                vis = rti_bvh_shadow(s, &rc, o->tmin, tmax, c->spd, stats,
                                  cache && l - s->lights < SHADOW_CACHE_LIGHTS ? &cache[l - s->lights] : NULL);
                 if (v_is_zero(vis)) continue;
             }
             contrib = v_scale(m->diffuse, ndl);
             if (has_spec) {
-                float vr = v_dot(optics_reflect(v_neg(ls.dir), h->normal), view);
+                float vr = v_dot(rti_optics_reflect(v_neg(ls.dir), h->normal), view);
                 if (vr > 0) {
                     f = powf(vr, m->shininess);
                     contrib = v_madd(contrib, m->specular, f);
@@ -124,7 +124,7 @@ static int worth(const shade_ctx *c, rt_vec3 w)
     return c->spd || (m > 0 && m >= c->set->cutoff);
 }
 
-/* The glossy tree's stack (shade_tree_ext): the plain bound for the
+/* The glossy tree's stack (rti_shade_tree_ext): the plain bound for the
  * rays round a split, one split's rays of two lobes, and the waiting
  * siblings below its rays' own trees. */
 #define GLOSSY_STACK (2 * RT_MAX_DEPTH + 2 + 2 * RT_MAX_GLOSSY * RT_MAX_GLOSSY)
@@ -142,17 +142,17 @@ static int push_lobe(const shade_ctx *c, pending *stack, int top, int n, rt_vec3
     float ru = 0.5f, rv = 0.5f, share;
     int k, first = top;
     rt_vec3 t, b;
-    optics_frame(axis, &t, &b);
-    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rng_float(g); rv = rng_float(g); }
+    rti_optics_frame(axis, &t, &b);
+    if (n > 1 && set->light_sampling >= RT_SAMPLE_HALTON) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
     for (k = 0; k < n; k++) {
         float u, v;
         rt_vec3 d;
-        if (n == 1) { u = rng_float(g); v = rng_float(g); }
+        if (n == 1) { u = rti_rng_float(g); v = rti_rng_float(g); }
         else {
-            if (set->light_sampling == RT_SAMPLE_JITTER) { ru = rng_float(g); rv = rng_float(g); }
-            sample_square(set, k, n, ru, rv, &u, &v);
+            if (set->light_sampling == RT_SAMPLE_JITTER) { ru = rti_rng_float(g); rv = rti_rng_float(g); }
+            rti_sample_square(set, k, n, ru, rv, &u, &v);
         }
-        d = optics_lobe(axis, t, b, e, u, v);
+        d = rti_optics_lobe(axis, t, b, e, u, v);
         if (side * v_dot(d, ng) <= 0) continue;
         stack[top] = *proto;
         stack[top].d = d;
@@ -172,7 +172,7 @@ static int push_lobe(const shade_ctx *c, pending *stack, int top, int n, rt_vec3
  * reflected and refracted rays, the reflected last so it is traced next.
  * Returns the new stack top.  ext is a constant: 0 builds the plain
  * Whitted tree (no lobe or map is looked at), 1 the tree with glossy
- * lobes and texture maps, whose ray budget policy is in shade_tree_ext. */
+ * lobes and texture maps, whose ray budget policy is in rti_shade_tree_ext. */
 static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ray_ctx *rc, const hit_rec *hr,
                                   pending *stack, int top, rt_vec3 *L, rng_t *g, rt_stats *stats, const int ext,
                                   int *split_base)
@@ -184,11 +184,11 @@ static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ra
     rt_material mapped;
     int entry = top, lobe_n = 1, split = 0;
     rt_vec3 kr, kt, w = p->w;
-    hit_complete(s, rc, hr, &h);
+    rti_hit_complete(s, rc, hr, &h);
     m = &s->materials[h.material];
     if (ext && (m->flags & MAT_MAPPED)) {
         mapped = *m;
-        texture_shade(s, hr, &h, v_neg(p->d), &mapped);
+        rti_texture_shade(s, hr, &h, v_neg(p->d), &mapped);
         m = &mapped;
     }
     /* Beer-Lambert inside a coloured dielectric: the ray reaching the
@@ -211,10 +211,10 @@ static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ra
         float n1 = h.inside ? m->ior : 1.0f, n2 = h.inside ? 1.0f : m->ior;
         float cos_i = -v_dot(p->d, h.normal);
         rt_vec3 tdir;
-        int ok = optics_refract(p->d, h.normal, n1 / n2, &tdir);
+        int ok = rti_optics_refract(p->d, h.normal, n1 / n2, &tdir);
         if (ok && (m->flags & RT_MAT_FRESNEL) && !c->spd) {
-            float F = c->set->fresnel == RT_FRESNEL_EXACT ? optics_fresnel_exact(cos_i, n1, n2)
-                                                         : optics_schlick(cos_i, n1, n2);
+            float F = c->set->fresnel == RT_FRESNEL_EXACT ? rti_optics_fresnel_exact(cos_i, n1, n2)
+                                                         : rti_optics_schlick(cos_i, n1, n2);
             kr = v_madd(kr, kt, F);
             kt = v_scale(kt, 1.0f - F);
         }
@@ -242,10 +242,10 @@ static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ra
     if (c->spd ? !v_is_zero(kr) || !v_is_zero(m->transmissive) : worth(c, v_mul(w, kr))) {
         pending *q = &stack[top++];
         const outer_origin *so = outer(c, &h, &oo);
-        rt_vec3 r = optics_reflect(p->d, h.normal);
+        rt_vec3 r = rti_optics_reflect(p->d, h.normal);
         /* A bent shading normal can send r below the surface: mirror
          * about the geometric normal instead. */
-        if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p->d, h.geom_normal);
+        if (v_dot(r, h.geom_normal) <= 0) r = rti_optics_reflect(p->d, h.geom_normal);
         q->o = so->o; q->tmin = so->tmin;
         q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p->depth + 1; q->kind = RAY_REFLECT;
         if (ext && m->gloss_reflect > 0) {
@@ -288,7 +288,7 @@ static FORCE_INLINE rt_vec3 shade_tree_with(const shade_ctx *c, const pending *e
             next = stack[--top];
             counts[next.kind]++;
             ray_ctx_init(&nrc, next.o, next.d);
-            hit = bvh_closest(s, &nrc, next.tmin, INFINITY, &nhr, stats);
+            hit = rti_bvh_closest(s, &nrc, next.tmin, INFINITY, &nhr, stats);
             if (!hit) L = v_add(L, v_mul(next.w, s->background));
         }
         if (!hit) break;
@@ -324,16 +324,16 @@ static rt_vec3 shade_tree(const shade_ctx *c, const pending *eye, const ray_ctx 
  * drops under it, so no per-ray flag is needed and at most one split is
  * live at a time (GLOSSY_STACK).  Out of line and not static, so its
  * 30 kB stack is never part of the plain tree's frame. */
-rt_vec3 shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
+rt_vec3 rti_shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
                           rt_stats *stats, uint32_t *rays);
-rt_vec3 shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
+rt_vec3 rti_shade_tree_ext(const shade_ctx *c, const pending *eye, const ray_ctx *erc, const hit_rec *ehr, rng_t *g,
                           rt_stats *stats, uint32_t *rays)
 {
     pending stack[GLOSSY_STACK];
     return shade_tree_with(c, eye, erc, ehr, g, stats, rays, stack, 1);
 }
 
-int shade_scene_extended(const rt_scene *s)
+int rti_shade_scene_extended(const rt_scene *s)
 {
     uint32_t j;
     for (j = 0; j < s->used.materials; j++)
@@ -345,20 +345,20 @@ int shade_scene_extended(const rt_scene *s)
 
 /* The eye ray first: a miss (most of many SPD images) needs none of the
  * shading machinery. */
-rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
+rt_vec3 rti_shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
                       rt_stats *stats, uint32_t *rays)
 {
     ray_ctx rc;
     hit_rec hr;
     pending p;
     ray_ctx_init(&rc, o, d);
-    if (!bvh_closest(c->scene, &rc, tmin, INFINITY, &hr, stats)) {
+    if (!rti_bvh_closest(c->scene, &rc, tmin, INFINITY, &hr, stats)) {
         if (stats) stats->eye_rays++;
         if (rays) *rays = 1;
         return shade_miss(c->scene);
     }
     p.o = o; p.d = d; p.w = v3(1, 1, 1);
     p.tmin = tmin; p.depth = 0; p.kind = RAY_EYE;
-    if (c->extended) return shade_tree_ext(c, &p, &rc, &hr, g, stats, rays);
+    if (c->extended) return rti_shade_tree_ext(c, &p, &rc, &hr, g, stats, rays);
     return shade_tree(c, &p, &rc, &hr, g, stats, rays);
 }

@@ -6,20 +6,20 @@
 #include "kind.h"
 
 /* ---- optics.c */
-rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n);
+rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n);
 /* Refracts unit i through unit n (facing i) with eta = n1 / n2; 0 on total
  * internal reflection. */
-int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t);
-float optics_schlick(float cos_i, float n1, float n2);
-float optics_fresnel_exact(float cos_i, float n1, float n2);
+int rti_optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t);
+float rti_optics_schlick(float cos_i, float n1, float n2);
+float rti_optics_fresnel_exact(float cos_i, float n1, float n2);
 /* Unit t, b with (t, b, n) orthonormal (Duff et al. 2017). */
-void optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b);
+void rti_optics_frame(rt_vec3 n, rt_vec3 *t, rt_vec3 *b);
 /* The direction of (u, v) in [0, 1)^2 under a Phong lobe of exponent e
- * round unit n (frame t, b from optics_frame): cos alpha = u^(1/(e+1)). */
-rt_vec3 optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float v);
+ * round unit n (frame t, b from rti_optics_frame): cos alpha = u^(1/(e+1)). */
+rt_vec3 rti_optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float v);
 
 /* ---- offset.c: where secondary rays start */
-rt_vec3 offset_ray_origin(rt_vec3 p, rt_vec3 n);
+rt_vec3 rti_offset_ray_origin(rt_vec3 p, rt_vec3 n);
 
 /* ---- camera.c */
 typedef struct {
@@ -31,22 +31,22 @@ typedef struct {
     float aperture;             /* lens radius; 0 = pinhole */
     float focal;                /* distance of the focal plane along w */
 } camera_frame;
-rt_status camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
+rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size);
 /* The pinhole ray (from f->eye) through (px, py): what the eye-ray bundles
  * use, which are never built for an orthographic camera. */
-void camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
+void rti_camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
 /* Any kind: where the eye ray through (px, py) starts (the eye, or its
  * point on the orthographic image plane), its direction and tMin. */
-void camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin);
+void rti_camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin);
 /* The thin-lens ray of pinhole direction d (unit) from lens point (lx, ly)
  * of the unit disk: origin, unit direction, tMin. */
-void camera_lens_ray(const camera_frame *f, rt_vec3 d, float lx, float ly, rt_vec3 *o, rt_vec3 *dir, float *tmin);
+void rti_camera_lens_ray(const camera_frame *f, rt_vec3 d, float lx, float ly, rt_vec3 *o, rt_vec3 *dir, float *tmin);
 
 /* ---- rng.c: small deterministic generator (seeded per pixel) */
 typedef struct { uint32_t state; } rng_t;
-uint32_t rng_hash(uint32_t a, uint32_t b, uint32_t c);
-float rng_float(rng_t *g);
+uint32_t rti_rng_hash(uint32_t a, uint32_t b, uint32_t c);
+float rti_rng_float(rng_t *g);
 
 /* ---- light.c */
 typedef struct {
@@ -56,15 +56,15 @@ typedef struct {
     rt_vec3 radiance;    /* incident intensity before visibility and cosine */
 } light_sample;
 /* Number of samples this light takes per shading point. */
-int light_sample_count(const rt_light *l, const rt_settings *set);
-void light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
+int rti_light_sample_count(const rt_light *l, const rt_settings *set);
+void rti_light_sample_get(const rt_light *l, const rt_settings *set, int k, int n,
                       float rot_u, float rot_v, rt_vec3 p, light_sample *out);
 /* Sample k of n (a square number) in the unit square by st->light_sampling,
  * rotated or scrambled by (ru, rv) in [0, 1) (the per-point draw): the
  * samplers of area lights, shared by lens and glossy samples. */
-void sample_square(const rt_settings *st, int k, int n, float ru, float rv, float *u, float *v);
+void rti_sample_square(const rt_settings *st, int k, int n, float ru, float rv, float *u, float *v);
 /* Shirley and Chiu's concentric map of [0, 1]^2 onto the unit disk. */
-void sample_concentric(float u, float v, float *x, float *y);
+void rti_sample_concentric(float u, float v, float *x, float *y);
 static inline float light_falloff(const rt_light *l, float d)
 {
     switch (l->falloff) {
@@ -92,18 +92,18 @@ typedef struct {
     float u, v;
     rt_vec3 dpdu, dpdv;
 } surface_uv;
-float texture_srgb_decode(uint8_t c);
+float rti_texture_srgb_decode(uint8_t c);
 /* Image lookup at texture coordinates (s, t), by the texture's filter and wrap. */
-rt_vec3 texture_image(const prim_texture *p, float s, float t);
-float texture_perlin(float x, float y, float z);
+rt_vec3 rti_texture_image(const prim_texture *p, float s, float t);
+float rti_texture_perlin(float x, float y, float z);
 /* Colour of a texture at surface (u, v) and point p. */
-rt_vec3 texture_eval(const prim_texture *p, float u, float v, rt_vec3 point);
+rt_vec3 rti_texture_eval(const prim_texture *p, float u, float v, rt_vec3 point);
 /* The documented (u, v) of a hit point and dp/du, dp/dv. */
-void texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o);
-rt_vec3 texture_clamp_normal(rt_vec3 n, rt_vec3 ng, rt_vec3 view);
+void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o);
+rt_vec3 rti_texture_clamp_normal(rt_vec3 n, rt_vec3 ng, rt_vec3 view);
 /* m (a copy of the hit's material) with its maps applied and h->normal
  * bent by its bump or normal map. */
-void texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view, rt_material *m);
+void rti_texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view, rt_material *m);
 
 /* ---- shade.c */
 /* What an eye ray that hits nothing returns: exactly the arithmetic the
@@ -131,9 +131,9 @@ typedef struct {
 } shade_ctx;
 /* 1 if a material of s has a glossy lobe or a texture map: its rays need
  * the extended tree (shade.c). */
-int shade_scene_extended(const rt_scene *s);
+int rti_shade_scene_extended(const rt_scene *s);
 /* Radiance along one eye ray; *rays gets the rays traced for it. */
-rt_vec3 shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
+rt_vec3 rti_shade_eye_ray(const shade_ctx *c, rt_vec3 o, rt_vec3 d, float tmin, rng_t *g,
                       rt_stats *stats, uint32_t *rays);
 
 #endif

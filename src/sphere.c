@@ -6,7 +6,7 @@
 #include "geom.h"
 
 /* Both roots (t0 <= t1) of the ray/sphere equation; 0 if the line misses. */
-int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)
+int rti_sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)
 {
     rt_vec3 f = v_sub(r->o, p->c);
     float a = v_dot(r->d, r->d);
@@ -26,40 +26,40 @@ int sphere_roots(const prim_sphere *p, const ray_ctx *r, float *t0, float *t1)
 
 /* An inside-only sphere hides the outer side: a root counts only where the
  * ray is leaving (moving outwards), i.e. the larger root. */
-int sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_sphere_intersect(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     float t0, t1;
-    if (!sphere_roots(p, r, &t0, &t1)) return 0;
+    if (!rti_sphere_roots(p, r, &t0, &t1)) return 0;
     if (!sphere_inside_only(p) && t0 > tmin && t0 < tmax) { h->t = t0; return 1; }
     if (t1 > tmin && t1 < tmax) { h->t = t1; return 1; }
     return 0;
 }
 
-int sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax)
+int rti_sphere_crossings(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax)
 {
     float t0, t1;
     int n = 0;
-    if (!sphere_roots(p, r, &t0, &t1)) return 0;
+    if (!rti_sphere_roots(p, r, &t0, &t1)) return 0;
     if (!sphere_inside_only(p) && t0 > tmin && t0 < tmax) n++;
     if (t1 > tmin && t1 < tmax) n++;
     return n;
 }
 
-void sphere_bounds(const prim_sphere *p, bvh_box *b)
+void rti_sphere_bounds(const prim_sphere *p, bvh_box *b)
 {
     b->lo[0] = p->c.x - p->r; b->lo[1] = p->c.y - p->r; b->lo[2] = p->c.z - p->r;
     b->hi[0] = p->c.x + p->r; b->hi[1] = p->c.y + p->r; b->hi[2] = p->c.z + p->r;
     box_pad(b);
 }
 
-rt_vec3 sphere_normal(const prim_sphere *p, rt_vec3 point)
+rt_vec3 rti_sphere_normal(const prim_sphere *p, rt_vec3 point)
 {
     return v_norm(v_sub(point, p->c));
 }
 
-void sphere_surface(const prim_sphere *p, hit_surface *o)
+void rti_sphere_surface(const prim_sphere *p, hit_surface *o)
 {
-    o->ng = sphere_normal(p, o->p);
+    o->ng = rti_sphere_normal(p, o->p);
     /* o + t d carries the error of t, which grows with the ray's length;
      * back on the surface the point's error is a few ULPs of its own
      * coordinates, which is what offset.c assumes (pbrt reprojects sphere

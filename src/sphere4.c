@@ -3,10 +3,10 @@
  * 2019) on one SSE lane per sphere, centres and radii
  * structure-of-arrays in the leaf.
  *
- * Each lane performs exactly the IEEE operations of sphere_roots in the
+ * Each lane performs exactly the IEEE operations of rti_sphere_roots in the
  * same order (sqrt and division are correctly rounded in SSE as in
  * scalar code), so the SSE path, the scalar path (-DWHITTED_SCALAR) and
- * sphere_intersect agree bit for bit.  Which root counts is then decided
+ * rti_sphere_intersect agree bit for bit.  Which root counts is then decided
  * lane by lane in order with a shrinking tmax, as a sequential loop
  * would. */
 #include "scene_layout.h"
@@ -16,7 +16,7 @@
 #define USE_SSE 1
 #endif
 
-void sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
+void rti_sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
 {
     int lane;
     for (lane = 0; lane < 4; lane++) {
@@ -42,7 +42,7 @@ static inline int pick_root(int inside_only, float t0, float t1, float tmin, flo
 }
 
 #ifdef USE_SSE
-/* Both roots per lane (t0 <= t1, as sphere_roots orders them); the mask
+/* Both roots per lane (t0 <= t1, as rti_sphere_roots orders them); the mask
  * has the lanes whose line meets the sphere. */
 static int sph4_roots(const sph4_block *b, const ray_ctx *r, float t0[4], float t1[4])
 {
@@ -97,13 +97,13 @@ static inline int pick_lanes(const sph4_block *b, const float t0[4], const float
 }
 
 #ifndef USE_SSE
-/* sphere_roots per lane, as the SSE path gives them (mask: the lanes whose
+/* rti_sphere_roots per lane, as the SSE path gives them (mask: the lanes whose
  * line meets their sphere). */
 static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float t0[4], float t1[4])
 {
     int lane, m = 0;
     for (lane = 0; lane < 4; lane++)
-        if (b->sph[lane] != NO_REF && sphere_roots(&s->spheres[b->sph[lane]], r, &t0[lane], &t1[lane]))
+        if (b->sph[lane] != NO_REF && rti_sphere_roots(&s->spheres[b->sph[lane]], r, &t0[lane], &t1[lane]))
             m |= 1 << lane;
     return m;
 }
@@ -112,15 +112,15 @@ static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, 
 #define ROOTS(b, s, r, t0, t1) ((void)(s), sph4_roots(b, r, t0, t1))
 #endif
 
-int sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     float t0[4], t1[4];
     int m = ROOTS(b, s, r, t0, t1);
     return m ? pick_lanes(b, t0, t1, m, tmin, tmax, h) : 0;
 }
 
-int sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
+int rti_sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
     hit_rec h;
-    return sph4_closest(b, s, r, tmin, tmax, &h);   /* any lane in range is a hit */
+    return rti_sph4_closest(b, s, r, tmin, tmax, &h);   /* any lane in range is a hit */
 }

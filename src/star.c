@@ -41,14 +41,14 @@
  * Angles (in double, here only) also check that every wedge turns the
  * same way by less than half a turn and that they add up to one turn: a
  * polygon winding twice round c (an {8/3} star) passes the edge test of
- * polygon_star_centre but is not one fan. */
-int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half)
+ * rti_polygon_star_centre but is not one fan. */
+int rti_star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uint32_t *half)
 {
-    int drop = polygon_drop_axis(normal);
+    int drop = rti_polygon_drop_axis(normal);
     double sign = v_comp(normal, drop) >= 0 ? 1.0 : -1.0, turn = 0;
     float cx, cy, x0, y0;
     int32_t i;
-    if (n < STAR_MIN_VERTICES || !polygon_star_centre(v, n, normal, centre)) return 0;
+    if (n < STAR_MIN_VERTICES || !rti_polygon_star_centre(v, n, normal, centre)) return 0;
     *half = 0;
     polygon_project(*centre, drop, &cx, &cy);
     polygon_project(v[0], drop, &x0, &y0);
@@ -75,7 +75,7 @@ int star_setup(const rt_vec3 *v, int32_t n, rt_vec3 normal, rt_vec3 *centre, uin
  * |cos| = 2^-14 D / h every wedge is tested (graze = 2^-14 / h): in
  * tests/check_star.c 2^-17 still let such rays through, 2^-16 none in 11
  * million. */
-void star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c)
+void rti_star_tolerances(prim_polygon *p, const rt_vec3 *v, rt_vec3 c)
 {
     double dev = 0, h = INFINITY;
     uint32_t i;
@@ -154,7 +154,7 @@ static FORCE_INLINE int scan_rule(const prim_polygon *p, const rt_vec3 *pool, co
     return found;
 }
 
-int star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_star_scan(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return scan_rule(p, pool, r, tmin, tmax, h, 0);
 }
@@ -220,7 +220,7 @@ static FORCE_INLINE uint32_t star_guess(const prim_polygon *p, const rt_vec3 *v,
     return k;
 }
 
-/* once = 1: every wedge decided by the half-open rule (star_crossing). */
+/* once = 1: every wedge decided by the half-open rule (rti_star_crossing). */
 static FORCE_INLINE int star_rule(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin,
                                   float tmax, hit_rec *h, int once)
 {
@@ -247,7 +247,7 @@ static FORCE_INLINE int star_rule(const prim_polygon *p, const rt_vec3 *pool, co
     if (!(t > tmin - slack && t < tmax + slack)) return 0;
     /* Clearly outside the disk that holds every wedge: no wedge is hit
      * (the margin covers the plane hit's float error, by the same 2^-12
-     * of the distances as the inner disk of star_occludes, and a t off by
+     * of the distances as the inner disk of rti_star_occludes, and a t off by
      * slack).  Rays through a box corner or between the teeth stop here. */
     {
         rt_vec3 e = v_sub(v_madd(r->o, r->d, t), c);
@@ -294,12 +294,12 @@ static FORCE_INLINE int star_rule(const prim_polygon *p, const rt_vec3 *pool, co
     return found;
 }
 
-int star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_star_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return star_rule(p, pool, r, tmin, tmax, h, 0);
 }
 
-int star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return star_rule(p, pool, r, tmin, tmax, h, 1);
 }
@@ -308,12 +308,12 @@ int star_crossing(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, 
  * (tmin, tmax) is a hit whichever wedge the fan would have found it in
  * (the wedge search and its Woop test are what cost), so it is answered
  * from the plane alone.  Margins: the plane's t against the wedge's by
- * star_intersect's own early-out slack; the hit point by 2^-12 of the
+ * rti_star_intersect's own early-out slack; the hit point by 2^-12 of the
  * distances involved (its float error is a few ULPs of them).  Grazing
  * rays, where the fan's rounding decides, and everything near the rim or
- * the interval's ends take star_intersect; tests/check_star.c compares
+ * the interval's ends take rti_star_intersect; tests/check_star.c compares
  * the two on every kind of ray. */
-int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax)
+int rti_star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, float tmin, float tmax)
 {
     const rt_vec3 c = pool[p->first];
     float dn = v_dot(p->n, r->d), far, dist = v_maxabs(v_sub(c, r->o));
@@ -328,16 +328,16 @@ int star_occludes(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r, 
             if (lim > 0 && v_dot(e, e) < lim * lim) return 1;
         }
     }
-    return star_intersect(p, pool, r, tmin, tmax, &tmp);
+    return rti_star_intersect(p, pool, r, tmin, tmax, &tmp);
 }
 
-void star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o)
+void rti_star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o)
 {
     /* The wedge's point and normal, exactly as its fan triangle gave
      * them: a star shades bit for bit like the fan. */
     const rt_vec3 *v = pool + p->first;
     o->p = blend3(v[0], v[1 + h->part], v[1 + (h->part + 1 == p->count ? 0 : h->part + 1)], h->u, h->v);
-    o->ng = v[1 + p->count + h->part];        /* the wedge's triangle_geom_normal, kept at add */
+    o->ng = v[1 + p->count + h->part];        /* the wedge's rti_triangle_geom_normal, kept at add */
     o->primitive = (int32_t)h->part;
     o->u = h->u; o->v = h->v;
 }

@@ -43,7 +43,7 @@ static const float srgb_to_linear[256] = {
     0.938685728f, 0.947306537f, 0.955973353f, 0.964686248f, 0.97344529f, 0.98225055f, 0.991102097f, 1.0f
 };
 
-float texture_srgb_decode(uint8_t c) { return srgb_to_linear[c]; }
+float rti_texture_srgb_decode(uint8_t c) { return srgb_to_linear[c]; }
 
 static int wrap_index(int i, int n, int wrap)
 {
@@ -74,7 +74,7 @@ static rt_vec3 lerp3(rt_vec3 a, rt_vec3 b, float f) { return v_add(a, v_scale(v_
 /* Image lookup at texture coordinates (s, t): texel centres at
  * ((i + 1/2) / w, (j + 1/2) / h).  Repeat first takes the fraction and
  * clamp the unit interval, so no coordinate overflows an int. */
-rt_vec3 texture_image(const prim_texture *p, float s, float t)
+rt_vec3 rti_texture_image(const prim_texture *p, float s, float t)
 {
     const rt_texture *tx = &p->t;
     int w = tx->width, h = tx->height, x0, y0;
@@ -125,7 +125,7 @@ static float grad(int h, float x, float y, float z)
 static int P(int i) { return perm[i & 255]; }
 
 /* Perlin's improved gradient noise, in about [-1, 1]. */
-float texture_perlin(float x, float y, float z)
+float rti_texture_perlin(float x, float y, float z)
 {
     float fx = floorf(x), fy = floorf(y), fz = floorf(z);
     /* The lattice cell modulo 256, taken in float so no coordinate
@@ -145,12 +145,12 @@ float texture_perlin(float x, float y, float z)
 }
 
 /* The texture's colour at surface coordinates (u, v) and point p. */
-rt_vec3 texture_eval(const prim_texture *p, float u, float v, rt_vec3 point)
+rt_vec3 rti_texture_eval(const prim_texture *p, float u, float v, rt_vec3 point)
 {
     const rt_texture *t = &p->t;
     float s = u * t->scale_u + t->offset_u, q = v * t->scale_v + t->offset_v;
     switch (t->kind) {
-    case RT_TEX_IMAGE: return texture_image(p, s, q);
+    case RT_TEX_IMAGE: return rti_texture_image(p, s, q);
     case RT_TEX_CHECKER: {
         /* Parity of floor(s) + floor(t), in float (no int overflow). */
         float a = floorf(s) + floorf(q);
@@ -161,7 +161,7 @@ rt_vec3 texture_eval(const prim_texture *p, float u, float v, rt_vec3 point)
         float sum = 0, amp = 1, norm = 0, f = t->frequency, x;
         int o;
         for (o = 0; o < t->octaves; o++, amp *= 0.5f, f *= 2.0f) {
-            sum += amp * texture_perlin(point.x * f, point.y * f, point.z * f);
+            sum += amp * rti_texture_perlin(point.x * f, point.y * f, point.z * f);
             norm += amp;
         }
         x = 0.5f + 0.5f * sum / norm;
@@ -174,12 +174,12 @@ rt_vec3 texture_eval(const prim_texture *p, float u, float v, rt_vec3 point)
 /* (u, v) of a point on a plane of unit normal n (frame of Duff et al.). */
 static void planar(rt_vec3 n, rt_vec3 p, surface_uv *o)
 {
-    optics_frame(n, &o->dpdu, &o->dpdv);
+    rti_optics_frame(n, &o->dpdu, &o->dpdv);
     o->u = v_dot(p, o->dpdu);
     o->v = v_dot(p, o->dpdv);
 }
 
-/* A mesh triangle with texture coordinates: (u, v) as hit_complete
+/* A mesh triangle with texture coordinates: (u, v) as rti_hit_complete
  * interpolated them, and dp/du, dp/dv solved from its edges and their uv
  * differences (the tangent frame of normal maps, Lengyel 2001); without
  * them, or where the uv triangle is degenerate, the planar frame. */
@@ -212,7 +212,7 @@ static void mesh_uv_surface(const rt_scene *s, const hit_rec *h, const rt_hit *h
 
 /* The documented parameterisation of each kind (whitted.h) and its
  * derivatives dp/du, dp/dv. */
-void texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o)
+void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o)
 {
     uint32_t i = REF_INDEX(h->ref);
     rt_vec3 p = hit->point;
@@ -239,7 +239,7 @@ void texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, sur
         const prim_cone *c = &s->cones[i];
         rt_vec3 t1, t2, w = v_sub(p, c->base), q, radial;
         float a = v_dot(w, c->axis), x, y, phi, r, pi = 3.14159265358979f;
-        optics_frame(c->axis, &t1, &t2);
+        rti_optics_frame(c->axis, &t1, &t2);
         q = v_madd(w, c->axis, -a);
         x = v_dot(q, t1); y = v_dot(q, t2);
         phi = atan2f(y, x);
@@ -257,7 +257,7 @@ void texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, sur
 /* The height of a bump map at (u, v), p. */
 static float height(const prim_texture *t, float strength, float u, float v, rt_vec3 p)
 {
-    return strength * texture_eval(t, u, v, p).x;
+    return strength * rti_texture_eval(t, u, v, p).x;
 }
 
 /* A step in u (or v) of about one texel (images), a hundredth of a noise
@@ -292,7 +292,7 @@ static rt_vec3 bend_towards(rt_vec3 n, rt_vec3 ng, rt_vec3 dir, float lo)
 /* Bent towards ng until both ng and the viewer see its front by a cosine
  * of 0.01 or more (whitted.h, rt_scene_set_material_map).  The first
  * bend leaves n . ng >= 0.01 and the second only adds ng, which keeps it. */
-rt_vec3 texture_clamp_normal(rt_vec3 n, rt_vec3 ng, rt_vec3 view)
+rt_vec3 rti_texture_clamp_normal(rt_vec3 n, rt_vec3 ng, rt_vec3 view)
 {
     const float lo = 0.01f;
     n = v_norm(bend_towards(n, ng, ng, lo));
@@ -302,16 +302,16 @@ rt_vec3 texture_clamp_normal(rt_vec3 n, rt_vec3 ng, rt_vec3 view)
 
 /* The material of a hit with its maps applied (colours multiplied, the
  * shading normal bent); view points from the hit towards the viewer. */
-void texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view, rt_material *m)
+void rti_texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view, rt_material *m)
 {
     const material_maps *mm = &s->maps[h->material];
     surface_uv su;
     int k;
-    texture_surface(s, hr, h, &su);
+    rti_texture_surface(s, hr, h, &su);
     for (k = RT_MAP_AMBIENT; k <= RT_MAP_TRANSMISSIVE; k++) {
         rt_vec3 *field, c;
         if (mm->tex[k] < 0) continue;
-        c = texture_eval(&s->textures[mm->tex[k]], su.u, su.v, h->point);
+        c = rti_texture_eval(&s->textures[mm->tex[k]], su.u, su.v, h->point);
         field = k == RT_MAP_AMBIENT ? &m->ambient : k == RT_MAP_DIFFUSE ? &m->diffuse : k == RT_MAP_SPECULAR
                 ? &m->specular : k == RT_MAP_REFLECTIVE ? &m->reflective : &m->transmissive;
         *field = v_mul(*field, c);
@@ -333,7 +333,7 @@ void texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view
         }
         if (mm->tex[RT_MAP_NORMAL] >= 0) {
             /* Tangent space (dp/du, dp/dv, n), Gram-Schmidt from the surface. */
-            rt_vec3 c = texture_eval(&s->textures[mm->tex[RT_MAP_NORMAL]], su.u, su.v, h->point), t, b;
+            rt_vec3 c = rti_texture_eval(&s->textures[mm->tex[RT_MAP_NORMAL]], su.u, su.v, h->point), t, b;
             t = v_madd(su.dpdu, n, -v_dot(su.dpdu, n));
             if (v_dot(t, t) > 0) {
                 t = v_norm(t);
@@ -343,6 +343,6 @@ void texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 view
                                  v_scale(n, 2 * c.z - 1)));
             }
         }
-        if (v_finite(n)) h->normal = texture_clamp_normal(n, h->geom_normal, view);
+        if (v_finite(n)) h->normal = rti_texture_clamp_normal(n, h->geom_normal, view);
     }
 }

@@ -9,30 +9,30 @@
  * tools/stability/textbook.c: it does not ship in the core. */
 #include "geom.h"
 
-int triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return woop_hit(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), r, tmin, tmax, h);
 }
 
-int triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     return woop_hit_rule(woop_vertex(r, p->v0), woop_vertex(r, p->v1), woop_vertex(r, p->v2), &p->v0, &p->v1,
                          &p->v2, r, tmin, tmax, h, 1);
 }
 
-void triangle_bounds(const prim_triangle *p, bvh_box *b)
+void rti_triangle_bounds(const prim_triangle *p, bvh_box *b)
 {
     rt_vec3 lo = v_min(p->v0, v_min(p->v1, p->v2)), hi = v_max(p->v0, v_max(p->v1, p->v2));
     b->lo[0] = lo.x; b->lo[1] = lo.y; b->lo[2] = lo.z;
     b->hi[0] = hi.x; b->hi[1] = hi.y; b->hi[2] = hi.z;
 }
 
-rt_vec3 triangle_geom_normal(const prim_triangle *p)
+rt_vec3 rti_triangle_geom_normal(const prim_triangle *p)
 {
     return v_norm(v_cross(v_sub(p->v1, p->v0), v_sub(p->v2, p->v0)));
 }
 
-void triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o)
+void rti_triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o)
 {
     /* The point from barycentrics lies on the triangle's plane, which
      * keeps the offset origin on the right side. */

@@ -4,10 +4,10 @@
  * the leaf (as Embree's triangle4 does) so the ray's shear permutation is
  * just a choice of rows.
  *
- * Each lane performs exactly the IEEE operations of triangle_intersect in
+ * Each lane performs exactly the IEEE operations of rti_triangle_intersect in
  * the same order, and a lane whose edge function is exactly zero (the
- * case triangle_intersect redoes in double) is handed to
- * triangle_intersect itself, so the SSE path, the scalar path
+ * case rti_triangle_intersect redoes in double) is handed to
+ * rti_triangle_intersect itself, so the SSE path, the scalar path
  * (-DWHITTED_SCALAR) and the one-triangle test agree bit for bit.  Of
  * several hits the nearest wins and, at equal t, the lower lane: what a
  * sequential loop with a shrinking tmax keeps. */
@@ -19,7 +19,7 @@
 #define USE_SSE 1
 #endif
 
-void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
+void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
 {
     int lane, a;
     for (lane = 0; lane < 4; lane++) {
@@ -42,7 +42,7 @@ void tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
 }
 
 
-int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     int lane, found = 0;
 #ifdef USE_SSE
@@ -55,7 +55,7 @@ int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float
             if (!(t[lane] < tmax)) continue;
             tmp.t = t[lane]; tmp.u = u[lane]; tmp.v = v[lane];
         } else if (!(slow & (1 << lane)) ||
-                   !triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
+                   !rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
             continue;
         }
         tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]);
@@ -65,7 +65,7 @@ int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float
     for (lane = 0; lane < 4; lane++) {
         hit_rec tmp;
         if (b->tri[lane] == NO_REF) continue;
-        if (triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
+        if (rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -74,7 +74,7 @@ int tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float
     return found;
 }
 
-int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
+int rti_tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
     int lane;
 #ifdef USE_SSE
@@ -83,12 +83,12 @@ int tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmi
     hit_rec tmp;
     if (m) return 1;
     for (lane = 0; lane < 4; lane++)
-        if ((slow & (1 << lane)) && triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
+        if ((slow & (1 << lane)) && rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
             return 1;
 #else
     hit_rec tmp;
     for (lane = 0; lane < 4; lane++)
-        if (b->tri[lane] != NO_REF && triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
+        if (b->tri[lane] != NO_REF && rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
             return 1;
 #endif
     return 0;

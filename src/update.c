@@ -11,7 +11,7 @@ static rt_status check_updatable(rt_scene *s, const char *what)
 {
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (!s->committed)
-        return scene_fail(s, RT_ERR_NOT_COMMITTED, "%s: commit the scene first; before it, change the adds", what);
+        return rti_scene_fail(s, RT_ERR_NOT_COMMITTED, "%s: commit the scene first; before it, change the adds", what);
     return RT_OK;
 }
 
@@ -44,9 +44,9 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
     int32_t i;
     if (e) return e;
     if ((i = find_sphere(s, object)) < 0)
-        return scene_fail(s, RT_ERR_BAD_ID, "update_sphere: object %d is not a sphere of this scene", (int)object);
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "update_sphere: object %d is not a sphere of this scene", (int)object);
     if (!v_finite(center) || !isfinite(radius) || radius <= 0)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
                           (double)radius);
     /* In the scene's own coordinates if commit re-centred it (recentre.c). */
     s->spheres[i].c = s->recentred ? v_sub(center, s->origin) : center;
@@ -63,15 +63,15 @@ rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positio
     uint32_t v;
     if (e) return e;
     if ((i = find_mesh(s, object)) < 0)
-        return scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
     m = &s->meshes[i];
-    if (!positions) return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: positions is NULL");
+    if (!positions) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: positions is NULL");
     if (vertex_count != m->vertex_count)
-        return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: mesh %d has %u vertices, got %u", (int)object,
+        return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: mesh %d has %u vertices, got %u", (int)object,
                           (unsigned)m->vertex_count, (unsigned)vertex_count);
     for (v = 0; v < 3 * m->vertex_count; v++)
         if (!isfinite(positions[v]))
-            return scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: vertex %u is not finite", (unsigned)(v / 3));
+            return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: vertex %u is not finite", (unsigned)(v / 3));
     for (v = 0; v < m->vertex_count; v++) {
         rt_vec3 p = v3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
         s->mesh_vertices[m->first_vertex + v] = s->recentred ? v_sub(p, s->origin) : p;
@@ -84,7 +84,7 @@ rt_status rt_scene_refit(rt_scene *s)
 {
     rt_status e = check_updatable(s, "refit");
     if (e) return e;
-    if (s->committed == 2) bvh_refit(s);
+    if (s->committed == 2) rti_bvh_refit(s);
     s->committed = 1;
     return RT_OK;
 }

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include "util.h"
 
-void msg_printf(char *msg, size_t size, const char *fmt, ...)
+void rti_msg_printf(char *msg, size_t size, const char *fmt, ...)
 {
     va_list ap;
     if (!msg || size == 0) return;

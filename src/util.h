@@ -9,6 +9,6 @@
 #include <stdarg.h>
 
 /* ---- small helpers */
-void msg_printf(char *msg, size_t size, const char *fmt, ...);
+void rti_msg_printf(char *msg, size_t size, const char *fmt, ...);
 
 #endif

@@ -14,13 +14,13 @@ static inline float brute_nearest(const rt_scene *s, const ray_ctx *r)
     hit_rec tmp;
     uint32_t k;
     for (k = 0; k < s->used.spheres; k++)
-        if (sphere_intersect(&s->spheres[k], r, 0.0f, best, &tmp)) best = tmp.t;
+        if (rti_sphere_intersect(&s->spheres[k], r, 0.0f, best, &tmp)) best = tmp.t;
     for (k = 0; k < s->used.cones; k++)
-        if (cone_intersect(&s->cones[k], r, 0.0f, best, &tmp)) best = tmp.t;
+        if (rti_cone_intersect(&s->cones[k], r, 0.0f, best, &tmp)) best = tmp.t;
     for (k = 0; k < s->used.triangles; k++)
-        if (triangle_intersect(&s->triangles[k], r, 0.0f, best, &tmp)) best = tmp.t;
+        if (rti_triangle_intersect(&s->triangles[k], r, 0.0f, best, &tmp)) best = tmp.t;
     for (k = 0; k < s->used.planes; k++)
-        if (plane_intersect(&s->planes[k], r, 0.0f, best, &tmp)) best = tmp.t;
+        if (rti_plane_intersect(&s->planes[k], r, 0.0f, best, &tmp)) best = tmp.t;
     return best;
 }
 

@@ -110,8 +110,8 @@ START_TEST(half_boxes_hold_their_halves)
         e1[1] = ax[2] * e0[0] - ax[0] * e0[2];
         e1[2] = ax[0] * e0[1] - ax[1] * e0[0];
         mid = 0.5 * (double)p.height;
-        cone_part_bounds(&p, 0.0, mid, &lo);
-        cone_part_bounds(&p, mid, p.height, &hi);
+        rti_cone_part_bounds(&p, 0.0, mid, &lo);
+        rti_cone_part_bounds(&p, mid, p.height, &hi);
         for (i = 0; i <= 64; i++) {
             double sh = (double)p.height * i / 64, r = p.r0 + p.k * sh;
             for (j = 0; j < 32; j++) {

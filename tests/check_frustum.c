@@ -1,8 +1,8 @@
-/* check_frustum.c -- frustum_bundle_misses (src/frustum.c) may say "all of
+/* check_frustum.c -- rti_frustum_bundle_misses (src/frustum.c) may say "all of
  * these rays miss" only when every one of them does: on SPD scenes,
  * bundles of eye-like rays from one origin (narrow and wide, some with a
  * zero or mixed-sign direction component) are checked ray by ray against
- * bvh_closest.  And the renderer, which skips the rays of such bundles,
+ * rti_bvh_closest.  And the renderer, which skips the rays of such bundles,
  * must count as eye hits exactly the eye rays that hit when traced here
  * one by one, and give the image of 1x1 tiles (bundles of at most 2 in
  * SPD mode, none otherwise).  The build without bundles or shadow cache
@@ -34,14 +34,14 @@ static void check_bundles(const char *name)
         }
         if (b % 16 == 0) { dirs[0].x = 0.0f; mixed++; }          /* a zero component */
         if (b % 16 == 1) { dirs[0].y = -dirs[1].y; mixed++; }     /* mixed signs */
-        misses = frustum_bundle_misses(s, cam.from, dirs, tmins, n, NULL);
+        misses = rti_frustum_bundle_misses(s, cam.from, dirs, tmins, n, NULL);
         if (!misses) continue;
         proven++;
         for (i = 0; i < n; i++) {
             ray_ctx r;
             hit_rec h;
             ray_ctx_init(&r, cam.from, dirs[i]);
-            ck_assert_msg(!bvh_closest(s, &r, tmins[i], INFINITY, &h, NULL),
+            ck_assert_msg(!rti_bvh_closest(s, &r, tmins[i], INFINITY, &h, NULL),
                           "%s bundle %d ray %d: said to miss, hits at t = %g", name, b, i, (double)h.t);
         }
     }
@@ -68,16 +68,16 @@ static uint64_t eye_hits_one_by_one(const rt_scene *s, const rt_camera *cam, int
     camera_frame f;
     uint64_t hits = 0;
     int x, y, n = spd ? 1 : 0;
-    ck_assert_int_eq(camera_frame_init(cam, w, h, spd, &f, NULL, 0), RT_OK);
+    ck_assert_int_eq(rti_camera_frame_init(cam, w, h, spd, &f, NULL, 0), RT_OK);
     for (y = 0; y < h + n; y++)
         for (x = 0; x < w + n; x++) {
             rt_vec3 d;
             float tmin, o = spd ? 0.0f : 0.5f;
             ray_ctx r;
             hit_rec hr;
-            camera_frame_ray(&f, (float)x + o, (float)y + o, &d, &tmin);
+            rti_camera_frame_ray(&f, (float)x + o, (float)y + o, &d, &tmin);
             ray_ctx_init(&r, f.eye, d);
-            hits += (uint64_t)bvh_closest(s, &r, tmin, INFINITY, &hr, NULL);
+            hits += (uint64_t)rti_bvh_closest(s, &r, tmin, INFINITY, &hr, NULL);
         }
     return hits;
 }

@@ -15,14 +15,14 @@ START_TEST(lobe_samples_follow_the_phong_distribution)
     static double cs[N];
     uint32_t g = 99;
     int i, k;
-    optics_frame(n, &t, &b);
+    rti_optics_frame(n, &t, &b);
     ck_assert(fabsf(v_dot(t, n)) < 1e-6f && fabsf(v_dot(b, n)) < 1e-6f && fabsf(v_dot(t, b)) < 1e-6f);
     for (k = 0; k < 4; k++) {
         int bins[BINS] = {0};
         double ks = 0, chi = 0;
         for (i = 0; i < N; i++) {
             float u = (float)test_urand(&g), v = (float)test_urand(&g);
-            rt_vec3 d = optics_lobe(n, t, b, es[k], u, v);
+            rt_vec3 d = rti_optics_lobe(n, t, b, es[k], u, v);
             double phi = atan2(v_dot(d, b), v_dot(d, t));
             ck_assert(fabsf(v_len(d) - 1) < 1e-5f);
             cs[i] = v_dot(d, n);
@@ -56,10 +56,10 @@ START_TEST(ks_test_sees_a_wrong_exponent)
     double ks = 0;
     int i, j;
     static double cs[N];
-    optics_frame(n, &t, &b);
+    rti_optics_frame(n, &t, &b);
     for (i = 0; i < N; i++) {
         float u = (float)test_urand(&g), v = (float)test_urand(&g);
-        cs[i] = v_dot(optics_lobe(n, t, b, 11, u, v), n);   /* "e = 10" sampled with 11 */
+        cs[i] = v_dot(rti_optics_lobe(n, t, b, 11, u, v), n);   /* "e = 10" sampled with 11 */
     }
     for (i = 1; i <= 200; i++) {
         double c = pow(i / 200.0, 1.0 / 11), want = pow(c, 11), got = 0;

@@ -17,7 +17,7 @@ START_TEST(reflect_keeps_angle_and_plane)
     for (k = 0; k < 1000; k++) {
         rt_vec3 n = v_norm(v3((float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f));
         rt_vec3 i = v_norm(v3((float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f, (float)frand(&seed) - 0.5f));
-        rt_vec3 r = optics_reflect(i, n);
+        rt_vec3 r = rti_optics_reflect(i, n);
         ck_assert_double_eq_tol(v_dot(r, n), -v_dot(i, n), 1e-5);
         ck_assert_double_eq_tol(v_len(r), 1.0, 1e-5);
         ck_assert_double_eq_tol(v_dot(v_cross(i, n), r), 0.0, 1e-5); /* coplanar */
@@ -34,7 +34,7 @@ START_TEST(refract_obeys_snell)
         double ti = frand(&seed) * 1.5, n1 = 1.0 + frand(&seed), n2 = 1.0 + frand(&seed);
         rt_vec3 n = v3(0, 0, 1), i = v3((float)sin(ti), 0, (float)-cos(ti)), t;
         double s2 = (n1 / n2) * sin(ti);
-        int ok = optics_refract(i, n, (float)(n1 / n2), &t);
+        int ok = rti_optics_refract(i, n, (float)(n1 / n2), &t);
         if (s2 < 0.999) {
             ck_assert_int_eq(ok, 1);
             ck_assert_double_eq_tol(n1 * sin(ti), n2 * sqrt(t.x * t.x + t.y * t.y), 2e-5);
@@ -54,10 +54,10 @@ START_TEST(total_internal_reflection_at_critical_angle)
     rt_vec3 n = v3(0, 0, 1), t;
     rt_vec3 below = v3((float)sin(tc - 1e-3), 0, (float)-cos(tc - 1e-3));
     rt_vec3 above = v3((float)sin(tc + 1e-3), 0, (float)-cos(tc + 1e-3));
-    ck_assert_int_eq(optics_refract(below, n, (float)(n1 / n2), &t), 1);
-    ck_assert_int_eq(optics_refract(above, n, (float)(n1 / n2), &t), 0);
-    ck_assert_double_eq_tol(optics_fresnel_exact((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
-    ck_assert_double_eq_tol(optics_schlick((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
+    ck_assert_int_eq(rti_optics_refract(below, n, (float)(n1 / n2), &t), 1);
+    ck_assert_int_eq(rti_optics_refract(above, n, (float)(n1 / n2), &t), 0);
+    ck_assert_double_eq_tol(rti_optics_fresnel_exact((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
+    ck_assert_double_eq_tol(rti_optics_schlick((float)cos(tc + 1e-3), 1.5f, 1.0f), 1.0, 1e-6);
 }
 END_TEST
 
@@ -68,9 +68,9 @@ START_TEST(exact_fresnel_known_values)
     double n1 = 1.0, n2 = 1.5, r0 = pow((n1 - n2) / (n1 + n2), 2), tb = atan(n2 / n1);
     double ct = sqrt(1 - pow(n1 / n2 * sin(tb), 2));
     double rs = pow((n1 * cos(tb) - n2 * ct) / (n1 * cos(tb) + n2 * ct), 2);
-    ck_assert_double_eq_tol(optics_fresnel_exact(1.0f, 1.0f, 1.5f), r0, 1e-7);
-    ck_assert_double_eq_tol(optics_fresnel_exact((float)cos(tb), 1.0f, 1.5f), rs / 2, 1e-6);
-    ck_assert_double_eq_tol(optics_fresnel_exact(0.0f, 1.0f, 1.5f), 1.0, 1e-6);
+    ck_assert_double_eq_tol(rti_optics_fresnel_exact(1.0f, 1.0f, 1.5f), r0, 1e-7);
+    ck_assert_double_eq_tol(rti_optics_fresnel_exact((float)cos(tb), 1.0f, 1.5f), rs / 2, 1e-6);
+    ck_assert_double_eq_tol(rti_optics_fresnel_exact(0.0f, 1.0f, 1.5f), 1.0, 1e-6);
 }
 END_TEST
 
@@ -83,10 +83,10 @@ START_TEST(schlick_against_exact)
     for (dir = 0; dir < 2; dir++) {
         float n1 = dir ? 1.5f : 1.0f, n2 = dir ? 1.0f : 1.5f;
         double worst = 0;
-        ck_assert_double_eq_tol(optics_schlick(1.0f, n1, n2), optics_fresnel_exact(1.0f, n1, n2), 1e-7);
+        ck_assert_double_eq_tol(rti_optics_schlick(1.0f, n1, n2), rti_optics_fresnel_exact(1.0f, n1, n2), 1e-7);
         for (k = 0; k <= 1000; k++) {
             float c = (float)k / 1000.0f;
-            double d = fabs(optics_schlick(c, n1, n2) - optics_fresnel_exact(c, n1, n2));
+            double d = fabs(rti_optics_schlick(c, n1, n2) - rti_optics_fresnel_exact(c, n1, n2));
             if (d > worst) { worst = d; worst_k = k; }
         }
         ck_assert_double_lt(worst, 0.05);
@@ -97,7 +97,7 @@ START_TEST(schlick_against_exact)
     {
         float c = 0.5f, r0 = 0.04f;
         double wrong = r0 + (1 - r0) * pow(1 - c * c, 5);
-        ck_assert_double_gt(fabs(optics_schlick(c, 1.0f, 1.5f) - wrong), 0.1);
+        ck_assert_double_gt(fabs(rti_optics_schlick(c, 1.0f, 1.5f) - wrong), 0.1);
     }
 }
 END_TEST
@@ -109,10 +109,10 @@ START_TEST(no_reflection_without_index_change)
     int k;
     for (k = 0; k <= 1000; k++) {
         float c = (float)k / 1000.0f;
-        ck_assert_float_eq(optics_schlick(c, 1.0f, 1.0f), 0.0f);
-        ck_assert_float_eq(optics_fresnel_exact(c, 1.0f, 1.0f), 0.0f);
-        ck_assert_float_eq(optics_schlick(c, 1.7f, 1.7f), 0.0f);
-        ck_assert_float_eq(optics_fresnel_exact(c, 1.7f, 1.7f), 0.0f);
+        ck_assert_float_eq(rti_optics_schlick(c, 1.0f, 1.0f), 0.0f);
+        ck_assert_float_eq(rti_optics_fresnel_exact(c, 1.0f, 1.0f), 0.0f);
+        ck_assert_float_eq(rti_optics_schlick(c, 1.7f, 1.7f), 0.0f);
+        ck_assert_float_eq(rti_optics_fresnel_exact(c, 1.7f, 1.7f), 0.0f);
     }
 }
 END_TEST

@@ -1,4 +1,4 @@
-/* check_shadow_cache.c -- the shadow-ray cache (bvh_shadow's leaf_ref,
+/* check_shadow_cache.c -- the shadow-ray cache (rti_bvh_shadow's leaf_ref,
  * src/bvh_traverse.c) may change the work done, never the answer: with any
  * leaf of the tree remembered -- the right one, a stale one, one the ray
  * passes next to -- the visibility must equal the uncached walk's to the
@@ -14,7 +14,7 @@ static unsigned char big_block[64u << 20];
 static leaf_ref leaves[MAX_LEAVES];
 static bvh_box boxes[MAX_LEAVES];   /* the box of the leaf each came from */
 
-/* Every leaf_ref bvh_shadow can store: one per block of four in a block
+/* Every leaf_ref rti_bvh_shadow can store: one per block of four in a block
  * leaf, one per entry of refs in a plain leaf. */
 static int list_leaves(const rt_scene *s)
 {
@@ -83,7 +83,7 @@ static void check_scene(const char *name)
             rt_vec3 want;
             int k;
             ray_ctx_init(&rc, a, v_scale(d, 1.0f / len));
-            want = bvh_shadow(s, &rc, 1e-4f, tmax, mode, NULL, NULL);
+            want = rti_bvh_shadow(s, &rc, 1e-4f, tmax, mode, NULL, NULL);
             tries[0] = leaves[(int)(test_urand(&g) * n) % n];
             tries[1] = last;
             tries[2].first = 0; tries[2].count = 0;
@@ -92,7 +92,7 @@ static void check_scene(const char *name)
                 uint64_t walked;
                 after = tries[k];
                 memset(&st, 0, sizeof st);
-                got = bvh_shadow(s, &rc, 1e-4f, tmax, mode, &st, &after);
+                got = rti_bvh_shadow(s, &rc, 1e-4f, tmax, mode, &st, &after);
                 walked = st.node_visits;
                 ck_assert_msg(same_vec(got, want), "%s mode %d ray %d try %d: visibility changed by the cache", name,
                               mode, i, k);
@@ -102,7 +102,7 @@ static void check_scene(const char *name)
                     leaf_ref again = after;
                     ck_assert_uint_ne(after.count, 0);
                     memset(&st, 0, sizeof st);
-                    ck_assert(v_is_zero(bvh_shadow(s, &rc, 1e-4f, tmax, mode, &st, &again)));
+                    ck_assert(v_is_zero(rti_bvh_shadow(s, &rc, 1e-4f, tmax, mode, &st, &again)));
                     ck_assert_uint_eq(st.node_visits, 0);
                     ck_assert(memcmp(&again, &after, sizeof again) == 0);
                 } else

@@ -48,7 +48,7 @@ static float transmittance(const rt_scene *s, rt_vec3 o, rt_vec3 d, float tmax)
     ray_ctx rc;
     rt_vec3 t;
     ray_ctx_init(&rc, o, d);
-    t = bvh_shadow(s, &rc, 0.0f, tmax, 0, NULL, NULL);
+    t = rti_bvh_shadow(s, &rc, 0.0f, tmax, 0, NULL, NULL);
     ck_assert_float_eq(t.x, t.y);
     ck_assert_float_eq(t.x, t.z);
     return t.x;
@@ -193,7 +193,7 @@ static void cube_rays(const rt_scene *s, int m)
 }
 
 /* The same cube as one indexed mesh (rt_scene_add_mesh): its triangles
- * go through the mesh's own tree and mesh_shadow, and must count a
+ * go through the mesh's own tree and rti_mesh_shadow, and must count a
  * shared edge or vertex once as well. */
 static rt_scene *mesh_cube(int m)
 {
@@ -296,10 +296,10 @@ START_TEST(opaque_shadows_unchanged)
     ray_ctx rc;
     rt_vec3 t;
     ray_ctx_init(&rc, V(0, 0, -2), V(0, 0, 1));
-    t = bvh_shadow(s, &rc, 0.0f, 4.0f, 1, NULL, NULL);
+    t = rti_bvh_shadow(s, &rc, 0.0f, 4.0f, 1, NULL, NULL);
     ck_assert(v_is_zero(t));
     ray_ctx_init(&rc, V(0, 0, -2), V(0, 0, -1));
-    t = bvh_shadow(s, &rc, 0.0f, 4.0f, 1, NULL, NULL);
+    t = rti_bvh_shadow(s, &rc, 0.0f, 4.0f, 1, NULL, NULL);
     ck_assert_float_eq(t.x, 1.0f);
 }
 END_TEST

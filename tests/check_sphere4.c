@@ -12,7 +12,7 @@ static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_
     int i, found = 0;
     for (i = 0; i < n; i++) {
         hit_rec tmp;
-        if (sphere_intersect(&s->spheres[idx[i]], r, tmin, tmax, &tmp)) {
+        if (rti_sphere_intersect(&s->spheres[idx[i]], r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_SPHERE, idx[i]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -71,12 +71,12 @@ START_TEST(blocks_match_the_one_sphere_test)
         d = v_sub(v_add(s->spheres[idx[0]].c, test_rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
         if (trial % 4 == 1) d = test_rand_point(&g, 2.0f);
         if (v_dot(d, d) == 0) continue;
-        sph4_fill(b, s, idx, n);
+        rti_sph4_fill(b, s, idx, n);
         ray_ctx_init(&r, o, d);
-        f1 = sph4_closest(b, s, &r, 1e-4f, tmax, &h1);
+        f1 = rti_sph4_closest(b, s, &r, 1e-4f, tmax, &h1);
         f2 = seq_closest(s, idx, n, &r, 1e-4f, tmax, &h2);
         ck_assert_int_eq(f1, f2);
-        ck_assert_int_eq(sph4_any(b, s, &r, 1e-4f, tmax), f2);
+        ck_assert_int_eq(rti_sph4_any(b, s, &r, 1e-4f, tmax), f2);
         if (!f1) continue;
         hits++;
         ck_assert_uint_eq(h1.ref, h2.ref);
@@ -120,7 +120,7 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.spheres; i++) {
             hit_rec tmp;
-            if (sphere_intersect(&s->spheres[i], &r, 0.0f, tmax, &tmp)) {
+            if (rti_sphere_intersect(&s->spheres[i], &r, 0.0f, tmax, &tmp)) {
                 tmp.ref = REF_MAKE(RT_KIND_SPHERE, i);
                 best = tmp; tmax = tmp.t; found = 1;
             }

@@ -204,10 +204,10 @@ START_TEST(refraction_critical_angle_direct)
     rt_vec3 n = {0, 1, 0}, i, t;
     double a;
     for (a = tc - 1e-4; a <= tc + 1e-4; a += 1e-6) {
-        float R = optics_fresnel_exact((float)cos(a), 1.5f, 1.0f), S = optics_schlick((float)cos(a), 1.5f, 1.0f);
+        float R = rti_optics_fresnel_exact((float)cos(a), 1.5f, 1.0f), S = rti_optics_schlick((float)cos(a), 1.5f, 1.0f);
         int ok;
         i.x = (float)sin(a); i.y = -(float)cos(a); i.z = 0;
-        ok = optics_refract(i, n, 1.5f, &t);
+        ok = rti_optics_refract(i, n, 1.5f, &t);
         ck_assert(R >= 0 && R <= 1 && S >= 0 && S <= 1);
         if (!ok) { ck_assert_float_eq(R, 1.0f); ck_assert_float_eq(S, 1.0f); }
         else ck_assert(isfinite(t.x) && isfinite(t.y) && t.y <= 0);

@@ -1,7 +1,7 @@
 /* check_star.c -- the star polygon (src/star.c: one primitive for the
  * fan of wedges (c, v_i, v_i+1) of a star-shaped polygon, its wedge found
  * by search) against the fan of triangles it replaced: every wedge given
- * to triangle_intersect, the closest hit kept, as the BVH did with the
+ * to rti_triangle_intersect, the closest hit kept, as the BVH did with the
  * fan.  Random star-shaped polygons (gears, spiky stars, convex ones) in
  * random and axis-aligned planes, rays aimed at random points, vertices,
  * spokes, rim edges and the centre, from near and far, steep and grazing,
@@ -144,7 +144,7 @@ static rt_scene *star_scene(const poly2 *p, rt_vec3 *v)
 }
 
 /* The reference: the fan of triangles (c, v_k, v_k+1) the scene used to
- * store, each through triangle_intersect, the closest kept. */
+ * store, each through rti_triangle_intersect, the closest kept. */
 static int fan_hit(const rt_scene *s, const ray_ctx *rc, float tmin, float tmax, hit_rec *best, int *hits)
 {
     const prim_polygon *q = &s->polygons[0];
@@ -156,7 +156,7 @@ static int fan_hit(const rt_scene *s, const ray_ctx *rc, float tmin, float tmax,
         prim_triangle t;
         hit_rec h;
         t.v0 = pool[0]; t.v1 = pool[1 + k]; t.v2 = pool[1 + (k + 1) % q->count];
-        if (triangle_intersect(&t, rc, tmin, tmax, &h)) {
+        if (rti_triangle_intersect(&t, rc, tmin, tmax, &h)) {
             (*hits)++;
             h.part = k;
             *best = h; tmax = h.t; found = 1;
@@ -196,7 +196,7 @@ static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally
     if (dist > 0 && urand() < 0.15) tmax = (float)dist * (1.0f + (float)urange(-3e-7, 3e-7));
     else if (dist > 0 && urand() < 0.15) tmin = (float)dist * (1.0f + (float)urange(-3e-7, 3e-7));
     ray_ctx_init(&rc, o, dir);
-    got = (polygon_is_star(pp) ? star_intersect : polygon_intersect)(pp, s->polygon_vertices, &rc, tmin, tmax, &hs);
+    got = (polygon_is_star(pp) ? rti_star_intersect : rti_polygon_intersect)(pp, s->polygon_vertices, &rc, tmin, tmax, &hs);
     want = fan_hit(s, &rc, tmin, tmax, &hf, &fan_hits);
     ty->rays++;
     ty->hits += want;
@@ -210,11 +210,11 @@ static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally
     {
         /* The shadow-ray test must give the fan's answer too; count the rays
          * whose plane hit is deep in the inner disk (its shortcut). */
-        int occ = star_occludes(pp, s->polygon_vertices, &rc, tmin, tmax);
+        int occ = rti_star_occludes(pp, s->polygon_vertices, &rc, tmin, tmax);
         rt_vec3 c = s->polygon_vertices[pp->first], e = v_sub(q, c);
         ty->inner += want && v_dot(e, e) < 0.25f * pp->rin * pp->rin && fabs(cosv) > 0.1;
         if (occ != want && ty->occ_mismatch++ < 5)
-            fprintf(stderr, "star_occludes %d vs fan %d, aim %d, cos %g, dist %g, n %u\n", occ, want, aim, cosv,
+            fprintf(stderr, "rti_star_occludes %d vs fan %d, aim %d, cos %g, dist %g, n %u\n", occ, want, aim, cosv,
                     dist, pp->count);
     }
     if (got != want || (got && hs.t != hf.t)) {
@@ -230,7 +230,7 @@ static void one_ray(const rt_scene *s, const poly2 *p, rt_vec3 q, int aim, tally
         const rt_vec3 *pool = s->polygon_vertices + pp->first;
         ck_assert_uint_lt(hs.part, pp->count);
         t.v0 = pool[0]; t.v1 = pool[1 + hs.part]; t.v2 = pool[1 + (hs.part + 1) % pp->count];
-        ck_assert(triangle_intersect(&t, &rc, tmin, tmax, &h));
+        ck_assert(rti_triangle_intersect(&t, &rc, tmin, tmax, &h));
         ck_assert(h.t == hs.t && h.u == hs.u && h.v == hs.v);
     }
 }
@@ -528,9 +528,9 @@ START_TEST(transmittance_counts_one_crossing)
         ray_ctx rc;
         rt_vec3 o = V(targets[i].x + 0.3f, targets[i].y - 0.2f, 2), t;
         ray_ctx_init(&rc, o, v_sub(targets[i], o));
-        t = bvh_shadow(s, &rc, 0, 2, 0, NULL, NULL);
+        t = rti_bvh_shadow(s, &rc, 0, 2, 0, NULL, NULL);
         ck_assert_msg(t.x == 0.5f && t.y == 0.5f && t.z == 0.5f, "target %d: transmittance %g", i, (double)t.x);
-        ck_assert(bvh_any(s, &rc, 0, 2, NULL));
+        ck_assert(rti_bvh_any(s, &rc, 0, 2, NULL));
     }
 }
 END_TEST

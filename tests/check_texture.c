@@ -36,7 +36,7 @@ START_TEST(srgb_decode_matches_the_standard)
 {
     int c;
     for (c = 0; c < 256; c++)
-        ck_assert_msg(fabs(texture_srgb_decode((uint8_t)c) - srgb_formula(c)) < 1e-6, "%d", c);
+        ck_assert_msg(fabs(rti_texture_srgb_decode((uint8_t)c) - srgb_formula(c)) < 1e-6, "%d", c);
 }
 END_TEST
 
@@ -60,16 +60,16 @@ START_TEST(lookup_at_known_coordinates_and_bilinear_weights)
     p = &s->textures[0];
     for (j = 0; j < H; j++)
         for (i = 0; i < W; i++) {
-            rt_vec3 c = texture_image(p, (i + 0.5f) / W, (j + 0.5f) / H);
+            rt_vec3 c = rti_texture_image(p, (i + 0.5f) / W, (j + 0.5f) / H);
             ck_assert(fabsf(c.x - px[j * W + i]) < 1e-6f && c.x == c.y && c.y == c.z);
         }
     for (k = 0; k < 500; k++) {
         double s0 = test_urand(&g) * 3 - 1, t0 = test_urand(&g) * 3 - 1;
         double x = s0 * W - 0.5, y = t0 * H - 0.5, fx = x - floor(x), fy = y - floor(y), want = 0, wantc = 0;
         int x0 = (int)floor(x), y0 = (int)floor(y), dx, dy;
-        rt_vec3 got = texture_image(&s->textures[0], (float)s0, (float)t0);
-        rt_vec3 gotc = texture_image(&s->textures[1], (float)s0, (float)t0);
-        rt_vec3 gotn = texture_image(&s->textures[2], (float)s0, (float)t0);
+        rt_vec3 got = rti_texture_image(&s->textures[0], (float)s0, (float)t0);
+        rt_vec3 gotc = rti_texture_image(&s->textures[1], (float)s0, (float)t0);
+        rt_vec3 gotn = rti_texture_image(&s->textures[2], (float)s0, (float)t0);
         double sc = s0 < 0 ? 0 : s0 > 1 ? 1 : s0, tc = t0 < 0 ? 0 : t0 > 1 ? 1 : t0;
         double xc = sc * W - 0.5, yc = tc * H - 0.5, fxc = xc - floor(xc), fyc = yc - floor(yc);
         int xc0 = (int)floor(xc), yc0 = (int)floor(yc);
@@ -103,7 +103,7 @@ START_TEST(channels_and_formats)
         int32_t id = rt_scene_add_texture(s, &t);
         rt_vec3 c;
         ck_assert_int_ge(id, 0);
-        c = texture_image(&s->textures[id], 0.3f, 0.7f);
+        c = rti_texture_image(&s->textures[id], 0.3f, 0.7f);
         if (ch < 3) ck_assert(fabs(c.x - srgb_formula(200)) < 1e-6 && c.y == c.x && c.z == c.x);
         else ck_assert(fabs(c.x - srgb_formula(200)) < 1e-6 && fabs(c.y - srgb_formula(100)) < 1e-6 &&
                        fabs(c.z - srgb_formula(50)) < 1e-6);
@@ -111,7 +111,7 @@ START_TEST(channels_and_formats)
     {
         rt_texture t = image_tex(1, 1, 3, RT_TEXEL_U8_LINEAR, px);
         int32_t id = rt_scene_add_texture(s, &t);
-        rt_vec3 c = texture_image(&s->textures[id], 0.5f, 0.5f);
+        rt_vec3 c = rti_texture_image(&s->textures[id], 0.5f, 0.5f);
         ck_assert(fabsf(c.x - 200 / 255.0f) < 1e-6f && fabsf(c.z - 50 / 255.0f) < 1e-6f);
     }
 }
@@ -300,13 +300,13 @@ START_TEST(normal_map_and_clamp)
     /* Seen from far along -x at a grazing angle, the leaning normal would
      * face away from the viewer: n . v must stay >= 0.01 (to rounding). */
     {
-        rt_vec3 v = v_norm(V(-10, 0.3f, 0)), ng = V(0, 1, 0), c = texture_clamp_normal(v_norm(V(0.6f, 0.64f, 0.48f)), ng, v);
+        rt_vec3 v = v_norm(V(-10, 0.3f, 0)), ng = V(0, 1, 0), c = rti_texture_clamp_normal(v_norm(V(0.6f, 0.64f, 0.48f)), ng, v);
         ck_assert_msg(v_dot(c, v) > 0.0099f && v_dot(c, ng) > 0.0099f, "clamped n.v %g n.ng %g", (double)v_dot(c, v),
                       (double)v_dot(c, ng));
-        c = texture_clamp_normal(V(0, -1, 0), ng, v);
+        c = rti_texture_clamp_normal(V(0, -1, 0), ng, v);
         ck_assert(v_dot(c, v) > 0.0099f && v_dot(c, ng) > 0.0099f);
         /* a normal the viewer already sees is left alone */
-        c = texture_clamp_normal(v_norm(V(0.1f, 1, 0)), ng, v_norm(V(0.2f, 1, 0)));
+        c = rti_texture_clamp_normal(v_norm(V(0.1f, 1, 0)), ng, v_norm(V(0.2f, 1, 0)));
         ck_assert(fabsf(c.x - v_norm(V(0.1f, 1, 0)).x) < 1e-6f);
     }
 }
@@ -501,7 +501,7 @@ START_TEST(model_map_kd_is_bound)
     ck_assert(ws.scene->textures[0].t.width == 2 && ws.scene->textures[0].t.scale_v == -1);
     /* OBJ (u, v) = (0, 1) is the top-left texel: red */
     {
-        rt_vec3 c = texture_eval(&ws.scene->textures[0], 0.25f, 0.75f, v3(0, 0, 0));
+        rt_vec3 c = rti_texture_eval(&ws.scene->textures[0], 0.25f, 0.75f, v3(0, 0, 0));
         ck_assert_msg(c.x > 0.99f && c.y < 0.01f && c.z < 0.01f, "%g %g %g", (double)c.x, (double)c.y, (double)c.z);
     }
     wt_scene_free(&ws);

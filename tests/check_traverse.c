@@ -11,20 +11,20 @@ static unsigned char big_block[64u << 20];
 
 #if !CONFIG_AVX2_TU
 /* Without the AVX2 build (not x86, or no -mavx2) the library has no
- * _avx2 traversal; bvh_uses_avx2() is 0, these are never called, and the
+ * _avx2 traversal; rti_bvh_uses_avx2() is 0, these are never called, and the
  * names exist only so this test links everywhere. */
-int bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
+int rti_bvh_closest_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *st)
 {
-    return bvh_closest_base(s, r, tmin, tmax, h, st);
+    return rti_bvh_closest_base(s, r, tmin, tmax, h, st);
 }
-int bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
+int rti_bvh_any_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *st)
 {
-    return bvh_any_base(s, r, tmin, tmax, st);
+    return rti_bvh_any_base(s, r, tmin, tmax, st);
 }
-rt_vec3 bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
+rt_vec3 rti_bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *st,
                         leaf_ref *cache)
 {
-    return bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
+    return rti_bvh_shadow_base(s, r, tmin, tmax, opaque_only, st, cache);
 }
 #endif
 
@@ -52,8 +52,8 @@ static void compare_builds(const char *name)
         ray_ctx_init(&r, o, d);
         memset(&ha, 0, sizeof ha);
         memset(&hb, 0, sizeof hb);
-        fa = bvh_closest_base(s, &r, 0.0f, INFINITY, &ha, &sa);
-        fb = bvh_closest_avx2(s, &r, 0.0f, INFINITY, &hb, &sb);
+        fa = rti_bvh_closest_base(s, &r, 0.0f, INFINITY, &ha, &sa);
+        fb = rti_bvh_closest_avx2(s, &r, 0.0f, INFINITY, &hb, &sb);
         ck_assert_int_eq(fa, fb);
         if (fa) {
             hits++;
@@ -63,13 +63,13 @@ static void compare_builds(const char *name)
             if (REF_KIND(ha.ref) == RT_KIND_TRIANGLE)
                 ck_assert(memcmp(&ha.u, &hb.u, sizeof ha.u) == 0 && memcmp(&ha.v, &hb.v, sizeof ha.v) == 0);
         }
-        fa = bvh_any_base(s, &r, 1e-3f, tmax, &sa);
-        fb = bvh_any_avx2(s, &r, 1e-3f, tmax, &sb);
+        fa = rti_bvh_any_base(s, &r, 1e-3f, tmax, &sa);
+        fb = rti_bvh_any_avx2(s, &r, 1e-3f, tmax, &sb);
         ck_assert_int_eq(fa, fb);
         blocked += fa;
         {
-            rt_vec3 ta = bvh_shadow_base(s, &r, 1e-3f, tmax, 0, &sa, NULL);
-            rt_vec3 tb = bvh_shadow_avx2(s, &r, 1e-3f, tmax, 0, &sb, NULL);
+            rt_vec3 ta = rti_bvh_shadow_base(s, &r, 1e-3f, tmax, 0, &sa, NULL);
+            rt_vec3 tb = rti_bvh_shadow_avx2(s, &r, 1e-3f, tmax, 0, &sb, NULL);
             ck_assert(memcmp(&ta, &tb, sizeof ta) == 0);
         }
     }
@@ -77,7 +77,7 @@ static void compare_builds(const char *name)
     ck_assert_int_gt(blocked, 500);
     ck_assert(memcmp(sa.tests, sb.tests, sizeof sa.tests) == 0);
     ck_assert_uint_eq(sa.node_visits, sb.node_visits);
-    if (!bvh_uses_avx2())
+    if (!rti_bvh_uses_avx2())
         fprintf(stderr, "check_traverse: no AVX2 build or CPU here; both names ran the baseline\n");
 }
 

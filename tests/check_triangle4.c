@@ -13,7 +13,7 @@ static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_
     int i, found = 0;
     for (i = 0; i < n; i++) {
         hit_rec tmp;
-        if (triangle_intersect(&s->triangles[idx[i]], r, tmin, tmax, &tmp)) {
+        if (rti_triangle_intersect(&s->triangles[idx[i]], r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, idx[i]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -84,12 +84,12 @@ START_TEST(blocks_match_the_one_triangle_test)
                               v_add(v_scale(t->v1, (float)wu), v_scale(t->v2, (float)wv)));
             d = v_sub(p, o);
         }
-        tri4_fill(b, s, idx, n);
+        rti_tri4_fill(b, s, idx, n);
         ray_ctx_init(&r, o, d);
-        f1 = tri4_closest(b, s, &r, 0.0f, tmax, &h1);
+        f1 = rti_tri4_closest(b, s, &r, 0.0f, tmax, &h1);
         f2 = seq_closest(s, idx, n, &r, 0.0f, tmax, &h2);
         ck_assert_int_eq(f1, f2);
-        ck_assert_int_eq(tri4_any(b, s, &r, 0.0f, tmax), f2);
+        ck_assert_int_eq(rti_tri4_any(b, s, &r, 0.0f, tmax), f2);
         if (!f1) continue;
         hits++;
         /* bit-identical to the one-triangle test: same IEEE operations */
@@ -127,7 +127,7 @@ START_TEST(shared_edges_and_vertices_take_the_exact_path)
     add_tri(s, V(0, 0, 0), V(4, 4, 0), V(0, 4, 0), m);
     add_tri(s, V(0, 0, 0), V(0, 4, 0), V(-4, 4, 0), m);
     add_tri(s, V(0, 0, 0), V(-4, 4, 0), V(-4, 0, 0), m);
-    tri4_fill(b, s, idx, 4);
+    rti_tri4_fill(b, s, idx, 4);
     for (y = 0; y <= 16; y++)
         for (x = -16; x <= 16; x++) {
             ray_ctx r;
@@ -135,10 +135,10 @@ START_TEST(shared_edges_and_vertices_take_the_exact_path)
             rt_vec3 o = V(0.37f, -0.21f, 5.0f), p = V((float)x / 4.0f, (float)y / 4.0f, 0.0f);
             int f1, f2;
             ray_ctx_init(&r, o, v_sub(p, o));
-            f1 = tri4_closest(b, s, &r, 0.0f, INFINITY, &h1);
+            f1 = rti_tri4_closest(b, s, &r, 0.0f, INFINITY, &h1);
             f2 = seq_closest(s, idx, 4, &r, 0.0f, INFINITY, &h2);
             ck_assert_int_eq(f1, f2);
-            ck_assert_int_eq(tri4_any(b, s, &r, 0.0f, INFINITY), f2);
+            ck_assert_int_eq(rti_tri4_any(b, s, &r, 0.0f, INFINITY), f2);
             if (f1) {
                 ck_assert_uint_eq(h1.ref, h2.ref);
                 ck_assert(memcmp(&h1.t, &h2.t, sizeof h1.t) == 0);
@@ -179,7 +179,7 @@ START_TEST(bvh_with_blocks_matches_brute_force)
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.triangles; i++) {
             hit_rec tmp;
-            if (triangle_intersect(&s->triangles[i], &r, 0.0f, tmax, &tmp)) {
+            if (rti_triangle_intersect(&s->triangles[i], &r, 0.0f, tmax, &tmp)) {
                 tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, i);
                 best = tmp; tmax = tmp.t; found = 1;
             }

@@ -25,7 +25,7 @@ void exp_fresnel(void)
                 double th = a * 0.25 * DEG, ci = cos(th);
                 float n1 = dir ? (float)media[m].ior : 1.0f, n2 = dir ? 1.0f : (float)media[m].ior;
                 double r = ref_fresnel(ci, n1, n2);
-                float s = optics_schlick((float)ci, n1, n2), e = optics_fresnel_exact((float)ci, n1, n2);
+                float s = rti_optics_schlick((float)ci, n1, n2), e = rti_optics_fresnel_exact((float)ci, n1, n2);
                 printf("%s,%.3f,%s,%.2f,%.8f,%.9e,%.9e,%.9e,%.4e,%.4e\n", media[m].name, media[m].ior,
                        dir ? "leaving" : "entering", a * 0.25, ci, r, (double)s, (double)e, fabs(s - r), fabs(e - r));
             }
@@ -43,7 +43,7 @@ static double ns_per_call(int exact, float n1, float n2)
         float acc = 0;
         for (i = 0; i < CALLS; i++) {
             float c = (float)(i & 1023) * (1.0f / 1023.0f);
-            acc += exact ? optics_fresnel_exact(c, n1, n2) : optics_schlick(c, n1, n2);
+            acc += exact ? rti_optics_fresnel_exact(c, n1, n2) : rti_optics_schlick(c, n1, n2);
         }
         sink = acc;
         ms = acc_now_ms() - t0;
@@ -69,7 +69,7 @@ void exp_fresnel_cost(void)
                 int k, K = 2000;
                 for (k = 0; k < K; k++) {
                     double ci = (k + 0.5) / K, r = ref_fresnel(ci, n1, n2);
-                    double f = method ? optics_fresnel_exact((float)ci, n1, n2) : optics_schlick((float)ci, n1, n2);
+                    double f = method ? rti_optics_fresnel_exact((float)ci, n1, n2) : rti_optics_schlick((float)ci, n1, n2);
                     double d = fabs(f - r);
                     if (d > mx) mx = d;
                     sum += d * d;

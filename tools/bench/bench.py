@@ -929,7 +929,7 @@ def write_report(res, md_path, png_path):
           "each primary hit one shadow ray to each point light its surface faces, the origin moved 1e-4 "
           "(relative) along the geometric normal. The same ray arrays go to `rt_intersect` / "
           "`rt_occluded` (public API: validates each ray, fills the full `rt_hit`), to the internal "
-          "`bvh_closest` / `bvh_any` (\"core\": the bare traversal) and to Embree's `rtcIntersect1` / "
+          "`rti_bvh_closest` / `rti_bvh_any` (\"core\": the bare traversal) and to Embree's `rtcIntersect1` / "
           "`rtcOccluded1` (device `threads=1`, default scene flags and build quality). Median of %d passes. "
           "*agree* is the fraction of rays on which both say hit or both say miss; *t agree* the fraction "
           "of common hits whose distance matches to 1e-3 (relative)." % res.get("kernel_passes", 5))
@@ -967,7 +967,7 @@ def write_report(res, md_path, png_path):
           "primitive for us, its wedge found by search) goes to Embree as the fan of triangles it stands for. "
           "Cones (rings, tree) and the polygons kept for the point-in-polygon test (where the loader keeps any) have "
           "no Embree primitive: they are user geometry whose callbacks "
-          "call our `cone_intersect` / `polygon_intersect`, so those rows measure Embree's traversal with "
+          "call our `rti_cone_intersect` / `rti_polygon_intersect`, so those rows measure Embree's traversal with "
           "our primitive tests (plus a per-call `ray_ctx_init`). Embree's BVH build is not timed.")
         packet_rows = [(s, kind, kern[s][kind]) for kind in ("primary", "shadow") for s in scenes
                        if kern.get(s) and kern[s][kind].get("embree8_mrays")]

@@ -8,7 +8,7 @@
  * to that light, its origin offset by a small epsilon along the geometric
  * normal.  Both sets are traced by rt_intersect / rt_occluded (the public
  * API, which also validates each ray and fills the full rt_hit), by the
- * internal bvh_closest / bvh_any (the bare kernels, for the lead's
+ * internal rti_bvh_closest / rti_bvh_any (the bare kernels, for the lead's
  * profiling) and by Embree's single-ray rtcIntersect1 / rtcOccluded1 (and,
  * as context for what packets would give, by rtcIntersect8 / rtcOccluded8
  * on 4 x 2 pixel blocks and on runs of 8 shadow rays to one light).  Each
@@ -111,7 +111,7 @@ typedef struct {
 
 /* ------------------------------------------------------------ our side */
 
-/* One pass of rt_intersect (core = 0) or bvh_closest (core = 1) over the
+/* One pass of rt_intersect (core = 0) or rti_bvh_closest (core = 1) over the
  * primary set; seconds.  record = 1 keeps rt_intersect's answers. */
 static double pass_ours_primary(const rt_scene *s, ray_set *rs, int core, int record, size_t *hits)
 {
@@ -122,7 +122,7 @@ static double pass_ours_primary(const rt_scene *s, ray_set *rs, int core, int re
             ray_ctx rc;
             hit_rec hr;
             ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
-            h += (size_t)bvh_closest(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, &hr, NULL);
+            h += (size_t)rti_bvh_closest(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, &hr, NULL);
         }
     } else {
         for (i = 0; i < rs->n; i++) {
@@ -144,7 +144,7 @@ static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int rec
         for (i = 0; i < rs->n; i++) {
             ray_ctx rc;
             ray_ctx_init(&rc, rs->rays[i].ray.origin, rs->rays[i].ray.dir);
-            h += (size_t)bvh_any(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, NULL);
+            h += (size_t)rti_bvh_any(s, &rc, rs->rays[i].tmin, rs->rays[i].tmax, NULL);
         }
     } else {
         for (i = 0; i < rs->n; i++) {
@@ -184,8 +184,8 @@ static void user_bounds(const struct RTCBoundsFunctionArguments *a)
 {
     const user_geom *g = a->geometryUserPtr;
     bvh_box b;
-    if (g->kind == RT_KIND_CONE) cone_bounds(&g->s->cones[a->primID], &b);
-    else polygon_bounds(&g->s->polygons[g->index[a->primID]], g->s->polygon_vertices, &b);
+    if (g->kind == RT_KIND_CONE) rti_cone_bounds(&g->s->cones[a->primID], &b);
+    else rti_polygon_bounds(&g->s->polygons[g->index[a->primID]], g->s->polygon_vertices, &b);
     a->bounds_o->lower_x = b.lo[0]; a->bounds_o->lower_y = b.lo[1]; a->bounds_o->lower_z = b.lo[2];
     a->bounds_o->upper_x = b.hi[0]; a->bounds_o->upper_y = b.hi[1]; a->bounds_o->upper_z = b.hi[2];
 }
@@ -197,7 +197,7 @@ static int user_test(const user_geom *g, unsigned prim, const struct RTCRay *ray
     o.x = ray->org_x; o.y = ray->org_y; o.z = ray->org_z;
     d.x = ray->dir_x; d.y = ray->dir_y; d.z = ray->dir_z;
     ray_ctx_init(&rc, o, d);
-    if (g->kind == RT_KIND_CONE) return cone_intersect(&g->s->cones[prim], &rc, ray->tnear, ray->tfar, h);
+    if (g->kind == RT_KIND_CONE) return rti_cone_intersect(&g->s->cones[prim], &rc, ray->tnear, ray->tfar, h);
     return kind_intersect(g->s, REF_MAKE(RT_KIND_POLYGON, g->index[prim]), &rc, ray->tnear, ray->tfar, h);
 }
 

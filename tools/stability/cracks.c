@@ -54,7 +54,7 @@ static int hit_any(const stab_mesh *m, const int *verts, int nverts, const ray_c
             t.v0 = m->v[f[0]]; t.v1 = m->v[f[1]]; t.v2 = m->v[f[2]];
             t.object = t.material = 0; t.normals = -1;
             if (method == STAB_TRI_MT ? triangle_intersect_mt(&t, rc, 0.0f, INFINITY, &h)
-                                      : triangle_intersect(&t, rc, 0.0f, INFINITY, &h))
+                                      : rti_triangle_intersect(&t, rc, 0.0f, INFINITY, &h))
                 return 1;
         }
     return 0;
@@ -225,7 +225,7 @@ int stab_teapot_cracks(const char *path, int method, long *edges, long *rays, lo
             if (method == STAB_TRI_MT)
                 hit = triangle_intersect_mt(t1, &rc, 0.0f, INFINITY, &h) || triangle_intersect_mt(t2, &rc, 0.0f, INFINITY, &h);
             else
-                hit = triangle_intersect(t1, &rc, 0.0f, INFINITY, &h) || triangle_intersect(t2, &rc, 0.0f, INFINITY, &h);
+                hit = rti_triangle_intersect(t1, &rc, 0.0f, INFINITY, &h) || rti_triangle_intersect(t2, &rc, 0.0f, INFINITY, &h);
             (*rays)++;
             if (!hit) (*leaks)++;
         }

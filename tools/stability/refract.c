@@ -15,7 +15,7 @@
 
 static float fresnel(int mode, float ci, float n1, float n2)
 {
-    return mode == RT_FRESNEL_EXACT ? optics_fresnel_exact(ci, n1, n2) : optics_schlick(ci, n1, n2);
+    return mode == RT_FRESNEL_EXACT ? rti_optics_fresnel_exact(ci, n1, n2) : rti_optics_schlick(ci, n1, n2);
 }
 
 /* Fresnel's sine and tangent laws (angles, not cosines: a second form). */
@@ -38,7 +38,7 @@ static void probe(int mode, double ti, double n1, double n2, int want_tir, stab_
     int ok;
     double err = 0;
     i.x = (float)sin(ti); i.y = -ci; i.z = 0;
-    ok = optics_refract(i, n, (float)(n1 / n2), &t);
+    ok = rti_optics_refract(i, n, (float)(n1 / n2), &t);
     R = fresnel(mode, ci, (float)n1, (float)n2);
     if (!isfinite(R) || (ok && !v_finite(t))) { r->nonfinite++; r->ok = 0; return; }
     if (R < 0 || R > 1) r->ok = 0;

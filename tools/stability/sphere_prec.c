@@ -62,7 +62,7 @@ static int one_ray(rt_vec3 o, dv u, double ratio, double ax, double ay, int meth
     df.x = (float)t.x; df.y = (float)t.y; df.z = (float)t.z;
     ray_ctx_init(&rc, o, df);
     got = method == STAB_SPHERE_NAIVE ? sphere_intersect_naive(&p, &rc, 0.0f, INFINITY, &h)
-                                      : sphere_intersect(&p, &rc, 0.0f, INFINITY, &h);
+                                      : rti_sphere_intersect(&p, &rc, 0.0f, INFINITY, &h);
     /* the reference for exactly these float inputs */
     d = dof(df);
     f.x = (double)o.x - c.x; f.y = (double)o.y - c.y; f.z = (double)o.z - c.z;

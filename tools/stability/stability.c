@@ -330,7 +330,7 @@ static int case_refraction(FILE *md)
     stab_row a[16], b[16];
     int n, i;
     fprintf(md, "## 4. Refraction edge cases\n\n"
-                "`optics_refract`, `optics_schlick`, `optics_fresnel_exact` at glass (1.5) / air.  A row is OK when "
+                "`rti_optics_refract`, `rti_optics_schlick`, `rti_optics_fresnel_exact` at glass (1.5) / air.  A row is OK when "
                 "no value is NaN/Inf, R is in [0, 1], refraction happens below the critical angle and not above "
                 "it, R = 1 (so T = 1 - R = 0) whenever it does not, and the refracted direction is unit length and "
                 "on the far side.  *err*: largest Snell residual |n1 sin i - n2 sin t| and, for the exact "

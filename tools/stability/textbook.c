@@ -1,7 +1,7 @@
 /* textbook.c -- the textbook sphere and triangle tests, moved out of the
  * core (they only ever served the stability report): cases 2 and 3 of
- * docs/stability.md show what they lose against sphere_intersect and the
- * watertight triangle_intersect. */
+ * docs/stability.md show what they lose against rti_sphere_intersect and the
+ * watertight rti_triangle_intersect. */
 #include "textbook.h"
 
 int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h)

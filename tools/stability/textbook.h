@@ -5,9 +5,9 @@
 #include "internal.h"
 
 /* The quadratic as textbooks write it: loses digits to cancellation in
- * b*b - a*c (the core's sphere_intersect does not). */
+ * b*b - a*c (the core's rti_sphere_intersect does not). */
 int sphere_intersect_naive(const prim_sphere *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
-/* Moeller-Trumbore (1997): not watertight (the core's triangle_intersect is). */
+/* Moeller-Trumbore (1997): not watertight (the core's rti_triangle_intersect is). */
 int triangle_intersect_mt(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 
 #endif
