@@ -144,7 +144,3 @@ class Hits:
         n = int(np.prod(self.shape))
         return "<whitted.Hits shape=%s: %d of %d rays hit>" % (self.shape, self.count, n)
 
-
-def first(hits: Hits) -> Optional[Hit]:
-    """The only hit of a one-ray batch."""
-    return hits[0]
