@@ -86,6 +86,23 @@ int rti_sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, f
 int rti_sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
 
+/* The empty box (grows into any box) and the union, for the builders and
+ * the refit. */
+static inline void box_empty(bvh_box *b)
+{
+    b->lo[0] = b->lo[1] = b->lo[2] = INFINITY;
+    b->hi[0] = b->hi[1] = b->hi[2] = -INFINITY;
+}
+
+static inline void box_grow(bvh_box *b, const bvh_box *o)
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (o->lo[i] < b->lo[i]) b->lo[i] = o->lo[i];
+        if (o->hi[i] > b->hi[i]) b->hi[i] = o->hi[i];
+    }
+}
+
 /* ---- sah_build.c: the binary tree by binned SAH over reference boxes */
 typedef struct {
     rt_task_runner fn;     /* NULL: every task on the calling thread */

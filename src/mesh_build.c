@@ -29,21 +29,6 @@ typedef struct {
     uint32_t node_count, node_cap;
 } builder;
 
-static void box_empty(bvh_box *b)
-{
-    b->lo[0] = b->lo[1] = b->lo[2] = INFINITY;
-    b->hi[0] = b->hi[1] = b->hi[2] = -INFINITY;
-}
-
-static void box_grow(bvh_box *b, const bvh_box *o)
-{
-    int i;
-    for (i = 0; i < 3; i++) {
-        if (o->lo[i] < b->lo[i]) b->lo[i] = o->lo[i];
-        if (o->hi[i] > b->hi[i]) b->hi[i] = o->hi[i];
-    }
-}
-
 static float box_area(const bvh_box *b)
 {
     float x = b->hi[0] - b->lo[0], y = b->hi[1] - b->lo[1], z = b->hi[2] - b->lo[2];

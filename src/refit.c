@@ -20,21 +20,6 @@
 #include "kind.h"
 #include "mesh.h"
 
-static void box_empty(bvh_box *b)
-{
-    b->lo[0] = b->lo[1] = b->lo[2] = INFINITY;
-    b->hi[0] = b->hi[1] = b->hi[2] = -INFINITY;
-}
-
-static void box_grow(bvh_box *b, const bvh_box *o)
-{
-    int i;
-    for (i = 0; i < 3; i++) {
-        if (o->lo[i] < b->lo[i]) b->lo[i] = o->lo[i];
-        if (o->hi[i] > b->hi[i]) b->hi[i] = o->hi[i];
-    }
-}
-
 static void slot_box(const wide_node *n, int k, bvh_box *b)
 {
     int a;
