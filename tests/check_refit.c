@@ -228,7 +228,9 @@ START_TEST(stale_scene_is_refused_until_refit)
 {
     int32_t mesh_a;
     rt_scene *a;
-    rt_ray r = {{0, 0, 3}, {0, 0, -1}};
+    /* Outside everything else (the random primitives fill a cube of side
+     * 4 round the origin), so only the moved sphere can be hit. */
+    rt_ray r = {{10, 10, 13}, {0, 0, -1}};
     rt_hit h;
     static float px[8 * 8 * 3];
     rt_image img = {8, 8, px};
@@ -238,7 +240,8 @@ START_TEST(stale_scene_is_refused_until_refit)
     make_geometry(4u);
     a = build(block_a, &mesh_a);
     rt_settings_default(&st);
-    ck_assert_int_eq(rt_scene_update_sphere(a, 5, V(0, 0, 0), 0.5f), RT_OK);
+    ck_assert_int_eq(rt_intersect(a, &r, 0, INFINITY, &h), RT_MISS);
+    ck_assert_int_eq(rt_scene_update_sphere(a, 5, V(10, 10, 10), 0.5f), RT_OK);
     ck_assert_int_eq(rt_intersect(a, &r, 0, INFINITY, &h), RT_ERR_NOT_COMMITTED);
     ck_assert_int_eq(rt_occluded(a, &r, 0, INFINITY), RT_ERR_NOT_COMMITTED);
     ck_assert_int_eq(rt_render_check(a, &cam, &st, &img, msg, sizeof msg), RT_ERR_NOT_COMMITTED);
@@ -246,6 +249,7 @@ START_TEST(stale_scene_is_refused_until_refit)
     ck_assert_int_eq(rt_scene_refit(a), RT_OK);
     ck_assert_int_eq(rt_intersect(a, &r, 0, INFINITY, &h), RT_HIT);
     ck_assert_int_eq(h.object, 5);
+    ck_assert(fabsf(h.t - 2.5f) < 1e-5f);
     ck_assert_int_eq(rt_render(a, &cam, &st, &img, NULL), RT_OK);
 }
 END_TEST
