@@ -98,8 +98,9 @@ def test_the_gil_is_released_while_c_renders(monkeypatch):
     held = _spins_during(render)
     monkeypatch.undo()
     # Held, the loop runs only around the C call (thread start, Python
-    # set-up); released, all through it.
-    assert released > 5 * held, (released, held)
+    # set-up); released, all through it.  12-16x on an idle machine; 3x
+    # leaves room for a loaded one (4.8x was seen at load average 15).
+    assert released > 3 * held, (released, held)
 
 
 def test_queries_release_the_gil_too():
@@ -126,4 +127,4 @@ def test_queries_release_the_gil_too():
         return go
     released = _spins_during(call(_ffi.lib))
     held = _spins_during(call(_GilHeld(_ffi.lib)))
-    assert released > 5 * held, (released, held)
+    assert released > 3 * held, (released, held)   # as in the render test above
