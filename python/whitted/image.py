@@ -234,6 +234,9 @@ def to_8bit(img: Any, encoding: str = "srgb") -> np.ndarray:
 
 def _layer_ptr(layers, key, shape, keep):
     """POINTER(c_float) to layers[key] as float32 of shape, or None."""
+    if layers is not None and not hasattr(layers, "get"):
+        raise TypeError("layers must be a dict of arrays as Scene.layers() returns "
+                        "({'depth': ..., 'normal': ..., 'object': ...}), got %s" % type(layers).__name__)
     if not layers or layers.get(key) is None:
         return None
     arr = np.ascontiguousarray(layers[key], dtype=np.float32)
@@ -273,6 +276,10 @@ def save_image(img: Any, path: PathLike, encoding: Optional[str] = None, bits: i
     opts.normal = _layer_ptr(layers, "normal", (h, w, 3), keep)
     opts.object = _layer_ptr(layers, "object", (h, w), keep)
     err = ctypes.create_string_buffer(512)
+    folder = os.path.dirname(os.fspath(path)) or "."
+    if not os.path.isdir(folder):
+        # Said here: the library's message would name its temporary file.
+        raise FileNotFoundError("%s: No such file or directory (the folder %s does not exist)" % (os.fspath(path), folder))
     if _ffi.tools.wt_image_write_with(ctypes.byref(rt_image(arr)), os.fsencode(path),
                                       ctypes.byref(opts), err, len(err)) != 0:
         msg = err.value.decode(errors="replace")

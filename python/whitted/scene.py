@@ -809,7 +809,8 @@ class Scene:
     def __repr__(self) -> str:
         c = self.counts()
         parts = ["%d %s" % (c[k], k if c[k] > 1 else k[:-1])
-                 for k in ("spheres", "planes", "triangles", "polygons", "cones", "lights")
+                 for k in ("spheres", "planes", "triangles", "polygons", "cones", "meshes", "instances",
+                           "lights")
                  if c.get(k)]
         size = "%.1f MB" % (self._bytes / 1e6) if self._bytes >= 1e6 else \
             "%.0f kB" % (self._bytes / 1e3)
