@@ -33,34 +33,13 @@
 #include <string.h>
 #include <time.h>
 #include "internal.h"
+#include "bench_time.h"
 #ifdef WITH_EMBREE
 #include <embree3/rtcore.h>
 #endif
 
-#define MAX_PASSES 31
-
-/* CPU time of this thread, not wall time: on a shared machine a pass that
- * loses the core for a while would otherwise count the other job's time.
- * Everything timed runs on this one thread (Embree's device has
- * threads=1 and single-ray calls run on the caller). */
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+/* Everything timed (cpu_s, bench_time.h) runs on this one thread: Embree's
+ * device has threads=1 and single-ray calls run on the caller. */
 
 static char *read_all(const char *path, size_t *len)
 {
@@ -116,7 +95,7 @@ typedef struct {
 static double pass_ours_primary(const rt_scene *s, ray_set *rs, int core, int record, size_t *hits)
 {
     size_t i, h = 0;
-    double t0 = now_s();
+    double t0 = cpu_s();
     if (core) {
         for (i = 0; i < rs->n; i++) {
             ray_ctx rc;
@@ -133,13 +112,13 @@ static double pass_ours_primary(const rt_scene *s, ray_set *rs, int core, int re
         }
     }
     *hits = h;
-    return now_s() - t0;
+    return cpu_s() - t0;
 }
 
 static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int record, size_t *hits)
 {
     size_t i, h = 0;
-    double t0 = now_s();
+    double t0 = cpu_s();
     if (core) {
         for (i = 0; i < rs->n; i++) {
             ray_ctx rc;
@@ -154,7 +133,7 @@ static double pass_ours_shadow(const rt_scene *s, ray_set *rs, int core, int rec
         }
     }
     *hits = h;
-    return now_s() - t0;
+    return cpu_s() - t0;
 }
 
 /* Fan triangles of the star polygons, then the user polygons' indices. */
@@ -255,7 +234,7 @@ static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], 
 {
     RTCScene sc = rtcNewScene(dev);
     uint32_t i, users, fan = star_triangles(s, &users), total = s->used.triangles + fan;
-    double t0 = now_s();
+    double t0 = cpu_s();
     if (total) {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
         float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -300,7 +279,7 @@ static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], 
     add_user(dev, sc, &ug[0], s->used.cones);
     add_user(dev, sc, &ug[1], users);
     rtcCommitScene(sc);
-    *build_s = now_s() - t0;
+    *build_s = cpu_s() - t0;
     return sc;
 }
 
@@ -324,7 +303,7 @@ static double pass_embree(RTCScene sc, const ray_set *rs, int shadow, int check,
     double t0;
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    t0 = now_s();
+    t0 = cpu_s();
     for (i = 0; i < rs->n; i++) {
         int hit;
         if (shadow) {
@@ -350,7 +329,7 @@ static double pass_embree(RTCScene sc, const ray_set *rs, int shadow, int check,
             }
         }
     }
-    return now_s() - t0;
+    return cpu_s() - t0;
 }
 
 /* One pass of rtcIntersect8 / rtcOccluded8 over the set's packets;
@@ -364,7 +343,7 @@ static double pass_embree8(RTCScene sc, const ray_set *rs, int shadow, int check
     RTC_ALIGN(32) int valid[PACKET];
     RTC_ALIGN(32) struct RTCRayHit8 rh;
     rtcInitIntersectContext(&ctx);
-    t0 = now_s();
+    t0 = cpu_s();
     for (k = 0; k < rs->packets; k++) {
         const uint32_t *lane = rs->packet + k * PACKET;
         for (j = 0; j < PACKET; j++) {
@@ -391,7 +370,7 @@ static double pass_embree8(RTCScene sc, const ray_set *rs, int shadow, int check
                 res->agree8 += (size_t)(hit == rs->ours[lane[j]]);
             }
     }
-    return now_s() - t0;
+    return cpu_s() - t0;
 }
 
 /* Primary packets: 4 x 2 pixel blocks of the w x h row-major set. */
@@ -681,17 +660,17 @@ static int call_cost(int passes
     rtcInitIntersectContext(&ctx);
 #endif
     for (p = 0; p < passes; p++) {
-        double t0 = now_s();
+        double t0 = cpu_s();
         for (i = 0; i < CALL_RAYS; i++) hits += rt_occluded(s, &rays[i], 0.0f, INFINITY) == RT_HIT;
-        t[0][p] = (now_s() - t0) / CALL_RAYS * 1e9;
-        t0 = now_s();
+        t[0][p] = (cpu_s() - t0) / CALL_RAYS * 1e9;
+        t0 = cpu_s();
         for (i = 0; i < CALL_RAYS; i++) {
             rt_hit h;
             hits += rt_intersect(s, &rays[i], 0.0f, INFINITY, &h) == RT_HIT;
         }
-        t[1][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+        t[1][p] = (cpu_s() - t0) / CALL_RAYS * 1e9;
 #ifdef WITH_EMBREE
-        t0 = now_s();
+        t0 = cpu_s();
         for (i = 0; i < CALL_RAYS; i++) {
             struct RTCRay r;
             bench_ray b;
@@ -700,8 +679,8 @@ static int call_cost(int passes
             rtcOccluded1(sc, &ctx, &r);
             hits += r.tfar == -INFINITY;
         }
-        t[2][p] = (now_s() - t0) / CALL_RAYS * 1e9;
-        t0 = now_s();
+        t[2][p] = (cpu_s() - t0) / CALL_RAYS * 1e9;
+        t0 = cpu_s();
         for (i = 0; i < CALL_RAYS; i++) {
             struct RTCRayHit rh;
             bench_ray b;
@@ -712,7 +691,7 @@ static int call_cost(int passes
             rtcIntersect1(sc, &ctx, &rh);
             hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
-        t[3][p] = (now_s() - t0) / CALL_RAYS * 1e9;
+        t[3][p] = (cpu_s() - t0) / CALL_RAYS * 1e9;
 #endif
     }
     printf("{\"call_cost\": {\"passes\": %d, \"hits\": %zu, \"ours_occluded_ns\": %.2f, \"ours_intersect_ns\": %.2f",

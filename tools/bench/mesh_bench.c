@@ -27,31 +27,12 @@
 #include <string.h>
 #include <time.h>
 #include "whitted.h"
+#include "bench_time.h"
 #ifdef WITH_EMBREE
 #include <embree3/rtcore.h>
 #endif
 
-#define MAX_PASSES 31
 #define PI 3.14159265358979323846
-
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static void *xmalloc(size_t n)
 {
