@@ -129,15 +129,25 @@ typedef struct {
     uint32_t textures;         /* 0: no texture sections in the block at all */
 } rt_capacity;
 
-/* Camera.  Pinhole (fov > 0): fov is the full vertical angle in degrees
- * between the centres of the top and bottom pixel rows (NFF's `angle`);
- * pixels are square.  `up` need not be orthogonal to at - from.  hither
- * is the tMin of eye rays (0 = start at the eye).
- * Orthographic (the kind chosen by fov == 0, a value no pinhole camera
- * takes, so code that never sets ortho_height is never read there): eye
- * rays parallel to at - from, starting on the plane through `from`
- * perpendicular to it, ortho_height scene units between the centres of
- * the top and bottom pixel rows (> 0); hither as above.
+/* Camera kinds (rt_camera.projection). */
+#define RT_CAMERA_PINHOLE 0   /* perspective from `from`; the zero value */
+#define RT_CAMERA_ORTHO   1   /* orthographic: parallel eye rays */
+
+/* Camera.  Two kinds, chosen by `projection`:
+ *
+ * RT_CAMERA_PINHOLE (0, what a zero-initialised camera is): fov is the
+ * full vertical angle in degrees, in (0, 180), between the centres of the
+ * top and bottom pixel rows (NFF's `angle`); pixels are square.  `up` need
+ * not be orthogonal to at - from.  hither is the tMin of eye rays (0 =
+ * start at the eye).  ortho_height is not read.
+ *
+ * RT_CAMERA_ORTHO: eye rays parallel to at - from, starting on the plane
+ * through `from` perpendicular to it, ortho_height scene units (> 0)
+ * between the centres of the top and bottom pixel rows; hither as above.
+ * fov, aperture and focal_distance are not read.  Any other projection
+ * value is RT_ERR_INVALID_ARG with a message.  (Earlier builds chose
+ * the orthographic kind by fov == 0; a pinhole camera with fov 0 is now
+ * refused with a message that says to set projection instead.)
  *
  * Depth of field (pinhole kind only; thin lens, Cook, Porter and Carpenter
  * 1984): aperture is the lens radius in scene units, 0 = the pinhole (bit
@@ -150,19 +160,21 @@ typedef struct {
  * the view axis is spread over a disk of diameter 2 aperture |1/focal -
  * 1/z| in units of the image plane at distance 1 (divide by the pixel
  * pitch 2 tan(fov/2) / (height - 1) for pixels).  rt_settings.lens_samples
- * sets how many lens points each camera sample takes.  Orthographic
- * cameras ignore the lens. */
+ * sets how many lens points each camera sample takes.
+ *
+ * `projection` is the last field so that positional initialisers written
+ * for the fields before it keep their meaning (and get a pinhole). */
 typedef struct {
     rt_vec3 from;
     rt_vec3 at;
     rt_vec3 up;
-    float fov;            /* degrees; 0 = orthographic */
+    float fov;            /* degrees, pinhole only */
     float hither;
     float ortho_height;   /* orthographic only */
     float aperture;       /* lens radius, >= 0; 0 = pinhole */
     float focal_distance; /* >= 0; 0 = |at - from| */
+    int32_t projection;   /* RT_CAMERA_PINHOLE (0) or RT_CAMERA_ORTHO */
 } rt_camera;
-#define RT_CAMERA_ORTHO_FOV 0.0f  /* fov value that selects the orthographic kind */
 
 typedef struct {
     rt_vec3 origin;

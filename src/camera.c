@@ -10,23 +10,35 @@ rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int 
     rt_vec3 fwd, right;
     float half, span;
     if (!cam) { rti_msg_printf(msg, msg_size, "camera: NULL"); return RT_ERR_INVALID_ARG; }
-    if (!v_finite(cam->from) || !v_finite(cam->at) || !v_finite(cam->up) || !isfinite(cam->fov) ||
-        !isfinite(cam->hither)) {
+    if (cam->projection != RT_CAMERA_PINHOLE && cam->projection != RT_CAMERA_ORTHO) {
+        rti_msg_printf(msg, msg_size, "camera: projection must be RT_CAMERA_PINHOLE (0) or RT_CAMERA_ORTHO (1), got %ld",
+                       (long)cam->projection);
+        return RT_ERR_INVALID_ARG;
+    }
+    if (!v_finite(cam->from) || !v_finite(cam->at) || !v_finite(cam->up) || !isfinite(cam->hither) ||
+        (cam->projection == RT_CAMERA_PINHOLE && !isfinite(cam->fov))) {
         rti_msg_printf(msg, msg_size, "camera: from, at, up, fov and hither must be finite");
         return RT_ERR_INVALID_ARG;
     }
-    if (cam->fov == RT_CAMERA_ORTHO_FOV) {
+    if (cam->projection == RT_CAMERA_ORTHO) {
         if (!(isfinite(cam->ortho_height) && cam->ortho_height > 0)) {
-            rti_msg_printf(msg, msg_size, "camera: fov 0 (orthographic) needs ortho_height > 0, got %g",
+            rti_msg_printf(msg, msg_size, "camera: an orthographic camera needs ortho_height > 0, got %g",
                        (double)cam->ortho_height);
             return RT_ERR_INVALID_ARG;
         }
+    } else if (cam->fov == 0) {
+        /* What selected the orthographic kind before it had a field:
+         * say how to ask for it now rather than just "out of range". */
+        rti_msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got 0 "
+                       "(for an orthographic camera set projection = RT_CAMERA_ORTHO and ortho_height)");
+        return RT_ERR_INVALID_ARG;
     } else if (!(cam->fov > 0 && cam->fov < 180)) {
         rti_msg_printf(msg, msg_size, "camera: fov must be in (0, 180) degrees, got %g", (double)cam->fov);
         return RT_ERR_INVALID_ARG;
     }
-    if (!isfinite(cam->aperture) || !isfinite(cam->focal_distance) || cam->aperture < 0 ||
-        cam->focal_distance < 0) {
+    if (cam->projection == RT_CAMERA_PINHOLE &&
+        (!isfinite(cam->aperture) || !isfinite(cam->focal_distance) || cam->aperture < 0 ||
+         cam->focal_distance < 0)) {
         rti_msg_printf(msg, msg_size, "camera: aperture and focal_distance must be finite and >= 0, got %g and %g",
                    (double)cam->aperture, (double)cam->focal_distance);
         return RT_ERR_INVALID_ARG;
@@ -60,7 +72,7 @@ rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int 
     f->w = fwd;
     f->u = v_norm(right);
     f->v = v_cross(f->u, f->w);
-    f->ortho = cam->fov == RT_CAMERA_ORTHO_FOV;
+    f->ortho = cam->projection == RT_CAMERA_ORTHO;
     /* The image plane at distance 1 (pinhole) spans 2 tan(fov / 2); an
      * orthographic one spans ortho_height, at the eye. */
     half = f->ortho ? 0.5f * cam->ortho_height : tanf(cam->fov * 3.14159265358979f / 360.0f);
@@ -71,8 +83,8 @@ rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int 
     f->cx = 0.5f * (float)w;
     f->cy = 0.5f * (float)h;
     f->hither = cam->hither;
-    f->aperture = cam->aperture;
-    f->focal = cam->focal_distance > 0 ? cam->focal_distance : v_len(v_sub(cam->at, cam->from));
+    f->aperture = f->ortho ? 0 : cam->aperture;
+    f->focal = !f->ortho && cam->focal_distance > 0 ? cam->focal_distance : v_len(v_sub(cam->at, cam->from));
     return RT_OK;
 }
 

@@ -1,4 +1,4 @@
-/* check_ortho.c -- the orthographic camera kind (fov == 0): eye rays
+/* check_ortho.c -- the orthographic camera kind (RT_CAMERA_ORTHO): eye rays
  * parallel to the view from the image plane.  Against the analytic
  * sphere (which pixels hit, at what distance) and against itself moved
  * back along the view (the image must not change). */
@@ -11,7 +11,8 @@ static rt_camera ortho(float z)
     rt_camera c = {0};
     memset(&c, 0, sizeof c);
     c.from = V(0, 0, z); c.at = V(0, 0, 0); c.up = V(0, 1, 0);
-    c.fov = RT_CAMERA_ORTHO_FOV;
+    c.projection = RT_CAMERA_ORTHO;
+    c.fov = 40;           /* not read */
     c.ortho_height = 4;   /* 40 pitches of 0.1 between the outer pixel centres */
     return c;
 }
@@ -107,12 +108,98 @@ START_TEST(needs_a_height)
     rt_settings_default(&st);
     c.ortho_height = 0;
     ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
-    ck_assert_str_eq(msg, "camera: fov 0 (orthographic) needs ortho_height > 0, got 0");
+    ck_assert_str_eq(msg, "camera: an orthographic camera needs ortho_height > 0, got 0");
     c.ortho_height = NAN;
     ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_ERR_INVALID_ARG);
     /* a pinhole camera never reads ortho_height */
-    c.fov = 40;
+    c.projection = RT_CAMERA_PINHOLE;
     ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_OK);
+    /* nor does an orthographic one read fov or the lens */
+    c.projection = RT_CAMERA_ORTHO;
+    c.ortho_height = 4;
+    c.fov = NAN; c.aperture = -1; c.focal_distance = INFINITY;
+    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_OK);
+}
+END_TEST
+
+/* fov == 0 chose the orthographic kind before it had a field; a pinhole
+ * camera with fov 0 now says how to ask for it.  Other kinds are refused. */
+START_TEST(fov_zero_and_unknown_kinds_are_refused)
+{
+    rt_scene *s = one_sphere();
+    rt_camera c = ortho(10);
+    rt_settings st;
+    static float px[4 * 4 * 3];
+    rt_image img = {4, 4, px};
+    char msg[200];
+    rt_ray r;
+    rt_settings_default(&st);
+    c.projection = RT_CAMERA_PINHOLE;
+    c.fov = 0;
+    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(msg, "camera: fov must be in (0, 180) degrees, got 0 (for an orthographic camera set "
+                          "projection = RT_CAMERA_ORTHO and ortho_height)");
+    ck_assert_int_eq(rt_camera_ray(&c, 4, 4, 1, 1, &r, NULL), RT_ERR_INVALID_ARG);
+    c.fov = 40;
+    c.projection = 2;
+    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(msg, "camera: projection must be RT_CAMERA_PINHOLE (0) or RT_CAMERA_ORTHO (1), got 2");
+    c.projection = -1;
+    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_ERR_INVALID_ARG);
+}
+END_TEST
+
+/* Parallel geometry: two equal spheres side by side, one 30 units further
+ * away.  Orthographic, both cover the same pixels as the analytic disk of
+ * their radius (pixel centres inside r), whatever the depth; the pinhole
+ * view of the same scene shrinks the far one, as a check that the test
+ * can tell the two apart. */
+static int disk_pixels(double cx, double r)
+{
+    int i, j, n = 0;
+    for (j = 0; j < N; j++)
+        for (i = 0; i < N; i++) {
+            double x = (i - 20) * 0.1 - cx, y = (20 - j) * 0.1;
+            if (x * x + y * y < r * r) n++;
+        }
+    return n;
+}
+
+START_TEST(sizes_do_not_depend_on_depth)
+{
+    rt_scene *s = test_scene(4);
+    rt_material m = test_matte(0.7f);
+    rt_camera c = ortho(10);
+    rt_settings st;
+    static int32_t obj[N * N];
+    int i, near_px = 0, far_px = 0, expect = disk_pixels(-1.0, 0.83);
+    rt_scene_add_material(s, &m);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(-1.0f, 0, 0), 0.83f, 0, 0), 0);
+    ck_assert_int_eq(rt_scene_add_sphere(s, V(1.0f, 0, -30), 0.83f, 0, 0), 1);
+    rt_scene_add_directional_light(s, V(0, 0, -1), V(1, 1, 1));
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render_layers(s, &c, &st, N, N, 0, 0, N, N, NULL, NULL, obj), RT_OK);
+    for (i = 0; i < N * N; i++) {
+        near_px += obj[i] == 0;
+        far_px += obj[i] == 1;
+    }
+    ck_assert_int_eq(expect, disk_pixels(1.0, 0.83));
+    ck_assert_int_gt(expect, 200);
+    ck_assert_int_eq(near_px, expect);
+    ck_assert_int_eq(far_px, expect);
+    /* the same view as a pinhole (fov chosen so that z = 0 is 4 units
+     * tall): the far sphere is about 10/40 of the size across */
+    c.projection = RT_CAMERA_PINHOLE;
+    c.fov = (float)(2 * atan(0.2) * 180 / 3.14159265358979);
+    ck_assert_int_eq(rt_render_layers(s, &c, &st, N, N, 0, 0, N, N, NULL, NULL, obj), RT_OK);
+    near_px = far_px = 0;
+    for (i = 0; i < N * N; i++) {
+        near_px += obj[i] == 0;
+        far_px += obj[i] == 1;
+    }
+    ck_assert_int_gt(near_px, expect * 9 / 10);
+    ck_assert_int_lt(far_px, expect / 10);
 }
 END_TEST
 
@@ -124,6 +211,8 @@ static Suite *suite(void)
     tcase_add_test(t, sphere_depth_is_analytic);
     tcase_add_test(t, image_does_not_depend_on_distance);
     tcase_add_test(t, needs_a_height);
+    tcase_add_test(t, fov_zero_and_unknown_kinds_are_refused);
+    tcase_add_test(t, sizes_do_not_depend_on_depth);
     suite_add_tcase(s, t);
     return s;
 }

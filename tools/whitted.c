@@ -295,7 +295,7 @@ static int load(const options *o, wt_scene *ws, const wt_frontend *fe)
     }
     if (o->ortho > 0) {
         /* The scene's view (from, at, up), looked along in parallel. */
-        ws->camera.fov = RT_CAMERA_ORTHO_FOV;
+        ws->camera.projection = RT_CAMERA_ORTHO;
         ws->camera.ortho_height = o->ortho;
     }
     if (ws->notes[0] && fe->rank == 0) {

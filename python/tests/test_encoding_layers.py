@@ -98,12 +98,18 @@ def test_orthographic_camera():
     m = s.add_material(0.5)
     s.add_sphere((0, 0, 0), 1.0, m)
     for z in (5.0, 50.0):
-        cam = whitted.Camera(eye=(0, 0, z), fov=0, ortho_height=4.0)
+        cam = whitted.Camera(eye=(0, 0, z), projection="ortho", ortho_height=4.0)
         h = s.pick(29, 20, 41, 41, camera=cam)          # x = 0.9 on a 0.1 pitch
         assert h is not None and abs(h.t - (z - 0.19 ** 0.5)) < 1e-4
         assert s.pick(31, 20, 41, 41, camera=cam) is None   # x = 1.1
     with pytest.raises(whitted.WhittedError):
-        s.render(8, 8, camera=whitted.Camera(fov=0))        # no ortho_height
+        s.render(8, 8, camera=whitted.Camera(projection="ortho"))   # no ortho_height
+    with pytest.raises(whitted.WhittedError, match="RT_CAMERA_ORTHO"):
+        s.render(8, 8, camera=whitted.Camera(fov=0))        # the old way says the new one
+    with pytest.raises(whitted.WhittedError, match="'pinhole' or 'ortho'"):
+        s.render(8, 8, camera=whitted.Camera(projection="fisheye"))
+    c = whitted.Camera(projection="orthographic", ortho_height=2.0)
+    assert whitted.Camera._from_c(c._c()).projection == "ortho"
 
 
 def test_nff_without_view_is_framed_like_the_cli(cli, tmp_path):

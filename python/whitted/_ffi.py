@@ -60,7 +60,11 @@ class Capacity(Structure):
 class Camera(Structure):
     _fields_ = [("from_", Vec3), ("at", Vec3), ("up", Vec3), ("fov", c_float),
                 ("hither", c_float), ("ortho_height", c_float),
-                ("aperture", c_float), ("focal_distance", c_float)]
+                ("aperture", c_float), ("focal_distance", c_float),
+                ("projection", c_int32)]
+
+# rt_camera.projection: RT_CAMERA_PINHOLE, RT_CAMERA_ORTHO
+PROJECTION_NAMES = ("pinhole", "ortho")
 
 
 class Ray(Structure):

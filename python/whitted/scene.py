@@ -37,28 +37,43 @@ SETTINGS_FIELDS = tuple(f[0] for f in _ffi.Settings._fields_)
 
 @dataclass
 class Camera:
-    """Pinhole camera as rt_camera (`eye` is C's `from`, a Python keyword).
-    fov is the full vertical angle in degrees between the centres of the
-    top and bottom pixel rows."""
+    """Camera as rt_camera (`eye` is C's `from`, a Python keyword).
+    projection "pinhole" (the default): fov is the full vertical angle in
+    degrees between the centres of the top and bottom pixel rows.
+    projection "ortho" (or "orthographic"): parallel rays along at - eye,
+    ortho_height scene units between those row centres; fov is not read."""
     eye: tuple = (0.0, 0.0, 5.0)
     at: tuple = (0.0, 0.0, 0.0)
     up: tuple = (0.0, 1.0, 0.0)
     fov: float = 45.0
     hither: float = 0.0
-    ortho_height: float = 0.0   # fov=0: orthographic, this many scene units tall
+    ortho_height: float = 0.0      # projection="ortho": this many scene units tall
     aperture: float = 0.0          # thin-lens radius; 0 = pinhole
     focal_distance: float = 0.0    # 0 = |at - eye|
+    projection: str = "pinhole"    # or "ortho"
+
+    def _projection(self):
+        p = self.projection
+        if isinstance(p, str):
+            name = "ortho" if p.lower() == "orthographic" else p.lower()
+            if name not in _ffi.PROJECTION_NAMES:
+                raise WhittedError(RT_ERR_INVALID_ARG, "camera: projection must be 'pinhole' or 'ortho', got %r"
+                                   % (p,))
+            return _ffi.PROJECTION_NAMES.index(name)
+        return int(p)
 
     def _c(self):
         return _ffi.Camera(_ffi.vec3(self.eye, "camera eye"), _ffi.vec3(self.at, "camera at"),
                            _ffi.vec3(self.up, "camera up"), float(self.fov), float(self.hither),
                            float(self.ortho_height), float(self.aperture),
-                           float(self.focal_distance))
+                           float(self.focal_distance), self._projection())
 
     @classmethod
     def _from_c(cls, c):
+        p = c.projection
         return cls(_ffi.tup(c.from_), _ffi.tup(c.at), _ffi.tup(c.up), c.fov, c.hither, c.ortho_height,
-                   c.aperture, c.focal_distance)
+                   c.aperture, c.focal_distance,
+                   _ffi.PROJECTION_NAMES[p] if 0 <= p < len(_ffi.PROJECTION_NAMES) else p)
 
 
 def _enum(key, value):
