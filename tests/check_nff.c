@@ -704,7 +704,7 @@ START_TEST(errors_name_the_line_and_change_nothing)
     ck_assert_float_eq_tol(h.t, 49.0f, 1e-4f);
     shoot(s, V(0, 0, 0), V(0, 0, 1), RT_MISS);
     cam.from = V(0, 0, 0); cam.at = V(0, 0, 1); cam.up = V(0, 1, 0); cam.fov = 30; cam.hither = 0;
-    cam.aperture = 0; cam.focal_distance = 0;
+    cam.aperture = 0; cam.focal_distance = 0; cam.projection = RT_CAMERA_PINHOLE;
     assert_rgb(render_centre(s, &cam), 0.3f, 0.2f, 0.1f, 0);
 }
 END_TEST

@@ -143,7 +143,7 @@ START_TEST(renders_match)
     rt_scene *a = mixed_scene(block_a), *b = mixed_scene(block_b);
     static float pa[64 * 48 * 3], pb[64 * 48 * 3];
     rt_image ia = {64, 48, pa}, ib = {64, 48, pb};
-    rt_camera cam = {{6, 5, 4}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    rt_camera cam = {{6, 5, 4}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f, 0.0f, 0.0f, RT_CAMERA_PINHOLE};
     rt_settings st;
     rt_stats sa, sb;
     int32_t two = 2;

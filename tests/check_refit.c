@@ -234,7 +234,7 @@ START_TEST(stale_scene_is_refused_until_refit)
     rt_hit h;
     static float px[8 * 8 * 3];
     rt_image img = {8, 8, px};
-    rt_camera cam = {{0, -6, 3}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    rt_camera cam = {{0, -6, 3}, {0, 0, 0}, {0, 0, 1}, 40.0f, 0.0f, 0.0f, 0.0f, 0.0f, RT_CAMERA_PINHOLE};
     rt_settings st;
     char msg[200];
     make_geometry(4u);
