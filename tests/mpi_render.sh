@@ -128,4 +128,28 @@ if [ -n "$victim" ] && [ $st -ne 0 ] && [ "$(cat "$DIR/keep.png")" = old ] && ! 
 then pass "rank 2 killed: job exit $st, one line from rank 0 ($(cat "$DIR/kill.out")), old file kept, no temporary"
 else fail "rank 2 killed: victim '$victim', exit $st, output: $(head -c 300 "$DIR/kill.out")"; fi
 
+# Ctrl-C on mpirun: Open MPI's mpirun SIGTERMs every rank (its "Signal
+# Propagation"), so rank 0 sees SIGTERM, says so in one line and keeps the
+# old file; the job's status is mpirun's own, 1 (Open MPI 4.1 returns 1
+# when it is interrupted, whatever the ranks exit with -- checked with
+# ranks that exit 130 on SIGTERM), not the CLI's 130: a shell loop must
+# test for non-zero, as docs/distributed.md says.
+printf 'old' > "$DIR/keep.png"
+$RUN -np 2 "$MPI" render "$SCENES/spd/sizes/balls2.nff" --spp 4 -W 1500 -H 1500 --threads 1 -q -o "$DIR/keep.png" \
+  > "$DIR/int.out" 2>&1 &
+job=$!
+started=
+for _ in $(seq 1 100); do
+  [ "$(pgrep -P "$job" -f "whitted-mpi render" 2>/dev/null | wc -l)" -ge 2 ] && { started=1; break; }
+  sleep 0.1
+done
+sleep 1
+kill -INT "$job"
+wait $job; st=$?
+if [ -n "$started" ] && [ $st -ne 0 ] && [ "$(cat "$DIR/keep.png")" = old ] && ! ls -a "$DIR" | grep -q '\.tmp' &&
+   [ "$(grep -c '^whitted:' "$DIR/int.out")" = 1 ] &&
+   grep -q "^whitted: stopped by SIGTERM (a rank died, or the job was killed); .*keep.png left unchanged$" "$DIR/int.out"
+then pass "SIGINT to mpirun: job exit $st (mpirun's own), one line from rank 0, old file kept, no temporary"
+else fail "SIGINT to mpirun: started '$started', exit $st, output: $(head -c 300 "$DIR/int.out")"; fi
+
 [ $fails = 0 ] && echo "mpi_render: all passed" || { echo "mpi_render: $fails failed"; exit 1; }
