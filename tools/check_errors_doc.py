@@ -12,7 +12,8 @@ word (whitespace aside; a leading "whitted: " is the CLI's prefix):
   tools/whitted.c      usage_error("..."), fprintf(stderr, "whitted: ...")
   tools/scene_file.c,  snprintf(err/msg, ..., "...") and wt_err(...)
   tools/image_io.c,    messages the CLI prints as they are
-  tools/image_exr.c
+  tools/image_exr.c,
+  tools/camera_path.c  (--frames files)
 
     tools/check_errors_doc.py [repository root]
 
@@ -29,7 +30,7 @@ SITES = [
     (["src/*.c"], r'\brti_msg_printf\(\s*[a-z_]+\s*,\s*[a-z_]+\s*,\s*' + LIT),
     (["tools/whitted.c"], r'\busage_error\(\s*' + LIT),
     (["tools/whitted.c"], r'\bfprintf\(\s*stderr\s*,\s*' + LIT),
-    (["tools/scene_file.c", "tools/image_io.c", "tools/image_exr.c"],
+    (["tools/scene_file.c", "tools/image_io.c", "tools/image_exr.c", "tools/camera_path.c"],
      r'\bsnprintf\(\s*(?:err|msg)\s*,\s*[a-z_ ]+\s*,\s*' + LIT),
     (["tools/scene_file.c", "tools/image_io.c", "tools/image_exr.c"],
      r'\bwt_err\(\s*[a-z_]+\s*,\s*[a-z_ ]+\s*,\s*' + LIT),
@@ -45,7 +46,7 @@ def is_relay(fmt):
 def unescape(lits):
     s = "".join(re.findall(r'"((?:[^"\\\n]|\\.)*)"', lits))
     return (s.replace('\\n', '\n').replace('\\r', '\r').replace('\\t', ' ').replace("\\'", "'")
-            .replace('\\"', '"').replace('\\\\', '\\'))
+            .replace('\\"', '"').replace('\\\\', '\\').replace('%%', '%'))
 
 
 def norm(s):
