@@ -127,6 +127,8 @@ typedef struct {
     uint32_t mesh_materials;   /* triangles of meshes with a material per triangle */
     uint32_t instances;        /* rt_scene_add_instance calls */
     uint32_t textures;         /* 0: no texture sections in the block at all */
+    uint32_t groups;           /* rt_scene_add_group calls (section 4b) */
+    uint32_t group_members;    /* their mesh counts, summed */
 } rt_capacity;
 
 /* Camera kinds (rt_camera.projection). */
@@ -203,6 +205,11 @@ typedef struct {
                              where the object has them (a mesh added with
                              uvs); else 0 */
     int32_t has_tex;      /* 1 if tex_u, tex_v are meaningful */
+    int32_t mesh;         /* kind RT_KIND_MESH: the object id of the mesh
+                             the triangle is in (the mesh itself, the mesh
+                             an instance places, or the member of a group an
+                             instance places: object is the instance's id);
+                             -1 for every other kind */
 } rt_hit;
 
 #define RT_KIND_SPHERE   0
@@ -390,7 +397,8 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
                           uint32_t triangle_count, int32_t material,
                           const int32_t *materials, uint32_t *degenerate);
 
-/* Places mesh (an object id from rt_scene_add_mesh) again, as a new
+/* Places mesh (an object id from rt_scene_add_mesh, or a group from
+ * rt_scene_add_group, below) again, as a new
  * object, under the affine map xf: 3 rows of 4 floats, world =
  * A local + b with xf = {a00, a01, a02, b0,  a10, a11, a12, b1,  a20, a21,
  * a22, b2}, each coordinate computed as ((a0 x + a1 y) + a2 z) + b in
@@ -403,10 +411,41 @@ int32_t rt_scene_add_mesh(rt_scene *s, const float *positions,
  * Hits report kind RT_KIND_MESH, the instance's object id, the triangle
  * as primitive; points and normals in world space (normals by the
  * inverse transpose).  Returns the object id or RT_ERR_BAD_ID (not a
- * mesh, material), RT_ERR_INVALID_ARG (NULL, NaN/Inf), RT_ERR_DEGENERATE
+ * mesh or group -- an instance cannot be instanced --, material),
+ * RT_ERR_INVALID_ARG (NULL, NaN/Inf), RT_ERR_DEGENERATE
  * (A singular), RT_ERR_NO_MEMORY, RT_ERR_COMMITTED. */
 int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12],
                               int32_t material);
+/* A group: several meshes placed together by one instance (Embree's
+ * instance of a scene, pbrt's ObjectBegin / ObjectInstance, a USD
+ * prototype).  meshes holds count >= 1 object ids from rt_scene_add_mesh;
+ * the group is their union in their own coordinates (the group's space).
+ * rt_scene_add_instance(s, group, xf, material) then places the whole
+ * group under xf, as one object: its hits report the instance's object
+ * id, the member's id in rt_hit.mesh and the member's triangle index as
+ * primitive; material -1 keeps each member's own materials.
+ * A group is a prototype: it is never drawn itself (it returns an id in
+ * the object id space only to be instanced), and its members stay drawn
+ * where they were added unless rt_scene_set_mesh_visible hides them.
+ * Only meshes can be members: not spheres or other kinds (make a mesh of
+ * them), not instances and not groups -- one level of instancing, so an
+ * instance of an instance or of a group inside a group is RT_ERR_BAD_ID
+ * (compose the transforms and instance the mesh or group itself).  A
+ * mesh may be listed twice (it is then there twice).
+ * Cost: the group is stored once, RT_GROUP_BYTES plus
+ * RT_GROUP_MEMBER_BYTES per member (its own small tree over the members'
+ * boxes; capacity: groups 1, group_members count); each instance of it
+ * is one instance record, RT_INSTANCE_BYTES, as for a mesh.  A ray
+ * through an instance of a group is taken into the group's space once,
+ * then walks the group's tree and the trees of the members it meets.
+ * Returns the group's id (>= 0) or RT_ERR_INVALID_ARG (NULL, count 0),
+ * RT_ERR_BAD_ID (an id that is not a mesh), RT_ERR_NO_MEMORY (capacity),
+ * RT_ERR_COMMITTED; on failure nothing changes.  A scene of capacity
+ * groups 0 has no group sections and its rays do no group work. */
+int32_t rt_scene_add_group(rt_scene *s, const int32_t *meshes, uint32_t count);
+#define RT_GROUP_BYTES        64u
+#define RT_GROUP_MEMBER_BYTES 288u
+
 /* visible = 0: the mesh itself is not drawn where it was added, only its
  * instances are (a mesh kept as a prototype).  RT_ERR_BAD_ID if not a
  * mesh; before commit only. */

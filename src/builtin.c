@@ -189,10 +189,10 @@ typedef struct {
 } builtin_entry;
 
 static const builtin_entry builtins[] = {
-    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"extensions", build_extensions, {5, 5, 1, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 3}},
+    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
+    {"extensions", build_extensions, {5, 5, 1, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0}},
 };
 #define BUILTIN_COUNT ((int32_t)(sizeof builtins / sizeof builtins[0]))
 

@@ -183,7 +183,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     /* Each instance is one reference with the world box of its mesh's
      * (instance.c, after mesh_build.c). */
     for (i = 0; i < s->used.instances; i++)
-        if (s->meshes[s->instances[i].mesh].valid) {
+        if (instance_valid(s, &s->instances[i])) {
             s->refs[n] = REF_MAKE(REF_KIND_INSTANCE, i);
             s->build_boxes[n++] = s->instances[i].box;
         }

@@ -99,6 +99,8 @@ typedef struct {
     uint32_t ref;               /* REF_MAKE(kind, index); planes use kind PLANE */
     float u, v;                 /* triangle barycentrics of v1, v2 */
     uint32_t part;              /* star polygon: the wedge hit */
+    uint32_t member;            /* instance of a group: the mesh hit (its
+                                   index into meshes); set by group walks only */
 } hit_rec;
 
 /* Inline: every ray sets one up, and its divisions then overlap the

@@ -40,3 +40,11 @@ void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_
     out->tex_u = o.tex_u; out->tex_v = o.tex_v;
     out->has_tex = o.has_tex;
 }
+
+/* rt_hit.mesh, for the queries only (shading never reads it, so a render
+ * pays nothing for it). */
+int32_t rti_hit_mesh(const rt_scene *s, const hit_rec *h)
+{
+    if (REF_KIND(h->ref) != RT_KIND_MESH && REF_KIND(h->ref) != REF_KIND_INSTANCE) return -1;
+    return hit_mesh(s, h)->object;
+}

@@ -1,7 +1,8 @@
-/* instance.c -- rt_scene_add_instance: a mesh placed again under a 3 x 4
- * affine map, sharing the mesh's vertices and tree (the bottom level of
- * the two-level hierarchy); only the map, its inverse and a world box are
- * stored per instance. */
+/* instance.c -- rt_scene_add_instance: a mesh (or a group of meshes,
+ * group.c) placed again under a 3 x 4 affine map, sharing the mesh's
+ * vertices and tree (the bottom level of the two-level hierarchy; a
+ * group's tree over its members sits between the two); only the map,
+ * its inverse and a world box are stored per instance. */
 #include <string.h>
 #include "scene_layout.h"
 
@@ -45,13 +46,18 @@ int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12], int
 {
     prim_instance *p;
     float inv[12];
-    int32_t mi;
+    int32_t mi, gi = -1;
     int i;
     rt_status e = rti_scene_can_add(s, "instance");
     if (e) return e;
     if (!xf) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "instance: NULL transform");
     mi = find_mesh(s, mesh);
-    if (mi < 0) return rti_scene_fail(s, RT_ERR_BAD_ID, "instance: object %d is not a mesh", (int)mesh);
+    if (mi < 0 && (gi = rti_find_group(s, mesh)) < 0) {
+        for (i = 0; i < (int)s->used.instances && s->instances[i].object != mesh; i++) {}
+        return rti_scene_fail(s, RT_ERR_BAD_ID, "instance: object %d is not a mesh or a group%s", (int)mesh,
+                              i < (int)s->used.instances ? " (it is an instance: instances cannot be instanced; "
+                                                           "compose the transforms and place its mesh or group)" : "");
+    }
     if (material != -1 && (e = rti_scene_check_material(s, material, "instance"))) return e;
     for (i = 0; i < 12; i++)
         if (!isfinite(xf[i])) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "instance: transform entry %d is not finite", i);
@@ -61,7 +67,7 @@ int32_t rt_scene_add_instance(rt_scene *s, int32_t mesh, const float xf[12], int
     p = &s->instances[s->used.instances++];
     memcpy(p->xf, xf, sizeof p->xf);
     memcpy(p->inv, inv, sizeof p->inv);
-    p->mesh = (uint32_t)mi;
+    p->mesh = mi >= 0 ? (uint32_t)mi : INSTANCE_GROUP | (uint32_t)gi;
     p->material = material;
     p->object = s->objects;
     return s->objects++;

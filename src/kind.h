@@ -113,8 +113,12 @@ static inline int32_t kind_material(const rt_scene *s, uint32_t ref)
     case RT_KIND_TRIANGLE: return s->triangles[i].material;
     case RT_KIND_POLYGON: return s->polygons[i].material;
     case RT_KIND_MESH: return s->meshes[i].material;   /* per triangle: rti_mesh_material */
-    case REF_KIND_INSTANCE:
-        return s->instances[i].material >= 0 ? s->instances[i].material : s->meshes[s->instances[i].mesh].material;
+    case REF_KIND_INSTANCE: {    /* per triangle and member: mesh_geom.c's surface */
+        const prim_instance *in = &s->instances[i];
+        if (in->material >= 0) return in->material;
+        if (in->mesh & INSTANCE_GROUP) return s->meshes[s->group_members[s->groups[in->mesh & ~INSTANCE_GROUP].first]].material;
+        return s->meshes[in->mesh].material;
+    }
     default: return s->cones[i].material;
     }
 }
@@ -155,5 +159,6 @@ static inline void kind_surface(const rt_scene *s, const hit_rec *h, hit_surface
 
 /* ---- hit.c: the full rt_hit of a hit_rec */
 void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
+int32_t rti_hit_mesh(const rt_scene *s, const hit_rec *h);
 
 #endif

@@ -33,8 +33,18 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
     for (i = 0; i < s->used.meshes; i++)
         if (!s->meshes[i].hidden) { rti_mesh_vertex_bounds(s, &s->meshes[i], NULL, &b); grow(&all, &b); n++; }
     for (i = 0; i < s->used.instances; i++, n++) {
-        rti_mesh_vertex_bounds(s, &s->meshes[s->instances[i].mesh], &s->instances[i], &b);
-        grow(&all, &b);
+        const prim_instance *in = &s->instances[i];
+        if (in->mesh & INSTANCE_GROUP) {    /* each member's vertices, mapped */
+            const prim_group *g = &s->groups[in->mesh & ~INSTANCE_GROUP];
+            uint32_t k;
+            for (k = 0; k < g->count; k++) {
+                rti_mesh_vertex_bounds(s, &s->meshes[s->group_members[g->first + k]], in, &b);
+                grow(&all, &b);
+            }
+        } else {
+            rti_mesh_vertex_bounds(s, &s->meshes[in->mesh], in, &b);
+            grow(&all, &b);
+        }
     }
     if (n == 0) return RT_ERR_DEGENERATE;
     *lo = v3(all.lo[0], all.lo[1], all.lo[2]);

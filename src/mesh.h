@@ -36,10 +36,26 @@ typedef struct {
     float xf[12];           /* object to world, rows (a00 a01 a02 b0) ... */
     float inv[12];          /* world to object */
     bvh_box box;            /* world box of the mesh's box, padded */
-    uint32_t mesh;          /* index into meshes */
+    uint32_t mesh;          /* index into meshes, or INSTANCE_GROUP | index
+                               into groups */
     int32_t material;       /* -1: the mesh's own */
     int32_t object;
 } prim_instance;
+#define INSTANCE_GROUP 0x80000000u
+
+/* A group (group.c): meshes in one space, placed together by instances.
+ * Its tree (group_build.c) is made of the scene's wide_node, in
+ * group_nodes from node_at on, root first and every node before its
+ * children; a slot with count 1 is a member (child = its index into
+ * meshes), count 0 a node (child = its index among the group's nodes). */
+typedef struct {
+    bvh_box box;            /* of the members' boxes, group space */
+    uint32_t first;         /* into group_members (mesh indices, as added) */
+    uint32_t count;
+    uint32_t valid;         /* members with a triangle in their tree */
+    uint32_t node_at, node_count;
+    int32_t object;
+} prim_group;
 #define REF_KIND_INSTANCE 6     /* refs of instances (rt_hit.kind says RT_KIND_MESH) */
 
 /* x' = ((a0 x + a1 y) + a2 z) + b: the order of operations of every
@@ -129,6 +145,26 @@ int rti_instance_any_avx2(const struct rt_scene *s, const prim_instance *in, con
                       uint64_t *tests, uint64_t *visits);
 int rti_instance_shadow_avx2(const struct rt_scene *s, const prim_instance *in, const ray_ctx *r, float tmin,
                          float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+/* ---- group_build.c: every group's tree, at commit after the meshes'
+ * (build) and at refit after theirs (refit: boxes only, shape kept) */
+void rti_group_build_all(struct rt_scene *s);
+void rti_group_refit_all(struct rt_scene *s);
+/* ---- group_traverse.c (compiled twice): a group's tree and its members'
+ * in group space, as the mesh walks above; h->member is the mesh hit.
+ * material >= 0 stands for every triangle's own in shadow. */
+int rti_group_closest_base(const struct rt_scene *s, const prim_group *g, const ray_ctx *r, float tmin, float tmax,
+                           hit_rec *h, uint64_t *tests, uint64_t *visits);
+int rti_group_any_base(const struct rt_scene *s, const prim_group *g, const ray_ctx *r, float tmin, float tmax,
+                       uint64_t *tests, uint64_t *visits);
+int rti_group_shadow_base(const struct rt_scene *s, const prim_group *g, int32_t material, const ray_ctx *r,
+                          float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+int rti_group_closest_avx2(const struct rt_scene *s, const prim_group *g, const ray_ctx *r, float tmin, float tmax,
+                           hit_rec *h, uint64_t *tests, uint64_t *visits);
+int rti_group_any_avx2(const struct rt_scene *s, const prim_group *g, const ray_ctx *r, float tmin, float tmax,
+                       uint64_t *tests, uint64_t *visits);
+int rti_group_shadow_avx2(const struct rt_scene *s, const prim_group *g, int32_t material, const ray_ctx *r,
+                          float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+
 /* ---- mesh_geom.c: instance boxes, at commit and refit, after the
  * meshes' trees */
 void rti_instance_bounds_all(struct rt_scene *s);

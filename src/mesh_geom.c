@@ -121,7 +121,7 @@ void rti_mesh_surface(const rt_scene *s, const prim_mesh *m, const hit_rec *h, h
 
 void rti_instance_surface(const rt_scene *s, const prim_instance *in, const hit_rec *h, hit_surface *o)
 {
-    surface(s, &s->meshes[in->mesh], in, h, o);
+    surface(s, &s->meshes[in->mesh & INSTANCE_GROUP ? h->member : in->mesh], in, h, o);
 }
 
 /* The world box of each instance (at commit and refit, after the
@@ -133,10 +133,10 @@ void rti_instance_bounds_all(rt_scene *s)
     uint32_t i;
     for (i = 0; i < s->used.instances; i++) {
         prim_instance *p = &s->instances[i];
-        const bvh_box *mb = &s->meshes[p->mesh].box;
+        const bvh_box *mb = instance_local_box(s, p);   /* of its mesh, or its group's members */
         int c, a;
         for (a = 0; a < 3; a++) { p->box.lo[a] = INFINITY; p->box.hi[a] = -INFINITY; }
-        if (!s->meshes[p->mesh].valid) continue;
+        if (!instance_valid(s, p)) continue;
         for (c = 0; c < 8; c++) {
             double q[3] = {c & 1 ? mb->hi[0] : mb->lo[0], c & 2 ? mb->hi[1] : mb->lo[1], c & 4 ? mb->hi[2] : mb->lo[2]};
             for (a = 0; a < 3; a++) {

@@ -239,6 +239,8 @@ int MESH_NAME(rti_instance_closest)(const rt_scene *s, const prim_instance *in, 
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
+    if (in->mesh & INSTANCE_GROUP)  /* group.c: a tree of meshes in between */
+        return MESH_NAME(rti_group_closest)(s, &s->groups[in->mesh & ~INSTANCE_GROUP], &rl, tmin, tmax, h, tests, visits);
     return MESH_NAME(rti_mesh_closest)(s, &s->meshes[in->mesh], &rl, tmin, tmax, h, tests, visits);
 }
 
@@ -247,6 +249,8 @@ int MESH_NAME(rti_instance_any)(const rt_scene *s, const prim_instance *in, cons
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
+    if (in->mesh & INSTANCE_GROUP)
+        return MESH_NAME(rti_group_any)(s, &s->groups[in->mesh & ~INSTANCE_GROUP], &rl, tmin, tmax, tests, visits);
     return MESH_NAME(rti_mesh_any)(s, &s->meshes[in->mesh], &rl, tmin, tmax, tests, visits);
 }
 
@@ -255,6 +259,9 @@ int MESH_NAME(rti_instance_shadow)(const rt_scene *s, const prim_instance *in, c
 {
     ray_ctx rl;
     instance_ray(in, r, &rl);
+    if (in->mesh & INSTANCE_GROUP)
+        return MESH_NAME(rti_group_shadow)(s, &s->groups[in->mesh & ~INSTANCE_GROUP], in->material, &rl, tmin, tmax,
+                                           trans, tests, visits);
     return MESH_NAME(rti_mesh_shadow_as)(s, &s->meshes[in->mesh], in->material, &rl, tmin, tmax, trans, tests, visits);
 }
 

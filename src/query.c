@@ -23,7 +23,7 @@ static void miss(rt_hit *h)
 {
     h->t = INFINITY;
     h->point = h->normal = h->geom_normal = v3(0, 0, 0);
-    h->object = h->material = h->kind = -1;
+    h->object = h->material = h->kind = h->mesh = -1;
     h->inside = 0;
     h->primitive = 0;
     h->u = h->v = h->tex_u = h->tex_v = 0;
@@ -42,6 +42,7 @@ rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float t
     ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
     if (!rti_bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
     rti_hit_complete(s, &rc, &hr, hit);
+    hit->mesh = rti_hit_mesh(s, &hr);
     if (s->recentred) hit->point = v_add(hit->point, s->origin);
     return RT_HIT;
 }

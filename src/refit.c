@@ -150,7 +150,8 @@ void rti_bvh_refit(rt_scene *s)
     uint32_t i;
     float scale = 0;
     for (i = 0; i < s->used.meshes; i++) refit_mesh(s, &s->meshes[i]);
-    rti_instance_bounds_all(s);     /* their meshes' boxes moved */
+    rti_group_refit_all(s);         /* their members' boxes moved */
+    rti_instance_bounds_all(s);     /* their meshes' (groups') boxes moved */
     for (i = s->wide_count; i-- > 0;) {
         wide_node *n = &s->wide[i];
         int k;

@@ -13,6 +13,7 @@ typedef struct {
     size_t materials, lights, spheres, planes, triangles, normals,
            polygons, polygon_vertices, cones, meshes, instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
+           groups, group_members, group_nodes,
            textures, maps, wide, refs, nodes, boxes, scratch_end, end;
 } layout;
 
@@ -67,7 +68,8 @@ static int make_layout(const rt_capacity *c, layout *l)
         c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
         c->materials > 0x7fffffffu || c->lights > 0x7fffffffu ||
         c->meshes > REF_INDEX_MASK || c->instances > REF_INDEX_MASK ||
-        c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu || c->textures > 0x7fffffffu)
+        c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu || c->textures > 0x7fffffffu ||
+        c->groups > REF_INDEX_MASK || c->group_members > REF_INDEX_MASK)
         return 0;
     l->mesh_heap_bytes = mesh_heap_bytes(c);
     if (c->meshes && !l->mesh_heap_bytes) return 0;
@@ -88,6 +90,12 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->mesh_uvs, 2 * sizeof(float), &l->mesh_uvs) &&
            add_section(&at, c->mesh_materials, sizeof(int32_t), &l->mesh_materials) &&
            add_section(&at, l->mesh_heap_bytes, 1, &l->mesh_heap) &&
+           /* Groups (group.c): a tree node per member, more than
+            * group_build.c needs (its commit scratch lives in the rest),
+            * right after the members (group_nodes_of, scene_layout.h). */
+           add_section(&at, c->groups, sizeof(prim_group), &l->groups) &&
+           add_section(&at, c->group_members, sizeof(uint32_t), &l->group_members) &&
+           add_section(&at, c->group_members, sizeof(wide_node), &l->group_nodes) &&
            /* Textures and the material slots only where textures can be
             * added: other scenes keep their layout to the byte. */
            add_section(&at, c->textures, sizeof(prim_texture), &l->textures) &&
@@ -150,6 +158,9 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->mesh_materials = (int32_t *)(void *)(base + l.mesh_materials);
     s->mesh_heap = base + l.mesh_heap;
     s->mesh_heap_bytes = l.mesh_heap_bytes;
+    s->groups = (prim_group *)(void *)(base + l.groups);
+    s->group_members = (uint32_t *)(void *)(base + l.group_members);
+    if (group_nodes_of(s) != (wide_node *)(void *)(base + l.group_nodes)) return RT_ERR_RANGE;   /* cannot happen */
     s->textures = cap->textures ? (prim_texture *)(void *)(base + l.textures) : NULL;
     s->maps = cap->textures ? (material_maps *)(void *)(base + l.maps) : NULL;
     s->nodes = (bvh_node *)(void *)(base + l.nodes);
@@ -626,6 +637,7 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
      * fail once the scene is valid, so the shift needs no undo. */
     rti_scene_recentre(s);
     rti_mesh_build_all(s);
+    rti_group_build_all(s);
     rti_instance_bounds_all(s);
     e = rti_bvh_build(s, &runner);
     if (e) return e;
@@ -645,6 +657,8 @@ size_t rti_scene_bytes_used(const rt_scene *s)
            u->mesh_vertices * sizeof(rt_vec3) + u->mesh_triangles * 3 * sizeof(uint32_t) +
            u->mesh_normals * sizeof(rt_vec3) + u->mesh_uvs * 2 * sizeof(float) +
            u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used + u->instances * sizeof(prim_instance) +
+           u->groups * sizeof(prim_group) + u->group_members * sizeof(uint32_t) +
+           rti_group_nodes_used(s) * sizeof(wide_node) +
            u->textures * sizeof(prim_texture) + (s->maps ? u->materials * sizeof(material_maps) : 0) +
            s->wide_count * sizeof(wide_node) +
            s->ref_count * sizeof(uint32_t) + s->pool_used * sizeof(pool_unit);

@@ -52,6 +52,9 @@ struct rt_scene {
     unsigned char *mesh_heap;   /* the meshes' wide nodes and leaf blocks */
     size_t mesh_heap_bytes;
     size_t mesh_heap_used;      /* at commit */
+    prim_group *groups;         /* group.c; empty sections without */
+    uint32_t *group_members;    /* capacity.groups: mesh indices, then
+                                   the groups' trees (group_nodes_of) */
     prim_texture *textures;     /* NULL without capacity.textures */
     material_maps *maps;        /* one per material capacity; NULL without textures */
     bvh_node *nodes;            /* commit scratch: the binary SAH tree */
@@ -72,6 +75,40 @@ struct rt_scene {
     } mark;
     char error[SCENE_ERROR_BYTES];
 };
+
+/* The mesh of a hit on a mesh or an instance (of a group: the member
+ * the group walk recorded). */
+static inline const prim_mesh *hit_mesh(const rt_scene *s, const hit_rec *h)
+{
+    const prim_instance *in;
+    if (REF_KIND(h->ref) != REF_KIND_INSTANCE) return &s->meshes[REF_INDEX(h->ref)];
+    in = &s->instances[REF_INDEX(h->ref)];
+    return &s->meshes[in->mesh & INSTANCE_GROUP ? h->member : in->mesh];
+}
+/* Whether an instance has a triangle to hit, and the box (mesh or group
+ * space) that its world box is mapped from. */
+static inline int instance_valid(const rt_scene *s, const prim_instance *in)
+{
+    return in->mesh & INSTANCE_GROUP ? s->groups[in->mesh & ~INSTANCE_GROUP].valid != 0 : s->meshes[in->mesh].valid != 0;
+}
+static inline const bvh_box *instance_local_box(const rt_scene *s, const prim_instance *in)
+{
+    return in->mesh & INSTANCE_GROUP ? &s->groups[in->mesh & ~INSTANCE_GROUP].box : &s->meshes[in->mesh].box;
+}
+
+/* The groups' tree nodes: the section after the members (scene.c lays
+ * sections out at 32-byte multiples from a 32-byte aligned base; not a
+ * pointer of its own, so a scene without groups keeps its header size). */
+static inline wide_node *group_nodes_of(const rt_scene *s)
+{
+    uintptr_t end = (uintptr_t)(s->group_members + s->cap.group_members);
+    return (wide_node *)(void *)(end + (32u - end % 32u) % 32u);
+}
+
+/* ---- group.c: the group of object id `object`, or -1; the tree nodes
+ * the groups use (for rt_scene_counts) */
+int32_t rti_find_group(const rt_scene *s, int32_t object);
+size_t rti_group_nodes_used(const rt_scene *s);
 
 /* ---- scene.c */
 rt_status rti_scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);

@@ -186,7 +186,7 @@ static void planar(rt_vec3 n, rt_vec3 p, surface_uv *o)
 static void mesh_uv_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit, surface_uv *o)
 {
     const prim_instance *in = REF_KIND(h->ref) == REF_KIND_INSTANCE ? &s->instances[REF_INDEX(h->ref)] : NULL;
-    const prim_mesh *m = in ? &s->meshes[in->mesh] : &s->meshes[REF_INDEX(h->ref)];
+    const prim_mesh *m = hit_mesh(s, h);
     /* hit->primitive: the mesh-local triangle (mesh_geom.c) */
     const uint32_t *ix = s->mesh_indices + 3 * ((size_t)m->first_tri + (uint32_t)hit->primitive);
     rt_vec3 p0 = s->mesh_vertices[ix[0]], p1 = s->mesh_vertices[ix[1]], p2 = s->mesh_vertices[ix[2]], e1, e2;

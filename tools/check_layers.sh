@@ -16,9 +16,9 @@ layer_of() {
     sphere | plane | triangle | polygon | star | cone) echo kind ;;
     triangle4 | sphere4 | mesh_geom) echo block ;;
     kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
-    mesh_build | mesh_traverse | mesh_traverse_avx2) echo accel ;;
+    mesh_build | mesh_traverse | mesh_traverse_avx2 | group_build | group_traverse | group_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera | texture) echo shade ;;
-    scene | recentre | mesh | instance | update | render | layers | query | settings | status) echo api ;;
+    scene | recentre | mesh | instance | group | update | render | layers | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
     *) echo none ;;
     esac

@@ -54,7 +54,8 @@ class Capacity(Structure):
     _fields_ = [(n, c_uint32) for n in (
         "materials", "spheres", "planes", "triangles", "normals", "polygons",
         "polygon_vertices", "cones", "lights", "meshes", "mesh_vertices", "mesh_triangles",
-        "mesh_normals", "mesh_uvs", "mesh_materials", "instances", "textures")]
+        "mesh_normals", "mesh_uvs", "mesh_materials", "instances", "textures", "groups",
+        "group_members")]
 
 
 class Camera(Structure):
@@ -75,7 +76,7 @@ class Hit(Structure):
     _fields_ = [("t", c_float), ("point", Vec3), ("normal", Vec3), ("geom_normal", Vec3),
                 ("object", c_int32), ("material", c_int32), ("kind", c_int32),
                 ("inside", c_int32), ("primitive", c_int32), ("u", c_float), ("v", c_float),
-                ("tex_u", c_float), ("tex_v", c_float), ("has_tex", c_int32)]
+                ("tex_u", c_float), ("tex_v", c_float), ("has_tex", c_int32), ("mesh", c_int32)]
 
 
 class Image(Structure):
@@ -309,6 +310,7 @@ def _declare(lib, tlib):
         ("rt_scene_add_mesh", i32, [S, c_void_p, u32, c_void_p, c_void_p, c_void_p, u32, i32,
                                     c_void_p, P(u32)]),
         ("rt_scene_add_instance", i32, [S, i32, P(c_float), i32]),
+        ("rt_scene_add_group", i32, [S, P(i32), u32]),
         ("rt_scene_set_mesh_visible", i32, [S, i32, i32]),
         ("rt_scene_commit", i32, [S]),
         ("rt_scene_update_sphere", i32, [S, i32, V, c_float]),

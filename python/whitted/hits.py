@@ -38,12 +38,13 @@ class Hit:
     u: float = 0.0              # barycentrics: point = (1-u-v) v0 + u v1 + v v2
     v: float = 0.0
     tex: Optional[Tuple[float, float]] = None   # interpolated uvs of a mesh that has them
+    mesh: int = -1              # mesh kind: the mesh's id (an instance's, a group member's)
 
     @classmethod
     def _from_c(cls, h) -> "Hit":
         return cls(h.t, _ffi.tup(h.point), _ffi.tup(h.normal), _ffi.tup(h.geom_normal),
                    h.object, h.material, _ffi.KIND_NAMES[h.kind], bool(h.inside), h.primitive,
-                   h.u, h.v, (h.tex_u, h.tex_v) if h.has_tex else None)
+                   h.u, h.v, (h.tex_u, h.tex_v) if h.has_tex else None, h.mesh)
 
 
 class Hits:
@@ -62,6 +63,8 @@ class Hits:
     u, v         float32  barycentrics of a triangle hit
     tex          float32  (..., 2) interpolated texture coordinates where
                           has_tex (a mesh added with uvs), else 0
+    mesh         int32    mesh kind: id of the mesh hit (for an instance of
+                          a group, the member; object is the instance), -1
 
     hits["t"] and hits.t are the same array; dict(hits) (or
     hits.as_dict()) gives them all and copies none.  hits.records is the
@@ -71,7 +74,7 @@ class Hits:
     """
 
     FIELDS = ("hit", "t", "point", "normal", "geom_normal", "object", "material", "kind", "inside",
-              "primitive", "u", "v", "tex", "has_tex")
+              "primitive", "u", "v", "tex", "has_tex", "mesh")
 
     def __init__(self, records: np.ndarray, shape: Tuple[int, ...]):
         self.records = records
@@ -93,12 +96,14 @@ class Hits:
         self.v = shaped(r["v"])
         self.tex = np.stack([shaped(r["tex_u"]), shaped(r["tex_v"])], axis=-1)
         self.has_tex = shaped(r["has_tex"] != 0)
+        self.mesh = shaped(r["mesh"])
         self.hit = self.object >= 0
         miss = ~self.hit
         self.t[miss] = np.inf          # rt_hit leaves t unset on a miss
         self.material[miss] = -1
         self.kind[miss] = -1
         self.inside[miss] = False
+        self.mesh[miss] = -1
 
     def __getitem__(self, key):
         if isinstance(key, str):
@@ -116,7 +121,7 @@ class Hits:
                    int(self.object[key]), int(self.material[key]),
                    _ffi.KIND_NAMES[self.kind[key]], bool(self.inside[key]), int(self.primitive[key]),
                    float(self.u[key]), float(self.v[key]),
-                   tuple(map(float, self.tex[key])) if self.has_tex[key] else None) \
+                   tuple(map(float, self.tex[key])) if self.has_tex[key] else None, int(self.mesh[key])) \
             if self.hit[key] else None
 
     def keys(self) -> Tuple[str, ...]:

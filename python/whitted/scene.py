@@ -494,7 +494,8 @@ class Scene:
         return r
 
     def add_instance(self, mesh: int, transform: Any, material: Optional[int] = None) -> int:
-        """Places mesh (an id from add_mesh) again under an affine map, a
+        """Places mesh (an id from add_mesh, or a group from add_group)
+        again under an affine map, a
         (3, 4) or (4, 4) array (world = A local + b), any invertible A:
         rotation, non-uniform scale, mirroring.  The mesh is stored once;
         an instance costs a few hundred bytes (capacity: instances).
@@ -503,6 +504,17 @@ class Scene:
         return self._check(_ffi.lib.rt_scene_add_instance(
             self._s, int(mesh), xf.ctypes.data_as(ctypes.POINTER(ctypes.c_float)),
             -1 if material is None else int(material)), "add_instance")
+
+    def add_group(self, meshes: Any) -> int:
+        """A group of meshes (ids from add_mesh) that add_instance places
+        as a whole (rt_scene_add_group): the group is stored once, each
+        instance of it costs one instance record.  Only meshes can be
+        members; the group itself is not drawn.  Needs capacity groups=
+        and group_members=.  Hits on an instance of it report the
+        instance as object and the member as mesh.  Returns the id."""
+        ids = [int(m) for m in meshes]
+        arr = (ctypes.c_int32 * max(1, len(ids)))(*ids)
+        return self._check(_ffi.lib.rt_scene_add_group(self._s, arr, len(ids)), "add_group")
 
     def set_mesh_visible(self, mesh: int, visible: bool) -> None:
         """visible False: the mesh itself is not drawn, only its instances."""
