@@ -66,7 +66,7 @@ TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/scene_file.c tools/text
 # model files through Assimp.  Assimp is optional: found by pkg-config when
 # a recipe runs (so after `deps` installed it), else model_load.c builds
 # without it and says so when asked to read a model.
-TOOLS_LIB_SRC += tools/camera_frame.c tools/model_load.c
+TOOLS_LIB_SRC += tools/camera_frame.c tools/model_load.c tools/model_pbr.c
 # Batch queries for the Python binding (python/whitted/scene.py).
 TOOLS_LIB_SRC += tools/batch.c
 ASSIMP_CFLAGS = $(shell $(PKG_CONFIG) --exists assimp 2>/dev/null && echo -DWT_HAVE_ASSIMP $$($(PKG_CONFIG) --cflags assimp))
@@ -142,6 +142,8 @@ $(B)/tools/%.o: tools/%.c | $(B)/tools $(NEED_PNG)
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) $(ASSIMP_CFLAGS) -Itools -c $< -o $@
 $(B)/tests/%.o: tests/%.c | $(B)/tests $(NEED_CHECK)
 	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Isrc -Itools -c $< -o $@
+# It writes the PNG and JPEG files it then reads (libpng, libjpeg).
+$(B)/tests/check_model_textures.o: CHECK_CFLAGS += $(PNG_CFLAGS)
 $(B)/core $(B)/tools $(B)/tests:
 	mkdir -p $@
 -include $(wildcard $(B)/*/*.d)

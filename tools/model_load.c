@@ -72,6 +72,8 @@ void wt_model_free(wt_model *m)
     free(m->meshes);
     free(m->materials);
     free(m->lights);
+    for (i = 0; i < m->image_count; i++) free(m->images[i].bytes);
+    free(m->images);
     memset(m, 0, sizeof *m);
 }
 
@@ -156,52 +158,29 @@ static void map_mtl(const struct aiMaterial *am, rt_material *r)
     }
 }
 
-/* glTF 2.0 metallic-roughness, approximated (docs/formats.md):
- * F0 = mix(0.04, base, metallic); kd = base (1 - metallic); the Phong
- * exponent from roughness by Blinn-Phong's alpha = roughness^2 equivalence
- * (n_blinn = 2 / alpha^2 - 2, Walter et al. 2007) and n_phong = n_blinn / 4;
- * a mirror term F0 (1 - roughness)^2 that fades as the surface roughens;
- * KHR_materials_transmission and alphaMode BLEND let light through. */
-static void map_pbr(const struct aiMaterial *am, rt_material *r)
+/* glTF 2.0 metallic-roughness: the factors, turned into our material by
+ * wt_pbr_material (tools/model_pbr.c, docs/formats.md), and kept for the
+ * texture hand-over, which evaluates the same formula per texel where a
+ * metallicRoughnessTexture is given. */
+static void map_pbr(const struct aiMaterial *am, wt_model_material *out)
 {
     struct aiColor4D bc;
-    rt_vec3 base = rgb(1, 1, 1), f0;
-    float metal = 1, rough = 1, alpha = 1, trans = 0, ior = 1.5f, a2, n, gloss;
     struct aiString mode;
+    wt_pbr *p = &out->pbr_factors;
+    p->base = rgb(1, 1, 1);
+    p->alpha = 1; p->metallic = 1; p->roughness = 1; p->transmission = 0; p->ior = 1.5f;
     if (aiGetMaterialColor(am, AI_MATKEY_BASE_COLOR, &bc) == aiReturn_SUCCESS) {
-        base = rgb(clamp01(bc.r), clamp01(bc.g), clamp01(bc.b));
-        alpha = clamp01(bc.a);
+        p->base = rgb(clamp01(bc.r), clamp01(bc.g), clamp01(bc.b));
+        p->alpha = clamp01(bc.a);
     }
-    get_float(am, AI_MATKEY_METALLIC_FACTOR, &metal);
-    get_float(am, AI_MATKEY_ROUGHNESS_FACTOR, &rough);
-    get_float(am, AI_MATKEY_TRANSMISSION_FACTOR, &trans);
-    get_float(am, AI_MATKEY_REFRACTI, &ior);
-    metal = clamp01(metal);
-    rough = clamp01(rough);
-    trans = clamp01(trans);
-    if (!(ior > 0)) ior = 1.5f;
+    get_float(am, AI_MATKEY_METALLIC_FACTOR, &p->metallic);
+    get_float(am, AI_MATKEY_ROUGHNESS_FACTOR, &p->roughness);
+    get_float(am, AI_MATKEY_TRANSMISSION_FACTOR, &p->transmission);
+    get_float(am, AI_MATKEY_REFRACTI, &p->ior);
     if (aiGetMaterialString(am, AI_MATKEY_GLTF_ALPHAMODE, &mode) != aiReturn_SUCCESS || strcmp(mode.data, "BLEND"))
-        alpha = 1;
-    /* In this form metallic 0 and 1 give 0.04 and the base colour exactly. */
-    f0 = rgb(metal * base.x + (1 - metal) * 0.04f, metal * base.y + (1 - metal) * 0.04f,
-             metal * base.z + (1 - metal) * 0.04f);
-    a2 = rough * rough;
-    a2 = a2 * a2;
-    n = a2 > 0 ? (2 / a2 - 2) / 4 : 10000;
-    gloss = (1 - rough) * (1 - rough);
-    r->diffuse = scale3(base, (1 - metal) * (1 - trans) * alpha);
-    r->ambient = scale3(base, alpha);
-    r->specular = f0;
-    r->shininess = n < 1 ? 1 : n > 10000 ? 10000 : n;
-    r->reflective = scale3(f0, gloss);
-    if (trans > 0) {
-        r->transmissive = scale3(base, trans * (1 - metal));
-        r->ior = ior;
-        r->flags |= RT_MAT_FRESNEL;
-    } else if (alpha < 1) {
-        r->transmissive = rgb(1 - alpha, 1 - alpha, 1 - alpha);
-        r->ior = 1;
-    }
+        p->alpha = 1;
+    out->pbr = 1;
+    wt_pbr_material(p, &out->material);
 }
 
 /* The one place a file's material becomes ours (textures: the paths are
@@ -217,14 +196,21 @@ static void map_material(const struct aiMaterial *am, int32_t format, int mtl_ok
     /* PLY and STL carry no materials (Assimp invents a white one); an OBJ
      * whose MTL is missing gets the default (and a warning). */
     if (format == WT_MODEL_PLY || format == WT_MODEL_STL || !mtl_ok) return;
-    if (format == WT_MODEL_GLTF || get_float(am, AI_MATKEY_METALLIC_FACTOR, &probe)) map_pbr(am, &out->material);
+    if (format == WT_MODEL_GLTF || get_float(am, AI_MATKEY_METALLIC_FACTOR, &probe)) map_pbr(am, out);
     else map_mtl(am, &out->material);
     get_texture(am, format == WT_MODEL_GLTF ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE, out->map_kd,
                 sizeof out->map_kd);
     if (!out->map_kd[0]) get_texture(am, aiTextureType_DIFFUSE, out->map_kd, sizeof out->map_kd);
     get_texture(am, aiTextureType_HEIGHT, out->map_bump, sizeof out->map_bump);
     get_texture(am, aiTextureType_NORMALS, out->map_normal, sizeof out->map_normal);
+    if (out->pbr) {
+        /* Assimp 5 gives glTF's metallicRoughnessTexture as UNKNOWN 0
+         * (and, from 5.1, also as METALNESS). */
+        get_texture(am, aiTextureType_UNKNOWN, out->map_mr, sizeof out->map_mr);
+        if (!out->map_mr[0]) get_texture(am, aiTextureType_METALNESS, out->map_mr, sizeof out->map_mr);
+    } else get_texture(am, aiTextureType_SPECULAR, out->map_ks, sizeof out->map_ks);
 }
+
 
 /* ---------------------------------------------------------- geometry */
 
@@ -478,6 +464,43 @@ static int walk(reader *r, const struct aiNode *n, const xform *parent, int dept
     return 0;
 }
 
+/* The file's embedded images, copied before the importer's scene goes:
+ * compressed ones (mHeight 0: PNG or JPEG bytes) as they are, raw ones
+ * (aiTexel: B, G, R, A bytes) reordered to RGBA. */
+static int copy_images(reader *r)
+{
+    unsigned i;
+    if (!r->sc->mNumTextures) return 0;
+    r->m->images = calloc(r->sc->mNumTextures, sizeof *r->m->images);
+    if (!r->m->images) { snprintf(r->err, r->n, "%s: out of memory", r->name); return -1; }
+    for (i = 0; i < r->sc->mNumTextures; i++) {
+        const struct aiTexture *t = r->sc->mTextures[i];
+        wt_model_image *im = &r->m->images[i];
+        size_t k, texels = t->mHeight ? (size_t)t->mWidth * t->mHeight : 0;
+        if (t->mHeight && (t->mWidth > 65536 || t->mHeight > 65536)) {
+            snprintf(r->err, r->n, "%s: embedded image %u is %ux%u texels, more than 65536 per side", r->name, i,
+                     t->mWidth, t->mHeight);
+            return -1;
+        }
+        im->size = t->mHeight ? 4 * texels : t->mWidth;
+        if (!(im->bytes = malloc(im->size ? im->size : 1))) {
+            snprintf(r->err, r->n, "%s: out of memory for embedded image %u", r->name, i);
+            return -1;
+        }
+        r->m->image_count = (int32_t)i + 1;
+        if (!t->mHeight) { memcpy(im->bytes, t->pcData, im->size); continue; }
+        im->width = (int32_t)t->mWidth;
+        im->height = (int32_t)t->mHeight;
+        for (k = 0; k < texels; k++) {
+            im->bytes[4 * k] = t->pcData[k].r;
+            im->bytes[4 * k + 1] = t->pcData[k].g;
+            im->bytes[4 * k + 2] = t->pcData[k].b;
+            im->bytes[4 * k + 3] = t->pcData[k].a;
+        }
+    }
+    return 0;
+}
+
 /* ---------------------------------------------------------- camera, lights */
 
 /* glTF cameras (the only ones our formats carry): the eye is the node's
@@ -720,6 +743,7 @@ int wt_model_read(wt_model *m, const char *path, char *err, size_t n)
         e = walk(&r, sc->mRootNode, &id, 0);
         if (!e && sc->mNumCameras) read_camera(&r);
         if (!e) e = read_lights(&r);
+        if (!e) e = copy_images(&r);
         free(r.mat_of);
         aiReleaseImport(sc);
         if (!e && !m->triangles) { snprintf(err, n, "%s: no triangles in the file", r.name); e = -1; }

@@ -236,59 +236,151 @@ void wt_scene_free(wt_scene *ws)
     memset(ws, 0, sizeof *ws);
 }
 
-/* The texture hand-over of model files (issue 18): the MTL map_Kd /
- * glTF base colour, MTL bump and normal maps wt_model_read found, decoded
- * (PNG, JPEG) into ws->images relative to the model's directory.  With s
- * NULL it counts them into cap->textures and decodes; with s it binds them
- * to the model's materials, whose ids are 0.. in order (wt_model_add into
- * an empty scene): base colour to diffuse and ambient, bump to a height
- * of 0.002 of the model's bounding-box diagonal per unit of the map (the
- * file gives no scale we read), normal maps as they are.  OBJ's v runs up
- * from the bottom of the image, ours down from the top: flipped.
- * Embedded textures ("*N" of a .glb) are skipped (the importer's scene
- * is gone by now, tools/model_load.c). */
+/* One map of a model: the file path relative to the model's directory,
+ * or "*N", the model's embedded image N, decoded into a new ws->images
+ * entry.  0, or -1 with err naming the material. */
+static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *map, const char *path, char *err,
+                       size_t n)
+{
+    const char *slash = strrchr(path, '/');
+    char full[2 * WT_MODEL_PATH_MAX];
+    rt_nff_image *ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
+    rt_texture *t;
+    int e;
+    if (!ni) { snprintf(err, n, "out of memory for textures"); return -1; }
+    ws->images = ni;
+    memset(&ni[ws->n_images], 0, sizeof *ni);
+    t = &ni[ws->n_images].texture;
+    if (map[0] == '*') {
+        char *end;
+        long k = strtol(map + 1, &end, 10);
+        snprintf(full, sizeof full, "embedded image %s", map + 1);
+        if (end == map + 1 || *end || k < 0 || k >= m->image_count) {
+            snprintf(err, n, "names embedded image '%s', the file holds %d", map, (int)m->image_count);
+            e = -1;
+        } else if (!m->images[k].width) {
+            e = wt_texture_decode(m->images[k].bytes, m->images[k].size, full, t, err, n);
+        } else {
+            const wt_model_image *im = &m->images[k];
+            void *px = malloc(im->size);
+            if (!px) { snprintf(err, n, "out of memory for textures"); e = -1; }
+            else {
+                memcpy(px, im->bytes, im->size);
+                t->kind = RT_TEX_IMAGE; t->format = RT_TEXEL_U8_SRGB; t->channels = 4;
+                t->width = im->width; t->height = im->height; t->pixels = px;
+                e = 0;
+            }
+        }
+    } else {
+        if (map[0] == '/' || !slash) snprintf(full, sizeof full, "%s", map);
+        else snprintf(full, sizeof full, "%.*s/%s", (int)(slash - path), path, map);
+        e = wt_texture_read(full, t, err, n);
+    }
+    if (e) {
+        char tmp[512];
+        snprintf(tmp, sizeof tmp, "%s: material '%s': %s", base_name(path), m->materials[i].name, err);
+        snprintf(err, n, "%s", tmp);
+        return -1;
+    }
+    ws->n_images++;
+    return 0;
+}
+
+/* The texture hand-over of model files (issue 18): the maps wt_model_read
+ * found (files relative to the model's directory, or the file's embedded
+ * images), decoded into ws->images.  With s NULL it decodes and counts
+ * the textures it will add into cap->textures; with s it binds them to
+ * the model's materials, whose ids are 0.. in order (wt_model_add into an
+ * empty scene): MTL map_Kd / glTF base colour to diffuse and ambient,
+ * map_Ks to specular (and to the mirror term where Ks is the mirror's
+ * weight, illum 3 and up), bump to a height of 0.002 of the model's
+ * bounding-box diagonal per unit of the map (the file gives no scale we
+ * read), normal maps as they are.  A glTF metallicRoughnessTexture is
+ * evaluated with the base colour texel by texel (wt_pbr_bake) into the
+ * diffuse, specular, mirror (and transmission) colours.  OBJ's v runs up
+ * from the bottom of the image, ours down from the top: flipped. */
+enum { MAP_KD, MAP_BUMP, MAP_NORMAL, MAP_KS, MAP_MR, MAPS };
+
 static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_scene *s, rt_capacity *cap,
                           char *err, size_t n)
 {
     int32_t i, k, next = 0;
-    const char *slash = strrchr(path, '/');
     rt_vec3 d = {m->hi.x - m->lo.x, m->hi.y - m->lo.y, m->hi.z - m->lo.z};
     float diag = sqrtf(d.x * d.x + d.y * d.y + d.z * d.z);
     for (i = 0; i < m->material_count; i++) {
-        const char *maps[3];
-        maps[0] = m->materials[i].map_kd; maps[1] = m->materials[i].map_bump; maps[2] = m->materials[i].map_normal;
-        for (k = 0; k < 3; k++) {
-            char full[2 * WT_MODEL_PATH_MAX];
+        const wt_model_material *mm = &m->materials[i];
+        const char *maps[MAPS];
+        rt_texture *base = NULL, *mr = NULL;
+        maps[MAP_KD] = mm->map_kd; maps[MAP_BUMP] = mm->map_bump; maps[MAP_NORMAL] = mm->map_normal;
+        maps[MAP_KS] = mm->map_ks; maps[MAP_MR] = mm->pbr ? mm->map_mr : "";
+        for (k = 0; k < MAPS; k++) {
             rt_texture t;
             int32_t id;
+            int e;
             if (!maps[k][0]) continue;
-            if (maps[k][0] == '*') continue;
             if (!s) {
-                rt_nff_image *ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
-                if (!ni) { snprintf(err, n, "out of memory for textures"); return -1; }
-                ws->images = ni;
-                if (maps[k][0] == '/' || !slash) snprintf(full, sizeof full, "%s", maps[k]);
-                else snprintf(full, sizeof full, "%.*s/%s", (int)(slash - path), path, maps[k]);
-                memset(&ni[ws->n_images], 0, sizeof *ni);
-                if (wt_texture_read(full, &ni[ws->n_images].texture, err, n)) {
-                    char tmp[512];
-                    snprintf(tmp, sizeof tmp, "%s: material '%s': %s", base_name(path), m->materials[i].name, err);
-                    snprintf(err, n, "%s", tmp);
-                    return -1;
-                }
-                ws->n_images++;
-                cap->textures++;
+                if (model_image(ws, m, i, maps[k], path, err, n)) return -1;
+                /* The metallic-roughness image is not a texture itself. */
+                cap->textures += k == MAP_MR ? WT_PBR_MAPS : 1;
                 continue;
             }
+            if (k == MAP_KD) base = &ws->images[next].texture;
+            if (k == MAP_MR) { mr = &ws->images[next++].texture; continue; }
             t = ws->images[next++].texture;
-            if (k) t.format = RT_TEXEL_U8_LINEAR;   /* heights and normals are data, not colour */
+            /* heights and normals are data, not colour */
+            if (k == MAP_BUMP || k == MAP_NORMAL) t.format = RT_TEXEL_U8_LINEAR;
             if (m->format == WT_MODEL_OBJ) { t.scale_v = -1; t.offset_v = 1; }
-            if ((id = rt_scene_add_texture(s, &t)) < 0 ||
-                (k == 0 && (rt_scene_set_material_map(s, i, RT_MAP_DIFFUSE, id, 1) ||
-                            rt_scene_set_material_map(s, i, RT_MAP_AMBIENT, id, 1))) ||
-                (k == 1 && rt_scene_set_material_map(s, i, RT_MAP_BUMP, id, 0.002f * diag)) ||
-                (k == 2 && rt_scene_set_material_map(s, i, RT_MAP_NORMAL, id, 1))) {
-                snprintf(err, n, "material '%s': %s", m->materials[i].name, rt_scene_last_error(s));
+            if ((id = rt_scene_add_texture(s, &t)) < 0) e = 1;
+            else if (k == MAP_KD)
+                e = rt_scene_set_material_map(s, i, RT_MAP_DIFFUSE, id, 1) ||
+                    rt_scene_set_material_map(s, i, RT_MAP_AMBIENT, id, 1);
+            else if (k == MAP_BUMP) e = rt_scene_set_material_map(s, i, RT_MAP_BUMP, id, 0.002f * diag);
+            else if (k == MAP_NORMAL) e = rt_scene_set_material_map(s, i, RT_MAP_NORMAL, id, 1);
+            else {
+                const rt_vec3 kr = mm->material.reflective;
+                e = rt_scene_set_material_map(s, i, RT_MAP_SPECULAR, id, 1) ||
+                    ((kr.x > 0 || kr.y > 0 || kr.z > 0) && rt_scene_set_material_map(s, i, RT_MAP_REFLECTIVE, id, 1));
+            }
+            if (e) {
+                snprintf(err, n, "material '%s': %s", mm->name, rt_scene_last_error(s));
+                return -1;
+            }
+        }
+        if (mr) {
+            static const int32_t slot[WT_PBR_MAPS] = {RT_MAP_DIFFUSE, RT_MAP_SPECULAR, RT_MAP_REFLECTIVE,
+                                                      RT_MAP_TRANSMISSIVE};
+            rt_texture out[WT_PBR_MAPS];
+            rt_material baked;
+            if (wt_pbr_bake(&mm->pbr_factors, base, mr, out, &baked, err, n)) return -1;
+            for (k = 0; k < WT_PBR_MAPS; k++) {
+                rt_nff_image *ni;
+                int32_t id;
+                /* A black map: none (the base colour leaves the diffuse slot). */
+                if (!out[k].pixels) {
+                    if (rt_scene_set_material_map(s, i, slot[k], -1, 1)) {
+                        for (k++; k < WT_PBR_MAPS; k++) free((void *)out[k].pixels);
+                        snprintf(err, n, "material '%s': %s", mm->name, rt_scene_last_error(s));
+                        return -1;
+                    }
+                    continue;
+                }
+                ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
+                if (!ni) {
+                    for (; k < WT_PBR_MAPS; k++) free((void *)out[k].pixels);
+                    snprintf(err, n, "out of memory for textures");
+                    return -1;
+                }
+                ws->images = ni;
+                memset(&ni[ws->n_images], 0, sizeof *ni);
+                ni[ws->n_images++].texture = out[k];
+                if ((id = rt_scene_add_texture(s, &out[k])) < 0 || rt_scene_set_material_map(s, i, slot[k], id, 1)) {
+                    for (k++; k < WT_PBR_MAPS; k++) free((void *)out[k].pixels);
+                    snprintf(err, n, "material '%s': %s", mm->name, rt_scene_last_error(s));
+                    return -1;
+                }
+            }
+            if (rt_scene_set_material(s, i, &baked)) {
+                snprintf(err, n, "material '%s': %s", mm->name, rt_scene_last_error(s));
                 return -1;
             }
         }

@@ -1,6 +1,7 @@
-/* texture_file.c -- image files for textures: PNG through libpng's
- * simplified API, JPEG through libjpeg(-turbo) when it was found at build
- * time (WT_HAVE_JPEG), decoded to 8-bit grey, grey + alpha, RGB or RGBA
+/* texture_file.c -- image files for textures, on disk or in memory (a
+ * model's embedded images): PNG through libpng's simplified API, JPEG
+ * through libjpeg(-turbo) when it was found at build time (WT_HAVE_JPEG),
+ * decoded to 8-bit grey, grey + alpha, RGB or RGBA
  * as the file holds, sRGB as both formats store colour.  The core only
  * ever sees the decoded pixels (rt_texture). */
 #include <errno.h>
@@ -14,13 +15,14 @@
 #endif
 #include "whitted_tools.h"
 
-static int read_png(const char *path, rt_texture *t, char *err, size_t n)
+/* From the file path, or from size bytes at mem (path then names it). */
+static int read_png(const char *path, const void *mem, size_t size, rt_texture *t, char *err, size_t n)
 {
     png_image img;
     unsigned char *px;
     memset(&img, 0, sizeof img);
     img.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&img, path)) {
+    if (mem ? !png_image_begin_read_from_memory(&img, mem, size) : !png_image_begin_read_from_file(&img, path)) {
         snprintf(err, n, "%s: %s", path, img.message);
         return -1;
     }
@@ -56,25 +58,26 @@ static void jpeg_fail(j_common_ptr c)
     longjmp(e->jump, 1);
 }
 
-static int read_jpeg(const char *path, rt_texture *t, char *err, size_t n)
+static int read_jpeg(const char *path, const void *mem, size_t size, rt_texture *t, char *err, size_t n)
 {
     struct jpeg_decompress_struct d;
     jpeg_err je;
     unsigned char *volatile px = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = mem ? NULL : fopen(path, "rb");
     size_t row;
-    if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return -1; }
+    if (!mem && !f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return -1; }
     d.err = jpeg_std_error(&je.mgr);
     je.mgr.error_exit = jpeg_fail;
     if (setjmp(je.jump)) {
         snprintf(err, n, "%s: %s", path, je.msg);
         jpeg_destroy_decompress(&d);
-        fclose(f);
+        if (f) fclose(f);
         free(px);
         return -1;
     }
     jpeg_create_decompress(&d);
-    jpeg_stdio_src(&d, f);
+    if (mem) jpeg_mem_src(&d, (const unsigned char *)mem, (unsigned long)size);
+    else jpeg_stdio_src(&d, f);
     jpeg_read_header(&d, TRUE);
     /* Grey stays grey; everything else (YCbCr, CMYK) comes out RGB. */
     d.out_color_space = d.jpeg_color_space == JCS_GRAYSCALE ? JCS_GRAYSCALE : JCS_RGB;
@@ -83,12 +86,12 @@ static int read_jpeg(const char *path, rt_texture *t, char *err, size_t n)
         snprintf(err, n, "%s: %ux%u texels, more than 65536 per side", path, (unsigned)d.output_width,
                  (unsigned)d.output_height);
         jpeg_destroy_decompress(&d);
-        fclose(f);
+        if (f) fclose(f);
         return -1;
     }
     row = (size_t)d.output_width * (size_t)d.output_components;
     px = malloc(row * d.output_height);
-    if (!px) { snprintf(err, n, "%s: out of memory", path); jpeg_destroy_decompress(&d); fclose(f); return -1; }
+    if (!px) { snprintf(err, n, "%s: out of memory", path); jpeg_destroy_decompress(&d); if (f) fclose(f); return -1; }
     while (d.output_scanline < d.output_height) {
         JSAMPROW r = px + row * d.output_scanline;
         jpeg_read_scanlines(&d, &r, 1);
@@ -99,7 +102,7 @@ static int read_jpeg(const char *path, rt_texture *t, char *err, size_t n)
     t->channels = d.output_components;
     t->pixels = px;
     jpeg_destroy_decompress(&d);
-    fclose(f);
+    if (f) fclose(f);
     return 0;
 }
 #endif
@@ -123,16 +126,41 @@ int wt_texture_read(const char *path, rt_texture *t, char *err, size_t n)
     memset(&r, 0, sizeof r);
     r.kind = RT_TEX_IMAGE;
     r.format = RT_TEXEL_U8_SRGB;
-    if (has_ext(path, ".png")) e = read_png(path, &r, err, n);
+    if (has_ext(path, ".png")) e = read_png(path, NULL, 0, &r, err, n);
     else if (has_ext(path, ".jpg") || has_ext(path, ".jpeg")) {
 #ifdef WT_HAVE_JPEG
-        e = read_jpeg(path, &r, err, n);
+        e = read_jpeg(path, NULL, 0, &r, err, n);
 #else
         snprintf(err, n, "%s: this build has no JPEG decoder (install libjpeg-dev and rebuild)", path);
         e = -1;
 #endif
     } else {
         snprintf(err, n, "%s: unknown texture format (expected .png, .jpg or .jpeg)", path);
+        e = -1;
+    }
+    if (e) return -1;
+    *t = r;
+    return 0;
+}
+
+int wt_texture_decode(const void *bytes, size_t size, const char *name, rt_texture *t, char *err, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)bytes;
+    rt_texture r;
+    int e;
+    memset(&r, 0, sizeof r);
+    r.kind = RT_TEX_IMAGE;
+    r.format = RT_TEXEL_U8_SRGB;
+    if (size >= 8 && !memcmp(b, "\x89PNG\r\n\x1a\n", 8)) e = read_png(name, bytes, size, &r, err, n);
+    else if (size >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff) {
+#ifdef WT_HAVE_JPEG
+        e = read_jpeg(name, bytes, size, &r, err, n);
+#else
+        snprintf(err, n, "%s: a JPEG image, and this build has no JPEG decoder (install libjpeg-dev and rebuild)", name);
+        e = -1;
+#endif
+    } else {
+        snprintf(err, n, "%s: neither PNG nor JPEG (%zu bytes)", name, size);
         e = -1;
     }
     if (e) return -1;

@@ -138,6 +138,9 @@ int wt_camera_frame(rt_vec3 lo, rt_vec3 hi, int32_t width, int32_t height, rt_ca
  * the file's 1-4 channels, other fields zero): t->pixels is malloc'd,
  * free((void *)t->pixels) when done.  0 or -1 with a message in err. */
 int wt_texture_read(const char *path, rt_texture *t, char *err, size_t err_size);
+/* The same for a PNG or JPEG file held in memory (a model's embedded
+ * image), told apart by its first bytes; name is for the messages. */
+int wt_texture_decode(const void *bytes, size_t size, const char *name, rt_texture *t, char *err, size_t err_size);
 
 /* A scene loaded from a file or a built-in: owns its malloc'd block and
  * the decoded texture images an NFF file named (`ft ... image`). */
@@ -180,6 +183,34 @@ void wt_scene_free(wt_scene *ws);
 #define WT_MODEL_GLTF 4   /* .gltf and .glb */
 #define WT_MODEL_PATH_MAX 1024
 
+/* glTF 2.0 metallic-roughness (docs/formats.md): the factors, or one
+ * texel's values, that wt_pbr_material turns into our material. */
+typedef struct {
+    rt_vec3 base;          /* base colour, linear */
+    float alpha;           /* base alpha; 1 unless alphaMode is BLEND */
+    float metallic, roughness, transmission, ior;
+} wt_pbr;
+/* Our material for p (docs/formats.md's table): F0 = mix(0.04, base,
+ * metallic), kd = base (1 - metallic)(1 - transmission) alpha, ka = base
+ * alpha, ks = F0, the Phong exponent of the roughness, kr = F0 (1 -
+ * roughness)^2, and light through it for transmission or alpha < 1.
+ * Inputs are clamped to [0, 1] (ior > 0, else 1.5). */
+void wt_pbr_material(const wt_pbr *p, rt_material *m);
+/* A metallicRoughnessTexture (mr: roughness in G, metallic in B, linear
+ * bytes, times the factors) with the base colour texture (base, sRGB
+ * bytes, or NULL: the factor), both as wt_texture_read decodes them,
+ * evaluated by wt_pbr_material texel by texel on the larger of the two
+ * grids (each sampled at its nearest texel): out[0..3] are the diffuse,
+ * specular, reflective and (with transmission) transmissive colours as
+ * 8-bit sRGB RGB textures, malloc'd pixels, or pixels NULL where the map
+ * is black everywhere.  *m is the material they multiply: 1 in the mapped
+ * colours, 0 in the black ones, the rest wt_pbr_material's for f, its
+ * shininess that of the mean roughness (one exponent per material).
+ * 0, or -1 with a message (out of memory; nothing allocated). */
+#define WT_PBR_MAPS 4
+int wt_pbr_bake(const wt_pbr *f, const rt_texture *base, const rt_texture *mr, rt_texture out[WT_PBR_MAPS],
+                rt_material *m, char *err, size_t err_size);
+
 /* A file's material, mapped to ours, with the texture paths as the file
  * names them (relative to the model's directory; "*N" is embedded texture
  * N of a .glb), "" when absent.  The paths are not read yet: they are for
@@ -190,7 +221,21 @@ typedef struct {
     char map_kd[WT_MODEL_PATH_MAX];     /* MTL map_Kd, glTF baseColorTexture */
     char map_bump[WT_MODEL_PATH_MAX];   /* MTL bump / map_bump (height) */
     char map_normal[WT_MODEL_PATH_MAX]; /* MTL norm, glTF normalTexture */
+    char map_ks[WT_MODEL_PATH_MAX];     /* MTL map_Ks (specular colour) */
+    char map_mr[WT_MODEL_PATH_MAX];     /* glTF metallicRoughnessTexture (G roughness, B metallic) */
+    int32_t pbr;                        /* 1: material is wt_pbr_material(&pbr_factors) */
+    wt_pbr pbr_factors;
 } wt_model_material;
+
+/* An image a model file carries inside it (a .glb's buffer views, a
+ * .gltf's data: URIs), copied out of the importer's scene: "*N" in a
+ * map path is images[N].  width 0: bytes is a PNG or JPEG file of size
+ * bytes (wt_texture_decode); else width x height RGBA texels, 8-bit sRGB. */
+typedef struct {
+    unsigned char *bytes;
+    size_t size;
+    int32_t width, height;
+} wt_model_image;
 
 /* One indexed triangle mesh in world space (node transforms applied):
  * exactly what rt_scene_add_mesh takes.  malloc'd arrays. */
@@ -213,6 +258,8 @@ typedef struct {
     int32_t light_count;
     int32_t has_camera;             /* 1: camera is the file's first camera */
     rt_camera camera;
+    wt_model_image *images;         /* embedded images ("*N" map paths) */
+    int32_t image_count;
     rt_vec3 lo, hi;                 /* bounds of every triangle's vertices */
     uint32_t triangles;             /* summed over meshes */
     uint32_t skipped_primitives;    /* points and lines (not surfaces) */
