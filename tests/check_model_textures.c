@@ -121,11 +121,12 @@ START_TEST(obj_map_ks_is_the_specular_and_mirror_colour)
     const int tex[3] = {255, 128, 32};
     static float a[W * H * 3], b[W * H * 3];
     char mtl[512], err[512], path[256];
-    unsigned char *rgb = constant_rgb(4, 4, tex[0], tex[1], tex[2]), *png;
+    unsigned char *rgb, *png;
     size_t size;
     wt_scene ws;
     int x, y, seen = 0;
     if (!wt_model_have_assimp()) return;
+    rgb = constant_rgb(4, 4, tex[0], tex[1], tex[2]);
     png = png_bytes(rgb, 4, 4, &size);
     put_file("ks.png", png, size);
     put_text("q.obj", obj);
@@ -321,7 +322,7 @@ START_TEST(gltf_metallic_roughness_texture)
     const int tex[3] = {230, 160, 90};
     const double factor[3] = {0.9, 0.8, 0.6};
     static float a[W * H * 3], b[W * H * 3];
-    unsigned char mr[8 * 2 * 3], *base = constant_rgb(4, 4, tex[0], tex[1], tex[2]), *png[2];
+    unsigned char mr[8 * 2 * 3], *base, *png[2];
     size_t size[2];
     quad q[3];
     image im[2];
@@ -332,6 +333,7 @@ START_TEST(gltf_metallic_roughness_texture)
     int i;
     rt_vec3 bc;
     if (!wt_model_have_assimp()) return;
+    base = constant_rgb(4, 4, tex[0], tex[1], tex[2]);
     for (i = 0; i < 16; i++) {
         int left = i % 8 < 4;
         mr[3 * i] = 255;                         /* R: occlusion, unused */
@@ -440,9 +442,10 @@ START_TEST(gltf_embedded_png)
 {
     const int tex[3] = {200, 100, 50};
     const double lin[3] = {srgb(tex[0]), srgb(tex[1]), srgb(tex[2])};
-    unsigned char *rgb = constant_rgb(4, 4, tex[0], tex[1], tex[2]), *png;
+    unsigned char *rgb, *png;
     size_t size;
     if (!wt_model_have_assimp()) return;
+    rgb = constant_rgb(4, 4, tex[0], tex[1], tex[2]);
     png = png_bytes(rgb, 4, 4, &size);
     embedded_case(png, size, "image/png", lin, 1e-5);
     free(png);
@@ -457,7 +460,7 @@ END_TEST
 START_TEST(gltf_embedded_jpeg)
 {
     const int tex[3] = {60, 140, 220};
-    unsigned char *rgb = constant_rgb(16, 16, tex[0], tex[1], tex[2]), *out = NULL;
+    unsigned char *rgb, *out = NULL;
     unsigned long size = 0;
     struct jpeg_compress_struct c;
     struct jpeg_error_mgr e;
@@ -466,6 +469,7 @@ START_TEST(gltf_embedded_jpeg)
     char err[256];
     int k;
     if (!wt_model_have_assimp()) return;
+    rgb = constant_rgb(16, 16, tex[0], tex[1], tex[2]);
     c.err = jpeg_std_error(&e);
     jpeg_create_compress(&c);
     jpeg_mem_dest(&c, &out, &size);
