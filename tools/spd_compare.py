@@ -17,12 +17,16 @@ numbers that follow from the files:
     output writes each light as 1/sqrt(n) and ambient 0);
   * the mean colour difference per scene (mostly the two light rules).
 
-    tools/spd_compare.py [--check] WHITTED SCENES_DIR OUT_DIR
+    tools/spd_compare.py [--check] [--pov-rule] WHITTED SCENES_DIR OUT_DIR
 
 renders each scene with `WHITTED render SCENES_DIR/spd/X.nff --spd` (the
 teapot: SCENES_DIR/spd-ref/teapot6.nff, the size the reference shows) into
 OUT_DIR/X.ppm, prints a markdown table (docs/spd.md) and, with --check,
-fails when a number is not what the file says.  Needs numpy; reads the
+fails when a number is not what the file says.  --pov-rule adds a table
+of the mean difference when we render with the light rule of the SPD's
+POV-Ray output instead (uncoloured lights 1/sqrt(n), ambient 0: the
+Python binding's Scene.from_nff(spd=False) with set_ambient(0), rendered
+in SPD mode, truncated to 8 bits like POV-Ray); it needs $WHITTED_LIB.  Needs numpy; reads the
 reference PNGs with zlib (8-bit RGB, as they are)."""
 import math
 import os
@@ -112,9 +116,30 @@ def nff_lines(path, key):
     return [ln.split()[1:] for ln in open(path) if ln.split()[:1] == [key]]
 
 
+def pov_rule(scenes):
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+    import whitted
+    print()
+    print("| scene | mean abs difference, SPD light rule (above) | with the POV output's rule | "
+          "pixels within 4 codes |")
+    print("|---|--:|--:|--:|")
+    for s in SCENES:
+        nff = os.path.join(scenes, "spd-ref", REF_FILES[s]) if s in REF_FILES else \
+            os.path.join(scenes, "spd", s + ".nff")
+        ref = read_png(os.path.join(scenes, "spd-ref", s + ".png")).astype(int)
+        sc = whitted.Scene.from_nff(nff, spd=True)
+        spd = np.floor(np.asarray(sc.render(512, 512)) * 255 + 0.5).clip(0, 255).astype(int)
+        sc = whitted.Scene.from_nff(nff, spd=False)
+        sc.set_ambient((0, 0, 0))
+        img = np.asarray(sc.render(512, 512, spd=True))
+        pov = np.floor(img * 255).clip(0, 255).astype(int)
+        d = np.abs(pov - ref)
+        print("| %s | %.1f | %.1f | %.3f |" % (s, np.abs(spd - ref).mean(), d.mean(), (d.max(axis=2) <= 4).mean()))
+
+
 def main(argv):
     check = "--check" in argv
-    args = [a for a in argv if a != "--check"]
+    args = [a for a in argv if a not in ("--check", "--pov-rule")]
     if len(args) != 3:
         sys.exit(__doc__)
     cli, scenes, out = args
@@ -185,6 +210,8 @@ def main(argv):
             bad.append("tree %d %d: ours %s, the file says %s" % (x, y, got_ours, want_ours))
         if any(abs(g - w) > 1 for g, w in zip(got_ref, want_ref)):
             bad.append("tree %d %d: reference %s, the file says %s" % (x, y, got_ref, want_ref))
+    if "--pov-rule" in argv:
+        pov_rule(scenes)
     if check and bad:
         for b in bad:
             print("spd_compare: " + b, file=sys.stderr)
