@@ -55,6 +55,7 @@ def test_debug_mode_matches_cli(cli, tmp_path):
 
 API_C = r"""
 #include <stdio.h>
+#include <string.h>
 #include "whitted_tools.h"
 static rt_vec3 V(float x, float y, float z) { rt_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
 int main(int argc, char **argv)
@@ -105,6 +106,7 @@ int main(int argc, char **argv)
     rt_scene_add_point_light(s, V(3, 4, 2), V(8, 6, 4), RT_FALLOFF_QUADRATIC);
     rt_scene_add_directional_light(s, V(-1, -2, -0.5f), V(0.25f, 0.25f, 0.5f));
     if (rt_scene_commit(s)) return 5;
+    memset(&cam, 0, sizeof cam);   /* a pinhole without a lens: the fields not set below */
     cam.from = V(0, 2, 6); cam.at = V(0, 0.75f, 0); cam.up = V(0, 1, 0);
     cam.fov = 40; cam.hither = 0;
     rt_settings_default(&st);
