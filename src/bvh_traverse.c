@@ -10,7 +10,7 @@
  * same IEEE operations in the same order, so they give bit-identical
  * results; build with -DWHITTED_SCALAR to get the scalar one. */
 #include "kind.h"
-#include "box_test.h"
+#include "wide_walk.h"
 
 /* Compiled twice: as is (SSE2, the x86-64 baseline, or scalar) with
  * names ending in _base, and with -mavx2 -DBVH_SUFFIX=_avx2 when the
@@ -21,8 +21,6 @@
 #define BVH_CAT2(a, b) a##b
 #define BVH_CAT(a, b) BVH_CAT2(a, b)
 #define BVH_NAME(n) BVH_CAT(n, BVH_SUFFIX)
-
-#define STACK_SIZE 512          /* >= (NODE_W - 1) * max tree depth + 1 */
 
 /* The walks count per kind in tests[0 .. RT_KIND_COUNT - 1]; a mesh's
  * own node visits go to tests[RT_KIND_COUNT] and join node_visits. */
@@ -51,31 +49,13 @@ static void flush_counts(rt_stats *stats, const uint64_t *tests, uint64_t visits
     stats->node_visits += visits + tests[RT_KIND_COUNT];
 }
 
-typedef struct { uint32_t child, count; float t; } entry;
-
-/* Index of the lowest set bit of m (m != 0). */
-static inline int lowest_bit(int m)
-{
-#if defined(__GNUC__) || defined(__clang__)
-    return __builtin_ctz((unsigned)m);
-#else
-    int k = 0;
-    while (!(m & 1)) { m >>= 1; k++; }
-    return k;
-#endif
-}
-
-/* Front to back: the children a node's box test hits go on the stack far
- * to near, so the nearest pops first (equal entry distances: the later
- * slot first).  Entering the nearest child directly, or special-casing
- * one or two hits, saves instructions but took longer here: the extra
- * data-dependent branches mispredict (measured, commit log). */
+/* Front to back (wide_walk.h's near walk), planes first. */
 int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
-    entry stack[STACK_SIZE];
+    walk_near w;
     uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
-    int top = 0, found = 0;
-    uint32_t i;
+    int found = 0;
+    uint32_t i, child, count;
     hit_rec tmp;
     box_ray br;
     for (i = 0; i < s->used.planes; i++)
@@ -84,30 +64,8 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
             *h = tmp; tmax = tmp.t; found = 1;
         }
     box_ray_init(&br, r);
-    if (s->wide_count) { stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin; top = 1; }
-    while (top > 0) {
-        entry e = stack[--top];
-        uint32_t child = e.child, count = e.count;
-        if (e.t > tmax) continue;       /* the interval shrank past it */
-        if (!count) {
-            const wide_node *n = &s->wide[child];
-            float tn[NODE_W];
-            int mask = box_test(n, &br, tmin, tmax, tn), k, m = 0, order[NODE_W];
-            visits++;
-            for (k = 0; k < NODE_W; k++)
-                if (mask & (1 << k)) {
-                    int j = m++;
-                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                    order[j] = k;
-                }
-            for (k = 0; k < m; k++) {
-                stack[top].child = n->child[order[k]];
-                stack[top].count = n->count[order[k]];
-                stack[top].t = tn[order[k]];
-                top++;
-            }
-            continue;
-        }
+    walk_near_init(&w, s->wide_count != 0, tmin);
+    while (walk_near_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits)) {
         if (count & TRI4_LEAF) {
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)TRI4_UNITS;
             tests[RT_KIND_TRIANGLE] += count & LEAF_COUNT;
@@ -218,34 +176,26 @@ static int leaf_blocks_shadow(const rt_scene *s, uint32_t first, uint32_t count,
 static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats, rt_vec3 *trans,
                     leaf_ref *why)
 {
-    uint32_t stack[STACK_SIZE];
+    walk_any w;
     uint64_t tests[TEST_SLOTS] = {0}, visits = 0;
-    int top = 0, blocked = 0;
-    uint32_t i;
+    int blocked = 0;
+    uint32_t i, child, count;
     box_ray br;
     for (i = 0; i < s->used.planes && !blocked; i++)
         if (shadow_test(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) blocked = 1;
     box_ray_init(&br, r);
-    if (!blocked && s->wide_count) stack[top++] = 0;
-    while (top > 0 && !blocked) {
-        const wide_node *n = &s->wide[stack[--top]];
-        float tn[NODE_W];
-        int mask = box_test(n, &br, tmin, tmax, tn), k;
-        visits++;
-        for (; mask && !blocked; mask &= mask - 1) {
-            k = lowest_bit(mask);
-            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
-            if (n->count[k] & (TRI4_LEAF | SPH4_LEAF)) {
-                if (leaf_blocks_shadow(s, n->child[k], n->count[k], r, tmin, tmax, trans, tests, why)) blocked = 1;
-                continue;
-            }
-            for (i = n->child[k]; i < n->child[k] + n->count[k]; i++)
-                if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) {
-                    if (why) { why->first = i; why->count = 1; }
-                    blocked = 1;
-                    break;
-                }
+    walk_any_init(&w, !blocked && s->wide_count);
+    while (!blocked && walk_any_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits)) {
+        if (count & (TRI4_LEAF | SPH4_LEAF)) {
+            blocked = leaf_blocks_shadow(s, child, count, r, tmin, tmax, trans, tests, why);
+            continue;
         }
+        for (i = child; i < child + count; i++)
+            if (shadow_test(s, s->refs[i], r, tmin, tmax, trans, tests)) {
+                if (why) { why->first = i; why->count = 1; }
+                blocked = 1;
+                break;
+            }
     }
     flush_counts(stats, tests, visits);
     return blocked;

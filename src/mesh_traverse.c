@@ -7,7 +7,7 @@
  * (names ending in _base and _avx2); the unsuffixed entry points pick
  * one by s->use_avx2. */
 #include "scene_layout.h"
-#include "box_test.h"
+#include "wide_walk.h"
 #include "tri4_kernel.h"
 
 #ifndef BVH_SUFFIX
@@ -17,8 +17,6 @@
 #define MESH_CAT2(a, b) a##b
 #define MESH_CAT(a, b) MESH_CAT2(a, b)
 #define MESH_NAME(n) MESH_CAT(n, BVH_SUFFIX)
-
-#define STACK_SIZE 512          /* >= (NODE_W - 1) * MAX_TREE_DEPTH + 1 */
 
 static inline const wide_node *mesh_nodes(const rt_scene *s, const prim_mesh *m)
 {
@@ -71,24 +69,23 @@ static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint
         m &= lanes;
         slow &= lanes;
         if (!(m | slow)) continue;
+        /* h is written only by a hit (lane_test too), field by field. */
         for (lane = 0; lane < 4; lane++) {
-            hit_rec tmp;
             if (m & (1 << lane)) {
                 if (!(t[lane] < tmax)) continue;
-                tmp.t = t[lane]; tmp.u = u[lane]; tmp.v = v[lane];
-            } else if (!(slow & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) {
+                h->t = t[lane]; h->u = u[lane]; h->v = v[lane];
+            } else if (!(slow & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, h)) {
                 continue;
             }
-            tmp.part = 4 * bi + (uint32_t)lane;
-            *h = tmp; tmax = tmp.t; found = 1;
+            h->part = 4 * bi + (uint32_t)lane;
+            tmax = h->t; found = 1;
             if (any) return 1;
         }
 #else
         for (lane = 0; lane < 4; lane++) {
-            hit_rec tmp;
-            if (!(lanes & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, &tmp)) continue;
-            tmp.part = 4 * bi + (uint32_t)lane;
-            *h = tmp; tmax = tmp.t; found = 1;
+            if (!(lanes & (1 << lane)) || !lane_test(b, lane, r, tmin, tmax, h)) continue;
+            h->part = 4 * bi + (uint32_t)lane;
+            tmax = h->t; found = 1;
             if (any) return 1;
         }
 #endif
@@ -96,55 +93,22 @@ static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint
     return found;
 }
 
-typedef struct { uint32_t child, count; float t; } entry;
-
-static inline int lowest_bit(int m)
-{
-#if defined(__GNUC__) || defined(__clang__)
-    return __builtin_ctz((unsigned)m);
-#else
-    int k = 0;
-    while (!(m & 1)) { m >>= 1; k++; }
-    return k;
-#endif
-}
-
 int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                             hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
-    entry stack[STACK_SIZE];
+    walk_near w;
     const wide_node *nodes = mesh_nodes(s, m);
     const tri4_block *blocks = mesh_blocks(s, m);
-    int top = 1, found = 0;
+    int found = 0;
     uint64_t nt = 0, nv = 0;
+    uint32_t first, count;
     hit_rec tmp;
     box_ray br;
     box_ray_init(&br, r);
-    stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin;
-    while (top > 0) {
-        entry e = stack[--top];
-        if (e.t > tmax) continue;
-        if (!e.count) {
-            const wide_node *n = &nodes[e.child];
-            float tn[NODE_W];
-            int mask = box_test(n, &br, tmin, tmax, tn), k, c = 0, order[NODE_W];
-            nv++;
-            for (k = 0; k < NODE_W; k++)
-                if (mask & (1 << k)) {
-                    int j = c++;
-                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                    order[j] = k;
-                }
-            for (k = 0; k < c; k++) {
-                stack[top].child = n->child[order[k]];
-                stack[top].count = n->count[order[k]];
-                stack[top].t = tn[order[k]];
-                top++;
-            }
-            continue;
-        }
-        nt += e.count;
-        if (leaf_test(blocks, e.child, e.count, r, tmin, tmax, &tmp, 0)) {
+    walk_near_init(&w, 1, tmin);
+    while (walk_near_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+        nt += count;
+        if (leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 0)) {
             *h = tmp; tmax = tmp.t; found = 1;
         }
     }
@@ -156,26 +120,19 @@ int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray
 int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                         uint64_t *tests, uint64_t *visits)
 {
-    uint32_t stack[STACK_SIZE];
+    walk_any w;
     const wide_node *nodes = mesh_nodes(s, m);
     const tri4_block *blocks = mesh_blocks(s, m);
-    int top = 1, blocked = 0;
+    int blocked = 0;
     uint64_t nt = 0, nv = 0;
+    uint32_t first, count;
     hit_rec tmp;
     box_ray br;
     box_ray_init(&br, r);
-    stack[0] = 0;
-    while (top > 0 && !blocked) {
-        const wide_node *n = &nodes[stack[--top]];
-        float tn[NODE_W];
-        int mask = box_test(n, &br, tmin, tmax, tn), k;
-        nv++;
-        for (; mask && !blocked; mask &= mask - 1) {
-            k = lowest_bit(mask);
-            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
-            nt += n->count[k];
-            blocked = leaf_test(blocks, n->child[k], n->count[k], r, tmin, tmax, &tmp, 1);
-        }
+    walk_any_init(&w, 1);
+    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+        nt += count;
+        blocked = leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 1);
     }
     *tests += nt;
     *visits += nv;
@@ -186,35 +143,27 @@ int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx
 int MESH_NAME(rti_mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t material, const ray_ctx *r,
                               float tmin, float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    uint32_t stack[STACK_SIZE];
+    walk_any w;
     const wide_node *nodes = mesh_nodes(s, m);
     const tri4_block *blocks = mesh_blocks(s, m);
-    int top = 1, blocked = 0;
+    int blocked = 0;
     uint64_t nt = 0, nv = 0;
+    uint32_t first, count, lane;
     box_ray br;
     box_ray_init(&br, r);
-    stack[0] = 0;
-    while (top > 0 && !blocked) {
-        const wide_node *n = &nodes[stack[--top]];
-        float tn[NODE_W];
-        int mask = box_test(n, &br, tmin, tmax, tn), k;
-        nv++;
-        for (; mask && !blocked; mask &= mask - 1) {
-            uint32_t lane;
-            k = lowest_bit(mask);
-            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
-            nt += n->count[k];
-            /* Every crossing multiplies, as each triangle added alone
-             * would: lane by lane, in lane order. */
-            for (lane = n->child[k]; lane < n->child[k] + n->count[k] && !blocked; lane++) {
-                const tri4_block *b = &blocks[lane / 4];
-                hit_rec tmp;
-                int32_t mat;
-                if (!lane_crossing(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
-                mat = material >= 0 ? material : rti_mesh_material(s, m, b->tri[lane % 4]);
-                *trans = v_mul(*trans, s->materials[mat].transmissive);
-                blocked = v_is_zero(*trans);
-            }
+    walk_any_init(&w, 1);
+    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+        nt += count;
+        /* Every crossing multiplies, as each triangle added alone would:
+         * lane by lane, in lane order. */
+        for (lane = first; lane < first + count && !blocked; lane++) {
+            const tri4_block *b = &blocks[lane / 4];
+            hit_rec tmp;
+            int32_t mat;
+            if (!lane_crossing(b, (int)(lane % 4), r, tmin, tmax, &tmp)) continue;
+            mat = material >= 0 ? material : rti_mesh_material(s, m, b->tri[lane % 4]);
+            *trans = v_mul(*trans, s->materials[mat].transmissive);
+            blocked = v_is_zero(*trans);
         }
     }
     *tests += nt;

@@ -1,0 +1,129 @@
+/* wide_walk.h -- the one walk over a wide BVH's nodes, shared by the
+ * scene's tree (bvh_traverse.c) and the meshes' (mesh_traverse.c), as two
+ * inline iterators that hand out leaves; what a leaf holds and how it is
+ * tested stays with the caller.
+ *
+ *   near: front to back, for the closest hit.  The children a node's box
+ *         test hits go on the stack far to near, so the nearest pops first
+ *         (equal entry distances: the later slot first); an entry whose
+ *         entry distance the shrinking tmax has passed is dropped.
+ *   any:  depth first in slot order, for any hit and shadow rays: a
+ *         node's hit children are handed out (leaves) or pushed (nodes)
+ *         lowest slot first, and the next node is popped only when they
+ *         are all out.
+ *
+ * Both count one visit per node box test.  The order of leaves and of
+ * node visits is the order the separate walks had, so every hit and every
+ * statistic is unchanged.  Include after the layer headers, in the
+ * traversal files only (compiled per instruction set, box_test.h). */
+#ifndef WHITTED_WIDE_WALK_H
+#define WHITTED_WIDE_WALK_H
+
+#include "box_test.h"
+
+#define WALK_STACK 512          /* >= (NODE_W - 1) * MAX_TREE_DEPTH + 1 */
+
+/* Index of the lowest set bit of m (m != 0). */
+static inline int lowest_bit(int m)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz((unsigned)m);
+#else
+    int k = 0;
+    while (!(m & 1)) { m >>= 1; k++; }
+    return k;
+#endif
+}
+
+typedef struct { uint32_t child, count; float t; } walk_entry;
+
+typedef struct {
+    walk_entry stack[WALK_STACK];
+    int top;
+} walk_near;
+
+/* Starts at node 0 when the tree has one (nonempty). */
+static inline void walk_near_init(walk_near *w, int nonempty, float tmin)
+{
+    w->stack[0].child = 0;
+    w->stack[0].count = 0;
+    w->stack[0].t = tmin;
+    w->top = nonempty ? 1 : 0;
+}
+
+/* The next leaf the ray may reach before tmax: 1 and the slot's child and
+ * count (never 0); 0 when the walk is done.  tmax may shrink between
+ * calls, never grow.  The hit slots are ordered by entry distance over
+ * their set bits only (insertion sort, later slot after earlier on equal
+ * distance, so it pops first).  Entering the nearest child directly, or
+ * special-casing one or two hits, saves instructions but took longer on
+ * the SPD scenes: the extra data-dependent branches mispredict (measured,
+ * commit log). */
+static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, const box_ray *br, float tmin,
+                                       float tmax, uint32_t *child, uint32_t *count, uint64_t *visits)
+{
+    while (w->top > 0) {
+        walk_entry e = w->stack[--w->top];
+        const wide_node *n;
+        float tn[NODE_W];
+        int mask, m = 0, order[NODE_W], k;
+        if (e.t > tmax) continue;       /* the interval shrank past it */
+        if (e.count) { *child = e.child; *count = e.count; return 1; }
+        n = &nodes[e.child];
+        mask = box_test(n, br, tmin, tmax, tn);
+        (*visits)++;
+        for (; mask; mask &= mask - 1) {
+            int j = m++;
+            k = lowest_bit(mask);
+            while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+            order[j] = k;
+        }
+        for (k = 0; k < m; k++) {
+            walk_entry *s = &w->stack[w->top++];
+            s->child = n->child[order[k]];
+            s->count = n->count[order[k]];
+            s->t = tn[order[k]];
+        }
+    }
+    return 0;
+}
+
+typedef struct {
+    uint32_t stack[WALK_STACK];
+    int top, mask;              /* mask: n's hit slots not yet handed out */
+    const wide_node *n;
+} walk_any;
+
+static inline void walk_any_init(walk_any *w, int nonempty)
+{
+    w->stack[0] = 0;
+    w->top = nonempty ? 1 : 0;
+    w->mask = 0;
+    w->n = NULL;
+}
+
+/* The next leaf in depth-first slot order: 1 and its child and count; 0
+ * when done.  A caller that has its answer just stops calling. */
+static FORCE_INLINE int walk_any_next(walk_any *w, const wide_node *nodes, const box_ray *br, float tmin,
+                                      float tmax, uint32_t *child, uint32_t *count, uint64_t *visits)
+{
+    for (;;) {
+        while (w->mask) {
+            int k = lowest_bit(w->mask);
+            w->mask &= w->mask - 1;
+            if (!w->n->count[k]) { w->stack[w->top++] = w->n->child[k]; continue; }
+            *child = w->n->child[k];
+            *count = w->n->count[k];
+            return 1;
+        }
+        if (!w->top) return 0;
+        {
+            float tn[NODE_W];
+            w->n = &nodes[w->stack[--w->top]];
+            w->mask = box_test(w->n, br, tmin, tmax, tn);
+            (*visits)++;
+        }
+    }
+}
+
+#endif
