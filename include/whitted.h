@@ -882,6 +882,17 @@ rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length,
                              rt_nff_info *info, const rt_nff_image *images,
                              int32_t n_images);
 
+/* rt_load_nff_images for a caller that has run rt_nff_capacity on the same
+ * text (and sized the scene by it, as the CLI does): counted is what that
+ * gave, and its lights count sets the light intensities, so the text is
+ * read once here, not twice (rt_load_nff_images counts again itself).
+ * The same scene and the same errors; counted NULL is
+ * RT_ERR_INVALID_ARG. */
+rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length,
+                              const char *name, int32_t spd, rt_camera *cam,
+                              rt_nff_info *info, const rt_nff_image *images,
+                              int32_t n_images, const rt_capacity *counted);
+
 /* Built-in scenes: "default" (mirror, glass and diffuse spheres on a plane,
  * red/green/blue lights), "lights" (hard vs soft shadows, RGB mixing),
  * "mirrors" (two facing mirrors), "extensions" (textures, bump mapping,

@@ -34,3 +34,8 @@ bench: all
 $(B)/bench/mesh_bench: tools/bench/mesh_bench.c $(STATIC) include/whitted.h | $(B)/bench
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(STATIC) $(if $(BENCH_EMBREE),-lembree3) -lm $(LDLIBS)
 bench-tools: $(B)/bench/mesh_bench
+
+# NFF parse speed against `cat` (issue 19): a generated 1M-triangle file.
+$(B)/bench/parse_bench: tools/bench/parse_bench.c $(STATIC) $(TOOLS_LIB_OBJ) include/whitted.h tools/whitted_tools.h | $(B)/bench
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Itools $< -o $@ $(TOOLS_LIB_OBJ) $(STATIC) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
+bench-tools: $(B)/bench/parse_bench

@@ -52,16 +52,23 @@ static rt_status perr(nff_parser *ps, const char *fmt, ...)
 
 static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
-/* Skips blanks; with lines != 0 also newlines and # comments. */
+/* Skips blanks; with lines != 0 also newlines and # comments.  In locals:
+ * the parser's fields would be stored back at every character (a char
+ * read may alias them). */
 static void skip(nff_parser *ps, int lines)
 {
-    while (ps->p < ps->end) {
-        char c = *ps->p;
-        if (is_blank(c)) ps->p++;
-        else if (lines && c == '\n') { ps->p++; ps->line++; }
-        else if (c == '#') { while (ps->p < ps->end && *ps->p != '\n') ps->p++; }
+    const char *p = ps->p, *end = ps->end;
+    int line = ps->line;
+    while (p < end) {
+        char c = *p;
+        if (c == ' ') p++;                          /* the usual one first */
+        else if (c == '\n' && lines) { p++; line++; }
+        else if (is_blank(c)) p++;
+        else if (c == '#') { while (p < end && *p != '\n') p++; }
         else break;
     }
+    ps->p = p;
+    ps->line = line;
 }
 
 /* Reads one blank-separated word into w (truncated to n-1). */
@@ -78,44 +85,20 @@ static int word(nff_parser *ps, char *w, size_t n)
     return 1;
 }
 
-/* 10^0 .. 10^22 are exact in double. */
-static const double pow10_table[23] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
-                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-/* A decimal float: [sign] digits [. digits] [e [sign] digits].  Not
- * strtod: the buffer need not end in NUL and the locale must not matter. */
+/* A decimal float, as (float)strtod reads it (decimal.c: the buffer need
+ * not end in NUL and the locale must not matter), ending at a blank, a
+ * newline, a comment or the end. */
 static int number(nff_parser *ps, float *out)
 {
+    size_t k;
     const char *q;
-    double mant = 0;
-    int neg = 0, digits = 0, exp10 = 0, eneg = 0, e = 0;
-    double v;
+    float v;
     skip(ps, 1);
-    q = ps->p;
-    if (q < ps->end && (*q == '+' || *q == '-')) neg = *q++ == '-';
-    while (q < ps->end && *q >= '0' && *q <= '9') { mant = mant * 10 + (*q++ - '0'); digits++; }
-    if (q < ps->end && *q == '.') {
-        q++;
-        while (q < ps->end && *q >= '0' && *q <= '9') { mant = mant * 10 + (*q++ - '0'); digits++; exp10--; }
-    }
-    if (!digits) return 0;
-    if (q < ps->end && (*q == 'e' || *q == 'E')) {
-        const char *r = q + 1;
-        int ed = 0;
-        if (r < ps->end && (*r == '+' || *r == '-')) eneg = *r++ == '-';
-        while (r < ps->end && *r >= '0' && *r <= '9') { if (e < 10000) e = e * 10 + (*r - '0'); r++; ed++; }
-        if (!ed) return 0;
-        q = r;
-    }
-    if (q < ps->end && !is_blank(*q) && *q != '\n' && *q != '#') return 0;
-    exp10 += eneg ? -e : e;
-    v = exp10 >= 0 && exp10 < 23 ? mant * pow10_table[exp10]
-        : exp10 < 0 && exp10 > -23 ? mant / pow10_table[-exp10]   /* exact powers: correctly rounded */
-        : mant == 0 ? 0.0                      /* 0e999 is 0, not 0 * inf */
-        : mant * pow(10.0, (double)exp10);
-    if (neg) v = -v;
+    if (!(k = rti_decimal_float(ps->p, ps->end, &v))) return 0;
+    q = ps->p + k;
+    if (q < ps->end && *q != ' ' && *q != '\n' && !is_blank(*q) && *q != '#') return 0;
     ps->p = q;
-    *out = (float)v;
+    *out = v;
     return 1;
 }
 
@@ -638,15 +621,17 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
     return rt_load_nff_images(s, text, length, name, spd, cam, info, NULL, 0);
 }
 
-rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
-                             rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images)
+/* The loading pass; lights >= 0: the light count (rt_load_nff_counted),
+ * else a counting pass finds it first. */
+static rt_status load(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd, rt_camera *cam,
+                      rt_nff_info *info, const rt_nff_image *images, int32_t n_images, int32_t lights)
 {
     nff_parser ps;
     rt_capacity count;
     rt_camera cam_tmp;
     rt_nff_info info_tmp;
     char err[ERR_BYTES];
-    rt_status e;
+    rt_status e = RT_OK;
     float I = 1.0f;
     if (rt_scene_counts(s, NULL, NULL)) return RT_ERR_INVALID_ARG;
     if (!text) return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff: NULL text");
@@ -655,17 +640,21 @@ rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const
     memset(&info_tmp, 0, sizeof info_tmp);
     memset(&cam_tmp, 0, sizeof cam_tmp);
     err[0] = 0;
-    /* A counting pass first: SPD's light intensity depends on how many
-     * lights the file has, and lights come before they are counted. */
-    memset(&ps, 0, sizeof ps);
-    memset(&count, 0, sizeof count);
-    ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
-    ps.err = err; ps.errn = sizeof err; ps.cap = &count; ps.material = -1; ps.info = &info_tmp;
     if (n_images < 0 || (n_images > 0 && !images))
         return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff_images: a negative count or NULL images");
-    e = parse_all(&ps);
+    if (lights < 0) {
+        /* A counting pass first: SPD's light intensity depends on how
+         * many lights the file has, and lights come before they are
+         * counted. */
+        memset(&ps, 0, sizeof ps);
+        memset(&count, 0, sizeof count);
+        ps.p = ps.start = text; ps.end = text + length; ps.line = 1; ps.name = name;
+        ps.err = err; ps.errn = sizeof err; ps.cap = &count; ps.material = -1; ps.info = &info_tmp;
+        e = parse_all(&ps);
+        lights = ps.lights;
+    }
     if (!e) {
-        int n = ps.lights > 0 ? ps.lights : 1;
+        int n = lights > 0 ? lights : 1;
         I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
         memset(&ps, 0, sizeof ps);
         memset(&info_tmp, 0, sizeof info_tmp);
@@ -692,4 +681,20 @@ rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const
     if (cam && info_tmp.has_view) *cam = cam_tmp;
     if (info) *info = info_tmp;
     return RT_OK;
+}
+
+rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
+                             rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images)
+{
+    return load(s, text, length, name, spd, cam, info, images, n_images, -1);
+}
+
+rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
+                              rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images,
+                              const rt_capacity *counted)
+{
+    if (rt_scene_counts(s, NULL, NULL)) return RT_ERR_INVALID_ARG;
+    if (!counted) return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff_counted: NULL counted capacity");
+    return load(s, text, length, name, spd, cam, info, images, n_images,
+                counted->lights > 0x7fffffffu ? 0x7fffffff : (int32_t)counted->lights);
 }

@@ -67,12 +67,93 @@ START_TEST(extension_errors_name_the_line)
 }
 END_TEST
 
+/* rt_load_nff_counted (the text read once, the light count from
+ * rt_nff_capacity) gives the picture rt_load_nff gives, and both the one
+ * the same file gives with its uncoloured lights written out at the
+ * intensity docs/nff.md states: 4 lights, 1/sqrt(4) = 0.5 (ours) or
+ * sqrt(4)/8 = 0.25 (SPD), exact in float. */
+static void render_text(const char *text, int spd, int how, unsigned lights, float *px)
+{
+    static unsigned char block[1 << 20];
+    rt_capacity cap = {0}, counted;
+    rt_camera cam = {0};
+    rt_settings st;
+    rt_image img = {8, 8, px};
+    rt_scene *s;
+    char err[256];
+    ck_assert_int_eq(rt_nff_capacity(text, strlen(text), &cap, err, sizeof err), RT_OK);
+    ck_assert_int_eq(rt_scene_init(block, sizeof block, &cap, &s), RT_OK);
+    counted = cap;
+    if (lights) counted.lights = lights;
+    if (how) ck_assert_int_eq(rt_load_nff_counted(s, text, strlen(text), "x.nff", spd, &cam, NULL, NULL, 0, &counted),
+                              RT_OK);
+    else ck_assert_int_eq(rt_load_nff(s, text, strlen(text), "x.nff", spd, &cam, NULL), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    rt_settings_default(&st);
+    ck_assert_int_eq(rt_render(s, &cam, &st, &img, NULL), RT_OK);
+}
+
+START_TEST(counted_load_is_the_same_scene)
+{
+    static const char *view = "v\nfrom 0 -4 1\nat 0 0 0\nup 0 0 1\nangle 40\nhither 0.01\nresolution 8 8\n"
+                              "f 0.8 0.6 0.4 1 0.3 10 0 0\ns 0 0 0 1\np 3\n-3 -3 -1\n3 -3 -1\n0 3 -1\n";
+    static const char *lights[2] = {"l 2 -3 4\nl -2 -3 4\nl 0 -5 1\nl 0 2 5 0.5 0.2 0.1\n",
+                                    "l 2 -3 4 %s %s %s\nl -2 -3 4 %s %s %s\nl 0 -5 1 %s %s %s\nl 0 2 5 0.5 0.2 0.1\n"};
+    char text[1024], lit[256];
+    float a[8 * 8 * 3], b[8 * 8 * 3], c[8 * 8 * 3];
+    int spd;
+    for (spd = 0; spd < 2; spd++) {
+        const char *I = spd ? "0.25" : "0.5";
+        snprintf(text, sizeof text, "%s%s", view, lights[0]);
+        render_text(text, spd, 0, 0, a);
+        render_text(text, spd, 1, 0, b);
+        ck_assert(memcmp(a, b, sizeof a) == 0);
+        snprintf(lit, sizeof lit, lights[1], I, I, I, I, I, I, I, I, I);
+        snprintf(text, sizeof text, "%s%s", view, lit);
+        render_text(text, spd, 1, 0, c);
+        ck_assert(memcmp(a, c, sizeof a) == 0); /* (SPD's ambient is I too: four lights either way) */
+        /* The count is what sets the intensity: told 1 light, the
+         * uncoloured ones are brighter. */
+        snprintf(text, sizeof text, "%s%s", view, lights[0]);
+        render_text(text, spd, 1, 1, c);
+        ck_assert(memcmp(a, c, sizeof a) != 0);
+    }
+}
+END_TEST
+
+START_TEST(counted_load_without_counts_changes_nothing)
+{
+    rt_capacity cap = {0}, before, after;
+    rt_scene *s;
+    char err[256];
+    const char *text = "l 0 0 5\ns 0 0 0 1\n";
+    size_t b0, b1;
+    ck_assert_int_eq(rt_nff_capacity(text, strlen(text), &cap, err, sizeof err), RT_OK);
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    rt_scene_counts(s, &before, &b0);
+    ck_assert_int_eq(rt_load_nff_counted(s, text, strlen(text), "x.nff", 0, NULL, NULL, NULL, 0, NULL),
+                     RT_ERR_INVALID_ARG);
+    ck_assert_ptr_nonnull(strstr(rt_scene_last_error(s), "counted"));
+    rt_scene_counts(s, &after, &b1);
+    ck_assert(memcmp(&before, &after, sizeof before) == 0 && b0 == b1);
+    ck_assert_int_eq(rt_load_nff_counted(NULL, text, strlen(text), "x.nff", 0, NULL, NULL, NULL, 0, &cap),
+                     RT_ERR_INVALID_ARG);
+    /* and a parse error is the one rt_load_nff reports, the scene as before */
+    ck_assert_int_eq(rt_load_nff_counted(s, "l 0 0\n", 6, "x.nff", 0, NULL, NULL, NULL, 0, &cap), RT_ERR_PARSE);
+    ck_assert_ptr_nonnull(strstr(rt_scene_last_error(s), "x.nff:1: 'l' expects 3 numbers"));
+    rt_scene_counts(s, &after, &b1);
+    ck_assert(memcmp(&before, &after, sizeof before) == 0 && b0 == b1);
+}
+END_TEST
+
 static Suite *nff_lights_suite(void)
 {
     Suite *s = suite_create("nff_lights");
     TCase *t = tcase_create("nff_lights");
     tcase_add_test(t, extension_lights_match_formulas);
     tcase_add_test(t, extension_errors_name_the_line);
+    tcase_add_test(t, counted_load_is_the_same_scene);
+    tcase_add_test(t, counted_load_without_counts_changes_nothing);
     suite_add_tcase(s, t);
     return s;
 }

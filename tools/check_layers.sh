@@ -11,7 +11,7 @@ set -eu
 # built of other kinds (the leaf blocks of four, a mesh's triangles).
 layer_of() {
     case "$1" in
-    util) echo util ;;
+    util | decimal) echo util ;;
     planar) echo planar ;;
     sphere | plane | triangle | polygon | star | cone) echo kind ;;
     triangle4 | sphere4 | mesh_geom) echo block ;;

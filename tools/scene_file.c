@@ -168,8 +168,10 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     }
     if (cap.textures && load_images(ws, path, text, len, err, n)) { free(text); wt_scene_free(ws); return -1; }
     if (make_block(ws, &cap, base_name(path), err, n)) { free(text); wt_scene_free(ws); return -1; }
-    e = rt_load_nff_images(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info, ws->images,
-                           ws->n_images);
+    /* Sized by the counting pass just run: the text is read once more,
+     * not twice. */
+    e = rt_load_nff_counted(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info, ws->images,
+                            ws->n_images, &cap);
     t1 = wt_now_ms();
     free(text);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }

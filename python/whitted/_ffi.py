@@ -337,6 +337,8 @@ def _declare(lib, tlib):
         ("rt_pick", i32, [S, P(Camera), i32, i32, i32, i32, P(Hit)]),
         ("rt_nff_capacity", i32, [c_char_p, c_size_t, P(Capacity), c_char_p, c_size_t]),
         ("rt_load_nff", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo)]),
+        ("rt_load_nff_counted", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo), c_void_p, i32,
+                                      P(Capacity)]),
         ("rt_builtin_capacity", i32, [c_char_p, P(Capacity)]),
         ("rt_load_builtin", i32, [S, c_char_p, P(Camera)]),
         ("rt_builtin_name", c_char_p, [i32]),

@@ -258,12 +258,15 @@ class Scene:
             if name:
                 msg = name + (msg[msg.index(":"):] if ":" in msg else ": " + msg)
             raise _ffi.fail(e, msg)
+        counted = _ffi.Capacity.from_buffer_copy(cap)  # before extra is added
         self = cls._sized(cap, extra)
         cam = _ffi.Camera()
         info = _ffi.NffInfo()
-        self._check(_ffi.lib.rt_load_nff(self._s, data, len(data),
-                                         name.encode() if name else None, int(bool(spd)),
-                                         byref(cam), byref(info)), name or "nff")
+        # The text was just counted: it is read once more, not twice.
+        self._check(_ffi.lib.rt_load_nff_counted(self._s, data, len(data),
+                                                 name.encode() if name else None, int(bool(spd)),
+                                                 byref(cam), byref(info), None, 0, byref(counted)),
+                    name or "nff")
         self.info = {f[0]: getattr(info, f[0]) for f in _ffi.NffInfo._fields_}
         self.camera = Camera._from_c(cam) if info.has_view else None
         self.spd = bool(spd)
