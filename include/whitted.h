@@ -580,6 +580,7 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud);
  *   cone      u = 1/2 + atan2(q . t2, q . t1) / 2 pi round the axis (same
  *             frame of the unit axis, q the point's offset from the axis),
  *             v = 0 at the base to 1 at the apex
+ *   any other kind: as a plane of the hit's geometric normal
  * An image texel (i, j) is centred on ((i + 1/2) / width, (j + 1/2) /
  * height); bilinear filtering weights the four nearest centres. */
 typedef struct {

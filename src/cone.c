@@ -136,11 +136,12 @@ rt_vec3 rti_cone_normal(const prim_cone *p, rt_vec3 point)
     return v_norm(n);
 }
 
-void rti_cone_surface(const prim_cone *p, hit_surface *o)
+void rti_cone_surface(const prim_cone *p, const hit_rec *h, hit_surface *o)
 {
     /* radially back onto the cone's surface at the same height */
     rt_vec3 w = v_sub(o->p, p->base), q;
     float a = v_dot(w, p->axis), lq;
+    (void)h;
     q = v_madd(w, p->axis, -a);
     lq = v_len(q);
     if (lq > 0) o->p = v_add(v_madd(p->base, p->axis, a), v_scale(q, (p->r0 + (p->r1 - p->r0) * a / p->height) / lq));

@@ -339,11 +339,11 @@ static inline rt_vec3 blend3(rt_vec3 a, rt_vec3 b, rt_vec3 c, float u, float v)
 {
     return v_add(v_scale(a, 1.0f - u - v), v_add(v_scale(b, u), v_scale(c, v)));
 }
-void rti_sphere_surface(const prim_sphere *p, hit_surface *o);
+void rti_sphere_surface(const prim_sphere *p, const hit_rec *h, hit_surface *o);
 void rti_plane_surface(const prim_plane *p, hit_surface *o);
 void rti_triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o);
 void rti_polygon_surface(const prim_polygon *p, hit_surface *o);
 void rti_star_surface(const prim_polygon *p, const rt_vec3 *pool, const hit_rec *h, hit_surface *o);
-void rti_cone_surface(const prim_cone *p, hit_surface *o);
+void rti_cone_surface(const prim_cone *p, const hit_rec *h, hit_surface *o);
 
 #endif

@@ -56,7 +56,7 @@ typedef struct {
     uint32_t node_at, node_count;
     int32_t object;
 } prim_group;
-#define REF_KIND_INSTANCE 6     /* refs of instances (rt_hit.kind says RT_KIND_MESH) */
+#define REF_KIND_INSTANCE RT_KIND_COUNT  /* refs of instances (rt_hit.kind says RT_KIND_MESH) */
 
 /* x' = ((a0 x + a1 y) + a2 z) + b: the order of operations of every
  * transform of a point, so a caller can bake the same bits. */

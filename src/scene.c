@@ -9,13 +9,18 @@
 
 /* One section of the block: byte offset and size; computed the same way by
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
+#define LAYOUT_KIND(NAME, name, type, array, refs, kernels) size_t array;
+#define LAYOUT_POOL(array, type, per) size_t array;
 typedef struct {
-    size_t materials, lights, spheres, planes, triangles, normals,
-           polygons, polygon_vertices, cones, meshes, instances, mesh_vertices, mesh_indices, mesh_normals,
+    size_t materials, lights;
+    KIND_TABLE(LAYOUT_KIND, LAYOUT_POOL)   /* spheres, planes, ... meshes */
+    size_t instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
            groups, group_members, group_nodes,
            textures, maps, wide, refs, nodes, boxes, scratch_end, end;
 } layout;
+#undef LAYOUT_KIND
+#undef LAYOUT_POOL
 
 static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
 {
@@ -30,8 +35,10 @@ static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
  * cone commit may split in two (bvh_build.c, cone_refs). */
 static uint32_t bvh_refs(const rt_capacity *c)
 {
-    uint64_t n = (uint64_t)c->spheres + c->triangles + c->polygons + 2 * (uint64_t)c->cones +
-                 c->meshes + c->instances;
+    uint64_t n = c->instances;
+#define REFS_OF(NAME, name, type, array, refs, kernels) n += (uint64_t)(refs) * c->array;
+    KIND_TABLE(REFS_OF, KIND_POOL_NONE)
+#undef REFS_OF
     return n > REF_INDEX_MASK ? 0xffffffffu : (uint32_t)n;
 }
 
@@ -41,7 +48,10 @@ static uint32_t bvh_refs(const rt_capacity *c)
  * docs/performance-notes.md, "Wide-node capacity"). */
 static size_t wide_nodes(const rt_capacity *c, uint32_t refs)
 {
-    size_t prims = (size_t)c->spheres + c->triangles + c->polygons + c->cones + c->meshes + c->instances;
+    size_t prims = c->instances;
+#define PRIMS_OF(NAME, name, type, array, refs, kernels) prims += (size_t)((refs) > 0) * c->array;
+    KIND_TABLE(PRIMS_OF, KIND_POOL_NONE)
+#undef PRIMS_OF
     size_t bound = bvh_wide_bound(refs), old = prims > 1 ? prims - 1 : prims;
     return old > bound ? old : bound;
 }
@@ -59,30 +69,29 @@ static size_t mesh_heap_bytes(const rt_capacity *c)
     return b / MESH_UNIT > 0xffffffffu || b > (size_t)-1 / 2 ? 0 : (size_t)b;
 }
 
+#define KIND_SECTION(NAME, name, type, array, refs, kernels) \
+    add_section(&at, c->array, sizeof(type), &l->array) &&
+#define POOL_SECTION(array, type, per) add_section(&at, c->array, (per) * sizeof(type), &l->array) &&
 static int make_layout(const rt_capacity *c, layout *l)
 {
     size_t at = (sizeof(rt_scene) + ALIGN - 1) / ALIGN * ALIGN;
     uint32_t refs = bvh_refs(c);
     if (refs == 0xffffffffu) return 0;
-    if (c->spheres > REF_INDEX_MASK || c->triangles > REF_INDEX_MASK ||
-        c->polygons > REF_INDEX_MASK || c->cones > REF_INDEX_MASK ||
-        c->materials > 0x7fffffffu || c->lights > 0x7fffffffu ||
-        c->meshes > REF_INDEX_MASK || c->instances > REF_INDEX_MASK ||
+    /* A reference holds a primitive's index in REF_INDEX_MASK (planes'
+     * too: bvh_traverse.c tests them by reference). */
+#define INDEX_TOO_LARGE(NAME, name, type, array, refs, kernels) c->array > REF_INDEX_MASK ||
+    if (KIND_TABLE(INDEX_TOO_LARGE, KIND_POOL_NONE)
+        c->materials > 0x7fffffffu || c->lights > 0x7fffffffu || c->instances > REF_INDEX_MASK ||
         c->mesh_normals > 0x7fffffffu || c->mesh_uvs > 0x7fffffffu || c->mesh_materials > 0x7fffffffu || c->textures > 0x7fffffffu ||
         c->groups > REF_INDEX_MASK || c->group_members > REF_INDEX_MASK)
         return 0;
+#undef INDEX_TOO_LARGE
     l->mesh_heap_bytes = mesh_heap_bytes(c);
     if (c->meshes && !l->mesh_heap_bytes) return 0;
     return add_section(&at, c->materials, sizeof(rt_material), &l->materials) &&
            add_section(&at, c->lights, sizeof(rt_light), &l->lights) &&
-           add_section(&at, c->spheres, sizeof(prim_sphere), &l->spheres) &&
-           add_section(&at, c->planes, sizeof(prim_plane), &l->planes) &&
-           add_section(&at, c->triangles, sizeof(prim_triangle), &l->triangles) &&
-           add_section(&at, c->normals, 3 * sizeof(rt_vec3), &l->normals) &&
-           add_section(&at, c->polygons, sizeof(prim_polygon), &l->polygons) &&
-           add_section(&at, c->polygon_vertices, sizeof(rt_vec3), &l->polygon_vertices) &&
-           add_section(&at, c->cones, sizeof(prim_cone), &l->cones) &&
-           add_section(&at, c->meshes, sizeof(prim_mesh), &l->meshes) &&
+           /* each kind's section, and its pools after it (kind_table.h) */
+           KIND_TABLE(KIND_SECTION, POOL_SECTION)
            add_section(&at, c->instances, sizeof(prim_instance), &l->instances) &&
            add_section(&at, c->mesh_vertices, sizeof(rt_vec3), &l->mesh_vertices) &&
            add_section(&at, c->mesh_triangles, 3 * sizeof(uint32_t), &l->mesh_indices) &&
@@ -114,6 +123,8 @@ static int make_layout(const rt_capacity *c, layout *l)
             * bytes before the first section. */
            (l->end = at, 1);
 }
+#undef KIND_SECTION
+#undef POOL_SECTION
 
 size_t rt_scene_bytes(const rt_capacity *cap)
 {
@@ -142,14 +153,11 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->ambient = v3(0.1f, 0.1f, 0.1f);
     s->materials = (rt_material *)(void *)(base + l.materials);
     s->lights = (rt_light *)(void *)(base + l.lights);
-    s->spheres = (prim_sphere *)(void *)(base + l.spheres);
-    s->planes = (prim_plane *)(void *)(base + l.planes);
-    s->triangles = (prim_triangle *)(void *)(base + l.triangles);
-    s->normals = (rt_vec3 *)(void *)(base + l.normals);
-    s->polygons = (prim_polygon *)(void *)(base + l.polygons);
-    s->polygon_vertices = (rt_vec3 *)(void *)(base + l.polygon_vertices);
-    s->cones = (prim_cone *)(void *)(base + l.cones);
-    s->meshes = (prim_mesh *)(void *)(base + l.meshes);
+#define KIND_AT(NAME, name, type, array, refs, kernels) s->array = (type *)(void *)(base + l.array);
+#define POOL_AT(array, type, per) s->array = (type *)(void *)(base + l.array);
+    KIND_TABLE(KIND_AT, POOL_AT)
+#undef KIND_AT
+#undef POOL_AT
     s->instances = (prim_instance *)(void *)(base + l.instances);
     s->mesh_vertices = (rt_vec3 *)(void *)(base + l.mesh_vertices);
     s->mesh_indices = (uint32_t *)(void *)(base + l.mesh_indices);
@@ -649,11 +657,13 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
 size_t rti_scene_bytes_used(const rt_scene *s)
 {
     const rt_capacity *u = &s->used;
-    return sizeof(rt_scene) + u->materials * sizeof(rt_material) + u->lights * sizeof(rt_light) +
-           u->spheres * sizeof(prim_sphere) + u->planes * sizeof(prim_plane) +
-           u->triangles * sizeof(prim_triangle) + u->normals * 3 * sizeof(rt_vec3) +
-           u->polygons * sizeof(prim_polygon) + u->polygon_vertices * sizeof(rt_vec3) +
-           u->cones * sizeof(prim_cone) + u->meshes * sizeof(prim_mesh) +
+    size_t kinds = 0;
+#define KIND_USED(NAME, name, type, array, refs, kernels) kinds += u->array * sizeof(type);
+#define POOL_USED(array, type, per) kinds += u->array * (per) * sizeof(type);
+    KIND_TABLE(KIND_USED, POOL_USED)
+#undef KIND_USED
+#undef POOL_USED
+    return sizeof(rt_scene) + u->materials * sizeof(rt_material) + u->lights * sizeof(rt_light) + kinds +
            u->mesh_vertices * sizeof(rt_vec3) + u->mesh_triangles * 3 * sizeof(uint32_t) +
            u->mesh_normals * sizeof(rt_vec3) + u->mesh_uvs * 2 * sizeof(float) +
            u->mesh_materials * sizeof(int32_t) + s->mesh_heap_used + u->instances * sizeof(prim_instance) +

@@ -4,6 +4,7 @@
 #define WHITTED_SCENE_LAYOUT_H
 
 #include "mesh.h"
+#include "kind_table.h"
 
 #define SCENE_MAGIC 0x57485454u /* "WHTT" */
 #define SCENE_ERROR_BYTES 256
@@ -35,16 +36,17 @@ struct rt_scene {
     int32_t recentred;          /* origin is not 0: move rays in and hit points out */
     rt_material *materials;
     rt_light *lights;
-    prim_sphere *spheres;
-    prim_plane *planes;
-    prim_triangle *triangles;
-    rt_vec3 *normals;           /* 3 per smooth triangle */
-    prim_polygon *polygons;
-    rt_vec3 *polygon_vertices;
-    prim_cone *cones;
-    prim_mesh *meshes;          /* mesh.h; all the mesh arrays are empty */
+    /* One array per kind and pool of kind_table.h, in its order:
+     * spheres, planes, triangles, normals (3 per smooth triangle),
+     * polygons, polygon_vertices, cones, meshes (mesh.h; all the mesh
+     * arrays are empty sections when the capacity has no meshes). */
+#define SCENE_KIND_ARRAY(NAME, name, type, array, refs, kernels) type *array;
+#define SCENE_POOL_ARRAY(array, type, per) type *array;
+    KIND_TABLE(SCENE_KIND_ARRAY, SCENE_POOL_ARRAY)
+#undef SCENE_KIND_ARRAY
+#undef SCENE_POOL_ARRAY
     prim_instance *instances;
-    rt_vec3 *mesh_vertices;     /* sections when the capacity has no meshes */
+    rt_vec3 *mesh_vertices;
     uint32_t *mesh_indices;     /* 3 per triangle, absolute vertex indices */
     rt_vec3 *mesh_normals;      /* unit */
     float *mesh_uvs;            /* 2 per vertex */

@@ -57,8 +57,9 @@ rt_vec3 rti_sphere_normal(const prim_sphere *p, rt_vec3 point)
     return v_norm(v_sub(point, p->c));
 }
 
-void rti_sphere_surface(const prim_sphere *p, hit_surface *o)
+void rti_sphere_surface(const prim_sphere *p, const hit_rec *h, hit_surface *o)
 {
+    (void)h;
     o->ng = rti_sphere_normal(p, o->p);
     /* o + t d carries the error of t, which grows with the ray's length;
      * back on the surface the point's error is a few ULPs of its own

@@ -235,7 +235,7 @@ void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit,
     case RT_KIND_PLANE: planar(s->planes[i].n, p, o); return;
     case RT_KIND_TRIANGLE: planar(s->triangles[i].ng, p, o); return;
     case RT_KIND_POLYGON: planar(s->polygons[i].n, p, o); return;
-    default: {
+    case RT_KIND_CONE: {
         const prim_cone *c = &s->cones[i];
         rt_vec3 t1, t2, w = v_sub(p, c->base), q, radial;
         float a = v_dot(w, c->axis), x, y, phi, r, pi = 3.14159265358979f;
@@ -251,6 +251,9 @@ void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit,
         o->dpdv = v_add(v_scale(c->axis, c->height), v_scale(radial, c->r1 - c->r0));
         return;
     }
+    /* a kind without a parameterisation of its own: as a plane of the
+     * hit's geometric normal (whitted.h) */
+    default: planar(hit->geom_normal, p, o); return;
     }
 }
 

@@ -8,19 +8,24 @@
 set -eu
 
 # ---- which layer each core file (object name without .o) is in.  block:
-# built of other kinds (the leaf blocks of four, a mesh's triangles).
+# built of other kinds (the leaf blocks of four, a mesh's triangles).  A
+# kind's file is src/<name>.c of its row in src/kind_table.h, in the kind
+# layer unless the cases below place it elsewhere (mesh.c is the API's).
+here=$(dirname "$0")
+kinds=" $(sed -n 's/^ *K([A-Z0-9_]*, *\([a-z0-9_]*\),.*/\1/p' "$here/../src/kind_table.h" | tr '\n' ' ')"
+[ "$kinds" != " " ] || { echo "check_layers.sh: no kind rows in src/kind_table.h" >&2; exit 2; }
 layer_of() {
     case "$1" in
     util | decimal) echo util ;;
     planar) echo planar ;;
-    sphere | plane | triangle | polygon | star | cone) echo kind ;;
+    star) echo kind ;;      # the polygon row's stars
     triangle4 | sphere4 | mesh_geom) echo block ;;
     kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
     mesh_build | mesh_traverse | mesh_traverse_avx2 | group_build | group_traverse | group_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera | texture) echo shade ;;
     scene | recentre | mesh | instance | group | update | render | layers | query | settings | status) echo api ;;
     nff | builtin) echo load ;;
-    *) echo none ;;
+    *) case "$kinds" in *" $1 "*) echo kind ;; *) echo none ;; esac ;;
     esac
 }
 
