@@ -15,27 +15,18 @@ static rt_status check_updatable(rt_scene *s, const char *what)
     return RT_OK;
 }
 
-/* Object ids grow with every add, so a kind's array is sorted by them. */
-static int32_t find_sphere(const rt_scene *s, int32_t object)
+/* The index of object in the kind's array, -1 if none.  Each add of a
+ * sphere or a mesh takes the next object id, so their arrays are sorted
+ * by id (not the triangles': rt_scene_add_triangle_to reuses one). */
+static int32_t find_object(const rt_scene *s, int kind, int32_t object)
 {
-    uint32_t lo = 0, hi = s->used.spheres;
+    uint32_t lo = 0, hi = kind_count(s, kind);
     while (lo < hi) {
         uint32_t mid = lo + (hi - lo) / 2;
-        if (s->spheres[mid].object < object) lo = mid + 1;
+        if (kind_object(s, REF_MAKE(kind, mid)) < object) lo = mid + 1;
         else hi = mid;
     }
-    return lo < s->used.spheres && s->spheres[lo].object == object ? (int32_t)lo : -1;
-}
-
-static int32_t find_mesh(const rt_scene *s, int32_t object)
-{
-    uint32_t lo = 0, hi = s->used.meshes;
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        if (s->meshes[mid].object < object) lo = mid + 1;
-        else hi = mid;
-    }
-    return lo < s->used.meshes && s->meshes[lo].object == object ? (int32_t)lo : -1;
+    return lo < kind_count(s, kind) && kind_object(s, REF_MAKE(kind, lo)) == object ? (int32_t)lo : -1;
 }
 
 rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, float radius)
@@ -43,7 +34,7 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
     rt_status e = check_updatable(s, "update_sphere");
     int32_t i;
     if (e) return e;
-    if ((i = find_sphere(s, object)) < 0)
+    if ((i = find_object(s, RT_KIND_SPHERE, object)) < 0)
         return rti_scene_fail(s, RT_ERR_BAD_ID, "update_sphere: object %d is not a sphere of this scene", (int)object);
     if (!v_finite(center) || !isfinite(radius) || radius <= 0)
         return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
@@ -62,7 +53,7 @@ rt_status rt_scene_update_mesh(rt_scene *s, int32_t object, const float *positio
     int32_t i;
     uint32_t v;
     if (e) return e;
-    if ((i = find_mesh(s, object)) < 0)
+    if ((i = find_object(s, RT_KIND_MESH, object)) < 0)
         return rti_scene_fail(s, RT_ERR_BAD_ID, "update_mesh: object %d is not a mesh of this scene", (int)object);
     m = &s->meshes[i];
     if (!positions) return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_mesh: positions is NULL");
