@@ -19,6 +19,7 @@
 #include <time.h>
 #include <mpi.h>
 #include "mpi_render.h"
+#include "tiling.h"
 
 static wt_mpi_report report;
 
@@ -41,23 +42,17 @@ typedef struct {
     const rt_camera *cam;
     const rt_settings *st;
     rt_image *img;
-    int32_t tile, tiles_x, total;
-} tiling;
+    tiling t;                   /* the whole image (tiling.h) */
+} tiled;
 
-static void tile_rect(const tiling *g, int32_t t, int32_t r[4])
-{
-    r[0] = (t % g->tiles_x) * g->tile;
-    r[1] = (t / g->tiles_x) * g->tile;
-    r[2] = r[0] + g->tile < g->img->width ? r[0] + g->tile : g->img->width;
-    r[3] = r[1] + g->tile < g->img->height ? r[1] + g->tile : g->img->height;
-}
+static void tile_rect(const tiled *g, int32_t t, int32_t r[4]) { tiling_rect(&g->t, t, r); }
 
 static size_t tile_floats(const int32_t r[4]) { return (size_t)(r[2] - r[0]) * (size_t)(r[3] - r[1]) * 3; }
 
 /* ---- rank 0: the queue, its own render threads, the answering loop */
 
 typedef struct {
-    tiling g;
+    tiled g;
     pthread_mutex_t lock;
     int32_t next, done;
     int stop;                   /* cancelled or failed: hand out no more */
@@ -74,7 +69,7 @@ static int32_t take_tiles(master *m, int32_t want, int32_t *ids)
     int32_t n = 0;
     pthread_mutex_lock(&m->lock);
     if (m->cancel && *m->cancel) m->stop = 1;
-    while (!m->stop && n < want && m->next < m->g.total) ids[n++] = m->next++;
+    while (!m->stop && n < want && m->next < m->g.t.total) ids[n++] = m->next++;
     pthread_mutex_unlock(&m->lock);
     return n;
 }
@@ -84,7 +79,7 @@ static void tile_finished(master *m, rt_status e)
     pthread_mutex_lock(&m->lock);
     if (e && !m->error) { m->error = e; m->stop = 1; }
     m->done++;
-    if (m->progress) m->progress(m->done, m->g.total, m->ud);
+    if (m->progress) m->progress(m->done, m->g.t.total, m->ud);
     pthread_mutex_unlock(&m->lock);
 }
 
@@ -179,7 +174,7 @@ static rt_status run_master(master *m, int32_t ranks, int32_t threads, size_t re
 /* ---- worker ranks: a batch of tiles, one per thread, sent back */
 
 typedef struct {
-    const tiling *g;
+    const tiled *g;
     int32_t tile;
     unsigned char *msg;     /* the result message, rendered into */
     rt_image scratch;       /* the full-size image rt_render_tile writes into */
@@ -204,7 +199,7 @@ static void *render_job(void *arg)
     return NULL;
 }
 
-static rt_status run_worker(const tiling *g, int32_t threads, size_t result_max, rt_image *scratch)
+static rt_status run_worker(const tiled *g, int32_t threads, size_t result_max, rt_image *scratch)
 {
     int32_t ids[MAX_BATCH + 1], i;
     job *jobs;
@@ -258,7 +253,7 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
                         void (*progress)(int, int, void *), void *ud, volatile int *cancel)
 {
     int rank, ranks;
-    tiling g;
+    tiled g;
     size_t result_max;
     rt_status e = rt_render_check(s, cam, st, img, NULL, 0), worst;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -266,21 +261,20 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
     if (e) return e;
     if (threads <= 0) threads = wt_cpu_count();
     if (tile < 1) tile = WT_MPI_TILE;
-    g.s = s; g.cam = cam; g.st = st; g.img = img; g.tile = tile;
-    g.tiles_x = (img->width + tile - 1) / tile;
-    g.total = g.tiles_x * ((img->height + tile - 1) / tile);
+    g.s = s; g.cam = cam; g.st = st; g.img = img;
+    tiling_init(&g.t, 0, 0, img->width, img->height, tile);
     result_max = 8 + sizeof(rt_stats) + (size_t)tile * (size_t)tile * 3 * sizeof(float);
     memset(&report, 0, sizeof report);
     report.ranks = ranks;
     report.tile = tile;
-    report.tiles = g.total;
+    report.tiles = g.t.total;
     if (rank == 0) {
         master m;
         int32_t i;
         memset(&m, 0, sizeof m);
         m.g = g;
         m.progress = progress; m.ud = ud; m.cancel = cancel;
-        m.tile_stats = calloc((size_t)g.total, sizeof *m.tile_stats);
+        m.tile_stats = calloc((size_t)g.t.total, sizeof *m.tile_stats);
         if (!m.tile_stats) e = RT_ERR_NO_MEMORY;
         pthread_mutex_init(&m.lock, NULL);
         if (!e) e = run_master(&m, ranks, threads, result_max);
@@ -289,7 +283,7 @@ rt_status wt_mpi_render(const rt_scene *s, const rt_camera *cam, const rt_settin
         if (!e && m.stop) e = RT_ERR_CANCELLED;    /* cancelled, as wt_render_parallel reports it */
         if (!e && stats) {
             memset(stats, 0, sizeof *stats);
-            for (i = 0; i < g.total; i++) rt_stats_add(stats, &m.tile_stats[i]);
+            for (i = 0; i < g.t.total; i++) rt_stats_add(stats, &m.tile_stats[i]);
         }
         free(m.tile_stats);
     } else {

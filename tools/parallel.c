@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "whitted_tools.h"
+#include "tiling.h"
 
 /* Tiles are square, TILE_MAX on a side unless that leaves fewer than 8
  * per thread (load balance), down to TILE_MIN.  Large tiles matter in SPD
@@ -22,8 +23,8 @@ typedef struct {
     const rt_camera *cam;
     const rt_settings *st;
     rt_image *img;
-    int tile, tiles_x, total, next;
-    int32_t x0, y0, x1, y1;         /* the region tiled */
+    tiling g;                       /* the region and its tiles */
+    int32_t next;
     int32_t pixels_done, pixels_total;
     rt_stats *tile_stats;
     rt_status error;
@@ -64,20 +65,17 @@ static void *worker(void *arg)
     pool *p = arg;
     int hooked = p->progress || p->cancel;
     for (;;) {
-        int t, x0, y0;
+        int32_t t, r[4];
         tile_hook h;
         rt_status e;
         pthread_mutex_lock(&p->lock);
-        t = (p->error || (p->cancel && *p->cancel)) ? p->total : p->next++;
+        t = (p->error || (p->cancel && *p->cancel)) ? p->g.total : p->next++;
         pthread_mutex_unlock(&p->lock);
-        if (t >= p->total) break;
-        x0 = p->x0 + (t % p->tiles_x) * p->tile;
-        y0 = p->y0 + (t / p->tiles_x) * p->tile;
+        if (t >= p->g.total) break;
+        tiling_rect(&p->g, t, r);
         h.p = p;
         h.last = 0;
-        e = rt_render_tile_progress(p->s, p->cam, p->st, p->img, x0, y0,
-                                    x0 + p->tile < p->x1 ? x0 + p->tile : p->x1,
-                                    y0 + p->tile < p->y1 ? y0 + p->tile : p->y1,
+        e = rt_render_tile_progress(p->s, p->cam, p->st, p->img, r[0], r[1], r[2], r[3],
                                     &p->tile_stats[t], hooked ? tile_progress : NULL, &h);
         if (e) {
             pthread_mutex_lock(&p->lock);
@@ -101,7 +99,7 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
                            int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t threads, rt_stats *stats,
                            void (*progress)(int, int, void *), void *ud, volatile int *cancel)
 {
-    int32_t rw, rh;
+    int32_t rw, rh, tile;
     pool p;
     pthread_t *tids;
     int i, started = 0;
@@ -114,15 +112,12 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
     if (threads > 256) threads = 256;
     memset(&p, 0, sizeof p);
     p.s = s; p.cam = cam; p.st = st; p.img = img;
-    p.x0 = x0; p.y0 = y0; p.x1 = x1; p.y1 = y1;
-    p.tile = TILE_MAX;
-    while (p.tile > TILE_MIN && (long)((rw + p.tile - 1) / p.tile) * ((rh + p.tile - 1) / p.tile) < 8L * threads)
-        p.tile /= 2;
-    p.tiles_x = (rw + p.tile - 1) / p.tile;
-    p.total = p.tiles_x * ((rh + p.tile - 1) / p.tile);
+    tile = TILE_MAX;
+    while (tile > TILE_MIN && (long)((rw + tile - 1) / tile) * ((rh + tile - 1) / tile) < 8L * threads) tile /= 2;
+    tiling_init(&p.g, x0, y0, x1, y1, tile);
     p.pixels_total = rw * rh;
     p.progress = progress; p.ud = ud; p.cancel = cancel;
-    p.tile_stats = calloc((size_t)p.total, sizeof *p.tile_stats);
+    p.tile_stats = calloc((size_t)p.g.total, sizeof *p.tile_stats);
     tids = calloc((size_t)threads, sizeof *tids);
     if (!p.tile_stats || !tids) { free(p.tile_stats); free(tids); return RT_ERR_NO_MEMORY; }
     pthread_mutex_init(&p.lock, NULL);
@@ -134,7 +129,7 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
     pthread_mutex_destroy(&p.lock);
     if (stats) {
         memset(stats, 0, sizeof *stats);
-        for (i = 0; i < p.total; i++) rt_stats_add(stats, &p.tile_stats[i]);
+        for (i = 0; i < p.g.total; i++) rt_stats_add(stats, &p.tile_stats[i]);
     }
     e = p.error;
     if (!e && cancel && *cancel) e = RT_ERR_CANCELLED;
