@@ -89,72 +89,73 @@ static const char *sampler_name(int s)
     return s == RT_SAMPLE_GRID ? "grid" : s == RT_SAMPLE_JITTER ? "jitter" : s == RT_SAMPLE_HALTON ? "halton" : "sobol";
 }
 
-void exp_lens(void)
+/* One row: a render of scene a at settings st, its time and its error
+ * against ref, as "name,n,n*n,ms,cpu_ms,rays,rmse,max_abs,psnr". */
+static void row(const acc_scene *a, const rt_camera *cam, const rt_settings *st, rt_image *img, const double *ref,
+                const char *name, int n)
 {
-    static const int ns[] = {1, 2, 3, 4, 6, 8, 12};
+    acc_timing t = acc_render(a->scene, cam, st, img);
+    acc_error e = acc_compare(img, ref, NULL, 1);
+    printf("%s,%d,%d,%.4f,%.4f,%.0f,%.6e,%.6e,%.3f\n", name, n, n * n, t.ms, t.cpu_ms, t.rays, e.rmse, e.max_abs,
+           e.psnr);
+    fflush(stdout);
+}
+
+/* The lens (glossy == 0: depth of field, the balls on a checker floor)
+ * or the glossy floor's samples, n = ns[i], for every sampler from
+ * first on, against the mean of `seeds` renders at top_n. */
+static void sampler_sweep(int glossy, const int *ns, size_t count, int first, int top_n, int seeds)
+{
     acc_scene a;
     rt_camera cam = {0};
     rt_settings st;
+    int32_t *knob = glossy ? &st.glossy_samples : &st.lens_samples;
     rt_image img = acc_image(EXT_W, EXT_H);
     double *ref = malloc(sizeof(double) * EXT_W * EXT_H * 3);
     int smp;
     size_t i;
-    balls(&a, 0);
-    cam_for(&cam, 0.25f);
+    if (!ref) { fprintf(stderr, "accuracy: out of memory\n"); exit(1); }
+    balls(&a, glossy);
+    cam_for(&cam, glossy ? 0 : 0.25f);
     rt_settings_default(&st);
-    st.lens_samples = 32;
-    reference(&a, &cam, st, 4, ref);
+    *knob = top_n;
+    reference(&a, &cam, st, seeds, ref);
     printf("sampling,n,samples,ms,cpu_ms,rays,rmse,max_abs,psnr\n");
-    for (smp = RT_SAMPLE_GRID; smp <= RT_SAMPLE_SOBOL; smp++)
-        for (i = 0; i < sizeof ns / sizeof ns[0]; i++) {
-            acc_timing t;
-            acc_error e;
+    for (smp = first; smp <= RT_SAMPLE_SOBOL; smp++)
+        for (i = 0; i < count; i++) {
             rt_settings_default(&st);
             st.light_sampling = smp;
-            st.lens_samples = ns[i];
-            t = acc_render(a.scene, &cam, &st, &img);
-            e = acc_compare(&img, ref, NULL, 1);
-            printf("%s,%d,%d,%.4f,%.4f,%.0f,%.6e,%.6e,%.3f\n", sampler_name(smp), ns[i], ns[i] * ns[i], t.ms, t.cpu_ms,
-                   t.rays, e.rmse, e.max_abs, e.psnr);
-            fflush(stdout);
+            *knob = ns[i];
+            row(&a, &cam, &st, &img, ref, sampler_name(smp), ns[i]);
         }
     acc_scene_free(&a);
     free(ref);
     free(img.pixels);
 }
 
+void exp_lens(void)
+{
+    static const int ns[] = {1, 2, 3, 4, 6, 8, 12};
+    sampler_sweep(0, ns, sizeof ns / sizeof ns[0], RT_SAMPLE_GRID, 32, 4);
+}
+
 void exp_glossy(void)
 {
     static const int ns[] = {1, 2, 3, 4, 6, 8, 12, 16};
-    acc_scene a;
-    rt_camera cam = {0};
-    rt_settings st;
-    rt_image img = acc_image(EXT_W, EXT_H);
-    double *ref = malloc(sizeof(double) * EXT_W * EXT_H * 3);
-    int smp;
-    size_t i;
-    balls(&a, 1);
-    cam_for(&cam, 0);
-    rt_settings_default(&st);
-    st.glossy_samples = RT_MAX_GLOSSY;
-    reference(&a, &cam, st, 16, ref);
-    printf("sampling,n,samples,ms,cpu_ms,rays,rmse,max_abs,psnr\n");
-    for (smp = RT_SAMPLE_JITTER; smp <= RT_SAMPLE_SOBOL; smp++)
-        for (i = 0; i < sizeof ns / sizeof ns[0]; i++) {
-            acc_timing t;
-            acc_error e;
-            rt_settings_default(&st);
-            st.light_sampling = smp;
-            st.glossy_samples = ns[i];
-            t = acc_render(a.scene, &cam, &st, &img);
-            e = acc_compare(&img, ref, NULL, 1);
-            printf("%s,%d,%d,%.4f,%.4f,%.0f,%.6e,%.6e,%.3f\n", sampler_name(smp), ns[i], ns[i] * ns[i], t.ms, t.cpu_ms,
-                   t.rays, e.rmse, e.max_abs, e.psnr);
-            fflush(stdout);
-        }
-    acc_scene_free(&a);
-    free(ref);
-    free(img.pixels);
+    sampler_sweep(1, ns, sizeof ns / sizeof ns[0], RT_SAMPLE_JITTER, RT_MAX_GLOSSY, 16);
+}
+
+/* The textured floor (a scene per filter: the filter is the texture's). */
+static void floor_scene(acc_scene *a, const rt_material *f, const rt_texture *t)
+{
+    ext_scene(a, 1);
+    acc_check(rt_scene_add_material(a->scene, f) < 0, "material");
+    acc_check(rt_scene_add_texture(a->scene, t) < 0, "texture");
+    acc_check(rt_scene_set_material_map(a->scene, 0, RT_MAP_DIFFUSE, 0, 1), "map");
+    acc_check(rt_scene_set_material_map(a->scene, 0, RT_MAP_AMBIENT, 0, 1), "map");
+    acc_check(rt_scene_add_plane(a->scene, v(0, 0, 0), v(0, 1, 0), 0) < 0, "plane");
+    acc_check(rt_scene_add_point_light(a->scene, v(2, 5, 4), v(0.8f, 0.8f, 0.8f), RT_FALLOFF_NONE) < 0, "light");
+    acc_check(rt_scene_commit(a->scene), "commit");
 }
 
 /* A floor with a 64 x 64 image texture (a smooth pattern with sharp
@@ -180,19 +181,12 @@ void exp_texfilter(void)
             p[1] = (unsigned char)(x * 4);
             p[2] = (unsigned char)(y * 4);
         }
-    ext_scene(&a, 1);
     rt_material_default(&f);
     f.diffuse = f.ambient = v(1, 1, 1);
     memset(&t, 0, sizeof t);
     t.kind = RT_TEX_IMAGE; t.width = T; t.height = T; t.channels = 3; t.format = RT_TEXEL_U8_SRGB; t.pixels = tex;
     t.scale_u = t.scale_v = 0.25f;
-    acc_check(rt_scene_add_material(a.scene, &f) < 0, "material");
-    acc_check(rt_scene_add_texture(a.scene, &t) < 0, "texture");
-    acc_check(rt_scene_set_material_map(a.scene, 0, RT_MAP_DIFFUSE, 0, 1), "map");
-    acc_check(rt_scene_set_material_map(a.scene, 0, RT_MAP_AMBIENT, 0, 1), "map");
-    acc_check(rt_scene_add_plane(a.scene, v(0, 0, 0), v(0, 1, 0), 0) < 0, "plane");
-    acc_check(rt_scene_add_point_light(a.scene, v(2, 5, 4), v(0.8f, 0.8f, 0.8f), RT_FALLOFF_NONE) < 0, "light");
-    acc_check(rt_scene_commit(a.scene), "commit");
+    floor_scene(&a, &f, &t);
     memset(&cam, 0, sizeof cam);
     cam.from = v(0, 1.2f, 3); cam.at = v(0, 0, -2); cam.up = v(0, 1, 0); cam.fov = 50;
     rt_settings_default(&st);
@@ -201,27 +195,13 @@ void exp_texfilter(void)
     printf("filter,spp,samples,ms,cpu_ms,rays,rmse,max_abs,psnr\n");
     for (filt = RT_TEXFILTER_BILINEAR; filt <= RT_TEXFILTER_NEAREST; filt++) {
         for (i = 0; i < sizeof ns / sizeof ns[0]; i++) {
-            acc_timing tm;
-            acc_error e;
             acc_scene b;
-            /* the filter is the texture's: a scene per filter */
-            ext_scene(&b, 1);
             t.filter = filt;
-            acc_check(rt_scene_add_material(b.scene, &f) < 0, "material");
-            acc_check(rt_scene_add_texture(b.scene, &t) < 0, "texture");
-            acc_check(rt_scene_set_material_map(b.scene, 0, RT_MAP_DIFFUSE, 0, 1), "map");
-            acc_check(rt_scene_set_material_map(b.scene, 0, RT_MAP_AMBIENT, 0, 1), "map");
-            acc_check(rt_scene_add_plane(b.scene, v(0, 0, 0), v(0, 1, 0), 0) < 0, "plane");
-            acc_check(rt_scene_add_point_light(b.scene, v(2, 5, 4), v(0.8f, 0.8f, 0.8f), RT_FALLOFF_NONE) < 0, "light");
-            acc_check(rt_scene_commit(b.scene), "commit");
+            floor_scene(&b, &f, &t);
             rt_settings_default(&st);
             st.aa = ns[i] > 1 ? RT_AA_JITTER : RT_AA_CENTER;
             st.spp = ns[i];
-            tm = acc_render(b.scene, &cam, &st, &img);
-            e = acc_compare(&img, ref, NULL, 1);
-            printf("%s,%d,%d,%.4f,%.4f,%.0f,%.6e,%.6e,%.3f\n", filt == RT_TEXFILTER_BILINEAR ? "bilinear" : "nearest",
-                   ns[i], ns[i] * ns[i], tm.ms, tm.cpu_ms, tm.rays, e.rmse, e.max_abs, e.psnr);
-            fflush(stdout);
+            row(&b, &cam, &st, &img, ref, filt == RT_TEXFILTER_BILINEAR ? "bilinear" : "nearest", ns[i]);
             acc_scene_free(&b);
         }
     }
