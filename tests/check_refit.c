@@ -104,8 +104,12 @@ static void move_geometry(uint32_t *g)
 {
     int i;
     for (i = 0; i < NS; i++) {
-        centre[i] = V(centre[i].x + (float)(test_urand(g) - 0.5) * 0.6f, centre[i].y + (float)(test_urand(g) - 0.5) * 0.6f,
-                      centre[i].z + (float)(test_urand(g) - 0.5) * 0.6f);
+        /* sequenced, z first: the order GCC took (check_util.h) */
+        double dz = test_urand(g);
+        double dy = test_urand(g);
+        double dx = test_urand(g);
+        centre[i] = V(centre[i].x + (float)(dx - 0.5) * 0.6f, centre[i].y + (float)(dy - 0.5) * 0.6f,
+                      centre[i].z + (float)(dz - 0.5) * 0.6f);
         radius[i] *= 0.5f + (float)test_urand(g);
     }
     for (i = 0; i < 3 * NV; i++) pos[i] += (float)(test_urand(g) - 0.5) * 0.05f;
@@ -181,12 +185,17 @@ START_TEST(refit_hits_as_rebuild_and_brute_force)
             rt_ray r;
             rt_hit ha, hb;
             int sa, sb;
-            double t;
+            double t, oy, ox, dy, dx;
             /* From above, down through the mesh and the spheres (the fixed
              * cones and triangles lie above z = -2.1 too, so aim the
-             * brute-force rays at the part without them: below). */
-            r.origin = V((float)(test_urand(&g) * 4 - 2), (float)(test_urand(&g) * 4 - 2), 3.0f);
-            r.dir = V((float)(test_urand(&g) - 0.5) * 0.3f, (float)(test_urand(&g) - 0.5) * 0.3f, -1.0f);
+             * brute-force rays at the part without them: below).  The
+             * draws sequenced in the order GCC took (check_util.h). */
+            oy = test_urand(&g);
+            ox = test_urand(&g);
+            dy = test_urand(&g);
+            dx = test_urand(&g);
+            r.origin = V((float)(ox * 4 - 2), (float)(oy * 4 - 2), 3.0f);
+            r.dir = V((float)(dx - 0.5) * 0.3f, (float)(dy - 0.5) * 0.3f, -1.0f);
             sa = rt_intersect(a, &r, 0.0f, INFINITY, &ha);
             sb = rt_intersect(b, &r, 0.0f, INFINITY, &hb);
             ck_assert_int_eq(sa, sb);

@@ -28,9 +28,13 @@ rt_vec3 rti_bvh_shadow_avx2(const rt_scene *s, const ray_ctx *r, float tmin, flo
 }
 #endif
 
+/* z drawn first, y, x: sequenced in the order GCC took (check_util.h). */
 static rt_vec3 rand_dir(uint32_t *g)
 {
-    return V((float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1), (float)(test_urand(g) * 2 - 1));
+    double z = test_urand(g);
+    double y = test_urand(g);
+    double x = test_urand(g);
+    return V((float)(x * 2 - 1), (float)(y * 2 - 1), (float)(z * 2 - 1));
 }
 
 static void compare_builds(const char *name)

@@ -53,11 +53,35 @@ static inline rt_vec3 V(float x, float y, float z)
     return r;
 }
 
-/* A point uniform in the cube of side scale round the origin. */
+/* A point uniform in the cube of side scale round the origin.  The
+ * draws are sequenced (as arguments of one call their order would be
+ * unspecified: GCC and Clang built different scenes), z first: the order
+ * GCC took, so the tests keep the scenes they were written against. */
 static inline rt_vec3 test_rand_point(uint32_t *g, float scale)
 {
-    return V((float)((test_urand(g) - 0.5) * scale), (float)((test_urand(g) - 0.5) * scale),
-             (float)((test_urand(g) - 0.5) * scale));
+    double z = test_urand(g);
+    double y = test_urand(g);
+    double x = test_urand(g);
+    return V((float)((x - 0.5) * scale), (float)((y - 0.5) * scale), (float)((z - 0.5) * scale));
+}
+
+/* The lit stage the mesh and instance suites put their geometry on:
+ * materials 0 (shiny matte), 1 (a reflective matte) and 2 (glass), two
+ * point lights, and a floor plane at height floor_y in material 1, which
+ * takes object id 0 in a fresh scene. */
+static inline void test_add_stage(rt_scene *s, float floor_y)
+{
+    rt_material a = test_matte(0.7f), b = test_matte(0.3f), g;
+    rt_material_default(&g);
+    a.specular = V(0.4f, 0.4f, 0.4f); a.shininess = 30;
+    b.reflective = V(0.5f, 0.5f, 0.5f);
+    g.diffuse = V(0.05f, 0.05f, 0.05f); g.transmissive = V(0.8f, 0.9f, 0.8f); g.ior = 1.5f;
+    ck_assert_int_eq(rt_scene_add_material(s, &a), 0);
+    ck_assert_int_eq(rt_scene_add_material(s, &b), 1);
+    ck_assert_int_eq(rt_scene_add_material(s, &g), 2);
+    ck_assert_int_ge(rt_scene_add_point_light(s, V(3, 4, 5), V(1, 1, 1), RT_FALLOFF_NONE), 0);
+    ck_assert_int_ge(rt_scene_add_point_light(s, V(-4, 2, 1), V(0.6f, 0.5f, 0.4f), RT_FALLOFF_NONE), 0);
+    ck_assert_int_ge(rt_scene_add_plane(s, V(0, floor_y, 0), V(0, 1, 0), 1), 0);
 }
 
 static inline float *pixel_at(const rt_image *img, int x, int y)
