@@ -63,21 +63,6 @@ static rt_vec3 xf_normal(const float *m, rt_vec3 n)
              (float)(c[6] * n.x + c[7] * n.y + c[8] * n.z));
 }
 
-static void add_common(rt_scene *s)
-{
-    rt_material a = test_matte(0.7f), b = test_matte(0.3f), g;
-    rt_material_default(&g);
-    a.specular = V(0.4f, 0.4f, 0.4f); a.shininess = 20;
-    b.reflective = V(0.4f, 0.4f, 0.4f);
-    g.diffuse = V(0.05f, 0.05f, 0.05f); g.transmissive = V(0.8f, 0.8f, 0.9f); g.ior = 1.4f;
-    ck_assert_int_eq(rt_scene_add_material(s, &a), 0);
-    ck_assert_int_eq(rt_scene_add_material(s, &b), 1);
-    ck_assert_int_eq(rt_scene_add_material(s, &g), 2);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(3, 5, 6), V(0.9f, 0.9f, 0.9f), RT_FALLOFF_NONE), 0);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(-5, 3, 2), V(0.5f, 0.4f, 0.3f), RT_FALLOFF_NONE), 0);
-    ck_assert_int_eq(rt_scene_add_plane(s, V(0, -2.2f, 0), V(0, 1, 0), 1), 0);
-}
-
 /* Scene a: the mesh hidden, NI instances (instance 1 in glass); scene b:
  * NI meshes baked with xf_point, normals by the inverse transpose. */
 static void build(rt_scene **a, rt_scene **b)
@@ -91,7 +76,7 @@ static void build(rt_scene **a, rt_scene **b)
     c.materials = 3; c.lights = 2; c.planes = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
     c.mesh_normals = nv; c.mesh_uvs = nv; c.instances = NI;
     ck_assert_int_eq(rt_scene_init(block_a, sizeof block_a, &c, a), RT_OK);
-    add_common(*a);
+    test_add_stage(*a, -2.2f);
     ck_assert_int_eq(rt_scene_add_mesh(*a, pos, nv, nrm, uvs, ix, nt, 0, NULL, NULL), 1);
     ck_assert_int_eq(rt_scene_set_mesh_visible(*a, 1, 0), RT_OK);
     for (k = 0; k < NI; k++) ck_assert_int_eq(rt_scene_add_instance(*a, 1, XF[k], k == 1 ? 2 : -1), 2 + k);
@@ -99,7 +84,7 @@ static void build(rt_scene **a, rt_scene **b)
     c.meshes = NI; c.mesh_vertices = NI * nv; c.mesh_triangles = NI * nt; c.mesh_normals = NI * nv;
     c.mesh_uvs = NI * nv; c.instances = 0;
     ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &c, b), RT_OK);
-    add_common(*b);
+    test_add_stage(*b, -2.2f);
     for (k = 0; k < NI; k++) {
         for (i = 0; i < nv; i++) {
             rt_vec3 p = xf_point(XF[k], V(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]));
@@ -312,7 +297,7 @@ START_TEST(refit_moves_instances)
     c.materials = 3; c.lights = 2; c.planes = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
     c.mesh_normals = nv; c.mesh_uvs = nv; c.instances = NI;
     ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &c, &f), RT_OK);
-    add_common(f);
+    test_add_stage(f, -2.2f);
     ck_assert_int_eq(rt_scene_add_mesh(f, moved, nv, nrm, uvs, ix, nt, 0, NULL, NULL), 1);
     ck_assert_int_eq(rt_scene_set_mesh_visible(f, 1, 0), RT_OK);
     for (k = 0; k < NI; k++) ck_assert_int_eq(rt_scene_add_instance(f, 1, XF[k], k == 1 ? 2 : -1), 2 + k);

@@ -85,21 +85,6 @@ static rt_capacity mesh_cap(const test_mesh *m, int normals, int uvs, int mats)
     return c;
 }
 
-static void add_materials_lights(rt_scene *s)
-{
-    rt_material a = test_matte(0.7f), b = test_matte(0.3f), g;
-    rt_material_default(&g);
-    a.specular = V(0.4f, 0.4f, 0.4f); a.shininess = 30;
-    b.reflective = V(0.5f, 0.5f, 0.5f);
-    g.diffuse = V(0.05f, 0.05f, 0.05f); g.transmissive = V(0.8f, 0.9f, 0.8f); g.ior = 1.5f;
-    ck_assert_int_eq(rt_scene_add_material(s, &a), 0);
-    ck_assert_int_eq(rt_scene_add_material(s, &b), 1);
-    ck_assert_int_eq(rt_scene_add_material(s, &g), 2);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(3, 4, 5), V(1, 1, 1), RT_FALLOFF_NONE), 0);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(-4, 2, 1), V(0.6f, 0.5f, 0.4f), RT_FALLOFF_NONE), 0);
-    ck_assert_int_ge(rt_scene_add_plane(s, V(0, -1.3f, 0), V(0, 1, 0), 1), 0);
-}
-
 /* Scene a: the mesh; scene b: its triangles one by one (degenerate ones
  * left out, as add_triangle refuses them).  ids[k] = mesh index of b's
  * k-th triangle object. */
@@ -114,8 +99,8 @@ static void build_pair(const test_mesh *m, int normals, int mats, rt_scene **a, 
     ck_assert_uint_le(rt_scene_bytes(&cb), sizeof block_b);
     ck_assert_int_eq(rt_scene_init(block_a, sizeof block_a, &ca, a), RT_OK);
     ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &cb, b), RT_OK);
-    add_materials_lights(*a);
-    add_materials_lights(*b);
+    test_add_stage(*a, -1.3f);
+    test_add_stage(*b, -1.3f);
     ck_assert_int_eq(rt_scene_add_mesh(*a, m->pos, m->nv, normals ? m->nrm : NULL, m->uv, m->ix, m->nt, 0,
                                        mats ? m->mat : NULL, &degenerate), 1);
     *first_b = -1;
