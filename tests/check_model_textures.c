@@ -448,6 +448,26 @@ START_TEST(gltf_embedded_png)
     rgb = constant_rgb(4, 4, tex[0], tex[1], tex[2]);
     png = png_bytes(rgb, 4, 4, &size);
     embedded_case(png, size, "image/png", lin, 1e-5);
+    /* Two materials on one image: decoded once, a texture for each. */
+    {
+        static const char *mats = "[{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}},"
+                                  "{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0},\"metallicFactor\":0}}]";
+        quad q[2];
+        image im;
+        char path[256], err[512];
+        wt_scene ws;
+        rt_capacity used;
+        im.bytes = png; im.size = size; im.mime = "image/png"; im.uri = NULL;
+        q[0] = floor_quad(-2, 2, 0, 1, 0);
+        q[1] = wall_quad(1);
+        write_glb("shared.glb", q, 2, mats, &im, 1);
+        snprintf(path, sizeof path, "%s/shared.glb", DIR);
+        ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
+        ck_assert_int_eq(ws.n_images, 1);
+        ck_assert_int_eq(rt_scene_counts(ws.scene, &used, NULL), RT_OK);
+        ck_assert_uint_eq(used.textures, 2);
+        wt_scene_free(&ws);
+    }
     free(png);
     free(rgb);
 }

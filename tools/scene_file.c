@@ -238,20 +238,33 @@ void wt_scene_free(wt_scene *ws)
     memset(ws, 0, sizeof *ws);
 }
 
+/* The ws->images entry of a model's map as the file names it, or -1. */
+static int32_t find_image(const wt_scene *ws, const char *map)
+{
+    int32_t k;
+    for (k = 0; k < ws->n_images; k++)
+        if (ws->images[k].path && !strcmp(ws->images[k].path, map)) return k;
+    return -1;
+}
+
 /* One map of a model: the file path relative to the model's directory,
  * or "*N", the model's embedded image N, decoded into a new ws->images
- * entry.  0, or -1 with err naming the material. */
+ * entry named map (once: materials that share an image share its
+ * texels).  0, or -1 with err naming the material. */
 static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *map, const char *path, char *err,
                        size_t n)
 {
     const char *slash = strrchr(path, '/');
     char full[2 * WT_MODEL_PATH_MAX];
-    rt_nff_image *ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
+    rt_nff_image *ni;
     rt_texture *t;
     int e;
+    if (find_image(ws, map) >= 0) return 0;
+    ni = realloc(ws->images, (size_t)(ws->n_images + 1) * sizeof *ni);
     if (!ni) { snprintf(err, n, "out of memory for textures"); return -1; }
     ws->images = ni;
     memset(&ni[ws->n_images], 0, sizeof *ni);
+    if (!(ni[ws->n_images].path = strdup(map))) { snprintf(err, n, "out of memory for textures"); return -1; }
     t = &ni[ws->n_images].texture;
     if (map[0] == '*') {
         char *end;
@@ -280,6 +293,8 @@ static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *m
     }
     if (e) {
         char tmp[512];
+        free((void *)ni[ws->n_images].path);
+        ni[ws->n_images].path = NULL;
         snprintf(tmp, sizeof tmp, "%s: material '%s': %s", base_name(path), m->materials[i].name, err);
         snprintf(err, n, "%s", tmp);
         return -1;
@@ -306,7 +321,7 @@ enum { MAP_KD, MAP_BUMP, MAP_NORMAL, MAP_KS, MAP_MR, MAPS };
 static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_scene *s, rt_capacity *cap,
                           char *err, size_t n)
 {
-    int32_t i, k, next = 0;
+    int32_t i, k;
     rt_vec3 d = {m->hi.x - m->lo.x, m->hi.y - m->lo.y, m->hi.z - m->lo.z};
     float diag = sqrtf(d.x * d.x + d.y * d.y + d.z * d.z);
     for (i = 0; i < m->material_count; i++) {
@@ -317,7 +332,7 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
         maps[MAP_KS] = mm->map_ks; maps[MAP_MR] = mm->pbr ? mm->map_mr : "";
         for (k = 0; k < MAPS; k++) {
             rt_texture t;
-            int32_t id;
+            int32_t id, at;
             int e;
             if (!maps[k][0]) continue;
             if (!s) {
@@ -326,9 +341,10 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
                 cap->textures += k == MAP_MR ? WT_PBR_MAPS : 1;
                 continue;
             }
-            if (k == MAP_KD) base = &ws->images[next].texture;
-            if (k == MAP_MR) { mr = &ws->images[next++].texture; continue; }
-            t = ws->images[next++].texture;
+            at = find_image(ws, maps[k]);
+            if (k == MAP_KD) base = &ws->images[at].texture;
+            if (k == MAP_MR) { mr = &ws->images[at].texture; continue; }
+            t = ws->images[at].texture;
             /* heights and normals are data, not colour */
             if (k == MAP_BUMP || k == MAP_NORMAL) t.format = RT_TEXEL_U8_LINEAR;
             if (m->format == WT_MODEL_OBJ) { t.scale_v = -1; t.offset_v = 1; }
