@@ -388,12 +388,97 @@ START_TEST(missing_mtl_warns_and_uses_default)
 }
 END_TEST
 
+/* shared.gltf: one mesh (two primitives, so two of ours) shown by 24
+ * nodes under rotations, uneven scales and mirrors, read once, the two
+ * made one group, placed by 24 instances of it; shared_baked.gltf: the same nodes each with their own
+ * copy of the mesh, baked as before.  The scene of the first grows over
+ * cube.gltf's (the mesh shown once) by at most RT_INSTANCE_BYTES an
+ * instance, not by copies; the framing camera is the same to the bit (the
+ * bounds are the baked vertices'); the images agree as check_instance.c's
+ * do (instance vertices are mapped in float by the header's formula, the
+ * baked ones in double: last-bit differences, and rays within rounding of
+ * an edge may take the other side): mean difference under 1e-6, at most
+ * 0.2% of the channels over 1e-3. */
+START_TEST(gltf_shared_mesh_becomes_instances)
+{
+    static float p1[W * H * 3], p2[W * H * 3];
+    wt_model shared, baked, cube;
+    rt_capacity cs, cb, cc;
+    wt_scene a, b;
+    char err[512];
+    size_t bs, bb, bc;
+    int32_t i;
+    int k, big = 0, lit = 0;
+    double sum = 0, worst = 0;
+    ck_assert_msg(wt_model_read(&shared, model_path("shared.gltf"), err, sizeof err) == 0, "%s", err);
+    ck_assert_msg(wt_model_read(&baked, model_path("shared_baked.gltf"), err, sizeof err) == 0, "%s", err);
+    ck_assert_msg(wt_model_read(&cube, model_path("cube.gltf"), err, sizeof err) == 0, "%s", err);
+    ck_assert_int_eq(shared.mesh_count, 2);
+    ck_assert_int_eq(shared.instance_count, 24);
+    ck_assert_int_eq(shared.group_count, 1);
+    ck_assert_int_eq(shared.groups[0].count, 2);
+    for (i = 0; i < shared.mesh_count; i++) ck_assert_int_eq(shared.meshes[i].prototype, 1);
+    for (i = 0; i < shared.instance_count; i++) ck_assert_int_eq(shared.instances[i].group, 0);
+    ck_assert_int_eq(baked.mesh_count, 48);
+    ck_assert_int_eq(baked.instance_count, 0);
+    ck_assert(!memcmp(&shared.lo, &baked.lo, sizeof shared.lo) && !memcmp(&shared.hi, &baked.hi, sizeof shared.hi));
+    memset(&cs, 0, sizeof cs); memset(&cb, 0, sizeof cb); memset(&cc, 0, sizeof cc);
+    wt_model_capacity(&shared, &cs);
+    wt_model_capacity(&baked, &cb);
+    wt_model_capacity(&cube, &cc);
+    bs = rt_scene_bytes(&cs); bb = rt_scene_bytes(&cb); bc = rt_scene_bytes(&cc);
+    fprintf(stderr, "24 nodes of one mesh: instanced %zu bytes, baked %zu, the mesh once %zu: +%.1f per node\n", bs,
+            bb, bc, (double)(bs - bc) / 24);
+    ck_assert_uint_le(bs - bc, 24 * (size_t)RT_INSTANCE_BYTES + RT_GROUP_BYTES + 2 * (size_t)RT_GROUP_MEMBER_BYTES);
+    ck_assert_uint_eq(cs.mesh_triangles, 12);            /* the triangles once */
+    ck_assert_uint_eq(cb.mesh_triangles, 24 * 12);       /* against 24 copies */
+    ck_assert_uint_ge(bb - bc, 23 * 12 * 40);            /* a copy's leaf blocks alone: 40 bytes a triangle */
+    wt_model_free(&shared); wt_model_free(&baked); wt_model_free(&cube);
+    ck_assert_msg(wt_scene_load_file(&a, model_path("shared.gltf"), 0, W, H, err, sizeof err) == 0, "%s", err);
+    ck_assert_msg(wt_scene_load_file(&b, model_path("shared_baked.gltf"), 0, W, H, err, sizeof err) == 0, "%s", err);
+    ck_assert_int_eq(memcmp(&a.camera, &b.camera, sizeof a.camera), 0);
+    ck_assert_int_eq(rt_scene_set_background(a.scene, V(0.25f, 0.5f, 0.75f)), RT_OK);
+    ck_assert_int_eq(rt_scene_set_background(b.scene, V(0.25f, 0.5f, 0.75f)), RT_OK);
+    render(a.scene, &a.camera, p1);
+    render(b.scene, &b.camera, p2);
+    for (k = 0; k < W * H * 3; k++) {
+        double d = fabs((double)p1[k] - p2[k]);
+        sum += d;
+        if (d > worst) worst = d;
+        if (d > 1e-3) big++;
+    }
+    for (k = 0; k < W * H; k++) {
+        rt_hit h1, h2;
+        ck_assert_int_ge(rt_pick(a.scene, &a.camera, W, H, k % W, k / W, &h1), 0);
+        ck_assert_int_ge(rt_pick(b.scene, &b.camera, W, H, k % W, k / W, &h2), 0);
+        if (h2.object < 0 || fmin(fmin(h2.u, h2.v), 1 - h2.u - h2.v) < 1e-4) continue;
+        ck_assert_int_eq(h1.kind, RT_KIND_MESH);
+        /* one object per node (the instance), the primitive's mesh as member:
+         * baked meshes are node-major (2 per node), instances follow the 2
+         * prototypes and the group */
+        ck_assert_int_eq(h1.object, 3 + (h2.object / 2));
+        ck_assert_int_eq(h1.mesh, h2.object % 2);
+        ck_assert_int_eq(h1.primitive, h2.primitive);
+        ck_assert_int_eq(h1.material, h2.material);
+        ck_assert(fabs(h1.t - h2.t) <= 1e-5 * h2.t);
+        lit++;
+    }
+    fprintf(stderr, "shared.gltf vs baked: mean %.3g, worst %.3g, %d of %d channels > 1e-3, %d pixels on a box\n",
+            sum / (W * H * 3), worst, big, W * H * 3, lit);
+    ck_assert_int_gt(lit, W * H / 20);
+    ck_assert(sum / (W * H * 3) < 1e-6);
+    ck_assert_int_le(big, W * H * 3 / 500);
+    wt_scene_free(&a);
+    wt_scene_free(&b);
+}
+END_TEST
+
 START_TEST(capacity_is_exact)
 {
     /* wt_model_capacity sizes exactly what wt_model_add adds. */
-    static const char *const names[] = {"cube.obj", "cube_ascii.stl", "camera_light.gltf"};
+    static const char *const names[] = {"cube.obj", "cube_ascii.stl", "camera_light.gltf", "shared.gltf"};
     size_t i;
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < 4; i++) {
         wt_model m;
         rt_capacity cap, used;
         rt_scene *s;
@@ -455,6 +540,7 @@ static Suite *model_suite(void)
         tcase_add_test(t, errors);
         tcase_add_test(t, missing_mtl_warns_and_uses_default);
         tcase_add_test(t, capacity_is_exact);
+        tcase_add_test(t, gltf_shared_mesh_becomes_instances);
     } else {
         fprintf(stderr, "check_model: built without Assimp; only the extension and no-Assimp tests run\n");
         tcase_add_test(t, without_assimp_says_so);

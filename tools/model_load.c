@@ -70,6 +70,9 @@ void wt_model_free(wt_model *m)
         free(m->meshes[i].indices);
     }
     free(m->meshes);
+    free(m->instances);
+    for (i = 0; i < m->group_count; i++) free(m->groups[i].members);
+    free(m->groups);
     free(m->materials);
     free(m->lights);
     for (i = 0; i < m->image_count; i++) free(m->images[i].bytes);
@@ -287,6 +290,8 @@ typedef struct {
     char *err;
     size_t n;
     const char *name;
+    uint32_t *uses;         /* aiScene mesh -> nodes showing it */
+    int32_t *proto;         /* aiScene mesh -> its prototype in m->meshes, -1 none yet */
 } reader;
 
 static int grow(void **p, int32_t count, size_t size)
@@ -356,7 +361,9 @@ static int weld(wt_model_mesh *me, uint32_t *remap)
     return 0;
 }
 
-static int add_mesh(reader *r, const struct aiMesh *am, const xform *x)
+/* prototype = 1: x is the identity, the mesh is a prototype and its
+ * bounds come with each instance (add_instance). */
+static int add_mesh(reader *r, const struct aiMesh *am, const xform *x, int prototype)
 {
     wt_model *m = r->m;
     wt_model_mesh mesh;
@@ -417,7 +424,7 @@ static int add_mesh(reader *r, const struct aiMesh *am, const xform *x)
                 return -1;
             }
             mesh.indices[3 * t + k] = remap[f->mIndices[k]];
-            bounds_add(m, &r->have_bounds, mesh.positions + 3 * remap[f->mIndices[k]]);
+            if (!prototype) bounds_add(m, &r->have_bounds, mesh.positions + 3 * remap[f->mIndices[k]]);
         }
         t++;
         m->triangles++;
@@ -436,7 +443,81 @@ static int add_mesh(reader *r, const struct aiMesh *am, const xform *x)
         r->mat_of[am->mMaterialIndex] = m->material_count++;
     }
     mesh.material = r->mat_of[am->mMaterialIndex];
+    mesh.prototype = prototype;
     m->meshes[m->mesh_count++] = mesh;
+    return 0;
+}
+
+/* How many nodes show each mesh of the file. */
+static void count_uses(reader *r, const struct aiNode *n, int depth)
+{
+    unsigned i;
+    if (depth > 1000) return;   /* walk() reports it */
+    for (i = 0; i < n->mNumMeshes; i++)
+        if (n->mMeshes[i] < r->sc->mNumMeshes) r->uses[n->mMeshes[i]]++;
+    for (i = 0; i < n->mNumChildren; i++) count_uses(r, n->mChildren[i], depth + 1);
+}
+
+/* Whether x can place a shared mesh as an instance: finite, and its 3 x 3
+ * part comfortably invertible in float (else the mesh is baked, as
+ * before, and a singular node's triangles are skipped as degenerate). */
+static int instance_ok(const xform *x)
+{
+    const double (*a)[4] = x->m;
+    double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]), big = 0;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 4; j++) {
+            if (!isfinite(a[i][j]) || !isfinite((float)a[i][j])) return 0;
+            if (j < 3 && fabs(a[i][j]) > big) big = fabs(a[i][j]);
+        }
+    return isfinite(det) && big > 1e-12 && fabs(det) > 1e-12 * big * big * big;
+}
+
+/* One more node showing prototypes p[0 .. n-1]: an instance of the one,
+ * or of the group of them (found, or made, by the list), and the model's
+ * bounds grown by their vertices mapped as add_mesh would have baked
+ * them (so the framing camera is the baked model's to the bit). */
+static int add_instance(reader *r, const int32_t *p, int32_t n, const xform *x)
+{
+    wt_model *m = r->m;
+    wt_model_instance *in;
+    uint32_t t;
+    int32_t g = -1, k;
+    int i, j;
+    if (n > 1) {
+        for (g = 0; g < m->group_count; g++)
+            if (m->groups[g].count == n && !memcmp(m->groups[g].members, p, (size_t)n * sizeof *p)) break;
+        if (g == m->group_count) {
+            int32_t *copy = malloc((size_t)n * sizeof *copy);
+            if (!copy || grow((void **)&m->groups, m->group_count, sizeof *m->groups)) {
+                free(copy);
+                snprintf(r->err, r->n, "%s: out of memory", r->name);
+                return -1;
+            }
+            memcpy(copy, p, (size_t)n * sizeof *p);
+            m->groups[m->group_count].members = copy;
+            m->groups[m->group_count++].count = n;
+        }
+    }
+    if (grow((void **)&m->instances, m->instance_count, sizeof *m->instances)) {
+        snprintf(r->err, r->n, "%s: out of memory", r->name);
+        return -1;
+    }
+    in = &m->instances[m->instance_count++];
+    in->mesh = p[0];
+    in->group = g;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 4; j++) in->xf[4 * i + j] = (float)x->m[i][j];
+    for (k = 0; k < n; k++) {
+        const wt_model_mesh *me = &m->meshes[p[k]];
+        for (t = 0; t < 3 * me->triangles; t++) {
+            float q[3];
+            xform_apply(x, me->positions + 3 * me->indices[t], 1, q);
+            bounds_add(m, &r->have_bounds, q);
+        }
+    }
     return 0;
 }
 
@@ -456,9 +537,35 @@ static int walk(reader *r, const struct aiNode *n, const xform *parent, int dept
 {
     xform local = xform_of(&n->mTransformation), w = xform_mul(parent, &local);
     unsigned i;
+    int32_t *shown = NULL, nshown = 0;
     if (depth > 1000) { snprintf(r->err, r->n, "%s: node tree deeper than 1000", r->name); return -1; }
-    for (i = 0; i < n->mNumMeshes; i++)
-        if (add_mesh(r, r->sc->mMeshes[n->mMeshes[i]], &w)) return -1;
+    for (i = 0; i < n->mNumMeshes; i++) {
+        unsigned mi = n->mMeshes[i];
+#ifdef RT_INSTANCE_BYTES
+        /* A mesh more than one node shows: once, in its own space, and
+         * this node's shared meshes placed together by one instance. */
+        if (r->uses[mi] > 1 && instance_ok(&w)) {
+            if (r->proto[mi] == -1) {
+                xform id;
+                int32_t before = r->m->mesh_count;
+                memset(&id, 0, sizeof id);
+                id.m[0][0] = id.m[1][1] = id.m[2][2] = 1;
+                if (add_mesh(r, r->sc->mMeshes[mi], &id, 1)) { free(shown); return -1; }
+                r->proto[mi] = r->m->mesh_count > before ? before : -2;   /* -2: nothing to place */
+            }
+            if (r->proto[mi] < 0) continue;
+            if (!shown && !(shown = malloc(n->mNumMeshes * sizeof *shown))) {
+                snprintf(r->err, r->n, "%s: out of memory", r->name);
+                return -1;
+            }
+            shown[nshown++] = r->proto[mi];
+            continue;
+        }
+#endif
+        if (add_mesh(r, r->sc->mMeshes[mi], &w, 0)) { free(shown); return -1; }
+    }
+    if (nshown && add_instance(r, shown, nshown, &w)) { free(shown); return -1; }
+    free(shown);
     for (i = 0; i < n->mNumChildren; i++)
         if (walk(r, n->mChildren[i], &w, depth + 1)) return -1;
     return 0;
@@ -738,12 +845,23 @@ int wt_model_read(wt_model *m, const char *path, char *err, size_t n)
         r.mat_of = malloc((sc->mNumMaterials + 1) * sizeof *r.mat_of);
         if (!r.mat_of) { snprintf(err, n, "%s: out of memory", r.name); aiReleaseImport(sc); wt_model_free(m); return -1; }
         for (i = 0; i < sc->mNumMaterials; i++) r.mat_of[i] = -1;
+        r.uses = calloc(sc->mNumMeshes + 1, sizeof *r.uses);
+        r.proto = malloc((sc->mNumMeshes + 1) * sizeof *r.proto);
+        if (!r.uses || !r.proto) {
+            snprintf(err, n, "%s: out of memory", r.name);
+            free(r.uses); free(r.proto); free(r.mat_of); aiReleaseImport(sc); wt_model_free(m);
+            return -1;
+        }
+        for (i = 0; i < sc->mNumMeshes; i++) r.proto[i] = -1;
+        count_uses(&r, sc->mRootNode, 0);
         memset(&id, 0, sizeof id);
         id.m[0][0] = id.m[1][1] = id.m[2][2] = 1;
         e = walk(&r, sc->mRootNode, &id, 0);
         if (!e && sc->mNumCameras) read_camera(&r);
         if (!e) e = read_lights(&r);
         if (!e) e = copy_images(&r);
+        free(r.uses);
+        free(r.proto);
         free(r.mat_of);
         aiReleaseImport(sc);
         if (!e && !m->triangles) { snprintf(err, n, "%s: no triangles in the file", r.name); e = -1; }
@@ -787,6 +905,11 @@ void wt_model_capacity(const wt_model *m, rt_capacity *cap)
 {
     int32_t i;
     cap->materials += (uint32_t)m->material_count;
+#ifdef RT_INSTANCE_BYTES
+    cap->instances += (uint32_t)m->instance_count;
+    cap->groups += (uint32_t)m->group_count;
+    for (i = 0; i < m->group_count; i++) cap->group_members += (uint32_t)m->groups[i].count;
+#endif
     cap->lights += (uint32_t)(m->light_count ? m->light_count : WT_DEFAULT_LIGHT_COUNT);
     for (i = 0; i < m->mesh_count; i++) {
         const wt_model_mesh *me = &m->meshes[i];
@@ -873,7 +996,10 @@ rt_status wt_default_lights(rt_scene *s, const rt_camera *cam)
 int wt_model_add(const wt_model *m, rt_scene *s, int32_t width, int32_t height, rt_camera *cam,
                  wt_model_added *added, char *err, size_t n)
 {
-    int32_t *ids, i;
+    int32_t *ids, *mesh_ids, i;
+#ifdef RT_INSTANCE_BYTES
+    int32_t *group_ids;
+#endif
     wt_model_added a;
     rt_camera c = {0};
     memset(&a, 0, sizeof a);
@@ -892,16 +1018,52 @@ int wt_model_add(const wt_model *m, rt_scene *s, int32_t width, int32_t height, 
             return -1;
         }
     }
+    mesh_ids = malloc(((size_t)m->mesh_count + 1) * sizeof *mesh_ids);
+    if (!mesh_ids) { snprintf(err, n, "out of memory"); free(ids); return -1; }
     for (i = 0; i < m->mesh_count; i++) {
         int32_t id = add_mesh_to_scene(s, &m->meshes[i], ids[m->meshes[i].material], &a.degenerate);
         if (id < 0) {
             snprintf(err, n, "mesh %d: %s", (int)i, rt_scene_last_error(s));
-            free(ids);
+            free(ids); free(mesh_ids);
+            return -1;
+        }
+        mesh_ids[i] = id;
+#ifdef RT_INSTANCE_BYTES
+        if (m->meshes[i].prototype) rt_scene_set_mesh_visible(s, id, 0);   /* drawn by its instances */
+#endif
+        a.objects++;
+    }
+#ifdef RT_INSTANCE_BYTES
+    /* A node showing several shared meshes: their group, then one
+     * instance per node. */
+    group_ids = malloc(((size_t)m->group_count + 1) * sizeof *group_ids);
+    if (!group_ids) { snprintf(err, n, "out of memory"); free(ids); free(mesh_ids); return -1; }
+    for (i = 0; i < m->group_count; i++) {
+        int32_t k, *members = malloc((size_t)m->groups[i].count * sizeof *members);
+        if (!members) { snprintf(err, n, "out of memory"); free(ids); free(mesh_ids); free(group_ids); return -1; }
+        for (k = 0; k < m->groups[i].count; k++) members[k] = mesh_ids[m->groups[i].members[k]];
+        group_ids[i] = rt_scene_add_group(s, members, (uint32_t)m->groups[i].count);
+        free(members);
+        if (group_ids[i] < 0) {
+            snprintf(err, n, "group %d: %s", (int)i, rt_scene_last_error(s));
+            free(ids); free(mesh_ids); free(group_ids);
             return -1;
         }
         a.objects++;
     }
+    for (i = 0; i < m->instance_count; i++) {
+        const wt_model_instance *in = &m->instances[i];
+        if (rt_scene_add_instance(s, in->group >= 0 ? group_ids[in->group] : mesh_ids[in->mesh], in->xf, -1) < 0) {
+            snprintf(err, n, "instance %d: %s", (int)i, rt_scene_last_error(s));
+            free(ids); free(mesh_ids); free(group_ids);
+            return -1;
+        }
+        a.objects++;
+    }
+    free(group_ids);
+#endif
     free(ids);
+    free(mesh_ids);
     for (i = 0; i < m->light_count; i++)
         if (rt_scene_add_light(s, &m->lights[i]) < 0) {
             snprintf(err, n, "light %d: %s", (int)i, rt_scene_last_error(s));

@@ -238,7 +238,10 @@ typedef struct {
 } wt_model_image;
 
 /* One indexed triangle mesh in world space (node transforms applied):
- * exactly what rt_scene_add_mesh takes.  malloc'd arrays. */
+ * exactly what rt_scene_add_mesh takes.  malloc'd arrays.  A mesh the
+ * file's node tree uses more than once (glTF nodes sharing a mesh) is
+ * read once, in its own space (prototype 1), and placed by one
+ * wt_model_instance per node instead of being copied. */
 typedef struct {
     uint32_t vertices, triangles;
     float *positions;     /* 3 per vertex */
@@ -246,12 +249,34 @@ typedef struct {
     float *uvs;           /* 2 per vertex, or NULL */
     uint32_t *indices;    /* 3 per triangle, each < vertices */
     int32_t material;     /* index into wt_model.materials */
+    int32_t prototype;    /* 1: not drawn itself, only by instances */
 } wt_model_mesh;
+
+/* A node that shows shared meshes: rt_scene_add_instance's map (3 rows
+ * of 4, the node's world transform rounded to float) of one prototype,
+ * or of a group of them when the node shows several (one object per
+ * node, as rt_scene_add_group places them). */
+typedef struct {
+    int32_t mesh;         /* index into wt_model.meshes (a prototype), or */
+    int32_t group;        /* >= 0: index into wt_model.groups instead */
+    float xf[12];
+} wt_model_instance;
+
+/* The prototypes one node shows together (the same list at every node
+ * that shows it: one group). */
+typedef struct {
+    int32_t *members;     /* indices into wt_model.meshes */
+    int32_t count;
+} wt_model_group;
 
 typedef struct {
     int32_t format;                 /* WT_MODEL_* */
     wt_model_mesh *meshes;
     int32_t mesh_count;
+    wt_model_instance *instances;   /* placements of prototype meshes */
+    int32_t instance_count;
+    wt_model_group *groups;
+    int32_t group_count;
     wt_model_material *materials;   /* in order of first use by meshes */
     int32_t material_count;
     rt_light *lights;               /* the file's lights (glTF KHR_lights_punctual) */

@@ -208,10 +208,39 @@ def write_gltf():
         json.dump(doc, f, indent=1)
 
 
+def write_shared_gltf(n=24):
+    """shared.gltf: the box mesh shown by n nodes on a ring (rotated,
+    scaled unevenly, every third mirrored), which the reader should place
+    as instances; shared_baked.gltf: the same nodes, each with its own
+    copy of the mesh (the same accessors), which it bakes as before."""
+    import math
+    doc, buf = gltf_doc()
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(buf).decode()
+    nodes = []
+    for i in range(n):
+        a = 2 * math.pi * i / n
+        c, s_ = math.cos(a), math.sin(a)
+        sx, sy, sz = (-1 if i % 3 == 0 else 1) * (0.6 + 0.25 * math.sin(3 * a)), 0.5 + 0.1 * (i % 4), 0.8
+        # column-major: columns are the images of x, y, z, then translation
+        m = [c * sx, 0, -s_ * sx, 0,  0.2 * sy, sy, 0, 0,  s_ * sz, 0, c * sz, 0,
+             5 * c, 0.3 * math.sin(2 * a), 5 * s_, 1]
+        nodes.append({"name": "box%d" % i, "mesh": 0, "matrix": m})
+    doc["nodes"] = nodes
+    doc["scenes"][0]["nodes"] = list(range(n))
+    with open(path("shared.gltf"), "w") as f:
+        json.dump(doc, f, indent=1)
+    doc["meshes"] = [json.loads(json.dumps(doc["meshes"][0])) for _ in range(n)]
+    for i, nd in enumerate(doc["nodes"]):
+        nd["mesh"] = i
+    with open(path("shared_baked.gltf"), "w") as f:
+        json.dump(doc, f, indent=1)
+
+
 if __name__ == "__main__":
     write_obj()
     write_ply()
     write_stl()
     write_gltf()
+    write_shared_gltf()
     with open(path("unknown.xyz"), "w") as f:
         f.write("1 2 3\n")
