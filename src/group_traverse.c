@@ -34,6 +34,11 @@ int GROUP_NAME(rti_group_closest)(const rt_scene *s, const prim_group *g, const 
     hit_rec tmp;
     box_ray br;
     if (!g->node_count) return 0;
+    if (g->valid == 1) {    /* its box is the instance's: straight to the member's tree */
+        found = GROUP_NAME(rti_mesh_closest)(s, &s->meshes[nodes[0].child[0]], r, tmin, tmax, h, tests, visits);
+        if (found) h->member = nodes[0].child[0];
+        return found;
+    }
     box_ray_init(&br, r);
     stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin;
     while (top > 0) {
@@ -77,6 +82,11 @@ static int walk_shadow(const rt_scene *s, const prim_group *g, int32_t material,
     int top = 1, blocked = 0;
     box_ray br;
     if (!g->node_count) return 0;
+    if (g->valid == 1) {
+        const prim_mesh *m = &s->meshes[nodes[0].child[0]];
+        return trans ? GROUP_NAME(rti_mesh_shadow_as)(s, m, material, r, tmin, tmax, trans, tests, visits)
+                     : GROUP_NAME(rti_mesh_any)(s, m, r, tmin, tmax, tests, visits);
+    }
     box_ray_init(&br, r);
     stack[0] = 0;
     while (top > 0 && !blocked) {

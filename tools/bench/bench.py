@@ -485,6 +485,17 @@ def measure_mesh(b, passes):
     if res is None:
         log("mesh_bench failed: %s" % text[-500:])
         return None
+    # The instance row: 1000 instances of a 100k-triangle mesh, and the
+    # same through a group (rt_scene_add_group) of the mesh cut in 8.
+    for key, extra in (("instances", []), ("group_instances", ["-group", "8"])):
+        log("mesh row: mesh_bench -instances 1000 %s" % " ".join(extra))
+        rc, text, _, _ = run([str(tool), "-instances", "1000", "-rays", "250000",
+                              "-passes", str(max(3, min(passes, 7)))] + extra, timeout=3600)
+        for line in text.splitlines():
+            if line.startswith("{"):
+                res[key] = json.loads(line)
+        if key not in res:
+            log("mesh_bench -instances failed: %s" % text[-500:])
     env = dict(os.environ, WHITTED_LIB=str(b.build / "libwhitted.so"),
                PYTHONPATH=str(REPO / "python") + os.pathsep + os.environ.get("PYTHONPATH", ""))
     p = subprocess.run([sys.executable, "-c", MESH_PY, "5"], capture_output=True, text=True, env=env,
@@ -767,6 +778,32 @@ def mesh_section(A, m):
     A("Ratio: Embree's time over ours for speed (above 1: we are faster), ours over Embree's for bytes "
       "(below 1: we use less).")
     A("")
+    for key, title in (("instances", "1000 instances of one mesh"),
+                       ("group_instances", "1000 instances of a group of 8 meshes (the same triangles cut in 8)")):
+        r = m.get(key)
+        if not r:
+            continue
+        A("**%s** (`mesh_bench -instances 1000%s`: a %d-triangle torus placed on a grid, rotated, "
+          "scaled unevenly, every third mirrored; Embree: instances of a scene holding the mesh):"
+          % (title, " -group 8" if key == "group_instances" else "", r["triangles"]))
+        A("")
+        A("| | whitted | Embree 3 | ratio |")
+        A("|---|---|---|---|")
+        if "embree_bytes" in r:
+            A("| bytes, 1 instance / 1000 | %d / %d | %d / %d | |"
+              % (r["ours_bytes_1"], r["ours_bytes"], r["embree_bytes_1"], r["embree_bytes"]))
+            A("| bytes per instance | %.1f | %.1f | %.2f |" % (r["ours_bytes_per_instance"],
+                                                          r["embree_bytes_per_instance"],
+                                                          r["ours_bytes_per_instance"] / r["embree_bytes_per_instance"]))
+            for k, label in (("eye_intersect", "eye rays, intersect"), ("eye_occluded", "eye rays, occluded (t < 1)"),
+                             ("random_intersect", "random rays, intersect"),
+                             ("random_occluded", "random segments, occluded")):
+                q = r.get(k)
+                if q:
+                    A("| %s (Mrays/s) | %.2f | %.2f | %.2f |" % (label, q["ours_mrays"], q["embree_mrays"], q["ratio"]))
+        else:
+            A("| bytes per instance | %.1f | not measured | |" % r["ours_bytes_per_instance"])
+        A("")
 
 
 def write_report(res, md_path, png_path):

@@ -15,10 +15,18 @@
  *   mesh_bench [-n N] [-passes P] [-rays R] [-triangles]
  *              (-triangles: the same triangles added one by one, for the
  *              scene tree's own triangle leaves against the mesh's)
- *   mesh_bench -instances K [-n N]: K instances of the mesh (rotated and
- *              scaled copies in a grid): bytes of the block with K against
- *              1 instance, per instance, and Embree's (rtcNewGeometry
- *              RTC_GEOMETRY_TYPE_INSTANCE) the same way.
+ *   mesh_bench -instances K [-group M] [-n N] [-passes P] [-rays R]: K
+ *              instances of the mesh (rotated, unevenly scaled, every
+ *              third mirrored, on a grid; n = 158 by default: 99856
+ *              triangles): bytes of the block with K against 1 instance,
+ *              per instance, and single-ray speed on eye rays over the grid
+ *              and random segments in its box, against Embree's instances
+ *              of a scene holding the mesh (RTC_GEOMETRY_TYPE_INSTANCE,
+ *              its memory monitor the same way).  -group M: the mesh cut
+ *              into M meshes (runs of triangles) made one group
+ *              (rt_scene_add_group) and the instances place the group,
+ *              for the cost of the group level; Embree's instanced scene
+ *              then holds the M geometries.
  * Prints one JSON object on stdout. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -184,6 +192,173 @@ static double pass_embree(RTCScene sc, const ray_set *rs, int shadow, size_t *ag
 
 static int triangles_alone;   /* -triangles: rt_scene_add_triangle per triangle instead */
 
+/* ---- -instances: the placements, a grid of g x g cells 3 apart */
+static void placement(int k, int g, float xf[12])
+{
+    double a = 0.7 * k, c = cos(a), s = sin(a), sx = (k % 3 == 0 ? -1 : 1) * (0.8 + 0.05 * (k % 5)), sy = 0.6 + 0.1 * (k % 4);
+    memset(xf, 0, 12 * sizeof *xf);
+    xf[0] = (float)(c * sx); xf[2] = (float)s; xf[3] = (float)(3.0 * (k % g));
+    xf[5] = (float)sy; xf[7] = (float)(0.2 * (k % 7));
+    xf[8] = (float)(-s * sx); xf[10] = (float)c; xf[11] = (float)(3.0 * (k / g));
+}
+
+static rt_scene *instanced_scene(const mesh *m, uint32_t k, uint32_t parts, void **mem, size_t *bytes, double *commit_s)
+{
+    rt_capacity cap;
+    rt_material mat;
+    rt_scene *s;
+    uint32_t i, g = (uint32_t)ceil(sqrt((double)k));
+    int32_t target, ids[64];
+    double t0;
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 1; cap.meshes = parts ? parts : 1; cap.mesh_vertices = (parts ? parts : 1) * m->nv;
+    cap.mesh_triangles = m->nt; cap.instances = k;
+    if (parts) { cap.groups = 1; cap.group_members = parts; }
+    *bytes = rt_scene_bytes(&cap);
+    *mem = xmalloc(*bytes);
+    if (rt_scene_init(*mem, *bytes, &cap, &s)) { fprintf(stderr, "mesh_bench: init failed\n"); exit(1); }
+    rt_material_default(&mat);
+    rt_scene_add_material(s, &mat);
+    for (i = 0; i < (parts ? parts : 1); i++) {
+        uint32_t a = parts ? m->nt / parts * i : 0, b = parts && i + 1 < parts ? m->nt / parts * (i + 1) : m->nt;
+        /* every part keeps all the vertices (the simplest cut; the bytes
+         * of the group level are the difference to measure) */
+        ids[i] = rt_scene_add_mesh(s, m->pos, m->nv, NULL, NULL, m->ix + 3 * (size_t)a, b - a, 0, NULL, NULL);
+        if (ids[i] < 0 || rt_scene_set_mesh_visible(s, ids[i], 0)) { fprintf(stderr, "mesh_bench: %s\n", rt_scene_last_error(s)); exit(1); }
+    }
+    target = parts ? rt_scene_add_group(s, ids, parts) : ids[0];
+    for (i = 0; i < k; i++) {
+        float xf[12];
+        placement((int)i, (int)g, xf);
+        if (target < 0 || rt_scene_add_instance(s, target, xf, -1) < 0) {
+            fprintf(stderr, "mesh_bench: %s\n", rt_scene_last_error(s));
+            exit(1);
+        }
+    }
+    t0 = cpu_s();
+    rt_scene_commit(s);
+    *commit_s = cpu_s() - t0;
+    return s;
+}
+
+static int instances_main(const mesh *m, uint32_t k, uint32_t parts, int passes, size_t nrand, int w)
+{
+    void *mem1, *mem;
+    size_t b1, bk, i;
+    double c1, ck;
+    uint32_t g = (uint32_t)ceil(sqrt((double)k));
+    rt_scene *s1 = instanced_scene(m, 1, parts, &mem1, &b1, &c1), *s;
+    ray_set sets[2];
+    const char *names[2] = {"eye", "random"};
+    rt_camera cam;
+    int x, y, p, j;
+    float span = 3.0f * (float)g;
+    free(mem1);
+    (void)s1;
+    s = instanced_scene(m, k, parts, &mem, &bk, &ck);
+    /* eye rays over the grid, random segments inside its box */
+    memset(&cam, 0, sizeof cam);
+    cam.from.x = 0.5f * span; cam.from.y = 0.6f * span + 2; cam.from.z = -0.35f * span - 2;
+    cam.at.x = 0.5f * span - 1.5f; cam.at.z = 0.5f * span - 1.5f; cam.up.y = 1; cam.fov = 50;
+    sets[0].n = (size_t)w * w;
+    sets[0].r = xmalloc(sizeof *sets[0].r * sets[0].n);
+    for (y = 0; y < w; y++)
+        for (x = 0; x < w; x++) rt_camera_ray(&cam, w, w, (float)x + 0.5f, (float)y + 0.5f, &sets[0].r[(size_t)y * w + x], NULL);
+    sets[1].n = nrand;
+    sets[1].r = xmalloc(sizeof *sets[1].r * nrand);
+    for (i = 0; i < nrand; i++) {
+        rt_vec3 a, b;
+        a.x = span * urand() - 1.5f; a.y = urand() - 0.5f; a.z = span * urand() - 1.5f;
+        b.x = span * urand() - 1.5f; b.y = urand() - 0.5f; b.z = span * urand() - 1.5f;
+        sets[1].r[i].origin = a;
+        sets[1].r[i].dir.x = b.x - a.x; sets[1].r[i].dir.y = b.y - a.y; sets[1].r[i].dir.z = b.z - a.z;
+    }
+    for (j = 0; j < 2; j++) { sets[j].hit = xmalloc(sets[j].n); sets[j].t = xmalloc(sizeof(float) * sets[j].n); }
+    printf("{\"triangles\": %u, \"instances\": %u, \"group_members\": %u, \"ours_bytes_1\": %zu, \"ours_bytes\": %zu, "
+           "\"ours_bytes_per_instance\": %.1f, \"ours_commit_s\": %.4f",
+           m->nt, k, parts, b1, bk, (double)(bk - b1) / (k - 1), ck);
+#ifdef WITH_EMBREE
+    {
+        RTCDevice dev = rtcNewDevice("threads=1");
+        long long e1 = 0, ek = 0;
+        double te[2][2][MAX_PASSES], to[2][2][MAX_PASSES], tb = 0;
+        int round;
+        RTCScene top = NULL, proto = NULL;
+        rtcSetDeviceMemoryMonitorFunction(dev, monitor, NULL);
+        for (round = 0; round < 2; round++) {   /* 1 instance, then k: the bytes per instance */
+            uint32_t n = round ? k : 1, q;
+            if (top) { rtcReleaseScene(top); rtcReleaseScene(proto); }
+            mem_now = mem_peak = 0;
+            tb = cpu_s();
+            proto = rtcNewScene(dev);
+            for (q = 0; q < (parts ? parts : 1); q++) {
+                mesh part = *m;
+                uint32_t a = parts ? m->nt / parts * q : 0, b = parts && q + 1 < parts ? m->nt / parts * (q + 1) : m->nt;
+                RTCGeometry geo;
+                part.ix = m->ix + 3 * (size_t)a;
+                part.nt = b - a;
+                geo = embree_mesh(dev, &part);
+                rtcAttachGeometry(proto, geo);
+                rtcReleaseGeometry(geo);
+            }
+            rtcCommitScene(proto);
+            top = rtcNewScene(dev);
+            for (q = 0; q < n; q++) {
+                float xf[12];
+                RTCGeometry inst = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
+                placement((int)q, (int)g, xf);
+                rtcSetGeometryInstancedScene(inst, proto);
+                rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xf);
+                rtcCommitGeometry(inst);
+                rtcAttachGeometry(top, inst);
+                rtcReleaseGeometry(inst);
+            }
+            rtcCommitScene(top);
+            tb = cpu_s() - tb;
+            if (round) ek = mem_now; else e1 = mem_now;
+        }
+        printf(", \"embree_bytes_1\": %lld, \"embree_bytes\": %lld, \"embree_bytes_per_instance\": %.1f, "
+               "\"embree_build_s\": %.4f", e1, ek, (double)(ek - e1) / (k - 1), tb);
+        for (j = 0; j < 2; j++) {
+            size_t agree[2] = {0, 0}, t_agree = 0;
+            int sh;
+            for (p = 0; p < passes; p++)
+                for (sh = 0; sh < 2; sh++) {
+                    if (p % 2 == 0) {
+                        to[j][sh][p] = pass_ours(s, &sets[j], sh);
+                        te[j][sh][p] = pass_embree(top, &sets[j], sh, p == 0 ? &agree[sh] : NULL, &t_agree);
+                    } else {
+                        te[j][sh][p] = pass_embree(top, &sets[j], sh, NULL, NULL);
+                        to[j][sh][p] = pass_ours(s, &sets[j], sh);
+                    }
+                }
+            for (sh = 0; sh < 2; sh++) {
+                double a = median(to[j][sh], passes), b = median(te[j][sh], passes);
+                printf(", \"%s_%s\": {\"rays\": %zu, \"ours_mrays\": %.3f, \"embree_mrays\": %.3f, \"ratio\": %.3f, "
+                       "\"agree\": %.6f",
+                       names[j], sh ? "occluded" : "intersect", sets[j].n, sets[j].n / a * 1e-6, sets[j].n / b * 1e-6,
+                       b / a, (double)agree[sh] / sets[j].n);
+                if (!sh) printf(", \"t_agree_of_hits\": %zu", t_agree);
+                printf("}");
+            }
+        }
+        rtcReleaseScene(top);
+        rtcReleaseScene(proto);
+        rtcReleaseDevice(dev);
+    }
+#else
+    for (j = 0; j < 2; j++) {
+        double to[MAX_PASSES];
+        for (p = 0; p < passes; p++) to[p] = pass_ours(s, &sets[j], 0);
+        printf(", \"%s_intersect\": {\"rays\": %zu, \"ours_mrays\": %.3f}", names[j], sets[j].n,
+               sets[j].n / median(to, passes) * 1e-6);
+    }
+#endif
+    printf("}\n");
+    free(mem);
+    return 0;
+}
+
 static rt_scene *our_scene(const mesh *m, uint32_t instances, void **mem, size_t *bytes, double *add_s,
                            double *commit_s)
 {
@@ -217,9 +392,6 @@ static rt_scene *our_scene(const mesh *m, uint32_t instances, void **mem, size_t
         exit(1);
     }
     *add_s = cpu_s() - t0;
-    for (k = 0; k < instances; k++) {
-        (void)k; /* placed by the instance mode */
-    }
     t0 = cpu_s();
     rt_scene_commit(s);
     *commit_s = cpu_s() - t0;
@@ -228,7 +400,8 @@ static rt_scene *our_scene(const mesh *m, uint32_t instances, void **mem, size_t
 
 int main(int argc, char **argv)
 {
-    int n = 500, passes = 5, i, p, w = 1024;
+    int n = 500, passes = 5, i, p, w = 1024, n_set = 0;
+    uint32_t instances = 0, parts = 0;
     size_t nrand = 1000000;
     mesh m;
     void *mem;
@@ -238,14 +411,25 @@ int main(int argc, char **argv)
     ray_set sets[2];
     const char *names[2] = {"eye", "random"};
     for (i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-n") && i + 1 < argc) n = atoi(argv[++i]);
+        if (!strcmp(argv[i], "-n") && i + 1 < argc) { n = atoi(argv[++i]); n_set = 1; }
+        else if (!strcmp(argv[i], "-instances") && i + 1 < argc) instances = (uint32_t)atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-group") && i + 1 < argc) parts = (uint32_t)atoi(argv[++i]);
         else if (!strcmp(argv[i], "-triangles")) triangles_alone = 1;
         else if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-rays") && i + 1 < argc) { nrand = (size_t)atol(argv[++i]); w = (int)sqrt((double)nrand); }
-        else { fprintf(stderr, "usage: mesh_bench [-n N] [-passes P] [-rays R] [-triangles]\n"); return 2; }
+        else {
+            fprintf(stderr, "usage: mesh_bench [-n N] [-passes P] [-rays R] [-triangles]\n"
+                            "       mesh_bench -instances K [-group M] [-n N] [-passes P] [-rays R]\n");
+            return 2;
+        }
     }
     if (passes < 1) passes = 1;
     if (passes > MAX_PASSES) passes = MAX_PASSES;
+    if (instances) {
+        if (instances < 2 || parts > 64) { fprintf(stderr, "mesh_bench: -instances 2.. and -group 0..64\n"); return 2; }
+        make_torus(&m, n_set ? n : 158);
+        return instances_main(&m, instances, parts, passes, nrand, w);
+    }
     make_torus(&m, n);
     s = our_scene(&m, 0, &mem, &bytes, &add_s, &commit_s);
     rt_scene_counts(s, NULL, &used);
