@@ -1,13 +1,13 @@
 /* group_traverse.c -- an instance of a group (group.c): the ray, already
  * in group space (mesh_traverse.c's instance walks took it there), walks
- * the group's tree (group_build.c) with the scene walk's box test and
+ * the group's tree (group_build.c) with the walks of wide_walk.h and
  * hands each member it reaches to that member's own tree walk
  * (mesh_traverse.c) in the same space.  Closest hit front to back (the
  * member recorded in h->member), any hit, and the shadow transmittance
  * product.  Compiled twice like mesh_traverse.c (names ending in _base
  * and _avx2): each calls the mesh walks of its own instruction set. */
 #include "scene_layout.h"
-#include "box_test.h"
+#include "wide_walk.h"
 
 #ifndef BVH_SUFFIX
 #define BVH_SUFFIX _base
@@ -16,21 +16,20 @@
 #define GROUP_CAT(a, b) GROUP_CAT2(a, b)
 #define GROUP_NAME(n) GROUP_CAT(n, BVH_SUFFIX)
 
-#define STACK_SIZE 256          /* >= (NODE_W - 1) * 32 levels + 1 */
-
-typedef struct { uint32_t child, count; float t; } entry;
-
 static inline const wide_node *group_nodes(const rt_scene *s, const prim_group *g)
 {
     return group_nodes_of(s) + g->node_at;
 }
 
+/* The walks of wide_walk.h over the group's tree; a leaf slot is one
+ * member (count 1, child its index into meshes). */
 int GROUP_NAME(rti_group_closest)(const rt_scene *s, const prim_group *g, const ray_ctx *r, float tmin, float tmax,
                                   hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
-    entry stack[STACK_SIZE];
+    walk_near w;
     const wide_node *nodes = group_nodes(s, g);
-    int top = 1, found = 0;
+    int found = 0;
+    uint32_t mesh, count;
     hit_rec tmp;
     box_ray br;
     if (!g->node_count) return 0;
@@ -40,46 +39,25 @@ int GROUP_NAME(rti_group_closest)(const rt_scene *s, const prim_group *g, const 
         return found;
     }
     box_ray_init(&br, r);
-    stack[0].child = 0; stack[0].count = 0; stack[0].t = tmin;
-    while (top > 0) {
-        entry e = stack[--top];
-        if (e.t > tmax) continue;
-        if (!e.count) {
-            const wide_node *n = &nodes[e.child];
-            float tn[NODE_W];
-            int mask = box_test(n, &br, tmin, tmax, tn), k, c = 0, order[NODE_W];
-            (*visits)++;
-            for (k = 0; k < NODE_W; k++)
-                if (mask & (1 << k)) {
-                    int j = c++;
-                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                    order[j] = k;
-                }
-            for (k = 0; k < c; k++) {
-                stack[top].child = n->child[order[k]];
-                stack[top].count = n->count[order[k]];
-                stack[top].t = tn[order[k]];
-                top++;
-            }
-            continue;
-        }
-        if (GROUP_NAME(rti_mesh_closest)(s, &s->meshes[e.child], r, tmin, tmax, &tmp, tests, visits)) {
-            tmp.member = e.child;
+    walk_near_init(&w, 1, tmin);
+    while (walk_near_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits))
+        if (GROUP_NAME(rti_mesh_closest)(s, &s->meshes[mesh], r, tmin, tmax, &tmp, tests, visits)) {
+            tmp.member = mesh;
             *h = tmp; tmax = tmp.t; found = 1;
         }
-    }
     return found;
 }
 
-/* The members whose boxes the ray meets, in no particular order, until
- * one blocks: any = 1 stops at the first hit, else the transmittances
- * multiply into *trans. */
+/* The members whose boxes the ray meets, depth first, until one blocks:
+ * trans NULL stops at the first hit, else the transmittances multiply
+ * into *trans. */
 static int walk_shadow(const rt_scene *s, const prim_group *g, int32_t material, const ray_ctx *r, float tmin,
                        float tmax, rt_vec3 *trans, uint64_t *tests, uint64_t *visits)
 {
-    uint32_t stack[STACK_SIZE];
+    walk_any w;
     const wide_node *nodes = group_nodes(s, g);
-    int top = 1, blocked = 0;
+    int blocked = 0;
+    uint32_t mesh, count;
     box_ray br;
     if (!g->node_count) return 0;
     if (g->valid == 1) {
@@ -88,20 +66,11 @@ static int walk_shadow(const rt_scene *s, const prim_group *g, int32_t material,
                      : GROUP_NAME(rti_mesh_any)(s, m, r, tmin, tmax, tests, visits);
     }
     box_ray_init(&br, r);
-    stack[0] = 0;
-    while (top > 0 && !blocked) {
-        const wide_node *n = &nodes[stack[--top]];
-        float tn[NODE_W];
-        int mask = box_test(n, &br, tmin, tmax, tn), k;
-        (*visits)++;
-        for (k = 0; k < NODE_W && !blocked; k++) {
-            const prim_mesh *m;
-            if (!(mask & (1 << k))) continue;
-            if (!n->count[k]) { stack[top++] = n->child[k]; continue; }
-            m = &s->meshes[n->child[k]];
-            blocked = trans ? GROUP_NAME(rti_mesh_shadow_as)(s, m, material, r, tmin, tmax, trans, tests, visits)
-                            : GROUP_NAME(rti_mesh_any)(s, m, r, tmin, tmax, tests, visits);
-        }
+    walk_any_init(&w, 1);
+    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits)) {
+        const prim_mesh *m = &s->meshes[mesh];
+        blocked = trans ? GROUP_NAME(rti_mesh_shadow_as)(s, m, material, r, tmin, tmax, trans, tests, visits)
+                        : GROUP_NAME(rti_mesh_any)(s, m, r, tmin, tmax, tests, visits);
     }
     return blocked;
 }
