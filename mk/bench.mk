@@ -14,8 +14,8 @@ $(B)/bench/kernel_bench: tools/bench/kernel_bench.c $(INTERNAL_A) include/whitte
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(INTERNAL_A) $(if $(BENCH_EMBREE),-lembree3) -lm $(LDLIBS)
 
 # Build time, trace speed and bytes against the primitive count (tools/bench/scale.py).
-$(B)/bench/scale_bench: tools/bench/scale_bench.c $(STATIC) $(TOOLS_LIB_OBJ) include/whitted.h tools/whitted_tools.h | $(B)/bench
-	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Itools $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(TOOLS_LIB_OBJ) $(STATIC) $(if $(BENCH_EMBREE),-lembree3) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
+$(B)/bench/scale_bench: tools/bench/scale_bench.c $(STATIC) $(TOOLS_LIB_OBJ) include/whitted.h tools/whitted_tools.h $(wildcard src/*.h) | $(B)/bench
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -Itools -Isrc $(if $(BENCH_EMBREE),-DWITH_EMBREE) $< -o $@ $(TOOLS_LIB_OBJ) $(STATIC) $(if $(BENCH_EMBREE),-lembree3) $(PNG_LIBS) $(ASSIMP_LIBS) -lpthread -lm $(LDLIBS)
 
 .PHONY: bench-tools
 bench-tools: all $(B)/bench/kernel_bench $(B)/bench/scale_bench

@@ -126,9 +126,17 @@ void rti_sah_build(sah_tree *t, const sah_runner *run);
  * REF_MAKE values, every one counts as a triangle). */
 typedef struct { int axis, bin, nb; float cost, scale[3]; } sah_plane;
 void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
-                    uint32_t tris, uint32_t sphs, sah_plane *p);
+                        uint32_t tris, uint32_t sphs, const sah_runner *run, sah_plane *p);
 uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
-                       const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2]);
+                           const sah_plane *p, const sah_runner *run, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2],
+                           uint32_t sphs[2]);
+/* count tasks fn(ctx, i) through run, or on the calling thread (run or
+ * its fn NULL, or one task). */
+void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count);
+/* A big range (sah_build.c's PAR_MIN references or more) is binned and
+ * partitioned in chunks, as tasks through run (NULL: on the calling
+ * thread; the same plane and the same order either way).  The runner
+ * must not be one whose task is running the call (no nesting). */
 
 /* ---- refit.c: every box of the scene's and the meshes' trees recomputed
  * from the moved primitives, the trees' shape kept (rt_scene_refit) */

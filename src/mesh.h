@@ -116,7 +116,8 @@ static inline const tri4_block *mesh_lane_block(const unsigned char *heap, const
 }
 
 /* ---- mesh_build.c: every mesh's tree, at commit, before the scene's */
-void rti_mesh_build_all(struct rt_scene *s);
+/* Through run (may be NULL), as sah_build.c's tasks. */
+void rti_mesh_build_all(struct rt_scene *s, const sah_runner *run);
 
 /* ---- mesh_traverse.c (compiled twice like bvh_traverse.c).  r is in
  * the mesh's own space.  Closest: 1 and h (t, u, v, part = the lane of

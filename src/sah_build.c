@@ -142,8 +142,7 @@ static FORCE_INLINE float b4_area(box4 b)
 
 static float box_area(const bvh_box *b) { return b4_area(b4_load(b)); }
 
-static float box_centre(const bvh_box *b, int axis) { return 0.5f * (b->lo[axis] + b->hi[axis]); }
-
+#if !CONFIG_SSE2
 /* Bin of a centroid, clamped in float before the cast: boxes of huge
  * finite primitives reach Inf, and (Inf - lo) * 0 is NaN, whose int cast
  * is undefined (found by tools/fuzz/fuzz_api). */
@@ -153,6 +152,7 @@ static int bin_of(float centre, float lo, float scale, int bins)
     if (!(f > 0)) return 0;
     return f >= (float)bins ? bins - 1 : (int)f;
 }
+#endif
 
 /* SAH cost of a leaf as the leaf packing will lay it out: triangles and
  * spheres are tested four at a time (triangle4.c, sphere4.c) when a leaf
@@ -196,74 +196,184 @@ static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task 
     b4_store(cc, &k->cb);
 }
 
-/* The best binned-SAH plane of boxes[begin, end) (see accel.h). */
-void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
-                    uint32_t tris, uint32_t sphs, sah_plane *p)
+/* Bins for a node of n references: n + 1 below BINS.  A node of n
+ * primitives needs no more than about n bins: the bins' fixed cost
+ * (clearing, two sweeps per axis) dominated the build of the many small
+ * nodes near the leaves.  (Fewer bins for nodes of tens to hundreds, as
+ * Embree's 4 + n / 20, saved another 10% of the build's instructions at
+ * the same SAH cost, but it changes the tree, and an SPD image (rings:
+ * four pixels by 2e-5, a tie between two primitives' hits).) */
+static int bins_for(uint32_t n) { return n < BINS ? (int)n + 1 : BINS; }
+
+/* ---- one split: bins, then the plane, then the partition.  A range of
+ * PAR_MIN references or more is cut into chunks (how many depends on its
+ * size alone): each chunk is binned, and partitioned in place, as a task
+ * of its own, and the chunks' bins merge into the same counts and boxes
+ * one pass would give (sums and min / max do not depend on order), so
+ * the plane is the same as a serial binning's; after the chunks'
+ * partitions the references on the wrong side of the range's split point
+ * are swapped pairwise, again in tasks.  The order the references end up
+ * in is then a function of the range alone, whatever runs the tasks. */
+#define CHUNK 16384u
+#define PAR_MIN (2u * CHUNK)
+#define MAX_CHUNKS 32u
+
+/* Counts bin by bin, the three axes side by side (and a fourth lane
+ * unused), so the sweep takes all three axes at once. */
+typedef struct {
+    box4 box[3][BINS];
+    uint32_t n[BINS][4], t[BINS][4], s[BINS][4];   /* t, s: mixed ranges only */
+} sah_bins;
+
+static void bins_clear(sah_bins *B, int nb, int one_kind)
 {
-    box4 bin_box[3][BINS];
-    float left_area[BINS];
-    uint32_t bin_n[3][BINS], bin_t[3][BINS], bin_s[3][BINS], left_n[BINS], left_t[BINS], left_s[BINS], i;
-    /* One kind only (the usual case): per-bin kind counts follow from
-     * the bin counts. */
-    int one_kind = !refs || tris == end - begin || sphs == end - begin || (tris == 0 && sphs == 0);
-    /* A node of n primitives needs no more than about n bins: the bins'
-     * fixed cost (clearing, two sweeps per axis) dominated the build of
-     * the many small nodes near the leaves. */
-    int nb = end - begin < BINS ? (int)(end - begin) + 1 : BINS;
     int axis, b;
-    binner q;
-    p->axis = -1;
-    p->bin = 0;
-    p->nb = nb;
-    p->cost = INFINITY;
-    for (axis = 0; axis < 3; axis++) {
-        float ext = cb->hi[axis] - cb->lo[axis];
-        p->scale[axis] = ext > 0 ? (float)nb / ext : 0;
+    for (axis = 0; axis < 3; axis++)
         for (b = 0; b < nb; b++) {
-            b4_empty(&bin_box[axis][b]);
-            bin_n[axis][b] = bin_t[axis][b] = bin_s[axis][b] = 0;
+            b4_empty(&B->box[axis][b]);
         }
+    memset(B->n, 0, sizeof B->n[0] * (size_t)nb);
+    if (!one_kind) {
+        memset(B->t, 0, sizeof B->t[0] * (size_t)nb);
+        memset(B->s, 0, sizeof B->s[0] * (size_t)nb);
     }
-    binner_init(&q, cb, p->scale, nb);
+}
+
+static void bins_fill(sah_bins *B, const binner *q, const bvh_box *boxes, const uint32_t *refs, uint32_t begin,
+                      uint32_t end, int one_kind)
+{
+    uint32_t i;
+    int axis;
     if (one_kind)
         for (i = begin; i < end; i++) {
             box4 o = b4_load(&boxes[i]);
             int kb[4];
-            bins3(&q, o, kb);
-            for (axis = 0; axis < 3; axis++) {
-                bin_n[axis][kb[axis]]++;
-                b4_grow(&bin_box[axis][kb[axis]], o);
-            }
+            bins3(q, o, kb);
+            B->n[kb[0]][0]++;
+            b4_grow(&B->box[0][kb[0]], o);
+            B->n[kb[1]][1]++;
+            b4_grow(&B->box[1][kb[1]], o);
+            B->n[kb[2]][2]++;
+            b4_grow(&B->box[2][kb[2]], o);
         }
     else
         for (i = begin; i < end; i++) {
             box4 o = b4_load(&boxes[i]);
             uint32_t tri = REF_KIND(refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(refs[i]) == RT_KIND_SPHERE;
             int kb[4];
-            bins3(&q, o, kb);
+            bins3(q, o, kb);
             for (axis = 0; axis < 3; axis++) {
-                bin_n[axis][kb[axis]]++;
-                bin_t[axis][kb[axis]] += tri;
-                bin_s[axis][kb[axis]] += sph;
-                b4_grow(&bin_box[axis][kb[axis]], o);
+                B->n[kb[axis]][axis]++;
+                B->t[kb[axis]][axis] += tri;
+                B->s[kb[axis]][axis] += sph;
+                b4_grow(&B->box[axis][kb[axis]], o);
             }
         }
-    if (one_kind)
-        for (axis = 0; axis < 3; axis++)
-            for (b = 0; b < nb; b++) {
-                bin_t[axis][b] = tris ? bin_n[axis][b] : 0;
-                bin_s[axis][b] = sphs ? bin_n[axis][b] : 0;
+}
+
+static void bins_merge(sah_bins *B, const sah_bins *o, int nb, int one_kind)
+{
+    int axis, b;
+    for (axis = 0; axis < 3; axis++)
+        for (b = 0; b < nb; b++) {
+            b4_grow(&B->box[axis][b], o->box[axis][b]);
+            B->n[b][axis] += o->n[b][axis];
+            if (!one_kind) {
+                B->t[b][axis] += o->t[b][axis];
+                B->s[b][axis] += o->s[b][axis];
             }
+        }
+}
+
+/* The cheapest plane over the bins: axes in order, each from its last
+ * bin down, the first of equal costs kept. */
+#if CONFIG_SSE2
+/* All three axes at once, lane by lane the scalar sweep's arithmetic in
+ * the same order (so the same plane, bit for bit: make test-scalar):
+ * b4_area's x y + y z + z x of three boxes transposed, leaf_cost's cases
+ * as masks, and each lane's first best bin, then the first best axis. */
+static FORCE_INLINE __m128 area3(box4 a0, box4 a1, box4 a2)
+{
+    __m128 dx = _mm_sub_ps(a0.hi, a0.lo), dy = _mm_sub_ps(a1.hi, a1.lo), dz = _mm_sub_ps(a2.hi, a2.lo);
+    __m128 dw = _mm_setzero_ps(), sum;
+    _MM_TRANSPOSE4_PS(dx, dy, dz, dw);   /* dx = the three boxes' x extents, ... */
+    sum = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dy), _mm_mul_ps(dy, dz)), _mm_mul_ps(dz, dx));
+    return _mm_and_ps(sum, _mm_cmpge_ps(dx, _mm_setzero_ps()));
+}
+static FORCE_INLINE __m128 sel(__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }
+static FORCE_INLINE __m128 leaf_cost3(__m128i t, __m128i sp, __m128i n)
+{
+    __m128 blocks = _mm_cvtepi32_ps(_mm_srli_epi32(_mm_add_epi32(n, _mm_set1_epi32(3)), 2)), fn = _mm_cvtepi32_ps(n);
+    __m128 sph = _mm_mul_ps(_mm_set1_ps(SPH4_COST), blocks);
+    __m128 other = _mm_add_ps(_mm_cvtepi32_ps(_mm_add_epi32(t, sp)),
+                              _mm_mul_ps(_mm_set1_ps(OTHER_COST), _mm_cvtepi32_ps(_mm_sub_epi32(_mm_sub_epi32(n, t), sp))));
+    __m128 is_tri = _mm_castsi128_ps(_mm_cmpeq_epi32(t, n));
+    __m128 is_sph = _mm_and_ps(_mm_castsi128_ps(_mm_and_si128(_mm_cmpeq_epi32(sp, n), _mm_cmpgt_epi32(n, _mm_set1_epi32(1)))),
+                               _mm_cmplt_ps(sph, fn));
+    return sel(is_tri, blocks, sel(is_sph, sph, other));
+}
+static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, uint32_t sphs, sah_plane *p)
+{
+    __m128 left_area[BINS], best = _mm_set1_ps(INFINITY);
+    __m128i left_n[BINS], left_t[BINS], left_s[BINS], best_bin = _mm_setzero_si128();
+    __m128i n = _mm_setzero_si128(), tr = n, sp = n, rn = n, rt = n, rs = n;
+    /* One kind: a range's triangles (spheres) are all of it or none. */
+    __m128i tm = _mm_set1_epi32(one_kind && !tris ? 0 : -1), sm = _mm_set1_epi32(one_kind && !sphs ? 0 : -1);
+    __m128 axes = _mm_cmpneq_ps(_mm_setr_ps(p->scale[0], p->scale[1], p->scale[2], 0), _mm_setzero_ps());
+    box4 acc[3], rb[3];
+    float bc[4];
+    int32_t bb[4];
+    int axis, b;
+    for (axis = 0; axis < 3; axis++) { b4_empty(&acc[axis]); b4_empty(&rb[axis]); }
+    for (b = 0; b < nb - 1; b++) {
+        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
+        for (axis = 0; axis < 3; axis++) b4_grow(&acc[axis], B->box[axis][b]);
+        n = _mm_add_epi32(n, c);
+        tr = _mm_add_epi32(tr, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->t[b]), tm));
+        sp = _mm_add_epi32(sp, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->s[b]), sm));
+        left_area[b] = area3(acc[0], acc[1], acc[2]);
+        left_n[b] = n;
+        left_t[b] = tr;
+        left_s[b] = sp;
+    }
+    for (b = nb - 1; b > 0; b--) {
+        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]), zero = _mm_setzero_si128();
+        __m128 cost, ok;
+        for (axis = 0; axis < 3; axis++) b4_grow(&rb[axis], B->box[axis][b]);
+        rn = _mm_add_epi32(rn, c);
+        rt = _mm_add_epi32(rt, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->t[b]), tm));
+        rs = _mm_add_epi32(rs, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->s[b]), sm));
+        cost = _mm_add_ps(_mm_mul_ps(left_area[b - 1], leaf_cost3(left_t[b - 1], left_s[b - 1], left_n[b - 1])),
+                          _mm_mul_ps(area3(rb[0], rb[1], rb[2]), leaf_cost3(rt, rs, rn)));
+        ok = _mm_andnot_ps(_mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(left_n[b - 1], zero), _mm_cmpeq_epi32(rn, zero))),
+                           axes);
+        ok = _mm_and_ps(ok, _mm_cmplt_ps(cost, best));
+        best = sel(ok, cost, best);
+        best_bin = _mm_castps_si128(sel(ok, _mm_castsi128_ps(_mm_set1_epi32(b)), _mm_castsi128_ps(best_bin)));
+    }
+    _mm_storeu_ps(bc, best);
+    _mm_storeu_si128((__m128i *)(void *)bb, best_bin);
+    for (axis = 0; axis < 3; axis++)
+        if (bc[axis] < p->cost) { p->cost = bc[axis]; p->axis = axis; p->bin = bb[axis]; }
+}
+#else
+static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, uint32_t sphs, sah_plane *p)
+{
+    float left_area[BINS];
+    uint32_t left_n[BINS], left_t[BINS], left_s[BINS];
+    int axis, b;
     for (axis = 0; axis < 3; axis++) {
         box4 acc, rb;
         uint32_t n = 0, tr = 0, sp = 0, right_n = 0, right_t = 0, right_s = 0;
+        /* One kind: a range's triangles (spheres) are all of it or none. */
+        uint32_t tm = one_kind && !tris ? 0 : ~0u, sm = one_kind && !sphs ? 0 : ~0u;
         if (p->scale[axis] == 0) continue;
         b4_empty(&acc);
         for (b = 0; b < nb - 1; b++) {
-            b4_grow(&acc, bin_box[axis][b]);
-            n += bin_n[axis][b];
-            tr += bin_t[axis][b];
-            sp += bin_s[axis][b];
+            b4_grow(&acc, B->box[axis][b]);
+            n += B->n[b][axis];
+            tr += (one_kind ? B->n : B->t)[b][axis] & tm;
+            sp += (one_kind ? B->n : B->s)[b][axis] & sm;
             left_area[b] = b4_area(acc);
             left_n[b] = n;
             left_t[b] = tr;
@@ -272,10 +382,10 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
         b4_empty(&rb);
         for (b = nb - 1; b > 0; b--) {
             float cost;
-            b4_grow(&rb, bin_box[axis][b]);
-            right_n += bin_n[axis][b];
-            right_t += bin_t[axis][b];
-            right_s += bin_s[axis][b];
+            b4_grow(&rb, B->box[axis][b]);
+            right_n += B->n[b][axis];
+            right_t += (one_kind ? B->n : B->t)[b][axis] & tm;
+            right_s += (one_kind ? B->n : B->s)[b][axis] & sm;
             if (left_n[b - 1] == 0 || right_n == 0) continue;
             cost = left_area[b - 1] * leaf_cost(left_t[b - 1], left_s[b - 1], left_n[b - 1]) +
                    b4_area(rb) * leaf_cost(right_t, right_s, right_n);
@@ -283,46 +393,261 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
         }
     }
 }
+#endif
+
+static uint32_t chunk_count(uint32_t n)
+{
+    uint32_t c = n < PAR_MIN ? 1 : (n + CHUNK - 1) / CHUNK;
+    return c > MAX_CHUNKS ? MAX_CHUNKS : c;
+}
+static uint32_t chunk_at(uint32_t begin, uint32_t n, uint32_t c, uint32_t chunks)
+{
+    return begin + (uint32_t)((uint64_t)n * c / chunks);
+}
+
+void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count)
+{
+    int32_t i;
+    if (count <= 0) return;
+    if (run && run->fn && count > 1) { run->fn(run->ud, fn, ctx, count); return; }
+    for (i = 0; i < count; i++) fn(ctx, i);
+}
+
+typedef struct {
+    const bvh_box *boxes;
+    const uint32_t *refs;
+    uint32_t begin, n, chunks;
+    int nb, one_kind;
+    binner q;
+    sah_bins bins[MAX_CHUNKS];
+} bin_job;
+
+static void bin_chunk(void *ctx, int32_t c)
+{
+    bin_job *j = ctx;
+    bins_clear(&j->bins[c], j->nb, j->one_kind);
+    bins_fill(&j->bins[c], &j->q, j->boxes, j->refs, chunk_at(j->begin, j->n, (uint32_t)c, j->chunks),
+              chunk_at(j->begin, j->n, (uint32_t)c + 1, j->chunks), j->one_kind);
+}
+
+/* The best binned-SAH plane of boxes[begin, end) (see accel.h). */
+void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+                        uint32_t tris, uint32_t sphs, const sah_runner *run, sah_plane *p)
+{
+    /* One kind only (the usual case): per-bin kind counts follow from
+     * the bin counts. */
+    int one_kind = !refs || tris == end - begin || sphs == end - begin || (tris == 0 && sphs == 0);
+    int nb = bins_for(end - begin);
+    int axis;
+    binner q;
+    p->axis = -1;
+    p->bin = 0;
+    p->nb = nb;
+    p->cost = INFINITY;
+    for (axis = 0; axis < 3; axis++) {
+        float ext = cb->hi[axis] - cb->lo[axis];
+        p->scale[axis] = ext > 0 ? (float)nb / ext : 0;
+    }
+    binner_init(&q, cb, p->scale, nb);
+    if (end - begin < PAR_MIN) {
+        sah_bins B;
+        bins_clear(&B, nb, one_kind);
+        bins_fill(&B, &q, boxes, refs, begin, end, one_kind);
+        bins_sweep(&B, nb, one_kind, tris, sphs, p);
+    } else {
+        static const bin_job zero;
+        bin_job *j;
+        /* A big range's chunk bins (about 140 KB) on the stack of the
+         * thread that commits, once per split of the top levels. */
+        bin_job job = zero;
+        uint32_t c;
+        j = &job;
+        j->boxes = boxes; j->refs = refs; j->begin = begin; j->n = end - begin;
+        j->chunks = chunk_count(end - begin); j->nb = nb; j->one_kind = one_kind; j->q = q;
+        rti_sah_run(run, bin_chunk, j, (int32_t)j->chunks);
+        for (c = 1; c < j->chunks; c++) bins_merge(&j->bins[0], &j->bins[c], nb, one_kind);
+        bins_sweep(&j->bins[0], nb, one_kind, tris, sphs, p);
+    }
+}
+
+/* Partition by plane p, from both ends (Hoare): only the references on
+ * the wrong side move.  A reference goes right when its centroid's bin on
+ * the axis is p->bin or above; with p->bin >= 1 that is
+ * (c - lo) * scale >= p->bin, the binner's own arithmetic without its
+ * clamps (a NaN or negative value is bin 0, one past the last bin is the
+ * last: both on the same side as before the clamp). */
+static FORCE_INLINE int goes_right(const bvh_box *b, int a, float lo, float scale, float bin)
+{
+    return (0.5f * (b->lo[a] + b->hi[a]) - lo) * scale >= bin;
+}
+
+typedef struct {
+    box4 kid[2], kid_cb[2];
+    uint32_t tris[2], sphs[2], mid;
+} part_out;
+
+static void part_range(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, int a, float lo,
+                       float scale, float bin, part_out *o)
+{
+    uint32_t i = begin, j = end;
+    int k;
+    b4_empty(&o->kid[0]); b4_empty(&o->kid[1]);
+    b4_empty(&o->kid_cb[0]); b4_empty(&o->kid_cb[1]);
+    o->tris[0] = o->tris[1] = o->sphs[0] = o->sphs[1] = 0;
+    for (;;) {
+        while (i < j && !goes_right(&boxes[i], a, lo, scale, bin)) {
+            box4 b = b4_load(&boxes[i]);
+            b4_grow(&o->kid[0], b);
+            b4_grow_centre(&o->kid_cb[0], b);
+            i++;
+        }
+        while (i < j && goes_right(&boxes[j - 1], a, lo, scale, bin)) {
+            box4 b = b4_load(&boxes[j - 1]);
+            b4_grow(&o->kid[1], b);
+            b4_grow_centre(&o->kid_cb[1], b);
+            j--;
+        }
+        if (i >= j) break;
+        {
+            bvh_box tb = boxes[i];
+            uint32_t tr = refs[i];
+            box4 b;
+            boxes[i] = boxes[j - 1]; refs[i] = refs[j - 1];
+            boxes[j - 1] = tb; refs[j - 1] = tr;
+            b = b4_load(&boxes[i]);
+            b4_grow(&o->kid[0], b);
+            b4_grow_centre(&o->kid_cb[0], b);
+            b = b4_load(&boxes[j - 1]);
+            b4_grow(&o->kid[1], b);
+            b4_grow_centre(&o->kid_cb[1], b);
+            i++;
+            j--;
+        }
+    }
+    if (kinds)
+        for (k = 0; k < 2; k++) {
+            uint32_t r, r0 = k ? i : begin, r1 = k ? end : i;
+            for (r = r0; r < r1; r++) {
+                o->tris[k] += REF_KIND(refs[r]) == RT_KIND_TRIANGLE;
+                o->sphs[k] += REF_KIND(refs[r]) == RT_KIND_SPHERE;
+            }
+        }
+    else {
+        o->tris[0] = i - begin;
+        o->tris[1] = end - i;
+    }
+    o->mid = i;
+}
+
+/* The chunked partition: each chunk in place, then the misplaced runs
+ * (right-goers below the split point, left-goers above it, each listed
+ * in position order) swapped pair by pair, the i-th of one with the i-th
+ * of the other. */
+typedef struct {
+    bvh_box *boxes;
+    uint32_t *refs;
+    int kinds, a;
+    uint32_t begin, n, chunks;
+    float lo, scale, bin;
+    part_out out[MAX_CHUNKS];
+    /* misplaced runs: start and first pair index of each */
+    uint32_t r_at[MAX_CHUNKS], r_first[MAX_CHUNKS + 1], l_at[MAX_CHUNKS], l_first[MAX_CHUNKS + 1];
+    uint32_t r_runs, l_runs, pairs;
+} part_job;
+
+static void part_chunk(void *ctx, int32_t c)
+{
+    part_job *j = ctx;
+    part_range(j->boxes, j->refs, j->kinds, chunk_at(j->begin, j->n, (uint32_t)c, j->chunks),
+               chunk_at(j->begin, j->n, (uint32_t)c + 1, j->chunks), j->a, j->lo, j->scale, j->bin, &j->out[c]);
+}
+
+/* The position of pair index x in a run list. */
+static uint32_t run_pos(const uint32_t *at, const uint32_t *first, uint32_t runs, uint32_t x, uint32_t *r)
+{
+    while (*r + 1 < runs && first[*r + 1] <= x) (*r)++;
+    return at[*r] + (x - first[*r]);
+}
+
+static void swap_task(void *ctx, int32_t t)
+{
+    part_job *j = ctx;
+    uint32_t x = (uint32_t)((uint64_t)j->pairs * (uint32_t)t / j->chunks);
+    uint32_t x1 = (uint32_t)((uint64_t)j->pairs * ((uint32_t)t + 1) / j->chunks), rr = 0, lr = 0;
+    for (; x < x1; x++) {
+        uint32_t u = run_pos(j->r_at, j->r_first, j->r_runs, x, &rr), v = run_pos(j->l_at, j->l_first, j->l_runs, x, &lr);
+        bvh_box tb = j->boxes[u];
+        uint32_t tr = j->refs[u];
+        j->boxes[u] = j->boxes[v]; j->refs[u] = j->refs[v];
+        j->boxes[v] = tb; j->refs[v] = tr;
+    }
+}
 
 /* Partition by plane p (see accel.h). */
 uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
-                       const sah_plane *p, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2])
+                           const sah_plane *p, const sah_runner *run, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2],
+                           uint32_t sphs[2])
 {
-    box4 kid[2], kid_cb[2];
-    uint32_t i, mid = begin;
-    int a = p->axis;
-    b4_empty(&kid[0]); b4_empty(&kid[1]);
-    b4_empty(&kid_cb[0]); b4_empty(&kid_cb[1]);
-    tris[0] = tris[1] = sphs[0] = sphs[1] = 0;
-    for (i = begin; i < end; i++) {
-        box4 o = b4_load(&boxes[i]);
-        int side = bin_of(box_centre(&boxes[i], a), cb->lo[a], p->scale[a], p->nb) >= p->bin;
-        b4_grow(&kid[side], o);
-        b4_grow_centre(&kid_cb[side], o);
-        if (kinds) {
-            tris[side] += REF_KIND(refs[i]) == RT_KIND_TRIANGLE;
-            sphs[side] += REF_KIND(refs[i]) == RT_KIND_SPHERE;
-        } else
-            tris[side]++;
-        if (!side) {
-            bvh_box tb = boxes[i];
-            uint32_t tr = refs[i];
-            boxes[i] = boxes[mid]; refs[i] = refs[mid];
-            boxes[mid] = tb; refs[mid] = tr;
-            mid++;
+    int a = p->axis, k;
+    float lo = cb->lo[a], scale = p->scale[a], bin = (float)p->bin;
+    part_out o;
+    if (end - begin < PAR_MIN)
+        part_range(boxes, refs, kinds, begin, end, a, lo, scale, bin, &o);
+    else {
+        static const part_job zero;
+        part_job job = zero, *j = &job;
+        uint32_t c, m;
+        j->boxes = boxes; j->refs = refs; j->kinds = kinds; j->a = a;
+        j->begin = begin; j->n = end - begin; j->chunks = chunk_count(end - begin);
+        j->lo = lo; j->scale = scale; j->bin = bin;
+        rti_sah_run(run, part_chunk, j, (int32_t)j->chunks);
+        o = j->out[0];
+        m = begin + (o.mid - begin);
+        for (c = 1; c < j->chunks; c++) {
+            const part_out *q = &j->out[c];
+            for (k = 0; k < 2; k++) {
+                b4_grow(&o.kid[k], q->kid[k]);
+                b4_grow(&o.kid_cb[k], q->kid_cb[k]);
+                o.tris[k] += q->tris[k];
+                o.sphs[k] += q->sphs[k];
+            }
+            m += q->mid - chunk_at(begin, j->n, c, j->chunks);
         }
+        o.mid = m;
+        j->r_runs = j->l_runs = 0;
+        j->r_first[0] = j->l_first[0] = 0;
+        for (c = 0; c < j->chunks; c++) {
+            uint32_t s0 = chunk_at(begin, j->n, c, j->chunks), s1 = chunk_at(begin, j->n, c + 1, j->chunks);
+            uint32_t mid = j->out[c].mid;
+            /* right-goers [mid, s1) below m; left-goers [s0, mid) at m or above */
+            uint32_t r0 = mid, r1 = s1 < m ? s1 : m, l0 = s0 > m ? s0 : m, l1 = mid;
+            if (r0 < r1) {
+                j->r_at[j->r_runs] = r0;
+                j->r_first[j->r_runs + 1] = j->r_first[j->r_runs] + (r1 - r0);
+                j->r_runs++;
+            }
+            if (l0 < l1) {
+                j->l_at[j->l_runs] = l0;
+                j->l_first[j->l_runs + 1] = j->l_first[j->l_runs] + (l1 - l0);
+                j->l_runs++;
+            }
+        }
+        j->pairs = j->r_first[j->r_runs];
+        if (j->pairs) rti_sah_run(run, swap_task, j, (int32_t)j->chunks);
     }
-    for (i = 0; i < 2; i++) {
-        b4_store(kid[i], &b[i]);
-        b4_store(kid_cb[i], &cbs[i]);
+    for (k = 0; k < 2; k++) {
+        b4_store(o.kid[k], &b[k]);
+        b4_store(o.kid_cb[k], &cbs[k]);
+        tris[k] = o.tris[k];
+        sphs[k] = o.sphs[k];
     }
-    return mid;
+    return o.mid;
 }
 
 /* Binned SAH split of task k's references; returns the split index, or
  * begin if a leaf is cheaper, and the two children.  Reorders the
  * references and their boxes within [begin, end). */
-static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2])
+static uint32_t sah_split(const sah_tree *t, const sah_task *k, const sah_runner *run, sah_task kids[2])
 {
     uint32_t begin = k->begin, end = k->end, mid, tris[2], sphs[2];
     sah_plane p;
@@ -331,14 +656,22 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, sah_task kids[2]
      * split can cost less than the threshold below (0), so they are a
      * leaf without binning. */
     if (end - begin <= LEAF_MAX && k->tris == end - begin) return begin;
-    rti_sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, &p);
+    rti_sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, run, &p);
     /* Leaf cost against traversal (1 * area) plus the children's cost. */
     if (p.axis < 0) return begin;
     if (end - begin <= LEAF_MAX && p.cost >= box_area(&k->b) * (leaf_cost(k->tris, k->sphs, end - begin) - 1.0f))
         return begin;
     {
         bvh_box b[2], cbs[2];
-        mid = rti_sah_partition(t->boxes, t->refs, 1, begin, end, &k->cb, &p, b, cbs, tris, sphs);
+        /* A node of one kind has children of that kind: no need to look. */
+        int mixed = !(k->tris == end - begin || k->sphs == end - begin || (k->tris == 0 && k->sphs == 0));
+        mid = rti_sah_partition(t->boxes, t->refs, mixed, begin, end, &k->cb, &p, run, b, cbs, tris, sphs);
+        if (!mixed)
+            for (i = 0; i < 2; i++) {
+                uint32_t c = tris[i];
+                tris[i] = k->tris ? c : 0;
+                sphs[i] = k->sphs ? c : 0;
+            }
         if (mid == begin || mid == end) {
             mid = begin + (end - begin) / 2;
             bounds_of(t, begin, mid, &kids[0]);
@@ -372,12 +705,12 @@ static void give_pair(const sah_tree *t, uint32_t node, uint32_t *next, sah_task
 /* Splits task k once: 1 and the children as tasks, or 0 if the node
  * became a leaf.  The children's pair of nodes is *next, which moves on by
  * 2; next NULL leaves the pair to the caller (give_pair). */
-static int split_once(const sah_tree *t, const sah_task *k, uint32_t *next, sah_task kids[2])
+static int split_once(const sah_tree *t, const sah_task *k, uint32_t *next, const sah_runner *run, sah_task kids[2])
 {
     bvh_node *node = &t->nodes[k->node];
     uint32_t mid;
     set_node_box(node, &k->b);
-    mid = (k->end - k->begin <= 1 || k->depth >= MAX_TREE_DEPTH) ? k->begin : sah_split(t, k, kids);
+    mid = (k->end - k->begin <= 1 || k->depth >= MAX_TREE_DEPTH) ? k->begin : sah_split(t, k, run, kids);
     if (mid == k->begin) {
         node->index = k->begin;
         node->count = k->end - k->begin;
@@ -398,7 +731,7 @@ static void build_subtree(const sah_tree *t, const sah_task *root, uint32_t next
     stack[top++] = *root;
     while (top > 0) {
         sah_task k = stack[--top], kids[2];
-        if (split_once(t, &k, &next, kids)) {
+        if (split_once(t, &k, &next, NULL, kids)) {
             stack[top++] = kids[0];
             stack[top++] = kids[1];
         }
@@ -412,13 +745,15 @@ typedef struct {
     sah_task *level;       /* this level's nodes */
     sah_task *kids;        /* 2 per node: what its split gave */
     int32_t *split;        /* 1 if the node split */
+    int32_t *small;        /* the level's nodes split as tasks of their own */
     uint32_t *next;        /* a subtree's first pair */
 } level_job;
 
 static void split_task(void *ctx, int32_t i)
 {
     level_job *j = ctx;
-    j->split[i] = split_once(j->t, &j->level[i], NULL, &j->kids[2 * i]);
+    int32_t k = j->small[i];
+    j->split[k] = split_once(j->t, &j->level[k], NULL, NULL, &j->kids[2 * k]);
 }
 
 static void subtree_task(void *ctx, int32_t i)
@@ -427,20 +762,12 @@ static void subtree_task(void *ctx, int32_t i)
     build_subtree(j->t, &j->level[i], j->next[i]);
 }
 
-static void run_tasks(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count)
-{
-    int32_t i;
-    if (count <= 0) return;
-    if (run && run->fn && count > 1) { run->fn(run->ud, fn, ctx, count); return; }
-    for (i = 0; i < count; i++) fn(ctx, i);
-}
-
 void rti_sah_build(sah_tree *t, const sah_runner *run)
 {
     /* A level of the top has at most SAH_SUBTREES nodes: twice that for
      * the children of a level's splits. */
     sah_task level[SAH_SUBTREES], kids[2 * SAH_SUBTREES];
-    int32_t split[SAH_SUBTREES], count = 1, i;
+    int32_t split[SAH_SUBTREES], small[SAH_SUBTREES], count = 1, i;
     uint32_t next[SAH_SUBTREES], top_next = 1, reserve;
     /* 1 + 2 (top splits) + 2 (m - 1) per subtree of m references is at
      * most 2 n - 1 nodes (every leaf holds a reference). */
@@ -449,11 +776,18 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     if (t->n == 0) return;
     level[0].node = 0; level[0].begin = 0; level[0].end = t->n; level[0].depth = 0;
     bounds_of(t, 0, t->n, &level[0]);
-    job.t = t; job.level = level; job.kids = kids; job.split = split; job.next = next;
+    job.t = t; job.level = level; job.kids = kids; job.split = split; job.small = small; job.next = next;
     /* Breadth first while a level's children still fit in one level. */
     while (count > 0 && 2 * count <= SAH_SUBTREES) {
-        int32_t made = 0;
-        run_tasks(run, split_task, &job, count);
+        int32_t made = 0, smalls = 0;
+        /* A big node is split here, its passes in chunk tasks; the
+         * others are a task each. */
+        for (i = 0; i < count; i++)
+            if (level[i].end - level[i].begin >= PAR_MIN)
+                split[i] = split_once(t, &level[i], NULL, run, &kids[2 * i]);
+            else
+                small[smalls++] = i;
+        rti_sah_run(run, split_task, &job, smalls);
         /* Pairs in node order, after the level: the same numbers whatever
          * order the tasks ran in. */
         for (i = 0; i < count; i++)
@@ -471,6 +805,6 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
         next[i] = reserve;
         reserve += 2 * (level[i].end - level[i].begin - 1);
     }
-    run_tasks(run, subtree_task, &job, count);
+    rti_sah_run(run, subtree_task, &job, count);
     t->node_count = reserve;
 }

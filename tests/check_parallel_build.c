@@ -6,7 +6,11 @@
  * scene mixes every bounded kind, so the kind-priced leaves take the
  * mixed paths as well as the one-kind ones.  And the runner must be
  * handed real parallel work: more than one task per call, and several
- * calls. */
+ * calls.  A big mesh builds in parallel too (the top wide levels, the
+ * chunked binning and partition of big ranges, the boxes pass and the
+ * block fill as tasks): its heap (nodes and blocks) must be the same
+ * bytes, with a degenerate triangle in a second mesh for the serial
+ * boxes path, and hits must agree with brute force over the triangles. */
 #include "check_util.h"
 #include "internal.h"      /* static library only (Makefile: PUBLIC_TESTS) */
 #include "whitted_tools.h"
@@ -80,6 +84,15 @@ static void expect_same_tree(const rt_scene *a, const rt_scene *b)
     ck_assert_int_eq(memcmp(a->pool, b->pool, a->pool_used * sizeof(pool_unit)), 0);
 }
 
+/* The scene's own tree (one reference per mesh here). */
+static void expect_same_tree_small(const rt_scene *a, const rt_scene *b)
+{
+    ck_assert_uint_eq(a->wide_count, b->wide_count);
+    ck_assert_uint_eq(a->ref_count, b->ref_count);
+    ck_assert_int_eq(memcmp(a->wide, b->wide, a->wide_count * sizeof(wide_node)), 0);
+    ck_assert_int_eq(memcmp(a->refs, b->refs, a->ref_count * sizeof(uint32_t)), 0);
+}
+
 /* Runners that keep the contract (every index once) in odd orders, and
  * count what they are given. */
 static int calls, max_count;
@@ -112,6 +125,7 @@ static void shuffled_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
     for (i = 0; i < count; i++) fn(ctx, order[i]);
 }
 
+#define MIN_MESH_TASKS 16
 START_TEST(serial_and_runners_build_the_same_tree)
 {
     rt_scene *a = mixed_scene(block_a), *b;
@@ -134,6 +148,131 @@ START_TEST(serial_and_runners_build_the_same_tree)
         ck_assert_int_eq(rt_scene_commit_parallel(b, wt_task_runner, &threads[k]), RT_OK);
         expect_same_tree(a, b);
     }
+}
+END_TEST
+
+/* A rolling height field of 2 K^2 triangles as one mesh (big enough that
+ * its top ranges are chunked: sah_build.c's PAR_MIN is 32768), rotated a
+ * little so no axis is special, and a small mesh with one degenerate
+ * triangle. */
+#define K 200
+static float mesh_v[(K + 1) * (K + 1) * 3];
+static uint32_t mesh_ix[2 * K * K * 3];
+static rt_scene *mesh_scene(unsigned char *mem)
+{
+    rt_capacity cap = {0};
+    rt_scene *s;
+    rt_material m;
+    int32_t mat;
+    uint32_t i, j, degenerate = 0;
+    static const float small_v[12] = {0, 0, 2, 1, 0, 2, 0, 1, 2, 2, 0, 2};
+    static const uint32_t small_ix[6] = {0, 1, 2, 0, 1, 3};   /* the second is degenerate (collinear) */
+    for (i = 0; i <= K; i++)
+        for (j = 0; j <= K; j++) {
+            float x = (float)i / K, y = (float)j / K, *p = mesh_v + 3 * (i * (K + 1) + j);
+            float z = 0.08f * sinf(9 * x) * cosf(7 * y) + 0.03f * sinf(31 * x + 17 * y);
+            p[0] = 0.96f * x - 0.28f * y;
+            p[1] = 0.28f * x + 0.96f * y;
+            p[2] = z;
+        }
+    for (i = 0; i < K; i++)
+        for (j = 0; j < K; j++) {
+            uint32_t a = i * (K + 1) + j, b = a + K + 1, c = b + 1, d = a + 1, *t = mesh_ix + 6 * (i * K + j);
+            t[0] = a; t[1] = b; t[2] = c;
+            t[3] = a; t[4] = c; t[5] = d;
+        }
+    cap.materials = 1; cap.lights = 1; cap.meshes = 2;
+    cap.mesh_vertices = (K + 1) * (K + 1) + 4;
+    cap.mesh_triangles = 2 * K * K + 2;
+    ck_assert_uint_le(rt_scene_bytes(&cap), BIG);
+    ck_assert_int_eq(rt_scene_init(mem, BIG, &cap, &s), RT_OK);
+    rt_material_default(&m);
+    mat = rt_scene_add_material(s, &m);
+    ck_assert_int_ge(rt_scene_add_mesh(s, mesh_v, (K + 1) * (K + 1), NULL, NULL, mesh_ix, 2 * K * K, mat, NULL, NULL), 0);
+    ck_assert_int_ge(rt_scene_add_mesh(s, small_v, 4, NULL, NULL, small_ix, 2, mat, NULL, &degenerate), 0);
+    ck_assert_uint_eq(degenerate, 1);
+    rt_scene_add_point_light(s, V(5, 5, 5), V(1, 1, 1), RT_FALLOFF_NONE);
+    return s;
+}
+
+static void expect_same_meshes(const rt_scene *a, const rt_scene *b)
+{
+    uint32_t i;
+    ck_assert_uint_eq(a->used.meshes, b->used.meshes);
+    ck_assert_uint_gt(a->mesh_heap_used, 1000000);
+    ck_assert_uint_eq(a->mesh_heap_used, b->mesh_heap_used);
+    ck_assert_int_eq(memcmp(a->mesh_heap, b->mesh_heap, a->mesh_heap_used), 0);
+    for (i = 0; i < a->used.meshes; i++)
+        ck_assert_int_eq(memcmp(&a->meshes[i], &b->meshes[i], sizeof(prim_mesh)), 0);
+    expect_same_tree_small(a, b);
+}
+
+START_TEST(mesh_builds_the_same_tree)
+{
+    rt_scene *a = mesh_scene(block_a), *b;
+    uint32_t g = 777u;
+    int32_t threads[3] = {2, 3, 8};
+    int k;
+    ck_assert_int_eq(rt_scene_commit(a), RT_OK);
+    b = mesh_scene(block_b);
+    calls = max_count = 0;
+    ck_assert_int_eq(rt_scene_commit_parallel(b, reverse_runner, NULL), RT_OK);
+    expect_same_meshes(a, b);
+    /* The one big mesh was handed out: chunks, nodes and subtrees. */
+    ck_assert_int_ge(calls, 5);
+    ck_assert_int_ge(max_count, MIN_MESH_TASKS);
+    b = mesh_scene(block_b);
+    ck_assert_int_eq(rt_scene_commit_parallel(b, shuffled_runner, &g), RT_OK);
+    expect_same_meshes(a, b);
+    for (k = 0; k < 3; k++) {
+        b = mesh_scene(block_b);
+        ck_assert_int_eq(rt_scene_commit_parallel(b, wt_task_runner, &threads[k]), RT_OK);
+        expect_same_meshes(a, b);
+    }
+}
+END_TEST
+
+/* The parallel-built mesh's hits against every triangle tested in double. */
+START_TEST(mesh_hits_match_brute_force)
+{
+    rt_scene *s = mesh_scene(block_a);
+    int32_t two = 2;
+    uint32_t g = 31337u;
+    int r, hits = 0;
+    ck_assert_int_eq(rt_scene_commit_parallel(s, wt_task_runner, &two), RT_OK);
+    for (r = 0; r < 300; r++) {
+        rt_ray ray;
+        rt_hit h;
+        double best = INFINITY;
+        uint32_t t;
+        ray.origin = V((float)test_urand(&g) * 1.2f - 0.3f, (float)test_urand(&g) * 1.2f, 1.0f);
+        ray.dir = V((float)test_urand(&g) * 0.4f - 0.2f, (float)test_urand(&g) * 0.4f - 0.2f, -1.0f);
+        for (t = 0; t < 2 * K * K; t++) {
+            const float *p0 = mesh_v + 3 * mesh_ix[3 * t], *p1 = mesh_v + 3 * mesh_ix[3 * t + 1],
+                        *p2 = mesh_v + 3 * mesh_ix[3 * t + 2];
+            double e1[3], e2[3], pv[3], tv[3], qv[3], det, u, v, tt;
+            int c;
+            double o[3] = {ray.origin.x, ray.origin.y, ray.origin.z}, d[3] = {ray.dir.x, ray.dir.y, ray.dir.z};
+            for (c = 0; c < 3; c++) { e1[c] = p1[c] - p0[c]; e2[c] = p2[c] - p0[c]; tv[c] = o[c] - p0[c]; }
+            pv[0] = d[1] * e2[2] - d[2] * e2[1]; pv[1] = d[2] * e2[0] - d[0] * e2[2]; pv[2] = d[0] * e2[1] - d[1] * e2[0];
+            det = e1[0] * pv[0] + e1[1] * pv[1] + e1[2] * pv[2];
+            if (fabs(det) < 1e-18) continue;
+            u = (tv[0] * pv[0] + tv[1] * pv[1] + tv[2] * pv[2]) / det;
+            if (u < 0 || u > 1) continue;
+            qv[0] = tv[1] * e1[2] - tv[2] * e1[1]; qv[1] = tv[2] * e1[0] - tv[0] * e1[2]; qv[2] = tv[0] * e1[1] - tv[1] * e1[0];
+            v = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) / det;
+            if (v < 0 || u + v > 1) continue;
+            tt = (e2[0] * qv[0] + e2[1] * qv[1] + e2[2] * qv[2]) / det;
+            if (tt > 1e-6 && tt < best) best = tt;
+        }
+        if (rt_intersect(s, &ray, 1e-6f, INFINITY, &h) == RT_HIT) {
+            hits++;
+            ck_assert(isfinite(best));
+            ck_assert_double_eq_tol(h.t, best, 1e-4 * (1 + best));
+        } else
+            ck_assert(!isfinite(best));
+    }
+    ck_assert_int_gt(hits, 150);
 }
 END_TEST
 
@@ -177,6 +316,8 @@ static Suite *parallel_build_suite(void)
     tcase_add_test(tc, serial_and_runners_build_the_same_tree);
     tcase_add_test(tc, renders_match);
     tcase_add_test(tc, null_runner_is_commit);
+    tcase_add_test(tc, mesh_builds_the_same_tree);
+    tcase_add_test(tc, mesh_hits_match_brute_force);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -34,6 +34,7 @@
 #include "whitted.h"
 #include "bench_time.h"
 #include "whitted_tools.h"
+#include "internal.h"   /* the tree, for its SAH cost (built against the static library) */
 #ifdef WITH_EMBREE
 #include <embree3/rtcore.h>
 #endif
@@ -185,6 +186,65 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     if (rt_scene_commit(o->s) != RT_OK) return -1;
     *build_s = cpu_s() - t1;
     return 0;
+}
+
+/* ---- the tree's SAH cost: the expected work of a ray through the scene's
+ * box, a wide node visit costing 1 and a leaf its blocks of four (or its
+ * references; a mesh's reference its own tree's cost), each weighted by
+ * its box's area over the root's (surface area heuristic, MacDonald and
+ * Booth 1990).  A builder change that keeps this and the trace speed
+ * keeps the tree's quality. */
+static double half_area(const float lo[3], const float hi[3])
+{
+    double x = hi[0] - lo[0], y = hi[1] - lo[1], z = hi[2] - lo[2];
+    return x < 0 ? 0 : x * y + y * z + z * x;
+}
+
+static double mesh_sah(const rt_scene *s, const prim_mesh *m, uint32_t node, double area);
+static double wide_sah(const rt_scene *s, const wide_node *nodes, int mesh, const prim_mesh *m, uint32_t node,
+                       double area)
+{
+    const wide_node *n = &nodes[node];
+    double c = area;   /* this node's visit */
+    int k;
+    for (k = 0; k < NODE_W; k++) {
+        float lo[3] = {n->b[0][k], n->b[1][k], n->b[2][k]}, hi[3] = {n->b[3][k], n->b[4][k], n->b[5][k]};
+        double a = half_area(lo, hi);
+        uint32_t first = n->child[k], cnt = n->count[k], j;
+        if (first == NO_REF) continue;
+        if (!cnt) { c += wide_sah(s, nodes, mesh, m, first, a); continue; }
+        if (mesh) { c += a * (double)((first + cnt - 1) / 4 - first / 4 + 1); continue; }
+        if (cnt & (TRI4_LEAF | SPH4_LEAF)) { c += a * (double)(((cnt & LEAF_COUNT) + 3) / 4); continue; }
+        for (j = 0; j < cnt; j++) {
+            uint32_t r = s->refs[first + j];
+            if (REF_KIND(r) == RT_KIND_MESH) c += mesh_sah(s, &s->meshes[REF_INDEX(r)], 0, a);
+            else c += a;
+        }
+    }
+    (void)m;
+    return c;
+}
+
+static double mesh_sah(const rt_scene *s, const prim_mesh *m, uint32_t node, double area)
+{
+    const wide_node *nodes = (const wide_node *)(const void *)(s->mesh_heap + (size_t)m->node_at * MESH_UNIT);
+    bvh_box b = m->box;
+    double root = half_area(b.lo, b.hi);
+    return root > 0 ? wide_sah(s, nodes, 1, m, node, 1.0) * area : 0;
+}
+
+static double tree_sah(const rt_scene *s)
+{
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int k, a;
+    if (!s->wide_count) return 0;
+    for (k = 0; k < NODE_W; k++)
+        if (s->wide[0].child[k] != NO_REF)
+            for (a = 0; a < 3; a++) {
+                if (s->wide[0].b[a][k] < lo[a]) lo[a] = s->wide[0].b[a][k];
+                if (s->wide[0].b[3 + a][k] > hi[a]) hi[a] = s->wide[0].b[3 + a][k];
+            }
+    return wide_sah(s, s->wide, 0, NULL, 0, half_area(lo, hi)) / half_area(lo, hi);
 }
 
 /* ---- rays: the same numbers go to both tracers */
@@ -438,10 +498,10 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
     printf("{\"kind\": \"%s\", \"n\": %zu, \"width\": %d, \"height\": %d, \"passes\": %d, "
            "\"ours_add_s\": %.6f, \"ours_build_s\": %.6f, \"ours_bytes\": %zu, \"ours_bytes_per_prim\": %.2f, "
            "\"primary_rays\": %zu, \"shadow_rays\": %zu, \"ours_primary_mrays\": %.4f, \"ours_shadow_mrays\": %.4f, "
-           "\"ours_primary_hits\": %zu, \"ours_shadow_hits\": %zu",
+           "\"ours_primary_hits\": %zu, \"ours_shadow_hits\": %zu, \"ours_sah\": %.3f",
            sph ? "sph" : g.mesh ? "mesh" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
            (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, passes) * 1e-6,
-           (double)sr.n / median(ts, passes) * 1e-6, hp, hs);
+           (double)sr.n / median(ts, passes) * 1e-6, hp, hs, tree_sah(o.s));
 #ifdef WITH_EMBREE
     printf(", \"embree_build_s\": %.6f, \"embree_bytes\": %zd, \"embree_bytes_per_prim\": %.2f, "
            "\"embree_primary_mrays\": %.4f, \"embree_shadow_mrays\": %.4f, \"embree_primary_hits\": %zu, "
