@@ -618,7 +618,13 @@ int32_t rt_scene_add_texture(rt_scene *s, const rt_texture *t);
 #define RT_MAP_NORMAL       6  /* tangent-space normal map, RGB in [0, 1] ->
                                   [-1, 1] along (dp/du, dp/dv, n); strength
                                   scales its x, y (1 = as given) */
-#define RT_MAP_COUNT        7
+#define RT_MAP_SHININESS    7  /* the Phong exponent times the first channel
+                                  (below 0 counts as 0; use a linear or
+                                  float texture): a highlight whose width
+                                  varies over the surface, such as glTF's
+                                  roughness (docs/formats.md); strength is
+                                  ignored */
+#define RT_MAP_COUNT        8
 
 /* Binds texture (or -1: none) to one slot of material.  Bump and normal
  * maps bend only the shading normal, and never so far that the viewer

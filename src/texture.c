@@ -319,6 +319,10 @@ void rti_texture_shade(const rt_scene *s, const hit_rec *hr, rt_hit *h, rt_vec3 
                 ? &m->specular : k == RT_MAP_REFLECTIVE ? &m->reflective : &m->transmissive;
         *field = v_mul(*field, c);
     }
+    if (mm->tex[RT_MAP_SHININESS] >= 0) {
+        float f = rti_texture_eval(&s->textures[mm->tex[RT_MAP_SHININESS]], su.u, su.v, h->point).x;
+        m->shininess *= f > 0 ? f : 0;
+    }
     if (mm->tex[RT_MAP_BUMP] >= 0 || mm->tex[RT_MAP_NORMAL] >= 0) {
         rt_vec3 n = h->normal, cr = v_cross(su.dpdu, su.dpdv);
         float sign = v_dot(cr, n) < 0 ? -1.0f : 1.0f, area = v_len(cr);

@@ -311,8 +311,8 @@ static quad wall_quad(int material)
  * The base colour is a constant 4 x 4 texture times a factor, so the
  * maps are evaluated on an 8 x 4 grid.  The expected materials, by the
  * formulas of docs/formats.md, with b the base colour: left kd = 0,
- * ks = kr = b; right kd = b, ks = 0.04, kr = 0; ka = b; the shininess
- * that of the mean roughness 0.5, (2 / 0.5^4 - 2) / 4 = 7.5. */
+ * ks = kr = b, shininess 10000 (roughness 0); right kd = b, ks = 0.04,
+ * kr = 0, shininess 1 ((2 / 1 - 2) / 4 = 0, raised to 1); ka = b. */
 START_TEST(gltf_metallic_roughness_texture)
 {
     static const char *mats = "[{\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.6,1],"
@@ -370,7 +370,7 @@ START_TEST(gltf_metallic_roughness_texture)
         m.materials[i].map_kd[0] = m.materials[i].map_mr[0] = 0;
         rt_material_default(t);
         t->ambient = bc;
-        t->shininess = 7.5f;
+        t->shininess = i ? 1.0f : 10000.0f;
         t->diffuse = i ? bc : V(0, 0, 0);
         t->specular = i ? V(0.04f, 0.04f, 0.04f) : bc;
         t->reflective = i ? V(0, 0, 0) : bc;

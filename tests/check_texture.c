@@ -469,6 +469,55 @@ START_TEST(nff_texture_errors_name_the_line)
 }
 END_TEST
 
+/* RT_MAP_SHININESS multiplies the Phong exponent by the first channel:
+ * shininess 40 under a constant 0.25 renders as shininess 10 unmapped
+ * (40 * 0.25 is exact); a negative texel counts as 0, i.e. (v.r)^0 = 1:
+ * as shininess 0 unmapped. */
+START_TEST(shininess_map_scales_the_exponent)
+{
+    enum { W = 40, H = 30 };
+    static float img[3][W * H * 3];
+    static const float quarter[1] = {0.25f}, negative[1] = {-2};
+    const float shin[3] = {40, 10, 0};
+    rt_camera cam = {0};
+    rt_settings st;
+    double worst = 0, peak = 0;
+    int pass, i;
+    cam.from = V(0, 0, 5); cam.at = V(0, 0, 0); cam.up = V(0, 1, 0); cam.fov = 40;
+    rt_settings_default(&st);
+    for (pass = 0; pass < 4; pass++) {
+        rt_scene *s = tex_scene();
+        rt_material m;
+        rt_texture t;
+        rt_image im;
+        static float neg_img[W * H * 3];
+        rt_material_default(&m);
+        m.specular = V(0.8f, 0.8f, 0.8f);
+        m.shininess = pass == 3 ? 40 : shin[pass];
+        ck_assert_int_eq(rt_scene_add_material(s, &m), 0);
+        if (pass == 0 || pass == 3) {
+            t = image_tex(1, 1, 1, RT_TEXEL_F32, pass ? negative : quarter);
+            ck_assert_int_eq(rt_scene_add_texture(s, &t), 0);
+            ck_assert_int_eq(rt_scene_set_material_map(s, 0, RT_MAP_SHININESS, 0, 1), RT_OK);
+        }
+        rt_scene_add_sphere(s, V(0, 0, 0), 1.3f, 0, 0);
+        rt_scene_add_point_light(s, V(2, 3, 6), V(1, 1, 1), RT_FALLOFF_NONE);
+        ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+        im.width = W; im.height = H; im.pixels = pass == 3 ? neg_img : img[pass];
+        ck_assert_int_eq(rt_render(s, &cam, &st, &im, NULL), RT_OK);
+        if (pass == 3)
+            for (i = 0; i < W * H * 3; i++) ck_assert_msg(fabsf(neg_img[i] - img[2][i]) < 1e-6f, "negative texel, %d", i);
+    }
+    for (i = 0; i < W * H * 3; i++) {
+        double d = fabs(img[0][i] - img[1][i]);
+        if (d > worst) worst = d;
+        if (img[1][i] > peak) peak = img[1][i];
+    }
+    ck_assert_msg(worst < 1e-6, "mapped 40 x 0.25 differs from 10 by %g", worst);
+    ck_assert_msg(peak > 0.5, "no highlight (peak %g)", peak);
+}
+END_TEST
+
 /* The model hand-over: an OBJ whose MTL names a map_Kd PNG loads with
  * the texture bound to its material's diffuse and ambient, OBJ's v
  * flipped to our top-down rows; a missing file is an error naming it. */
@@ -606,6 +655,7 @@ static Suite *texture_suite(void)
     tcase_add_test(t, no_texture_capacity_no_bytes);
     tcase_add_test(t, nff_forms_match_the_api);
     tcase_add_test(t, nff_texture_errors_name_the_line);
+    tcase_add_test(t, shininess_map_scales_the_exponent);
     tcase_add_test(t, model_map_kd_is_bound);
     tcase_add_test(t, mesh_and_instance_uv_textures);
     suite_add_tcase(s, t);

@@ -77,60 +77,77 @@ static int texel(const rt_texture *t, int32_t i, int32_t j, int32_t gw, int32_t 
 int wt_pbr_bake(const wt_pbr *f, const rt_texture *base, const rt_texture *mr, rt_texture out[WT_PBR_MAPS],
                 rt_material *m, char *err, size_t n)
 {
+    /* out[0..3]: colours (3 sRGB bytes a texel); out[4]: the exponent
+     * over its largest (one float). */
     int32_t gw = mr->width, gh = mr->height, i, j, k, want = f->transmission > 0 ? 4 : 3;
-    unsigned char *px[WT_PBR_MAPS] = {NULL, NULL, NULL, NULL};
-    int any[WT_PBR_MAPS] = {0, 0, 0, 0};
-    float lin[256];
-    double rsum = 0;
-    wt_pbr mean = *f;
+    void *px[WT_PBR_MAPS] = {NULL, NULL, NULL, NULL, NULL};
+    int any[WT_PBR_MAPS] = {0, 0, 0, 0, 0};
+    float lin[256], nmin = 0, nmax = 0, *sh;
+    size_t texels;
     if (base && base->width > gw) gw = base->width;
     if (base && base->height > gh) gh = base->height;
+    texels = (size_t)gw * (size_t)gh;
     for (i = 0; i < 256; i++) lin[i] = srgb_to_linear(i);
-    for (k = 0; k < want; k++)
-        if (!(px[k] = malloc((size_t)gw * (size_t)gh * 3))) {
+    for (k = 0; k < WT_PBR_MAPS; k++) {
+        if (k >= want && k < WT_PBR_MAPS - 1) continue;
+        if (!(px[k] = malloc(k == WT_PBR_MAPS - 1 ? texels * sizeof(float) : texels * 3))) {
             while (k--) free(px[k]);
             snprintf(err, n, "out of memory for a %dx%d metallic-roughness texture", (int)gw, (int)gh);
             return -1;
         }
+    }
+    sh = (float *)px[WT_PBR_MAPS - 1];
     for (j = 0; j < gh; j++)
         for (i = 0; i < gw; i++) {
             wt_pbr p = *f;
             rt_material t;
-            const rt_vec3 *c[WT_PBR_MAPS];
-            size_t o = 3 * ((size_t)j * (size_t)gw + (size_t)i);
+            const rt_vec3 *c[4];
+            size_t at = (size_t)j * (size_t)gw + (size_t)i;
             /* glTF: roughness in G, metallic in B, linear, times the factors. */
             p.roughness = f->roughness * (float)texel(mr, i, j, gw, gh, 1) / 255.0f;
             p.metallic = f->metallic * (float)texel(mr, i, j, gw, gh, 2) / 255.0f;
             if (base)
                 p.base = rgb(f->base.x * lin[texel(base, i, j, gw, gh, 0)], f->base.y * lin[texel(base, i, j, gw, gh, 1)],
                              f->base.z * lin[texel(base, i, j, gw, gh, 2)]);
-            rsum += p.roughness;
             wt_pbr_material(&p, &t);
             c[0] = &t.diffuse; c[1] = &t.specular; c[2] = &t.reflective; c[3] = &t.transmissive;
             for (k = 0; k < want; k++) {
-                px[k][o] = linear_to_srgb(c[k]->x);
-                px[k][o + 1] = linear_to_srgb(c[k]->y);
-                px[k][o + 2] = linear_to_srgb(c[k]->z);
-                any[k] |= px[k][o] | px[k][o + 1] | px[k][o + 2];
+                unsigned char *b = (unsigned char *)px[k] + 3 * at;
+                b[0] = linear_to_srgb(c[k]->x);
+                b[1] = linear_to_srgb(c[k]->y);
+                b[2] = linear_to_srgb(c[k]->z);
+                any[k] |= b[0] | b[1] | b[2];
             }
+            sh[at] = t.shininess;
+            if (!at || t.shininess < nmin) nmin = t.shininess;
+            if (!at || t.shininess > nmax) nmax = t.shininess;
         }
-    /* The highlight's width is one exponent per material: that of the
-     * mean roughness. */
-    mean.roughness = (float)(rsum / ((double)gw * (double)gh));
-    wt_pbr_material(&mean, m);
+    wt_pbr_material(f, m);
+    /* The exponent as RT_MAP_SHININESS takes it: a fraction of the
+     * largest (wt_pbr_material's are at least 1, so never 0). */
+    m->shininess = nmax;
+    any[WT_PBR_MAPS - 1] = nmin < nmax;
+    if (nmin < nmax)
+        for (k = 0; (size_t)k < texels; k++) sh[k] /= nmax;
     for (k = 0; k < WT_PBR_MAPS; k++) {
-        rt_vec3 *slot = k == 0 ? &m->diffuse : k == 1 ? &m->specular : k == 2 ? &m->reflective : &m->transmissive;
+        rt_vec3 *slot = k == 0 ? &m->diffuse : k == 1 ? &m->specular : k == 2 ? &m->reflective
+                      : k == 3 ? &m->transmissive : NULL;
         memset(&out[k], 0, sizeof out[k]);
-        if (k >= want) continue;
-        /* A map that is black everywhere is no map: the material's zero
-         * then costs no rays (a mirror term of a rough surface). */
-        if (!any[k]) { free(px[k]); *slot = rgb(0, 0, 0); continue; }
-        *slot = rgb(1, 1, 1);
+        if (!px[k]) continue;
+        /* A colour map that is black everywhere is no map: the material's
+         * zero then costs no rays (a mirror term of a rough surface); an
+         * exponent the same everywhere is the material's. */
+        if (!any[k]) {
+            free(px[k]);
+            if (slot) *slot = rgb(0, 0, 0);
+            continue;
+        }
+        if (slot) *slot = rgb(1, 1, 1);
         out[k].kind = RT_TEX_IMAGE;
         out[k].width = gw;
         out[k].height = gh;
-        out[k].channels = 3;
-        out[k].format = RT_TEXEL_U8_SRGB;
+        out[k].channels = slot ? 3 : 1;
+        out[k].format = slot ? RT_TEXEL_U8_SRGB : RT_TEXEL_F32;
         out[k].pixels = px[k];
     }
     return 0;

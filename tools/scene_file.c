@@ -314,7 +314,8 @@ static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *m
  * bounding-box diagonal per unit of the map (the file gives no scale we
  * read), normal maps as they are.  A glTF metallicRoughnessTexture is
  * evaluated with the base colour texel by texel (wt_pbr_bake) into the
- * diffuse, specular, mirror (and transmission) colours.  OBJ's v runs up
+ * diffuse, specular, mirror (and transmission) colours and the Phong
+ * exponent.  OBJ's v runs up
  * from the bottom of the image, ours down from the top: flipped. */
 enum { MAP_KD, MAP_BUMP, MAP_NORMAL, MAP_KS, MAP_MR, MAPS };
 
@@ -366,7 +367,7 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
         }
         if (mr) {
             static const int32_t slot[WT_PBR_MAPS] = {RT_MAP_DIFFUSE, RT_MAP_SPECULAR, RT_MAP_REFLECTIVE,
-                                                      RT_MAP_TRANSMISSIVE};
+                                                      RT_MAP_TRANSMISSIVE, RT_MAP_SHININESS};
             rt_texture out[WT_PBR_MAPS];
             rt_material baked;
             if (wt_pbr_bake(&mm->pbr_factors, base, mr, out, &baked, err, n)) return -1;

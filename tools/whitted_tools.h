@@ -202,12 +202,14 @@ void wt_pbr_material(const wt_pbr *p, rt_material *m);
  * evaluated by wt_pbr_material texel by texel on the larger of the two
  * grids (each sampled at its nearest texel): out[0..3] are the diffuse,
  * specular, reflective and (with transmission) transmissive colours as
- * 8-bit sRGB RGB textures, malloc'd pixels, or pixels NULL where the map
- * is black everywhere.  *m is the material they multiply: 1 in the mapped
- * colours, 0 in the black ones, the rest wt_pbr_material's for f, its
- * shininess that of the mean roughness (one exponent per material).
- * 0, or -1 with a message (out of memory; nothing allocated). */
-#define WT_PBR_MAPS 4
+ * 8-bit sRGB RGB textures, out[4] the Phong exponent over its largest as
+ * a float texture (for RT_MAP_SHININESS); malloc'd pixels, or pixels
+ * NULL where a colour is black everywhere or the exponent the same
+ * everywhere.  *m is the material they multiply: 1 in the mapped
+ * colours, 0 in the black ones, the largest exponent, the rest
+ * wt_pbr_material's for f.  0, or -1 with a message (out of memory;
+ * nothing allocated). */
+#define WT_PBR_MAPS 5
 int wt_pbr_bake(const wt_pbr *f, const rt_texture *base, const rt_texture *mr, rt_texture out[WT_PBR_MAPS],
                 rt_material *m, char *err, size_t err_size);
 
