@@ -185,14 +185,14 @@ static rt_status build_extensions(rt_scene *s, rt_camera *cam)
 typedef struct {
     const char *name;
     builder build;
-    rt_capacity cap;    /* materials, spheres, planes, triangles, normals, polygons, vertices, cones, lights; no meshes */
+    rt_capacity cap;    /* by field name: a new capacity field is 0 here without an edit */
 } builtin_entry;
 
 static const builtin_entry builtins[] = {
-    {"default", build_default, {4, 3, 1, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"lights", build_lights, {2, 3, 1, 0, 0, 0, 0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"mirrors", build_mirrors, {3, 1, 3, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}},
-    {"extensions", build_extensions, {5, 5, 1, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0}},
+    {"default", build_default, {.materials = 4, .spheres = 3, .planes = 1, .lights = 3}},
+    {"lights", build_lights, {.materials = 2, .spheres = 3, .planes = 1, .lights = 5}},
+    {"mirrors", build_mirrors, {.materials = 3, .spheres = 1, .planes = 3, .lights = 1}},
+    {"extensions", build_extensions, {.materials = 5, .spheres = 5, .planes = 1, .lights = 2, .textures = 3}},
 };
 #define BUILTIN_COUNT ((int32_t)(sizeof builtins / sizeof builtins[0]))
 
