@@ -37,8 +37,12 @@ ALL_CFLAGS := $(WARN) $(CPPFLAGS) $(CFLAGS) -Iinclude -fPIC -D_POSIX_C_SOURCE=20
 # the library (the header says so to the compiler when WHITTED_BUILD is set).
 CORE_CFLAGS = $(ALL_CFLAGS) -fvisibility=hidden -DWHITTED_BUILD
 PKG_CONFIG ?= pkg-config
-PNG_CFLAGS = $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
-PNG_LIBS = $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null) $(JPEG_LIBS)
+# libpng is required (`make deps`), except that PNG_FOUND=0 builds the tools
+# without it (the portable wheel, mk/python.mk): .png files are then
+# refused with a message and wt_png_available() says 0.
+PNG_FOUND ?= 1
+PNG_CFLAGS = $(if $(filter 1,$(PNG_FOUND)),-DWT_HAVE_PNG $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null))
+PNG_LIBS = $(if $(filter 1,$(PNG_FOUND)),$(shell $(PKG_CONFIG) --libs libpng 2>/dev/null)) $(JPEG_LIBS)
 # JPEG textures (tools/texture_file.c) when libjpeg(-turbo) is installed;
 # without it the tools say so for .jpg files.  Folded into the PNG
 # variables, which every tools link line already uses.
@@ -128,6 +132,9 @@ NEED_CHECK := deps
 else
 NEED_PNG := have-png
 NEED_CHECK := have-check
+endif
+ifneq ($(PNG_FOUND),1)
+NEED_PNG :=
 endif
 
 $(B)/core/%.o: src/%.c | $(B)/core

@@ -11,7 +11,9 @@
 #include <string.h>
 #include <unistd.h>
 #include <sys/stat.h>
+#ifdef WT_HAVE_PNG
 #include <png.h>
+#endif
 #include "whitted_tools.h"
 
 float wt_srgb_encode(float x)
@@ -99,7 +101,7 @@ void wt_image_to_8bit(const rt_image *img, int32_t encoding, unsigned char *out)
 }
 
 /* 16-bit codes, big-endian as PNG and PPM store them. */
-static void image_to_16bit(const rt_image *img, int32_t encoding, unsigned char *out)
+void wt_image_to_16bit(const rt_image *img, int32_t encoding, unsigned char *out)
 {
     size_t i, n = (size_t)img->width * (size_t)img->height * 3;
     for (i = 0; i < n; i++) {
@@ -125,6 +127,16 @@ static const char *ext_of(const char *path)
     return dot && !(slash && slash > dot) ? dot + 1 : "";
 }
 
+int wt_png_available(void)
+{
+#ifdef WT_HAVE_PNG
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+#ifdef WT_HAVE_PNG
 static int write_png(FILE *f, const rt_image *img, unsigned char *rgb, int bits, int32_t encoding)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
@@ -155,6 +167,14 @@ static int write_png(FILE *f, const rt_image *img, unsigned char *rgb, int bits,
     png_destroy_write_struct(&png, &info);
     return 0;
 }
+#else
+/* Not reached: check_options refuses .png first. */
+static int write_png(FILE *f, const rt_image *img, unsigned char *rgb, int bits, int32_t encoding)
+{
+    (void)f; (void)img; (void)rgb; (void)bits; (void)encoding;
+    return -1;
+}
+#endif
 
 /* The format of path's extension, or -1. */
 static int kind_of(const char *path)
@@ -186,6 +206,10 @@ static int check_options(const char *path, int kind, const wt_write_options *o, 
     }
     if ((o->depth || o->normal || o->object) && kind != 3) {
         snprintf(err, n, "%s: depth, normal and object layers need an .exr file", path);
+        return -1;
+    }
+    if (kind == 0 && !wt_png_available()) {
+        snprintf(err, n, "%s: this build has no PNG encoder (install libpng-dev and rebuild)", path);
         return -1;
     }
     if (kind == 3 && !wt_exr_available()) {
@@ -291,7 +315,7 @@ int wt_image_write_with(const rt_image *img, const char *path, const wt_write_op
         unsigned char *rgb = malloc(bytes);
         if (!rgb) rc = -1;
         else {
-            if (bits == 16) image_to_16bit(img, o->encoding, rgb);
+            if (bits == 16) wt_image_to_16bit(img, o->encoding, rgb);
             else wt_image_to_8bit(img, o->encoding, rgb);
             if (kind == 0) rc = write_png(f, img, rgb, bits, o->encoding);
             else {

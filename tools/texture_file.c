@@ -9,12 +9,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef WT_HAVE_PNG
 #include <png.h>
+#endif
 #ifdef WT_HAVE_JPEG
 #include <jpeglib.h>
 #endif
 #include "whitted_tools.h"
 
+#ifdef WT_HAVE_PNG
 /* From the file path, or from size bytes at mem (path then names it). */
 static int read_png(const char *path, const void *mem, size_t size, rt_texture *t, char *err, size_t n)
 {
@@ -47,6 +50,15 @@ static int read_png(const char *path, const void *mem, size_t size, rt_texture *
     t->pixels = px;
     return 0;
 }
+#else
+/* A PNG_FOUND=0 build (the portable Python wheel): no decoder. */
+static int read_png(const char *path, const void *mem, size_t size, rt_texture *t, char *err, size_t n)
+{
+    (void)mem; (void)size; (void)t;
+    snprintf(err, n, "%s: this build has no PNG decoder (install libpng-dev and rebuild)", path);
+    return -1;
+}
+#endif
 
 #ifdef WT_HAVE_JPEG
 typedef struct { struct jpeg_error_mgr mgr; jmp_buf jump; char msg[JMSG_LENGTH_MAX]; } jpeg_err;

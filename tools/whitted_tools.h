@@ -373,6 +373,13 @@ rt_status wt_camera_hits(const rt_scene *s, const rt_camera *cam, int32_t w, int
  * the first error of rt_occluded (entries before it written). */
 rt_status wt_occluded_many(const rt_scene *s, const rt_ray *rays, int32_t n, float tmin, float tmax,
                            int32_t *occluded);
+/* 1 when the tools were built with libpng (the default); a PNG_FOUND=0
+ * build (the portable Python wheel, mk/python.mk) refuses .png files, and
+ * the binding encodes PNG itself from wt_image_to_8bit/16bit's codes. */
+int wt_png_available(void);
+/* The 16-bit codes wt_image_write_with puts in a 16-bit PNG or PPM:
+ * width * height * 3 big-endian pairs in out (6 bytes a pixel). */
+void wt_image_to_16bit(const rt_image *img, int32_t encoding, unsigned char *out);
 
 #ifdef __cplusplus
 }

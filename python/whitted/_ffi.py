@@ -349,6 +349,8 @@ def _declare(lib, tlib):
         ("wt_image_write", c_int, [P(Image), c_char_p, c_char_p, c_size_t]),
         ("wt_image_write_with", c_int, [P(Image), c_char_p, P(WriteOptions), c_char_p, c_size_t]),
         ("wt_image_to_8bit", None, [P(Image), i32, c_void_p]),
+        ("wt_image_to_16bit", None, [P(Image), i32, c_void_p]),
+        ("wt_png_available", c_int, []),
         ("wt_exr_available", c_int, []),
         ("wt_camera_frame", c_int, [Vec3, Vec3, c_int32, c_int32, P(Camera)]),
         ("wt_exr_read_channel", c_int, [c_char_p, c_char_p, P(c_int32), P(c_int32),

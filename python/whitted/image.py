@@ -5,7 +5,10 @@ Image is a small wrapper, not an ndarray subclass: `img.pixels` is the
 gives it too; `img[y, x]`, `img.shape` and `img.dtype` pass through.  It
 carries the render's RenderStats, converts to 8-bit codes, saves through
 the C tools library (libpng, OpenEXR) and shows itself in Jupyter
-(_repr_png_).
+(_repr_png_).  Where the tools library was built without libpng (the
+portable manylinux2014 wheel), PNG files are encoded here with zlib from
+the same C-made codes: the pixels are the same, only the deflate stream
+differs.
 
 Encodings of 8- and 16-bit files: "srgb" (IEC 61966-2-1, tagged) or
 "linear" (the values as they are, round(255 v)).  An image's .encoding is
@@ -15,7 +18,9 @@ writes them), "srgb" for built-in and hand-built scenes (linear radiance).
 """
 import ctypes
 import os
+import struct
 import tempfile
+import zlib
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple, Union
 
@@ -280,6 +285,11 @@ def save_image(img: Any, path: PathLike, encoding: Optional[str] = None, bits: i
     if not os.path.isdir(folder):
         # Said here: the library's message would name its temporary file.
         raise FileNotFoundError("%s: No such file or directory (the folder %s does not exist)" % (os.fspath(path), folder))
+    if path.lower().endswith(".png") and not png_native():
+        if opts.depth or opts.normal or opts.object:   # NULL pointers are false
+            raise ValueError("%s: depth, normal and object layers need an .exr file" % path)
+        _write_atomic(path, _png_encode(arr, opts.encoding, bits))
+        return
     if _ffi.tools.wt_image_write_with(ctypes.byref(rt_image(arr)), os.fsencode(path),
                                       ctypes.byref(opts), err, len(err)) != 0:
         msg = err.value.decode(errors="replace")
@@ -290,11 +300,73 @@ def save_image(img: Any, path: PathLike, encoding: Optional[str] = None, bits: i
 
 def png_bytes(img: Any, encoding: Optional[str] = None) -> bytes:
     """The PNG file save_image would write, as bytes."""
+    if not png_native():
+        if encoding is None:
+            encoding = getattr(img, "encoding", None)
+        return _png_encode(as_linear(img, encoding=encoding), _encoding(encoding), 8)
     with tempfile.TemporaryDirectory(prefix="whitted-") as d:
         p = os.path.join(d, "image.png")
         save_image(img, p, encoding=encoding)
         with open(p, "rb") as f:
             return f.read()
+
+
+def png_native() -> bool:
+    """True when the tools library writes PNG through libpng; False in a
+    build without it (the portable wheel), where this module encodes PNG
+    with zlib instead (same pixels, same colour chunks)."""
+    return bool(_ffi.tools.wt_png_available())
+
+
+def _png_chunk(kind: bytes, body: bytes) -> bytes:
+    return struct.pack(">I", len(body)) + kind + body + \
+        struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+
+
+def _png_encode(arr: np.ndarray, encoding: int, bits: int) -> bytes:
+    """A PNG file of a linear (H, W, 3) float32 image: the codes the C
+    writer would store (wt_image_to_8bit / wt_image_to_16bit), RGB, no
+    interlace, each row Sub-filtered as the libpng path does, sRGB, gAMA
+    and cHRM chunks for sRGB (what libpng's png_set_sRGB_gAMA_and_cHRM
+    writes)."""
+    h, w = arr.shape[:2]
+    c_img = rt_image(arr)
+    if bits == 16:
+        codes = np.empty((h, w * 6), np.uint8)
+        _ffi.tools.wt_image_to_16bit(ctypes.byref(c_img), encoding, codes.ctypes.data)
+        bpp = 6
+    else:
+        codes = np.empty((h, w * 3), np.uint8)
+        _ffi.tools.wt_image_to_8bit(ctypes.byref(c_img), encoding, codes.ctypes.data)
+        bpp = 3
+    rows = np.empty((h, codes.shape[1] + 1), np.uint8)
+    rows[:, 0] = 1                                    # filter type Sub
+    rows[:, 1:bpp + 1] = codes[:, :bpp]
+    rows[:, bpp + 1:] = codes[:, bpp:] - codes[:, :-bpp]   # uint8 wraps mod 256, as Sub wants
+    out = [b"\x89PNG\r\n\x1a\n",
+           _png_chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, bits, 2, 0, 0, 0))]
+    if encoding != _ffi.WT_ENCODING_LINEAR:
+        out += [_png_chunk(b"sRGB", b"\x00"), _png_chunk(b"gAMA", struct.pack(">I", 45455)),
+                _png_chunk(b"cHRM", struct.pack(">8I", 31270, 32900, 64000, 33000, 30000, 60000,
+                                                15000, 6000))]
+    out += [_png_chunk(b"IDAT", zlib.compress(rows.tobytes(), 3)), _png_chunk(b"IEND", b"")]
+    return b"".join(out)
+
+
+def _write_atomic(path: str, data: bytes) -> None:
+    """data to path through a temporary file beside it, renamed on
+    success, as the C writer does: a failed write leaves no partial file."""
+    tmp = "%s.tmp%d" % (path, os.getpid())
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except OSError as e:
+        try:
+            os.remove(tmp)
+        except OSError:
+            pass
+        raise OSError("%s: could not write image (%s)" % (path, e.strerror or e)) from None
 
 
 _libc = ctypes.CDLL(None)
