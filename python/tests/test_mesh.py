@@ -183,6 +183,32 @@ def test_trimesh_mesh_is_add_mesh():
     assert np.array_equal(ia.pixels, ib.pixels)
 
 
+def test_trimesh_smooth_without_scipy_is_quiet(caplog):
+    # trimesh without scipy logs "unable to use sparse matrix, falling
+    # back!" with a traceback when it computes vertex normals, then gets
+    # them by a loop; add_trimesh(smooth=True) silences only that note.
+    try:
+        import scipy.sparse  # noqa: F401
+        pytest.skip("scipy is installed: trimesh has nothing to warn about")
+    except ImportError:
+        pass
+    import logging
+    caplog.set_level(logging.WARNING)
+    m = trimesh.creation.icosphere(subdivisions=2)
+    s = whitted.Scene.for_meshes(m, smooth=True)
+    s.add_trimesh(m, smooth=True)
+    assert not [r for r in caplog.records if "sparse" in r.getMessage()], caplog.text
+    # The normals are trimesh's own; on a fresh copy trimesh does warn (so
+    # the check above could fail).
+    fresh = trimesh.Trimesh(m.vertices.copy(), m.faces.copy())
+    normals = fresh.vertex_normals
+    assert [r for r in caplog.records if "sparse" in r.getMessage()]
+    assert np.allclose(normals, m.vertex_normals)
+    # A sphere's vertex normals point away from its centre.
+    unit = m.vertices / np.linalg.norm(m.vertices, axis=1)[:, None]
+    assert np.min(np.sum(unit * normals, axis=1)) > 0.99
+
+
 def test_trimesh_scene_becomes_instances():
     box = trimesh.creation.box(extents=(1, 0.5, 0.8))
     sc = trimesh.Scene()

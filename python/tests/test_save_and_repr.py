@@ -34,4 +34,4 @@ def test_repr_counts_meshes_and_instances():
     mesh = s.add_mesh(v, f, material=m)
     s.add_instance(mesh, np.hstack([np.eye(3), [[2.0], [0.0], [0.0]]]))
     r = repr(s)
-    assert "1 mesh" in r and "1 instance" in r, r
+    assert "1 mesh, 1 instance," in r, r   # not "1 meshe"

@@ -12,6 +12,7 @@ trimesh (pip install trimesh) is optional: add_trimesh takes a
 trimesh.Trimesh (one mesh) or a trimesh.Scene (each geometry once, each
 node that places it as an instance with the node's transform).
 """
+import logging
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -121,6 +122,35 @@ def _trimesh_colour(m: Any) -> Optional[Tuple[float, float, float]]:
         return None
     c = np.asarray(c, dtype=float)[:3] / 255.0
     return (float(c[0]), float(c[1]), float(c[2]))
+
+
+class _NoSparseFallbackNote(logging.Filter):
+    """Drops trimesh's "unable to use sparse matrix, falling back!"
+    warning (logged with a traceback when scipy is missing)."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "unable to use sparse matrix" not in record.getMessage()
+
+
+def trimesh_vertex_normals(g: Any) -> np.ndarray:
+    """g.vertex_normals (the file's, or trimesh's angle-weighted ones).
+    trimesh computes them with scipy.sparse when it can; without scipy it
+    logs a warning with a full traceback and computes the same normals by a
+    loop.  Here that warning is silenced (only it, and only where scipy is
+    missing): installing scipy is a speed-up, not a fix."""
+    try:
+        import scipy.sparse  # noqa: F401
+        return np.asarray(g.vertex_normals)
+    except ImportError:
+        pass
+    import trimesh.geometry
+    log = getattr(trimesh.geometry, "log", None) or logging.getLogger("trimesh")
+    quiet = _NoSparseFallbackNote()
+    log.addFilter(quiet)
+    try:
+        return np.asarray(g.vertex_normals)
+    finally:
+        log.removeFilter(quiet)
 
 
 def add_trimesh(scene: Any, mesh: Any, material: Optional[int] = None, smooth: bool = False) -> List[int]:

@@ -535,7 +535,7 @@ class Scene:
         if material is None:
             c = _mesh._trimesh_colour(g)
             material = self.add_material(c if c is not None else 0.8)
-        return self.add_mesh(g.vertices, g.faces, normals=g.vertex_normals if smooth else None,
+        return self.add_mesh(g.vertices, g.faces, normals=_mesh.trimesh_vertex_normals(g) if smooth else None,
                              uvs=_mesh._trimesh_uvs(g), material=material)
 
     def add_point_light(self, position: Vec, color: Vec = 1.0, falloff: Union[str, int] = "none"
@@ -838,7 +838,7 @@ class Scene:
 
     def __repr__(self) -> str:
         c = self.counts()
-        parts = ["%d %s" % (c[k], k if c[k] > 1 else k[:-1])
+        parts = ["%d %s" % (c[k], k if c[k] > 1 else {"meshes": "mesh"}.get(k, k[:-1]))
                  for k in ("spheres", "planes", "triangles", "polygons", "cones", "meshes", "instances",
                            "lights")
                  if c.get(k)]
