@@ -13,7 +13,8 @@ Camera      pinhole camera (eye, at, up, fov in degrees)
 Image       a render: .pixels (H, W, 3) float32 linear, .stats, .save()
 Hits        batch query results, a dict of arrays (t, point, normal, ...)
 save_image, to_srgb8, to_8bit    image files (.png .ppm .pfm .exr) and 8-bit
-            codes of any (H, W, 3) array; read_exr_channel, exr_available
+            codes of any (H, W, 3) array; read_exr_channel, exr_available,
+            png_native (False on the portable wheel: PNG encoded in Python)
 WhittedError           base of the exceptions (whitted.errors lists them)
 
 Arrays in are (..., 3) for points and directions; float64 is converted to
@@ -27,8 +28,8 @@ from .errors import (CancelledError, CapacityError, InvalidArgumentError,  # noq
                      NotFoundError, ParseError, SceneStateError, STATUS_NAMES, WhittedError,
                      WhittedLibraryError)
 from .hits import Hit, Hits, KIND_NAMES
-from .image import (Image, RenderStats, exr_available, read_exr_channel, save_image, to_8bit,
-                    to_srgb8)
+from .image import (Image, RenderStats, exr_available, png_native, read_exr_channel, save_image,
+                    to_8bit, to_srgb8)
 from .scene import DEFAULT_CAPACITY, Camera, Scene, builtin_names
 
 __version__: str = _ffi.lib.rt_version_string().decode()
@@ -44,6 +45,6 @@ def cpu_count() -> int:
 # __all__, so help(whitted) does not repeat BaseException's methods for
 # each of them; help(whitted.errors) shows the hierarchy.
 __all__ = ["Scene", "Camera", "Image", "Hit", "Hits", "RenderStats", "save_image", "to_srgb8",
-           "to_8bit", "read_exr_channel", "exr_available", "builtin_names", "cpu_count",
+           "to_8bit", "read_exr_channel", "exr_available", "png_native", "builtin_names", "cpu_count",
            "WhittedError", "KIND_NAMES", "DEFAULT_CAPACITY",
            "library_path", "__version__"]
