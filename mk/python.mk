@@ -55,6 +55,9 @@ wheel: all
 	$(MAKE) --no-print-directory B=$(WHEEL_PORTABLE_B) CC='$(ZIG_CC)' AVX2_TU=$(AVX2_TU) PNG_FOUND=0 EXR_FOUND=0 \
 	  JPEG_FOUND= ASSIMP_CFLAGS= ASSIMP_LIBS= LDLIBS="$$(gcc -print-libgcc-file-name)" \
 	  $(WHEEL_PORTABLE_B)/libwhitted.so.$(VERSION) $(WHEEL_PORTABLE_B)/libwhitted_tools.so.$(VERSION)
+	@# The Makefile's AVX2 probe (`-c - -o /dev/null`) still runs in the sub-make, and zig
+	@# writes its object to ./-.o whatever -o says.
+	rm -f -- -.o
 	WHITTED_LIB=$(CURDIR)/$(WHEEL_PORTABLE_B)/libwhitted.so $(WHEEL_ENV)/bin/python -m pip wheel -q \
 	  --no-deps -w $(B)/py-wheel-raw-portable ./python
 	PATH=$(CURDIR)/$(WHEEL_ENV)/bin:$$PATH $(WHEEL_ENV)/bin/auditwheel repair \

@@ -145,3 +145,18 @@ def test_python_png_refusals_and_atomicity(tmp_path, python_png):
     finally:
         os.chmod(keep, 0o700)
     assert (keep / "k.png").read_bytes() == before and os.listdir(keep) == ["k.png"]
+
+
+@pytest.mark.skipif(wimage.png_native(), reason="the full build: EXR/models may be there")
+def test_portable_build_names_the_full_wheel(tmp_path):
+    # What a portable build lacks says which wheel has it (a wheel user
+    # cannot "install libopenexr-dev and rebuild").
+    if not whitted.exr_available():
+        with pytest.raises(ValueError, match="manylinux_2_34 wheel has it"):
+            whitted.save_image(np.zeros((2, 2, 3), np.float32), tmp_path / "a.exr")
+    from whitted.model_file import have_assimp
+    if not have_assimp():
+        p = tmp_path / "t.obj"
+        p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+        with pytest.raises(whitted.WhittedError, match="built without Assimp.*manylinux_2_34 wheel"):
+            whitted.Scene.from_file(p)

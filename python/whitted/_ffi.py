@@ -369,6 +369,17 @@ lib, tools, LIB_PATH = _load()
 _declare(lib, tools)
 
 
+def portable_hint(msg):
+    """msg, with a word on the wheels where the library is the portable
+    build (no libpng: manylinux2014) and msg says "rebuild" (a feature it
+    was built without): a wheel user cannot rebuild, but can install the
+    full wheel."""
+    if tools.wt_png_available() or "rebuild" not in msg:
+        return msg
+    return msg + "; this is the portable whitted wheel (manylinux2014): the manylinux_2_34 " \
+        "wheel has it, on glibc 2.34 or later (python/README.md, Install)"
+
+
 # ---------------------------------------------------------------- helpers
 def fail(code, message=None):
     """The WhittedError subclass for status code (errors.py); message

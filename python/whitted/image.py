@@ -294,7 +294,7 @@ def save_image(img: Any, path: PathLike, encoding: Optional[str] = None, bits: i
                                       ctypes.byref(opts), err, len(err)) != 0:
         msg = err.value.decode(errors="replace")
         if "need an .exr" in msg or "16 bits is for" in msg or "no OpenEXR" in msg:
-            raise ValueError(msg)
+            raise ValueError(_ffi.portable_hint(msg))
         raise OSError(msg)
 
 

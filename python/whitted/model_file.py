@@ -65,7 +65,7 @@ def load(cls, path, width=None, height=None, spd=False, extra=None):
     t = _ffi.tools
     m = t.wt_model_open(path.encode(), err, len(err))
     if not m:
-        raise WhittedError(RT_ERR_PARSE, err.value.decode(errors="replace"))
+        raise WhittedError(RT_ERR_PARSE, _ffi.portable_hint(err.value.decode(errors="replace")))
     try:
         notes = [n for n in (t.wt_model_notes(m) or b"").decode(errors="replace").split("\n") if n]
         counts = (c_int32 * 6)()
