@@ -23,7 +23,7 @@
  *              and random segments in its box, against Embree's instances
  *              of a scene holding the mesh (RTC_GEOMETRY_TYPE_INSTANCE,
  *              its memory monitor the same way).  -group M: the mesh cut
- *              into M meshes (runs of triangles) made one group
+ *              into M meshes (sectors round its ring) made one group
  *              (rt_scene_add_group) and the instances place the group,
  *              for the cost of the group level; Embree's instanced scene
  *              then holds the M geometries.
@@ -200,6 +200,22 @@ static void placement(int k, int g, float xf[12])
     xf[0] = (float)(c * sx); xf[2] = (float)s; xf[3] = (float)(3.0 * (k % g));
     xf[5] = (float)sy; xf[7] = (float)(0.2 * (k % 7));
     xf[8] = (float)(-s * sx); xf[10] = (float)c; xf[11] = (float)(3.0 * (k / g));
+}
+
+/* The torus's triangles reordered sector by sector round its ring (nu
+ * quads round it), so that the runs of triangles the parts take are
+ * separate pieces, as a model's parts are. */
+static void sector_order(mesh *m, int nu, uint32_t parts)
+{
+    uint32_t *ix = xmalloc(3 * sizeof(uint32_t) * m->nt), k, t, o = 0;
+    for (k = 0; k < parts; k++)
+        for (t = 0; t < m->nt; t++)
+            if ((uint32_t)((t / 2) % (uint32_t)nu) * parts / (uint32_t)nu == k) {
+                memcpy(ix + 3 * (size_t)o, m->ix + 3 * (size_t)t, 3 * sizeof(uint32_t));
+                o++;
+            }
+    free(m->ix);
+    m->ix = ix;
 }
 
 static rt_scene *instanced_scene(const mesh *m, uint32_t k, uint32_t parts, void **mem, size_t *bytes, double *commit_s)
@@ -428,6 +444,7 @@ int main(int argc, char **argv)
     if (instances) {
         if (instances < 2 || parts > 64) { fprintf(stderr, "mesh_bench: -instances 2.. and -group 0..64\n"); return 2; }
         make_torus(&m, n_set ? n : 158);
+        if (parts) sector_order(&m, 2 * (n_set ? n : 158), parts);
         return instances_main(&m, instances, parts, passes, nrand, w);
     }
     make_torus(&m, n);
