@@ -38,6 +38,20 @@ def test_the_scene_keeps_the_array_alive():
     assert np.allclose(s.render(4, 4, camera=cam)[2, 2], 0.5, atol=1e-6)
 
 
+def test_shininess_map_multiplies_the_exponent():
+    def render(shininess, factor=None):
+        s = whitted.Scene()
+        m = s.add_material(diffuse=0.2, specular=0.8, shininess=shininess)
+        if factor is not None:
+            s.set_material_map(m, "shininess", s.add_texture(np.full((1, 1), factor, np.float32)))
+        s.add_sphere((0, 0, 0), 1.3, m)
+        s.add_point_light((2, 3, 6))
+        return s.render(24, 18, camera=whitted.Camera(eye=(0, 0, 5), fov=40))
+    mapped, plain, other = (np.asarray(render(*a)) for a in ((40, 0.25), (10,), (40,)))
+    assert np.abs(mapped - plain).max() < 1e-6
+    assert np.abs(mapped - other).max() > 0.05
+
+
 def test_bad_textures_are_refused():
     s = whitted.Scene()
     with pytest.raises(whitted.WhittedError, match="channels"):

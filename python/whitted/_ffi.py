@@ -123,7 +123,7 @@ RT_TEX_IMAGE, RT_TEX_CHECKER, RT_TEX_NOISE = 0, 1, 2
 TEXEL_FORMATS = ("u8_srgb", "u8_linear", "f32")
 WRAP_NAMES = ("repeat", "clamp")
 TEXFILTER_NAMES = ("bilinear", "nearest")
-MAP_SLOTS = ("ambient", "diffuse", "specular", "reflective", "transmissive", "bump", "normal")
+MAP_SLOTS = ("ambient", "diffuse", "specular", "reflective", "transmissive", "bump", "normal", "shininess")
 
 
 class WriteOptions(Structure):

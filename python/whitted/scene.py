@@ -368,7 +368,8 @@ class Scene:
     def set_material_map(self, material, slot, texture, strength=1.0):
         """Takes a material's colour (slot "ambient", "diffuse", "specular",
         "reflective", "transmissive"; multiplied) or its bump ("bump",
-        height = strength x texture) or normal map ("normal") from a
+        height = strength x texture), normal map ("normal") or Phong
+        exponent ("shininess", multiplied by the first channel) from a
         texture; texture -1 removes it."""
         self._check(_ffi.lib.rt_scene_set_material_map(self._s, int(material), _ffi.MAP_SLOTS.index(slot),
                                                        int(texture), float(strength)), "set_material_map")
