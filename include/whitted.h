@@ -542,6 +542,23 @@ typedef void (*rt_task_fn)(void *ctx, int32_t index);
 typedef void (*rt_task_runner)(void *ud, rt_task_fn fn, void *ctx, int32_t count);
 rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud);
 
+/* After a commit, the block rt_scene_bytes sized is mostly the build's:
+ * its scratch (the binary tree and boxes, 88 bytes a primitive) and room
+ * for the worst-case tree (a wide node per primitive).  rt_scene_compact
+ * moves the tree's live parts (nodes in use, leaf references and leaf
+ * blocks) to the front, so that from then on only the first *bytes bytes
+ * of the block given to rt_scene_init are needed: the rest may be given
+ * back (realloc(mem, *bytes)).  Renders, queries, updates and refits work
+ * as before, with the same results; a rebuild (a commit after updates)
+ * needs the full block and is refused (RT_ERR_NO_MEMORY).  Not committed,
+ * or updated since: RT_ERR_NOT_COMMITTED.  Again: nothing moves. */
+rt_status rt_scene_compact(rt_scene *s, size_t *bytes);
+/* A compacted scene whose first *bytes bytes were moved to mem (realloc
+ * returned another address, or memcpy to a new block): *out is its handle
+ * there; the old one is dead.  RT_ERR_INVALID_ARG if mem holds no
+ * compacted scene. */
+rt_status rt_scene_relocate(void *mem, rt_scene **out);
+
 /* ---- textures (any colour of a material, bump and normal maps) */
 
 #define RT_TEX_IMAGE   0  /* texels in caller memory */

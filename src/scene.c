@@ -1,6 +1,7 @@
 /* scene.c -- the scene inside the caller's block: sizing, init, adds.
  * Every add validates everything before it writes anything, so a failed
  * add leaves the scene exactly as it was. */
+#include <stddef.h>
 #include <string.h>
 #include <stdio.h>
 #include "scene_layout.h"
@@ -133,6 +134,38 @@ size_t rt_scene_bytes(const rt_capacity *cap)
     return l.end;
 }
 
+/* Every section pointer from the layout (rt_scene_init, rt_scene_relocate);
+ * 0 if the groups' nodes are not where the layout says (cannot happen). */
+static int set_sections(rt_scene *s, unsigned char *base, const layout *l)
+{
+    const rt_capacity *cap = &s->cap;
+    s->materials = (rt_material *)(void *)(base + l->materials);
+    s->lights = (rt_light *)(void *)(base + l->lights);
+#define KIND_AT(NAME, name, type, array, refs, kernels) s->array = (type *)(void *)(base + l->array);
+#define POOL_AT(array, type, per) s->array = (type *)(void *)(base + l->array);
+    KIND_TABLE(KIND_AT, POOL_AT)
+#undef KIND_AT
+#undef POOL_AT
+    s->instances = (prim_instance *)(void *)(base + l->instances);
+    s->mesh_vertices = (rt_vec3 *)(void *)(base + l->mesh_vertices);
+    s->mesh_indices = (uint32_t *)(void *)(base + l->mesh_indices);
+    s->mesh_normals = (rt_vec3 *)(void *)(base + l->mesh_normals);
+    s->mesh_uvs = (float *)(void *)(base + l->mesh_uvs);
+    s->mesh_materials = (int32_t *)(void *)(base + l->mesh_materials);
+    s->mesh_heap = base + l->mesh_heap;
+    s->mesh_heap_bytes = l->mesh_heap_bytes;
+    s->groups = (prim_group *)(void *)(base + l->groups);
+    s->group_members = (uint32_t *)(void *)(base + l->group_members);
+    s->textures = cap->textures ? (prim_texture *)(void *)(base + l->textures) : NULL;
+    s->maps = cap->textures ? (material_maps *)(void *)(base + l->maps) : NULL;
+    s->nodes = (bvh_node *)(void *)(base + l->nodes);
+    s->wide = (wide_node *)(void *)(base + l->wide);
+    s->refs = (uint32_t *)(void *)(base + l->refs);
+    s->build_boxes = (bvh_box *)(void *)(base + l->boxes);
+    s->pool = (pool_unit *)(void *)(base + l->nodes);
+    return group_nodes_of(s) == (wide_node *)(void *)(base + l->group_nodes);
+}
+
 rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
                             uint32_t abi_check, rt_scene **out)
 {
@@ -151,31 +184,8 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->magic = SCENE_MAGIC;
     s->cap = *cap;
     s->ambient = v3(0.1f, 0.1f, 0.1f);
-    s->materials = (rt_material *)(void *)(base + l.materials);
-    s->lights = (rt_light *)(void *)(base + l.lights);
-#define KIND_AT(NAME, name, type, array, refs, kernels) s->array = (type *)(void *)(base + l.array);
-#define POOL_AT(array, type, per) s->array = (type *)(void *)(base + l.array);
-    KIND_TABLE(KIND_AT, POOL_AT)
-#undef KIND_AT
-#undef POOL_AT
-    s->instances = (prim_instance *)(void *)(base + l.instances);
-    s->mesh_vertices = (rt_vec3 *)(void *)(base + l.mesh_vertices);
-    s->mesh_indices = (uint32_t *)(void *)(base + l.mesh_indices);
-    s->mesh_normals = (rt_vec3 *)(void *)(base + l.mesh_normals);
-    s->mesh_uvs = (float *)(void *)(base + l.mesh_uvs);
-    s->mesh_materials = (int32_t *)(void *)(base + l.mesh_materials);
-    s->mesh_heap = base + l.mesh_heap;
-    s->mesh_heap_bytes = l.mesh_heap_bytes;
-    s->groups = (prim_group *)(void *)(base + l.groups);
-    s->group_members = (uint32_t *)(void *)(base + l.group_members);
-    if (group_nodes_of(s) != (wide_node *)(void *)(base + l.group_nodes)) return RT_ERR_RANGE;   /* cannot happen */
-    s->textures = cap->textures ? (prim_texture *)(void *)(base + l.textures) : NULL;
-    s->maps = cap->textures ? (material_maps *)(void *)(base + l.maps) : NULL;
-    s->nodes = (bvh_node *)(void *)(base + l.nodes);
-    s->wide = (wide_node *)(void *)(base + l.wide);
-    s->refs = (uint32_t *)(void *)(base + l.refs);
-    s->build_boxes = (bvh_box *)(void *)(base + l.boxes);
-    s->pool = (pool_unit *)(void *)(base + l.nodes);
+    s->base_offset = (size_t)(base - (unsigned char *)mem);
+    if (!set_sections(s, base, &l)) return RT_ERR_RANGE;   /* cannot happen */
     s->pool_cap = (uint32_t)((l.scratch_end - l.nodes) / sizeof(pool_unit) < 0xffffffffu
                              ? (l.scratch_end - l.nodes) / sizeof(pool_unit) : 0xffffffffu);
     s->bytes_total = l.end;
@@ -183,6 +193,75 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     return RT_OK;
 }
 
+static size_t align_up(size_t n) { return (n + ALIGN - 1) / ALIGN * ALIGN; }
+
+rt_status rt_scene_compact(rt_scene *s, size_t *bytes)
+{
+    unsigned char *base = (unsigned char *)s;
+    if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
+    if (s->committed != 1)
+        return rti_scene_fail(s, RT_ERR_NOT_COMMITTED, "compact: %s", s->committed
+                              ? "the scene has updates: rt_scene_refit or rt_scene_commit first"
+                              : "commit the scene first");
+    if (!s->compacted) {
+        /* After the wide nodes in use, down over their unused room: the
+         * references, then the leaf blocks from the dead scratch. */
+        size_t refs_at = align_up((size_t)((unsigned char *)(s->wide + s->wide_count) - base));
+        size_t pool_at = align_up(refs_at + (size_t)s->ref_count * sizeof(uint32_t));
+        memmove(base + refs_at, s->refs, (size_t)s->ref_count * sizeof(uint32_t));
+        memmove(base + pool_at, s->pool, (size_t)s->pool_used * sizeof(pool_unit));
+        s->refs = (uint32_t *)(void *)(base + refs_at);
+        s->pool = (pool_unit *)(void *)(base + pool_at);
+        s->refs_at = refs_at;
+        s->pool_at = pool_at;
+        s->nodes = NULL;
+        s->build_boxes = NULL;
+        s->pool_cap = s->pool_used;
+        s->bytes_total = align_up(pool_at + (size_t)s->pool_used * sizeof(pool_unit));
+        s->compacted = 1;
+        /* The alignment slack before the scene: zero, so that
+         * rt_scene_relocate finds the scene's first bytes past it. */
+        memset(base - s->base_offset, 0, s->base_offset);
+    }
+    if (bytes) *bytes = s->base_offset + s->bytes_total + ALIGN;
+    return RT_OK;
+}
+
+rt_status rt_scene_relocate(void *mem, rt_scene **out)
+{
+    unsigned char *m = (unsigned char *)mem, *base;
+    size_t k, total, offset;
+    int32_t compacted;
+    uint32_t magic = 0;
+    rt_scene *s;
+    layout l;
+    if (!out) return RT_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!m) return RT_ERR_INVALID_ARG;
+    for (k = 0; k < ALIGN; k++) {
+        memcpy(&magic, m + k, sizeof magic);
+        if (magic == SCENE_MAGIC) break;
+    }
+    if (k == ALIGN) return RT_ERR_INVALID_ARG;
+    /* Read where it landed (maybe not aligned), then moved to the aligned
+     * place the block's ALIGN bytes of slack leave room for. */
+    memcpy(&compacted, m + k + offsetof(rt_scene, compacted), sizeof compacted);
+    memcpy(&offset, m + k + offsetof(rt_scene, base_offset), sizeof offset);
+    memcpy(&total, m + k + offsetof(rt_scene, bytes_total), sizeof total);
+    if (compacted != 1 || offset != k) return RT_ERR_INVALID_ARG;
+    base = m + (ALIGN - (uintptr_t)m % ALIGN) % ALIGN;
+    if (base != m + k) memmove(base, m + k, total);
+    s = (rt_scene *)(void *)base;
+    if (!make_layout(&s->cap, &l) || !set_sections(s, base, &l)) return RT_ERR_RANGE;   /* cannot happen */
+    s->refs = (uint32_t *)(void *)(base + s->refs_at);
+    s->pool = (pool_unit *)(void *)(base + s->pool_at);
+    s->nodes = NULL;
+    s->build_boxes = NULL;
+    s->base_offset = (size_t)(base - m);
+    memset(m, 0, s->base_offset);
+    *out = s;
+    return RT_OK;
+}
 
 rt_status rti_scene_fail(rt_scene *s, rt_status code, const char *fmt, ...)
 {
@@ -630,6 +709,9 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     sah_runner runner;
     if (!scene_valid(s)) return RT_ERR_INVALID_ARG;
     if (s->committed == 1) return RT_OK;
+    if (s->compacted)
+        return rti_scene_fail(s, RT_ERR_NO_MEMORY, "commit: the scene was compacted (rt_scene_compact) and a rebuild "
+                              "needs the build's scratch: rt_scene_refit, or build the scene again");
     /* A rebuild after updates (committed == 2): which mesh triangles are
      * degenerate follows the new positions. */
     if (s->committed == 2) {

@@ -69,7 +69,10 @@ struct rt_scene {
     uint32_t node_count;
     uint32_t wide_count;
     uint32_t ref_count;
-    size_t bytes_total;
+    size_t bytes_total;         /* of the block from the scene on; after rt_scene_compact, what is kept */
+    size_t base_offset;         /* the scene's bytes from the start of the caller's block (alignment) */
+    int32_t compacted;          /* rt_scene_compact ran: no scratch, refs and pool moved down */
+    size_t refs_at, pool_at;    /* there, from the scene's first byte */
     struct {                    /* rt_scene_savepoint */
         rt_capacity used;
         int32_t objects, set;

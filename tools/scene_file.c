@@ -84,6 +84,29 @@ static unsigned long long memory_available(void)
     return kb * 1024ull;
 }
 
+/* A large scene gives back what its commit no longer needs
+ * (rt_scene_compact: the build's scratch and unused node room, about
+ * two thirds of a block of triangles or spheres).  Small ones keep their
+ * block as it is: their speed was measured with its section offsets
+ * (docs/performance-notes.md, "Wide-node capacity"). */
+#define SHRINK_MIN_BYTES ((size_t)16 << 20)
+static void shrink_block(wt_scene *ws)
+{
+    size_t kept;
+    void *nb;
+    rt_scene *s;
+    if (rt_scene_compact(ws->scene, &kept) != RT_OK || ws->bytes - kept < SHRINK_MIN_BYTES || kept > ws->bytes)
+        return;
+    if (!(nb = realloc(ws->block, kept))) return;   /* the old block is still whole */
+    if (nb != ws->block) {
+        /* realloc copied the first kept bytes: the scene takes them up */
+        if (rt_scene_relocate(nb, &s) != RT_OK) abort();   /* cannot happen: they are a compacted scene */
+        ws->scene = s;
+    }
+    ws->block = nb;
+    ws->bytes = kept;
+}
+
 static int make_block(wt_scene *ws, const rt_capacity *cap, const char *name, char *err, size_t n)
 {
     rt_status e;
@@ -184,6 +207,7 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    shrink_block(ws);
     if (ws->info.skipped_polygons)
         add_note(ws, "note: %s: skipped %ld zero-area 'p' polygons (they cover nothing; first at line %ld)",
                  base_name(path), (long)ws->info.skipped_polygons, (long)ws->info.skipped_line);
@@ -454,6 +478,7 @@ int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t h
     }
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
+    shrink_block(ws);
     return 0;
 }
 

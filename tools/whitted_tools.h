@@ -143,7 +143,10 @@ int wt_texture_read(const char *path, rt_texture *t, char *err, size_t err_size)
 int wt_texture_decode(const void *bytes, size_t size, const char *name, rt_texture *t, char *err, size_t err_size);
 
 /* A scene loaded from a file or a built-in: owns its malloc'd block and
- * the decoded texture images an NFF file named (`ft ... image`). */
+ * the decoded texture images an NFF file named (`ft ... image`).  A file's
+ * scene whose commit leaves 16 MiB or more of the block unused is
+ * compacted (rt_scene_compact) and its block shrunk to bytes: it renders
+ * and refits, but does not rebuild. */
 typedef struct {
     void *block;
     size_t bytes;
