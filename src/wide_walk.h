@@ -64,25 +64,33 @@ static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, con
 {
     while (w->top > 0) {
         walk_entry e = w->stack[--w->top];
-        const wide_node *n;
-        float tn[NODE_W];
-        int mask, m = 0, order[NODE_W], k;
-        if (e.t > tmax) continue;       /* the interval shrank past it */
-        if (e.count) { *child = e.child; *count = e.count; return 1; }
-        n = &nodes[e.child];
-        mask = box_test(n, br, tmin, tmax, tn);
-        (*visits)++;
-        for (; mask; mask &= mask - 1) {
-            int j = m++;
-            k = lowest_bit(mask);
-            while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-            order[j] = k;
-        }
-        for (k = 0; k < m; k++) {
-            walk_entry *s = &w->stack[w->top++];
-            s->child = n->child[order[k]];
-            s->count = n->count[order[k]];
-            s->t = tn[order[k]];
+        /* The nearest hit child is taken on at once instead of being
+         * pushed and popped again: the same order, one push less. */
+        for (;;) {
+            const wide_node *n;
+            float tn[NODE_W];
+            int mask, m = 0, order[NODE_W], k;
+            if (e.t > tmax) break;      /* the interval shrank past it */
+            if (e.count) { *child = e.child; *count = e.count; return 1; }
+            n = &nodes[e.child];
+            mask = box_test(n, br, tmin, tmax, tn);
+            (*visits)++;
+            if (!mask) break;
+            for (; mask; mask &= mask - 1) {
+                int j = m++;
+                k = lowest_bit(mask);
+                while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                order[j] = k;
+            }
+            for (k = 0; k < m - 1; k++) {
+                walk_entry *s = &w->stack[w->top++];
+                s->child = n->child[order[k]];
+                s->count = n->count[order[k]];
+                s->t = tn[order[k]];
+            }
+            e.child = n->child[order[m - 1]];
+            e.count = n->count[order[m - 1]];
+            e.t = tn[order[m - 1]];
         }
     }
     return 0;
