@@ -37,10 +37,12 @@ static rt_vec3 rand_dir(uint32_t *g)
     return V((float)(x * 2 - 1), (float)(y * 2 - 1), (float)(z * 2 - 1));
 }
 
-static void compare_builds(const char *name)
+/* Both builds on one scene, rays from cam.from towards cam.at and random
+ * ones: closest, any and transmittance shadow hits to the bit, and the
+ * same counts of work. */
+static void compare_scene(const rt_scene *s, const rt_camera *cam_in)
 {
-    rt_camera cam = {0};
-    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
+    rt_camera cam = *cam_in;
     uint32_t g = 2024u;
     int i, hits = 0, blocked = 0;
     rt_stats sa, sb;
@@ -85,6 +87,58 @@ static void compare_builds(const char *name)
         fprintf(stderr, "check_traverse: no AVX2 build or CPU here; both names ran the baseline\n");
 }
 
+static void compare_builds(const char *name)
+{
+    rt_camera cam = {0};
+    rt_scene *s = load_spd(name, &cam, big_block, sizeof big_block);
+    compare_scene(s, &cam);
+}
+
+/* A bumpy grid as one indexed mesh, shown itself and by two instances
+ * (rotated and scaled; mirrored, in glass so shadow rays multiply
+ * through its triangles): the meshes' walks (mesh_traverse.c) of both
+ * builds. */
+#define MGRID 48
+static float mpos[3 * (MGRID + 1) * (MGRID + 1)];
+static uint32_t mix[6 * MGRID * MGRID];
+
+START_TEST(avx2_and_baseline_agree_on_meshes)
+{
+    static const float xf_a[12] = {0.8f, 0, 0.6f, 1.5f, 0, 1.2f, 0, 0.2f, -0.6f, 0, 0.8f, -0.5f};
+    static const float xf_b[12] = {-1, 0, 0, -1.4f, 0, 0.7f, 0.1f, 0.3f, 0, 0, 1, 0.6f};
+    rt_capacity c = {0};
+    rt_camera cam = {0};
+    rt_scene *s;
+    uint32_t g = 99u, nv = (MGRID + 1) * (MGRID + 1), nt = 2 * MGRID * MGRID, i, j, k = 0;
+    for (j = 0; j <= MGRID; j++)
+        for (i = 0; i <= MGRID; i++) {
+            float x = (float)i / MGRID * 2 - 1, z = (float)j / MGRID * 2 - 1;
+            float *p = &mpos[3 * (j * (MGRID + 1) + i)];
+            p[0] = x + (float)(test_urand(&g) - 0.5) * 0.02f;
+            p[1] = 0.3f * sinf(3 * x) * cosf(2 * z) + (float)test_urand(&g) * 0.05f;
+            p[2] = z;
+        }
+    for (j = 0; j < MGRID; j++)
+        for (i = 0; i < MGRID; i++) {
+            uint32_t a = j * (MGRID + 1) + i, b = a + 1, d = a + MGRID + 1, e = d + 1;
+            mix[k++] = a; mix[k++] = b; mix[k++] = e;
+            mix[k++] = a; mix[k++] = e; mix[k++] = d;
+        }
+    c.materials = 3; c.lights = 2; c.planes = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
+    c.instances = 2;
+    ck_assert_uint_le(rt_scene_bytes(&c), sizeof big_block);
+    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &c, &s), RT_OK);
+    test_add_stage(s, -1.0f);
+    ck_assert_int_eq(rt_scene_add_mesh(s, mpos, nv, NULL, NULL, mix, nt, 0, NULL, NULL), 1);
+    ck_assert_int_eq(rt_scene_add_instance(s, 1, xf_a, -1), 2);
+    ck_assert_int_eq(rt_scene_add_instance(s, 1, xf_b, 2), 3);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    cam.from = V(0.3f, 2.5f, 3.5f);
+    cam.at = V(0, 0, 0);
+    compare_scene(s, &cam);
+}
+END_TEST
+
 START_TEST(avx2_and_baseline_agree_on_triangles) { compare_builds("teapot2.nff"); compare_builds("gears2.nff"); }
 END_TEST
 START_TEST(avx2_and_baseline_agree_on_spheres_and_cones) { compare_builds("balls2.nff"); compare_builds("rings2.nff"); }
@@ -114,6 +168,7 @@ static Suite *traverse_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, avx2_and_baseline_agree_on_triangles);
     tcase_add_test(tc, avx2_and_baseline_agree_on_spheres_and_cones);
+    tcase_add_test(tc, avx2_and_baseline_agree_on_meshes);
     tcase_add_test(tc, tree_finds_the_nearest_of_all_primitives);
     suite_add_tcase(s, tc);
     return s;
