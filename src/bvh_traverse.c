@@ -72,6 +72,9 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
             for (i = child; i < end; i += (uint32_t)TRI4_UNITS)
                 if (rti_tri4_closest((const tri4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
                     *h = tmp; tmax = tmp.t; found = 1;
+                    /* The hit's completion reads the triangle's record,
+                     * a cache miss in a large scene: ask for it now. */
+                    walk_prefetch(&s->triangles[REF_INDEX(tmp.ref)], sizeof(prim_triangle));
                 }
         } else if (count & SPH4_LEAF) {
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)SPH4_UNITS;
@@ -79,6 +82,7 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
             for (i = child; i < end; i += (uint32_t)SPH4_UNITS)
                 if (rti_sph4_closest((const sph4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
                     *h = tmp; tmax = tmp.t; found = 1;
+                    walk_prefetch(&s->spheres[REF_INDEX(tmp.ref)], sizeof(prim_sphere));
                 }
         } else {
             for (i = child; i < child + count; i++)

@@ -35,6 +35,18 @@ static inline int lowest_bit(int m)
 #endif
 }
 
+/* Asks for the cache lines of bytes [p, p + n) (n <= 128) ahead of their
+ * use; no effect on any result. */
+static inline void walk_prefetch(const void *p, size_t n)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(p);
+    __builtin_prefetch((const char *)p + n - 1);
+#else
+    (void)p; (void)n;
+#endif
+}
+
 typedef struct { uint32_t child, count; float t; } walk_entry;
 
 typedef struct {
