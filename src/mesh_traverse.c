@@ -69,6 +69,16 @@ static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint
         m &= lanes;
         slow &= lanes;
         if (!(m | slow)) continue;
+        if (any && m) return 1;
+        if (!slow) {
+            /* Every hit lane is below tmax (tri4_sse tested it): the
+             * nearest wins, the lower lane on equal t. */
+            lane = tri4_nearest_lane(m, t);
+            h->t = t[lane]; h->u = u[lane]; h->v = v[lane];
+            h->part = 4 * bi + (uint32_t)lane;
+            tmax = h->t; found = 1;
+            continue;
+        }
         /* h is written only by a hit (lane_test too), field by field. */
         for (lane = 0; lane < 4; lane++) {
             if (m & (1 << lane)) {

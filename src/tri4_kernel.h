@@ -55,6 +55,23 @@ static FORCE_INLINE int tri4_sse(const tri4_block *b, const ray_ctx *r, float tm
     }
     return m;
 }
+
+/* The lane of m (nonzero, four bits) with the least t, the lowest of
+ * equal ones: what a loop over the lanes in order with a shrinking tmax
+ * keeps.  Over the set bits only, by selects, so a block with one hit
+ * lane (the common case) takes no data-dependent branch. */
+static FORCE_INLINE int tri4_nearest_lane(int m, const float t[4])
+{
+    static const signed char low[16] = {0, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
+    int best = low[m], l;
+    float bt = t[best];
+    for (m &= m - 1; m; m &= m - 1) {
+        l = low[m];
+        best = t[l] < bt ? l : best;
+        bt = t[l] < bt ? t[l] : bt;
+    }
+    return best;
+}
 #endif
 
 #endif

@@ -49,6 +49,13 @@ int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, f
     float t[4], u[4], v[4];
     int slow, m = tri4_sse(b, r, tmin, tmax, t, u, v, &slow);
     if (!(m | slow)) return 0;
+    if (!slow) {
+        /* Every hit lane is below tmax: the nearest, the lower on equal t. */
+        lane = tri4_nearest_lane(m, t);
+        h->t = t[lane]; h->u = u[lane]; h->v = v[lane];
+        h->ref = REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]);
+        return 1;
+    }
     for (lane = 0; lane < 4; lane++) {
         hit_rec tmp;
         if (m & (1 << lane)) {
