@@ -262,8 +262,15 @@ void wt_scene_free(wt_scene *ws)
     memset(ws, 0, sizeof *ws);
 }
 
+/* The decoded images of a model's maps (wt_model_textures_open): what the
+ * scene's textures point into. */
+struct wt_model_textures {
+    rt_nff_image *images;
+    int32_t n_images;
+};
+
 /* The ws->images entry of a model's map as the file names it, or -1. */
-static int32_t find_image(const wt_scene *ws, const char *map)
+static int32_t find_image(const wt_model_textures *ws, const char *map)
 {
     int32_t k;
     for (k = 0; k < ws->n_images; k++)
@@ -275,7 +282,7 @@ static int32_t find_image(const wt_scene *ws, const char *map)
  * or "*N", the model's embedded image N, decoded into a new ws->images
  * entry named map (once: materials that share an image share its
  * texels).  0, or -1 with err naming the material. */
-static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *map, const char *path, char *err,
+static int model_image(wt_model_textures *ws, const wt_model *m, int32_t i, const char *map, const char *path, char *err,
                        size_t n)
 {
     const char *slash = strrchr(path, '/');
@@ -339,11 +346,12 @@ static int model_image(wt_scene *ws, const wt_model *m, int32_t i, const char *m
  * read), normal maps as they are.  A glTF metallicRoughnessTexture is
  * evaluated with the base colour texel by texel (wt_pbr_bake) into the
  * diffuse, specular, mirror (and transmission) colours and the Phong
- * exponent.  OBJ's v runs up
- * from the bottom of the image, ours down from the top: flipped. */
+ * exponent.  Assimp's v runs up from the bottom of the image for every
+ * format (OBJ's as the file has it; glTF's, which runs down, it flips on
+ * import), ours down from the top: every map is flipped back. */
 enum { MAP_KD, MAP_BUMP, MAP_NORMAL, MAP_KS, MAP_MR, MAPS };
 
-static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_scene *s, rt_capacity *cap,
+static int model_textures(wt_model_textures *ws, const wt_model *m, const char *path, rt_scene *s, rt_capacity *cap,
                           char *err, size_t n)
 {
     int32_t i, k;
@@ -372,7 +380,7 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
             t = ws->images[at].texture;
             /* heights and normals are data, not colour */
             if (k == MAP_BUMP || k == MAP_NORMAL) t.format = RT_TEXEL_U8_LINEAR;
-            if (m->format == WT_MODEL_OBJ) { t.scale_v = -1; t.offset_v = 1; }
+            t.scale_v = -1; t.offset_v = 1;   /* Assimp's v runs up (see above) */
             if ((id = rt_scene_add_texture(s, &t)) < 0) e = 1;
             else if (k == MAP_KD)
                 e = rt_scene_set_material_map(s, i, RT_MAP_DIFFUSE, id, 1) ||
@@ -416,6 +424,7 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
                 ws->images = ni;
                 memset(&ni[ws->n_images], 0, sizeof *ni);
                 ni[ws->n_images++].texture = out[k];
+                out[k].scale_v = -1; out[k].offset_v = 1;   /* on the grids of the images it baked */
                 if ((id = rt_scene_add_texture(s, &out[k])) < 0 || rt_scene_set_material_map(s, i, slot[k], id, 1)) {
                     for (k++; k < WT_PBR_MAPS; k++) free((void *)out[k].pixels);
                     snprintf(err, n, "material '%s': %s", mm->name, rt_scene_last_error(s));
@@ -431,6 +440,32 @@ static int model_textures(wt_scene *ws, const wt_model *m, const char *path, rt_
     return 0;
 }
 
+void wt_model_textures_close(wt_model_textures *t)
+{
+    int32_t i;
+    if (!t) return;
+    for (i = 0; i < t->n_images; i++) {
+        free((void *)t->images[i].path);
+        free((void *)t->images[i].texture.pixels);
+    }
+    free(t->images);
+    free(t);
+}
+
+wt_model_textures *wt_model_textures_open(const wt_model *m, const char *path, rt_capacity *cap, char *err,
+                                          size_t n)
+{
+    wt_model_textures *t = calloc(1, sizeof *t);
+    if (!t) { snprintf(err, n, "%s: out of memory for textures", base_name(path)); return NULL; }
+    if (model_textures(t, m, path, NULL, cap, err, n)) { wt_model_textures_close(t); return NULL; }
+    return t;
+}
+
+int wt_model_textures_add(wt_model_textures *t, const wt_model *m, rt_scene *s, char *err, size_t n)
+{
+    return model_textures(t, m, "", s, NULL, err, n);
+}
+
 /* Model files (tools/model_load.c): read, size, add, commit; the notes
  * the CLI prints go into ws->notes. */
 int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t height, char *err, size_t n)
@@ -438,15 +473,27 @@ int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t h
     wt_model m;
     wt_model_added a;
     rt_capacity cap = {0};
+    wt_model_textures *tx;
+    int e;
     double t0 = wt_now_ms(), t1;
     memset(ws, 0, sizeof *ws);
     if (wt_model_read(&m, path, err, n)) return -1;
     memset(&cap, 0, sizeof cap);
     wt_model_capacity(&m, &cap);
-    if (model_textures(ws, &m, path, NULL, &cap, err, n)) { wt_model_free(&m); wt_scene_free(ws); return -1; }
-    if (make_block(ws, &cap, base_name(path), err, n)) { wt_model_free(&m); wt_scene_free(ws); return -1; }
-    if (wt_model_add(&m, ws->scene, width, height, &ws->camera, &a, err, n) ||
-        model_textures(ws, &m, path, ws->scene, NULL, err, n)) {
+    if (!(tx = wt_model_textures_open(&m, path, &cap, err, n))) { wt_model_free(&m); return -1; }
+    if (make_block(ws, &cap, base_name(path), err, n)) {
+        wt_model_textures_close(tx);
+        wt_model_free(&m);
+        wt_scene_free(ws);
+        return -1;
+    }
+    e = wt_model_add(&m, ws->scene, width, height, &ws->camera, &a, err, n) ||
+        wt_model_textures_add(tx, &m, ws->scene, err, n);
+    /* The scene owns the texels from here (wt_scene_free frees them). */
+    ws->images = tx->images;
+    ws->n_images = tx->n_images;
+    free(tx);
+    if (e) {
         /* err names no file yet. */
         char tmp[512];
         snprintf(tmp, sizeof tmp, "%s: %s", base_name(path), err);

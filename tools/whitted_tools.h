@@ -333,6 +333,30 @@ typedef struct {
 int wt_model_add(const wt_model *m, rt_scene *s, int32_t width, int32_t height, rt_camera *cam,
                  wt_model_added *added, char *err, size_t err_size);
 
+/* The texture hand-over of model files (issue 18, docs/formats.md): the
+ * maps the model's materials name (map_Kd, map_Ks, bump, norm, glTF base
+ * colour, normal and metallic-roughness; files relative to path's
+ * directory, or the file's embedded images), decoded into texels this
+ * handle owns.  wt_scene_load_model (the CLI) and the Python binding both
+ * go through it:
+ *   1. wt_model_textures_open after wt_model_capacity: decodes every map
+ *      once and adds (+=) to cap->textures what step 2 adds; NULL with a
+ *      message naming the file and the material on failure (unreadable
+ *      image, bad "*N").  A model without maps gets an empty handle.
+ *   2. wt_model_textures_add after wt_model_add into a scene that was
+ *      empty before it (the model's materials are ids 0..): adds the
+ *      textures and binds them to the materials (and, for a glTF
+ *      metallic-roughness map, replaces the material by the baked one).
+ *      0, or -1 with a message (the scene then holds part of it: discard).
+ *   3. wt_model_textures_close: frees the texels.  The scene's textures
+ *      point into them: close only after the scene is no longer used
+ *      (NULL is a no-op). */
+typedef struct wt_model_textures wt_model_textures;
+wt_model_textures *wt_model_textures_open(const wt_model *m, const char *path, rt_capacity *cap, char *err,
+                                          size_t err_size);
+int wt_model_textures_add(wt_model_textures *t, const wt_model *m, rt_scene *s, char *err, size_t err_size);
+void wt_model_textures_close(wt_model_textures *t);
+
 /* The default light rig (docs/formats.md): two directional lights set in
  * the camera's frame, a key of WT_DEFAULT_KEY from above-left of the eye
  * and a fill of WT_DEFAULT_FILL from its right.  RT_OK or an error status. */

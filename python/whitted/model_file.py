@@ -2,11 +2,16 @@
 through the core's reader, .obj (+ .mtl), .ply, .stl, .gltf and .glb
 through libwhitted_tools.so's model readers (Assimp; see docs/formats.md
 for the material mapping and the camera and lights a file without them
-gets).  Kept apart from scene.py: it needs only the tools library's five
-model calls, declared here."""
+gets).  Kept apart from scene.py: it needs only the tools library's
+model calls, declared here.  Textures (map_Kd, map_Ks, bump, glTF base
+colour, normal and metallic-roughness maps, a .glb's embedded images) go
+through wt_model_textures_open / _add, the CLI's own hand-over: the
+decoded texels live in C memory the handle owns, and the Scene keeps the
+handle, closed (weakref.finalize) when the Scene is collected."""
 import ctypes
 import os
 import warnings
+import weakref
 from ctypes import POINTER, Structure, byref, c_char_p, c_int, c_int32, c_uint32, c_void_p
 
 from . import _ffi
@@ -32,6 +37,10 @@ def _declare(t):
         ("wt_model_capacity", None, [c_void_p, POINTER(_ffi.Capacity)]),
         ("wt_model_add", c_int, [c_void_p, c_void_p, c_int32, c_int32, POINTER(_ffi.Camera),
                                  POINTER(ModelAdded), c_char_p, ctypes.c_size_t]),
+        ("wt_model_textures_open", c_void_p, [c_void_p, c_char_p, POINTER(_ffi.Capacity), c_char_p,
+                                              ctypes.c_size_t]),
+        ("wt_model_textures_add", c_int, [c_void_p, c_void_p, c_void_p, c_char_p, ctypes.c_size_t]),
+        ("wt_model_textures_close", None, [c_void_p]),
     ]:
         f = getattr(t, name)
         f.restype = res
@@ -72,10 +81,22 @@ def load(cls, path, width=None, height=None, spd=False, extra=None):
         t.wt_model_counts(m, counts)
         cap = _ffi.Capacity()
         t.wt_model_capacity(m, byref(cap))
-        self = cls._sized(cap, extra)
+        tex = t.wt_model_textures_open(m, path.encode(), byref(cap), err, len(err))
+        if not tex:
+            raise WhittedError(RT_ERR_PARSE, err.value.decode(errors="replace"))
+        try:
+            self = cls._sized(cap, extra)
+        except BaseException:
+            t.wt_model_textures_close(tex)
+            raise
+        # The scene's textures point into the handle's texels: it lives as
+        # long as the scene (closed when the Scene object is collected).
+        self._model_textures = weakref.finalize(self, t.wt_model_textures_close, tex)
         cam = _ffi.Camera()
         added = ModelAdded()
-        if t.wt_model_add(m, self._s, w, h, byref(cam), byref(added), err, len(err)):
+        if (t.wt_model_add(m, self._s, w, h, byref(cam), byref(added), err, len(err)) or
+                t.wt_model_textures_add(tex, m, self._s, err, len(err))):
+            self._model_textures()
             raise WhittedError(RT_ERR_PARSE, "%s: %s" % (name, err.value.decode(errors="replace")))
     finally:
         t.wt_model_close(m)
