@@ -473,6 +473,58 @@ START_TEST(gltf_embedded_png)
 }
 END_TEST
 
+/* glTF's v runs down the image, but Assimp hands it over flipped (v up,
+ * as OBJ's): the map must come out upright all the same.  The wall's top
+ * edge has v = 0.25 in the file, its bottom v = 0.75; the texture is red
+ * in its top half, blue in its bottom half, so the wall is red above and
+ * blue below (the other way round before the fix). */
+START_TEST(gltf_texture_is_upright)
+{
+    static const char *mats = "[{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0},"
+                              "\"metallicFactor\":0,\"roughnessFactor\":1}}]";
+    static float a[W * H * 3];
+    unsigned char rgb[4 * 8 * 3], *png;
+    size_t size;
+    quad q;
+    image im;
+    char path[256], err[512];
+    wt_scene ws;
+    int i, x, y, red = 0, blue = 0;
+    if (!wt_model_have_assimp()) return;
+    for (i = 0; i < 4 * 8; i++) {
+        rgb[3 * i] = i < 16 ? 230 : 20; rgb[3 * i + 1] = 20; rgb[3 * i + 2] = i < 16 ? 20 : 230;
+    }
+    png = png_bytes(rgb, 4, 8, &size);
+    im.bytes = png; im.size = size; im.mime = "image/png"; im.uri = NULL;
+    q = wall_quad(0);
+    write_glb("upright.glb", &q, 1, mats, &im, 1);
+    snprintf(path, sizeof path, "%s/upright.glb", DIR);
+    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
+    render(&ws, a);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            rt_ray r;
+            rt_hit h;
+            const float *p = a + 3 * (y * W + x);
+            ck_assert_int_eq(rt_camera_ray(&ws.camera, W, H, x + 0.5f, y + 0.5f, &r, NULL), RT_OK);
+            if (rt_intersect(ws.scene, &r, 0, INFINITY, &h) != RT_HIT) continue;
+            if (h.point.y > 1.0f) {
+                ck_assert_msg(p[0] > 4 * p[2], "pixel (%d %d) above: %g %g %g, not red", x, y, (double)p[0],
+                              (double)p[1], (double)p[2]);
+                red++;
+            } else if (h.point.y < 0.5f) {
+                ck_assert_msg(p[2] > 4 * p[0], "pixel (%d %d) below: %g %g %g, not blue", x, y, (double)p[0],
+                              (double)p[1], (double)p[2]);
+                blue++;
+            }
+        }
+    ck_assert_int_gt(red, 20);
+    ck_assert_int_gt(blue, 20);
+    wt_scene_free(&ws);
+    free(png);
+}
+END_TEST
+
 #ifdef WT_HAVE_JPEG
 /* The same with a JPEG: a constant colour at quality 100 decodes to
  * within a level or two of its bytes, so the reference colour is what
@@ -558,6 +610,7 @@ static Suite *model_textures_suite(void)
     tcase_add_test(t, obj_map_ks_is_the_specular_and_mirror_colour);
     tcase_add_test(t, gltf_metallic_roughness_texture);
     tcase_add_test(t, gltf_embedded_png);
+    tcase_add_test(t, gltf_texture_is_upright);
 #ifdef WT_HAVE_JPEG
     tcase_add_test(t, gltf_embedded_jpeg);
 #endif
