@@ -86,7 +86,8 @@ static unsigned long long memory_available(void)
 
 /* A large scene gives back what its commit no longer needs
  * (rt_scene_compact: the build's scratch and unused node room, about
- * two thirds of a block of triangles or spheres).  Small ones keep their
+ * two thirds of a block of triangles or spheres; the move costs about
+ * 0.1 s per million triangles, counted in the build's time).  Small ones keep their
  * block as it is: their speed was measured with its section offsets
  * (docs/performance-notes.md, "Wide-node capacity"). */
 #define SHRINK_MIN_BYTES ((size_t)16 << 20)
@@ -204,10 +205,10 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
         return -1;
     }
     e = wt_scene_commit(ws->scene);
+    if (!e) shrink_block(ws);   /* part of the build's time */
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
-    shrink_block(ws);
     if (ws->info.skipped_polygons)
         add_note(ws, "note: %s: skipped %ld zero-area 'p' polygons (they cover nothing; first at line %ld)",
                  base_name(path), (long)ws->info.skipped_polygons, (long)ws->info.skipped_line);
@@ -523,9 +524,9 @@ int wt_scene_load_model(wt_scene *ws, const char *path, int32_t width, int32_t h
         wt_scene_free(ws);
         return -1;
     }
+    shrink_block(ws);
     ws->parse_ms = t1 - t0;
     ws->build_ms = wt_now_ms() - t1;
-    shrink_block(ws);
     return 0;
 }
 
