@@ -87,39 +87,99 @@ static void collapse(rt_scene *s)
 /* Leaves of only triangles or only spheres become blocks of four for the
  * SIMD tests (triangle4.c, sphere4.c), while blocks fit in the scratch
  * space the binary tree and build boxes leave behind; other leaves, and
- * leaves that do not fit, keep their refs. */
-static void pack_blocks(rt_scene *s)
+ * leaves that do not fit, keep their refs.  In chunks of wide nodes, as
+ * tasks: each chunk counts its blocks' units, the chunks take their pool
+ * offsets in node order, and each fills its own (the same pool, unit
+ * for unit, as one pass in node order), unless the blocks would not all
+ * fit: then one pass packs until the pool is full. */
+#define PACK_NODES 2048u
+#define PACK_CHUNKS 256u
+
+/* Pool units slot k's leaf takes as blocks (0: it stays refs). */
+static uint32_t slot_units(const rt_scene *s, const wide_node *n, int k, int *kind)
 {
-    uint32_t i, j, l;
-    int k;
+    uint32_t first = n->child[k], c = n->count[k], j;
+    /* One primitive alone is cheaper through its own test. */
+    if (first == NO_REF || c < 2 || c > LEAF_COUNT) return 0;
+    *kind = REF_KIND(s->refs[first]);
+    if (*kind != RT_KIND_TRIANGLE && *kind != RT_KIND_SPHERE) return 0;
+    for (j = 1; j < c && REF_KIND(s->refs[first + j]) == *kind; j++) {}
+    if (j < c) return 0;
+    return (c + 3) / 4 * (uint32_t)(*kind == RT_KIND_TRIANGLE ? TRI4_UNITS : SPH4_UNITS);
+}
+
+static void pack_slot(rt_scene *s, wide_node *n, int k, int kind, uint32_t at)
+{
+    uint32_t first = n->child[k], c = n->count[k], blocks = (c + 3) / 4, j, l;
+    for (j = 0; j < blocks; j++) {
+        uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
+        for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
+        if (kind == RT_KIND_TRIANGLE)
+            rti_tri4_fill((tri4_block *)(void *)&s->pool[at + j * TRI4_UNITS], s, idx, (int)m);
+        else
+            rti_sph4_fill((sph4_block *)(void *)&s->pool[at + j * SPH4_UNITS], s, idx, (int)m);
+    }
+    n->child[k] = at;
+    n->count[k] = (kind == RT_KIND_TRIANGLE ? TRI4_LEAF : SPH4_LEAF) | c;
+}
+
+typedef struct {
+    rt_scene *s;
+    uint32_t chunks;
+    uint32_t base[PACK_CHUNKS + 1];   /* a chunk's first pool unit; base[c + 1] its units while counting */
+} pack_job;
+
+static uint32_t pack_node(const pack_job *j, uint32_t c) { return (uint32_t)((uint64_t)j->s->wide_count * c / j->chunks); }
+
+static void pack_count(void *ctx, int32_t c)
+{
+    pack_job *j = ctx;
+    uint32_t i, units = 0;
+    int k, kind;
+    for (i = pack_node(j, (uint32_t)c); i < pack_node(j, (uint32_t)c + 1); i++)
+        for (k = 0; k < NODE_W; k++) units += slot_units(j->s, &j->s->wide[i], k, &kind);
+    j->base[c + 1] = units;
+}
+
+static void pack_fill(void *ctx, int32_t c)
+{
+    pack_job *j = ctx;
+    uint32_t i, at = j->base[c];
+    int k, kind;
+    for (i = pack_node(j, (uint32_t)c); i < pack_node(j, (uint32_t)c + 1); i++)
+        for (k = 0; k < NODE_W; k++) {
+            uint32_t u = slot_units(j->s, &j->s->wide[i], k, &kind);
+            if (!u) continue;
+            pack_slot(j->s, &j->s->wide[i], k, kind, at);
+            at += u;
+        }
+}
+
+static void pack_blocks(rt_scene *s, const sah_runner *run)
+{
+    static const pack_job zero;
+    pack_job job = zero;
+    uint32_t i, c;
+    int k, kind;
     s->pool_used = 0;
     if (!WHITTED_LEAF_BLOCKS) return;
-    for (i = 0; i < s->wide_count; i++) {
-        wide_node *n = &s->wide[i];
-        for (k = 0; k < NODE_W; k++) {
-            uint32_t first = n->child[k], c = n->count[k], blocks, units;
-            int kind;
-            /* One primitive alone is cheaper through its own test. */
-            if (first == NO_REF || c < 2 || c > LEAF_COUNT) continue;
-            kind = REF_KIND(s->refs[first]);
-            if (kind != RT_KIND_TRIANGLE && kind != RT_KIND_SPHERE) continue;
-            for (j = 1; j < c && REF_KIND(s->refs[first + j]) == kind; j++) {}
-            blocks = (c + 3) / 4;
-            units = blocks * (uint32_t)(kind == RT_KIND_TRIANGLE ? TRI4_UNITS : SPH4_UNITS);
-            if (j < c || s->pool_cap - s->pool_used < units) continue;
-            for (j = 0; j < blocks; j++) {
-                uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
-                for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
-                if (kind == RT_KIND_TRIANGLE)
-                    rti_tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used + j * TRI4_UNITS], s, idx, (int)m);
-                else
-                    rti_sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used + j * SPH4_UNITS], s, idx, (int)m);
-            }
-            n->child[k] = s->pool_used;
-            n->count[k] = (kind == RT_KIND_TRIANGLE ? TRI4_LEAF : SPH4_LEAF) | c;
-            s->pool_used += units;
-        }
+    job.s = s;
+    job.chunks = s->wide_count / PACK_NODES + 1;
+    if (job.chunks > PACK_CHUNKS) job.chunks = PACK_CHUNKS;
+    rti_sah_run(run, pack_count, &job, (int32_t)job.chunks);
+    for (c = 0; c < job.chunks; c++) job.base[c + 1] += job.base[c];
+    if (job.base[job.chunks] <= s->pool_cap) {
+        rti_sah_run(run, pack_fill, &job, (int32_t)job.chunks);
+        s->pool_used = job.base[job.chunks];
+        return;
     }
+    for (i = 0; i < s->wide_count; i++)
+        for (k = 0; k < NODE_W; k++) {
+            uint32_t u = slot_units(s, &s->wide[i], k, &kind);
+            if (!u || s->pool_cap - s->pool_used < u) continue;
+            pack_slot(s, &s->wide[i], k, kind, s->pool_used);
+            s->pool_used += u;
+        }
 }
 
 /* A long cone lying across the axes fills little of its box, and a ray
@@ -155,6 +215,51 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     return n + 1;
 }
 
+/* References n on for the kind's primitives, one each, and their boxes:
+ * chunk tasks (the same refs whatever runs them). */
+#define REF_CHUNK 65536u
+#define REF_CHUNKS 256u
+typedef struct {
+    rt_scene *s;
+    int kind;
+    uint32_t at, count, chunks;
+} ref_job;
+
+static void ref_task(void *ctx, int32_t c)
+{
+    const ref_job *j = ctx;
+    uint32_t i = (uint32_t)((uint64_t)j->count * (uint32_t)c / j->chunks);
+    uint32_t e = (uint32_t)((uint64_t)j->count * ((uint32_t)c + 1) / j->chunks);
+    for (; i < e; i++) {
+        j->s->refs[j->at + i] = REF_MAKE(j->kind, i);
+        kind_bounds(j->s, j->s->refs[j->at + i], &j->s->build_boxes[j->at + i]);
+    }
+}
+
+/* The largest coordinate of the boxes, by chunks (a maximum: the same in
+ * any order). */
+typedef struct {
+    const rt_scene *s;
+    uint32_t n, chunks;
+    float scale[REF_CHUNKS];
+} scale_job;
+
+static void scale_task(void *ctx, int32_t c)
+{
+    scale_job *j = ctx;
+    uint32_t i = (uint32_t)((uint64_t)j->n * (uint32_t)c / j->chunks);
+    uint32_t e = (uint32_t)((uint64_t)j->n * ((uint32_t)c + 1) / j->chunks);
+    float scale = 0;
+    for (; i < e; i++) {
+        int a;
+        for (a = 0; a < 3; a++) {
+            if (fabsf(j->s->build_boxes[i].lo[a]) > scale) scale = fabsf(j->s->build_boxes[i].lo[a]);
+            if (fabsf(j->s->build_boxes[i].hi[a]) > scale) scale = fabsf(j->s->build_boxes[i].hi[a]);
+        }
+    }
+    j->scale[c] = scale;
+}
+
 rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
 {
     sah_tree tree;
@@ -164,20 +269,24 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     /* One reference per primitive, kind by kind in RT_KIND_* order. */
     for (k = 0; k < RT_KIND_COUNT; k++) {
         if (!kind_in_tree(k)) continue;
-        for (i = 0; i < kind_count(s, k); i++) {
-            if (k == RT_KIND_CONE) { n = cone_refs(s, i, n); continue; }
+        if (k == RT_KIND_CONE)
+            for (i = 0; i < kind_count(s, k); i++) n = cone_refs(s, i, n);
+        else if (k == RT_KIND_MESH) {
             /* A mesh is one reference with its tree's box (mesh_build.c
              * ran first); a mesh of degenerate triangles only has none. */
-            if (k == RT_KIND_MESH) {
+            for (i = 0; i < kind_count(s, k); i++)
                 if (s->meshes[i].valid && !s->meshes[i].hidden) {
                     s->refs[n] = REF_MAKE(RT_KIND_MESH, i);
                     s->build_boxes[n++] = s->meshes[i].box;
                 }
-                continue;
-            }
-            s->refs[n] = REF_MAKE(k, i);
-            kind_bounds(s, s->refs[n], &s->build_boxes[n]);
-            n++;
+        } else {
+            /* One reference each, n on: in chunk tasks. */
+            ref_job job;
+            job.s = s; job.kind = k; job.at = n; job.count = kind_count(s, k);
+            job.chunks = job.count / REF_CHUNK + 1;
+            if (job.chunks > REF_CHUNKS) job.chunks = REF_CHUNKS;
+            rti_sah_run(run, ref_task, &job, (int32_t)job.chunks);
+            n += job.count;
         }
     }
     /* Each instance is one reference with the world box of its mesh's
@@ -191,12 +300,15 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     s->node_count = 0;
     s->wide_count = 0;
     s->pool_used = 0;
-    for (i = 0; i < n; i++) {
-        int a;
-        for (a = 0; a < 3; a++) {
-            if (fabsf(s->build_boxes[i].lo[a]) > scale) scale = fabsf(s->build_boxes[i].lo[a]);
-            if (fabsf(s->build_boxes[i].hi[a]) > scale) scale = fabsf(s->build_boxes[i].hi[a]);
-        }
+    {
+        scale_job job;
+        uint32_t c;
+        job.s = s; job.n = n;
+        job.chunks = n / REF_CHUNK + 1;
+        if (job.chunks > REF_CHUNKS) job.chunks = REF_CHUNKS;
+        rti_sah_run(run, scale_task, &job, (int32_t)job.chunks);
+        for (c = 0; c < job.chunks; c++)
+            if (job.scale[c] > scale) scale = job.scale[c];
     }
     for (i = 0; i < s->used.planes; i++)
         if (fabsf(s->planes[i].d) > scale) scale = fabsf(s->planes[i].d);
@@ -209,7 +321,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     rti_sah_build(&tree, run);
     s->node_count = tree.node_count;
     collapse(s);
-    pack_blocks(s);
+    pack_blocks(s, run);
     return RT_OK;
 }
 

@@ -18,10 +18,10 @@
  * In parallel (rt_scene_commit_parallel): a node's budget is also its
  * range of node numbers (the node, then each inner child's share in slot
  * order), so the numbering does not depend on the order nodes are built
- * in.  The top wide levels are built breadth first, a big node's splits
- * with their passes in chunk tasks (sah_build.c) and the other nodes of a
- * level as a task each, until a level has MESH_TASKS nodes; each then
- * builds its subtree as one task.  The boxes pass and the block fill are
+ * in.  The top wide levels are built breadth first, the root's splits
+ * with their passes in chunk tasks (sah_build.c) and the nodes of the
+ * levels below as a task each, until a level has MESH_TASKS nodes; each
+ * then builds its subtree as one task.  The boxes pass and the block fill are
  * chunk tasks too.  The tree is the same for any runner. */
 #include <string.h>
 #include "scene_layout.h"
@@ -208,7 +208,7 @@ static void build_subtree(builder *b, const task *root)
 typedef struct {
     builder *b;
     task *level;            /* the nodes of a top level */
-    int32_t *small;         /* those built as a task each */
+    int32_t *small;         /* those built as a task each (all but a root) */
     task *kids;             /* NODE_W per node of the level */
     int *made;
     /* the boxes pass and the block fill */
@@ -377,8 +377,10 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
     /* Breadth first while a level is small. */
     while (count > 0 && count < MESH_TASKS) {
         int32_t smalls = 0, next = 0;
+        /* The root here, its big splits' passes in chunk tasks; the
+         * nodes of the levels below as a task each. */
         for (i = 0; i < count; i++)
-            if (level[i].end - level[i].begin >= 2 * 16384u)
+            if (count == 1)
                 made[i] = build_node(&b, &level[i], run, kids + NODE_W * i);
             else
                 small[smalls++] = i;

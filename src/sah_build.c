@@ -762,6 +762,18 @@ static void subtree_task(void *ctx, int32_t i)
     build_subtree(j->t, &j->level[i], j->next[i]);
 }
 
+typedef struct {
+    const sah_tree *t;
+    uint32_t chunks;
+    sah_task k[MAX_CHUNKS];
+} root_job;
+
+static void root_task(void *ctx, int32_t c)
+{
+    root_job *j = ctx;
+    bounds_of(j->t, chunk_at(0, j->t->n, (uint32_t)c, j->chunks), chunk_at(0, j->t->n, (uint32_t)c + 1, j->chunks), &j->k[c]);
+}
+
 void rti_sah_build(sah_tree *t, const sah_runner *run)
 {
     /* A level of the top has at most SAH_SUBTREES nodes: twice that for
@@ -775,7 +787,24 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     t->node_count = 0;
     if (t->n == 0) return;
     level[0].node = 0; level[0].begin = 0; level[0].end = t->n; level[0].depth = 0;
-    bounds_of(t, 0, t->n, &level[0]);
+    if (t->n < PAR_MIN)
+        bounds_of(t, 0, t->n, &level[0]);
+    else {
+        /* In chunk tasks (min, max and counts: the same in any order). */
+        static const root_job zero;
+        root_job rj = zero;
+        uint32_t c;
+        rj.t = t;
+        rj.chunks = chunk_count(t->n);
+        rti_sah_run(run, root_task, &rj, (int32_t)rj.chunks);
+        level[0].b = rj.k[0].b; level[0].cb = rj.k[0].cb; level[0].tris = rj.k[0].tris; level[0].sphs = rj.k[0].sphs;
+        for (c = 1; c < rj.chunks; c++) {
+            box_grow(&level[0].b, &rj.k[c].b);
+            box_grow(&level[0].cb, &rj.k[c].cb);
+            level[0].tris += rj.k[c].tris;
+            level[0].sphs += rj.k[c].sphs;
+        }
+    }
     job.t = t; job.level = level; job.kids = kids; job.split = split; job.small = small; job.next = next;
     /* Breadth first while a level's children still fit in one level. */
     while (count > 0 && 2 * count <= SAH_SUBTREES) {

@@ -60,13 +60,13 @@ def growth(k):
 def table(rows):
     lines = [
         "| kind | n | whitted build s | Embree build s | ratio | whitted primary Mrays/s | Embree | ratio "
-        "| whitted shadow Mrays/s | Embree | ratio | whitted bytes/prim | Embree bytes/prim |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| whitted shadow Mrays/s | Embree | ratio | whitted bytes/prim | Embree bytes/prim | whitted SAH cost |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         e = "embree_build_s" in r
         lines.append(
-            "| %s | %d | %.4f | %s | %s | %.2f | %s | %s | %.2f | %s | %s | %.1f | %s |"
+            "| %s | %d | %.4f | %s | %s | %.2f | %s | %s | %.2f | %s | %s | %.1f | %s | %s |"
             % (
                 r["kind"], r["n"], r["ours_build_s"],
                 "%.4f" % r["embree_build_s"] if e else "-",
@@ -79,6 +79,7 @@ def table(rows):
                 "%.2f" % (r["ours_shadow_mrays"] / r["embree_shadow_mrays"]) if e and r["embree_shadow_mrays"] else "-",
                 r["ours_bytes_per_prim"],
                 "%.1f" % r["embree_bytes_per_prim"] if e else "-",
+                "%.2f" % r["ours_sah"] if "ours_sah" in r else "-",
             )
         )
     return "\n".join(lines)
@@ -144,7 +145,9 @@ def main():
           "height field with shared vertices, given to Embree as one indexed mesh and to whitted as one "
           "`rt_scene_add_mesh` (*mesh*) or one `rt_scene_add_triangle` each (*tri*, how NFF files arrive); "
           "spheres: random in a unit cube, about a tenth of it filled. %dx%d primary rays framing the geometry and "
-          "one shadow ray per hit." % (os.cpu_count(), load, a.passes, 256, 256), ""]
+          "one shadow ray per hit. The SAH cost is the tree's expected work for a ray through the scene's box "
+          "(a wide node visit 1, a leaf its blocks of four; scale_bench.c's tree_sah): a builder change that keeps "
+          "it keeps the tree." % (os.cpu_count(), load, a.passes, 256, 256), ""]
     if have_chart:
         md += ["![scaling](scaling.png)", ""]
     md += [table(rows["mesh"] + rows["tri"] + rows["sph"]), "", "## Growth", "",

@@ -133,8 +133,23 @@ typedef struct {
     rt_scene *s;
 } ours;
 
-/* threads 0: rt_scene_commit timed in thread CPU time; else wall time of
- * rt_scene_commit_parallel on that many threads. */
+/* A runner that runs every task on the calling thread and adds up the
+ * thread CPU time spent inside them: the build's share that the tasks
+ * hold, which bounds the speed-up on T threads at 1 / (1 - share +
+ * share / T) (Amdahl). */
+static double task_cpu_s;
+static void timing_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
+{
+    double t0 = cpu_s();
+    int32_t i;
+    (void)ud;
+    for (i = 0; i < count; i++) fn(ctx, i);
+    task_cpu_s += cpu_s() - t0;
+}
+
+/* threads 0: rt_scene_commit timed in thread CPU time; -1: the same
+ * through timing_runner; else wall time of rt_scene_commit_parallel on
+ * that many threads. */
 static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s, double *build_s)
 {
     rt_capacity cap;
@@ -177,6 +192,12 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     }
     t1 = cpu_s();
     *add_s = t1 - t0;
+    if (threads < 0) {
+        task_cpu_s = 0;
+        if (rt_scene_commit_parallel(o->s, timing_runner, NULL) != RT_OK) return -1;
+        *build_s = cpu_s() - t1;
+        return 0;
+    }
     if (threads) {
         double w0 = wall_s();
         if (rt_scene_commit_parallel(o->s, wt_task_runner, &threads) != RT_OK) return -1;
@@ -535,6 +556,16 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
         }
         printf(", \"threads\": %d, \"ours_build_wall_1t_s\": %.6f, \"ours_build_wall_s\": %.6f", (int)threads,
                median(w1, passes), median(wt, passes));
+        {
+            double share[MAX_PASSES], total;
+            for (i = 0; i < passes; i++) {
+                memset(&p, 0, sizeof p);
+                if (ours_build(&p, &g, -1, &dummy, &total)) return -1;
+                share[i] = task_cpu_s / total;
+                free(p.mem);
+            }
+            printf(", \"ours_task_share\": %.4f", median(share, passes));
+        }
 #ifdef WITH_EMBREE
         printf(", \"embree_build_wall_1t_s\": %.6f, \"embree_build_wall_s\": %.6f", median(e1, passes),
                median(et, passes));
