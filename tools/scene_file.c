@@ -159,7 +159,13 @@ static void add_note(wt_scene *ws, const char *fmt, const char *name, long a, lo
     snprintf(ws->notes + used, sizeof ws->notes - used, fmt, name, a, b);
 }
 
-static int load_images(wt_scene *ws, const char *nff_path, const char *text, size_t len, char *err, size_t n);
+struct wt_model_textures {
+    rt_nff_image *images;
+    int32_t n_images;
+};
+
+static int load_images(wt_model_textures *ws, const char *nff_path, const char *text, size_t len, char *err,
+                       size_t n);
 
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
 {
@@ -190,7 +196,14 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
         free(text);
         return -1;
     }
-    if (cap.textures && load_images(ws, path, text, len, err, n)) { free(text); wt_scene_free(ws); return -1; }
+    if (cap.textures) {
+        wt_model_textures *tx = wt_nff_textures_open(path, text, len, err, n);
+        if (!tx) { free(text); return -1; }
+        /* The scene owns the texels from here (wt_scene_free frees them). */
+        ws->images = tx->images;
+        ws->n_images = tx->n_images;
+        free(tx);
+    }
     if (make_block(ws, &cap, base_name(path), err, n)) { free(text); wt_scene_free(ws); return -1; }
     /* Sized by the counting pass just run: the text is read once more,
      * not twice. */
@@ -262,13 +275,6 @@ void wt_scene_free(wt_scene *ws)
     free(ws->block);
     memset(ws, 0, sizeof *ws);
 }
-
-/* The decoded images of a model's maps (wt_model_textures_open): what the
- * scene's textures point into. */
-struct wt_model_textures {
-    rt_nff_image *images;
-    int32_t n_images;
-};
 
 /* The ws->images entry of a model's map as the file names it, or -1. */
 static int32_t find_image(const wt_model_textures *ws, const char *map)
@@ -560,7 +566,8 @@ int wt_scene_load_file(wt_scene *ws, const char *path, int32_t spd, int32_t widt
 
 /* The images the NFF text names on `ft SLOT image PATH` lines, decoded,
  * PATH taken relative to the file's directory.  0, or -1 with err. */
-static int load_images(wt_scene *ws, const char *nff_path, const char *text, size_t len, char *err, size_t n)
+static int load_images(wt_model_textures *ws, const char *nff_path, const char *text, size_t len, char *err,
+                       size_t n)
 {
     const char *p = text, *end = text + len;
     int line = 1;
@@ -606,4 +613,18 @@ static int load_images(wt_scene *ws, const char *nff_path, const char *text, siz
         line++;
     }
     return 0;
+}
+
+wt_model_textures *wt_nff_textures_open(const char *path, const char *text, size_t len, char *err, size_t n)
+{
+    wt_model_textures *t = calloc(1, sizeof *t);
+    if (!t) { snprintf(err, n, "%s: out of memory for textures", base_name(path)); return NULL; }
+    if (load_images(t, path, text, len, err, n)) { wt_model_textures_close(t); return NULL; }
+    return t;
+}
+
+const rt_nff_image *wt_textures_images(const wt_model_textures *t, int32_t *count)
+{
+    *count = t ? t->n_images : 0;
+    return t ? t->images : NULL;
 }

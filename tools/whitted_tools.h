@@ -357,6 +357,16 @@ wt_model_textures *wt_model_textures_open(const wt_model *m, const char *path, r
 int wt_model_textures_add(wt_model_textures *t, const wt_model *m, rt_scene *s, char *err, size_t err_size);
 void wt_model_textures_close(wt_model_textures *t);
 
+/* The same handle for an NFF file's `ft SLOT image PATH` lines
+ * (docs/nff-extensions.md): each PATH (relative to path's directory)
+ * decoded once; wt_scene_load_nff and Python's Scene.from_nff go through
+ * it.  NULL with "file.nff:LINE: ..." in err.  Close as above, after the
+ * scene. */
+wt_model_textures *wt_nff_textures_open(const char *path, const char *text, size_t len, char *err, size_t err_size);
+/* t's decoded images, for rt_load_nff_images / rt_load_nff_counted:
+ * *count entries (NULL, 0 for t NULL). */
+const rt_nff_image *wt_textures_images(const wt_model_textures *t, int32_t *count);
+
 /* The default light rig (docs/formats.md): two directional lights set in
  * the camera's frame, a key of WT_DEFAULT_KEY from above-left of the eye
  * and a fill of WT_DEFAULT_FILL from its right.  RT_OK or an error status. */

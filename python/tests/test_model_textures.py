@@ -10,7 +10,8 @@ each pixel well inside a quadrant is a * texel + b per channel with a > 0
 (the texel's linear colour under grey lights: a the diffuse and ambient
 factor, b the grey specular of the glTF's dielectric F0; b = 0 for the
 OBJ, whose Ks is 0).  Without textures the pixels are grey (a = 0) and
-both checks fail."""
+both checks fail.  Last, an NFF file's `ft color image` texture through
+Scene.from_nff (wt_nff_textures_open, as wt_scene_load_nff)."""
 import gc
 import json
 import os
@@ -23,9 +24,10 @@ import pytest
 
 import whitted
 from whitted.model_file import have_assimp
+from whitted.image import png_native
 from conftest import read_pfm
 
-pytestmark = pytest.mark.skipif(not have_assimp(), reason="libwhitted_tools.so built without Assimp")
+needs_assimp = pytest.mark.skipif(not have_assimp(), reason="libwhitted_tools.so built without Assimp")
 
 W, H = 64, 48
 # sRGB codes of the quadrants: (top, left) -> colour
@@ -107,6 +109,7 @@ def srgb_to_linear(c):
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
+@needs_assimp
 @pytest.mark.parametrize("kind", sorted(WRITERS))
 def test_textured_model_matches_cli(cli, tmp_path, kind):
     path = WRITERS[kind](str(tmp_path))
@@ -119,6 +122,7 @@ def test_textured_model_matches_cli(cli, tmp_path, kind):
     assert np.array_equal(img, read_pfm(out))
 
 
+@needs_assimp
 @pytest.mark.parametrize("kind", sorted(WRITERS))
 def test_pixels_carry_the_texel_colour(tmp_path, kind):
     s = whitted.Scene.from_file(WRITERS[kind](str(tmp_path)), W, H)
@@ -145,6 +149,7 @@ def test_pixels_carry_the_texel_colour(tmp_path, kind):
     assert len(checked) == 4 and min(checked.values()) >= 5, checked
 
 
+@needs_assimp
 def test_texels_are_freed_with_the_scene(tmp_path):
     s = whitted.Scene.from_file(write_glb(str(tmp_path)), W, H)
     closer = s._model_textures
@@ -152,3 +157,47 @@ def test_texels_are_freed_with_the_scene(tmp_path):
     del s
     gc.collect()
     assert not closer.alive
+
+
+NFF = """v
+from 0 0 5
+at 0 0 0
+up 0 1 0
+angle 40
+hither 0.01
+resolution 32 32
+b 0 0 0
+l 0 2 10
+f 1 1 1 1 0 0 0 0
+ft color image %s
+s 0 0 0 1
+"""
+NFF_TEXEL = (200, 50, 90)
+
+
+@pytest.mark.skipif(not png_native(), reason="libwhitted_tools.so built without libpng (decodes no PNG)")
+def test_nff_image_texture_as_the_cli(cli, tmp_path):
+    """`ft color image PATH` (docs/nff-extensions.md) from Python: the file
+    is read relative to the NFF file (pytest runs elsewhere), the render
+    is the CLI's, and every lit pixel is a * texel (kd 1, ks 0)."""
+    with open(str(tmp_path / "t.png"), "wb") as f:
+        f.write(png_bytes(np.full((4, 4, 3), NFF_TEXEL, np.uint8)))
+    path = str(tmp_path / "tex.nff")
+    with open(path, "w") as f:
+        f.write(NFF % "t.png")
+    out = str(tmp_path / "c.pfm")
+    subprocess.run([cli, "render", path, "-q", "--threads", "2", "-o", out], check=True, stderr=subprocess.DEVNULL)
+    img = np.asarray(whitted.Scene.from_nff(path).render(32, 32, threads=2))
+    assert np.array_equal(img, read_pfm(out))
+    t = srgb_to_linear(NFF_TEXEL)
+    lit = img[img[..., 0] > 0.02].astype(np.float64)
+    assert len(lit) > 100
+    a = lit[:, 0] / t[0]
+    assert np.allclose(lit, a[:, None] * t, atol=2e-5, rtol=1e-4)
+    # from text: relative to images_dir; a missing file names the line
+    text = (NFF % "t.png").encode()
+    b = whitted.Scene.from_nff_text(text, name="tex.nff", images_dir=str(tmp_path)).render(32, 32, threads=2)
+    assert np.array_equal(np.asarray(b), img)
+    with pytest.raises(whitted.WhittedError) as e:
+        whitted.Scene.from_nff_text(text, name="tex.nff")   # not in the current directory
+    assert "tex.nff:11:" in e.value.message and "t.png" in e.value.message

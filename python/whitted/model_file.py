@@ -41,6 +41,8 @@ def _declare(t):
                                               ctypes.c_size_t]),
         ("wt_model_textures_add", c_int, [c_void_p, c_void_p, c_void_p, c_char_p, ctypes.c_size_t]),
         ("wt_model_textures_close", None, [c_void_p]),
+        ("wt_nff_textures_open", c_void_p, [c_char_p, c_char_p, ctypes.c_size_t, c_char_p, ctypes.c_size_t]),
+        ("wt_textures_images", c_void_p, [c_void_p, POINTER(c_int32)]),
     ]:
         f = getattr(t, name)
         f.restype = res
@@ -53,6 +55,21 @@ _declare(_ffi.tools)
 def have_assimp():
     """True if the tools library was built with Assimp (reads models)."""
     return bool(_ffi.tools.wt_model_have_assimp())
+
+
+def nff_images(scene, data, path):
+    """For rt_load_nff_counted: the images NFF text names on `ft SLOT image
+    PATH` lines (relative to path's directory), decoded by
+    wt_nff_textures_open as wt_scene_load_nff does; (pointer, count).  The
+    scene keeps the handle, closed when it is collected."""
+    err = _ffi.errbuf()
+    t = _ffi.tools
+    tex = t.wt_nff_textures_open(os.fspath(path).encode(), data, len(data), err, len(err))
+    if not tex:
+        raise WhittedError(RT_ERR_PARSE, err.value.decode(errors="replace"))
+    scene._nff_textures = weakref.finalize(scene, t.wt_model_textures_close, tex)
+    n = c_int32()
+    return t.wt_textures_images(tex, byref(n)), n.value
 
 
 def load(cls, path, width=None, height=None, spd=False, extra=None):

@@ -244,10 +244,12 @@ class Scene:
 
     @classmethod
     def from_nff_text(cls, text: Union[str, bytes], name: Optional[str] = None, spd: bool = False,
-                      extra: Optional[Dict[str, int]] = None) -> "Scene":
+                      extra: Optional[Dict[str, int]] = None, images_dir: Optional[str] = None) -> "Scene":
         """A scene from NFF text (str or bytes).  name is used in error
         messages ("gears.nff:17: ..."); spd=True applies the SPD light
-        intensities and makes render() follow the SPD procedure."""
+        intensities and makes render() follow the SPD procedure.  The
+        files of `ft SLOT image PATH` lines are read relative to
+        images_dir (default: the current directory; from_nff: the file's)."""
         data = text.encode() if isinstance(text, str) else bytes(text)
         cap = _ffi.Capacity()
         err = _ffi.errbuf()
@@ -260,12 +262,16 @@ class Scene:
             raise _ffi.fail(e, msg)
         counted = _ffi.Capacity.from_buffer_copy(cap)  # before extra is added
         self = cls._sized(cap, extra)
+        images, n_images = None, 0
+        if counted.textures:   # `ft ... image` files, decoded as the CLI does them
+            from .model_file import nff_images
+            images, n_images = nff_images(self, data, os.path.join(images_dir or "", name or "scene.nff"))
         cam = _ffi.Camera()
         info = _ffi.NffInfo()
         # The text was just counted: it is read once more, not twice.
         self._check(_ffi.lib.rt_load_nff_counted(self._s, data, len(data),
                                                  name.encode() if name else None, int(bool(spd)),
-                                                 byref(cam), byref(info), None, 0, byref(counted)),
+                                                 byref(cam), byref(info), images, n_images, byref(counted)),
                     name or "nff")
         self.info = {f[0]: getattr(info, f[0]) for f in _ffi.NffInfo._fields_}
         self.camera = Camera._from_c(cam) if info.has_view else None
@@ -284,7 +290,8 @@ class Scene:
                 data = f.read()
         except OSError as e:
             raise WhittedError(RT_ERR_NOT_FOUND, "%s: %s" % (path, e.strerror)) from None
-        return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra)
+        return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra,
+                                 images_dir=os.path.dirname(path))
 
     @classmethod
     def from_file(cls, path: Union[str, "os.PathLike[str]"], width: Optional[int] = None,
