@@ -202,25 +202,27 @@ else pass "terminal progress: skipped (no script(1))"; fi
 # remaining time, and it also tells us the signal handler is in place, so
 # one SIGINT is enough.  (balls1 at 2048x2048 with 8x8 samples runs for
 # minutes on one thread.)
-long_render() {  # $1 = output, rest = extra options; leaves $pid
-  out=$1; shift
+long_render() {  # $1 = output, $2 = what stderr must show first, rest = extra options; leaves $pid
+  out=$1; shown=$2; shift 2
   "$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 --threads 1 -o "$out" "$@" 2> "$DIR/err" &
   pid=$!
   i=0
-  while [ $i -lt 200 ] && ! grep -q 'rendering' "$DIR/err"; do sleep 0.1; i=$((i + 1)); done
+  while [ $i -lt 600 ] && ! grep -qE "$shown" "$DIR/err"; do sleep 0.1; i=$((i + 1)); done
 }
 "$CLI" render "$BALLS" -W 16 -H 12 -q -o "$DIR/keep.ppm" && cp "$DIR/keep.ppm" "$DIR/orig.ppm"
 
-long_render "$DIR/keep.ppm"
+long_render "$DIR/keep.ppm" "rendering"
 if grep -qE '^whitted: rendering [0-9]+% \([0-9]+:[0-9]{2} elapsed, about [0-9:]+ left\)$' "$DIR/err"; then
   pass "progress line in a log: $(head -1 "$DIR/err")"
-else fail "no progress line in 20 s: $(cat "$DIR/err")"; fi
+else fail "no progress line in 60 s: $(cat "$DIR/err")"; fi
 kill -INT $pid; wait $pid; rc=$?
 expect "Ctrl-C exits 130" 130 "^whitted: interrupted; $DIR/keep.ppm left unchanged$"
 cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm" && pass "Ctrl-C keeps the old file" || fail "Ctrl-C changed the old file"
 [ ! -e "$DIR/keep.partial.ppm" ] && pass "no partial file without --partial" || fail "partial file written unasked"
 
-long_render "$DIR/keep.ppm" --partial
+# A progress line past 0 % means the first rows are done (on a loaded machine the
+# first line, at 0 %, can come before any row is).
+long_render "$DIR/keep.ppm" "rendering [1-9]" --partial
 kill -INT $pid; wait $pid; rc=$?
 expect "--partial: exit 130" 130 "wrote the pixels rendered so far to $DIR/keep.partial.ppm, $DIR/keep.ppm left unchanged"
 cmp -s "$DIR/keep.ppm" "$DIR/orig.ppm" && pass "--partial keeps the old file" || fail "--partial changed the old file"
