@@ -122,7 +122,9 @@ done
 sleep 0.5
 [ -n "$victim" ] && kill -9 "$victim"
 wait $job; st=$?
-msg=$(grep -c . "$DIR/kill.out")
+# Our ranks say one line; mpirun may add its own (under load Open MPI 4.1
+# sometimes prints a warning about the killed process), so count only ours.
+msg=$(grep -c '^whitted:' "$DIR/kill.out")
 if [ -n "$victim" ] && [ $st -ne 0 ] && [ "$(cat "$DIR/keep.png")" = old ] && ! ls -a "$DIR" | grep -q '\.tmp' &&
    [ "$msg" = 1 ] && grep -q "^whitted: stopped by SIGTERM (a rank died, or the job was killed); .*keep.png left unchanged$" "$DIR/kill.out"
 then pass "rank 2 killed: job exit $st, one line from rank 0 ($(cat "$DIR/kill.out")), old file kept, no temporary"
