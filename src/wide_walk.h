@@ -67,10 +67,12 @@ static inline void walk_near_init(walk_near *w, int nonempty, float tmin)
  * count (never 0); 0 when the walk is done.  tmax may shrink between
  * calls, never grow.  The hit slots are ordered by entry distance over
  * their set bits only (insertion sort, later slot after earlier on equal
- * distance, so it pops first).  Entering the nearest child directly, or
- * special-casing one or two hits, saves instructions but took longer on
- * the SPD scenes: the extra data-dependent branches mispredict (measured,
- * commit log). */
+ * distance, so it pops first); the nearest is then taken on without a
+ * push and pop, the order unchanged.  Skipping the sort for one or two
+ * hits saves instructions but took longer on the SPD scenes (the extra
+ * data-dependent branches mispredict; commit log), and a one-hit case
+ * measured again at 1e6 primitives saved 3% of the instructions and no
+ * time (notes of issue 19). */
 static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, const box_ray *br, float tmin,
                                        float tmax, uint32_t *child, uint32_t *count, uint64_t *visits)
 {
