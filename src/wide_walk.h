@@ -65,9 +65,9 @@ static inline void walk_near_init(walk_near *w, int nonempty, float tmin)
 
 /* The next leaf the ray may reach before tmax: 1 and the slot's child and
  * count (never 0); 0 when the walk is done.  tmax may shrink between
- * calls, never grow.  The hit slots are ordered by entry distance over
- * their set bits only (insertion sort, later slot after earlier on equal
- * distance, so it pops first); the nearest is then taken on without a
+ * calls, never grow.  The hit slots are ordered by entry distance
+ * (insertion sort, later slot after earlier on equal distance, so it
+ * pops first); the nearest is then taken on without a
  * push and pop, the order unchanged.  Skipping the sort for one or two
  * hits saves instructions but took longer on the SPD scenes (the extra
  * data-dependent branches mispredict; commit log), and a one-hit case
@@ -90,12 +90,15 @@ static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, con
             mask = box_test(n, br, tmin, tmax, tn);
             (*visits)++;
             if (!mask) break;
-            for (; mask; mask &= mask - 1) {
-                int j = m++;
-                k = lowest_bit(mask);
-                while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                order[j] = k;
-            }
+            /* All NODE_W slots in a fixed loop, not the set bits: more
+             * instructions, but the loop's own branch never mispredicts
+             * (1e4 primitives, alternating runs: 5-8% faster). */
+            for (k = 0; k < NODE_W; k++)
+                if (mask & (1 << k)) {
+                    int j = m++;
+                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
+                    order[j] = k;
+                }
             for (k = 0; k < m - 1; k++) {
                 walk_entry *s = &w->stack[w->top++];
                 s->child = n->child[order[k]];
