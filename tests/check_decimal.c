@@ -253,23 +253,30 @@ START_TEST(float_turning_points)
 }
 END_TEST
 
+/* The reader on the first n characters of s: one pointer into one array
+ * (two equal string literals need not be one array). */
+static size_t read_prefix(const char *s, size_t n, float *f)
+{
+    return rti_decimal_float(s, s + n, f);
+}
+
 /* The reader stops where the grammar does and never reads past end. */
 START_TEST(grammar_and_bounds)
 {
     float f = 7;
-    ck_assert_uint_eq(rti_decimal_float("", (const char *)"" , &f), 0);
-    ck_assert_uint_eq(rti_decimal_float("-", "-" + 1, &f), 0);
-    ck_assert_uint_eq(rti_decimal_float(".", "." + 1, &f), 0);
-    ck_assert_uint_eq(rti_decimal_float("e5", "e5" + 2, &f), 0);
-    ck_assert_uint_eq(rti_decimal_float("1e", "1e" + 2, &f), 0);   /* an exponent needs digits */
-    ck_assert_uint_eq(rti_decimal_float("1e+", "1e+" + 3, &f), 0);
+    ck_assert_uint_eq(read_prefix("", 0, &f), 0);
+    ck_assert_uint_eq(read_prefix("-", 1, &f), 0);
+    ck_assert_uint_eq(read_prefix(".", 1, &f), 0);
+    ck_assert_uint_eq(read_prefix("e5", 2, &f), 0);
+    ck_assert_uint_eq(read_prefix("1e", 2, &f), 0);   /* an exponent needs digits */
+    ck_assert_uint_eq(read_prefix("1e+", 3, &f), 0);
     ck_assert(f == 7);
-    ck_assert_uint_eq(rti_decimal_float("123456", "123456" + 3, &f), 3);
+    ck_assert_uint_eq(read_prefix("123456", 3, &f), 3);
     ck_assert(f == 123);
-    ck_assert_uint_eq(rti_decimal_float("2.5e3x", "2.5e3x" + 6, &f), 5);
+    ck_assert_uint_eq(read_prefix("2.5e3x", 6, &f), 5);
     ck_assert(f == 2500);
-    ck_assert_uint_eq(rti_decimal_float("1.5e9", "1.5e9" + 4, &f), 0); /* "1.5e" */
-    ck_assert_uint_eq(rti_decimal_float("0x10", "0x10" + 4, &f), 1);   /* no hex */
+    ck_assert_uint_eq(read_prefix("1.5e9", 4, &f), 0); /* "1.5e" */
+    ck_assert_uint_eq(read_prefix("0x10", 4, &f), 1);   /* no hex */
     ck_assert(f == 0);
     /* Every byte that is not a digit ends a run, at each place of the
      * eight-byte window and after it. */
