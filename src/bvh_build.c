@@ -39,49 +39,128 @@ static float node_area(const bvh_node *n)
 
 /* Binary to NODE_W-wide: each wide node takes a binary node's two
  * children and keeps opening the largest interior one until it has
- * NODE_W. */
-static void collapse(rt_scene *s)
+ * NODE_W.  The top is collapsed breadth first until COLLAPSE_TASKS wide
+ * nodes wait to be filled; each of those is then a subtree collapsed
+ * depth first as a task, into a range of wide nodes of its own: a first
+ * round of tasks counts each subtree's nodes (the same opening, nothing
+ * written), the ranges follow one another in that order.  So the
+ * numbering, like the tree, does not depend on the runner. */
+#define COLLAPSE_TASKS 64
+
+/* The binary nodes wide node b2 gathers, in c; their count. */
+static int open_node(const bvh_node *bn, uint32_t b2, uint32_t c[NODE_W])
 {
-    struct { uint32_t b2, b4; } stack[NODE_W * MAX_TREE_DEPTH + 8];
+    int k = 2, i;
+    c[0] = bn[b2].index; c[1] = bn[b2].index + 1;
+    while (k < NODE_W) {
+        int best = -1;
+        float area = -1;
+        for (i = 0; i < k; i++)
+            if (!bn[c[i]].count && node_area(&bn[c[i]]) > area) { area = node_area(&bn[c[i]]); best = i; }
+        if (best < 0) break;
+        c[k++] = bn[c[best]].index + 1;
+        c[best] = bn[c[best]].index;
+    }
+    return k;
+}
+
+/* Wide node b4 from binary node b2; its interior children get the
+ * numbers *next on, and go to out (their binary and wide numbers). */
+static int fill_wide(rt_scene *s, uint32_t b2, uint32_t b4, uint32_t *next, uint32_t out[][2])
+{
+    const bvh_node *bn = s->nodes;
+    wide_node *n = &s->wide[b4];
+    uint32_t c[NODE_W];
+    int k = open_node(bn, b2, c), i, made = 0;
+    for (i = 0; i < NODE_W; i++) {
+        if (i >= k) { slot_empty(n, i); continue; }
+        slot_set(n, i, &bn[c[i]]);
+        if (bn[c[i]].count) {
+            n->child[i] = bn[c[i]].index;
+            n->count[i] = bn[c[i]].count;
+        } else {
+            n->child[i] = (*next)++;
+            n->count[i] = 0;
+            out[made][0] = c[i];
+            out[made][1] = n->child[i];
+            made++;
+        }
+    }
+    return made;
+}
+
+typedef struct {
+    rt_scene *s;
+    uint32_t (*pending)[2];   /* binary node, wide node */
+    uint32_t *count;          /* wide nodes under each, itself included; then its first descendant's number */
+} collapse_job;
+
+static void count_task(void *ctx, int32_t t)
+{
+    collapse_job *j = ctx;
+    const bvh_node *bn = j->s->nodes;
+    uint32_t stack[NODE_W * MAX_TREE_DEPTH + 8], c[NODE_W], n = 0;
+    int top = 0, k, i;
+    stack[top++] = j->pending[t][0];
+    while (top > 0) {
+        uint32_t b2 = stack[--top];
+        n++;
+        k = open_node(bn, b2, c);
+        for (i = 0; i < k; i++)
+            if (!bn[c[i]].count) stack[top++] = c[i];
+    }
+    j->count[t] = n;
+}
+
+static void subtree_task(void *ctx, int32_t t)
+{
+    collapse_job *j = ctx;
+    uint32_t stack[NODE_W * MAX_TREE_DEPTH + 8][2], next = j->count[t];
     int top = 0;
+    stack[top][0] = j->pending[t][0];
+    stack[top][1] = j->pending[t][1];
+    top++;
+    while (top > 0) {
+        top--;
+        top += fill_wide(j->s, stack[top][0], stack[top][1], &next, stack + top);
+    }
+}
+
+static void collapse(rt_scene *s, const sah_runner *run)
+{
+    /* A level of the top: fewer than COLLAPSE_TASKS nodes, each with at
+     * most NODE_W interior children. */
+    uint32_t level[NODE_W * COLLAPSE_TASKS][2], kids[NODE_W * COLLAPSE_TASKS][2], count[NODE_W * COLLAPSE_TASKS];
+    uint32_t at;
+    int32_t n = 1, i;
+    collapse_job job;
     const bvh_node *bn = s->nodes;
     s->wide_count = 1;
     if (bn[0].count) {
-        int i;
         slot_set(&s->wide[0], 0, &bn[0]);
         s->wide[0].child[0] = bn[0].index;
         s->wide[0].count[0] = bn[0].count;
         for (i = 1; i < NODE_W; i++) slot_empty(&s->wide[0], i);
         return;
     }
-    stack[0].b2 = 0; stack[0].b4 = 0; top = 1;
-    while (top > 0) {
-        uint32_t b2 = stack[--top].b2, b4 = stack[top].b4, c[NODE_W];
-        wide_node *n = &s->wide[b4];
-        int k = 2, i;
-        c[0] = bn[b2].index; c[1] = bn[b2].index + 1;
-        while (k < NODE_W) {
-            int best = -1;
-            float area = -1;
-            for (i = 0; i < k; i++)
-                if (!bn[c[i]].count && node_area(&bn[c[i]]) > area) { area = node_area(&bn[c[i]]); best = i; }
-            if (best < 0) break;
-            c[k++] = bn[c[best]].index + 1;
-            c[best] = bn[c[best]].index;
-        }
-        for (i = 0; i < NODE_W; i++) {
-            if (i >= k) { slot_empty(n, i); continue; }
-            slot_set(n, i, &bn[c[i]]);
-            if (bn[c[i]].count) {
-                n->child[i] = bn[c[i]].index;
-                n->count[i] = bn[c[i]].count;
-            } else {
-                n->child[i] = s->wide_count++;
-                n->count[i] = 0;
-                stack[top].b2 = c[i]; stack[top].b4 = n->child[i]; top++;
-            }
-        }
+    level[0][0] = 0; level[0][1] = 0;
+    while (n > 0 && n < COLLAPSE_TASKS) {
+        int32_t made = 0;
+        for (i = 0; i < n; i++) made += fill_wide(s, level[i][0], level[i][1], &s->wide_count, kids + made);
+        memcpy(level, kids, sizeof kids[0] * (size_t)made);
+        n = made;
     }
+    job.s = s;
+    job.pending = level;
+    job.count = count;
+    rti_sah_run(run, count_task, &job, n);
+    for (at = s->wide_count, i = 0; i < n; i++) {
+        uint32_t c = count[i];
+        count[i] = at;          /* the subtree's first descendant */
+        at += c - 1;
+    }
+    rti_sah_run(run, subtree_task, &job, n);
+    s->wide_count = at;
 }
 
 /* Leaves of only triangles or only spheres become blocks of four for the
@@ -320,7 +399,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     tree.n = n;
     rti_sah_build(&tree, run);
     s->node_count = tree.node_count;
-    collapse(s);
+    collapse(s, run);
     pack_blocks(s, run);
     return RT_OK;
 }
