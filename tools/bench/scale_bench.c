@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <pthread.h>
 #include "whitted.h"
 #include "bench_time.h"
 #include "whitted_tools.h"
@@ -147,7 +148,57 @@ static void timing_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
     task_cpu_s += cpu_s() - t0;
 }
 
-/* threads 0: rt_scene_commit timed in thread CPU time; -1: the same
+/* The critical path of a two-thread build in thread CPU time, which the
+ * machine's load does not stretch: each runner call on two threads (this
+ * one and a worker, tasks handed out one by one) costs the larger of the
+ * two threads' CPU time in it, and the work between calls runs on this
+ * thread alone.  On two idle cores the build's wall time would be about
+ * that; on a loaded machine a descheduled thread leaves its tasks to the
+ * other, so the model errs on the slow side. */
+typedef struct {
+    rt_task_fn fn;
+    void *ctx;
+    int32_t count, next;
+    pthread_mutex_t lock;
+    double cpu[2];
+} crit_pool;
+static double crit_tasks_s, crit_main_s;
+static void crit_loop(crit_pool *p, int who)
+{
+    double t0 = cpu_s();
+    for (;;) {
+        int32_t i;
+        pthread_mutex_lock(&p->lock);
+        i = p->next < p->count ? p->next++ : -1;
+        pthread_mutex_unlock(&p->lock);
+        if (i < 0) break;
+        p->fn(p->ctx, i);
+    }
+    p->cpu[who] = cpu_s() - t0;
+}
+static void *crit_worker(void *arg)
+{
+    crit_loop(arg, 1);
+    return NULL;
+}
+static void crit_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
+{
+    crit_pool p;
+    pthread_t t;
+    int started;
+    (void)ud;
+    p.fn = fn; p.ctx = ctx; p.count = count; p.next = 0; p.cpu[0] = p.cpu[1] = 0;
+    pthread_mutex_init(&p.lock, NULL);
+    started = pthread_create(&t, NULL, crit_worker, &p) == 0;
+    crit_loop(&p, 0);
+    if (started) pthread_join(t, NULL);
+    pthread_mutex_destroy(&p.lock);
+    crit_main_s += p.cpu[0];
+    crit_tasks_s += p.cpu[0] > p.cpu[1] ? p.cpu[0] : p.cpu[1];
+}
+
+/* threads 0: rt_scene_commit timed in thread CPU time; -2: the critical
+ * path on two threads (crit_runner) in *build_s; -1: the same
  * through timing_runner; else wall time of rt_scene_commit_parallel on
  * that many threads. */
 static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s, double *build_s)
@@ -192,6 +243,12 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     }
     t1 = cpu_s();
     *add_s = t1 - t0;
+    if (threads == -2) {
+        crit_tasks_s = crit_main_s = 0;
+        if (rt_scene_commit_parallel(o->s, crit_runner, NULL) != RT_OK) return -1;
+        *build_s = (cpu_s() - t1 - crit_main_s) + crit_tasks_s;
+        return 0;
+    }
     if (threads < 0) {
         task_cpu_s = 0;
         if (rt_scene_commit_parallel(o->s, timing_runner, NULL) != RT_OK) return -1;
@@ -565,6 +622,12 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
                 free(p.mem);
             }
             printf(", \"ours_task_share\": %.4f", median(share, passes));
+            for (i = 0; i < passes; i++) {
+                memset(&p, 0, sizeof p);
+                if (ours_build(&p, &g, -2, &dummy, &share[i])) return -1;
+                free(p.mem);
+            }
+            printf(", \"ours_crit2_s\": %.6f", median(share, passes));
         }
 #ifdef WITH_EMBREE
         printf(", \"embree_build_wall_1t_s\": %.6f, \"embree_build_wall_s\": %.6f", median(e1, passes),
