@@ -3,8 +3,10 @@
  * of the block (so capacity-full paths and the library's own alignment are
  * exercised); then each opcode byte is one call (add material, sphere,
  * plane, triangle, polygon, cone, lights, background, ambient, commit,
- * render a tile, intersect, occlude, pick, camera ray ...) with its
- * arguments read from the stream.
+ * render a tile, intersect, occlude, pick, camera ray, mesh, instance,
+ * group ...) with its arguments read from the stream.  The mesh,
+ * instance and group capacities are derived from the others (the input's
+ * header is that of the seeds, which predate them).
  *
  * Beyond sanitizer findings it aborts on broken promises of whitted.h:
  *   - a failing call must leave the block byte-for-byte as it was (except
@@ -12,7 +14,8 @@
  *   - ids are handed out in order (objects over all kinds, materials,
  *     lights), adds after commit return RT_ERR_COMMITTED;
  *   - a hit lies inside (tmin, tmax) with valid ids and a unit normal, and
- *     rt_occluded agrees with rt_intersect on the same interval;
+ *     rt_occluded agrees with rt_intersect on the same interval; a mesh
+ *     hit names a mesh in rt_hit.mesh, any other hit -1;
  *   - image sizes over the limits are refused before any pixel is written. */
 #include <math.h>
 #include "fuzz_util.h"
@@ -76,6 +79,7 @@ typedef struct {
     int32_t next_object, next_material, next_light;
     int committed;
     rt_camera cam;
+    unsigned char is_mesh[256];     /* object id -> 1: a mesh (ids < 256) */
 } world;
 
 static void snapshot(world *w) { memcpy(w->snap, w->block, w->bytes); }
@@ -140,6 +144,9 @@ static void check_hit(const world *w, const rt_hit *h, float tmin, float tmax, c
     if (h->object < 0 || h->object >= w->next_object) fuzz_bug("hit object id out of range", what);
     if (h->material < 0 || (uint32_t)h->material >= used.materials) fuzz_bug("hit material out of range", what);
     if (h->kind < 0 || h->kind >= RT_KIND_COUNT) fuzz_bug("hit kind out of range", what);
+    if (h->kind == RT_KIND_MESH ? h->mesh < 0 || h->mesh >= w->next_object || (h->mesh < 256 && !w->is_mesh[h->mesh])
+                                : h->mesh != -1)
+        fuzz_bug("hit mesh id wrong for its kind", what);
     nl = (float)sqrt((double)h->normal.x * h->normal.x + (double)h->normal.y * h->normal.y +
                      (double)h->normal.z * h->normal.z);
     if (nl == nl && fabsf(nl - 1.0f) > 1e-3f && isfinite(h->point.x)) {
@@ -238,6 +245,49 @@ static void op_size(world *w, reader *r)
         if (e == RT_OK) fuzz_bug("image size over the limits accepted", NULL);
         if (rt_render(w->s, &w->cam, &st, &img, NULL) == RT_OK) fuzz_bug("rt_render accepted a bad size", NULL);
         if (pix[0] != -1.0f || pix[1] != -1.0f || pix[2] != -1.0f) fuzz_bug("refused render wrote pixels", NULL);
+    }
+}
+
+/* Object ids around the ones handed out, negative ones included. */
+static int32_t object_id(const world *w, reader *r) { return (int32_t)(u8(r) % (uint32_t)(w->next_object + 3)) - 1; }
+
+/* Meshes (some indices out of range, some triangles degenerate),
+ * instances of anything (a mesh, a group, an instance, a sphere, nothing)
+ * under maps with the float specials, groups of any ids. */
+static void op_instancing(world *w, reader *r, int op)
+{
+    int32_t res, i;
+    snapshot(w);
+    if (op == 20) {
+        float pos[3 * 6], nrm[3 * 6];
+        uint32_t ix[3 * 4], nv = u8(r) % 7, nt = u8(r) % 5, deg = 12345;
+        uint8_t k = u8(r);
+        int32_t mats[4];
+        for (i = 0; i < (int32_t)(3 * nv); i++) { pos[i] = fl(r); nrm[i] = k & 1 ? fl(r) : 1.0f; }
+        for (i = 0; i < (int32_t)(3 * nt); i++) ix[i] = u8(r) % (nv + 2);
+        for (i = 0; i < 4; i++) mats[i] = small_id(r);
+        res = rt_scene_add_mesh(w->s, nv ? pos : NULL, nv, k & 2 ? nrm : NULL, NULL, nt ? ix : NULL, nt, small_id(r),
+                                k & 4 ? mats : NULL, &deg);
+        object_result(w, res, "mesh");
+        if (res < 0 && deg != 12345) fuzz_bug("failed mesh add wrote *degenerate", NULL);
+        if (res >= 0 && deg > nt) fuzz_bug("more degenerate triangles than triangles", NULL);
+        if (res >= 0 && res < 256) w->is_mesh[res] = 1;
+    } else if (op == 21) {
+        float xf[12];
+        int32_t target = object_id(w, r), mat = u8(r) & 1 ? small_id(r) : -1;
+        uint8_t k = u8(r);
+        for (i = 0; i < 12; i++) xf[i] = k & 1 ? fl(r) : (i % 5 == 0 ? 1.0f : 0.0f);
+        if (k & 2) xf[3] = fl(r);
+        res = rt_scene_add_instance(w->s, target, k & 4 ? NULL : xf, mat);
+        object_result(w, res, "instance");
+    } else {
+        int32_t ids[4], n = (int32_t)(u8(r) % 5);
+        for (i = 0; i < 4; i++) ids[i] = object_id(w, r);
+        res = rt_scene_add_group(w->s, u8(r) & 1 ? NULL : ids, (uint32_t)n);
+        object_result(w, res, "group");
+        if (res >= 0)
+            for (i = 0; i < n; i++)
+                if (ids[i] < 0 || ids[i] >= 256 || !w->is_mesh[ids[i]]) fuzz_bug("a group took a member that is not a mesh", NULL);
     }
 }
 
@@ -341,6 +391,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cap.triangles = u8(&r) % 16; cap.normals = u8(&r) % 8; cap.polygons = u8(&r) % 4;
     cap.polygon_vertices = u8(&r) % 32; cap.cones = u8(&r) % 8; cap.lights = u8(&r) % 6;
     off = u8(&r) % 32;
+    /* Derived, so the seeds' header stays what it was. */
+    cap.meshes = cap.cones / 2 + (cap.lights & 1);
+    cap.mesh_vertices = cap.mesh_triangles = 6 * cap.meshes + cap.triangles;
+    cap.mesh_normals = cap.mesh_vertices / 2;
+    cap.mesh_materials = cap.mesh_triangles / 2;
+    cap.instances = cap.spheres / 2;
+    cap.groups = cap.planes / 2 + (cap.polygons & 1);
+    cap.group_members = cap.normals;
     w.bytes = rt_scene_bytes(&cap);
     if (w.bytes == 0) fuzz_bug("rt_scene_bytes is 0 for a tiny capacity", NULL);
     /* The block ends exactly where the caller said: ASan sees any write past it. */
@@ -355,7 +413,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     w.cam.from.z = 6; w.cam.from.y = 1; w.cam.up.y = 1; w.cam.fov = 50;
     while (r.n > 0 && steps++ < 64) {
-        int op = u8(&r) % 20;
+        int op = u8(&r) % 23;
         switch (op) {
         case 9: case 10: {
             rt_vec3 c = vec(&r);
@@ -411,6 +469,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             break;
         }
         case 18: op_size(&w, &r); break;
+        case 20: case 21: case 22: op_instancing(&w, &r, op); break;
         case 19: {
             rt_status e;
             snapshot(&w);

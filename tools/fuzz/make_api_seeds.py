@@ -46,6 +46,16 @@ PICK = bytes([16, 8, 8, 5, 5])
 BIG = bytes([18]) + (65537).to_bytes(4, "little") + (2).to_bytes(4, "little")
 OVER = bytes([18]) + (46341).to_bytes(4, "little", signed=True) + (46341).to_bytes(4, "little")
 BUILTIN = bytes([19, 1])
+# Meshes, a group of two and instances (mesh capacity derives from CAP's cones and lights,
+# instances from its spheres, groups from its planes and polygons, members from its normals).
+TET_POS = [(-0.5, 0, 0), (0.5, 0, 0), (0, 1, 0), (0, 0.25, 0.75)]
+TET = bytes([20, 4, 4, 0]) + b"".join(vec(*p) for p in TET_POS) + bytes([0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0]) + \
+    bytes([2, 2, 2, 2]) + mid(0)
+XF = lambda m: b"".join(f(v) for v in m)
+GROUP2 = bytes([22, 2, 1, 2, 0, 0, 0])              # objects 0 and 1 (byte % (objects + 3) - 1)
+INST_GROUP = bytes([21, 3, 0, 1]) + XF([1, 0, 0, 2, 0, 1, 0, 0, 0, 0, 1, 0])
+INST_MIRROR = bytes([21, 3, 0, 1]) + XF([-1, 0, 0, -2, 0, 0.5, 0, 0, 0, 0, 1, 0])
+INST_MESH = bytes([21, 1, 0, 0])                     # object 0, identity
 
 programs = {
     "spheres": CAP + MAT + SPHERE(0, 0, 0, 1) + SPHERE(2, 0, 0, -1) + LIGHT + COMMIT + RENDER + QUERY,
@@ -58,6 +68,8 @@ programs = {
     "builtin": bytes([4, 3, 1, 0, 0, 0, 0, 0, 3, 5, 0]) + BUILTIN + RENDER,
     "builtin_small": bytes([1, 1, 1, 0, 0, 0, 0, 0, 1, 5, 0]) + BUILTIN,
     "before_commit": CAP + MAT + SPHERE(0, 0, 0, 1) + QUERY + RENDER + PICK,
+    "groups": CAP + MAT + TET + TET + GROUP2 + INST_GROUP + INST_MIRROR + INST_MESH + LIGHT + COMMIT + RENDER +
+              QUERY + MANY + PICK,
 }
 
 os.makedirs(OUT, exist_ok=True)
