@@ -204,6 +204,7 @@ else pass "terminal progress: skipped (no script(1))"; fi
 # minutes on one thread.)
 long_render() {  # $1 = output, $2 = what stderr must show first, rest = extra options; leaves $pid
   out=$1; shown=$2; shift 2
+  : > "$DIR/err"   # the last render's lines must not count: the & below may truncate it late
   "$CLI" render "$BALLS" -W 2048 -H 2048 --spp 8 --threads 1 -o "$out" "$@" 2> "$DIR/err" &
   pid=$!
   i=0
