@@ -91,15 +91,18 @@ def test_the_gil_is_released_while_c_renders(monkeypatch):
     s = whitted.Scene.builtin("default")
     s.commit()
 
+    # Big enough that the C call dominates the Python around it (thread
+    # start, buffers): the held control's spins come from that part only.
     def render():
-        s.render(160, 120, spp=3, threads=1)
+        s.render(400, 300, spp=4, threads=1)
     released = _spins_during(render)
     monkeypatch.setattr(_ffi, "tools", _GilHeld(_ffi.tools))
     held = _spins_during(render)
     monkeypatch.undo()
     # Held, the loop runs only around the C call (thread start, Python
-    # set-up); released, all through it.  12-16x on an idle machine; 3x
-    # leaves room for a loaded one (4.8x was seen at load average 15).
+    # set-up); released, all through it.  At 160x120 x 3 spp it was 12-16x
+    # idle and 2.6x once at load 3 (a CI run beside other builds); at this
+    # size, 86x at load 2.
     assert released > 3 * held, (released, held)
 
 
