@@ -809,10 +809,13 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     /* Breadth first while a level's children still fit in one level. */
     while (count > 0 && 2 * count <= SAH_SUBTREES) {
         int32_t made = 0, smalls = 0;
-        /* A big node is split here, its passes in chunk tasks; the
-         * others are a task each. */
+        /* While a level has too few nodes to keep the threads busy, a
+         * big node is split here, its passes in chunk tasks; otherwise
+         * every node is a task (a big one's chunks then run inside it:
+         * the same split).  Each runner call costs the threads' start,
+         * so fewer and bigger calls. */
         for (i = 0; i < count; i++)
-            if (level[i].end - level[i].begin >= PAR_MIN)
+            if (count < 4 && level[i].end - level[i].begin >= PAR_MIN)
                 split[i] = split_once(t, &level[i], NULL, run, &kids[2 * i]);
             else
                 small[smalls++] = i;
