@@ -231,3 +231,18 @@ def test_camera_hits_size_checked():
     s = whitted.Scene.builtin("default")
     with pytest.raises(whitted.InvalidArgumentError, match="RT_ERR_RANGE"):
         s.camera_hits(0, 10)
+
+
+def test_dtype_refusals_are_value_errors_too():
+    """A wrong dtype raises DtypeError, which `except ValueError` catches
+    as for every other bad argument (and `except TypeError`, as before)."""
+    s = whitted.Scene()
+    bad = np.ones((1, 3), bool)
+    for call in (lambda: s.intersect(bad, bad), lambda: s.occluded(np.zeros((1, 3)), bad),
+                 lambda: s.add_mesh(bad, [[0, 0, 0]], material=0),
+                 lambda: s.add_mesh(np.zeros((3, 3)), np.zeros((1, 3)), material=0),
+                 lambda: s.add_texture(np.zeros((2, 2), np.uint16))):
+        with pytest.raises(ValueError, match="dtype"):
+            call()
+        with pytest.raises(TypeError, match="dtype"):
+            call()

@@ -43,3 +43,17 @@ def test_bad_updates_raise_and_change_nothing():
     assert h["object"][0] == ids[0]
     with pytest.raises(ValueError):
         s.update_mesh(0, np.zeros((4, 2)))
+
+
+def test_update_mesh_refuses_non_real_vertices():
+    """update_mesh checks dtypes like add_mesh: bool or complex vertices
+    are not silently cast to float32 (which would move the mesh)."""
+    s = whitted.Scene(meshes=1, mesh_vertices=3, mesh_triangles=1)
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    mid = s.add_mesh(v, [[0, 1, 2]], material=s.add_material(0.5))
+    s.commit()
+    for bad in (v.astype(bool), v.astype(np.complex128)):
+        with pytest.raises(ValueError, match="update_mesh: vertices.*dtype"):
+            s.update_mesh(mid, bad)
+    s.update_mesh(mid, v.astype(np.float64) + 0.5)   # float64 is converted
+    s.refit()

@@ -68,3 +68,36 @@ def test_lens_and_gloss_keywords():
     cam = whitted.Camera(eye=(0, 0, 5), aperture=0.1, focal_distance=5)
     img = s.render(16, 12, camera=cam, lens_samples=2, glossy_samples=2)
     assert img.stats.eye_rays == 16 * 12 * 4
+
+
+def test_texture_dtypes_are_exactly_the_documented_ones():
+    """uint8 and float32 are the library's formats, float64 becomes
+    float32; integer codes of unknown scale and non-numbers are refused
+    (as save_image refuses them) and the scene is unchanged."""
+    s = whitted.Scene()
+    for bad in (np.full((4, 4, 3), 60000, np.uint16), np.ones((4, 4), np.int64),
+                np.ones((4, 4), np.int8), np.ones((4, 4, 3), bool), np.ones((4, 4), np.complex64),
+                np.ones((4, 4), np.float16), [[1, 2], [3, 4]], np.array([[None, 1]], object)):
+        with pytest.raises(ValueError, match="dtype|numbers") as e:
+            s.add_texture(bad)
+        assert "uint8" in str(e.value) or "numbers" in str(e.value)
+    assert s.counts()["textures"] == 0
+    a64 = np.linspace(0, 1, 12).reshape(2, 2, 3)
+    t64 = s.add_texture(a64)
+    t32 = s.add_texture(a64.astype(np.float32))
+    assert s._texture_arrays[0].dtype == np.float32
+    assert np.array_equal(s._texture_arrays[0], s._texture_arrays[1])
+    assert s.add_texture(np.zeros((2, 2), np.uint8)) == t32 + 1 == t64 + 2
+    assert s.counts()["textures"] == 3
+
+
+def test_texture_names_are_checked():
+    s = whitted.Scene()
+    m = s.add_material(0.5)
+    with pytest.raises(ValueError, match="wrap must be one of repeat, clamp"):
+        s.add_texture(np.zeros((2, 2), np.uint8), wrap="mirror")
+    with pytest.raises(ValueError, match="kind must be one of image, checker, noise"):
+        s.add_texture(kind="marble")
+    with pytest.raises(ValueError, match="slot must be one of ambient, diffuse"):
+        s.set_material_map(m, "albedo", 0)
+    assert s.counts()["textures"] == 0

@@ -6,15 +6,21 @@ through one of these: the shape is checked against what the call means (a
 (real numbers for coordinates, integers for indices; never bool, complex,
 object or strings), float64 and integer coordinates are converted to
 float32 (rounded to nearest), and the result is C-contiguous, so its
-pointer can go straight to C.  Each refusal is a ValueError (TypeError for
-a wrong kind of dtype) that names the argument, the shape or dtype
-expected and the one given.
+pointer can go straight to C.  Each refusal is a ValueError (DtypeError,
+both a TypeError and a ValueError, for a wrong kind of dtype) that names
+the argument, the shape or dtype expected and the one given.
 """
 from typing import Any, Optional, Tuple
 
 import numpy as np
 
 FLOAT = np.float32
+
+
+class DtypeError(TypeError, ValueError):
+    """An array of a dtype the call does not take.  Both a TypeError (what
+    the array checks raised first) and a ValueError (what a bad argument
+    raises everywhere else), so either `except` catches it."""
 
 
 def _name_dtype(a: np.ndarray) -> str:
@@ -36,7 +42,7 @@ def real(x: Any, what: str) -> np.ndarray:
     """x as a float32 array of the same shape; refuses non-real dtypes."""
     a = _asarray(x, what)
     if a.dtype.kind not in "fiu":
-        raise TypeError("%s: expected real numbers (float or int), got dtype %s" % (what, a.dtype))
+        raise DtypeError("%s: expected real numbers (float or int), got dtype %s" % (what, a.dtype))
     return np.ascontiguousarray(a, dtype=FLOAT)
 
 
@@ -65,7 +71,7 @@ def indices(x: Any, what: str, count: int, width: int = 3) -> np.ndarray:
     vertices); every index must be in 0..count-1."""
     a = _asarray(x, what)
     if a.dtype.kind not in "iu":
-        raise TypeError("%s: expected an integer array, got dtype %s" % (what, a.dtype))
+        raise DtypeError("%s: expected an integer array, got dtype %s" % (what, a.dtype))
     if a.ndim != 2 or a.shape[1] != width:
         raise ValueError("%s: expected shape (m, %d), got %s" % (what, width, a.shape))
     if a.size and (a.min() < 0 or a.max() >= count):
@@ -79,7 +85,7 @@ def per_item(x: Any, what: str, n: int, dtype=FLOAT) -> np.ndarray:
     (radii, material ids)."""
     a = _asarray(x, what)
     if a.dtype.kind not in ("fiu" if dtype == FLOAT else "iu"):
-        raise TypeError("%s: expected %s, got dtype %s"
+        raise DtypeError("%s: expected %s, got dtype %s"
                         % (what, "real numbers" if dtype == FLOAT else "integers", a.dtype))
     if a.ndim == 0:
         return np.full(n, a, dtype=dtype)
@@ -116,4 +122,25 @@ def image(x: Any, what: str = "image") -> np.ndarray:
         raise ValueError("%s: expected shape (H, W, 3) or (H, W), got %s%s" % (what, a.shape, hint))
     if a.shape[0] < 1 or a.shape[1] < 1:
         raise ValueError("%s: empty image, shape %s" % (what, a.shape))
+    return np.ascontiguousarray(a)
+
+
+def texture_pixels(x: Any, what: str = "add_texture: pixels") -> np.ndarray:
+    """An (H, W, C) texture array, C in 1..4, of one of the two formats the
+    library reads: uint8 (8-bit codes) or float32 (linear); float64 is
+    converted to float32.  Every other dtype is refused rather than
+    guessed at: uint16 or int codes have no known scale (65535? 4095?),
+    bool, complex, object and strings are not pixel values."""
+    a = _asarray(x, what)
+    if a.dtype == np.float64:
+        a = a.astype(FLOAT)
+    elif a.dtype not in (np.uint8, FLOAT):
+        raise DtypeError("%s: dtype %s is not accepted; expected uint8 (8-bit codes), float32 "
+                         "(linear) or float64 (converted to float32)%s"
+                         % (what, a.dtype, " -- scale integer codes yourself, e.g. "
+                            "(a / 65535).astype(np.float32)" if a.dtype.kind in "iu" else ""))
+    if a.ndim == 2:
+        a = a[:, :, None]
+    if a.ndim != 3:
+        raise ValueError("%s: expected shape (H, W) or (H, W, C), got %s" % (what, a.shape))
     return np.ascontiguousarray(a)

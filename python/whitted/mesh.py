@@ -34,7 +34,7 @@ def mesh_arrays(vertices: Any, faces: Any, normals: Any = None, uvs: Any = None,
     v = _arrays.points2d(vertices, "add_mesh: vertices")
     f = _arrays._asarray(faces, "add_mesh: faces")
     if f.dtype.kind not in "iu":
-        raise TypeError("add_mesh: faces: expected an integer array, got dtype %s" % f.dtype)
+        raise _arrays.DtypeError("add_mesh: faces: expected an integer array, got dtype %s" % f.dtype)
     if f.ndim != 2 or f.shape[1] != 3:
         raise ValueError("add_mesh: faces: expected shape (m, 3), got %s" % (f.shape,))
     if f.size and (f.min() < 0 or f.max() > 0xFFFFFFFF):

@@ -88,6 +88,15 @@ def _enum(key, value):
     return value
 
 
+def _name(names, value, what):
+    """The index of value in names, else a ValueError listing them."""
+    try:
+        return names.index(value)
+    except ValueError:
+        raise WhittedError(RT_ERR_INVALID_ARG, "%s must be one of %s, got %r"
+                           % (what, ", ".join(names), value)) from None
+
+
 def _falloff(value):
     if isinstance(value, str):
         try:
@@ -208,9 +217,7 @@ class Scene:
     def update_mesh(self, mesh: int, vertices: Any) -> None:
         """Replaces a committed mesh's vertex positions: an (n, 3) array of
         its n vertices (float64 is converted to float32); then refit()."""
-        v = np.ascontiguousarray(vertices, dtype=np.float32)
-        if v.ndim != 2 or v.shape[1] != 3:
-            raise ValueError("update_mesh: vertices must have shape (n, 3), got %s" % (v.shape,))
+        v = _arrays.points2d(vertices, "update_mesh: vertices")
         self.commit()
         self._check(_ffi.lib.rt_scene_update_mesh(self._s, int(mesh), v.ctypes.data, v.shape[0]),
                     "update_mesh")
@@ -330,36 +337,29 @@ class Scene:
                     frequency=1.0, octaves=1):
         """Adds a texture and returns its id.  kind "image": pixels is a
         numpy array (H, W) or (H, W, C) with C in 1..4, uint8 (sRGB colour
-        unless srgb=False: height and normal maps) or float32 (linear);
-        row 0 is the top (v = 0).  The scene keeps a reference to the
+        unless srgb=False: height and normal maps) or float32 (linear;
+        float64 is converted to float32); any other dtype (uint16, int,
+        bool, ...) raises a ValueError, its scale being unknown; row 0 is the top (v = 0).  The scene keeps a reference to the
         array, whose memory the library reads while rendering.  kind
         "checker" / "noise": two colours, noise frequency (features per
         scene unit) and octaves.  scale and offset map the surface's (u, v)
         to texture coordinates (see rt_texture in whitted.h)."""
         t = _ffi.Texture()
-        t.wrap = _ffi.WRAP_NAMES.index(wrap)
-        t.filter = _ffi.TEXFILTER_NAMES.index(filter)
+        t.wrap = _name(_ffi.WRAP_NAMES, wrap, "add_texture: wrap")
+        t.filter = _name(_ffi.TEXFILTER_NAMES, filter, "add_texture: filter")
         t.scale_u, t.scale_v = float(scale[0]), float(scale[1])
         t.offset_u, t.offset_v = float(offset[0]), float(offset[1])
         t.color0 = _ffi.vec3(colors[0], "texture color0")
         t.color1 = _ffi.vec3(colors[1], "texture color1")
         t.frequency, t.octaves = float(frequency), int(octaves)
         keep = None
+        kinds = ("image", "checker", "noise")
+        _name(kinds, kind, "add_texture: kind")
         if kind == "image":
             if np is None:
                 raise WhittedError(RT_ERR_INVALID_ARG, "image textures need numpy")
-            a = np.asarray(pixels)
-            if a.ndim == 2:
-                a = a[:, :, None]
-            if a.ndim != 3:
-                raise WhittedError(RT_ERR_INVALID_ARG, "texture pixels must be (H, W) or (H, W, C), got shape %r"
-                                   % (a.shape,))
-            if a.dtype == np.uint8:
-                t.format = 1 if srgb is False else 0
-            else:
-                a = a.astype(np.float32)
-                t.format = 2
-            keep = np.ascontiguousarray(a)
+            keep = _arrays.texture_pixels(pixels)
+            t.format = (1 if srgb is False else 0) if keep.dtype == np.uint8 else 2
             t.kind = _ffi.RT_TEX_IMAGE
             t.height, t.width, t.channels = keep.shape
             t.pixels = keep.ctypes.data
@@ -378,8 +378,9 @@ class Scene:
         height = strength x texture), normal map ("normal") or Phong
         exponent ("shininess", multiplied by the first channel) from a
         texture; texture -1 removes it."""
-        self._check(_ffi.lib.rt_scene_set_material_map(self._s, int(material), _ffi.MAP_SLOTS.index(slot),
-                                                       int(texture), float(strength)), "set_material_map")
+        slot_id = _name(_ffi.MAP_SLOTS, slot, "set_material_map: slot")
+        self._check(_ffi.lib.rt_scene_set_material_map(self._s, int(material), slot_id, int(texture),
+                                                       float(strength)), "set_material_map")
 
     # ---------------------------------------------------------- editing
     def set_background(self, color: Vec) -> None:
