@@ -41,8 +41,15 @@ if [ "$(id -u)" != 0 ]; then
   "$CLI" render "$DIR/missing.nff" -q -o "$DIR/ro/out.png" 2> "$DIR/err"; rc=$?
   expect "unwritable directory fails first" 1 "cannot write in directory"
   chmod 755 "$DIR/ro"
-else pass "unwritable directory: skipped (root writes anywhere)"; fi
+else pass "unwritable directory: not tried here (root passes permission bits; /proc below)"; fi
 [ "$(wc -l < "$DIR/err")" -eq 1 ] && pass "one line each" || fail "more than one line: $(cat "$DIR/err")"
+# A directory no one can make files in, root included: permission bits
+# (access()) allow it for root, so the check has to try a file.
+if [ -d /proc ] && [ -e /proc/self ]; then
+  "$CLI" render "$DIR/missing.nff" -q -o /proc/whitted-out.png 2> "$DIR/err"; rc=$?
+  expect "directory that refuses files (/proc) fails first" 1 "cannot write in directory /proc/"
+  ls -a /proc | grep -q whitted-probe && fail "probe file left in /proc" || true
+fi
 
 # ---- colour encoding.  NFF files and --spd default to the file's numbers
 # as they are: the SPD sky `b 0.078 0.361 0.753` is (20, 92, 192); sRGB

@@ -226,6 +226,26 @@ int wt_image_check_path(const char *path, char *err, size_t n)
     return wt_image_check_path_with(path, &o, err, n);
 }
 
+/* access() answers for permissions only: a read-only mount or a virtual
+ * file system (/proc, /sys) passes it, and root passes it everywhere, yet
+ * the image's temporary file could not be made there after the render.
+ * So make and remove a file where that temporary will go.  0 or -1 with
+ * errno set. */
+static int probe_dir(const char *dir)
+{
+    size_t len = (dir ? strlen(dir) : 0) + sizeof ".whitted-probe-XXXXXX";
+    char *name = malloc(len);
+    int fd, saved;
+    if (!name) { errno = ENOMEM; return -1; }
+    snprintf(name, len, "%s.whitted-probe-XXXXXX", dir ? dir : "");
+    fd = mkstemp(name);
+    if (fd < 0) { saved = errno; free(name); errno = saved; return -1; }
+    close(fd);
+    unlink(name);
+    free(name);
+    return 0;
+}
+
 int wt_image_check_path_with(const char *path, const wt_write_options *o, char *err, size_t n)
 {
     struct stat sb;
@@ -253,7 +273,7 @@ int wt_image_check_path_with(const char *path, const wt_write_options *o, char *
         free(dir);
         return -1;
     }
-    if (access(dir ? dir : ".", W_OK) != 0) {
+    if (access(dir ? dir : ".", W_OK) != 0 || probe_dir(dir) != 0) {
         snprintf(err, n, "%s: cannot write in directory %s (%s)", path, dir ? dir : ".", strerror(errno));
         free(dir);
         return -1;
