@@ -60,7 +60,8 @@ typedef enum {
     RT_STRUCT_NFF_INFO = 9,
     RT_STRUCT_LIGHT = 10,
     RT_STRUCT_TEXTURE = 11,
-    RT_STRUCT_COUNT = 12
+    RT_STRUCT_NFF_IMAGE = 12,
+    RT_STRUCT_COUNT = 13
 } rt_struct_id;
 
 /* Every public struct with its id, in id order: the one list that
@@ -74,7 +75,8 @@ typedef enum {
     X(RT_STRUCT_RAY, rt_ray) X(RT_STRUCT_HIT, rt_hit) \
     X(RT_STRUCT_SETTINGS, rt_settings) X(RT_STRUCT_STATS, rt_stats) \
     X(RT_STRUCT_IMAGE, rt_image) X(RT_STRUCT_NFF_INFO, rt_nff_info) \
-    X(RT_STRUCT_LIGHT, rt_light) X(RT_STRUCT_TEXTURE, rt_texture)
+    X(RT_STRUCT_LIGHT, rt_light) X(RT_STRUCT_TEXTURE, rt_texture) \
+    X(RT_STRUCT_NFF_IMAGE, rt_nff_image)
 
 /* sizeof() of a public struct as the library was compiled, or 0 for an
  * unknown id.  Bindings (Python) compare these against their mirrors. */

@@ -17,10 +17,10 @@ int main(void)
 {
     printf("%u %u\n", (unsigned)RT_ABI_CHECK, (unsigned)((WHITTED_VERSION_MAJOR << 16) |
            (WHITTED_VERSION_MINOR << 8) | WHITTED_VERSION_PATCH));
-    printf("%zu %zu %zu %zu %zu %zu %zu %zu %zu %zu %zu %zu\n", sizeof(rt_vec3), sizeof(rt_capacity),
+    printf("%zu %zu %zu %zu %zu %zu %zu %zu %zu %zu %zu %zu %zu\n", sizeof(rt_vec3), sizeof(rt_capacity),
            sizeof(rt_material), sizeof(rt_camera), sizeof(rt_ray), sizeof(rt_hit),
            sizeof(rt_settings), sizeof(rt_stats), sizeof(rt_image), sizeof(rt_nff_info),
-           sizeof(rt_light), sizeof(rt_texture));
+           sizeof(rt_light), sizeof(rt_texture), sizeof(rt_nff_image));
     printf("%zu %zu %zu %zu\n", offsetof(rt_hit, object), offsetof(rt_material, flags),
            offsetof(rt_settings, seed), offsetof(rt_light, samples));
     return 0;

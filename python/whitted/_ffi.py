@@ -137,6 +137,10 @@ WT_ENCODING_SRGB, WT_ENCODING_LINEAR = 0, 1
 ENCODING_NAMES = ("srgb", "linear")
 
 
+class NffImage(Structure):
+    _fields_ = [("path", c_char_p), ("texture", Texture)]
+
+
 class NffInfo(Structure):
     _fields_ = [("width", c_int32), ("height", c_int32), ("has_view", c_int32),
                 ("lights", c_int32), ("objects", c_int32), ("line", c_int32),
@@ -148,7 +152,8 @@ class NffInfo(Structure):
 STRUCT_IDS = [(0, "rt_vec3", Vec3), (1, "rt_capacity", Capacity), (2, "rt_material", Material),
               (3, "rt_camera", Camera), (4, "rt_ray", Ray), (5, "rt_hit", Hit),
               (6, "rt_settings", Settings), (7, "rt_stats", Stats), (8, "rt_image", Image),
-              (9, "rt_nff_info", NffInfo), (10, "rt_light", Light), (11, "rt_texture", Texture)]
+              (9, "rt_nff_info", NffInfo), (10, "rt_light", Light), (11, "rt_texture", Texture),
+              (12, "rt_nff_image", NffImage)]
 
 
 def abi_check_value(structs=None):
