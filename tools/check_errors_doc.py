@@ -14,6 +14,11 @@ word (whitespace aside; a leading "whitted: " is the CLI's prefix):
   tools/image_io.c,    messages the CLI prints as they are
   tools/image_exr.c,
   tools/camera_path.c  (--frames files)
+  tools/model_load.c   snprintf(r->err/err, ...), note(m, ...): model files
+  tools/scene_file.c   add_note(ws, ...), snprintf(ws->notes + used, ...)
+  tools/whitted_mpi.c  snprintf(err, ...), fprintf(stderr, "whitted-mpi: ...")
+  (tools/mpi_render.c, batch.c, camera_frame.c and parallel.c print
+  nothing: their failures come back as status codes the CLI words)
 
     tools/check_errors_doc.py [repository root]
 
@@ -35,6 +40,15 @@ SITES = [
      r'\bsnprintf\(\s*(?:err|msg)\s*,\s*[a-z_ ]+\s*,\s*' + LIT),
     (["tools/scene_file.c", "tools/image_io.c", "tools/image_exr.c"],
      r'\bwt_err\(\s*[a-z_]+\s*,\s*[a-z_ ]+\s*,\s*' + LIT),
+    # model files (Assimp): errors into r->err, notes into m->notes
+    (["tools/model_load.c", "tools/whitted_mpi.c"],
+     r'\bsnprintf\(\s*(?:r->)?err\s*,\s*(?:r->)?n\s*,\s*' + LIT),
+    (["tools/model_load.c"], r'\bnote\(\s*(?:r->)?m\s*,\s*' + LIT),
+    # the notes a scene file leaves for the CLI to print
+    (["tools/scene_file.c"], r'\badd_note\(\s*ws\s*,\s*(?:[^"]*\?\s*)?' + LIT),
+    (["tools/scene_file.c"], r'\bsnprintf\(\s*ws->notes\s*\+\s*used\s*,[^,]+,\s*' + LIT),
+    # whitted-mpi's own lines (the rest is the CLI's)
+    (["tools/whitted_mpi.c"], r'\bfprintf\(\s*stderr\s*,\s*' + LIT),
 ]
 
 # Format strings that are not messages of their own: bare "%s" relays of a
@@ -64,6 +78,9 @@ def documented(line, spans):
     n = re.sub(r"^'[a-z]+': %s$", "'%s': %s", n)
     if any(n in sp for sp in spans):
         return True
+    # any conversion of the code (%u, %ld, %llu, %.*s, %.40s ...) stands for
+    # what the doc writes there (%d, %s, an example)
+    n = re.sub(r'%[-0-9.*]*(?:zu|llu|lld|ld|lu|[sdgcux])', '%s', n)
     parts = [re.escape(p) for p in n.split("%s")]
     if len(parts) == 1:
         return False
@@ -81,8 +98,9 @@ def main(root):
             text = open(path).read()
             for m in re.finditer(pat, text):
                 fmt = unescape(m.group(1)).strip("\n")
-                if fmt.startswith("whitted: "):
-                    fmt = fmt[len("whitted: "):]
+                for prefix in ("whitted: ", "whitted-mpi: ", "%snote: ", "%swarning: "):
+                    if fmt.startswith(prefix):
+                        fmt = fmt[len(prefix):] if prefix.startswith("w") else fmt[2:]
                 if fmt.startswith("\r") or is_relay(fmt):
                     continue
                 seen += 1
