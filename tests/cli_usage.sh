@@ -90,8 +90,42 @@ expect "--layers with an unknown layer" 2 "--layers expects a comma-separated li
 if "$CLI" render --scene default -W 8 -H 8 -q -o "$DIR/probe.exr" 2> "$DIR/err"; then
   "$CLI" render --scene default -W 32 -H 24 -q --layers depth,normal,object -o "$DIR/l.exr" 2> "$DIR/err"; rc=$?
   if [ $rc -eq 0 ] && [ "$(od -An -tx1 -N4 "$DIR/l.exr" | tr -d ' ')" = 762f3101 ]; then
-    pass "EXR with layers written (magic 76 2f 31 01; channels checked in check_image_formats)"
+    pass "EXR with layers written (magic 76 2f 31 01)"
   else fail "EXR with layers: rc=$rc $(cat "$DIR/err")"; fi
+  # Read back with the library itself (the binding's read_exr_channel, over
+  # the tools library's wt_exr_read_channel): R, G, B bit for bit as the
+  # same render written as .pfm (parsed here), Z, N.*, id as the API's
+  # rt_render_layers arrays for the same scene and size.
+  "$CLI" render --scene default -W 32 -H 24 -q -o "$DIR/l.pfm" 2> "$DIR/err"
+  if WHITTED_LIB=$(dirname "$CLI")/libwhitted.so PYTHONPATH=$(cd "$(dirname "$0")/.." && pwd)/python${PYTHONPATH:+:$PYTHONPATH} \
+     python3 - "$DIR/l.exr" "$DIR/l.pfm" > "$DIR/out" 2>&1 <<'PY'
+import sys
+import numpy as np
+import whitted
+exr, pfm = sys.argv[1], sys.argv[2]
+with open(pfm, "rb") as f:
+    assert f.readline() == b"PF\n"
+    w, h = map(int, f.readline().split())
+    scale = float(f.readline())
+    rgb = np.frombuffer(f.read(), "<f4" if scale < 0 else ">f4").reshape(h, w, 3)[::-1]
+bad = []
+for i, c in enumerate("RGB"):
+    if not np.array_equal(whitted.read_exr_channel(exr, c).view(np.uint32), rgb[..., i].astype(np.float32).view(np.uint32)):
+        bad.append(c)
+lay = whitted.Scene.builtin("default").layers(w, h)
+if not np.array_equal(whitted.read_exr_channel(exr, "Z"), lay["depth"]):
+    bad.append("Z")
+for i, c in enumerate(("N.X", "N.Y", "N.Z")):
+    if not np.array_equal(whitted.read_exr_channel(exr, c), lay["normal"][..., i]):
+        bad.append(c)
+ids = whitted.read_exr_channel(exr, "id")
+if not np.array_equal(ids, lay["object"].astype(np.float32)) or len(np.unique(ids)) < 3:
+    bad.append("id")
+print("%dx%d, channels differing: %s" % (w, h, " ".join(bad) or "none"))
+sys.exit(1 if bad else 0)
+PY
+  then pass "EXR read back: R G B = the .pfm bit for bit, Z N.X N.Y N.Z id = rt_render_layers ($(cat "$DIR/out"))"
+  else fail "EXR read back: $(cat "$DIR/out")"; fi
 else
   grep -q 'no OpenEXR support' "$DIR/err" && pass "EXR: this build says it has no OpenEXR" || fail "EXR: $(cat "$DIR/err")"
 fi
