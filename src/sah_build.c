@@ -157,11 +157,14 @@ static int bin_of(float centre, float lo, float scale, int bins)
 /* SAH cost of a leaf as the leaf packing will lay it out: triangles and
  * spheres are tested four at a time (triangle4.c, sphere4.c) when a leaf
  * holds only one of the two kinds, so such a leaf costs its blocks, not
- * its primitives (Wald et al., "Embree", 2014); a four-sphere test costs
- * about SPH4_COST single ones.  Mixed leaves test every primitive; cones
+ * its primitives (Wald et al., "Embree", 2014); a four-sphere block costs
+ * SPH4_COST (1: one test, as a triangle block, and as Embree prices its
+ * blocks; at 3, the cost of about three single tests, SAH made leaves of
+ * one sphere and the wide nodes were half empty: 115 bytes per sphere at
+ * 1e6 against 71 now, docs/performance-notes.md).  Mixed leaves test every primitive; cones
  * and polygons cost OTHER_COST triangle tests each (docs/performance-
  * notes.md has the measurements behind both). */
-#define SPH4_COST 3.0f
+#define SPH4_COST 1.0f
 #define OTHER_COST 4.0f
 static FORCE_INLINE float leaf_cost(uint32_t triangles, uint32_t spheres, uint32_t n)
 {
@@ -652,10 +655,11 @@ static uint32_t sah_split(const sah_tree *t, const sah_task *k, const sah_runner
     uint32_t begin = k->begin, end = k->end, mid, tris[2], sphs[2];
     sah_plane p;
     int i;
-    /* Up to LEAF_MAX triangles are one block: the leaf costs one test, no
-     * split can cost less than the threshold below (0), so they are a
-     * leaf without binning. */
-    if (end - begin <= LEAF_MAX && k->tris == end - begin) return begin;
+    /* Up to LEAF_MAX triangles (or spheres, at SPH4_COST 1) are one block:
+     * the leaf costs one test, no split can cost less than the threshold
+     * below (0), so they are a leaf without binning. */
+    if (end - begin <= LEAF_MAX && (k->tris == end - begin || (SPH4_COST <= 1.0f && k->sphs == end - begin)))
+        return begin;
     rti_sah_best_plane(t->boxes, t->refs, begin, end, &k->cb, k->tris, k->sphs, run, &p);
     /* Leaf cost against traversal (1 * area) plus the children's cost. */
     if (p.axis < 0) return begin;
