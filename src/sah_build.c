@@ -315,49 +315,85 @@ static FORCE_INLINE __m128 leaf_cost3(__m128i t, __m128i sp, __m128i n)
                                _mm_cmplt_ps(sph, fn));
     return sel(is_tri, blocks, sel(is_sph, sph, other));
 }
-static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, uint32_t sphs, sah_plane *p)
+/* Leaf costs by what a range holds: one kind of triangles (blocks), of
+ * spheres, of neither, or mixed (per-bin kind counts).  Each is
+ * leaf_cost3 of the counts that range gives, its cases folded: spheres
+ * cost 3 per block where that is below one per sphere (n > 1 follows),
+ * else n (n + 4 * 0). */
+enum { LC_TRI, LC_SPH, LC_OTHER, LC_MIXED };
+static FORCE_INLINE __m128 lc_of(int mode, __m128i t, __m128i sp, __m128i n)
 {
-    __m128 left_area[BINS], best = _mm_set1_ps(INFINITY);
-    __m128i left_n[BINS], left_t[BINS], left_s[BINS], best_bin = _mm_setzero_si128();
-    __m128i n = _mm_setzero_si128(), tr = n, sp = n, rn = n, rt = n, rs = n;
-    /* One kind: a range's triangles (spheres) are all of it or none. */
-    __m128i tm = _mm_set1_epi32(one_kind && !tris ? 0 : -1), sm = _mm_set1_epi32(one_kind && !sphs ? 0 : -1);
+    __m128i zero = _mm_setzero_si128();
+    __m128 blocks;
+    if (mode == LC_OTHER) return leaf_cost3(zero, zero, n);
+    if (mode == LC_MIXED) return leaf_cost3(t, sp, n);
+    blocks = _mm_cvtepi32_ps(_mm_srli_epi32(_mm_add_epi32(n, _mm_set1_epi32(3)), 2));
+    if (mode == LC_TRI) return blocks;
+    {
+        __m128 fn = _mm_cvtepi32_ps(n), sph = _mm_mul_ps(_mm_set1_ps(SPH4_COST), blocks);
+        return sel(_mm_cmplt_ps(sph, fn), sph, fn);
+    }
+}
+/* The left side's cost of every plane (area times leaf cost) in a first
+ * pass, +Inf where the left side is empty or the axis flat: then that
+ * plane's cost is Inf or NaN, never below the best, as the scalar sweep
+ * skips it.  The boxes stay in registers, the axes unrolled. */
+static FORCE_INLINE void sweep_mode(const sah_bins *B, int nb, int mode, sah_plane *p)
+{
+    __m128 left[BINS], inf = _mm_set1_ps(INFINITY), best = inf;
+    __m128i n = _mm_setzero_si128(), tr = n, sp = n, zero = n, best_bin = n, bv;
     __m128 axes = _mm_cmpneq_ps(_mm_setr_ps(p->scale[0], p->scale[1], p->scale[2], 0), _mm_setzero_ps());
-    box4 acc[3], rb[3];
+    box4 a0, a1, a2;
     float bc[4];
     int32_t bb[4];
     int axis, b;
-    for (axis = 0; axis < 3; axis++) { b4_empty(&acc[axis]); b4_empty(&rb[axis]); }
+    b4_empty(&a0); b4_empty(&a1); b4_empty(&a2);
     for (b = 0; b < nb - 1; b++) {
         __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
-        for (axis = 0; axis < 3; axis++) b4_grow(&acc[axis], B->box[axis][b]);
+        __m128 cost;
+        b4_grow(&a0, B->box[0][b]);
+        b4_grow(&a1, B->box[1][b]);
+        b4_grow(&a2, B->box[2][b]);
         n = _mm_add_epi32(n, c);
-        tr = _mm_add_epi32(tr, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->t[b]), tm));
-        sp = _mm_add_epi32(sp, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->s[b]), sm));
-        left_area[b] = area3(acc[0], acc[1], acc[2]);
-        left_n[b] = n;
-        left_t[b] = tr;
-        left_s[b] = sp;
+        if (mode == LC_MIXED) {
+            tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
+            sp = _mm_add_epi32(sp, _mm_loadu_si128((const __m128i *)(const void *)B->s[b]));
+        }
+        cost = _mm_mul_ps(area3(a0, a1, a2), lc_of(mode, tr, sp, n));
+        left[b] = sel(_mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, zero)), axes), cost, inf);
     }
+    b4_empty(&a0); b4_empty(&a1); b4_empty(&a2);
+    n = tr = sp = zero;
+    bv = _mm_set1_epi32(nb - 1);
     for (b = nb - 1; b > 0; b--) {
-        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]), zero = _mm_setzero_si128();
+        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
         __m128 cost, ok;
-        for (axis = 0; axis < 3; axis++) b4_grow(&rb[axis], B->box[axis][b]);
-        rn = _mm_add_epi32(rn, c);
-        rt = _mm_add_epi32(rt, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->t[b]), tm));
-        rs = _mm_add_epi32(rs, _mm_and_si128(one_kind ? c : _mm_loadu_si128((const __m128i *)(const void *)B->s[b]), sm));
-        cost = _mm_add_ps(_mm_mul_ps(left_area[b - 1], leaf_cost3(left_t[b - 1], left_s[b - 1], left_n[b - 1])),
-                          _mm_mul_ps(area3(rb[0], rb[1], rb[2]), leaf_cost3(rt, rs, rn)));
-        ok = _mm_andnot_ps(_mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(left_n[b - 1], zero), _mm_cmpeq_epi32(rn, zero))),
-                           axes);
-        ok = _mm_and_ps(ok, _mm_cmplt_ps(cost, best));
+        b4_grow(&a0, B->box[0][b]);
+        b4_grow(&a1, B->box[1][b]);
+        b4_grow(&a2, B->box[2][b]);
+        n = _mm_add_epi32(n, c);
+        if (mode == LC_MIXED) {
+            tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
+            sp = _mm_add_epi32(sp, _mm_loadu_si128((const __m128i *)(const void *)B->s[b]));
+        }
+        cost = _mm_add_ps(left[b - 1], _mm_mul_ps(area3(a0, a1, a2), lc_of(mode, tr, sp, n)));
+        ok = _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, zero)), _mm_cmplt_ps(cost, best));
         best = sel(ok, cost, best);
-        best_bin = _mm_castps_si128(sel(ok, _mm_castsi128_ps(_mm_set1_epi32(b)), _mm_castsi128_ps(best_bin)));
+        best_bin = _mm_castps_si128(sel(ok, _mm_castsi128_ps(bv), _mm_castsi128_ps(best_bin)));
+        bv = _mm_sub_epi32(bv, _mm_set1_epi32(1));
     }
     _mm_storeu_ps(bc, best);
     _mm_storeu_si128((__m128i *)(void *)bb, best_bin);
     for (axis = 0; axis < 3; axis++)
         if (bc[axis] < p->cost) { p->cost = bc[axis]; p->axis = axis; p->bin = bb[axis]; }
+}
+static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, uint32_t sphs, sah_plane *p)
+{
+    /* One kind: a range's triangles (spheres) are all of it or none. */
+    if (!one_kind) sweep_mode(B, nb, LC_MIXED, p);
+    else if (tris) sweep_mode(B, nb, LC_TRI, p);
+    else if (sphs) sweep_mode(B, nb, LC_SPH, p);
+    else sweep_mode(B, nb, LC_OTHER, p);
 }
 #else
 static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, uint32_t sphs, sah_plane *p)
