@@ -525,44 +525,98 @@ typedef struct {
     uint32_t tris[2], sphs[2], mid;
 } part_out;
 
+/* Hoare's partition swaps the k-th right-goer from the left with the
+ * k-th left-goer from the right until they cross, so it can be done
+ * without its unpredictable branches (Edelkamp and Weiss,
+ * "BlockQuicksort", 2016): a block of PART_BLOCK references at each end
+ * is classified into a list of the misplaced ones, the two lists are
+ * swapped pair by pair, and a block whose list is used up holds only its
+ * side's references, whose bounds then grow without a branch.  While the
+ * blocks do not meet, that is Hoare's sequence of swaps.  What is left
+ * (fewer than 2 PART_BLOCK, from the first unfinished block on) is
+ * classified whole: its left-goers fill [i, mid), and Hoare swaps the
+ * right-goers below mid, in order, with the left-goers from mid on, from
+ * the last back.  So the order is Hoare's, reference for reference. */
+#define PART_BLOCK 64u
+
+static FORCE_INLINE void swap_ref(bvh_box *boxes, uint32_t *refs, uint32_t u, uint32_t v)
+{
+    bvh_box tb = boxes[u];
+    uint32_t tr = refs[u];
+    boxes[u] = boxes[v]; refs[u] = refs[v];
+    boxes[v] = tb; refs[v] = tr;
+}
+
+/* Bounds and centroid bounds of boxes [at, end), on two accumulators
+ * (min and max: the same in any order). */
+static FORCE_INLINE void grow_range(const bvh_box *boxes, uint32_t at, uint32_t end, box4 *kid, box4 *cb)
+{
+    box4 k2, c2;
+    b4_empty(&k2);
+    b4_empty(&c2);
+    for (; at + 1 < end; at += 2) {
+        box4 b = b4_load(&boxes[at]), d = b4_load(&boxes[at + 1]);
+        b4_grow(kid, b);
+        b4_grow_centre(cb, b);
+        b4_grow(&k2, d);
+        b4_grow_centre(&c2, d);
+    }
+    if (at < end) {
+        box4 b = b4_load(&boxes[at]);
+        b4_grow(kid, b);
+        b4_grow_centre(cb, b);
+    }
+    b4_grow(kid, k2);
+    b4_grow(cb, c2);
+}
+
 static void part_range(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, int a, float lo,
                        float scale, float bin, part_out *o)
 {
-    uint32_t i = begin, j = end;
+    uint32_t i = begin, j = end, nl = 0, nr = 0, sl = 0, sr = 0, t, m;
+    unsigned char offl[2 * PART_BLOCK], offr[2 * PART_BLOCK];
     int k;
     b4_empty(&o->kid[0]); b4_empty(&o->kid[1]);
     b4_empty(&o->kid_cb[0]); b4_empty(&o->kid_cb[1]);
     o->tris[0] = o->tris[1] = o->sphs[0] = o->sphs[1] = 0;
-    for (;;) {
-        while (i < j && !goes_right(&boxes[i], a, lo, scale, bin)) {
-            box4 b = b4_load(&boxes[i]);
-            b4_grow(&o->kid[0], b);
-            b4_grow_centre(&o->kid_cb[0], b);
-            i++;
+    while (j - i >= 2 * PART_BLOCK) {
+        if (!nl)
+            for (sl = 0, t = 0; t < PART_BLOCK; t++) {
+                offl[nl] = (unsigned char)t;
+                nl += (uint32_t)goes_right(&boxes[i + t], a, lo, scale, bin);
+            }
+        if (!nr)
+            for (sr = 0, t = 0; t < PART_BLOCK; t++) {
+                offr[nr] = (unsigned char)t;
+                nr += (uint32_t)!goes_right(&boxes[j - 1 - t], a, lo, scale, bin);
+            }
+        m = nl < nr ? nl : nr;
+        for (t = 0; t < m; t++) swap_ref(boxes, refs, i + offl[sl + t], j - 1 - offr[sr + t]);
+        sl += m; nl -= m;
+        sr += m; nr -= m;
+        if (!nl) {
+            grow_range(boxes, i, i + PART_BLOCK, &o->kid[0], &o->kid_cb[0]);
+            i += PART_BLOCK;
         }
-        while (i < j && goes_right(&boxes[j - 1], a, lo, scale, bin)) {
-            box4 b = b4_load(&boxes[j - 1]);
-            b4_grow(&o->kid[1], b);
-            b4_grow_centre(&o->kid_cb[1], b);
-            j--;
-        }
-        if (i >= j) break;
-        {
-            bvh_box tb = boxes[i];
-            uint32_t tr = refs[i];
-            box4 b;
-            boxes[i] = boxes[j - 1]; refs[i] = refs[j - 1];
-            boxes[j - 1] = tb; refs[j - 1] = tr;
-            b = b4_load(&boxes[i]);
-            b4_grow(&o->kid[0], b);
-            b4_grow_centre(&o->kid_cb[0], b);
-            b = b4_load(&boxes[j - 1]);
-            b4_grow(&o->kid[1], b);
-            b4_grow_centre(&o->kid_cb[1], b);
-            i++;
-            j--;
+        if (!nr) {
+            j -= PART_BLOCK;
+            grow_range(boxes, j, j + PART_BLOCK, &o->kid[1], &o->kid_cb[1]);
         }
     }
+    /* The rest: offr lists its right-goers, offl its left-goers, both in
+     * position order. */
+    nl = nr = 0;
+    for (t = 0; t < j - i; t++) {
+        int r = goes_right(&boxes[i + t], a, lo, scale, bin);
+        offr[nr] = (unsigned char)t;
+        offl[nl] = (unsigned char)t;
+        nr += (uint32_t)r;
+        nl += (uint32_t)!r;
+    }
+    for (t = 0; t < nr && offr[t] < nl; t++) swap_ref(boxes, refs, i + offr[t], i + offl[nl - 1 - t]);
+    grow_range(boxes, i, i + nl, &o->kid[0], &o->kid_cb[0]);
+    grow_range(boxes, i + nl, j, &o->kid[1], &o->kid_cb[1]);
+    i += nl;
     if (kinds)
         for (k = 0; k < 2; k++) {
             uint32_t r, r0 = k ? i : begin, r1 = k ? end : i;
