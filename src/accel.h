@@ -62,10 +62,14 @@ typedef struct {
     float v[9][4];       /* v0 x, y, z, v1 x, y, z, v2 x, y, z */
     uint32_t tri[4];     /* triangle index; NO_REF = empty lane */
 } tri4_block;
+/* A sphere's block lane is its only copy after commit (scene_layout.h,
+ * sphere_get): spheres in no leaf block of their own (a leaf of one, or
+ * of several kinds) are kept four to a block after the leaf blocks,
+ * where no ray tests them as a block. */
 typedef struct {
     float c[3][4];       /* centre x, y, z */
-    float r[4];
-    uint32_t inside_only[4];
+    float r[4];          /* radius, negative for a sphere that shows only its inside
+                            (the roots use r * r) */
     uint32_t sph[4];     /* sphere index; NO_REF = empty lane */
 } sph4_block;
 #define TRI4_LEAF 0x80000000u
@@ -80,7 +84,7 @@ void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
 int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int rti_tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);
 
-/* ---- sphere4.c */
+/* ---- sphere4.c: a block from the spheres' commit copies (sphere_stage) */
 void rti_sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n);
 int rti_sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int rti_sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);

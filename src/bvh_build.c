@@ -193,10 +193,12 @@ static void pack_slot(rt_scene *s, wide_node *n, int k, int kind, uint32_t at)
     for (j = 0; j < blocks; j++) {
         uint32_t idx[4], m = c - 4 * j < 4 ? c - 4 * j : 4;
         for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
-        if (kind == RT_KIND_TRIANGLE)
+        if (kind == RT_KIND_TRIANGLE) {
             rti_tri4_fill((tri4_block *)(void *)&s->pool[at + j * TRI4_UNITS], s, idx, (int)m);
-        else
+        } else {
             rti_sph4_fill((sph4_block *)(void *)&s->pool[at + j * SPH4_UNITS], s, idx, (int)m);
+            for (l = 0; l < m; l++) s->spheres[idx[l]].at = (at + j * (uint32_t)SPH4_UNITS) << 2 | l;
+        }
     }
     n->child[k] = at;
     n->count[k] = (kind == RT_KIND_TRIANGLE ? TRI4_LEAF : SPH4_LEAF) | c;
@@ -234,6 +236,30 @@ static void pack_fill(void *ctx, int32_t c)
         }
 }
 
+/* The spheres that no leaf block holds (leaves of one, or of several
+ * kinds), four to a block after the leaf blocks, in index order: a
+ * sphere's block lane is its only copy once the build is done
+ * (sphere_get, scene_layout.h).  scene.c sizes the pool so that they
+ * always fit. */
+static rt_status pack_loose_spheres(rt_scene *s)
+{
+    uint32_t i, idx[4];
+    int m = 0, l;
+    for (i = 0; i <= s->used.spheres; i++) {
+        if (i < s->used.spheres && s->spheres[i].at != NO_REF) continue;
+        if (i < s->used.spheres) idx[m++] = i;
+        if (m == 4 || (i == s->used.spheres && m > 0)) {
+            if (s->pool_cap - s->pool_used < SPH4_UNITS) return RT_ERR_NO_MEMORY;   /* cannot happen */
+            rti_sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used], s, idx, m);
+            for (l = 0; l < m; l++) s->spheres[idx[l]].at = s->pool_used << 2 | (uint32_t)l;
+            s->pool_used += (uint32_t)SPH4_UNITS;
+            m = 0;
+        }
+    }
+    s->spheres_packed = 1;
+    return RT_OK;
+}
+
 static void pack_blocks(rt_scene *s, const sah_runner *run)
 {
     static const pack_job zero;
@@ -241,6 +267,7 @@ static void pack_blocks(rt_scene *s, const sah_runner *run)
     uint32_t i, c;
     int k, kind;
     s->pool_used = 0;
+    for (i = 0; i < s->used.spheres; i++) s->spheres[i].at = NO_REF;
     if (!WHITTED_LEAF_BLOCKS) return;
     job.s = s;
     job.chunks = s->wide_count / PACK_NODES + 1;
@@ -345,6 +372,9 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     uint32_t i, n = 0;
     float scale = 0;
     int k;
+    /* The tree's scratch overwrites the blocks: the spheres are read from
+     * their commit copies until they have blocks again. */
+    s->spheres_packed = 0;
     /* One reference per primitive, kind by kind in RT_KIND_* order. */
     for (k = 0; k < RT_KIND_COUNT; k++) {
         if (!kind_in_tree(k)) continue;
@@ -392,7 +422,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     for (i = 0; i < s->used.planes; i++)
         if (fabsf(s->planes[i].d) > scale) scale = fabsf(s->planes[i].d);
     s->scale = scale > 0 ? scale : 1.0f;
-    if (n == 0) return RT_OK;
+    if (n == 0) return pack_loose_spheres(s);
     tree.boxes = s->build_boxes;
     tree.refs = s->refs;
     tree.nodes = s->nodes;
@@ -401,6 +431,6 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     s->node_count = tree.node_count;
     collapse(s, run);
     pack_blocks(s, run);
-    return RT_OK;
+    return pack_loose_spheres(s);
 }
 

@@ -82,7 +82,7 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
             for (i = child; i < end; i += (uint32_t)SPH4_UNITS)
                 if (rti_sph4_closest((const sph4_block *)(const void *)&s->pool[i], s, r, tmin, tmax, &tmp)) {
                     *h = tmp; tmax = tmp.t; found = 1;
-                    walk_prefetch(&s->spheres[REF_INDEX(tmp.ref)], sizeof(prim_sphere));
+                    walk_prefetch(&s->spheres[REF_INDEX(tmp.ref)], sizeof(sphere_rec));
                 }
         } else {
             for (i = child; i < child + count; i++)

@@ -6,12 +6,21 @@
 #include "util.h"
 
 /* ---- primitives: what each kind stores, and no more */
+/* A sphere as its kernels take it.  The scene stores it so only until
+ * commit (scene_layout.h, sphere_stage); after that its only copy is a
+ * lane of an sph4 block (accel.h) and sphere_get (scene_layout.h) puts
+ * this together from there and from its sphere_rec. */
 typedef struct {
     rt_vec3 c;
     float r;
     int32_t object, material;
     uint32_t flags;     /* SPHERE_INSIDE_ONLY */
 } prim_sphere;
+/* What the scene keeps of a sphere besides its block lane. */
+typedef struct {
+    int32_t object, material;
+    uint32_t at;        /* its block's first pool unit << 2 | its lane (bvh_build.c) */
+} sphere_rec;
 #define SPHERE_INSIDE_ONLY 1u   /* shows only its inner side */
 static inline int sphere_inside_only(const prim_sphere *p) { return (p->flags & SPHERE_INSIDE_ONLY) != 0; }
 

@@ -58,6 +58,30 @@ KIND_TABLE(KIND_ADAPTERS, KIND_POOL_NONE)
 #undef KIND_ADAPTERS
 
 /* ---- the adapters of the OWN, OWN_ANY and WALK rows */
+/* Spheres: the four standard kernels on the sphere sphere_get puts
+ * together (from its block lane after commit, scene_layout.h). */
+static inline void kind_sphere_bounds(const rt_scene *s, uint32_t i, bvh_box *b)
+{
+    prim_sphere p = sphere_get(s, i);
+    rti_sphere_bounds(&p, b);
+}
+static inline int kind_sphere_intersect(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax,
+                                        hit_rec *h)
+{
+    prim_sphere p = sphere_get(s, i);
+    return rti_sphere_intersect(&p, r, tmin, tmax, h);
+}
+static inline int kind_sphere_crossings(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax)
+{
+    prim_sphere p = sphere_get(s, i);
+    return rti_sphere_crossings(&p, r, tmin, tmax);
+}
+static inline void kind_sphere_surface(const rt_scene *s, uint32_t i, const hit_rec *h, hit_surface *o)
+{
+    prim_sphere p = sphere_get(s, i);
+    rti_sphere_surface(&p, h, o);
+}
+
 /* Planes are not in the tree (kind_in_tree): no bounds; a ray crosses
  * one once at most. */
 static inline void kind_plane_bounds(const rt_scene *s, uint32_t i, bvh_box *b) { (void)s; (void)i; (void)b; }

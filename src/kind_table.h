@@ -51,7 +51,7 @@
 #define WHITTED_KIND_TABLE_H
 
 #define KIND_TABLE(K, P)                                      \
-    K(SPHERE, sphere, prim_sphere, spheres, 1, STD)           \
+    K(SPHERE, sphere, sphere_rec, spheres, 1, OWN)            \
     K(PLANE, plane, prim_plane, planes, 0, OWN)               \
     K(TRIANGLE, triangle, prim_triangle, triangles, 1, OWN)   \
     P(normals, rt_vec3, 3)                                    \

@@ -23,7 +23,11 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
     if (!scene_valid(s) || !lo || !hi) return RT_ERR_INVALID_ARG;
     all.lo[0] = all.lo[1] = all.lo[2] = INFINITY;
     all.hi[0] = all.hi[1] = all.hi[2] = -INFINITY;
-    for (i = 0; i < s->used.spheres; i++, n++) { rti_sphere_bounds(&s->spheres[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.spheres; i++, n++) {
+        prim_sphere p = sphere_get(s, i);
+        rti_sphere_bounds(&p, &b);
+        grow(&all, &b);
+    }
     for (i = 0; i < s->used.triangles; i++, n++) { rti_triangle_bounds(&s->triangles[i], &b); grow(&all, &b); }
     for (i = 0; i < s->used.polygons; i++, n++) {
         rti_polygon_bounds(&s->polygons[i], s->polygon_vertices, &b);

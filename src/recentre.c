@@ -47,7 +47,8 @@ static int choose_shift(const rt_scene *s, double shift[3])
             if (q_[a] + (r) > hi[a]) hi[a] = q_[a] + (r);                                        \
         }                                                                                        \
     } while (0)
-    for (i = 0; i < s->used.spheres; i++) GROW(s->spheres[i].c.x, s->spheres[i].c.y, s->spheres[i].c.z, s->spheres[i].r);
+    for (i = 0; i < s->used.spheres; i++)   /* before the build: the spheres as added */
+        GROW(s->sphere_stage[i].c.x, s->sphere_stage[i].c.y, s->sphere_stage[i].c.z, s->sphere_stage[i].r);
     for (i = 0; i < s->used.triangles; i++) {
         const prim_triangle *t = &s->triangles[i];
         GROW(t->v0.x, t->v0.y, t->v0.z, 0.0);
@@ -132,7 +133,7 @@ void rti_scene_recentre(rt_scene *s)
      * b - o + A o, which rounds.  Such a scene stays where it is. */
     if (s->used.instances) return;
     o = v3((float)sh[0], (float)sh[1], (float)sh[2]);
-    for (i = 0; i < s->used.spheres; i++) s->spheres[i].c = moved(s->spheres[i].c, o);
+    for (i = 0; i < s->used.spheres; i++) s->sphere_stage[i].c = moved(s->sphere_stage[i].c, o);
     for (i = 0; i < s->used.triangles; i++) {
         prim_triangle *t = &s->triangles[i];
         t->v0 = moved(t->v0, o); t->v1 = moved(t->v1, o); t->v2 = moved(t->v2, o);

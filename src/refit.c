@@ -112,15 +112,14 @@ static int leaf_box(rt_scene *s, wide_node *n, int k, bvh_box *out)
     if (c & TRI4_LEAF) return 0;
     if (c & SPH4_LEAF) {
         uint32_t left = c & LEAF_COUNT;
+        /* The lanes are the spheres (update.c moved them there). */
         for (j = 0; left > 0; j++) {
-            sph4_block *bl = (sph4_block *)(void *)&s->pool[first + j * SPH4_UNITS];
-            uint32_t idx[4];
+            const sph4_block *bl = (const sph4_block *)(const void *)&s->pool[first + j * SPH4_UNITS];
             int m = left < 4 ? (int)left : 4, l;
-            for (l = 0; l < m; l++) idx[l] = bl->sph[l];
-            rti_sph4_fill(bl, s, idx, m);
             for (l = 0; l < m; l++) {
                 bvh_box b;
-                rti_sphere_bounds(&s->spheres[idx[l]], &b);
+                prim_sphere p = sphere_get(s, bl->sph[l]);
+                rti_sphere_bounds(&p, &b);
                 box_grow(out, &b);
             }
             left -= (uint32_t)m;

@@ -18,7 +18,7 @@ typedef struct {
     size_t instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
            groups, group_members, group_nodes,
-           textures, maps, wide, refs, nodes, boxes, scratch_end, end;
+           textures, maps, wide, refs, nodes, boxes, pool_end, sphere_stage, scratch_end, end;
 } layout;
 #undef LAYOUT_KIND
 #undef LAYOUT_POOL
@@ -70,6 +70,22 @@ static size_t mesh_heap_bytes(const rt_capacity *c)
     return b / MESH_UNIT > 0xffffffffu || b > (size_t)-1 / 2 ? 0 : (size_t)b;
 }
 
+/* The leaf blocks' room (the pool, bvh_build.c) must hold a block lane
+ * for every sphere, its only copy after commit: leaves of c >= 2 spheres
+ * take (c + 3) / 4 <= c / 2 blocks, the other spheres a quarter block
+ * each, so floor(S / 2) + 1 blocks hold them; triangle leaves take at
+ * most as many blocks per triangle, so the blocks never run out of room.
+ * In bytes; 0 if that overflows. */
+static int pool_bytes_needed(const rt_capacity *c, size_t *out)
+{
+    uint64_t b = (uint64_t)(c->triangles / 2) * sizeof(tri4_block) +
+                 (c->spheres ? (uint64_t)(c->spheres / 2 + 1) * sizeof(sph4_block) : 0);
+    *out = (size_t)b;
+    return b <= (size_t)-1 / 2;
+}
+/* A sphere's lane is (pool unit << 2 | lane) in 32 bits. */
+#define POOL_UNITS_MAX (0xffffffffu >> 2)
+
 #define KIND_SECTION(NAME, name, type, array, refs, kernels) \
     add_section(&at, c->array, sizeof(type), &l->array) &&
 #define POOL_SECTION(array, type, per) add_section(&at, c->array, (per) * sizeof(type), &l->array) &&
@@ -77,7 +93,8 @@ static int make_layout(const rt_capacity *c, layout *l)
 {
     size_t at = (sizeof(rt_scene) + ALIGN - 1) / ALIGN * ALIGN;
     uint32_t refs = bvh_refs(c);
-    if (refs == 0xffffffffu) return 0;
+    size_t need;
+    if (refs == 0xffffffffu || !pool_bytes_needed(c, &need)) return 0;
     /* A reference holds a primitive's index in REF_INDEX_MASK (planes'
      * too: bvh_traverse.c tests them by reference). */
 #define INDEX_TOO_LARGE(NAME, name, type, array, refs, kernels) c->array > REF_INDEX_MASK ||
@@ -118,6 +135,11 @@ static int make_layout(const rt_capacity *c, layout *l)
             * refs), so the blocks cost the caller no extra bytes. */
            add_section(&at, refs ? 2 * (size_t)refs - 1 : 0, sizeof(bvh_node), &l->nodes) &&
            add_section(&at, refs, sizeof(bvh_box), &l->boxes) &&
+           /* ... and as much more as the blocks can need (the spheres'
+            * copies come next and must stay whole while they are made) */
+           (at = at - l->nodes >= need ? at : l->nodes + need, l->pool_end = at, 1) &&
+           (!c->spheres || (l->pool_end - l->nodes) / sizeof(pool_unit) <= POOL_UNITS_MAX) &&
+           add_section(&at, c->spheres, sizeof(prim_sphere), &l->sphere_stage) &&
            (l->scratch_end = at, 1) &&
            add_section(&at, 1, ALIGN, &l->end) &&
            /* end is past the slack: aligning mem may use up to ALIGN - 1
@@ -163,6 +185,7 @@ static int set_sections(rt_scene *s, unsigned char *base, const layout *l)
     s->refs = (uint32_t *)(void *)(base + l->refs);
     s->build_boxes = (bvh_box *)(void *)(base + l->boxes);
     s->pool = (pool_unit *)(void *)(base + l->nodes);
+    s->sphere_stage = (prim_sphere *)(void *)(base + l->sphere_stage);
     return group_nodes_of(s) == (wide_node *)(void *)(base + l->group_nodes);
 }
 
@@ -186,8 +209,8 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     s->ambient = v3(0.1f, 0.1f, 0.1f);
     s->base_offset = (size_t)(base - (unsigned char *)mem);
     if (!set_sections(s, base, &l)) return RT_ERR_RANGE;   /* cannot happen */
-    s->pool_cap = (uint32_t)((l.scratch_end - l.nodes) / sizeof(pool_unit) < 0xffffffffu
-                             ? (l.scratch_end - l.nodes) / sizeof(pool_unit) : 0xffffffffu);
+    s->pool_cap = (uint32_t)((l.pool_end - l.nodes) / sizeof(pool_unit) < 0xffffffffu
+                             ? (l.pool_end - l.nodes) / sizeof(pool_unit) : 0xffffffffu);
     s->bytes_total = l.end;
     *out = s;
     return RT_OK;
@@ -216,6 +239,7 @@ rt_status rt_scene_compact(rt_scene *s, size_t *bytes)
         s->pool_at = pool_at;
         s->nodes = NULL;
         s->build_boxes = NULL;
+        s->sphere_stage = NULL;     /* the blocks hold the spheres */
         s->pool_cap = s->pool_used;
         s->bytes_total = align_up(pool_at + (size_t)s->pool_used * sizeof(pool_unit));
         s->compacted = 1;
@@ -257,6 +281,7 @@ rt_status rt_scene_relocate(void *mem, rt_scene **out)
     s->pool = (pool_unit *)(void *)(base + s->pool_at);
     s->nodes = NULL;
     s->build_boxes = NULL;
+    s->sphere_stage = NULL;
     s->base_offset = (size_t)(base - m);
     memset(m, 0, s->base_offset);
     *out = s;
@@ -412,14 +437,17 @@ int32_t rt_scene_add_material(rt_scene *s, const rt_material *m)
 int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, int32_t inside)
 {
     prim_sphere *p;
+    sphere_rec *q;
     rt_status e = can_add(s, "sphere");
     if (e || (e = check_material(s, material, "sphere"))) return e;
     if (!v_finite(c) || !isfinite(r) || r <= 0)
         return rti_scene_fail(s, RT_ERR_INVALID_ARG, "sphere: centre must be finite and radius > 0 (got %g)", (double)r);
     if (s->used.spheres >= s->cap.spheres) return full(s, "sphere", "spheres", s->cap.spheres);
-    p = &s->spheres[s->used.spheres++];
+    p = &s->sphere_stage[s->used.spheres];
+    q = &s->spheres[s->used.spheres++];
     p->c = c; p->r = r; p->material = material; p->flags = inside ? SPHERE_INSIDE_ONLY : 0u;
     p->object = s->objects;
+    q->object = s->objects; q->material = material; q->at = NO_REF;
     return s->objects++;
 }
 

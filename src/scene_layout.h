@@ -64,6 +64,9 @@ struct rt_scene {
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
+    prim_sphere *sphere_stage;  /* the spheres as added (commit scratch, after the pool's room):
+                                   what commit builds from; NULL once compacted */
+    int32_t spheres_packed;     /* each sphere has its block lane (sphere_rec.at) */
     uint32_t pool_cap, pool_used;   /* in units */
     int32_t use_avx2;           /* rti_bvh_uses_avx2() at commit: which traversal runs */
     uint32_t node_count;
@@ -80,6 +83,36 @@ struct rt_scene {
     } mark;
     char error[SCENE_ERROR_BYTES];
 };
+
+/* Sphere i as its kernels take it: from its block lane once commit has
+ * given it one, before that from the copy it was added as. */
+static inline prim_sphere sphere_get(const rt_scene *s, uint32_t i)
+{
+    const sphere_rec *q = &s->spheres[i];
+    prim_sphere p;
+    if (s->spheres_packed) {
+        const sph4_block *b = (const sph4_block *)(const void *)&s->pool[q->at >> 2];
+        uint32_t l = q->at & 3u;
+        p.c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
+        p.r = fabsf(b->r[l]);
+        p.flags = b->r[l] < 0 ? SPHERE_INSIDE_ONLY : 0u;
+    } else {
+        p = s->sphere_stage[i];
+    }
+    p.object = q->object;
+    p.material = q->material;
+    return p;
+}
+/* One lane of an sph4 block from sphere p (index i; NULL: an empty lane,
+ * a unit sphere at the origin, which keeps its arithmetic finite). */
+static inline void sph4_lane_set(sph4_block *b, int lane, const prim_sphere *p, uint32_t i)
+{
+    b->c[0][lane] = p ? p->c.x : 0.0f;
+    b->c[1][lane] = p ? p->c.y : 0.0f;
+    b->c[2][lane] = p ? p->c.z : 0.0f;
+    b->r[lane] = p ? (sphere_inside_only(p) ? -p->r : p->r) : 1.0f;
+    b->sph[lane] = p ? i : NO_REF;
+}
 
 /* The mesh of a hit on a mesh or an instance (of a group: the member
  * the group walk recorded). */

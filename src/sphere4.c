@@ -19,17 +19,9 @@
 void rti_sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
 {
     int lane;
-    for (lane = 0; lane < 4; lane++) {
-        const prim_sphere *p = lane < n ? &s->spheres[sph[lane]] : NULL;
-        /* Empty lanes are masked by index; a unit sphere at the origin
-         * keeps their arithmetic finite. */
-        b->c[0][lane] = p ? p->c.x : 0.0f;
-        b->c[1][lane] = p ? p->c.y : 0.0f;
-        b->c[2][lane] = p ? p->c.z : 0.0f;
-        b->r[lane] = p ? p->r : 1.0f;
-        b->inside_only[lane] = p ? (uint32_t)sphere_inside_only(p) : 0u;
-        b->sph[lane] = p ? sph[lane] : NO_REF;
-    }
+    /* Empty lanes are masked by index. */
+    for (lane = 0; lane < 4; lane++)
+        sph4_lane_set(b, lane, lane < n ? &s->sphere_stage[sph[lane]] : NULL, lane < n ? sph[lane] : NO_REF);
 }
 
 /* The root a sequential loop keeps for one sphere: the nearer one unless
@@ -87,7 +79,7 @@ static inline int pick_lanes(const sph4_block *b, const float t0[4], const float
     int lane, found = 0;
     float t;
     for (lane = 0; m; lane++, m >>= 1)
-        if ((m & 1) && pick_root((int)b->inside_only[lane], t0[lane], t1[lane], tmin, tmax, &t)) {
+        if ((m & 1) && pick_root(b->r[lane] < 0, t0[lane], t1[lane], tmin, tmax, &t)) {
             h->t = t;
             h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[lane]);
             tmax = t; found = 1;
@@ -102,9 +94,14 @@ static inline int pick_lanes(const sph4_block *b, const float t0[4], const float
 static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float t0[4], float t1[4])
 {
     int lane, m = 0;
-    for (lane = 0; lane < 4; lane++)
-        if (b->sph[lane] != NO_REF && rti_sphere_roots(&s->spheres[b->sph[lane]], r, &t0[lane], &t1[lane]))
-            m |= 1 << lane;
+    (void)s;
+    for (lane = 0; lane < 4; lane++) {
+        prim_sphere p;
+        if (b->sph[lane] == NO_REF) continue;
+        p.c = v3(b->c[0][lane], b->c[1][lane], b->c[2][lane]);
+        p.r = fabsf(b->r[lane]);
+        if (rti_sphere_roots(&p, r, &t0[lane], &t1[lane])) m |= 1 << lane;
+    }
     return m;
 }
 #define ROOTS(b, s, r, t0, t1) sph4_roots(b, s, r, t0, t1)

@@ -220,7 +220,7 @@ void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit,
     case RT_KIND_MESH:
     case REF_KIND_INSTANCE: mesh_uv_surface(s, h, hit, o); return;
     case RT_KIND_SPHERE: {
-        const prim_sphere *sp = &s->spheres[i];
+        const prim_sphere sphere = sphere_get(s, i), *sp = &sphere;
         rt_vec3 d = v_scale(v_sub(p, sp->c), 1.0f / sp->r);
         float y = fminf(fmaxf(d.y, -1.0f), 1.0f), st = sqrtf(d.x * d.x + d.z * d.z), pi = 3.14159265358979f;
         o->u = 0.5f + atan2f(d.x, d.z) / (2.0f * pi);

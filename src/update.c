@@ -39,9 +39,17 @@ rt_status rt_scene_update_sphere(rt_scene *s, int32_t object, rt_vec3 center, fl
     if (!v_finite(center) || !isfinite(radius) || radius <= 0)
         return rti_scene_fail(s, RT_ERR_INVALID_ARG, "update_sphere: centre must be finite and radius > 0 (got %g)",
                           (double)radius);
-    /* In the scene's own coordinates if commit re-centred it (recentre.c). */
-    s->spheres[i].c = s->recentred ? v_sub(center, s->origin) : center;
-    s->spheres[i].r = radius;
+    /* In the scene's own coordinates if commit re-centred it (recentre.c):
+     * its block lane (its only copy, scene_layout.h), and the copy a
+     * rebuild reads while the scene has its commit scratch. */
+    {
+        prim_sphere p = sphere_get(s, (uint32_t)i);
+        sphere_rec *q = &s->spheres[i];
+        p.c = s->recentred ? v_sub(center, s->origin) : center;
+        p.r = radius;
+        sph4_lane_set((sph4_block *)(void *)&s->pool[q->at >> 2], (int)(q->at & 3u), &p, (uint32_t)i);
+        if (s->sphere_stage) s->sphere_stage[i] = p;
+    }
     s->committed = 2;
     return RT_OK;
 }

@@ -13,8 +13,10 @@ static inline float brute_nearest(const rt_scene *s, const ray_ctx *r)
     float best = INFINITY;
     hit_rec tmp;
     uint32_t k;
-    for (k = 0; k < s->used.spheres; k++)
-        if (rti_sphere_intersect(&s->spheres[k], r, 0.0f, best, &tmp)) best = tmp.t;
+    for (k = 0; k < s->used.spheres; k++) {
+        prim_sphere p = sphere_get(s, k);
+        if (rti_sphere_intersect(&p, r, 0.0f, best, &tmp)) best = tmp.t;
+    }
     for (k = 0; k < s->used.cones; k++)
         if (rti_cone_intersect(&s->cones[k], r, 0.0f, best, &tmp)) best = tmp.t;
     for (k = 0; k < s->used.triangles; k++)

@@ -189,14 +189,14 @@ START_TEST(near_scenes_stay)
     rt_camera c = {0};
     build(s, V(3, -2, 3.5f), 0, &c);
     ck_assert_int_eq(s->recentred, 0);
-    ck_assert_float_eq(s->spheres[0].c.x, at(3, -0.25, 0));
+    ck_assert_float_eq(sphere_get(s, 0).c.x, at(3, -0.25, 0));
     s = scene_in(block2);
     build(s, V(100, 0.25f, -1), 0, &c);
     ck_assert_int_eq(s->recentred, 1);
     ck_assert_float_eq(s->origin.y, 0);
     ck_assert_float_eq(s->origin.z, 0);
-    ck_assert_float_eq(s->spheres[0].c.y, at(0.25f, 0.1, 0));
-    ck_assert_float_eq(s->spheres[0].c.x, at(100, -0.25, 0) - s->origin.x);
+    ck_assert_float_eq(sphere_get(s, 0).c.y, at(0.25f, 0.1, 0));
+    ck_assert_float_eq(sphere_get(s, 0).c.x, at(100, -0.25, 0) - s->origin.x);
 }
 END_TEST
 

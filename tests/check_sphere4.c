@@ -12,7 +12,8 @@ static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_
     int i, found = 0;
     for (i = 0; i < n; i++) {
         hit_rec tmp;
-        if (rti_sphere_intersect(&s->spheres[idx[i]], r, tmin, tmax, &tmp)) {
+        prim_sphere p = sphere_get(s, idx[i]);
+        if (rti_sphere_intersect(&p, r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_SPHERE, idx[i]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -67,8 +68,9 @@ START_TEST(blocks_match_the_one_sphere_test)
         rt_vec3 o, d;
         for (i = 0; i < n; i++) idx[i] = (uint32_t)(test_urand(&g) * 64) % 64;
         /* from outside towards a sphere, or from inside one */
-        o = trial % 4 == 1 ? s->spheres[idx[0]].c : test_rand_point(&g, 16.0f);
-        d = v_sub(v_add(s->spheres[idx[0]].c, test_rand_point(&g, 2.0f * s->spheres[idx[0]].r)), o);
+        prim_sphere p0 = sphere_get(s, idx[0]);
+        o = trial % 4 == 1 ? p0.c : test_rand_point(&g, 16.0f);
+        d = v_sub(v_add(p0.c, test_rand_point(&g, 2.0f * p0.r)), o);
         if (trial % 4 == 1) d = test_rand_point(&g, 2.0f);
         if (v_dot(d, d) == 0) continue;
         rti_sph4_fill(b, s, idx, n);
@@ -82,7 +84,7 @@ START_TEST(blocks_match_the_one_sphere_test)
         ck_assert_uint_eq(h1.ref, h2.ref);
         ck_assert(memcmp(&h1.t, &h2.t, sizeof h1.t) == 0);
         {
-            const prim_sphere *p = &s->spheres[REF_INDEX(h1.ref)];
+            const prim_sphere ph = sphere_get(s, REF_INDEX(h1.ref)), *p = &ph;
             double tr;
             ck_assert(ref_root(p, o, d, 1e-4, &tr));
             ck_assert_msg(fabs(tr - h1.t) <= 1e-4 * fabs(tr) + 1e-5, "t %g vs double %g", (double)h1.t, tr);
@@ -120,7 +122,8 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.spheres; i++) {
             hit_rec tmp;
-            if (rti_sphere_intersect(&s->spheres[i], &r, 0.0f, tmax, &tmp)) {
+            prim_sphere p = sphere_get(s, i);
+            if (rti_sphere_intersect(&p, &r, 0.0f, tmax, &tmp)) {
                 tmp.ref = REF_MAKE(RT_KIND_SPHERE, i);
                 best = tmp; tmax = tmp.t; found = 1;
             }
@@ -136,6 +139,145 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
 }
 END_TEST
 
+/* After commit a sphere's only copy is its block lane (sphere_get,
+ * scene_layout.h): spheres in blocks of their own leaves, alone in a
+ * leaf, and beside cones (kept four to a storage block).  Each must read
+ * back bit for bit as added, after a refit of moved spheres, a rebuild
+ * and a compaction, and rays must hit as a loop over the test's own
+ * copies does (object, t, normal), as must rt_pick. */
+#define LANE_N 300
+static prim_sphere lane_want[LANE_N];
+
+static void lanes_as_added(const rt_scene *s)
+{
+    uint32_t i;
+    for (i = 0; i < LANE_N; i++) {
+        prim_sphere p = sphere_get(s, i);
+        ck_assert(memcmp(&p.c, &lane_want[i].c, sizeof p.c) == 0);
+        ck_assert(memcmp(&p.r, &lane_want[i].r, sizeof p.r) == 0);
+        ck_assert_uint_eq(p.flags, lane_want[i].flags);
+        ck_assert_int_eq(p.object, lane_want[i].object);
+        ck_assert_int_eq(p.material, lane_want[i].material);
+    }
+}
+
+static void rays_as_brute_force(const rt_scene *s, uint32_t seed)
+{
+    uint32_t g = seed, i;
+    int trial, hits = 0;
+    for (trial = 0; trial < 1500; trial++) {
+        rt_ray ray;
+        rt_hit hit;
+        ray_ctx r;
+        hit_rec tmp;
+        float tmax = INFINITY;
+        int32_t obj = -1;
+        ray.origin = test_rand_point(&g, 40.0f);
+        ray.dir = v_sub(test_rand_point(&g, 24.0f), ray.origin);
+        ray_ctx_init(&r, ray.origin, ray.dir);
+        for (i = 0; i < LANE_N; i++)
+            if (rti_sphere_intersect(&lane_want[i], &r, 0.0f, tmax, &tmp)) { tmax = tmp.t; obj = lane_want[i].object; }
+        for (i = 0; i < s->used.cones; i++)
+            if (rti_cone_intersect(&s->cones[i], &r, 0.0f, tmax, &tmp)) { tmax = tmp.t; obj = -2; }
+        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), obj != -1 ? RT_HIT : RT_MISS);
+        if (obj == -1) continue;
+        ck_assert(memcmp(&hit.t, &tmax, sizeof tmax) == 0);
+        if (obj >= 0) {
+            hits++;
+            ck_assert_int_eq(hit.object, obj);
+            ck_assert_int_eq(hit.kind, RT_KIND_SPHERE);
+        }
+    }
+    ck_assert_int_gt(hits, 150);
+}
+
+START_TEST(sphere_lanes_hold_the_spheres_as_added)
+{
+    static unsigned char copy[TEST_BLOCK_BYTES + 64];
+    rt_capacity cap;
+    rt_scene *s, *c;
+    rt_material mat = test_matte(0.5f);
+    uint32_t g = 777u, i;
+    int32_t m;
+    size_t bytes;
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 2; cap.spheres = LANE_N; cap.cones = 40;
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    m = rt_scene_add_material(s, &mat);
+    ck_assert_int_ge(rt_scene_add_material(s, &mat), 0);
+    for (i = 0; i < LANE_N; i++) {
+        prim_sphere *p = &lane_want[i];
+        /* a crowd (leaf blocks), a few far apart (leaves of one), and
+         * some among the cones (leaves of two kinds) */
+        p->c = i < 200 ? test_rand_point(&g, 10.0f) : i < 220 ? v_scale(test_rand_point(&g, 2.0f), 30.0f)
+                                                    : v_add(V(0, 0, 16), test_rand_point(&g, 6.0f));
+        p->r = 0.1f + 0.5f * (float)test_urand(&g);
+        p->flags = i % 7 == 3 ? SPHERE_INSIDE_ONLY : 0u;
+        p->material = (int32_t)(i % 2) * m + (int32_t)(i % 2);
+        p->object = rt_scene_add_sphere(s, p->c, p->r, p->material, (int32_t)p->flags);
+        ck_assert_int_ge(p->object, 0);
+        if (i % 8 == 0 && i >= 220) {
+            rt_vec3 a = v_add(p->c, test_rand_point(&g, 2.0f));
+            ck_assert_int_ge(rt_scene_add_cone(s, a, 0.3f, v_add(a, test_rand_point(&g, 3.0f)), 0.1f, m, 0), 0);
+        }
+    }
+    lanes_as_added(s);  /* before commit: the copies as added */
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    ck_assert_int_eq(s->spheres_packed, 1);
+    lanes_as_added(s);
+    {
+        /* every sphere has a lane of its own, and the lane names it */
+        uint32_t j;
+        for (i = 0; i < LANE_N; i++) {
+            const sph4_block *b = (const sph4_block *)(const void *)&s->pool[s->spheres[i].at >> 2];
+            ck_assert_uint_lt(s->spheres[i].at >> 2, s->pool_used);
+            ck_assert_uint_eq(b->sph[s->spheres[i].at & 3], i);
+            for (j = 0; j < i; j++) ck_assert_uint_ne(s->spheres[i].at, s->spheres[j].at);
+        }
+    }
+    rays_as_brute_force(s, 5);
+    {
+        /* a pick through a sphere's centre names it */
+        rt_camera cam = {0};
+        rt_hit hit;
+        cam.from = V(0, -60, 0); cam.at = lane_want[210].c; cam.up = V(0, 0, 1); cam.fov = 1;
+        ck_assert_int_eq(rt_pick(s, &cam, 101, 101, 50, 50, &hit), RT_HIT);
+        ck_assert_int_eq(hit.kind, RT_KIND_SPHERE);
+        for (i = 0; i < LANE_N && lane_want[i].object != hit.object; i++) {}
+        ck_assert_uint_lt(i, LANE_N);
+        ck_assert_float_eq_tol(v_len(v_sub(hit.point, lane_want[i].c)), lane_want[i].r, 1e-4f);
+    }
+    /* moved spheres, refitted, then rebuilt */
+    for (i = 0; i < LANE_N; i += 3) {
+        lane_want[i].c = v_add(lane_want[i].c, test_rand_point(&g, 1.0f));
+        lane_want[i].r *= 1.5f;
+        ck_assert_int_eq(rt_scene_update_sphere(s, lane_want[i].object, lane_want[i].c, lane_want[i].r), RT_OK);
+    }
+    lanes_as_added(s);
+    ck_assert_int_eq(rt_scene_refit(s), RT_OK);
+    lanes_as_added(s);
+    rays_as_brute_force(s, 6);
+    ck_assert_int_eq(rt_scene_update_sphere(s, lane_want[1].object, lane_want[1].c, lane_want[1].r), RT_OK);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    lanes_as_added(s);
+    rays_as_brute_force(s, 7);
+    /* compacted and moved: the lanes moved with the pool */
+    ck_assert_int_eq(rt_scene_compact(s, &bytes), RT_OK);
+    ck_assert_ptr_null(s->sphere_stage);
+    memcpy(copy + 16, (unsigned char *)s - s->base_offset, bytes);
+    ck_assert_int_eq(rt_scene_relocate(copy + 16, &c), RT_OK);
+    lanes_as_added(c);
+    rays_as_brute_force(c, 8);
+    for (i = 1; i < LANE_N; i += 5) {
+        lane_want[i].c = v_sub(lane_want[i].c, V(0.5f, 0.25f, 0));
+        ck_assert_int_eq(rt_scene_update_sphere(c, lane_want[i].object, lane_want[i].c, lane_want[i].r), RT_OK);
+    }
+    ck_assert_int_eq(rt_scene_refit(c), RT_OK);
+    lanes_as_added(c);
+    rays_as_brute_force(c, 9);
+}
+END_TEST
+
 static Suite *sphere4_suite(void)
 {
     Suite *s = suite_create("sphere4");
@@ -143,6 +285,7 @@ static Suite *sphere4_suite(void)
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, blocks_match_the_one_sphere_test);
     tcase_add_test(tc, bvh_with_sphere_blocks_matches_brute_force);
+    tcase_add_test(tc, sphere_lanes_hold_the_spheres_as_added);
     suite_add_tcase(s, tc);
     return s;
 }

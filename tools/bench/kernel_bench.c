@@ -261,8 +261,9 @@ static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], 
         float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                            4 * sizeof(float), s->used.spheres);
         for (i = 0; i < s->used.spheres; i++) {
-            v[4 * i] = s->spheres[i].c.x; v[4 * i + 1] = s->spheres[i].c.y;
-            v[4 * i + 2] = s->spheres[i].c.z; v[4 * i + 3] = s->spheres[i].r;
+            prim_sphere p = sphere_get(s, i);
+            v[4 * i] = p.c.x; v[4 * i + 1] = p.c.y;
+            v[4 * i + 2] = p.c.z; v[4 * i + 3] = p.r;
         }
         rtcCommitGeometry(g);
         rtcAttachGeometry(sc, g);
