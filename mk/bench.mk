@@ -22,7 +22,9 @@ bench-tools: all $(B)/bench/kernel_bench $(B)/bench/scale_bench
 
 # The script installs missing peers first, then builds bench-tools itself
 # (so kernel_bench is compiled against Embree if it was just installed).
-# SCALE_ARGS passes options to tools/bench/scale.py (e.g. --max 1e7).
+# SCALE_ARGS passes options to tools/bench/scale.py (e.g. --max 1e7; the
+# whole-process runs of our CLI, Tachyon and POV-Ray stop at --peers-max,
+# default 1e6, or are skipped with --no-peers).
 SCALE_ARGS ?=
 bench: all
 	python3 tools/bench/bench.py --build-dir $(B) --make '$(MAKE)' $(BENCH_ARGS)

@@ -2,7 +2,7 @@
  * number of primitives, whitted against Embree 3 on the same generated
  * geometry, single thread.
  *
- *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] [-refit] N ...
+ *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] [-refit] [-write DIR] N ...
  *
  * mesh: a rolling height field of about N triangles (k x k quads, two
  * triangles each, shared vertices: what a mesh from a scanner or a
@@ -24,7 +24,8 @@
  * is moved by a smooth wave of 1%, 10% and 50% of the scene's size; for
  * each, rt_scene_refit against a rebuild (rt_scene_commit after the same
  * updates), times (median of passes) and primary-ray throughput after
- * each, as "refit": [...].  Built without WITH_EMBREE it measures only our side.
+ * each, as "refit": [...].  With -write DIR nothing is timed: the scenes
+ * are written to DIR as NFF and POV-Ray files (write_scenes).  Built without WITH_EMBREE it measures only our side.
  * The scenes are generated here, never stored. */
 #include <math.h>
 #include <stdio.h>
@@ -65,7 +66,8 @@ static float height(float x, float y)
     return 0.08f * sinf(9 * x) * cosf(7 * y) + 0.03f * sinf(31 * x + 17 * y);
 }
 
-static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+#define RNG_SEED 0x9E3779B97F4A7C15ull
+static uint64_t rng_state = RNG_SEED;
 static float rnd(void)
 {
     /* xorshift64*: repeatable across runs and platforms */
@@ -79,6 +81,7 @@ static int make_geometry(geometry *g, int sph, uint32_t n)
 {
     memset(g, 0, sizeof *g);
     g->sph = sph;
+    rng_state = RNG_SEED;   /* each size the same scene whatever ran before it (-write's files too) */
     if (!sph) {
         uint32_t k = (uint32_t)ceil(sqrt(n / 2.0)), i, j;
         if (k < 1) k = 1;
@@ -124,6 +127,173 @@ static int make_geometry(geometry *g, int sph, uint32_t n)
     g->cam.up = (rt_vec3){0, 0, 1};
     g->cam.fov = 40.0f;
     return 0;
+}
+
+/* ---- the same geometry as scene files, for the whole-process comparison
+ * with Tachyon and POV-Ray (scale.py runs them and our CLI on these):
+ * NFF (what our CLI and Tachyon read: `p 3` triangles, `s` spheres) and a
+ * POV-Ray 3.7 scene (mesh2 for the height field, one sphere each), both
+ * with the camera, light and image size the rays here use, one matte
+ * material, no secondary rays, and the 0.1 ambient our NFF load adds
+ * (docs/nff.md) given to the peers too.  Numbers in "%.7g", within a
+ * unit of the 7th digit of the floats traced here (SPD files carry 6 or
+ * fewer).  Written to DIR by `-write DIR`, removed by scale.py after the
+ * runs: never committed. */
+
+static const float write_rgb[3] = {0.9f, 0.6f, 0.3f};
+
+static int write_nff(const geometry *g, const char *path, int w, int h)
+{
+    FILE *f = fopen(path, "w");
+    uint32_t i;
+    int c;
+    if (!f) return -1;
+    fprintf(f, "b 0.1 0.15 0.3\nv\nfrom %.7g %.7g %.7g\nat %.7g %.7g %.7g\nup %.7g %.7g %.7g\nangle %.7g\n"
+            "hither 0\nresolution %d %d\nl %.7g %.7g %.7g\nf %.7g %.7g %.7g 1 0 0 0 1\n",
+            (double)g->cam.from.x, (double)g->cam.from.y, (double)g->cam.from.z, (double)g->cam.at.x,
+            (double)g->cam.at.y, (double)g->cam.at.z, (double)g->cam.up.x, (double)g->cam.up.y, (double)g->cam.up.z,
+            (double)g->cam.fov, w, h, (double)g->light.x, (double)g->light.y, (double)g->light.z,
+            (double)write_rgb[0], (double)write_rgb[1], (double)write_rgb[2]);
+    for (i = 0; i < g->nt; i++) {
+        fputs("p 3\n", f);
+        for (c = 0; c < 3; c++) {
+            const float *p = g->v + 3 * g->ix[3 * i + c];
+            fprintf(f, "%.7g %.7g %.7g\n", (double)p[0], (double)p[1], (double)p[2]);
+        }
+    }
+    for (i = 0; i < g->ns; i++) {
+        const float *p = g->s + 4 * i;
+        fprintf(f, "s %.7g %.7g %.7g %.7g\n", (double)p[0], (double)p[1], (double)p[2], (double)p[3]);
+    }
+    return fclose(f) ? -1 : 0;
+}
+
+static void unit(double v[3])
+{
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    v[0] /= l; v[1] /= l; v[2] /= l;
+}
+
+static void cross(const double a[3], const double b[3], double o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* POV-Ray's camera as the SPD's .pov files give it (scenes/spd-pov):
+ * unit direction, and right = direction x up and up = right x direction
+ * spanning the whole image, which keeps the right-handed scene unmirrored
+ * in POV-Ray's left-handed frame.  NFF's angle runs between the centres
+ * of the top and bottom pixel rows, POV-Ray's up between the image's
+ * edges: hence h / (h - 1). */
+static int write_pov(const geometry *g, const char *path, int w, int h)
+{
+    FILE *f = fopen(path, "w");
+    double d[3] = {g->cam.at.x - g->cam.from.x, g->cam.at.y - g->cam.from.y, g->cam.at.z - g->cam.from.z};
+    double u0[3] = {g->cam.up.x, g->cam.up.y, g->cam.up.z}, r[3], u[3];
+    double span = 2 * tan(g->cam.fov * 3.14159265358979 / 360) * (h > 1 ? (double)h / (h - 1) : 1);
+    uint32_t i;
+    int c;
+    if (!f) return -1;
+    unit(d);
+    cross(d, u0, r);
+    unit(r);
+    cross(r, d, u);
+    for (c = 0; c < 3; c++) {
+        r[c] *= span * w / h;
+        u[c] *= span;
+    }
+    fprintf(f, "#version 3.7;\nglobal_settings { assumed_gamma 1.0 max_trace_level 5 }\n"
+            "background { color rgb <0.1, 0.15, 0.3> }\n"
+            "camera {\n    location <%.7g, %.7g, %.7g>\n    direction <%.7g, %.7g, %.7g>\n"
+            "    right <%.7g, %.7g, %.7g>\n    up <%.7g, %.7g, %.7g>\n}\n"
+            "light_source { <%.7g, %.7g, %.7g> color rgb <1, 1, 1> }\n"
+            "#declare T = texture { pigment { color rgb <%.7g, %.7g, %.7g> } finish { ambient 0.1 diffuse 1 } }\n",
+            (double)g->cam.from.x, (double)g->cam.from.y, (double)g->cam.from.z, d[0], d[1], d[2], r[0], r[1], r[2],
+            u[0], u[1], u[2], (double)g->light.x, (double)g->light.y, (double)g->light.z,
+            (double)write_rgb[0], (double)write_rgb[1], (double)write_rgb[2]);
+    if (g->nt) {
+        fprintf(f, "mesh2 {\n  vertex_vectors { %u", (unsigned)g->nv);
+        for (i = 0; i < g->nv; i++)
+            fprintf(f, ",\n    <%.7g, %.7g, %.7g>", (double)g->v[3 * i], (double)g->v[3 * i + 1],
+                    (double)g->v[3 * i + 2]);
+        fprintf(f, "\n  }\n  face_indices { %u", (unsigned)g->nt);
+        for (i = 0; i < g->nt; i++)
+            fprintf(f, ",\n    <%u, %u, %u>", (unsigned)g->ix[3 * i], (unsigned)g->ix[3 * i + 1],
+                    (unsigned)g->ix[3 * i + 2]);
+        fputs("\n  }\n  texture { T }\n}\n", f);
+    }
+    for (i = 0; i < g->ns; i++) {
+        const float *p = g->s + 4 * i;
+        fprintf(f, "sphere { <%.7g, %.7g, %.7g>, %.7g texture { T } }\n", (double)p[0], (double)p[1], (double)p[2],
+                (double)p[3]);
+    }
+    return fclose(f) ? -1 : 0;
+}
+
+/* Tachyon reads NFF but ignores its `angle` (0.99b6: the same image for
+ * angle 20, 40 and 60, framed wider than ours), so it gets its own scene
+ * language, whose ZOOM sets the image plane's height at distance 1 to
+ * 1 / ZOOM, edge to edge (hence h / (h - 1) as for POV-Ray); TRI for the
+ * NFF's `p 3`, a light of radius 0 (NFF's lights are drawn as visible
+ * spheres of radius 1).  Its camera's right is up x view, which mirrors a
+ * right-handed scene; every x is written negated, so that the mirror of
+ * the mirrored scene is our image. */
+static int write_tachyon(const geometry *g, const char *path, int w, int h)
+{
+    FILE *f = fopen(path, "w");
+    double d[3] = {g->cam.at.x - g->cam.from.x, g->cam.at.y - g->cam.from.y, g->cam.at.z - g->cam.from.z};
+    double span = 2 * tan(g->cam.fov * 3.14159265358979 / 360) * (h > 1 ? (double)h / (h - 1) : 1);
+    uint32_t i;
+    int c;
+    if (!f) return -1;
+    unit(d);
+    fprintf(f, "BEGIN_SCENE\n  RESOLUTION %d %d\nCAMERA\n  ZOOM %.7g\n  ASPECTRATIO 1.0\n  ANTIALIASING 0\n"
+            "  RAYDEPTH 5\n  CENTER %.7g %.7g %.7g\n  VIEWDIR %.7g %.7g %.7g\n  UPDIR %.7g %.7g %.7g\nEND_CAMERA\n"
+            "BACKGROUND 0.1 0.15 0.3\nLIGHT CENTER %.7g %.7g %.7g RAD 0 COLOR 1 1 1\n"
+            "TEXDEF T AMBIENT 0.1 DIFFUSE 1 SPECULAR 0 OPACITY 1 COLOR %.7g %.7g %.7g TEXFUNC 0\n",
+            w, h, 1 / span, -(double)g->cam.from.x, (double)g->cam.from.y, (double)g->cam.from.z, -d[0], d[1], d[2],
+            -(double)g->cam.up.x, (double)g->cam.up.y, (double)g->cam.up.z, -(double)g->light.x, (double)g->light.y,
+            (double)g->light.z, (double)write_rgb[0], (double)write_rgb[1], (double)write_rgb[2]);
+    for (i = 0; i < g->nt; i++) {
+        fputs("TRI", f);
+        for (c = 0; c < 3; c++) {
+            const float *p = g->v + 3 * g->ix[3 * i + c];
+            fprintf(f, " V%d %.7g %.7g %.7g", c, -(double)p[0], (double)p[1], (double)p[2]);
+        }
+        fputs(" T\n", f);
+    }
+    for (i = 0; i < g->ns; i++) {
+        const float *p = g->s + 4 * i;
+        fprintf(f, "SPHERE CENTER %.7g %.7g %.7g RAD %.7g T\n", -(double)p[0], (double)p[1], (double)p[2], (double)p[3]);
+    }
+    fputs("END_SCENE\n", f);
+    return fclose(f) ? -1 : 0;
+}
+
+/* -write DIR: DIR/KIND_N.nff, .dat (Tachyon) and .pov for each N, and a JSON
+ * line naming them with the primitive count; nothing is timed. */
+static int write_scenes(int sph, uint32_t n, int w, int h, const char *dir)
+{
+    geometry g;
+    char nff[4096], pov[4096], dat[4096];
+    const char *kind = sph ? "sph" : "tri";
+    int bad;
+    if (make_geometry(&g, sph, n)) return -1;
+    snprintf(nff, sizeof nff, "%s/%s_%u.nff", dir, kind, (unsigned)n);
+    snprintf(pov, sizeof pov, "%s/%s_%u.pov", dir, kind, (unsigned)n);
+    snprintf(dat, sizeof dat, "%s/%s_%u.dat", dir, kind, (unsigned)n);
+    bad = write_nff(&g, nff, w, h) || write_pov(&g, pov, w, h) || write_tachyon(&g, dat, w, h);
+    if (bad) fprintf(stderr, "scale_bench: cannot write the scenes of %u in %s\n", (unsigned)n, dir);
+    else
+        printf("{\"kind\": \"%s\", \"n\": %u, \"width\": %d, \"height\": %d, \"nff\": \"%s\", \"pov\": \"%s\", "
+               "\"dat\": \"%s\"}\n", kind, (unsigned)(sph ? g.ns : g.nt), w, h, nff, pov, dat);
+    fflush(stdout);
+    free(g.v);
+    free(g.ix);
+    free(g.s);
+    return bad ? -1 : 0;
 }
 
 /* ---- whitted */
@@ -659,6 +829,7 @@ int main(int argc, char **argv)
     int i, w = 256, h = 256, passes = 3, sph = 0, mesh = 1, bad = 0;
     int32_t threads = 0;
     int refit = 0;
+    const char *write_dir = NULL;
 #ifdef WITH_EMBREE
     char cfg[64];
     RTCDevice dev = rtcNewDevice("threads=1"), dev1w = rtcNewDevice("threads=1"), devt;
@@ -680,10 +851,13 @@ int main(int argc, char **argv)
         }
         else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-refit")) refit = 1;
+        else if (!strcmp(argv[i], "-write") && i + 1 < argc) write_dir = argv[++i];
         else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
-            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] [-refit] N ...\n");
+            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] [-refit] [-write DIR] N ...\n");
             return 2;
-        } else
+        } else if (write_dir)
+            bad |= write_scenes(sph, (uint32_t)atof(argv[i]), w, h, write_dir) != 0;
+        else
             bad |= bench(sph, mesh, (uint32_t)atof(argv[i]), w, h, passes, threads, refit
 #ifdef WITH_EMBREE
                          , dev, dev1w, devt
