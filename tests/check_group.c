@@ -25,22 +25,7 @@ static void make_meshes(void)
 {
     int i, j;
     uint32_t g = 5u;
-    nv = 0; nt = 0;
-    for (j = 0; j <= GRID; j++)
-        for (i = 0; i <= GRID; i++, nv++) {
-            double th = 2 * PI * i / GRID, ph = PI * (j + 0.5) / (GRID + 1), r = 1 + 0.1 * sin(4 * th) * sin(3 * ph);
-            pos[3 * nv] = (float)(r * sin(ph) * cos(th));
-            pos[3 * nv + 1] = (float)(r * cos(ph));
-            pos[3 * nv + 2] = (float)(r * sin(ph) * sin(th));
-            nrm[3 * nv] = (float)(sin(ph) * cos(th)); nrm[3 * nv + 1] = (float)cos(ph); nrm[3 * nv + 2] = (float)(sin(ph) * sin(th));
-            uvs[2 * nv] = (float)i / GRID; uvs[2 * nv + 1] = (float)j / GRID;
-        }
-    for (j = 0; j < GRID; j++)
-        for (i = 0; i < GRID; i++) {
-            uint32_t a = (uint32_t)(j * (GRID + 1) + i), b = a + 1, c = a + GRID + 1, d = c + 1;
-            ix[3 * nt] = a; ix[3 * nt + 1] = c; ix[3 * nt + 2] = d; nt++;
-            ix[3 * nt] = a; ix[3 * nt + 1] = d; ix[3 * nt + 2] = b; nt++;
-        }
+    test_bumpy_sphere(GRID, pos, nrm, uvs, ix, &nv, &nt);
     for (i = 0; i < NT; i++) {
         double a = 2 * PI * i / NT, h = 0.9 * sin(3.0 * a);
         float cx = (float)(1.6 * cos(a)), cy = (float)h, cz = (float)(1.6 * sin(a));
@@ -59,38 +44,6 @@ static const float XF[NI][12] = {
     {-0.8f, 0.25f, 0, 1.8f, 0, 0.55f, 0.15f, 0.1f, 0.1f, 0, 1.0f, 0.4f},
     {0.45f, 0, 0, 0.1f, 0, 0.45f, 0, 1.6f, 0, 0, 0.45f, -1.4f},
     {0.7f, 0, 0, 0.2f, 0, -0.4f, 0, -1.3f, 0, 0, 0.7f, 1.6f}};
-
-static rt_vec3 xf_point(const float *m, rt_vec3 p)   /* the header's formula */
-{
-    return V(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
-}
-
-/* The cofactor matrix (det times the inverse transpose) applied to n. */
-static rt_vec3 xf_normal(const float *m, rt_vec3 n)
-{
-    double a[9] = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}, c[9];
-    c[0] = a[4] * a[8] - a[5] * a[7]; c[1] = a[5] * a[6] - a[3] * a[8]; c[2] = a[3] * a[7] - a[4] * a[6];
-    c[3] = a[2] * a[7] - a[1] * a[8]; c[4] = a[0] * a[8] - a[2] * a[6]; c[5] = a[1] * a[6] - a[0] * a[7];
-    c[6] = a[1] * a[5] - a[2] * a[4]; c[7] = a[2] * a[3] - a[0] * a[5]; c[8] = a[0] * a[4] - a[1] * a[3];
-    return V((float)(c[0] * n.x + c[1] * n.y + c[2] * n.z), (float)(c[3] * n.x + c[4] * n.y + c[5] * n.z),
-             (float)(c[6] * n.x + c[7] * n.y + c[8] * n.z));
-}
-
-static void add_common(rt_scene *s)
-{
-    rt_material a = test_matte(0.7f), b = test_matte(0.3f), g;
-    rt_material_default(&g);
-    a.specular = V(0.4f, 0.4f, 0.4f); a.shininess = 20;
-    b.reflective = V(0.4f, 0.4f, 0.4f);
-    g.diffuse = V(0.05f, 0.05f, 0.05f); g.transmissive = V(0.8f, 0.8f, 0.9f); g.ior = 1.4f;
-    ck_assert_int_eq(rt_scene_add_material(s, &a), 0);
-    ck_assert_int_eq(rt_scene_add_material(s, &b), 1);
-    ck_assert_int_eq(rt_scene_add_material(s, &g), 2);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(3, 5, 6), V(0.9f, 0.9f, 0.9f), RT_FALLOFF_NONE), 0);
-    ck_assert_int_ge(rt_scene_add_point_light(s, V(-5, 3, 2), V(0.5f, 0.4f, 0.3f), RT_FALLOFF_NONE), 0);
-    ck_assert_int_eq(rt_scene_add_plane(s, V(0, -2.6f, 0), V(0, 1, 0), 1), 0);
-}
 
 static int32_t tet_material(int i) { return i % 3 ? 1 : 0; }
 
@@ -111,7 +64,7 @@ static void init_a(rt_scene **a, const float *sphere_pos, unsigned char *block, 
     c.mesh_triangles = nt + 4 * NT; c.mesh_normals = nv; c.mesh_uvs = nv; c.instances = NI;
     c.groups = 1; c.group_members = NT + 1;
     ck_assert_int_eq(rt_scene_init(block, bytes, &c, a), RT_OK);
-    add_common(*a);
+    test_add_stage(*a, -2.6f);
     ck_assert_int_eq(rt_scene_add_mesh(*a, sphere_pos, nv, nrm, uvs, ix, nt, 0, NULL, NULL), 1);
     members[0] = 1;
     for (k = 0; k < NT; k++) {
@@ -135,10 +88,10 @@ static void bake_one(rt_scene *b, const float *p, uint32_t n, const float *norma
     static float bp[3 * (GRID + 1) * (GRID + 1)], bn[3 * (GRID + 1) * (GRID + 1)];
     uint32_t i;
     for (i = 0; i < n; i++) {
-        rt_vec3 q = xf_point(XF[k], V(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
+        rt_vec3 q = test_xf_point(XF[k], V(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
         bp[3 * i] = q.x; bp[3 * i + 1] = q.y; bp[3 * i + 2] = q.z;
         if (normals) {
-            rt_vec3 m = xf_normal(XF[k], V(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]));
+            rt_vec3 m = test_xf_normal(XF[k], V(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]));
             bn[3 * i] = m.x; bn[3 * i + 1] = m.y; bn[3 * i + 2] = m.z;
         }
     }
@@ -165,7 +118,7 @@ static void build(rt_scene **a, rt_scene **b)
     c.mesh_vertices = NI * (nv + 4 * NT); c.mesh_triangles = NI * (nt + 4 * NT); c.mesh_normals = NI * nv;
     c.mesh_uvs = NI * nv;
     ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &c, b), RT_OK);
-    add_common(*b);
+    test_add_stage(*b, -2.6f);
     n_all = 0;
     for (k = 0; k < NI; k++) {
         bake_one(*b, pos, nv, nrm, uvs, ix, nt, k == 1 ? 2 : 0, k, BAKED_ID(k, 0));
@@ -298,43 +251,13 @@ START_TEST(group_instances_render_like_baked_geometry)
 {
     rt_scene *a, *b;
     rt_camera cam = {0};
-    rt_settings st;
-    rt_image ia, ib;
-    rt_stats sa, sb;
-    int w = 160, h = 120, n = w * h * 3, k, big = 0;
-    double sum = 0, worst = 0;
+    test_render_diff d;
     build(&a, &b);
     memset(&cam, 0, sizeof cam);
     cam.from = V(0.5f, 1.5f, 8.0f); cam.at = V(0, 0, 0); cam.up = V(0, 1, 0); cam.fov = 45;
-    rt_settings_default(&st);
-    ia.width = ib.width = w; ia.height = ib.height = h;
-    ia.pixels = malloc(sizeof(float) * (size_t)n);
-    ib.pixels = malloc(sizeof(float) * (size_t)n);
-    ck_assert_int_eq(rt_render(a, &cam, &st, &ia, &sa), RT_OK);
-    ck_assert_int_eq(rt_render(b, &cam, &st, &ib, &sb), RT_OK);
-    for (k = 0; k < n; k++) {
-        double d = fabs((double)ia.pixels[k] - ib.pixels[k]);
-        sum += d;
-        if (d > worst) worst = d;
-        if (d > 1e-3) big++;
-    }
-    fprintf(stderr, "group instances vs baked: mean %.3g, worst %.3g, %d of %d channels > 1e-3\n", sum / n, worst, big, n);
-    if (getenv("GROUP_PFM")) {
-        FILE *f = fopen(getenv("GROUP_PFM"), "wb");
-        if (f) {
-            int y;
-            fprintf(f, "PF\n%d %d\n-1\n", w, h);
-            for (y = h - 1; y >= 0; y--) fwrite(ia.pixels + (size_t)y * w * 3, sizeof(float), (size_t)w * 3, f);
-            fclose(f);
-        }
-    }
-    ck_assert_int_eq(sa.eye_rays, sb.eye_rays);
-    ck_assert_int_le(big, n / 500);
-    ck_assert(sum / n < 1e-6);
-    ck_assert_uint_gt(sa.shadow_rays, 0);
-    ck_assert_uint_gt(sa.refraction_rays, 100);
-    ck_assert_uint_gt(sa.tests[RT_KIND_MESH], 0);
-    free(ia.pixels); free(ib.pixels);
+    d = test_render_compare(a, b, &cam, 160, 120, "group instances vs baked", "GROUP_PFM");
+    ck_assert_int_eq(d.sa.eye_rays, d.sb.eye_rays);
+    test_assert_renders_alike(&d);
 }
 END_TEST
 

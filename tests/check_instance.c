@@ -16,23 +16,7 @@ static uint32_t ix[6 * GRID * GRID];
 
 static void make_mesh(void)
 {
-    int i, j;
-    nv = 0; nt = 0;
-    for (j = 0; j <= GRID; j++)
-        for (i = 0; i <= GRID; i++, nv++) {
-            double th = 2 * PI * i / GRID, ph = PI * (j + 0.5) / (GRID + 1), r = 1 + 0.1 * sin(4 * th) * sin(3 * ph);
-            pos[3 * nv] = (float)(r * sin(ph) * cos(th));
-            pos[3 * nv + 1] = (float)(r * cos(ph));
-            pos[3 * nv + 2] = (float)(r * sin(ph) * sin(th));
-            nrm[3 * nv] = (float)(sin(ph) * cos(th)); nrm[3 * nv + 1] = (float)cos(ph); nrm[3 * nv + 2] = (float)(sin(ph) * sin(th));
-            uvs[2 * nv] = (float)i / GRID; uvs[2 * nv + 1] = (float)j / GRID;
-        }
-    for (j = 0; j < GRID; j++)
-        for (i = 0; i < GRID; i++) {
-            uint32_t a = (uint32_t)(j * (GRID + 1) + i), b = a + 1, c = a + GRID + 1, d = c + 1;
-            ix[3 * nt] = a; ix[3 * nt + 1] = c; ix[3 * nt + 2] = d; nt++;
-            ix[3 * nt] = a; ix[3 * nt + 1] = d; ix[3 * nt + 2] = b; nt++;
-        }
+    test_bumpy_sphere(GRID, pos, nrm, uvs, ix, &nv, &nt);
 }
 
 /* The placements: rotation with non-uniform scale; a mirror (det < 0)
@@ -44,27 +28,8 @@ static const float XF[NI][12] = {
     {0.6f, 0, 0, 0.1f, 0, 0.6f, 0, 1.4f, 0, 0, 0.6f, -1.2f},
     {1, 0, 0, 0.2f, 0, -0.5f, 0, -1.1f, 0, 0, 1, 1.3f}};
 
-static rt_vec3 xf_point(const float *m, rt_vec3 p)   /* the header's formula */
-{
-    return V(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
-}
-
-/* Inverse transpose of the 3 x 3 part, in double, applied to n. */
-static rt_vec3 xf_normal(const float *m, rt_vec3 n)
-{
-    double a[9] = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}, c[9];
-    c[0] = a[4] * a[8] - a[5] * a[7]; c[1] = a[5] * a[6] - a[3] * a[8]; c[2] = a[3] * a[7] - a[4] * a[6];
-    c[3] = a[2] * a[7] - a[1] * a[8]; c[4] = a[0] * a[8] - a[2] * a[6]; c[5] = a[1] * a[6] - a[0] * a[7];
-    c[6] = a[1] * a[5] - a[2] * a[4]; c[7] = a[2] * a[3] - a[0] * a[5]; c[8] = a[0] * a[4] - a[1] * a[3];
-    /* the cofactor matrix is det * inverse transpose; the sign of det
-     * does not matter once normalised and faced to the ray */
-    return V((float)(c[0] * n.x + c[1] * n.y + c[2] * n.z), (float)(c[3] * n.x + c[4] * n.y + c[5] * n.z),
-             (float)(c[6] * n.x + c[7] * n.y + c[8] * n.z));
-}
-
 /* Scene a: the mesh hidden, NI instances (instance 1 in glass); scene b:
- * NI meshes baked with xf_point, normals by the inverse transpose. */
+ * NI meshes baked with test_xf_point, normals by the inverse transpose. */
 static void build(rt_scene **a, rt_scene **b)
 {
     rt_capacity c = {0};
@@ -87,8 +52,8 @@ static void build(rt_scene **a, rt_scene **b)
     test_add_stage(*b, -2.2f);
     for (k = 0; k < NI; k++) {
         for (i = 0; i < nv; i++) {
-            rt_vec3 p = xf_point(XF[k], V(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]));
-            rt_vec3 n = xf_normal(XF[k], V(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]));
+            rt_vec3 p = test_xf_point(XF[k], V(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]));
+            rt_vec3 n = test_xf_normal(XF[k], V(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]));
             bp[3 * i] = p.x; bp[3 * i + 1] = p.y; bp[3 * i + 2] = p.z;
             bn[3 * i] = n.x; bn[3 * i + 1] = n.y; bn[3 * i + 2] = n.z;
         }
@@ -171,33 +136,12 @@ START_TEST(instances_render_like_baked_geometry)
 {
     rt_scene *a, *b;
     rt_camera cam = {0};
-    rt_settings st;
-    rt_image ia, ib;
-    rt_stats sa, sb;
-    int w = 160, h = 120, n = w * h * 3, k, big = 0;
-    double sum = 0, worst = 0;
+    test_render_diff d;
     build(&a, &b);
     memset(&cam, 0, sizeof cam);
     cam.from = V(0.5f, 1.5f, 7.0f); cam.at = V(0, 0, 0); cam.up = V(0, 1, 0); cam.fov = 45;
-    rt_settings_default(&st);
-    ia.width = ib.width = w; ia.height = ib.height = h;
-    ia.pixels = malloc(sizeof(float) * (size_t)n);
-    ib.pixels = malloc(sizeof(float) * (size_t)n);
-    ck_assert_int_eq(rt_render(a, &cam, &st, &ia, &sa), RT_OK);
-    ck_assert_int_eq(rt_render(b, &cam, &st, &ib, &sb), RT_OK);
-    for (k = 0; k < n; k++) {
-        double d = fabs((double)ia.pixels[k] - ib.pixels[k]);
-        sum += d;
-        if (d > worst) worst = d;
-        if (d > 1e-3) big++;
-    }
-    fprintf(stderr, "instances vs baked: mean %.3g, worst %.3g, %d of %d channels > 1e-3\n", sum / n, worst, big, n);
-    ck_assert_int_le(big, n / 500);
-    ck_assert(sum / n < 1e-6);
-    ck_assert_uint_gt(sa.shadow_rays, 0);
-    ck_assert_uint_gt(sa.refraction_rays, 100);
-    ck_assert_uint_gt(sa.tests[RT_KIND_MESH], 0);
-    free(ia.pixels); free(ib.pixels);
+    d = test_render_compare(a, b, &cam, 160, 120, "instances vs baked", NULL);
+    test_assert_renders_alike(&d);
 }
 END_TEST
 

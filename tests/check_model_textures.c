@@ -94,6 +94,23 @@ static void render_model(wt_model *m, float *px, void **block)
     render(&ws, px);
 }
 
+/* DIR/name loaded (it must load) and, with px, rendered into it. */
+static void load_ok(const char *name, wt_scene *ws, float *px)
+{
+    char path[256], err[512];
+    snprintf(path, sizeof path, "%s/%s", DIR, name);
+    ck_assert_msg(wt_scene_load_file(ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
+    if (px) render(ws, px);
+}
+
+/* Whether the eye ray of pixel (x, y)'s centre hits, and where. */
+static int pixel_hit(const wt_scene *ws, int x, int y, rt_hit *h)
+{
+    rt_ray r;
+    ck_assert_int_eq(rt_camera_ray(&ws->camera, W, H, x + 0.5f, y + 0.5f, &r, NULL), RT_OK);
+    return rt_intersect(ws->scene, &r, 0, INFINITY, h) == RT_HIT;
+}
+
 static void compare(const float *a, const float *b, double abs_tol, double rel_tol, const char *what)
 {
     int i, lit = 0;
@@ -133,18 +150,15 @@ START_TEST(obj_map_ks_is_the_specular_and_mirror_colour)
     snprintf(path, sizeof path, "%s/q.obj", DIR);
     put_text("q.mtl", "newmtl floor\nKd 0 0 0\nKs 1 1 1\nNs 2\nillum 3\nmap_Ks ks.png\n"
                       "newmtl wall\nKd 0.7 0.7 0.7\nKs 0 0 0\nillum 2\n");
-    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
-    render(&ws, a);
+    load_ok("q.obj", &ws, a);
     /* The analytic check: every floor pixel with light on it is a multiple
      * of the texture's linear colour. */
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
-            rt_ray r;
             rt_hit h;
             const float *p = a + 3 * (y * W + x);
             double k;
-            ck_assert_int_eq(rt_camera_ray(&ws.camera, W, H, x + 0.5f, y + 0.5f, &r, NULL), RT_OK);
-            if (rt_intersect(ws.scene, &r, 0, INFINITY, &h) != RT_HIT || h.material != 0 || p[0] < 0.02f) continue;
+            if (!pixel_hit(&ws, x, y, &h) || h.material != 0 || p[0] < 0.02f) continue;
             k = p[0] / srgb(tex[0]);
             ck_assert_msg(fabs(p[1] - k * srgb(tex[1])) < 1e-4 + 1e-4 * p[1] &&
                           fabs(p[2] - k * srgb(tex[2])) < 1e-4 + 1e-4 * p[2],
@@ -159,8 +173,7 @@ START_TEST(obj_map_ks_is_the_specular_and_mirror_colour)
              "newmtl floor\nKd 0 0 0\nKs %.9g %.9g %.9g\nNs 2\nillum 3\nnewmtl wall\nKd 0.7 0.7 0.7\nKs 0 0 0\nillum 2\n",
              srgb(tex[0]), srgb(tex[1]), srgb(tex[2]));
     put_text("q.mtl", mtl);
-    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
-    render(&ws, b);
+    load_ok("q.obj", &ws, b);
     wt_scene_free(&ws);
     compare(a, b, 1e-5, 1e-5, "map_Ks");
     /* A missing map_Ks names its file. */
@@ -350,8 +363,7 @@ START_TEST(gltf_metallic_roughness_texture)
     q[2] = wall_quad(1);
     write_glb("mr.glb", q, 3, mats, im, 2);
     snprintf(path, sizeof path, "%s/mr.glb", DIR);
-    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
-    render(&ws, a);
+    load_ok("mr.glb", &ws, a);
     wt_scene_free(&ws);
     /* The reference: the same model, the floor's two halves given the
      * constant materials above (a third material for the right half). */
@@ -415,9 +427,8 @@ static void embedded_case(const unsigned char *bytes, size_t size, const char *m
     q[1] = wall_quad(1);
     write_glb("embedded.glb", q, 2, mats, &im, 1);
     snprintf(path, sizeof path, "%s/embedded.glb", DIR);
-    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
+    load_ok("embedded.glb", &ws, a);
     ck_assert_uint_eq(ws.n_images, 1);
-    render(&ws, a);
     wt_scene_free(&ws);
     ck_assert_msg(wt_model_read(&m, path, err, sizeof err) == 0, "%s", err);
     ck_assert_str_eq(m.materials[0].map_kd, "*0");
@@ -454,15 +465,13 @@ START_TEST(gltf_embedded_png)
                                   "{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0},\"metallicFactor\":0}}]";
         quad q[2];
         image im;
-        char path[256], err[512];
         wt_scene ws;
         rt_capacity used;
         im.bytes = png; im.size = size; im.mime = "image/png"; im.uri = NULL;
         q[0] = floor_quad(-2, 2, 0, 1, 0);
         q[1] = wall_quad(1);
         write_glb("shared.glb", q, 2, mats, &im, 1);
-        snprintf(path, sizeof path, "%s/shared.glb", DIR);
-        ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
+        load_ok("shared.glb", &ws, NULL);
         ck_assert_int_eq(ws.n_images, 1);
         ck_assert_int_eq(rt_scene_counts(ws.scene, &used, NULL), RT_OK);
         ck_assert_uint_eq(used.textures, 2);
@@ -487,7 +496,6 @@ START_TEST(gltf_texture_is_upright)
     size_t size;
     quad q;
     image im;
-    char path[256], err[512];
     wt_scene ws;
     int i, x, y, red = 0, blue = 0;
     if (!wt_model_have_assimp()) return;
@@ -498,16 +506,12 @@ START_TEST(gltf_texture_is_upright)
     im.bytes = png; im.size = size; im.mime = "image/png"; im.uri = NULL;
     q = wall_quad(0);
     write_glb("upright.glb", &q, 1, mats, &im, 1);
-    snprintf(path, sizeof path, "%s/upright.glb", DIR);
-    ck_assert_msg(wt_scene_load_file(&ws, path, 0, W, H, err, sizeof err) == 0, "%s", err);
-    render(&ws, a);
+    load_ok("upright.glb", &ws, a);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
-            rt_ray r;
             rt_hit h;
             const float *p = a + 3 * (y * W + x);
-            ck_assert_int_eq(rt_camera_ray(&ws.camera, W, H, x + 0.5f, y + 0.5f, &r, NULL), RT_OK);
-            if (rt_intersect(ws.scene, &r, 0, INFINITY, &h) != RT_HIT) continue;
+            if (!pixel_hit(&ws, x, y, &h)) continue;
             if (h.point.y > 1.0f) {
                 ck_assert_msg(p[0] > 4 * p[2], "pixel (%d %d) above: %g %g %g, not red", x, y, (double)p[0],
                               (double)p[1], (double)p[2]);

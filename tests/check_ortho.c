@@ -97,28 +97,44 @@ START_TEST(image_does_not_depend_on_distance)
 }
 END_TEST
 
+/* What the refusal tests render: one sphere, an orthographic camera 10
+ * units tall, the default settings, a 4 x 4 image, room for a message. */
+typedef struct {
+    rt_scene *s;
+    rt_camera c;
+    rt_settings st;
+    rt_image img;
+    char msg[200];
+} refusal;
+
+static float refusal_px[4 * 4 * 3];
+static void refusal_setup(refusal *f)
+{
+    f->s = one_sphere();
+    f->c = ortho(10);
+    rt_settings_default(&f->st);
+    f->img.width = f->img.height = 4;
+    f->img.pixels = refusal_px;
+    f->msg[0] = 0;
+}
+
 START_TEST(needs_a_height)
 {
-    rt_scene *s = one_sphere();
-    rt_camera c = ortho(10);
-    rt_settings st;
-    static float px[4 * 4 * 3];
-    rt_image img = {4, 4, px};
-    char msg[200];
-    rt_settings_default(&st);
-    c.ortho_height = 0;
-    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
-    ck_assert_str_eq(msg, "camera: an orthographic camera needs ortho_height > 0, got 0");
-    c.ortho_height = NAN;
-    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_ERR_INVALID_ARG);
+    refusal f;
+    refusal_setup(&f);
+    f.c.ortho_height = 0;
+    ck_assert_int_eq(rt_render_check(f.s, &f.c, &f.st, &f.img, f.msg, sizeof f.msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(f.msg, "camera: an orthographic camera needs ortho_height > 0, got 0");
+    f.c.ortho_height = NAN;
+    ck_assert_int_eq(rt_render(f.s, &f.c, &f.st, &f.img, NULL), RT_ERR_INVALID_ARG);
     /* a pinhole camera never reads ortho_height */
-    c.projection = RT_CAMERA_PINHOLE;
-    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_OK);
+    f.c.projection = RT_CAMERA_PINHOLE;
+    ck_assert_int_eq(rt_render(f.s, &f.c, &f.st, &f.img, NULL), RT_OK);
     /* nor does an orthographic one read fov or the lens */
-    c.projection = RT_CAMERA_ORTHO;
-    c.ortho_height = 4;
-    c.fov = NAN; c.aperture = -1; c.focal_distance = INFINITY;
-    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_OK);
+    f.c.projection = RT_CAMERA_ORTHO;
+    f.c.ortho_height = 4;
+    f.c.fov = NAN; f.c.aperture = -1; f.c.focal_distance = INFINITY;
+    ck_assert_int_eq(rt_render(f.s, &f.c, &f.st, &f.img, NULL), RT_OK);
 }
 END_TEST
 
@@ -126,26 +142,21 @@ END_TEST
  * camera with fov 0 now says how to ask for it.  Other kinds are refused. */
 START_TEST(fov_zero_and_unknown_kinds_are_refused)
 {
-    rt_scene *s = one_sphere();
-    rt_camera c = ortho(10);
-    rt_settings st;
-    static float px[4 * 4 * 3];
-    rt_image img = {4, 4, px};
-    char msg[200];
+    refusal f;
     rt_ray r;
-    rt_settings_default(&st);
-    c.projection = RT_CAMERA_PINHOLE;
-    c.fov = 0;
-    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
-    ck_assert_str_eq(msg, "camera: fov must be in (0, 180) degrees, got 0 (for an orthographic camera set "
-                          "projection = RT_CAMERA_ORTHO and ortho_height)");
-    ck_assert_int_eq(rt_camera_ray(&c, 4, 4, 1, 1, &r, NULL), RT_ERR_INVALID_ARG);
-    c.fov = 40;
-    c.projection = 2;
-    ck_assert_int_eq(rt_render_check(s, &c, &st, &img, msg, sizeof msg), RT_ERR_INVALID_ARG);
-    ck_assert_str_eq(msg, "camera: projection must be RT_CAMERA_PINHOLE (0) or RT_CAMERA_ORTHO (1), got 2");
-    c.projection = -1;
-    ck_assert_int_eq(rt_render(s, &c, &st, &img, NULL), RT_ERR_INVALID_ARG);
+    refusal_setup(&f);
+    f.c.projection = RT_CAMERA_PINHOLE;
+    f.c.fov = 0;
+    ck_assert_int_eq(rt_render_check(f.s, &f.c, &f.st, &f.img, f.msg, sizeof f.msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(f.msg, "camera: fov must be in (0, 180) degrees, got 0 (for an orthographic camera set "
+                            "projection = RT_CAMERA_ORTHO and ortho_height)");
+    ck_assert_int_eq(rt_camera_ray(&f.c, 4, 4, 1, 1, &r, NULL), RT_ERR_INVALID_ARG);
+    f.c.fov = 40;
+    f.c.projection = 2;
+    ck_assert_int_eq(rt_render_check(f.s, &f.c, &f.st, &f.img, f.msg, sizeof f.msg), RT_ERR_INVALID_ARG);
+    ck_assert_str_eq(f.msg, "camera: projection must be RT_CAMERA_PINHOLE (0) or RT_CAMERA_ORTHO (1), got 2");
+    f.c.projection = -1;
+    ck_assert_int_eq(rt_render(f.s, &f.c, &f.st, &f.img, NULL), RT_ERR_INVALID_ARG);
 }
 END_TEST
 

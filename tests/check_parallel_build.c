@@ -125,29 +125,39 @@ static void shuffled_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
     for (i = 0; i < count; i++) fn(ctx, order[i]);
 }
 
-#define MIN_MESH_TASKS 16
-START_TEST(serial_and_runners_build_the_same_tree)
+/* make()'s scene committed serially into block_a, then into block_b by
+ * the reverse runner (which must get at least min_calls calls, one of
+ * them at least min_count tasks: real parallel work), the shuffled one and
+ * wt_task_runner on 2, 3 and 8 threads, each build held to expect(). */
+static void build_with_every_runner(rt_scene *(*make)(unsigned char *),
+                                    void (*expect)(const rt_scene *, const rt_scene *), uint32_t seed,
+                                    int min_calls, int min_count)
 {
-    rt_scene *a = mixed_scene(block_a), *b;
-    uint32_t g = 4242u;
+    rt_scene *a = make(block_a), *b;
+    uint32_t g = seed;
     int32_t threads[3] = {2, 3, 8};
     int k;
     ck_assert_int_eq(rt_scene_commit(a), RT_OK);
-    b = mixed_scene(block_b);
+    b = make(block_b);
     calls = max_count = 0;
     ck_assert_int_eq(rt_scene_commit_parallel(b, reverse_runner, NULL), RT_OK);
-    expect_same_tree(a, b);
-    /* The runner got the breadth-first levels and the subtrees. */
-    ck_assert_int_ge(calls, 3);
-    ck_assert_int_ge(max_count, 32);
-    b = mixed_scene(block_b);
+    expect(a, b);
+    ck_assert_int_ge(calls, min_calls);
+    ck_assert_int_ge(max_count, min_count);
+    b = make(block_b);
     ck_assert_int_eq(rt_scene_commit_parallel(b, shuffled_runner, &g), RT_OK);
-    expect_same_tree(a, b);
+    expect(a, b);
     for (k = 0; k < 3; k++) {
-        b = mixed_scene(block_b);
+        b = make(block_b);
         ck_assert_int_eq(rt_scene_commit_parallel(b, wt_task_runner, &threads[k]), RT_OK);
-        expect_same_tree(a, b);
+        expect(a, b);
     }
+}
+
+/* The runner gets the breadth-first levels and the subtrees. */
+START_TEST(serial_and_runners_build_the_same_tree)
+{
+    build_with_every_runner(mixed_scene, expect_same_tree, 4242u, 3, 32);
 }
 END_TEST
 
@@ -207,28 +217,11 @@ static void expect_same_meshes(const rt_scene *a, const rt_scene *b)
     expect_same_tree_small(a, b);
 }
 
+/* The one big mesh is handed out: chunks, nodes and subtrees. */
+#define MIN_MESH_TASKS 16
 START_TEST(mesh_builds_the_same_tree)
 {
-    rt_scene *a = mesh_scene(block_a), *b;
-    uint32_t g = 777u;
-    int32_t threads[3] = {2, 3, 8};
-    int k;
-    ck_assert_int_eq(rt_scene_commit(a), RT_OK);
-    b = mesh_scene(block_b);
-    calls = max_count = 0;
-    ck_assert_int_eq(rt_scene_commit_parallel(b, reverse_runner, NULL), RT_OK);
-    expect_same_meshes(a, b);
-    /* The one big mesh was handed out: chunks, nodes and subtrees. */
-    ck_assert_int_ge(calls, 5);
-    ck_assert_int_ge(max_count, MIN_MESH_TASKS);
-    b = mesh_scene(block_b);
-    ck_assert_int_eq(rt_scene_commit_parallel(b, shuffled_runner, &g), RT_OK);
-    expect_same_meshes(a, b);
-    for (k = 0; k < 3; k++) {
-        b = mesh_scene(block_b);
-        ck_assert_int_eq(rt_scene_commit_parallel(b, wt_task_runner, &threads[k]), RT_OK);
-        expect_same_meshes(a, b);
-    }
+    build_with_every_runner(mesh_scene, expect_same_meshes, 777u, 5, MIN_MESH_TASKS);
 }
 END_TEST
 

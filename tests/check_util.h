@@ -84,6 +84,119 @@ static inline void test_add_stage(rt_scene *s, float floor_y)
     ck_assert_int_ge(rt_scene_add_plane(s, V(0, floor_y, 0), V(0, 1, 0), 1), 0);
 }
 
+/* Two scenes that should look alike (instances against the same geometry
+ * baked into world space, ...) rendered with one camera and the default
+ * settings at w x h, compared channel by channel.  The suites bound the
+ * result themselves; with the environment variable pfm_env set, scene a's
+ * image is written there as a PFM to look at. */
+typedef struct {
+    double mean, worst;   /* absolute difference over the w * h * 3 channels */
+    int big, n;           /* channels differing by more than 1e-3, of n */
+    rt_stats sa, sb;
+} test_render_diff;
+
+static inline test_render_diff test_render_compare(const rt_scene *a, const rt_scene *b, const rt_camera *cam, int w,
+                                                   int h, const char *label, const char *pfm_env)
+{
+    test_render_diff r;
+    rt_settings st;
+    rt_image ia, ib;
+    double sum = 0;
+    int k;
+    memset(&r, 0, sizeof r);
+    r.n = w * h * 3;
+    rt_settings_default(&st);
+    ia.width = ib.width = w; ia.height = ib.height = h;
+    ia.pixels = malloc(sizeof(float) * (size_t)r.n);
+    ib.pixels = malloc(sizeof(float) * (size_t)r.n);
+    ck_assert(ia.pixels && ib.pixels);
+    ck_assert_int_eq(rt_render(a, cam, &st, &ia, &r.sa), RT_OK);
+    ck_assert_int_eq(rt_render(b, cam, &st, &ib, &r.sb), RT_OK);
+    for (k = 0; k < r.n; k++) {
+        double d = fabs((double)ia.pixels[k] - ib.pixels[k]);
+        sum += d;
+        if (d > r.worst) r.worst = d;
+        if (d > 1e-3) r.big++;
+    }
+    r.mean = sum / r.n;
+    fprintf(stderr, "%s: mean %.3g, worst %.3g, %d of %d channels > 1e-3\n", label, r.mean, r.worst, r.big, r.n);
+    if (pfm_env && getenv(pfm_env)) {
+        FILE *f = fopen(getenv(pfm_env), "wb");
+        if (f) {
+            int y;
+            fprintf(f, "PF\n%d %d\n-1\n", w, h);
+            for (y = h - 1; y >= 0; y--) fwrite(ia.pixels + (size_t)y * w * 3, sizeof(float), (size_t)w * 3, f);
+            fclose(f);
+        }
+    }
+    free(ia.pixels);
+    free(ib.pixels);
+    return r;
+}
+
+/* The bound for instanced against baked renders of the stage (reasoned
+ * and measured in check_instance.c): at most 0.2% of the channels off by
+ * more than 1e-3, a mean below 1e-6, and the render did shade shadows,
+ * glass and meshes. */
+static inline void test_assert_renders_alike(const test_render_diff *d)
+{
+    ck_assert_int_le(d->big, d->n / 500);
+    ck_assert(d->mean < 1e-6);
+    ck_assert_uint_gt(d->sa.shadow_rays, 0);
+    ck_assert_uint_gt(d->sa.refraction_rays, 100);
+    ck_assert_uint_gt(d->sa.tests[RT_KIND_MESH], 0);
+}
+
+/* A bumpy unit sphere of (grid + 1)^2 vertices with smooth normals and
+ * uvs, 2 grid^2 triangles: pos and nrm hold 3 (grid + 1)^2 floats, uvs
+ * 2 (grid + 1)^2, ix 6 grid^2 indices.  The instance and group suites'
+ * mesh. */
+static inline void test_bumpy_sphere(int grid, float *pos, float *nrm, float *uvs, uint32_t *ix, uint32_t *nv,
+                                     uint32_t *nt)
+{
+    int i, j;
+    uint32_t v = 0, t = 0;
+    for (j = 0; j <= grid; j++)
+        for (i = 0; i <= grid; i++, v++) {
+            double th = 2 * PI * i / grid, ph = PI * (j + 0.5) / (grid + 1), r = 1 + 0.1 * sin(4 * th) * sin(3 * ph);
+            pos[3 * v] = (float)(r * sin(ph) * cos(th));
+            pos[3 * v + 1] = (float)(r * cos(ph));
+            pos[3 * v + 2] = (float)(r * sin(ph) * sin(th));
+            nrm[3 * v] = (float)(sin(ph) * cos(th)); nrm[3 * v + 1] = (float)cos(ph); nrm[3 * v + 2] = (float)(sin(ph) * sin(th));
+            uvs[2 * v] = (float)i / grid; uvs[2 * v + 1] = (float)j / grid;
+        }
+    for (j = 0; j < grid; j++)
+        for (i = 0; i < grid; i++) {
+            uint32_t a = (uint32_t)(j * (grid + 1) + i), b = a + 1, c = a + grid + 1, d = c + 1;
+            ix[3 * t] = a; ix[3 * t + 1] = c; ix[3 * t + 2] = d; t++;
+            ix[3 * t] = a; ix[3 * t + 1] = d; ix[3 * t + 2] = b; t++;
+        }
+    *nv = v;
+    *nt = t;
+}
+
+/* An instance's 3 x 4 row-major transform applied to a point: the
+ * header's formula (rt_scene_add_instance), for geometry baked into world
+ * space. */
+static inline rt_vec3 test_xf_point(const float *m, rt_vec3 p)
+{
+    return V(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
+}
+
+/* The cofactor matrix of the 3 x 3 part (det times the inverse
+ * transpose), in double, applied to a normal: the sign of det does not
+ * matter once normalised and faced to the ray. */
+static inline rt_vec3 test_xf_normal(const float *m, rt_vec3 n)
+{
+    double a[9] = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}, c[9];
+    c[0] = a[4] * a[8] - a[5] * a[7]; c[1] = a[5] * a[6] - a[3] * a[8]; c[2] = a[3] * a[7] - a[4] * a[6];
+    c[3] = a[2] * a[7] - a[1] * a[8]; c[4] = a[0] * a[8] - a[2] * a[6]; c[5] = a[1] * a[6] - a[0] * a[7];
+    c[6] = a[1] * a[5] - a[2] * a[4]; c[7] = a[2] * a[3] - a[0] * a[5]; c[8] = a[0] * a[4] - a[1] * a[3];
+    return V((float)(c[0] * n.x + c[1] * n.y + c[2] * n.z), (float)(c[3] * n.x + c[4] * n.y + c[5] * n.z),
+             (float)(c[6] * n.x + c[7] * n.y + c[8] * n.z));
+}
+
 static inline float *pixel_at(const rt_image *img, int x, int y)
 {
     return img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);

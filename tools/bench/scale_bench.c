@@ -319,52 +319,36 @@ static void timing_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
 }
 
 /* The critical path of a two-thread build in thread CPU time, which the
- * machine's load does not stretch: each runner call on two threads (this
- * one and a worker, tasks handed out one by one) costs the larger of the
- * two threads' CPU time in it, and the work between calls runs on this
- * thread alone.  On two idle cores the build's wall time would be about
- * that; on a loaded machine a descheduled thread leaves its tasks to the
- * other, so the model errs on the slow side. */
+ * machine's load does not stretch: each runner call on two threads
+ * (wt_task_runner: this one and a worker, tasks handed out one by one)
+ * costs the larger of the two threads' CPU time in its tasks, and the
+ * work between calls runs on this thread alone.  On two idle cores the
+ * build's wall time would be about that; on a loaded machine a
+ * descheduled thread leaves its tasks to the other, so the model errs on
+ * the slow side. */
 typedef struct {
     rt_task_fn fn;
     void *ctx;
-    int32_t count, next;
-    pthread_mutex_t lock;
-    double cpu[2];
-} crit_pool;
+    pthread_t caller;
+    double cpu[2];   /* the caller's tasks, the worker's (one worker: no lock) */
+} crit_call;
 static double crit_tasks_s, crit_main_s;
-static void crit_loop(crit_pool *p, int who)
+static void crit_task(void *arg, int32_t i)
 {
+    crit_call *c = arg;
     double t0 = cpu_s();
-    for (;;) {
-        int32_t i;
-        pthread_mutex_lock(&p->lock);
-        i = p->next < p->count ? p->next++ : -1;
-        pthread_mutex_unlock(&p->lock);
-        if (i < 0) break;
-        p->fn(p->ctx, i);
-    }
-    p->cpu[who] = cpu_s() - t0;
-}
-static void *crit_worker(void *arg)
-{
-    crit_loop(arg, 1);
-    return NULL;
+    c->fn(c->ctx, i);
+    c->cpu[!pthread_equal(pthread_self(), c->caller)] += cpu_s() - t0;
 }
 static void crit_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
 {
-    crit_pool p;
-    pthread_t t;
-    int started;
+    crit_call c;
+    int32_t two = 2;
     (void)ud;
-    p.fn = fn; p.ctx = ctx; p.count = count; p.next = 0; p.cpu[0] = p.cpu[1] = 0;
-    pthread_mutex_init(&p.lock, NULL);
-    started = pthread_create(&t, NULL, crit_worker, &p) == 0;
-    crit_loop(&p, 0);
-    if (started) pthread_join(t, NULL);
-    pthread_mutex_destroy(&p.lock);
-    crit_main_s += p.cpu[0];
-    crit_tasks_s += p.cpu[0] > p.cpu[1] ? p.cpu[0] : p.cpu[1];
+    c.fn = fn; c.ctx = ctx; c.caller = pthread_self(); c.cpu[0] = c.cpu[1] = 0;
+    wt_task_runner(&two, crit_task, &c, count);
+    crit_main_s += c.cpu[0];
+    crit_tasks_s += c.cpu[0] > c.cpu[1] ? c.cpu[0] : c.cpu[1];
 }
 
 /* threads 0: rt_scene_commit timed in thread CPU time; -2: the critical
