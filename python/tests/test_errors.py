@@ -44,6 +44,33 @@ def test_invalid_numbers():
         s.add_sphere("abc", 1, m)
 
 
+def test_bools_and_strings_are_not_3_vectors():
+    """True is an int to Python, so it used to pass as (1, 1, 1) or as a
+    component, and "123" as (1, 2, 3); both raise DtypeError (a TypeError
+    and a ValueError) naming the argument, and change nothing."""
+    from whitted._arrays import DtypeError
+    s, m = small()
+    before = s.counts()
+    for bad in (True, np.bool_(False), (True, 0, 0), [0, 0, np.bool_(True)], np.array([True, False, True]),
+                "123", b"abc"):
+        for call in (lambda: s.add_sphere(bad, 1, m), lambda: s.add_point_light(bad),
+                     lambda: s.add_point_light((0, 5, 0), bad), lambda: s.set_background(bad),
+                     lambda: s.add_material(diffuse=bad)):
+            with pytest.raises(DtypeError, match="expected 3 numbers"):
+                call()
+            with pytest.raises(TypeError):
+                call()
+            with pytest.raises(ValueError):
+                call()
+    assert s.counts() == before
+    with pytest.raises(DtypeError, match="camera eye"):
+        whitted.Camera(eye=(0, 0, True))._c()
+    # numbers of every real kind still are 3-vectors
+    s.add_sphere(np.array([0, 0, 0], np.int32), 1, m)
+    s.add_sphere((np.float32(1), 2, np.int64(3)), 1, m)
+    s.set_background(0.5)
+
+
 def test_degenerate_geometry():
     s, m = small()
     raises(-8, s.add_triangle, (0, 0, 0), (1, 1, 1), (2, 2, 2), m)

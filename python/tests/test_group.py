@@ -91,3 +91,28 @@ def test_group_errors():
     with pytest.raises(WhittedError, match="instances cannot be instanced"):
         s.add_instance(i, np.eye(4))
     assert s.counts()["instances"] == 1 and s.counts()["groups"] == 1
+
+
+def test_group_ids_must_be_integers():
+    """A float id is refused, not truncated (1.7 used to become mesh 1),
+    and so is a bool; the scene is unchanged and integer ids of any kind
+    (int, numpy integers, an int array) still work."""
+    from whitted._arrays import DtypeError
+    v, f = box((0, 0, 0), 1)
+    s = whitted.Scene(meshes=2, mesh_vertices=16, mesh_triangles=24, groups=1, group_members=4)
+    s.add_material(0.5)
+    m0 = s.add_mesh(v, f)
+    m1 = s.add_mesh(v + 3, f)
+    for bad in ([m0 + 0.7], [float(m0)], [m0, m1 + 0.5], np.array([m0, m1], float), [True], [m0, False],
+                np.array([True, False]), "01", 1.5):
+        with pytest.raises(DtypeError, match="integer|ids"):
+            s.add_group(bad)
+        with pytest.raises(TypeError):
+            s.add_group(bad)
+        with pytest.raises(ValueError):
+            s.add_group(bad)
+    assert s.counts()["groups"] == 0
+    with pytest.raises(ValueError, match="shape"):
+        s.add_group(np.array([[m0, m1]]))
+    g = s.add_group((np.int64(m0), np.int32(m1)))
+    assert s.counts()["groups"] == 1 and g >= 0

@@ -80,6 +80,35 @@ def indices(x: Any, what: str, count: int, width: int = 3) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.int32)
 
 
+def ids(x: Any, what: str) -> np.ndarray:
+    """A 1-d int32 array of object ids (a group's members) from integers
+    only: a float id (1.7, or 2.0) would be truncated or guessed and a
+    bool is not an id, so both raise DtypeError; an empty sequence gives
+    an empty array (the call itself says what it thinks of that)."""
+    if isinstance(x, (str, bytes)) or is_bool(x):
+        raise DtypeError("%s: expected a sequence of integer ids, got %r" % (what, x))
+    if isinstance(x, (list, tuple)):
+        if not x:
+            return np.zeros(0, dtype=np.int32)
+        bad = [e for e in x if is_bool(e) or not isinstance(e, (int, np.integer))]
+        if bad:
+            raise DtypeError("%s: ids must be integers, got %r (%s)" % (what, bad[0], type(bad[0]).__name__))
+    a = _asarray(x, what)
+    if a.dtype.kind not in "iu":
+        raise DtypeError("%s: ids must be integers, got dtype %s" % (what, a.dtype))
+    if a.ndim != 1:
+        raise ValueError("%s: expected a sequence of ids, shape (n,), got %s" % (what, a.shape))
+    if a.size and (a.min() < -2 ** 31 or a.max() >= 2 ** 31):
+        raise ValueError("%s: ids must fit in int32, got %d..%d" % (what, a.min(), a.max()))
+    return np.ascontiguousarray(a, dtype=np.int32)
+
+
+def is_bool(x: Any) -> bool:
+    """True for Python and numpy bools (True is an int to Python, so a
+    check for numbers lets it through)."""
+    return isinstance(x, (bool, np.bool_))
+
+
 def per_item(x: Any, what: str, n: int, dtype=FLOAT) -> np.ndarray:
     """A length-n array from a scalar (repeated) or a length-n sequence
     (radii, material ids)."""

@@ -9,9 +9,12 @@ import ctypes
 import glob
 import numbers
 import os
+
+import numpy as _np
 from ctypes import (POINTER, Structure, c_char_p, c_float, c_int, c_int32, c_size_t, c_uint32,
                     c_uint64, c_void_p)
 
+from . import _arrays
 from .errors import (RT_OK, RT_HIT, RT_MISS, RT_ERR_INVALID_ARG, RT_ERR_NO_MEMORY,  # noqa: F401
                      RT_ERR_NOT_COMMITTED, RT_ERR_COMMITTED, RT_ERR_PARSE, RT_ERR_ABI,
                      RT_ERR_BAD_ID, RT_ERR_DEGENERATE, RT_ERR_RANGE, RT_ERR_NOT_FOUND,
@@ -401,11 +404,24 @@ def errbuf(n=512):
 
 def vec3(v, what="vector"):
     """A Vec3 from any 3 numbers (tuple, list, numpy array); a scalar means
-    (v, v, v), which is what colours usually want."""
+    (v, v, v), which is what colours usually want.  Bools (True would be
+    1) and strings ("123" would be 1, 2, 3), alone or as components, and
+    arrays of other than real dtypes raise a DtypeError (a TypeError and
+    a ValueError, as the array checks do); other misfits a ValueError."""
+    def wrong_kind(c):
+        return _arrays.is_bool(c) or isinstance(c, (str, bytes))
+    if wrong_kind(v) or (isinstance(v, _np.ndarray) and v.dtype.kind not in "fiu"):
+        raise _arrays.DtypeError("%s: expected 3 numbers (or one for grey), got %r" % (what, v))
     try:
         if isinstance(v, numbers.Real):
             return Vec3(v, v, v)
-        x, y, z = (float(c) for c in v)
+        comps = list(v)
+        if any(wrong_kind(c) for c in comps):
+            raise _arrays.DtypeError("%s: expected 3 numbers, got %r (a %s among them)"
+                                     % (what, v, type(next(c for c in comps if wrong_kind(c))).__name__))
+        x, y, z = (float(c) for c in comps)
+    except _arrays.DtypeError:
+        raise
     except (TypeError, ValueError):
         raise ValueError("%s: expected 3 numbers, got %r" % (what, v)) from None
     return Vec3(x, y, z)

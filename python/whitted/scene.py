@@ -523,8 +523,10 @@ class Scene:
         instance of it costs one instance record.  Only meshes can be
         members; the group itself is not drawn.  Needs capacity groups=
         and group_members=.  Hits on an instance of it report the
-        instance as object and the member as mesh.  Returns the id."""
-        ids = [int(m) for m in meshes]
+        instance as object and the member as mesh.  Returns the id.
+        The ids must be integers (a list, tuple or integer array): a float
+        or bool raises DtypeError (a TypeError and a ValueError)."""
+        ids = [int(m) for m in _arrays.ids(meshes, "add_group: meshes")]
         arr = (ctypes.c_int32 * max(1, len(ids)))(*ids)
         return self._check(_ffi.lib.rt_scene_add_group(self._s, arr, len(ids)), "add_group")
 
