@@ -847,7 +847,8 @@ def write_report(res, md_path, png_path):
       "script, including start-up and image writing (POV-Ray spends about 0.7 s starting up).")
     A("- Ratios are **our time / their time**: below 1 we are faster; 0.1 = 10x faster.")
     A("- Scenes of 1e3 to 1e6 (or 1e7) primitives, build time, trace speed and bytes per primitive against "
-      "Embree, the parallel build and refit against rebuild: [scaling.md](scaling.md) "
+      "Embree, the parallel build, refit against rebuild, and the whole-process times of our CLI, Tachyon "
+      "and POV-Ray on the same generated scenes: [scaling.md](scaling.md) "
       "(`python3 tools/bench/scale.py`, after `make bench-tools`).")
     A("- All-thread rows suffer most from the sharing: with %s cores and other jobs running, the threads "
       "of one render rarely get a core each, so a speed-up below the core count (even below 1) says more "
