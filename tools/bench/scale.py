@@ -75,7 +75,7 @@ def growth(k):
 
 # ------------------------------------------------------------ whole process
 
-PEER_LABEL = {"ours": "whitted CLI", "tachyon": "Tachyon", "povray": "POV-Ray"}
+PEER_LABEL = {"ours": "whitted", "tachyon": "Tachyon", "povray": "POV-Ray"}
 
 
 def peer_cmd(who, scene, out, cli):
@@ -288,9 +288,12 @@ def wp_report(wp, rows, images, diffs, a, load_wp):
            "log-log slope over the three largest sizes measured (1 = linear; a little above 1 is n log n; "
            "near 0 is log n or constant).", "",
            "| curve | triangles | spheres |", "|---|---|---|"]
-    curves = [("whitted CLI (whole process)", lambda k, r: (r.get("ours") or {}).get("wall_s")),
-              ("Tachyon (whole process)", lambda k, r: (r.get("tachyon") or {}).get("wall_s")),
-              ("POV-Ray (whole process)", lambda k, r: (r.get("povray") or {}).get("wall_s")),
+    curves = [("whitted CLI whole process, wall", lambda k, r: (r.get("ours") or {}).get("wall_s")),
+              ("Tachyon whole process, wall", lambda k, r: (r.get("tachyon") or {}).get("wall_s")),
+              ("POV-Ray whole process, wall", lambda k, r: (r.get("povray") or {}).get("wall_s")),
+              ("whitted CLI whole process, CPU", lambda k, r: (r.get("ours") or {}).get("cpu_s")),
+              ("Tachyon whole process, CPU", lambda k, r: (r.get("tachyon") or {}).get("cpu_s")),
+              ("POV-Ray whole process, CPU", lambda k, r: (r.get("povray") or {}).get("cpu_s")),
               ("whitted CLI parse + build", lambda k, r: (r.get("ours") or {}).get("load_s")),
               ("Tachyon parse + preprocessing", lambda k, r: (r.get("tachyon") or {}).get("load_s")),
               ("POV-Ray parse + bounding", lambda k, r: (r.get("povray") or {}).get("load_s")),
@@ -308,6 +311,17 @@ def wp_report(wp, rows, images, diffs, a, load_wp):
             fits[(label, kind)] = f
             cells.append("%s (rms %.0f%%), slope %.2f" % (f[0], 100 * f[1], f[2]) if f else "-")
         md.append("| %s | %s | %s |" % (label, cells[0], cells[1]))
+    for kind in ("tri", "sph"):
+        done = [r for r in wp.get(kind, []) if all("wall_s" in (r.get(w) or {}) for w in ("ours", "tachyon", "povray"))]
+        if done:
+            r = done[-1]
+            md += ["", "%s, %d, the largest size all three finished: parsing and building (each program's own "
+                   "figures) take %s wall time; tracing %s." % (
+                       "Triangles" if kind == "tri" else "Spheres", r["n"],
+                       ", ".join("%.0f%% of %s's" % (100 * (r[w]["load_s"] or 0) / r[w]["wall_s"], PEER_LABEL[w])
+                                 for w in ("ours", "tachyon", "povray")),
+                       ", ".join("%.0f%%" % (100 * (r[w]["trace_s"] or 0) / r[w]["wall_s"])
+                                 for w in ("ours", "tachyon", "povray")))]
     md += ["", "Every whole process carries a start-up cost (tens of milliseconds for us and Tachyon, more for "
            "POV-Ray), so the small sizes sit on a floor and the fitted a takes it; above it, reading the file and "
            "building are linear to n log n in the primitives and tracing grows as log n, so the whole process is "
