@@ -881,6 +881,16 @@ typedef struct {
 rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap,
                           char *err, size_t err_size);
 
+/* A capacity that holds for the scene rt_load_nff makes of this text
+ * (every field at least what rt_nff_capacity gives; lights and materials
+ * exactly that for a text that loads), found without reading its numbers:
+ * a scan at memory speed, so that a loader sizes the scene and then reads
+ * the text once (rt_load_nff_counted).  Zero-area polygons are counted,
+ * and polygons of more than 3 vertices by rt_polygon_capacity's bound.
+ * It never fails on bad text: the load reports it.  RT_OK, or
+ * RT_ERR_INVALID_ARG for a NULL argument. */
+rt_status rt_nff_capacity_bound(const char *text, size_t length, rt_capacity *cap);
+
 /* Parses NFF text into an uncommitted scene (call rt_scene_commit after;
  * more objects may be added first).  name is used
  * in messages ("gears.nff:17: ..."), may be NULL.  cam and info may be
@@ -908,12 +918,16 @@ rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length,
                              rt_nff_info *info, const rt_nff_image *images,
                              int32_t n_images);
 
-/* rt_load_nff_images for a caller that has run rt_nff_capacity on the same
- * text (and sized the scene by it, as the CLI does): counted is what that
- * gave, and its lights count sets the light intensities, so the text is
- * read once here, not twice (rt_load_nff_images counts again itself).
- * The same scene and the same errors; counted NULL is
- * RT_ERR_INVALID_ARG. */
+/* rt_load_nff_images for a caller that has run rt_nff_capacity or
+ * rt_nff_capacity_bound on the same text (and sized the scene by it, as
+ * the CLI does): counted is what that gave, and its lights count sets the
+ * light intensities, so the text is read once here, not twice
+ * (rt_load_nff_images counts again itself).  Should the count not be the
+ * text's, the text is read a second time with the count the first reading
+ * found: the same scene as rt_load_nff_images always.  The same errors
+ * but one: a semantic error (a value only the scene refuses) before a
+ * syntax error is reported, where rt_load_nff_images's counting pass
+ * reports the syntax error first.  counted NULL is RT_ERR_INVALID_ARG. */
 rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length,
                               const char *name, int32_t spd, rt_camera *cam,
                               rt_nff_info *info, const rt_nff_image *images,

@@ -653,7 +653,7 @@ static rt_status load(rt_scene *s, const char *text, size_t length, const char *
         e = parse_all(&ps);
         lights = ps.lights;
     }
-    if (!e) {
+    while (!e) {
         int n = lights > 0 ? lights : 1;
         I = spd ? sqrtf((float)n) / (2.0f * (float)n) : 1.0f / sqrtf((float)n);
         memset(&ps, 0, sizeof ps);
@@ -664,6 +664,12 @@ static rt_status load(rt_scene *s, const char *text, size_t length, const char *
         ps.images = images; ps.n_images = n_images;
         ps.uncoloured = v3(I, I, I);
         e = parse_all(&ps);
+        if (e || ps.lights == lights) break;
+        /* The caller's count (rt_load_nff_counted) was not the text's: the
+         * intensities are wrong, so the text is read again with the count
+         * this reading found. */
+        lights = ps.lights;
+        if ((e = rt_scene_rollback(s)) || (e = rt_scene_savepoint(s))) break;
     }
     if (!e) e = rt_scene_set_ambient(s, spd ? v3(I, I, I) : v3(0.1f, 0.1f, 0.1f));
     if (e) {

@@ -112,11 +112,13 @@ START_TEST(counted_load_is_the_same_scene)
         snprintf(text, sizeof text, "%s%s", view, lit);
         render_text(text, spd, 1, 0, c);
         ck_assert(memcmp(a, c, sizeof a) == 0); /* (SPD's ambient is I too: four lights either way) */
-        /* The count is what sets the intensity: told 1 light, the
-         * uncoloured ones are brighter. */
+        /* Told 1 light, the load finds 4 and reads the text again with
+         * 4: the same picture (it would be brighter with 1). */
         snprintf(text, sizeof text, "%s%s", view, lights[0]);
         render_text(text, spd, 1, 1, c);
-        ck_assert(memcmp(a, c, sizeof a) != 0);
+        ck_assert(memcmp(a, c, sizeof a) == 0);
+        render_text(text, spd, 1, 9, c);
+        ck_assert(memcmp(a, c, sizeof a) == 0);
     }
 }
 END_TEST

@@ -1,11 +1,16 @@
 /* scene_file.c -- scenes from files for the tools: read the file, size the
  * block with the counting pass, allocate it, parse, commit; time both. */
+#define _DEFAULT_SOURCE   /* MAP_POPULATE (Linux) is outside POSIX */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <fcntl.h>
+#include <stdint.h>
+#include <unistd.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include "whitted_tools.h"
 
@@ -16,36 +21,94 @@ double wt_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-char *wt_read_file(const char *path, size_t *len, char *err, size_t n)
+/* Opens path for reading: the descriptor and its stat, or -1 with err
+ * (a directory gets its own message: read() would fail with a bare
+ * "read error"). */
+static int open_file(const char *path, struct stat *sb, char *err, size_t n)
 {
-    FILE *f = fopen(path, "rb");
-    char *buf = NULL;
-    size_t cap = 0, used = 0;
-    struct stat sb;
-    if (!f) { snprintf(err, n, "%s: %s", path, strerror(errno)); return NULL; }
-    /* fopen opens a directory for reading; fread would then fail with a
-     * bare "read error". */
-    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        fclose(f);
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) { snprintf(err, n, "%s: %s", path, strerror(errno)); return -1; }
+    if (fstat(fd, sb) != 0) { snprintf(err, n, "%s: %s", path, strerror(errno)); close(fd); return -1; }
+    if (S_ISDIR(sb->st_mode)) {
+        close(fd);
         snprintf(err, n, "%s: is a directory, not a scene file", path);
-        return NULL;
+        return -1;
     }
+    return fd;
+}
+
+/* The bytes of fd to the end: a regular file in one read() of its size
+ * (a buffer grown by doubling cost 0.09 s more on 87 MB: every page of
+ * every copy faulted in), then on until read() says the end, for files
+ * that grow and for pipes. */
+static char *read_fd(int fd, const struct stat *sb, const char *path, size_t *len, char *err, size_t n)
+{
+    size_t cap = S_ISREG(sb->st_mode) && sb->st_size > 0 ? (size_t)sb->st_size + 1 : (size_t)1 << 16, used = 0;
+    char *buf = malloc(cap);
+    if (!buf) { snprintf(err, n, "%s: out of memory", path); return NULL; }
     for (;;) {
-        size_t got;
+        ssize_t got;
         if (used == cap) {
-            char *nb = realloc(buf, cap ? cap * 2 : 1 << 16);
-            if (!nb) { free(buf); fclose(f); snprintf(err, n, "%s: out of memory", path); return NULL; }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) { free(buf); snprintf(err, n, "%s: out of memory", path); return NULL; }
             buf = nb;
-            cap = cap ? cap * 2 : 1 << 16;
+            cap *= 2;
         }
-        got = fread(buf + used, 1, cap - used, f);
-        used += got;
+        got = read(fd, buf + used, cap - used);
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) { free(buf); snprintf(err, n, "%s: read error", path); return NULL; }
         if (got == 0) break;
+        used += (size_t)got;
     }
-    if (ferror(f)) { free(buf); fclose(f); snprintf(err, n, "%s: read error", path); return NULL; }
-    fclose(f);
     *len = used;
     return buf;
+}
+
+char *wt_read_file(const char *path, size_t *len, char *err, size_t n)
+{
+    struct stat sb;
+    char *buf;
+    int fd = open_file(path, &sb, err, n);
+    if (fd < 0) return NULL;
+    buf = read_fd(fd, &sb, path, len, err, n);
+    close(fd);
+    return buf;
+}
+
+/* Below this a file is read: a mapping's set-up costs more than the copy. */
+#define MAP_MIN_BYTES ((off_t)1 << 20)
+
+char *wt_map_file(const char *path, size_t *len, int *mapped, char *err, size_t n)
+{
+    struct stat sb;
+    char *buf = NULL;
+    int fd = open_file(path, &sb, err, n);
+    *mapped = 0;
+    if (fd < 0) return NULL;
+    if (S_ISREG(sb.st_mode) && sb.st_size >= MAP_MIN_BYTES && (uintmax_t)sb.st_size <= SIZE_MAX) {
+        /* The page cache's own pages, mapped: 0.012 s for 87 MB against 0.09 s
+         * to read them into fresh memory (parse_bench).  MAP_POPULATE maps
+         * them all at once rather than fault by fault. */
+#ifdef MAP_POPULATE
+        void *m = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+#else
+        void *m = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE, fd, 0);
+#endif
+        if (m != MAP_FAILED) {
+            buf = m;
+            *len = (size_t)sb.st_size;
+            *mapped = 1;
+        }
+    }
+    if (!buf) buf = read_fd(fd, &sb, path, len, err, n);
+    close(fd);
+    return buf;
+}
+
+void wt_unmap_file(char *text, size_t len, int mapped)
+{
+    if (mapped) munmap(text, len);
+    else free(text);
 }
 
 static wt_file_reader reader = NULL;
@@ -167,50 +230,65 @@ struct wt_model_textures {
 static int load_images(wt_model_textures *ws, const char *nff_path, const char *text, size_t len, char *err,
                        size_t n);
 
+/* The message of the text's first parse error (rt_nff_capacity's, with the
+ * file named), or 0 if it has none.  Asked only when something else failed
+ * before the load (textures, memory), so that a file with a syntax error
+ * still gets that error first. */
+static int parse_error(const char *text, size_t len, const char *path, char *err, size_t n)
+{
+    rt_capacity exact;
+    char msg[512], tmp[600];
+    if (rt_nff_capacity(text, len, &exact, msg, sizeof msg) == RT_OK) return 0;
+    /* The counting pass names no file; put it in front. */
+    snprintf(tmp, sizeof tmp, "%s%s", base_name(path), strchr(msg, ':') ? strchr(msg, ':') : "");
+    snprintf(err, n, "%s", tmp);
+    return 1;
+}
+
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
 {
     size_t len;
     char *text;
     rt_capacity cap = {0};
     rt_status e;
-    double t0, t1;
+    double t0 = wt_now_ms(), t1;
+    int mapped = 0;
     memset(ws, 0, sizeof *ws);
-    text = wt_read_scene_file(path, &len, err, n);
+    /* A replaced reader (whitted-mpi's broadcast) gives malloc'd bytes. */
+    text = reader ? reader(path, &len, err, n, reader_ud) : wt_map_file(path, &len, &mapped, err, n);
     if (!text) return -1;
     {
         const char *what = not_text((const unsigned char *)text, len);
         if (what) {
             snprintf(err, n, "%s: is %s, not an NFF scene%s", base_name(path), what,
                      !strcmp(what, "a PNG image") ? " (did you mean -o?)" : "");
-            free(text);
+            wt_unmap_file(text, len, mapped);
             return -1;
         }
     }
-    t0 = wt_now_ms();
-    e = rt_nff_capacity(text, len, &cap, err, n);
-    if (e) {
-        /* The counting pass names no file; put it in front. */
-        char tmp[512];
-        snprintf(tmp, sizeof tmp, "%s%s", base_name(path), strchr(err, ':') ? strchr(err, ':') : "");
-        snprintf(err, n, "%s", tmp);
-        free(text);
-        return -1;
-    }
+    /* Sized by a scan that reads no numbers; the one real reading is the
+     * load, which names the line of any error (and reads again should the
+     * scan's light count be wrong, which tests/check_nff_bound.c says it
+     * is not). */
+    rt_nff_capacity_bound(text, len, &cap);
     if (cap.textures) {
         wt_model_textures *tx = wt_nff_textures_open(path, text, len, err, n);
-        if (!tx) { free(text); return -1; }
+        if (!tx) { parse_error(text, len, path, err, n); wt_unmap_file(text, len, mapped); return -1; }
         /* The scene owns the texels from here (wt_scene_free frees them). */
         ws->images = tx->images;
         ws->n_images = tx->n_images;
         free(tx);
     }
-    if (make_block(ws, &cap, base_name(path), err, n)) { free(text); wt_scene_free(ws); return -1; }
-    /* Sized by the counting pass just run: the text is read once more,
-     * not twice. */
+    if (make_block(ws, &cap, base_name(path), err, n)) {
+        parse_error(text, len, path, err, n);
+        wt_unmap_file(text, len, mapped);
+        wt_scene_free(ws);
+        return -1;
+    }
     e = rt_load_nff_counted(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info, ws->images,
                             ws->n_images, &cap);
     t1 = wt_now_ms();
-    free(text);
+    wt_unmap_file(text, len, mapped);
     if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
     if (ws->info.entities == 0) {
         snprintf(err, n, "%s: the file is empty%s", base_name(path), len ? " (only blanks and comments)" : "");

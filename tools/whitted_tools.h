@@ -164,6 +164,13 @@ typedef struct {
 /* Reads a whole file into a malloc'd buffer: NULL with a message naming the
  * file on failure. */
 char *wt_read_file(const char *path, size_t *len, char *err, size_t err_size);
+/* wt_read_file for a large regular file without the copy: its pages are
+ * mapped read-only (*mapped = 1; the text has no NUL after it), smaller
+ * files and pipes are read (*mapped = 0).  Give it back with
+ * wt_unmap_file(text, len, mapped).  The file must not shrink while
+ * mapped (reading past its new end is a SIGBUS). */
+char *wt_map_file(const char *path, size_t *len, int *mapped, char *err, size_t err_size);
+void wt_unmap_file(char *text, size_t len, int mapped);
 /* Replaces how the scene loaders read scene files (NULL = wt_read_file).
  * whitted-mpi reads on rank 0 and broadcasts the bytes.  Process-wide:
  * set it before loading, from one thread. */

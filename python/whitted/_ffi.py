@@ -344,6 +344,7 @@ def _declare(lib, tlib):
         ("rt_intersect_many", i32, [S, c_void_p, i32, c_float, c_float, c_void_p]),
         ("rt_pick", i32, [S, P(Camera), i32, i32, i32, i32, P(Hit)]),
         ("rt_nff_capacity", i32, [c_char_p, c_size_t, P(Capacity), c_char_p, c_size_t]),
+        ("rt_nff_capacity_bound", i32, [c_char_p, c_size_t, P(Capacity)]),
         ("rt_load_nff", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo)]),
         ("rt_load_nff_counted", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo), c_void_p, i32,
                                       P(Capacity)]),

@@ -259,23 +259,23 @@ class Scene:
         images_dir (default: the current directory; from_nff: the file's)."""
         data = text.encode() if isinstance(text, str) else bytes(text)
         cap = _ffi.Capacity()
-        err = _ffi.errbuf()
-        e = _ffi.lib.rt_nff_capacity(data, len(data), byref(cap), err, len(err))
-        if e:
-            msg = err.value.decode(errors="replace")
-            # The counting pass names no file; put the name in front.
-            if name:
-                msg = name + (msg[msg.index(":"):] if ":" in msg else ": " + msg)
-            raise _ffi.fail(e, msg)
+        # Sized by a scan that reads no numbers (as the CLI does); the load
+        # is the one real reading and names the line of any error.
+        _ffi.lib.rt_nff_capacity_bound(data, len(data), byref(cap))
         counted = _ffi.Capacity.from_buffer_copy(cap)  # before extra is added
-        self = cls._sized(cap, extra)
-        images, n_images = None, 0
-        if counted.textures:   # `ft ... image` files, decoded as the CLI does them
-            from .model_file import nff_images
-            images, n_images = nff_images(self, data, os.path.join(images_dir or "", name or "scene.nff"))
+        try:
+            self = cls._sized(cap, extra)
+            images, n_images = None, 0
+            if counted.textures:   # `ft ... image` files, decoded as the CLI does them
+                from .model_file import nff_images
+                images, n_images = nff_images(self, data, os.path.join(images_dir or "", name or "scene.nff"))
+        except (WhittedError, MemoryError):
+            # A syntax error of the text comes first, as it did when the
+            # counting pass ran before anything else.
+            _raise_syntax_error(data, name)
+            raise
         cam = _ffi.Camera()
         info = _ffi.NffInfo()
-        # The text was just counted: it is read once more, not twice.
         self._check(_ffi.lib.rt_load_nff_counted(self._s, data, len(data),
                                                  name.encode() if name else None, int(bool(spd)),
                                                  byref(cam), byref(info), images, n_images, byref(counted)),
@@ -870,6 +870,20 @@ _NO_PROGRESS = _ffi.PROGRESS_FN()
 
 _ray_msg = ("every ray needs a finite origin and a finite, non-zero direction, "
             "and tmin/tmax must not be NaN")
+
+
+def _raise_syntax_error(data: bytes, name: Optional[str]) -> None:
+    """Raises the first syntax error of NFF text data (rt_nff_capacity's
+    counting pass, with the file named), if it has one."""
+    cap = _ffi.Capacity()
+    err = _ffi.errbuf()
+    e = _ffi.lib.rt_nff_capacity(data, len(data), byref(cap), err, len(err))
+    if e:
+        msg = err.value.decode(errors="replace")
+        # The counting pass names no file; put the name in front.
+        if name:
+            msg = name + (msg[msg.index(":"):] if ":" in msg else ": " + msg)
+        raise _ffi.fail(e, msg)
 
 
 def _threads(threads: Optional[int]) -> int:

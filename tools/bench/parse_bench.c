@@ -5,13 +5,20 @@
  *
  * Without FILE it writes the height field tools/bench/gen_terrain.py
  * writes (2 N^2 triangles as `p 3`, "%.6f"; N = 708: 1M triangles, about
- * 87 MB) to a temporary file (or PATH, kept), never committed.  Then, per
- * pass, in this thread's CPU time: the file read into memory (as the tools
- * read it, wt_read_file), rt_nff_capacity, and the load into a block sized
- * by it (rt_load_nff_counted, as the CLI does, and rt_load_nff, which
- * counts again itself); and the wall time of `cat FILE > /dev/null` with a
- * warm cache.  The block is allocated once, so its pages are faulted in
- * only on the first pass (the medians leave that out).  One line of JSON. */
+ * 87 MB) to a temporary file (or PATH, kept), never committed.
+ *
+ * The bar, wall time per pass: `cat FILE > /dev/null` with a warm page
+ * cache, and `dd if=FILE of=/dev/null bs=1M iflag=direct`, the disk's own
+ * speed (O_DIRECT passes the page cache by; where the file system refuses
+ * it, "direct_s" is null).
+ *
+ * Ours, per pass: the CLI's way from file to loaded scene (wt_map_file,
+ * rt_nff_capacity_bound, rt_load_nff_counted into a block sized by it;
+ * not the build), wall and this thread's CPU time; and its steps alone in
+ * CPU time, beside the ways they replaced (wt_read_file, rt_nff_capacity,
+ * rt_load_nff, which counts again itself).  The block is allocated once,
+ * so its pages are faulted in only on the first pass (the medians leave
+ * that out).  Medians; one line of JSON. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,14 +63,15 @@ static int write_terrain(const char *path, int n)
 
 int main(int argc, char **argv)
 {
-    int passes = 3, n = 708, i, p;
+    int passes = 3, n = 708, i, p, direct_ok = 1;
     const char *file = NULL, *keep = NULL;
-    char tmp[] = "/tmp/parse_bench_XXXXXX", err[512], cmd[1200];
-    double t_read[MAX_PASSES], t_cap[MAX_PASSES], t_load[MAX_PASSES], t_load2[MAX_PASSES], t_cat[MAX_PASSES];
+    char tmp[] = "/tmp/parse_bench_XXXXXX", err[512], cmd[1200], dd[1200];
+    double t_read[MAX_PASSES], t_map[MAX_PASSES], t_cap[MAX_PASSES], t_bound[MAX_PASSES], t_load[MAX_PASSES],
+        t_load2[MAX_PASSES], t_cat[MAX_PASSES], t_dd[MAX_PASSES], t_ours[MAX_PASSES], t_ours_cpu[MAX_PASSES];
     size_t len = 0, bytes;
     char *text = NULL;
     void *mem;
-    rt_capacity cap;
+    rt_capacity cap, bound;
     rt_scene *s;
     rt_nff_info info;
     rt_camera cam;
@@ -85,11 +93,15 @@ int main(int argc, char **argv)
         if (write_terrain(file, n)) { fprintf(stderr, "parse_bench: cannot write %s\n", file); return 1; }
     }
     snprintf(cmd, sizeof cmd, "cat '%s' > /dev/null", file);
+    snprintf(dd, sizeof dd, "dd if='%s' of=/dev/null bs=1M iflag=direct 2>/dev/null", file);
     if (system(cmd)) { fprintf(stderr, "parse_bench: cat failed\n"); return 1; } /* warm the cache */
     for (p = 0; p < passes; p++) {
         double t0 = wall_s();
         if (system(cmd)) return 1;
         t_cat[p] = wall_s() - t0;
+        t0 = wall_s();
+        if (direct_ok && system(dd)) direct_ok = 0;
+        t_dd[p] = wall_s() - t0;
     }
     for (p = 0; p < passes; p++) {
         double t0 = cpu_s();
@@ -101,8 +113,11 @@ int main(int argc, char **argv)
         double t0 = cpu_s();
         if (rt_nff_capacity(text, len, &cap, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
         t_cap[p] = cpu_s() - t0;
+        t0 = cpu_s();
+        rt_nff_capacity_bound(text, len, &bound);
+        t_bound[p] = cpu_s() - t0;
     }
-    bytes = rt_scene_bytes(&cap);
+    bytes = rt_scene_bytes(&bound);
     if (!bytes || !(mem = malloc(bytes))) { fprintf(stderr, "parse_bench: no memory for the scene\n"); return 1; }
     for (p = 0; p < 2 * passes; p++) {
         double t0, t1;
@@ -117,17 +132,44 @@ int main(int argc, char **argv)
         if (p % 2) t_load2[p / 2] = t1;
         else t_load[p / 2] = t1;
     }
+    free(text);
+    text = NULL;
+    for (p = 0; p < passes; p++) {
+        /* The CLI's way (wt_scene_load_nff up to the commit), whole. */
+        double w0 = wall_s(), c0 = cpu_s(), c1;
+        int mapped;
+        char *t = wt_map_file(file, &len, &mapped, err, sizeof err);
+        if (!t) { fprintf(stderr, "%s\n", err); return 1; }
+        c1 = cpu_s();
+        rt_nff_capacity_bound(t, len, &bound);
+        if (rt_scene_bytes(&bound) > bytes || rt_scene_init(mem, bytes, &bound, &s) ||
+            rt_load_nff_counted(s, t, len, "bench.nff", 0, &cam, &info, NULL, 0, &bound)) {
+            fprintf(stderr, "parse_bench: the CLI's way failed\n");
+            return 1;
+        }
+        t_map[p] = c1 - c0;
+        wt_unmap_file(t, len, mapped);
+        t_ours_cpu[p] = cpu_s() - c0;
+        t_ours[p] = wall_s() - w0;
+    }
     {
-        double cat = median(t_cat, passes), rd = median(t_read, passes), c = median(t_cap, passes);
-        double l = median(t_load, passes), l2 = median(t_load2, passes);
+        double cat = median(t_cat, passes), ddm = median(t_dd, passes), rd = median(t_read, passes);
+        double c = median(t_cap, passes), b = median(t_bound, passes), l = median(t_load, passes);
+        double l2 = median(t_load2, passes), mp = median(t_map, passes);
+        double ours = median(t_ours, passes), ours_cpu = median(t_ours_cpu, passes);
+        char direct[32];
+        if (direct_ok) snprintf(direct, sizeof direct, "%.4f", ddm);
+        else snprintf(direct, sizeof direct, "null");
         printf("{\"file\": \"%s\", \"bytes\": %zu, \"triangles\": %u, \"passes\": %d, \"cat_wall_s\": %.4f, "
-               "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_counted_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
-               "\"parse_cpu_s\": %.4f, \"parse_over_cat\": %.2f, \"parse_MB_s\": %.1f}\n",
-               keep || file != tmp ? file : "(temporary)", len, (unsigned)cap.triangles, passes, cat, rd, c, l, l2,
-               c + l, (c + l) / cat, (double)len / (c + l) * 1e-6);
+               "\"direct_s\": %s, \"ours_wall_s\": %.4f, \"ours_cpu_s\": %.4f, \"map_cpu_s\": %.4f, "
+               "\"bound_cpu_s\": %.4f, \"load_counted_cpu_s\": %.4f, "
+               "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
+               "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s%.2f, \"ours_MB_s\": %.1f}\n",
+               keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, direct, ours,
+               ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, direct_ok ? "" : "null, \"_\": ",
+               direct_ok ? ours_cpu / ddm : 0.0, (double)len / ours_cpu * 1e-6);
     }
     if (file == tmp) remove(tmp);
     free(mem);
-    free(text);
     return 0;
 }
