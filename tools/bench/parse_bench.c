@@ -157,17 +157,18 @@ int main(int argc, char **argv)
         double c = median(t_cap, passes), b = median(t_bound, passes), l = median(t_load, passes);
         double l2 = median(t_load2, passes), mp = median(t_map, passes);
         double ours = median(t_ours, passes), ours_cpu = median(t_ours_cpu, passes);
-        char direct[32];
+        char direct[32], ratio[32];
         if (direct_ok) snprintf(direct, sizeof direct, "%.4f", ddm);
         else snprintf(direct, sizeof direct, "null");
+        if (direct_ok) snprintf(ratio, sizeof ratio, "%.2f", ours_cpu / ddm);
+        else snprintf(ratio, sizeof ratio, "null");
         printf("{\"file\": \"%s\", \"bytes\": %zu, \"triangles\": %u, \"passes\": %d, \"cat_wall_s\": %.4f, "
                "\"direct_s\": %s, \"ours_wall_s\": %.4f, \"ours_cpu_s\": %.4f, \"map_cpu_s\": %.4f, "
                "\"bound_cpu_s\": %.4f, \"load_counted_cpu_s\": %.4f, "
                "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
-               "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s%.2f, \"ours_MB_s\": %.1f}\n",
+               "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s, \"ours_MB_s\": %.1f}\n",
                keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, direct, ours,
-               ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, direct_ok ? "" : "null, \"_\": ",
-               direct_ok ? ours_cpu / ddm : 0.0, (double)len / ours_cpu * 1e-6);
+               ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, ratio, (double)len / ours_cpu * 1e-6);
     }
     if (file == tmp) remove(tmp);
     free(mem);
