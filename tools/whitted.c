@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #include "cli_frontend.h"
 
@@ -317,7 +318,17 @@ static void size_of(const options *o, const wt_scene *ws, int *w, int *h)
     if (!*h) *h = ws->info.height ? ws->info.height : 480;
 }
 
-static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, int threads)
+/* CPU time of the whole process (every thread), in ms: beside the wall
+ * clock, the trace time least disturbed by other jobs on a shared machine
+ * (time spent waiting for a core is not in it; tools/bench/bench.py). */
+static double cpu_now_ms(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, double trace_cpu_ms, int threads)
 {
     rt_capacity used;
     size_t bytes;
@@ -325,6 +336,7 @@ static void print_stats(const rt_stats *s, const wt_scene *ws, double trace_ms, 
     rt_scene_counts(ws->scene, &used, &bytes);
     printf("preprocessing_ms   %.2f (parse %.2f, build %.2f)\n", ws->parse_ms + ws->build_ms, ws->parse_ms, ws->build_ms);
     printf("trace_ms           %.2f (%d threads)\n", trace_ms, threads);
+    printf("trace_cpu_ms       %.2f (all threads)\n", trace_cpu_ms);
     printf("eye_rays           %llu\n", (unsigned long long)s->eye_rays);
     printf("eye_hits           %llu\n", (unsigned long long)s->eye_hits);
     printf("reflection_rays    %llu\n", (unsigned long long)s->reflection_rays);
@@ -451,12 +463,12 @@ static int write_output(const options *o, const wt_scene *ws, const rt_camera *c
 /* Renders one image on every rank and writes it on rank 0: 0, or the
  * exit code (1 error, 130 / 143 interrupted). */
 static int render_image(const options *o, const wt_frontend *fe, const wt_scene *ws, const rt_camera *cam,
-                        rt_image *img, const char *out, int threads, rt_stats *stats, double *ms)
+                        rt_image *img, const char *out, int threads, rt_stats *stats, double *ms, double *cpu_ms)
 {
     char msg[512];
     rt_status e;
     progress_view pv;
-    double t0 = wt_now_ms();
+    double t0 = wt_now_ms(), c0 = cpu_now_ms();
     memset(&pv, 0, sizeof pv);
     pv.tty = isatty(2);
     pv.t0 = t0;
@@ -467,6 +479,7 @@ static int render_image(const options *o, const wt_frontend *fe, const wt_scene 
         e = fe->render(fe, ws->scene, cam, &o->st, img, threads, stats,
                        (!o->quiet && fe->rank == 0) ? progress : NULL, &pv, &interrupted);
     *ms = wt_now_ms() - t0;
+    *cpu_ms = cpu_now_ms() - c0;
     if (pv.drawn) fprintf(stderr, "\n");
     if (interrupted || e == RT_ERR_CANCELLED) {
         if (fe->rank != 0) return 128 + (interrupted ? interrupted : SIGINT);
@@ -534,7 +547,7 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
     int w, h, threads, r = 0;
     int32_t ncam = 0, i;
     rt_status e;
-    double ms = 0, frame_ms;
+    double ms = 0, frame_ms, cpu_ms = 0, frame_cpu_ms;
     memset(&o, 0, sizeof o);
     o.aperture = o.focal = -1;
     rt_settings_default(&o.st);
@@ -615,11 +628,12 @@ static int cmd_render(int argc, char **argv, const wt_frontend *fe)
             out = name;
             if (!o.quiet) fprintf(stderr, "%sframe %d/%d -> %s\n", isatty(2) ? "\r" : "", (int)i + 1, (int)ncam, out);
         }
-        r = render_image(&o, fe, &ws, &cams[i], &img, out, threads, &stats, &frame_ms);
+        r = render_image(&o, fe, &ws, &cams[i], &img, out, threads, &stats, &frame_ms, &frame_cpu_ms);
         rt_stats_add(&total, &stats);
         ms += frame_ms;
+        cpu_ms += frame_cpu_ms;
     }
-    if (!r && o.stats && fe->rank == 0) print_stats(&total, &ws, ms, threads * fe->ranks);
+    if (!r && o.stats && fe->rank == 0) print_stats(&total, &ws, ms, cpu_ms, threads * fe->ranks);
     free(img.pixels);
     free(cams);
     wt_scene_free(&ws);
