@@ -114,6 +114,10 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
     p.s = s; p.cam = cam; p.st = st; p.img = img;
     tile = TILE_MAX;
     while (tile > TILE_MIN && (long)((rw + tile - 1) / tile) * ((rh + tile - 1) / tile) < 8L * threads) tile /= 2;
+    /* One thread has nothing to balance: the region is one tile, and no
+     * SPD corner is traced twice (the core's progress hook still reports
+     * and cancels inside it). */
+    if (threads == 1) tile = rw > rh ? rw : rh;
     tiling_init(&p.g, x0, y0, x1, y1, tile);
     p.pixels_total = rw * rh;
     p.progress = progress; p.ud = ud; p.cancel = cancel;
