@@ -161,3 +161,22 @@ void rti_light_sample_get(const rt_light *l, const rt_settings *set, int k, int 
     }
     rti_light_area_sample(l, set, k, n, ru, rv, p, out);
 }
+
+void rti_light_plain_init(const rt_scene *s, plain_lights *pl)
+{
+    uint32_t j;
+    memset(pl, 0, sizeof *pl);
+    if (s->used.lights > PLAIN_LIGHTS) return;
+    for (j = 0; j < s->used.lights; j++) {
+        const rt_light *l = &s->lights[j];
+        if (l->kind != RT_LIGHT_POINT || l->falloff != RT_FALLOFF_NONE) return;
+    }
+    for (j = 0; j < s->used.lights; j++) {
+        const rt_light *l = &s->lights[j];
+        pl->x[j] = l->position.x;
+        pl->y[j] = l->position.y;
+        pl->z[j] = l->position.z;
+        if (!v_is_zero(l->color)) pl->lit |= 1u << j;
+    }
+    pl->n = (int)s->used.lights;
+}

@@ -5,7 +5,7 @@
 /* r = i - 2 (i.n) n */
 rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n)
 {
-    return v_madd(i, n, -2.0f * v_dot(i, n));
+    return optics_reflect(i, n);
 }
 
 /* Snell: eta = n1/n2, cos_t^2 = 1 - eta^2 (1 - cos_i^2); total internal

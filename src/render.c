@@ -346,6 +346,7 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
 {
     render_ctx c;
     shadow_cache cache;
+    plain_lights plain;
     rt_stats local;
     progress_state pg;
     rt_status e = rt_render_check(s, cam, set, img, NULL, 0);
@@ -370,6 +371,8 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     c.sc.spd = set->spd != 0;
     memset(&cache, 0, sizeof cache);
     c.sc.cache = &cache;
+    rti_light_plain_init(s, &plain);
+    c.sc.plain = plain.n ? &plain : NULL;
     /* SPD mode is the pinhole procedure (as it ignores depth and cutoff). */
     c.lens = !set->spd && cam->aperture > 0 && !c.f.ortho;
     /* Glossy lobes and maps: not in SPD mode (its procedure is the lecture's). */

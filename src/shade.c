@@ -58,6 +58,63 @@ static const outer_origin *outer(const shade_ctx *c, const rt_hit *h, outer_orig
     return oo;
 }
 
+/* direct_light for plain point lights (c->plain, all of SPD's): the same
+ * arithmetic as light_sample_point and the general loop, in the same
+ * order, without what such lights never need (sample counts, random
+ * draws, falloff, the sample record, a test of the colour per hit). */
+typedef char plain_lights_are_cached[PLAIN_LIGHTS <= SHADOW_CACHE_LIGHTS ? 1 : -1];
+static FORCE_INLINE rt_vec3 direct_plain(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view,
+                                         int depth, rt_stats *stats, outer_origin *oo)
+{
+    const rt_scene *s = c->scene;
+    const plain_lights *pl = c->plain;
+    rt_vec3 L = v_mul(m->ambient, s->ambient), p = h->point;
+    int has_spec = !v_is_zero(m->specular), j, n = pl->n;
+    uint32_t lit = pl->lit;
+    uint64_t shadow_rays = 0;
+    leaf_ref *cache = c->cache ? c->cache->slot[depth < SHADOW_CACHE_LEVELS ? depth : SHADOW_CACHE_LEVELS - 1] : NULL;
+    if (!c->spd && !has_spec && v_is_zero(m->diffuse)) return L;
+    for (j = 0; j < n; j++) {
+        rt_vec3 lp = v3(pl->x[j], pl->y[j], pl->z[j]), d = v_sub(lp, p), dir, contrib;
+        float dist = v_len(d), ndl;
+        dir = dist > 0 ? v_scale(d, 1.0f / dist) : v3(0, 0, 1);
+        ndl = v_dot(h->normal, dir);
+        if (ndl <= 0 || !(lit >> j & 1u) || v_dot(h->geom_normal, dir) <= 0) continue;
+        if (c->shadows) {
+            ray_ctx rc;
+            const outer_origin *o = outer(c, h, oo);
+            /* isfinite(dist): dist is >= 0 or NaN */
+            float tmax = dist < INFINITY ? v_len(v_sub(lp, o->o)) : dist;
+            ray_ctx_init(&rc, o->o, dir);
+            shadow_rays++;
+            if (c->spd) {
+                /* Opaque visibility is 0 or 1, and x * 1 is x to the bit. */
+                if (!v_is_zero(rti_bvh_shadow(s, &rc, o->tmin, tmax, 1, stats, cache ? &cache[j] : NULL))) goto lit;
+                continue;
+            } else {
+                rt_vec3 vis = rti_bvh_shadow(s, &rc, o->tmin, tmax, 0, stats, cache ? &cache[j] : NULL);
+                if (v_is_zero(vis)) continue;
+                contrib = v_scale(m->diffuse, ndl);
+                if (has_spec) {
+                    float vr = v_dot(optics_reflect(v_neg(dir), h->normal), view);
+                    if (vr > 0) contrib = v_madd(contrib, m->specular, powf(vr, m->shininess));
+                }
+                L = v_add(L, v_mul(v_mul(contrib, s->lights[j].color), vis));
+                continue;
+            }
+        }
+    lit:
+        contrib = v_scale(m->diffuse, ndl);
+        if (has_spec) {
+            float vr = v_dot(optics_reflect(v_neg(dir), h->normal), view);
+            if (vr > 0) contrib = v_madd(contrib, m->specular, powf(vr, m->shininess));
+        }
+        L = v_add(L, v_mul(contrib, s->lights[j].color));
+    }
+    if (stats) stats->shadow_rays += shadow_rays;
+    return L;
+}
+
 /* Direct light at a hit: ambient plus every light sample the surface faces,
  * times its shadow-ray visibility. */
 static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, const rt_material *m, rt_vec3 view, int depth,
@@ -70,6 +127,7 @@ static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, co
     int has_spec = !v_is_zero(m->specular);
     uint64_t shadow_rays = 0;
     leaf_ref *cache = c->cache ? c->cache->slot[depth < SHADOW_CACHE_LEVELS ? depth : SHADOW_CACHE_LEVELS - 1] : NULL;
+    if (c->plain) return direct_plain(c, h, m, view, depth, stats, oo);
     /* A surface with neither kd nor ks (a pure mirror or clear glass) gets
      * nothing from the lights: cast no shadow rays for it.  SPD mode keeps
      * them, as its procedure counts them. */
@@ -102,7 +160,7 @@ static FORCE_INLINE rt_vec3 direct_light(const shade_ctx *c, const rt_hit *h, co
             }
             contrib = v_scale(m->diffuse, ndl);
             if (has_spec) {
-                float vr = v_dot(rti_optics_reflect(v_neg(ls.dir), h->normal), view);
+                float vr = v_dot(optics_reflect(v_neg(ls.dir), h->normal), view);
                 if (vr > 0) {
                     f = powf(vr, m->shininess);
                     contrib = v_madd(contrib, m->specular, f);
@@ -242,10 +300,10 @@ static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ra
     if (c->spd ? !v_is_zero(kr) || !v_is_zero(m->transmissive) : worth(c, v_mul(w, kr))) {
         pending *q = &stack[top++];
         const outer_origin *so = outer(c, &h, &oo);
-        rt_vec3 r = rti_optics_reflect(p->d, h.normal);
+        rt_vec3 r = optics_reflect(p->d, h.normal);
         /* A bent shading normal can send r below the surface: mirror
          * about the geometric normal instead. */
-        if (v_dot(r, h.geom_normal) <= 0) r = rti_optics_reflect(p->d, h.geom_normal);
+        if (v_dot(r, h.geom_normal) <= 0) r = optics_reflect(p->d, h.geom_normal);
         q->o = so->o; q->tmin = so->tmin;
         q->d = v_norm(r); q->w = v_mul(w, kr); q->depth = p->depth + 1; q->kind = RAY_REFLECT;
         if (ext && m->gloss_reflect > 0) {

@@ -6,6 +6,12 @@
 #include "kind.h"
 
 /* ---- optics.c */
+/* r = i - 2 (i.n) n; inline for the shading loop, rti_optics_reflect is
+ * the same out of line. */
+static inline rt_vec3 optics_reflect(rt_vec3 i, rt_vec3 n)
+{
+    return v_madd(i, n, -2.0f * v_dot(i, n));
+}
 rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n);
 /* Refracts unit i through unit n (facing i) with eta = n1 / n2; 0 on total
  * internal reflection. */
@@ -87,6 +93,21 @@ static inline void light_sample_point(const rt_light *l, rt_vec3 p, light_sample
     out->radiance = l->falloff == RT_FALLOFF_NONE ? l->color : v_scale(l->color, light_falloff(l, dist));
 }
 
+/* A scene's lights when every one is a point light without falloff (all
+ * of SPD's), at most PLAIN_LIGHTS of them: positions as structure of
+ * arrays, so that the shading loop sets up four shadow rays with one
+ * square root and division per step instead of one each (shade.c,
+ * direct_plain).  n = 0: other lights or more of them, and the general
+ * loop runs.  lit: bit j set when light j's colour is not zero. */
+#define PLAIN_LIGHTS 16
+typedef struct {
+    float x[PLAIN_LIGHTS], y[PLAIN_LIGHTS], z[PLAIN_LIGHTS];
+    uint32_t lit;
+    int n;
+} plain_lights;
+/* Fills *pl from s (n = 0 when the scene's lights are not all plain). */
+void rti_light_plain_init(const rt_scene *s, plain_lights *pl);
+
 /* ---- texture.c (materials with maps only) */
 typedef struct {
     float u, v;
@@ -127,6 +148,7 @@ typedef struct {
     int shadows;
     int spd;
     shadow_cache *cache;        /* may be NULL; the only state shading writes */
+    const plain_lights *plain;  /* may be NULL: the general light loop */
     int extended;               /* some material has a glossy lobe or a map */
 } shade_ctx;
 /* 1 if a material of s has a glossy lobe or a texture map: its rays need
