@@ -78,6 +78,11 @@
 #ifndef WHITTED_STAR_POLYGONS
 #define WHITTED_STAR_POLYGONS WHITTED_SHORTCUTS_DEFAULT
 #endif
+/* A scene whose lights are all point lights without falloff (every SPD
+ * scene) is lit by a lean loop over them (shade.c, direct_plain). */
+#ifndef WHITTED_PLAIN_LIGHTS
+#define WHITTED_PLAIN_LIGHTS WHITTED_SHORTCUTS_DEFAULT
+#endif
 /* Leaves of only triangles or only spheres are tested four at a time
  * (triangle4.c, sphere4.c; bvh_build.c packs them). */
 #ifndef WHITTED_LEAF_BLOCKS

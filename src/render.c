@@ -372,7 +372,7 @@ rt_status rt_render_tile_progress(const rt_scene *s, const rt_camera *cam, const
     memset(&cache, 0, sizeof cache);
     c.sc.cache = &cache;
     rti_light_plain_init(s, &plain);
-    c.sc.plain = plain.n ? &plain : NULL;
+    c.sc.plain = plain.n && WHITTED_PLAIN_LIGHTS ? &plain : NULL;
     /* SPD mode is the pinhole procedure (as it ignores depth and cutoff). */
     c.lens = !set->spd && cam->aperture > 0 && !c.f.ortho;
     /* Glossy lobes and maps: not in SPD mode (its procedure is the lecture's). */

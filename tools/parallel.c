@@ -114,10 +114,11 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
     p.s = s; p.cam = cam; p.st = st; p.img = img;
     tile = TILE_MAX;
     while (tile > TILE_MIN && (long)((rw + tile - 1) / tile) * ((rh + tile - 1) / tile) < 8L * threads) tile /= 2;
-    /* One thread has nothing to balance: the region is one tile, and no
-     * SPD corner is traced twice (the core's progress hook still reports
-     * and cancels inside it). */
-    if (threads == 1) tile = rw > rh ? rw : rh;
+    /* SPD mode on one thread: nothing to balance, so the region is one
+     * tile and no corner ray tree is traced twice (the core's progress
+     * hook still reports and cancels inside it).  Elsewhere pixels are
+     * not shared and the tiles stay as they are. */
+    if (threads == 1 && st->spd) tile = rw > rh ? rw : rh;
     tiling_init(&p.g, x0, y0, x1, y1, tile);
     p.pixels_total = rw * rh;
     p.progress = progress; p.ud = ud; p.cancel = cancel;
