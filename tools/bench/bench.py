@@ -188,6 +188,11 @@ def parse_ours(text):
     r = {}
     m = re.search(r"^trace_ms\s+([\d.]+)", text, re.M)
     r["trace_s"] = float(m.group(1)) / 1e3 if m else None
+    # The process CPU time of the render (CLI --stats): what the floor
+    # compares with Embree's thread CPU time; time spent waiting for a
+    # core on a shared machine is not in it.
+    m = re.search(r"^trace_cpu_ms\s+([\d.]+)", text, re.M)
+    r["trace_cpu_s"] = float(m.group(1)) / 1e3 if m else None
     m = re.search(r"^preprocessing_ms\s+([\d.]+)", text, re.M)
     r["pre_s"] = float(m.group(1)) / 1e3 if m else None
     m = re.search(r"^primitives\s+(.*)$", text, re.M)
@@ -358,6 +363,8 @@ def med_runs(runs):
         if isinstance(v, (int, float)) and not isinstance(v, bool):
             out[k] = median([r.get(k) for r in runs])
     out["n"] = len(runs)
+    cpu = [r.get("trace_cpu_s") for r in runs]
+    out["spread_cpu"] = max(cpu) / min(cpu) if all(cpu) else None
     out["spread"] = (max(r["trace_s"] for r in runs if r.get("trace_s")) /
                      min(r["trace_s"] for r in runs if r.get("trace_s"))) if all(r.get("trace_s") for r in runs) else None
     return out
@@ -654,8 +661,11 @@ def budget_section(A, res, scenes):
             if not (k["primary"].get(key) and k["shadow"].get(key)):
                 return None
             return closest / (k["primary"][key] * 1e6) + shadow / (k["shadow"][key] * 1e6)
+        # Our trace as CPU time where the CLI reports it, like Embree's
+        # rates (thread CPU time): a render that lost its core for a while
+        # is not charged for the other job's time.
         rows.append((s, po["trace_s"] / TARGET_POV, closest, shadow, at("embree_mrays"), at("embree8_mrays"),
-                     o["trace_s"]))
+                     o.get("trace_cpu_s") or o["trace_s"]))
     cc = res.get("call_cost") or {}
     call = None
     if cc.get("embree_intersect_ns") and cc.get("embree_occluded_ns"):
@@ -672,7 +682,10 @@ def budget_section(A, res, scenes):
       "for some rays: our eye-ray bundles skip eye rays that provably miss, and the shadow cache answers most "
       "blocked shadow rays with one leaf test (POV-Ray has a shadow cache too); that is why *our trace/floor* "
       "can be below 1. Scenes with cones (%s) are left out: Embree has no cone primitive, so its rate there "
-      "is its traversal with our cone test." % (", ".join(skipped) if skipped else "none here"))
+      "is its traversal with our cone test. *our trace* is the CPU time of the render (`trace_cpu_ms`, the "
+      "median of the runs of section 2), as Embree's rates are thread CPU time; `bench.py --floor-only` "
+      "measures this table alone, with more runs and optionally a second build side by side." % (
+          ", ".join(skipped) if skipped else "none here"))
     A("")
     if call:
         A("Embree's fixed cost per call, measured in this run on rays that miss a one-triangle scene "
@@ -683,7 +696,7 @@ def budget_section(A, res, scenes):
         A("")
     A("| scene | 10x budget (s) | closest-hit rays | shadow rays | floor at Embree single-ray speed (s) | "
       "floor/budget | walk only (s) | walk only/budget | floor at Embree 8-packet speed (s) | packet floor/budget "
-      "| our trace (s) | our trace/floor |")
+      "| our trace, CPU (s) | our trace/floor |")
     A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     over, over8, measured8, over_walk = 0, 0, 0, 0
     cols = {"floor": [], "walk": [], "packet": [], "trace": []}
@@ -1266,6 +1279,110 @@ def write_chart(res, png_path):
     fig.savefig(png_path, dpi=90)
 
 
+# ------------------------------------------------------------------ floor only
+
+FLOOR_SCENES = ["balls", "gears", "mount", "teapot", "tetra"]   # no cones: Embree's own primitives
+
+
+def floor_only(args):
+    """The SPD floor alone (issue 19: our trace within 1.2x of it, in
+    geometric mean): in each of --runs rounds, per scene, kernel_bench
+    (Embree's single-ray rates, median of --kernel-passes passes of thread
+    CPU time) and then our CLI's 1-thread render of each build given
+    (--build-dir, and --baseline-build side by side), so that a change of
+    load hits every figure alike.  Medians over the rounds; spread is the
+    slowest round over the fastest.  Writes build/bench/floor.json and
+    floor.md and prints the table."""
+    builds = [("ours", (REPO / args.build_dir).resolve())]
+    if args.baseline_build:
+        builds.append(("baseline", Path(args.baseline_build).resolve()))
+    scenes = [s for s in args.scenes.split(",") if s in FLOOR_SCENES] if args.scenes != ",".join(SCENES) \
+        else FLOOR_SCENES
+    spd = (Path(args.scenes_dir).resolve() if args.scenes_dir else (REPO / "scenes").resolve()) / "spd"
+    kernel = builds[0][1] / "bench" / "kernel_bench"
+    if not kernel.exists():
+        rc, text, _, _ = run(args.make.split() + ["B=" + args.build_dir, "bench-tools"], cwd=str(REPO))
+        if rc != 0 or not kernel.exists():
+            sys.exit("bench: could not build kernel_bench (needs libembree-dev):\n" + text[-2000:])
+    raw = {}
+    load0 = loadavg()
+    with tempfile.TemporaryDirectory(prefix="whitted-floor-") as tmp:
+        for i in range(args.runs):
+            for s in scenes:
+                nff = spd / (s + ".nff")
+                log("floor round %d/%d %s" % (i + 1, args.runs, s))
+                rc, text, _, _ = run([str(kernel), "-passes", str(args.kernel_passes), str(nff)])
+                k = next((json.loads(l) for l in text.splitlines() if l.startswith("{")), None)
+                if rc != 0 or not k or not k.get("embree"):
+                    sys.exit("bench: kernel_bench failed on %s: %s" % (s, text[-500:]))
+                raw.setdefault((s, "embree_primary"), []).append(k["primary"]["embree_mrays"])
+                raw.setdefault((s, "embree_shadow"), []).append(k["shadow"]["embree_mrays"])
+                for name, bdir in builds:
+                    rc, text, _, _ = run([str(bdir / "whitted"), "render", str(nff), "--spd", "-q", "--stats",
+                                          "--threads", "1", "-W", str(SIZE), "-H", str(SIZE),
+                                          "-o", str(Path(tmp) / ("%s_%s.pfm" % (name, s)))])
+                    r = parse_ours(text)
+                    if rc != 0 or not r.get("trace_cpu_s"):
+                        sys.exit("bench: %s/whitted on %s failed or printed no trace_cpu_ms: %s" % (
+                            bdir, s, text[-300:]))
+                    raw.setdefault((s, name), []).append(r)
+    res = {"runs": args.runs, "kernel_passes": args.kernel_passes, "load_start": load0, "load_end": loadavg(),
+           "builds": dict((n, str(b)) for n, b in builds), "scenes": {}}
+    for s in scenes:
+        e1, e2 = raw[(s, "embree_primary")], raw[(s, "embree_shadow")]
+        row = {"embree_primary_mrays": median(e1), "embree_primary_spread": max(e1) / min(e1),
+               "embree_shadow_mrays": median(e2), "embree_shadow_spread": max(e2) / min(e2)}
+        for name, _ in builds:
+            rs = raw[(s, name)]
+            cpu = [r["trace_cpu_s"] for r in rs]
+            closest = sum(rs[0][x] or 0 for x in ("eye_rays", "reflection_rays", "refraction_rays"))
+            row[name] = {"trace_cpu_s": median(cpu), "spread": max(cpu) / min(cpu),
+                         "trace_wall_s": median([r["trace_s"] for r in rs]), "closest": closest,
+                         "shadow": rs[0]["shadow_rays"] or 0}
+        o = row["ours"]
+        row["floor_s"] = o["closest"] / (row["embree_primary_mrays"] * 1e6) + \
+            o["shadow"] / (row["embree_shadow_mrays"] * 1e6)
+        res["scenes"][s] = row
+    lines = []
+    A = lines.append
+    base = len(builds) > 1
+    A("SPD floor: %d rounds, kernel_bench -passes %d, 1 thread, 512x512 --spd; load %s at the start, %s at the end."
+      % (args.runs, args.kernel_passes, res["load_start"], res["load_end"]))
+    A("")
+    A("| scene | closest-hit rays | shadow rays | Embree primary (Mrays/s) | spread | Embree shadow | spread "
+      "| floor (s) | our trace, CPU (s) | spread | our trace/floor |" +
+      (" baseline trace, CPU (s) | spread | baseline/floor | ours/baseline |" if base else ""))
+    A("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|" + ("---:|---:|---:|---:|" if base else ""))
+    gm = {"ours": [], "baseline": [], "change": []}
+    for s in scenes:
+        row = res["scenes"][s]
+        o, fl = row["ours"], row["floor_s"]
+        gm["ours"].append(o["trace_cpu_s"] / fl)
+        cells = [s, "%d" % o["closest"], "%d" % o["shadow"], fmt(row["embree_primary_mrays"]),
+                 "%.2f" % row["embree_primary_spread"], fmt(row["embree_shadow_mrays"]),
+                 "%.2f" % row["embree_shadow_spread"], fmt(fl), fmt(o["trace_cpu_s"]), "%.2f" % o["spread"],
+                 "%.2f" % (o["trace_cpu_s"] / fl)]
+        if base:
+            b = row["baseline"]
+            if (b["closest"], b["shadow"]) != (o["closest"], o["shadow"]):
+                log("warning: %s: the builds count different rays" % s)
+            gm["baseline"].append(b["trace_cpu_s"] / fl)
+            gm["change"].append(o["trace_cpu_s"] / b["trace_cpu_s"])
+            cells += [fmt(b["trace_cpu_s"]), "%.2f" % b["spread"], "%.2f" % (b["trace_cpu_s"] / fl),
+                      "%.3f" % (o["trace_cpu_s"] / b["trace_cpu_s"])]
+        A("| " + " | ".join(cells) + " |")
+    res["geomean"] = dict((k, geomean(v)) for k, v in gm.items() if v)
+    A("| **geometric mean** | | | | | | | | | | **%.2f** |" % res["geomean"]["ours"] +
+      (" | | %.2f | %.3f |" % (res["geomean"]["baseline"], res["geomean"]["change"]) if base else ""))
+    md = "\n".join(lines) + "\n"
+    out = REPO / args.build_dir / "bench"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "floor.json").write_text(json.dumps(res, indent=1))
+    (out / "floor.md").write_text(md)
+    log("wrote %s and %s" % (out / "floor.json", out / "floor.md"))
+    print(md)
+
+
 def loadavg():
     try:
         return " ".join(open("/proc/loadavg").read().split()[:3])
@@ -1290,7 +1407,15 @@ def main():
     ap.add_argument("--no-mesh", action="store_true", help="skip the mesh row (1M-triangle mesh against Embree)")
     ap.add_argument("--out", default=str(REPO / "docs" / "benchmarks.md"))
     ap.add_argument("--report-only", action="store_true", help="rewrite the report from the saved JSON")
+    ap.add_argument("--floor-only", action="store_true",
+                    help="measure only the SPD floor table (our 1-thread trace CPU time against Embree's rates), "
+                         "--runs rounds, into build/bench/floor.md; docs/benchmarks.md is not touched")
+    ap.add_argument("--baseline-build", help="with --floor-only: a second build directory (e.g. of an older "
+                                             "commit) timed in the same rounds")
     args = ap.parse_args()
+    if args.floor_only:
+        floor_only(args)
+        return
     md = Path(args.out)
     png = md.with_suffix(".png")
     js = (REPO / args.build_dir / "bench" / "bench.json")
