@@ -14,7 +14,7 @@
 #include "util.h"
 
 /* 10^0 .. 10^22 are exact in double. */
-static const double pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+const double rti_pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 /* Significant digits strtod is given: a double's rounding can depend on
@@ -104,7 +104,7 @@ size_t rti_decimal_float(const char *p, const char *end, float *out)
     }
     e -= frac;
     if (nd <= 19 && m <= ((uint64_t)1 << 53) && e >= -22 && e <= 22)
-        v = e >= 0 ? (double)(int64_t)m * pow10_exact[e] : (double)(int64_t)m / pow10_exact[-e];
+        v = e >= 0 ? (double)(int64_t)m * rti_pow10_exact[e] : (double)(int64_t)m / rti_pow10_exact[-e];
     else if (nd <= 19 && m == 0)
         v = 0;
     else

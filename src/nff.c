@@ -102,11 +102,45 @@ static int number(nff_parser *ps, float *out)
     return 1;
 }
 
+/* Up to n numbers into v, the fast way: the pointer and line in locals
+ * (the parser's fields would be stored back at every character), blanks,
+ * newlines and comments skipped inline, the short reader (util.h).  Stops
+ * before the first token that is not a finite number ending at a blank, a
+ * newline, a comment or the end, at its start: the caller reads it again
+ * with number() for the error.  How many it read. */
+static int read_floats(nff_parser *ps, float *v, int n)
+{
+    const char *p = ps->p, *end = ps->end;
+    int line = ps->line, i;
+    for (i = 0; i < n; i++) {
+        size_t k;
+        const char *q;
+        for (;;) {
+            char c;
+            if (p >= end) goto out;
+            c = *p;
+            if (c == ' ') p++;
+            else if (c == '\n') { p++; line++; }
+            else if (is_blank(c)) p++;
+            else if (c == '#') { while (p < end && *p != '\n') p++; }
+            else break;
+        }
+        if (!(k = rti_decimal_float_short(p, end, &v[i]))) break;
+        q = p + k;
+        if ((q < end && *q != ' ' && *q != '\n' && !is_blank(*q) && *q != '#') || !isfinite(v[i])) break;
+        p = q;
+    }
+out:
+    ps->p = p;
+    ps->line = line;
+    return i;
+}
+
 /* Reads n numbers for `what`; the error says which one is missing. */
 static rt_status numbers(nff_parser *ps, float *v, int n, const char *what)
 {
     int i;
-    for (i = 0; i < n; i++) {
+    for (i = read_floats(ps, v, n); i < n; i++) {
         if (!number(ps, &v[i])) {
             if (ps->p >= ps->end) return perr(ps, "'%s' expects %d numbers, file ends after %d", what, n, i);
             return perr(ps, "'%s' expects %d numbers, number %d is not a number", what, n, i + 1);
@@ -430,7 +464,8 @@ static rt_status vertex_count(nff_parser *ps, const char *what, int per, int32_t
 {
     float f;
     size_t left;
-    if (!number(ps, &f) || f != floorf(f)) return perr(ps, "'%s' expects a vertex count", what);
+    if ((read_floats(ps, &f, 1) != 1 && !number(ps, &f)) || f != floorf(f))
+        return perr(ps, "'%s' expects a vertex count", what);
     if (f < 3) return perr(ps, "'%s' expects at least 3 vertices, got %g", what, (double)f);
     left = (size_t)(ps->end - ps->p);
     /* Each vertex takes at least 2 * per characters: refuse absurd counts
@@ -447,7 +482,7 @@ static rt_status read_vertices(nff_parser *ps, const char *what, int32_t n, int 
     for (i = 0; i < n; i++) {
         float f[6];
         int k;
-        for (k = 0; k < per; k++)
+        for (k = read_floats(ps, f, per); k < per; k++)
             if (!number(ps, &f[k]) || !isfinite(f[k]))
                 return perr(ps, "'%s' expects %d vertices, got %d", what, (int)n, (int)i);
         if (v) v[i] = v3(f[0], f[1], f[2]);

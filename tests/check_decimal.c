@@ -44,6 +44,35 @@ static void agree(const char *text)
         k = rti_decimal_float(more, more + n + 22, &again);
         ck_assert_msg(k == (size_t)(end - text) && memcmp(&again, &ours, 4) == 0, "'%s' followed by text: read %zu",
                       text, k);
+        /* The inline reader the loader uses (util.h), with room after the
+         * text for its eight-byte reads; followed by a blank, a letter (not x: strtod reads 0x as hex), a
+         * point, a second sign or ':' and '?' (which only differ from
+         * digits in their low four bits), it reads just as far. */
+        {
+            static const char *after[6] = {" 12345678 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n",
+                                           "q12345678 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n",
+                                           ".12345678 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n",
+                                           "-12345678 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n",
+                                           ":;<=>?:;<=>? 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n",
+                                           "? 12345678 9 x 12345678 1.5 2.5 3.5 4.5 5.5 6.5 7.5 8.5\n"};
+            int j;
+            for (j = 0; j < 6; j++) {
+                size_t m = strlen(after[j]);
+                char *ne;
+                float want2;
+                memcpy(more + n, after[j], m);
+                more[n + m] = 0;
+                want2 = (float)strtod(more, &ne);
+                again = 12345.0f;
+                k = rti_decimal_float_short(more, more + n + m, &again);
+                ck_assert_msg(k == (size_t)(ne - more), "'%s' then '%c': short reader read %zu, strtod %zu", text,
+                              after[j][0], k, (size_t)(ne - more));
+                memcpy(&a, &again, 4);
+                memcpy(&b, &want2, 4);
+                ck_assert_msg(!k || a == b, "'%s' then '%c': short reader %.9g, strtod %.9g", text, after[j][0],
+                              (double)again, (double)want2);
+            }
+        }
     }
 }
 
