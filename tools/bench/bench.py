@@ -21,6 +21,9 @@ a change of load on a shared machine hits all of them alike):
      rt_occluded against Embree's rtcIntersect1 / rtcOccluded1 on the same
      primary and shadow rays, single thread, and their hit/miss agreement;
      and each API's fixed cost per call (`kernel_bench -call-cost`);
+  3c. tools/bench/parse_bench: a 1M-triangle NFF file (about 87 MB) from
+     file to loaded scene, the CLI's way and Python's Scene.from_nff,
+     against `cat` of it (warm page cache) and `dd iflag=direct` (the disk);
   4. scaling: our trace time at SPD sizes 1-3 and standard, against the
      primitive count;
   5. optionally a callgrind profile of one small scene.
@@ -515,6 +518,54 @@ def measure_mesh(b, passes):
     return res
 
 
+PARSE_PY = r"""
+import json, sys, time, whitted
+path, passes = sys.argv[1], int(sys.argv[2])
+times = []
+for _ in range(passes):
+    t0 = time.perf_counter()
+    s = whitted.Scene.from_nff(path)
+    times.append(time.perf_counter() - t0)
+    del s
+print(json.dumps({"from_nff_s": sorted(times)[len(times) // 2]}))
+"""
+
+
+def measure_parse(b, passes, tmp):
+    """The parse row (issue 19): build/bench/parse_bench on its 1M-triangle
+    height field, written to a temporary file: `cat` of it with a warm
+    cache, `dd iflag=direct` (the disk itself), and ours from file to loaded
+    scene, one thread and all cores (medians); then Python's
+    Scene.from_nff on the same file (median wall seconds, with the
+    import and block allocation; no build)."""
+    tool = b.build / "bench" / "parse_bench"
+    if not tool.exists():
+        log("parse_bench not built")
+        return None
+    nff = os.path.join(tmp, "parse_bench_1m.nff")
+    log("parse row: parse_bench (1M triangles, ~87 MB)")
+    rc, text, _, _ = run([str(tool), "-passes", str(max(5, min(passes, 9))), "-keep", nff], timeout=3600)
+    res = None
+    for line in text.splitlines():
+        if line.startswith("{"):
+            res = json.loads(line)
+    if res is None:
+        log("parse_bench failed: %s" % text[-500:])
+    else:
+        env = dict(os.environ, WHITTED_LIB=str(b.build / "libwhitted.so"),
+                   PYTHONPATH=str(REPO / "python") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+        p = subprocess.run([sys.executable, "-c", PARSE_PY, nff, "5"], capture_output=True, text=True, env=env,
+                           timeout=1800)
+        for line in p.stdout.splitlines():
+            if line.startswith("{"):
+                res["python"] = json.loads(line)
+        if "python" not in res:
+            log("Python from_nff timing failed: %s" % p.stderr[-500:])
+    if os.path.exists(nff):
+        os.remove(nff)
+    return res
+
+
 def measure_call_cost(b, passes):
     """kernel_bench -call-cost: ns per call of a ray that misses a
     one-triangle scene (ours and Embree's), i.e. each API's fixed cost."""
@@ -819,6 +870,47 @@ def mesh_section(A, m):
         A("")
 
 
+def parse_section(A, p):
+    A("## 3c. Parse row: a 1M-triangle NFF file against `cat` and the disk")
+    A("")
+    if not p:
+        A("Not measured (parse_bench could not be built or run, or `--no-parse`).")
+        A("")
+        return
+    A("`build/bench/parse_bench` (`tools/bench/parse_bench.c`) writes a height field of %s triangles "
+      "as `p 3` with `%%.6f` vertices (%.1f MB, like `tools/bench/gen_terrain.py`) and reads it from file "
+      "to loaded scene the CLI's way (`wt_map_file`, `rt_nff_capacity_bound`, `rt_load_nff_counted`; no "
+      "build), beside `cat FILE > /dev/null` with the file in the page cache and `dd if=FILE of=/dev/null "
+      "bs=1M iflag=direct`, which reads it from the disk past the cache. Medians of %d passes; ours in CPU "
+      "time (one thread: of that thread; all cores: of the process) and wall time; cat and dd in wall "
+      "time. The issue's bar: ours no slower than the disk gives the file to `cat`."
+      % ("{:,}".format(p["triangles"]), p["bytes"] / 1e6, p["passes"]))
+    A("")
+    A("| way | seconds | MB/s | vs `cat` (warm) | vs disk (direct) |")
+    A("|---|---:|---:|---:|---:|")
+    mb = p["bytes"] / 1e6
+    cat, direct = p.get("cat_wall_s"), p.get("direct_s")
+
+    def row(name, t):
+        if t is None:
+            A("| %s | - | - | - | - |" % name)
+            return
+        A("| %s | %.3f | %.0f | %s | %s |" % (name, t, mb / t, "%.2fx" % (t / cat) if cat else "-",
+                                            "%.2fx" % (t / direct) if direct else "-"))
+    row("`cat` of the file, warm page cache (wall)", cat)
+    row("`dd iflag=direct`, the disk (wall)", direct)
+    row("ours, one thread (CPU)", p.get("ours_cpu_s"))
+    row("ours, one thread (wall)", p.get("ours_wall_s"))
+    row("Python `Scene.from_nff` (wall)", (p.get("python") or {}).get("from_nff_s"))
+    row("before: `wt_read_file` + `rt_nff_capacity` + `rt_load_nff_counted` (CPU)",
+        p["read_cpu_s"] + p["capacity_cpu_s"] + p["load_counted_cpu_s"])
+    A("")
+    A("Steps alone (CPU): mapping %.3f s (reading into memory, as before: %.3f s), the capacity scan "
+      "%.3f s (the counting pass that reads every number: %.3f s), the load %.3f s."
+      % (p["map_cpu_s"], p["read_cpu_s"], p["bound_cpu_s"], p["capacity_cpu_s"], p["load_counted_cpu_s"]))
+    A("")
+
+
 def write_report(res, md_path, png_path):
     renders = res.get("renders", {})
     scenes = res["scenes"]
@@ -1066,6 +1158,9 @@ def write_report(res, md_path, png_path):
 
     # -- 3b. mesh row
     mesh_section(A, res.get("mesh"))
+
+    # -- 3c. parse row
+    parse_section(A, res.get("parse"))
 
     # -- 4. scaling
     sc = res.get("scaling") or {}
@@ -1405,6 +1500,7 @@ def main():
     ap.add_argument("--profile-scene", default="rings2.nff")
     ap.add_argument("--no-scaling", action="store_true")
     ap.add_argument("--no-mesh", action="store_true", help="skip the mesh row (1M-triangle mesh against Embree)")
+    ap.add_argument("--no-parse", action="store_true", help="skip the parse row (1M-triangle NFF against cat)")
     ap.add_argument("--out", default=str(REPO / "docs" / "benchmarks.md"))
     ap.add_argument("--report-only", action="store_true", help="rewrite the report from the saved JSON")
     ap.add_argument("--floor-only", action="store_true",
@@ -1439,6 +1535,7 @@ def main():
             res["kernel"] = measure_kernel(b, scenes, args.kernel_passes, make)
             res["call_cost"] = measure_call_cost(b, args.kernel_passes)
             res["mesh"] = None if args.no_mesh else measure_mesh(b, args.kernel_passes)
+            res["parse"] = None if args.no_parse else measure_parse(b, args.kernel_passes, tmp)
             res["renders"], res["threads"] = measure_renders(b, scenes, peers, args.runs)
             res["variants"] = measure_variants(b, scenes, peers, args.runs)
             res["scaling"] = {} if args.no_scaling else measure_scaling(b, scenes, args.runs,
