@@ -58,6 +58,9 @@ static inline float slab_min(float a, float b) { return a < b ? a : b; }
  * holds (count & LEAF_COUNT) primitives in blocks from pool unit child
  * on, all full but the last; other leaves list refs. */
 typedef struct { float f[4]; } pool_unit;
+/* The scene's triangles, like its spheres (below), have their only copy
+ * in these lanes after commit, those in no leaf block of their own in
+ * storage blocks after the leaf blocks. */
 typedef struct {
     float v[9][4];       /* v0 x, y, z, v1 x, y, z, v2 x, y, z */
     uint32_t tri[4];     /* triangle index; NO_REF = empty lane */
@@ -78,8 +81,15 @@ typedef struct {
 #define TRI4_UNITS (sizeof(tri4_block) / sizeof(pool_unit))
 #define SPH4_UNITS (sizeof(sph4_block) / sizeof(pool_unit))
 
-/* ---- triangle4.c */
+/* ---- triangle4.c: a block from the triangles' commit copies (triangle_stage) */
 void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n);
+/* Lane l of a block as a triangle (vertices only). */
+static inline void tri4_lane_get(const tri4_block *b, int l, prim_triangle *t)
+{
+    t->v0 = v3(b->v[0][l], b->v[1][l], b->v[2][l]);
+    t->v1 = v3(b->v[3][l], b->v[4][l], b->v[5][l]);
+    t->v2 = v3(b->v[6][l], b->v[7][l], b->v[8][l]);
+}
 /* Nearest hit among the block's triangles in (tmin, tmax): 1 and *h. */
 int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 int rti_tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax);

@@ -195,6 +195,7 @@ static void pack_slot(rt_scene *s, wide_node *n, int k, int kind, uint32_t at)
         for (l = 0; l < m; l++) idx[l] = REF_INDEX(s->refs[first + 4 * j + l]);
         if (kind == RT_KIND_TRIANGLE) {
             rti_tri4_fill((tri4_block *)(void *)&s->pool[at + j * TRI4_UNITS], s, idx, (int)m);
+            for (l = 0; l < m; l++) s->triangles[idx[l]].at = (at + j * (uint32_t)TRI4_UNITS) << 2 | l;
         } else {
             rti_sph4_fill((sph4_block *)(void *)&s->pool[at + j * SPH4_UNITS], s, idx, (int)m);
             for (l = 0; l < m; l++) s->spheres[idx[l]].at = (at + j * (uint32_t)SPH4_UNITS) << 2 | l;
@@ -236,12 +237,12 @@ static void pack_fill(void *ctx, int32_t c)
         }
 }
 
-/* The spheres that no leaf block holds (leaves of one, or of several
- * kinds), four to a block after the leaf blocks, in index order: a
- * sphere's block lane is its only copy once the build is done
- * (sphere_get, scene_layout.h).  scene.c sizes the pool so that they
- * always fit. */
-static rt_status pack_loose_spheres(rt_scene *s)
+/* The spheres and triangles that no leaf block holds (leaves of one, or
+ * of several kinds), four to a block after the leaf blocks, in index
+ * order: a block lane is their only copy once the build is done
+ * (sphere_get, triangle_get, scene_layout.h).  scene.c sizes the pool so
+ * that they always fit. */
+static rt_status pack_loose(rt_scene *s)
 {
     uint32_t i, idx[4];
     int m = 0, l;
@@ -256,7 +257,18 @@ static rt_status pack_loose_spheres(rt_scene *s)
             m = 0;
         }
     }
-    s->spheres_packed = 1;
+    for (i = 0; i <= s->used.triangles; i++) {
+        if (i < s->used.triangles && s->triangles[i].at != NO_REF) continue;
+        if (i < s->used.triangles) idx[m++] = i;
+        if (m == 4 || (i == s->used.triangles && m > 0)) {
+            if (s->pool_cap - s->pool_used < TRI4_UNITS) return RT_ERR_NO_MEMORY;   /* cannot happen */
+            rti_tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used], s, idx, m);
+            for (l = 0; l < m; l++) s->triangles[idx[l]].at = s->pool_used << 2 | (uint32_t)l;
+            s->pool_used += (uint32_t)TRI4_UNITS;
+            m = 0;
+        }
+    }
+    s->in_lanes = 1;
     return RT_OK;
 }
 
@@ -268,6 +280,7 @@ static void pack_blocks(rt_scene *s, const sah_runner *run)
     int k, kind;
     s->pool_used = 0;
     for (i = 0; i < s->used.spheres; i++) s->spheres[i].at = NO_REF;
+    for (i = 0; i < s->used.triangles; i++) s->triangles[i].at = NO_REF;
     if (!WHITTED_LEAF_BLOCKS) return;
     job.s = s;
     job.chunks = s->wide_count / PACK_NODES + 1;
@@ -372,9 +385,9 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     uint32_t i, n = 0;
     float scale = 0;
     int k;
-    /* The tree's scratch overwrites the blocks: the spheres are read from
-     * their commit copies until they have blocks again. */
-    s->spheres_packed = 0;
+    /* The tree's scratch overwrites the blocks: spheres and triangles are
+     * read from their commit copies until they have blocks again. */
+    s->in_lanes = 0;
     /* One reference per primitive, kind by kind in RT_KIND_* order. */
     for (k = 0; k < RT_KIND_COUNT; k++) {
         if (!kind_in_tree(k)) continue;
@@ -422,7 +435,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     for (i = 0; i < s->used.planes; i++)
         if (fabsf(s->planes[i].d) > scale) scale = fabsf(s->planes[i].d);
     s->scale = scale > 0 ? scale : 1.0f;
-    if (n == 0) return pack_loose_spheres(s);
+    if (n == 0) return pack_loose(s);
     tree.boxes = s->build_boxes;
     tree.refs = s->refs;
     tree.nodes = s->nodes;
@@ -431,6 +444,6 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     s->node_count = tree.node_count;
     collapse(s, run);
     pack_blocks(s, run);
-    return pack_loose_spheres(s);
+    return pack_loose(s);
 }
 

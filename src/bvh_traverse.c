@@ -74,7 +74,7 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
                     *h = tmp; tmax = tmp.t; found = 1;
                     /* The hit's completion reads the triangle's record,
                      * a cache miss in a large scene: ask for it now. */
-                    walk_prefetch(&s->triangles[REF_INDEX(tmp.ref)], sizeof(prim_triangle));
+                    walk_prefetch(&s->triangles[REF_INDEX(tmp.ref)], sizeof(triangle_rec));
                 }
         } else if (count & SPH4_LEAF) {
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)SPH4_UNITS;

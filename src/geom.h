@@ -30,14 +30,21 @@ typedef struct {
     int32_t object, material;
 } prim_plane;
 
+/* A triangle as its kernels take it; like a sphere (above), stored so only
+ * until commit, then its vertices' only copy is a lane of a tri4 block
+ * (triangle_get, scene_layout.h).  The geometric normal is computed from
+ * them where a hit needs it (rti_triangle_surface), as mesh hits do. */
 typedef struct {
     rt_vec3 v0, v1, v2;
-    rt_vec3 ng;         /* unit geometric normal, rti_triangle_geom_normal at add:
-                         * a hit needs it and its sqrt and division were the
-                         * longest latency chain of rt_intersect */
     int32_t object, material;
     int32_t normals;    /* index of 3 vertex normals, -1 = flat */
 } prim_triangle;
+/* What the scene keeps of a triangle besides its block lane. */
+typedef struct {
+    int32_t object, material;
+    int32_t normals;    /* index of 3 vertex normals, -1 = flat */
+    uint32_t at;        /* its block's first pool unit << 2 | its lane (bvh_build.c) */
+} triangle_rec;
 
 /* A polygon kept whole: either a star (a fan of n wedges (c, v_i, v_i+1)
  * around its centre c, one primitive searched in O(log n), star.c) or a
@@ -275,6 +282,12 @@ int rti_triangle_intersect(const prim_triangle *p, const ray_ctx *r, float tmin,
 int rti_triangle_crossing(const prim_triangle *p, const ray_ctx *r, float tmin, float tmax, hit_rec *h);
 void rti_triangle_bounds(const prim_triangle *p, bvh_box *b);
 rt_vec3 rti_triangle_geom_normal(const prim_triangle *p);
+/* Its body, inline for the hit completions that compute it (the same
+ * operations, so the same bits as rti_triangle_geom_normal's). */
+static inline rt_vec3 triangle_geom_normal(const prim_triangle *p)
+{
+    return v_norm(v_cross(v_sub(p->v1, p->v0), v_sub(p->v2, p->v0)));
+}
 
 /* The even-odd test of a polygon kept whole and not a star. */
 int rti_polygon_intersect(const prim_polygon *p, const rt_vec3 *pool, const ray_ctx *r,

@@ -101,26 +101,30 @@ static inline void kind_plane_surface(const rt_scene *s, uint32_t i, const hit_r
     rti_plane_surface(&s->planes[i], o);
 }
 
-/* Triangles: smooth ones read the normals pool.  Crossings decide a ray
+/* Triangles (from their block lanes after commit, triangle_get): smooth ones read the normals pool.  Crossings decide a ray
  * exactly through an edge or vertex they share by the half-open rule
  * (woop_hit_rule, geom.h), so that one of them, not each, counts it. */
 static inline void kind_triangle_bounds(const rt_scene *s, uint32_t i, bvh_box *b)
 {
-    rti_triangle_bounds(&s->triangles[i], b);
+    prim_triangle t = triangle_get(s, i);
+    rti_triangle_bounds(&t, b);
 }
 static inline int kind_triangle_intersect(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax,
                                           hit_rec *h)
 {
-    return rti_triangle_intersect(&s->triangles[i], r, tmin, tmax, h);
+    prim_triangle t = triangle_get(s, i);
+    return rti_triangle_intersect(&t, r, tmin, tmax, h);
 }
 static inline int kind_triangle_crossings(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax)
 {
     hit_rec tmp;
-    return rti_triangle_crossing(&s->triangles[i], r, tmin, tmax, &tmp);
+    prim_triangle t = triangle_get(s, i);
+    return rti_triangle_crossing(&t, r, tmin, tmax, &tmp);
 }
 static inline void kind_triangle_surface(const rt_scene *s, uint32_t i, const hit_rec *h, hit_surface *o)
 {
-    rti_triangle_surface(&s->triangles[i], s->normals, h, o);
+    prim_triangle t = triangle_get(s, i);
+    rti_triangle_surface(&t, s->normals, h, o);
 }
 
 /* Polygons kept whole read the vertex pool; a star (star.c) is searched

@@ -53,7 +53,7 @@
 #define KIND_TABLE(K, P)                                      \
     K(SPHERE, sphere, sphere_rec, spheres, 1, OWN)            \
     K(PLANE, plane, prim_plane, planes, 0, OWN)               \
-    K(TRIANGLE, triangle, prim_triangle, triangles, 1, OWN)   \
+    K(TRIANGLE, triangle, triangle_rec, triangles, 1, OWN)    \
     P(normals, rt_vec3, 3)                                    \
     K(POLYGON, polygon, prim_polygon, polygons, 1, OWN_ANY)   \
     P(polygon_vertices, rt_vec3, 1)                           \

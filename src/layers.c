@@ -28,7 +28,11 @@ rt_status rt_scene_bounds(const rt_scene *s, rt_vec3 *lo, rt_vec3 *hi)
         rti_sphere_bounds(&p, &b);
         grow(&all, &b);
     }
-    for (i = 0; i < s->used.triangles; i++, n++) { rti_triangle_bounds(&s->triangles[i], &b); grow(&all, &b); }
+    for (i = 0; i < s->used.triangles; i++, n++) {
+        prim_triangle t = triangle_get(s, i);
+        rti_triangle_bounds(&t, &b);
+        grow(&all, &b);
+    }
     for (i = 0; i < s->used.polygons; i++, n++) {
         rti_polygon_bounds(&s->polygons[i], s->polygon_vertices, &b);
         grow(&all, &b);

@@ -50,7 +50,7 @@ static int choose_shift(const rt_scene *s, double shift[3])
     for (i = 0; i < s->used.spheres; i++)   /* before the build: the spheres as added */
         GROW(s->sphere_stage[i].c.x, s->sphere_stage[i].c.y, s->sphere_stage[i].c.z, s->sphere_stage[i].r);
     for (i = 0; i < s->used.triangles; i++) {
-        const prim_triangle *t = &s->triangles[i];
+        const prim_triangle *t = &s->triangle_stage[i];
         GROW(t->v0.x, t->v0.y, t->v0.z, 0.0);
         GROW(t->v1.x, t->v1.y, t->v1.z, 0.0);
         GROW(t->v2.x, t->v2.y, t->v2.z, 0.0);
@@ -135,9 +135,8 @@ void rti_scene_recentre(rt_scene *s)
     o = v3((float)sh[0], (float)sh[1], (float)sh[2]);
     for (i = 0; i < s->used.spheres; i++) s->sphere_stage[i].c = moved(s->sphere_stage[i].c, o);
     for (i = 0; i < s->used.triangles; i++) {
-        prim_triangle *t = &s->triangles[i];
+        prim_triangle *t = &s->triangle_stage[i];
         t->v0 = moved(t->v0, o); t->v1 = moved(t->v1, o); t->v2 = moved(t->v2, o);
-        t->ng = rti_triangle_geom_normal(t);
     }
     for (i = 0; i < s->used.polygons; i++) {
         prim_polygon *p = &s->polygons[i];

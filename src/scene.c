@@ -18,7 +18,7 @@ typedef struct {
     size_t instances, mesh_vertices, mesh_indices, mesh_normals,
            mesh_uvs, mesh_materials, mesh_heap, mesh_heap_bytes,
            groups, group_members, group_nodes,
-           textures, maps, wide, refs, nodes, boxes, pool_end, sphere_stage, scratch_end, end;
+           textures, maps, wide, refs, nodes, boxes, pool_end, sphere_stage, triangle_stage, scratch_end, end;
 } layout;
 #undef LAYOUT_KIND
 #undef LAYOUT_POOL
@@ -71,19 +71,18 @@ static size_t mesh_heap_bytes(const rt_capacity *c)
 }
 
 /* The leaf blocks' room (the pool, bvh_build.c) must hold a block lane
- * for every sphere, its only copy after commit: leaves of c >= 2 spheres
- * take (c + 3) / 4 <= c / 2 blocks, the other spheres a quarter block
- * each, so floor(S / 2) + 1 blocks hold them; triangle leaves take at
- * most as many blocks per triangle, so the blocks never run out of room.
- * In bytes; 0 if that overflows. */
+ * for every sphere and triangle, their only copy after commit: leaves of
+ * c >= 2 of one kind take (c + 3) / 4 <= c / 2 blocks, the others a
+ * quarter block each, so floor(N / 2) + 1 blocks of the kind hold N.
+ * In bytes (0 if that overflows). */
 static int pool_bytes_needed(const rt_capacity *c, size_t *out)
 {
-    uint64_t b = (uint64_t)(c->triangles / 2) * sizeof(tri4_block) +
+    uint64_t b = (c->triangles ? (uint64_t)(c->triangles / 2 + 1) * sizeof(tri4_block) : 0) +
                  (c->spheres ? (uint64_t)(c->spheres / 2 + 1) * sizeof(sph4_block) : 0);
     *out = (size_t)b;
     return b <= (size_t)-1 / 2;
 }
-/* A sphere's lane is (pool unit << 2 | lane) in 32 bits. */
+/* A lane is (pool unit << 2 | lane) in 32 bits. */
 #define POOL_UNITS_MAX (0xffffffffu >> 2)
 
 #define KIND_SECTION(NAME, name, type, array, refs, kernels) \
@@ -138,8 +137,9 @@ static int make_layout(const rt_capacity *c, layout *l)
            /* ... and as much more as the blocks can need (the spheres'
             * copies come next and must stay whole while they are made) */
            (at = at - l->nodes >= need ? at : l->nodes + need, l->pool_end = at, 1) &&
-           (!c->spheres || (l->pool_end - l->nodes) / sizeof(pool_unit) <= POOL_UNITS_MAX) &&
+           (!(c->spheres | c->triangles) || (l->pool_end - l->nodes) / sizeof(pool_unit) <= POOL_UNITS_MAX) &&
            add_section(&at, c->spheres, sizeof(prim_sphere), &l->sphere_stage) &&
+           add_section(&at, c->triangles, sizeof(prim_triangle), &l->triangle_stage) &&
            (l->scratch_end = at, 1) &&
            add_section(&at, 1, ALIGN, &l->end) &&
            /* end is past the slack: aligning mem may use up to ALIGN - 1
@@ -186,6 +186,7 @@ static int set_sections(rt_scene *s, unsigned char *base, const layout *l)
     s->build_boxes = (bvh_box *)(void *)(base + l->boxes);
     s->pool = (pool_unit *)(void *)(base + l->nodes);
     s->sphere_stage = (prim_sphere *)(void *)(base + l->sphere_stage);
+    s->triangle_stage = (prim_triangle *)(void *)(base + l->triangle_stage);
     return group_nodes_of(s) == (wide_node *)(void *)(base + l->group_nodes);
 }
 
@@ -239,7 +240,8 @@ rt_status rt_scene_compact(rt_scene *s, size_t *bytes)
         s->pool_at = pool_at;
         s->nodes = NULL;
         s->build_boxes = NULL;
-        s->sphere_stage = NULL;     /* the blocks hold the spheres */
+        s->sphere_stage = NULL;     /* the blocks hold the spheres and triangles */
+        s->triangle_stage = NULL;
         s->pool_cap = s->pool_used;
         s->bytes_total = align_up(pool_at + (size_t)s->pool_used * sizeof(pool_unit));
         s->compacted = 1;
@@ -282,6 +284,7 @@ rt_status rt_scene_relocate(void *mem, rt_scene **out)
     s->nodes = NULL;
     s->build_boxes = NULL;
     s->sphere_stage = NULL;
+    s->triangle_stage = NULL;
     s->base_offset = (size_t)(base - m);
     memset(m, 0, s->base_offset);
     *out = s;
@@ -469,15 +472,16 @@ int32_t rt_scene_add_plane(rt_scene *s, rt_vec3 point, rt_vec3 n, int32_t materi
 static rt_status put_triangle(rt_scene *s, rt_vec3 a, rt_vec3 b, rt_vec3 c, const rt_vec3 *nrm,
                               int32_t material, int32_t object)
 {
-    prim_triangle *t = &s->triangles[s->used.triangles++];
+    prim_triangle *t = &s->triangle_stage[s->used.triangles];
+    triangle_rec *q = &s->triangles[s->used.triangles++];
     t->v0 = a; t->v1 = b; t->v2 = c;
-    t->ng = rti_triangle_geom_normal(t);
     t->material = material; t->object = object; t->normals = -1;
     if (nrm) {
         rt_vec3 *dst = &s->normals[3 * (size_t)s->used.normals];
         dst[0] = v_norm(nrm[0]); dst[1] = v_norm(nrm[1]); dst[2] = v_norm(nrm[2]);
         t->normals = (int32_t)s->used.normals++;
     }
+    q->object = object; q->material = material; q->normals = t->normals; q->at = NO_REF;
     return RT_OK;
 }
 

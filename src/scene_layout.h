@@ -64,9 +64,10 @@ struct rt_scene {
     uint32_t *refs;
     bvh_box *build_boxes;       /* commit scratch, one per ref */
     pool_unit *pool;            /* leaf blocks, in the scratch once the build is done */
-    prim_sphere *sphere_stage;  /* the spheres as added (commit scratch, after the pool's room):
-                                   what commit builds from; NULL once compacted */
-    int32_t spheres_packed;     /* each sphere has its block lane (sphere_rec.at) */
+    prim_sphere *sphere_stage;  /* the spheres and triangles as added (commit scratch,
+                                   after the pool's room): what commit builds from; */
+    prim_triangle *triangle_stage;  /* NULL once compacted */
+    int32_t in_lanes;     /* each sphere and triangle has its block lane (.at) */
     uint32_t pool_cap, pool_used;   /* in units */
     int32_t use_avx2;           /* rti_bvh_uses_avx2() at commit: which traversal runs */
     uint32_t node_count;
@@ -90,7 +91,7 @@ static inline prim_sphere sphere_get(const rt_scene *s, uint32_t i)
 {
     const sphere_rec *q = &s->spheres[i];
     prim_sphere p;
-    if (s->spheres_packed) {
+    if (s->in_lanes) {
         const sph4_block *b = (const sph4_block *)(const void *)&s->pool[q->at >> 2];
         uint32_t l = q->at & 3u;
         p.c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
@@ -103,6 +104,19 @@ static inline prim_sphere sphere_get(const rt_scene *s, uint32_t i)
     p.material = q->material;
     return p;
 }
+/* Triangle i's vertices, object, material and normals (as sphere_get). */
+static inline prim_triangle triangle_get(const rt_scene *s, uint32_t i)
+{
+    const triangle_rec *q = &s->triangles[i];
+    prim_triangle t;
+    if (s->in_lanes) tri4_lane_get((const tri4_block *)(const void *)&s->pool[q->at >> 2], (int)(q->at & 3u), &t);
+    else t = s->triangle_stage[i];
+    t.object = q->object;
+    t.material = q->material;
+    t.normals = q->normals;
+    return t;
+}
+
 /* One lane of an sph4 block from sphere p (index i; NULL: an empty lane,
  * a unit sphere at the origin, which keeps its arithmetic finite). */
 static inline void sph4_lane_set(sph4_block *b, int lane, const prim_sphere *p, uint32_t i)

@@ -233,7 +233,11 @@ void rti_texture_surface(const rt_scene *s, const hit_rec *h, const rt_hit *hit,
         return;
     }
     case RT_KIND_PLANE: planar(s->planes[i].n, p, o); return;
-    case RT_KIND_TRIANGLE: planar(s->triangles[i].ng, p, o); return;
+    case RT_KIND_TRIANGLE: {
+        const prim_triangle t = triangle_get(s, i);
+        planar(triangle_geom_normal(&t), p, o);
+        return;
+    }
     case RT_KIND_POLYGON: planar(s->polygons[i].n, p, o); return;
     case RT_KIND_CONE: {
         const prim_cone *c = &s->cones[i];

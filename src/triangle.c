@@ -27,17 +27,14 @@ void rti_triangle_bounds(const prim_triangle *p, bvh_box *b)
     b->hi[0] = hi.x; b->hi[1] = hi.y; b->hi[2] = hi.z;
 }
 
-rt_vec3 rti_triangle_geom_normal(const prim_triangle *p)
-{
-    return v_norm(v_cross(v_sub(p->v1, p->v0), v_sub(p->v2, p->v0)));
-}
+rt_vec3 rti_triangle_geom_normal(const prim_triangle *p) { return triangle_geom_normal(p); }
 
 void rti_triangle_surface(const prim_triangle *p, const rt_vec3 *normals, const hit_rec *h, hit_surface *o)
 {
     /* The point from barycentrics lies on the triangle's plane, which
      * keeps the offset origin on the right side. */
     o->p = blend3(p->v0, p->v1, p->v2, h->u, h->v);
-    o->ng = p->ng;
+    o->ng = triangle_geom_normal(p);
     if (p->normals >= 0) {
         const rt_vec3 *n = &normals[3 * (size_t)p->normals];
         o->ns = v_norm(blend3(n[0], n[1], n[2], h->u, h->v));

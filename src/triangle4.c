@@ -23,7 +23,7 @@ void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
 {
     int lane, a;
     for (lane = 0; lane < 4; lane++) {
-        const prim_triangle *t = lane < n ? &s->triangles[tri[lane]] : NULL;
+        const prim_triangle *t = lane < n ? &s->triangle_stage[tri[lane]] : NULL;
         const rt_vec3 *v[3];
         if (!t) {
             /* Empty lanes are masked by index; zeros keep them finite. */
@@ -42,9 +42,19 @@ void rti_tri4_fill(tri4_block *b, const rt_scene *s, const uint32_t *tri, int n)
 }
 
 
+/* The one-triangle test on a lane: its vertices are the triangle's (its
+ * only copy after commit), so the answer is rti_triangle_intersect's. */
+static int lane_intersect(const tri4_block *b, int lane, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
+{
+    prim_triangle t;
+    tri4_lane_get(b, lane, &t);
+    return rti_triangle_intersect(&t, r, tmin, tmax, h);
+}
+
 int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     int lane, found = 0;
+    (void)s;    /* the lanes hold the triangles */
 #ifdef USE_SSE
     float t[4], u[4], v[4];
     int slow, m = tri4_sse(b, r, tmin, tmax, t, u, v, &slow);
@@ -61,8 +71,7 @@ int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, f
         if (m & (1 << lane)) {
             if (!(t[lane] < tmax)) continue;
             tmp.t = t[lane]; tmp.u = u[lane]; tmp.v = v[lane];
-        } else if (!(slow & (1 << lane)) ||
-                   !rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
+        } else if (!(slow & (1 << lane)) || !lane_intersect(b, lane, r, tmin, tmax, &tmp)) {
             continue;
         }
         tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]);
@@ -72,7 +81,7 @@ int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, f
     for (lane = 0; lane < 4; lane++) {
         hit_rec tmp;
         if (b->tri[lane] == NO_REF) continue;
-        if (rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp)) {
+        if (lane_intersect(b, lane, r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, b->tri[lane]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -84,18 +93,19 @@ int rti_tri4_closest(const tri4_block *b, const rt_scene *s, const ray_ctx *r, f
 int rti_tri4_any(const tri4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
     int lane;
+    (void)s;
 #ifdef USE_SSE
     float t[4], u[4], v[4];
     int slow, m = tri4_sse(b, r, tmin, tmax, t, u, v, &slow);
     hit_rec tmp;
     if (m) return 1;
     for (lane = 0; lane < 4; lane++)
-        if ((slow & (1 << lane)) && rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
+        if ((slow & (1 << lane)) && lane_intersect(b, lane, r, tmin, tmax, &tmp))
             return 1;
 #else
     hit_rec tmp;
     for (lane = 0; lane < 4; lane++)
-        if (b->tri[lane] != NO_REF && rti_triangle_intersect(&s->triangles[b->tri[lane]], r, tmin, tmax, &tmp))
+        if (b->tri[lane] != NO_REF && lane_intersect(b, lane, r, tmin, tmax, &tmp))
             return 1;
 #endif
     return 0;

@@ -19,8 +19,10 @@ static inline float brute_nearest(const rt_scene *s, const ray_ctx *r)
     }
     for (k = 0; k < s->used.cones; k++)
         if (rti_cone_intersect(&s->cones[k], r, 0.0f, best, &tmp)) best = tmp.t;
-    for (k = 0; k < s->used.triangles; k++)
-        if (rti_triangle_intersect(&s->triangles[k], r, 0.0f, best, &tmp)) best = tmp.t;
+    for (k = 0; k < s->used.triangles; k++) {
+        prim_triangle t = triangle_get(s, k);
+        if (rti_triangle_intersect(&t, r, 0.0f, best, &tmp)) best = tmp.t;
+    }
     for (k = 0; k < s->used.planes; k++)
         if (rti_plane_intersect(&s->planes[k], r, 0.0f, best, &tmp)) best = tmp.t;
     return best;

@@ -223,7 +223,7 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
     }
     lanes_as_added(s);  /* before commit: the copies as added */
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    ck_assert_int_eq(s->spheres_packed, 1);
+    ck_assert_int_eq(s->in_lanes, 1);
     lanes_as_added(s);
     {
         /* every sphere has a lane of its own, and the lane names it */

@@ -13,7 +13,8 @@ static int seq_closest(const rt_scene *s, const uint32_t *idx, int n, const ray_
     int i, found = 0;
     for (i = 0; i < n; i++) {
         hit_rec tmp;
-        if (rti_triangle_intersect(&s->triangles[idx[i]], r, tmin, tmax, &tmp)) {
+        prim_triangle t = triangle_get(s, idx[i]);
+        if (rti_triangle_intersect(&t, r, tmin, tmax, &tmp)) {
             tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, idx[i]);
             *h = tmp; tmax = tmp.t; found = 1;
         }
@@ -78,7 +79,7 @@ START_TEST(blocks_match_the_one_triangle_test)
         for (i = 0; i < n; i++) idx[i] = (uint32_t)(test_urand(&g) * 64) % 64;
         /* aim at one triangle's interior or near its edges */
         {
-            const prim_triangle *t = &s->triangles[idx[0]];
+            const prim_triangle tv = triangle_get(s, idx[0]), *t = &tv;
             double wu = test_urand(&g) * 1.2 - 0.1, wv = test_urand(&g) * (1.2 - wu) - 0.1;
             rt_vec3 p = v_add(v_scale(t->v0, (float)(1 - wu - wv)),
                               v_add(v_scale(t->v1, (float)wu), v_scale(t->v2, (float)wv)));
@@ -99,7 +100,7 @@ START_TEST(blocks_match_the_one_triangle_test)
         ck_assert(memcmp(&h1.v, &h2.v, sizeof h1.v) == 0);
         {
             double tr;
-            const prim_triangle *t = &s->triangles[REF_INDEX(h1.ref)];
+            const prim_triangle tv = triangle_get(s, REF_INDEX(h1.ref)), *t = &tv;
             if (ref_hit(t, o, d, &tr) && h1.u > 1e-3f && h1.v > 1e-3f && h1.u + h1.v < 0.999f) {
                 ck_assert_msg(fabs(tr - h1.t) <= 1e-3 * fabs(tr) + 1e-6, "t %g vs double %g", (double)h1.t, tr);
                 checked++;
@@ -179,7 +180,8 @@ START_TEST(bvh_with_blocks_matches_brute_force)
         ray_ctx_init(&r, ray.origin, ray.dir);
         for (i = 0; i < s->used.triangles; i++) {
             hit_rec tmp;
-            if (rti_triangle_intersect(&s->triangles[i], &r, 0.0f, tmax, &tmp)) {
+            prim_triangle t = triangle_get(s, i);
+            if (rti_triangle_intersect(&t, &r, 0.0f, tmax, &tmp)) {
                 tmp.ref = REF_MAKE(RT_KIND_TRIANGLE, i);
                 best = tmp; tmax = tmp.t; found = 1;
             }
@@ -196,6 +198,146 @@ START_TEST(bvh_with_blocks_matches_brute_force)
 }
 END_TEST
 
+/* After commit a triangle's vertices have their only copy in a tri4
+ * block lane (triangle_get, scene_layout.h): triangles in leaf blocks,
+ * alone in a leaf, and beside spheres (kept four to a storage block).
+ * They must read back bit for bit as added, before and after commit and
+ * after a compaction and relocation, and rays must hit as a loop over
+ * the test's own copies does: object, t, u, v, the geometric normal (now
+ * computed at the hit) and a smooth triangle's shading normal. */
+#define TLANE_N 400
+static prim_triangle tlane_want[TLANE_N];
+static rt_vec3 tlane_normals[TLANE_N][3];
+
+static void tlanes_as_added(const rt_scene *s)
+{
+    uint32_t i;
+    for (i = 0; i < TLANE_N; i++) {
+        prim_triangle t = triangle_get(s, i);
+        ck_assert(memcmp(&t.v0, &tlane_want[i].v0, sizeof t.v0) == 0);
+        ck_assert(memcmp(&t.v1, &tlane_want[i].v1, sizeof t.v1) == 0);
+        ck_assert(memcmp(&t.v2, &tlane_want[i].v2, sizeof t.v2) == 0);
+        ck_assert_int_eq(t.object, tlane_want[i].object);
+        ck_assert_int_eq(t.material, tlane_want[i].material);
+        ck_assert_int_eq(t.normals >= 0, tlane_want[i].normals >= 0);
+    }
+}
+
+static void trays_as_brute_force(const rt_scene *s, uint32_t seed)
+{
+    uint32_t g = seed, i;
+    int trial, hits = 0, smooth = 0;
+    for (trial = 0; trial < 2000; trial++) {
+        rt_ray ray;
+        rt_hit hit;
+        ray_ctx r;
+        hit_rec tmp, best;
+        float tmax = INFINITY;
+        int k = -1;
+        ray.origin = test_rand_point(&g, 40.0f);
+        ray.dir = v_sub(test_rand_point(&g, 20.0f), ray.origin);
+        ray_ctx_init(&r, ray.origin, ray.dir);
+        for (i = 0; i < TLANE_N; i++)
+            if (rti_triangle_intersect(&tlane_want[i], &r, 0.0f, tmax, &tmp)) { tmax = tmp.t; best = tmp; k = (int)i; }
+        for (i = 0; i < s->used.spheres; i++) {
+            prim_sphere p = sphere_get(s, i);
+            if (rti_sphere_intersect(&p, &r, 0.0f, tmax, &tmp)) { tmax = tmp.t; k = -2; }
+        }
+        ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), k != -1 ? RT_HIT : RT_MISS);
+        if (k == -1) continue;
+        ck_assert(memcmp(&hit.t, &tmax, sizeof tmax) == 0);
+        if (k >= 0) {
+            rt_vec3 ng = v_norm(v_cross(v_sub(tlane_want[k].v1, tlane_want[k].v0), v_sub(tlane_want[k].v2, tlane_want[k].v0)));
+            hits++;
+            ck_assert_int_eq(hit.object, tlane_want[k].object);
+            ck_assert_int_eq(hit.kind, RT_KIND_TRIANGLE);
+            ck_assert(memcmp(&hit.u, &best.u, sizeof hit.u) == 0);
+            ck_assert(memcmp(&hit.v, &best.v, sizeof hit.v) == 0);
+            if (v_dot(ng, ray.dir) > 0) ng = v_neg(ng);
+            ck_assert_float_eq_tol(v_dot(hit.geom_normal, ng), 1.0f, 1e-5f);
+            if (tlane_want[k].normals >= 0) {
+                const rt_vec3 *n = tlane_normals[k];
+                rt_vec3 ns = v_norm(v_add(v_scale(v_norm(n[0]), 1 - best.u - best.v),
+                                          v_add(v_scale(v_norm(n[1]), best.u), v_scale(v_norm(n[2]), best.v))));
+                if (v_dot(ns, ng) < 0) ns = v_neg(ns);
+                ck_assert_float_eq_tol(v_dot(hit.normal, ns), 1.0f, 1e-4f);
+                smooth++;
+            }
+        }
+    }
+    ck_assert_int_gt(hits, 200);
+    ck_assert_int_gt(smooth, 20);
+}
+
+START_TEST(triangle_lanes_hold_the_triangles_as_added)
+{
+    static unsigned char copy[TEST_BLOCK_BYTES + 64];
+    rt_capacity cap;
+    rt_scene *s, *c;
+    rt_material mat = test_matte(0.5f);
+    uint32_t g = 4711u, i;
+    int32_t m;
+    size_t bytes;
+    memset(&cap, 0, sizeof cap);
+    cap.materials = 2; cap.triangles = TLANE_N; cap.normals = TLANE_N; cap.spheres = 30;
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
+    m = rt_scene_add_material(s, &mat);
+    ck_assert_int_ge(rt_scene_add_material(s, &mat), 0);
+    for (i = 0; i < TLANE_N; i++) {
+        prim_triangle *t = &tlane_want[i];
+        rt_vec3 v[3], c0 = i < 300 ? test_rand_point(&g, 10.0f) : i < 330 ? v_scale(test_rand_point(&g, 2.0f), 25.0f)
+                                                               : v_add(V(0, 0, 14), test_rand_point(&g, 5.0f));
+        v[0] = c0; v[1] = v_add(c0, test_rand_point(&g, 2.0f)); v[2] = v_add(c0, test_rand_point(&g, 2.0f));
+        t->v0 = v[0]; t->v1 = v[1]; t->v2 = v[2];
+        t->material = (int32_t)(i % 2) * (m + 1);
+        t->normals = i % 3 == 0 ? 0 : -1;
+        if (i % 3 == 0) {
+            int k;
+            for (k = 0; k < 3; k++) tlane_normals[i][k] = v_add(V(0, 0, 1), test_rand_point(&g, 1.0f));
+        }
+        t->object = rt_scene_add_triangle(s, v, i % 3 == 0 ? tlane_normals[i] : NULL, t->material);
+        ck_assert_int_ge(t->object, 0);
+        if (i % 14 == 0 && i >= 330)
+            ck_assert_int_ge(rt_scene_add_sphere(s, v_add(c0, test_rand_point(&g, 1.0f)), 0.4f, m, 0), 0);
+    }
+    tlanes_as_added(s);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    tlanes_as_added(s);
+    {
+        uint32_t j;
+        for (i = 0; i < TLANE_N; i++) {
+            const tri4_block *b = (const tri4_block *)(const void *)&s->pool[s->triangles[i].at >> 2];
+            ck_assert_uint_lt(s->triangles[i].at >> 2, s->pool_used);
+            ck_assert_uint_eq(b->tri[s->triangles[i].at & 3], i);
+            for (j = 0; j < i; j++) ck_assert_uint_ne(s->triangles[i].at, s->triangles[j].at);
+        }
+    }
+    trays_as_brute_force(s, 11);
+    {
+        /* a pick at a lone triangle's centroid names it (nothing else is near it) */
+        rt_camera cam = {0};
+        rt_hit hit;
+        const prim_triangle *t = &tlane_want[310];
+        rt_vec3 at = v_scale(v_add(t->v0, v_add(t->v1, t->v2)), 1.0f / 3.0f);
+        cam.from = v_add(at, v_scale(v_norm(v_cross(v_sub(t->v1, t->v0), v_sub(t->v2, t->v0))), 3.0f));
+        cam.at = at; cam.up = fabsf(cam.from.z - at.z) > 2.9f ? V(1, 0, 0) : V(0, 0, 1); cam.fov = 1;
+        ck_assert_int_eq(rt_pick(s, &cam, 101, 101, 50, 50, &hit), RT_HIT);
+        ck_assert_int_eq(hit.object, t->object);
+    }
+    /* a rebuild reads the commit copies again */
+    s->committed = 2;
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    tlanes_as_added(s);
+    trays_as_brute_force(s, 12);
+    ck_assert_int_eq(rt_scene_compact(s, &bytes), RT_OK);
+    ck_assert_ptr_null(s->triangle_stage);
+    memcpy(copy + 16, (unsigned char *)s - s->base_offset, bytes);
+    ck_assert_int_eq(rt_scene_relocate(copy + 16, &c), RT_OK);
+    tlanes_as_added(c);
+    trays_as_brute_force(c, 13);
+}
+END_TEST
+
 static Suite *triangle4_suite(void)
 {
     Suite *s = suite_create("triangle4");
@@ -204,6 +346,7 @@ static Suite *triangle4_suite(void)
     tcase_add_test(tc, blocks_match_the_one_triangle_test);
     tcase_add_test(tc, shared_edges_and_vertices_take_the_exact_path);
     tcase_add_test(tc, bvh_with_blocks_matches_brute_force);
+    tcase_add_test(tc, triangle_lanes_hold_the_triangles_as_added);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -242,8 +242,10 @@ static RTCScene embree_scene(RTCDevice dev, const rt_scene *s, user_geom ug[2], 
         unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                3 * sizeof(unsigned), total);
         uint32_t at = 0;
-        for (i = 0; i < s->used.triangles; i++, at++)
-            put_tri(v, ix, at, s->triangles[i].v0, s->triangles[i].v1, s->triangles[i].v2);
+        for (i = 0; i < s->used.triangles; i++, at++) {
+            prim_triangle t = triangle_get(s, i);
+            put_tri(v, ix, at, t.v0, t.v1, t.v2);
+        }
         for (i = 0; i < s->used.polygons; i++) {
             const prim_polygon *q = &s->polygons[i];
             const rt_vec3 *pool = s->polygon_vertices + q->first;

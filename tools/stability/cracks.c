@@ -174,7 +174,7 @@ int stab_teapot_cracks(const char *path, int method, long *edges, long *rays, lo
     hs = malloc((size_t)nt * 3 * sizeof *hs);
     if (!keys || !vid || !hs) { free(keys); free(vid); free(hs); stab_scene_free(&ss); return -1; }
     for (i = 0; i < nt; i++) {
-        const prim_triangle *t = &ss.s->triangles[i];
+        const prim_triangle tv = triangle_get(ss.s, (uint32_t)i), *t = &tv;
         const rt_vec3 *v[3];
         v[0] = &t->v0; v[1] = &t->v1; v[2] = &t->v2;
         for (k = 0; k < 3; k++) {
@@ -197,12 +197,13 @@ int stab_teapot_cracks(const char *path, int method, long *edges, long *rays, lo
         }
     qsort(hs, (size_t)nh, sizeof *hs, half_cmp);
     for (i = 0; i + 1 < nh; i++) {
-        const prim_triangle *t1, *t2;
+        prim_triangle t1v, t2v;
+        const prim_triangle *t1 = &t1v, *t2 = &t2v;
         rt_vec3 pa, pb, o1, o2;
         const rt_vec3 *v1[3], *v2[3];
         int j;
         if (half_cmp(&hs[i], &hs[i + 1]) != 0 || (i + 2 < nh && half_cmp(&hs[i], &hs[i + 2]) == 0)) continue;
-        t1 = &ss.s->triangles[hs[i].tri]; t2 = &ss.s->triangles[hs[i + 1].tri];
+        t1v = triangle_get(ss.s, (uint32_t)hs[i].tri); t2v = triangle_get(ss.s, (uint32_t)hs[i + 1].tri);
         v1[0] = &t1->v0; v1[1] = &t1->v1; v1[2] = &t1->v2;
         v2[0] = &t2->v0; v2[1] = &t2->v1; v2[2] = &t2->v2;
         o1 = *v1[hs[i].opp]; o2 = *v2[hs[i + 1].opp];
