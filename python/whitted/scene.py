@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import mmap
 import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -144,12 +145,15 @@ class Scene:
         if nbytes == 0:
             raise WhittedError(RT_ERR_RANGE, "capacity too large to size a scene block")
         # The block: Python owns it, the library only writes inside it.
-        self._block = ctypes.create_string_buffer(nbytes)
+        # Not zeroed (the library writes what it reads, as the CLI's malloc'd
+        # block): create_string_buffer zeroed every page of a 400 MB block
+        # for a 1M-triangle file before the first triangle.
+        self._block = np.empty(nbytes, dtype=np.uint8)
         self._bytes = nbytes
         self._capacity = c
         handle = ctypes.c_void_p()
-        e = _ffi.lib.rt_scene_init_abi(self._block, nbytes, byref(c), _ffi.ABI_CHECK,
-                                       byref(handle))
+        e = _ffi.lib.rt_scene_init_abi(self._block.ctypes.data_as(ctypes.c_void_p), nbytes, byref(c),
+                                       _ffi.ABI_CHECK, byref(handle))
         if e:
             raise _ffi.fail(e, "rt_scene_init_abi: " + _ffi.fail(e).message)
         self._s = handle
@@ -258,6 +262,12 @@ class Scene:
         files of `ft SLOT image PATH` lines are read relative to
         images_dir (default: the current directory; from_nff: the file's)."""
         data = text.encode() if isinstance(text, str) else bytes(text)
+        return cls._from_nff_data(data, name, spd, extra, images_dir)
+
+    @classmethod
+    def _from_nff_data(cls, data, name, spd, extra, images_dir) -> "Scene":
+        """from_nff_text of data: bytes, or a ctypes char array over a
+        mapped file (from_nff)."""
         cap = _ffi.Capacity()
         # Sized by a scan that reads no numbers (as the CLI does); the load
         # is the one real reading and names the line of any error.
@@ -294,11 +304,25 @@ class Scene:
         path = os.fspath(path)
         try:
             with open(path, "rb") as f:
-                data = f.read()
+                size = os.fstat(f.fileno()).st_size
+                if size < (1 << 20):
+                    data = f.read()
+                else:
+                    # A large file is mapped, not copied (as the CLI's
+                    # wt_map_file): the library reads the page cache's pages.
+                    mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_COPY)
+                    data = None
         except OSError as e:
             raise WhittedError(RT_ERR_NOT_FOUND, "%s: %s" % (path, e.strerror)) from None
-        return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra,
-                                 images_dir=os.path.dirname(path))
+        if data is not None:
+            return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra,
+                                     images_dir=os.path.dirname(path))
+        buf = (ctypes.c_char * size).from_buffer(mm)
+        try:
+            return cls._from_nff_data(buf, os.path.basename(path), spd, extra, os.path.dirname(path))
+        finally:
+            del buf
+            mm.close()
 
     @classmethod
     def from_file(cls, path: Union[str, "os.PathLike[str]"], width: Optional[int] = None,
