@@ -882,8 +882,9 @@ def parse_section(A, p):
       "to loaded scene the CLI's way (`wt_map_file`, `rt_nff_capacity_bound`, `rt_load_nff_counted`; no "
       "build), beside `cat FILE > /dev/null` with the file in the page cache and `dd if=FILE of=/dev/null "
       "bs=1M iflag=direct`, which reads it from the disk past the cache. Medians of %d passes; ours in CPU "
-      "time (one thread: of that thread; all cores: of the process) and wall time; cat and dd in wall "
-      "time. The issue's bar: ours no slower than the disk gives the file to `cat`."
+      "time (of the thread) and wall time; cat in wall and CPU time, dd in wall time (both stretch with the "
+      "machine's load, given at the top). The issue's bar: ours no slower than the disk gives the file "
+      "to `cat`."
       % ("{:,}".format(p["triangles"]), p["bytes"] / 1e6, p["passes"]))
     A("")
     A("| way | seconds | MB/s | vs `cat` (warm) | vs disk (direct) |")
@@ -898,11 +899,12 @@ def parse_section(A, p):
         A("| %s | %.3f | %.0f | %s | %s |" % (name, t, mb / t, "%.2fx" % (t / cat) if cat else "-",
                                             "%.2fx" % (t / direct) if direct else "-"))
     row("`cat` of the file, warm page cache (wall)", cat)
+    row("`cat` of the file, warm page cache (its CPU time)", p.get("cat_cpu_s"))
     row("`dd iflag=direct`, the disk (wall)", direct)
     row("ours, one thread (CPU)", p.get("ours_cpu_s"))
     row("ours, one thread (wall)", p.get("ours_wall_s"))
     row("Python `Scene.from_nff` (wall)", (p.get("python") or {}).get("from_nff_s"))
-    row("before: `wt_read_file` + `rt_nff_capacity` + `rt_load_nff_counted` (CPU)",
+    row("the way before, with today's reader: `wt_read_file` + `rt_nff_capacity` + `rt_load_nff_counted` (CPU)",
         p["read_cpu_s"] + p["capacity_cpu_s"] + p["load_counted_cpu_s"])
     A("")
     A("Steps alone (CPU): mapping %.3f s (reading into memory, as before: %.3f s), the capacity scan "

@@ -8,9 +8,10 @@
  * 87 MB) to a temporary file (or PATH, kept), never committed.
  *
  * The bar, wall time per pass: `cat FILE > /dev/null` with a warm page
- * cache, and `dd if=FILE of=/dev/null bs=1M iflag=direct`, the disk's own
- * speed (O_DIRECT passes the page cache by; where the file system refuses
- * it, "direct_s" is null).
+ * cache (and cat's CPU time, user + system, which load stretches less),
+ * and `dd if=FILE of=/dev/null bs=1M iflag=direct`, the disk's own speed
+ * (O_DIRECT passes the page cache by; where the file system refuses it,
+ * "direct_s" is null).
  *
  * Ours, per pass: the CLI's way from file to loaded scene (wt_map_file,
  * rt_nff_capacity_bound, rt_load_nff_counted into a block sized by it;
@@ -25,6 +26,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <sys/resource.h>
 #include "whitted_tools.h"
 #include "bench_time.h"
 
@@ -33,6 +35,16 @@ static double wall_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* CPU time (user + system) of the children that have ended: cat's own
+ * cost, which a loaded machine does not stretch as it does wall time. */
+static double children_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
 }
 
 static double height(double x, double y)
@@ -67,7 +79,8 @@ int main(int argc, char **argv)
     const char *file = NULL, *keep = NULL;
     char tmp[] = "/tmp/parse_bench_XXXXXX", err[512], cmd[1200], dd[1200];
     double t_read[MAX_PASSES], t_map[MAX_PASSES], t_cap[MAX_PASSES], t_bound[MAX_PASSES], t_load[MAX_PASSES],
-        t_load2[MAX_PASSES], t_cat[MAX_PASSES], t_dd[MAX_PASSES], t_ours[MAX_PASSES], t_ours_cpu[MAX_PASSES];
+        t_load2[MAX_PASSES], t_cat[MAX_PASSES], t_dd[MAX_PASSES], t_ours[MAX_PASSES], t_ours_cpu[MAX_PASSES],
+        t_cat_cpu[MAX_PASSES];
     size_t len = 0, bytes;
     char *text = NULL;
     void *mem;
@@ -96,9 +109,10 @@ int main(int argc, char **argv)
     snprintf(dd, sizeof dd, "dd if='%s' of=/dev/null bs=1M iflag=direct 2>/dev/null", file);
     if (system(cmd)) { fprintf(stderr, "parse_bench: cat failed\n"); return 1; } /* warm the cache */
     for (p = 0; p < passes; p++) {
-        double t0 = wall_s();
+        double t0 = wall_s(), k0 = children_s();
         if (system(cmd)) return 1;
         t_cat[p] = wall_s() - t0;
+        t_cat_cpu[p] = children_s() - k0;
         t0 = wall_s();
         if (direct_ok && system(dd)) direct_ok = 0;
         t_dd[p] = wall_s() - t0;
@@ -153,6 +167,7 @@ int main(int argc, char **argv)
         t_ours[p] = wall_s() - w0;
     }
     {
+        double cat_cpu = median(t_cat_cpu, passes);
         double cat = median(t_cat, passes), ddm = median(t_dd, passes), rd = median(t_read, passes);
         double c = median(t_cap, passes), b = median(t_bound, passes), l = median(t_load, passes);
         double l2 = median(t_load2, passes), mp = median(t_map, passes);
@@ -163,11 +178,13 @@ int main(int argc, char **argv)
         if (direct_ok) snprintf(ratio, sizeof ratio, "%.2f", ours_cpu / ddm);
         else snprintf(ratio, sizeof ratio, "null");
         printf("{\"file\": \"%s\", \"bytes\": %zu, \"triangles\": %u, \"passes\": %d, \"cat_wall_s\": %.4f, "
+               "\"cat_cpu_s\": %.4f, "
                "\"direct_s\": %s, \"ours_wall_s\": %.4f, \"ours_cpu_s\": %.4f, \"map_cpu_s\": %.4f, "
                "\"bound_cpu_s\": %.4f, \"load_counted_cpu_s\": %.4f, "
                "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
                "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s, \"ours_MB_s\": %.1f}\n",
-               keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, direct, ours,
+               keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, cat_cpu, direct,
+               ours,
                ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, ratio, (double)len / ours_cpu * 1e-6);
     }
     if (file == tmp) remove(tmp);
