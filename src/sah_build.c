@@ -318,7 +318,7 @@ static FORCE_INLINE __m128 leaf_cost3(__m128i t, __m128i sp, __m128i n)
 /* Leaf costs by what a range holds: one kind of triangles (blocks), of
  * spheres, of neither, or mixed (per-bin kind counts).  Each is
  * leaf_cost3 of the counts that range gives, its cases folded: spheres
- * cost 3 per block where that is below one per sphere (n > 1 follows),
+ * cost SPH4_COST per block where that is below one per sphere and n > 1,
  * else n (n + 4 * 0). */
 enum { LC_TRI, LC_SPH, LC_OTHER, LC_MIXED };
 static FORCE_INLINE __m128 lc_of(int mode, __m128i t, __m128i sp, __m128i n)
@@ -331,7 +331,8 @@ static FORCE_INLINE __m128 lc_of(int mode, __m128i t, __m128i sp, __m128i n)
     if (mode == LC_TRI) return blocks;
     {
         __m128 fn = _mm_cvtepi32_ps(n), sph = _mm_mul_ps(_mm_set1_ps(SPH4_COST), blocks);
-        return sel(_mm_cmplt_ps(sph, fn), sph, fn);
+        __m128 many = _mm_castsi128_ps(_mm_cmpgt_epi32(n, _mm_set1_epi32(1)));
+        return sel(_mm_and_ps(many, _mm_cmplt_ps(sph, fn)), sph, fn);
     }
 }
 /* The left side's cost of every plane (area times leaf cost) in a first
