@@ -143,7 +143,17 @@ rt_status wt_render_region(const rt_scene *s, const rt_camera *cam, const rt_set
     return e;
 }
 
-/* ---- rt_task_runner on pthreads: the build's tasks (rt_scene_commit_parallel) */
+/* ---- rt_task_runner on pthreads: the build's tasks (rt_scene_commit_parallel).
+ * A commit calls the runner a few dozen times (each level of the tree's
+ * top, each chunked pass), so the threads are made once and kept: a
+ * pool of workers that sleep on a condition variable between calls.  A
+ * call takes the pool for itself (one call at a time; a call that finds
+ * it taken, from another thread, makes its own threads as before), wakes
+ * as many workers as its thread count asks for, runs tasks itself too,
+ * and returns when every task has run and every worker that joined has
+ * left.  Tasks are handed out by a shared counter, as before. */
+
+#define POOL_MAX 255
 
 typedef struct {
     rt_task_fn fn;
@@ -152,9 +162,8 @@ typedef struct {
     pthread_mutex_t lock;
 } task_pool;
 
-static void *task_worker(void *arg)
+static void run_tasks(task_pool *p)
 {
-    task_pool *p = arg;
     for (;;) {
         int32_t i;
         pthread_mutex_lock(&p->lock);
@@ -163,24 +172,134 @@ static void *task_worker(void *arg)
         if (i < 0) break;
         p->fn(p->ctx, i);
     }
+}
+
+static void *task_worker(void *arg)
+{
+    run_tasks(arg);
     return NULL;
 }
 
-void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
+/* The old way: threads made for this call alone. */
+static void run_own_threads(rt_task_fn fn, void *ctx, int32_t count, int32_t threads)
 {
-    pthread_t tids[256];
+    pthread_t tids[POOL_MAX + 1];
     task_pool p;
-    int32_t threads = ud ? *(const int32_t *)ud : 0, started = 0, i;
-    if (threads <= 0) threads = wt_cpu_count();
-    if (threads > count) threads = count;
-    if (threads > 256) threads = 256;
+    int32_t started = 0, i;
     p.fn = fn; p.ctx = ctx; p.count = count; p.next = 0;
     pthread_mutex_init(&p.lock, NULL);
     for (i = 1; i < threads; i++)
         if (pthread_create(&tids[started], NULL, task_worker, &p) == 0) started++;
-    task_worker(&p);
+    run_tasks(&p);
     for (i = 0; i < started; i++) pthread_join(tids[i], NULL);
     pthread_mutex_destroy(&p.lock);
+}
+
+static struct {
+    pthread_mutex_t busy;        /* held by the call that uses the pool */
+    pthread_mutex_t lock;        /* the fields below */
+    pthread_cond_t wake, done;
+    task_pool *job;
+    uint32_t generation;         /* a new job */
+    int32_t count;               /* threads made */
+    int32_t want, joined, left;  /* this job: workers asked for, come, gone */
+    int quit;
+    pthread_t tids[POOL_MAX];
+} crew = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, PTHREAD_COND_INITIALIZER,
+          NULL, 0, 0, 0, 0, 0, 0, {0}};
+
+static void *pool_worker(void *arg)
+{
+    uint32_t seen = 0;
+    (void)arg;
+    pthread_mutex_lock(&crew.lock);
+    for (;;) {
+        task_pool *job;
+        while (!crew.quit && (crew.generation == seen || crew.joined >= crew.want)) {
+            seen = crew.generation;
+            pthread_cond_wait(&crew.wake, &crew.lock);
+        }
+        if (crew.quit) break;
+        seen = crew.generation;
+        job = crew.job;
+        crew.joined++;
+        pthread_mutex_unlock(&crew.lock);
+        run_tasks(job);
+        pthread_mutex_lock(&crew.lock);
+        if (++crew.left == crew.joined) pthread_cond_signal(&crew.done);
+    }
+    pthread_mutex_unlock(&crew.lock);
+    return NULL;
+}
+
+/* A child of fork has none of the parent's workers (and the pool is not
+ * busy there: only the forking thread lives on). */
+static void pool_forked(void)
+{
+    pthread_mutex_init(&crew.busy, NULL);
+    pthread_mutex_init(&crew.lock, NULL);
+    pthread_cond_init(&crew.wake, NULL);
+    pthread_cond_init(&crew.done, NULL);
+    crew.count = 0;
+    crew.job = NULL;
+    crew.want = crew.joined = crew.left = 0;
+}
+static pthread_once_t pool_once = PTHREAD_ONCE_INIT;
+static void pool_init(void) { pthread_atfork(NULL, NULL, pool_forked); }
+
+/* At exit (or unload) the idle pool's workers are stopped and joined. */
+__attribute__((destructor)) static void pool_stop(void)
+{
+    int32_t i, n;
+    if (pthread_mutex_trylock(&crew.busy) != 0) return;
+    pthread_mutex_lock(&crew.lock);
+    crew.quit = 1;
+    n = crew.count;
+    pthread_cond_broadcast(&crew.wake);
+    pthread_mutex_unlock(&crew.lock);
+    for (i = 0; i < n; i++) pthread_join(crew.tids[i], NULL);
+    crew.count = 0;
+    pthread_mutex_unlock(&crew.busy);
+}
+
+void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
+{
+    task_pool p;
+    int32_t threads = ud ? *(const int32_t *)ud : 0;
+    if (threads <= 0) threads = wt_cpu_count();
+    if (threads > count) threads = count;
+    if (threads > POOL_MAX + 1) threads = POOL_MAX + 1;
+    if (threads <= 1) {
+        int32_t i;
+        for (i = 0; i < count; i++) fn(ctx, i);
+        return;
+    }
+    if (pthread_mutex_trylock(&crew.busy) != 0) {
+        run_own_threads(fn, ctx, count, threads);
+        return;
+    }
+    pthread_once(&pool_once, pool_init);
+    p.fn = fn; p.ctx = ctx; p.count = count; p.next = 0;
+    pthread_mutex_init(&p.lock, NULL);
+    pthread_mutex_lock(&crew.lock);
+    while (!crew.quit && crew.count < threads - 1 &&
+           pthread_create(&crew.tids[crew.count], NULL, pool_worker, NULL) == 0)
+        crew.count++;
+    crew.job = &p;
+    crew.want = threads - 1;
+    crew.joined = crew.left = 0;
+    crew.generation++;
+    pthread_cond_broadcast(&crew.wake);
+    pthread_mutex_unlock(&crew.lock);
+    run_tasks(&p);
+    /* No worker joins from here on; wait for those that did. */
+    pthread_mutex_lock(&crew.lock);
+    crew.want = 0;
+    while (crew.left < crew.joined) pthread_cond_wait(&crew.done, &crew.lock);
+    crew.job = NULL;
+    pthread_mutex_unlock(&crew.lock);
+    pthread_mutex_destroy(&p.lock);
+    pthread_mutex_unlock(&crew.busy);
 }
 
 static int32_t build_threads = 0;
