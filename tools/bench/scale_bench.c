@@ -319,36 +319,28 @@ static void timing_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
 }
 
 /* The critical path of a two-thread build in thread CPU time, which the
- * machine's load does not stretch: each runner call on two threads
- * (wt_task_runner: this one and a worker, tasks handed out one by one)
- * costs the larger of the two threads' CPU time in its tasks, and the
- * work between calls runs on this thread alone.  On two idle cores the
- * build's wall time would be about that; on a loaded machine a
- * descheduled thread leaves its tasks to the other, so the model errs on
- * the slow side. */
-typedef struct {
-    rt_task_fn fn;
-    void *ctx;
-    pthread_t caller;
-    double cpu[2];   /* the caller's tasks, the worker's (one worker: no lock) */
-} crit_call;
-static double crit_tasks_s, crit_main_s;
-static void crit_task(void *arg, int32_t i)
-{
-    crit_call *c = arg;
-    double t0 = cpu_s();
-    c->fn(c->ctx, i);
-    c->cpu[!pthread_equal(pthread_self(), c->caller)] += cpu_s() - t0;
-}
+ * machine's load does not stretch: each runner call's tasks run here one
+ * after another, each timed, and are scheduled as wt_task_runner hands
+ * them out (in order, each to the thread that is free first); the call
+ * costs the busier thread's total, and the work between calls runs on
+ * this thread alone.  On two idle cores the build's wall time would be
+ * about that, plus what the model leaves out: waking the workers and the
+ * two threads sharing the memory bus.  (Two real threads measured this
+ * way gave a load-dependent answer: under load the worker often started
+ * after the caller had taken every task.) */
+static double crit_tasks_s, crit_main_s, crit_total_s;
 static void crit_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
 {
-    crit_call c;
-    int32_t two = 2;
+    double busy[2] = {0, 0}, t0 = cpu_s();
+    int32_t i;
     (void)ud;
-    c.fn = fn; c.ctx = ctx; c.caller = pthread_self(); c.cpu[0] = c.cpu[1] = 0;
-    wt_task_runner(&two, crit_task, &c, count);
-    crit_main_s += c.cpu[0];
-    crit_tasks_s += c.cpu[0] > c.cpu[1] ? c.cpu[0] : c.cpu[1];
+    for (i = 0; i < count; i++) {
+        double a = cpu_s();
+        fn(ctx, i);
+        busy[busy[1] < busy[0]] += cpu_s() - a;
+    }
+    crit_main_s += cpu_s() - t0;
+    crit_tasks_s += busy[0] > busy[1] ? busy[0] : busy[1];
 }
 
 /* threads 0: rt_scene_commit timed in thread CPU time; -2: the critical
@@ -400,7 +392,8 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     if (threads == -2) {
         crit_tasks_s = crit_main_s = 0;
         if (rt_scene_commit_parallel(o->s, crit_runner, NULL) != RT_OK) return -1;
-        *build_s = (cpu_s() - t1 - crit_main_s) + crit_tasks_s;
+        crit_total_s = cpu_s() - t1;
+        *build_s = (crit_total_s - crit_main_s) + crit_tasks_s;
         return 0;
     }
     if (threads < 0) {
@@ -777,7 +770,7 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
         printf(", \"threads\": %d, \"ours_build_wall_1t_s\": %.6f, \"ours_build_wall_s\": %.6f", (int)threads,
                median(w1, passes), median(wt, passes));
         {
-            double share[MAX_PASSES], total;
+            double share[MAX_PASSES], total, model[MAX_PASSES];
             for (i = 0; i < passes; i++) {
                 memset(&p, 0, sizeof p);
                 if (ours_build(&p, &g, -1, &dummy, &total)) return -1;
@@ -788,9 +781,12 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
             for (i = 0; i < passes; i++) {
                 memset(&p, 0, sizeof p);
                 if (ours_build(&p, &g, -2, &dummy, &share[i])) return -1;
+                model[i] = crit_total_s / share[i];
                 free(p.mem);
             }
-            printf(", \"ours_crit2_s\": %.6f", median(share, passes));
+            /* The model's speed-up: the same run's one-thread CPU time
+             * over its critical path. */
+            printf(", \"ours_crit2_s\": %.6f, \"ours_crit2_speedup\": %.3f", median(share, passes), median(model, passes));
         }
 #ifdef WITH_EMBREE
         printf(", \"embree_build_wall_1t_s\": %.6f, \"embree_build_wall_s\": %.6f", median(e1, passes),
