@@ -31,13 +31,88 @@
  * Cost: nothing per ray; 16 bytes of struct rt_scene; the commit pass is
  * one loop over the primitives, run only when a shift applies. */
 #include "scene_layout.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
+
+/* The box of the spheres, triangles and mesh vertices, the bulk of a big
+ * scene: in chunk tasks (min and max, the same in any order), the
+ * triangles and vertices in float (their min and max are the floats'
+ * own, exactly as in double), a sphere's c -+ r in double as below. */
+#define BOX_CHUNK 65536u
+#define BOX_CHUNKS 64u
+typedef struct {
+    const rt_scene *s;
+    uint32_t n, chunks;
+    double lo[BOX_CHUNKS][3], hi[BOX_CHUNKS][3];
+} box_job;
+
+static void box_task(void *ctx, int32_t c)
+{
+    box_job *j = ctx;
+    const rt_scene *s = j->s;
+    uint32_t i = (uint32_t)((uint64_t)j->n * (uint32_t)c / j->chunks);
+    uint32_t e = (uint32_t)((uint64_t)j->n * ((uint32_t)c + 1) / j->chunks), ns = s->used.spheres;
+    uint32_t nt = s->used.triangles;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    float flo[3] = {INFINITY, INFINITY, INFINITY}, fhi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int a;
+#define FGROW(v)                                   \
+    do {                                           \
+        if ((v).x < flo[0]) flo[0] = (v).x;        \
+        if ((v).x > fhi[0]) fhi[0] = (v).x;        \
+        if ((v).y < flo[1]) flo[1] = (v).y;        \
+        if ((v).y > fhi[1]) fhi[1] = (v).y;        \
+        if ((v).z < flo[2]) flo[2] = (v).z;        \
+        if ((v).z > fhi[2]) fhi[2] = (v).z;        \
+    } while (0)
+    for (; i < e && i < ns; i++) {   /* before the build: the spheres as added */
+        const prim_sphere *p = &s->sphere_stage[i];
+        double q[3], r = p->r;
+        q[0] = p->c.x; q[1] = p->c.y; q[2] = p->c.z;
+        for (a = 0; a < 3; a++) {
+            if (q[a] - r < lo[a]) lo[a] = q[a] - r;
+            if (q[a] + r > hi[a]) hi[a] = q[a] + r;
+        }
+    }
+#if CONFIG_SSE2
+    {
+        /* Four floats from each vertex on: x, y, z and one lane unused. */
+        __m128 mlo = _mm_set1_ps(INFINITY), mhi = _mm_set1_ps(-INFINITY);
+        float l4[4], h4[4];
+        for (; i < e && i < ns + nt; i++) {
+            const prim_triangle *t = &s->triangle_stage[i - ns];
+            __m128 p = _mm_loadu_ps(&t->v0.x), q = _mm_loadu_ps(&t->v1.x), r = _mm_loadu_ps(&t->v2.x);
+            mlo = _mm_min_ps(mlo, _mm_min_ps(p, _mm_min_ps(q, r)));
+            mhi = _mm_max_ps(mhi, _mm_max_ps(p, _mm_max_ps(q, r)));
+        }
+        _mm_storeu_ps(l4, mlo);
+        _mm_storeu_ps(h4, mhi);
+        for (a = 0; a < 3; a++) { flo[a] = l4[a]; fhi[a] = h4[a]; }
+    }
+#else
+    for (; i < e && i < ns + nt; i++) {
+        const prim_triangle *t = &s->triangle_stage[i - ns];
+        FGROW(t->v0);
+        FGROW(t->v1);
+        FGROW(t->v2);
+    }
+#endif
+    for (; i < e; i++) FGROW(s->mesh_vertices[i - ns - nt]);
+#undef FGROW
+    for (a = 0; a < 3; a++) {
+        j->lo[c][a] = lo[a] < flo[a] ? lo[a] : flo[a];
+        j->hi[c][a] = hi[a] > fhi[a] ? hi[a] : fhi[a];
+    }
+}
 
 /* Per axis: the shift, or 0 where the box centre is within 4 P of 0. */
-static int choose_shift(const rt_scene *s, double shift[3])
+static int choose_shift(const rt_scene *s, const sah_runner *run, double shift[3])
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, e = 0, step;
     uint32_t i, k;
     int a, any = 0;
+    box_job job;
 #define GROW(x, y, z, r)                                                                         \
     do {                                                                                         \
         double q_[3];                                                                            \
@@ -47,14 +122,16 @@ static int choose_shift(const rt_scene *s, double shift[3])
             if (q_[a] + (r) > hi[a]) hi[a] = q_[a] + (r);                                        \
         }                                                                                        \
     } while (0)
-    for (i = 0; i < s->used.spheres; i++)   /* before the build: the spheres as added */
-        GROW(s->sphere_stage[i].c.x, s->sphere_stage[i].c.y, s->sphere_stage[i].c.z, s->sphere_stage[i].r);
-    for (i = 0; i < s->used.triangles; i++) {
-        const prim_triangle *t = &s->triangle_stage[i];
-        GROW(t->v0.x, t->v0.y, t->v0.z, 0.0);
-        GROW(t->v1.x, t->v1.y, t->v1.z, 0.0);
-        GROW(t->v2.x, t->v2.y, t->v2.z, 0.0);
-    }
+    job.s = s;
+    job.n = s->used.spheres + s->used.triangles + s->used.mesh_vertices;
+    job.chunks = job.n / BOX_CHUNK + 1;
+    if (job.chunks > BOX_CHUNKS) job.chunks = BOX_CHUNKS;
+    rti_sah_run(run, box_task, &job, (int32_t)job.chunks);
+    for (k = 0; k < job.chunks; k++)
+        for (a = 0; a < 3; a++) {
+            if (job.lo[k][a] < lo[a]) lo[a] = job.lo[k][a];
+            if (job.hi[k][a] > hi[a]) hi[a] = job.hi[k][a];
+        }
     for (i = 0; i < s->used.polygons; i++) {
         const prim_polygon *p = &s->polygons[i];
         uint32_t m = p->count + (uint32_t)polygon_is_star(p);   /* a star's centre comes first */
@@ -70,8 +147,6 @@ static int choose_shift(const rt_scene *s, double shift[3])
         GROW(c->base.x + (double)c->axis.x * c->height, c->base.y + (double)c->axis.y * c->height,
              c->base.z + (double)c->axis.z * c->height, r);
     }
-    for (i = 0; i < s->used.mesh_vertices; i++)
-        GROW(s->mesh_vertices[i].x, s->mesh_vertices[i].y, s->mesh_vertices[i].z, 0.0);
 #undef GROW
     for (a = 0; a < 3; a++) {
         shift[a] = 0;
@@ -120,14 +195,14 @@ static void star_again(rt_scene *s, prim_polygon *p)
     }
 }
 
-void rti_scene_recentre(rt_scene *s)
+void rti_scene_recentre(rt_scene *s, const sah_runner *run)
 {
     double sh[3];
     rt_vec3 o;
     uint32_t i, k;
     /* Chosen once, at the first commit that applies one: later updates
      * (update.c) arrive in world coordinates and are moved by origin. */
-    if (s->recentred || !choose_shift(s, sh)) return;
+    if (s->recentred || !choose_shift(s, run, sh)) return;
     /* Not yet with instances: their maps take mesh space (which moves with
      * the mesh's vertices) to world space, and moving both exactly needs
      * b - o + A o, which rounds.  Such a scene stays where it is. */

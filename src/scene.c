@@ -757,7 +757,7 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     runner.ud = ud;
     /* Before anything is built from the coordinates; rti_bvh_build cannot
      * fail once the scene is valid, so the shift needs no undo. */
-    rti_scene_recentre(s);
+    rti_scene_recentre(s, &runner);
     rti_mesh_build_all(s, &runner);
     rti_group_build_all(s);
     rti_instance_bounds_all(s);

@@ -173,8 +173,9 @@ rt_status rti_scene_full(rt_scene *s, const char *what, const char *field, uint3
 
 /* ---- recentre.c: at commit, a scene far from the origin is moved next
  * to it exactly (per axis by a multiple of a power of two above its
- * extent, only where it is 4 or more such steps away); sets origin. */
-void rti_scene_recentre(rt_scene *s);
+ * extent, only where it is 4 or more such steps away); sets origin.  The
+ * box it looks at is found in tasks through run. */
+void rti_scene_recentre(rt_scene *s, const sah_runner *run);
 
 /* ---- settings.c */
 rt_status rti_settings_check(const rt_settings *set, char *msg, size_t msg_size);
