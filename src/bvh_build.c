@@ -47,19 +47,28 @@ static float node_area(const bvh_node *n)
  * numbering, like the tree, does not depend on the runner. */
 #define COLLAPSE_TASKS 64
 
-/* The binary nodes wide node b2 gathers, in c; their count. */
+/* The binary nodes wide node b2 gathers, in c; their count.  Each
+ * child's area is found once (a leaf's as -1: never opened). */
+static float open_area(const bvh_node *n) { return n->count ? -1.0f : node_area(n); }
 static int open_node(const bvh_node *bn, uint32_t b2, uint32_t c[NODE_W])
 {
+    float ar[NODE_W];
     int k = 2, i;
     c[0] = bn[b2].index; c[1] = bn[b2].index + 1;
+    ar[0] = open_area(&bn[c[0]]);
+    ar[1] = open_area(&bn[c[1]]);
     while (k < NODE_W) {
         int best = -1;
         float area = -1;
+        uint32_t o;
         for (i = 0; i < k; i++)
-            if (!bn[c[i]].count && node_area(&bn[c[i]]) > area) { area = node_area(&bn[c[i]]); best = i; }
+            if (ar[i] > area) { area = ar[i]; best = i; }
         if (best < 0) break;
-        c[k++] = bn[c[best]].index + 1;
-        c[best] = bn[c[best]].index;
+        o = bn[c[best]].index;
+        c[k] = o + 1;
+        c[best] = o;
+        ar[k++] = open_area(&bn[o + 1]);
+        ar[best] = open_area(&bn[o]);
     }
     return k;
 }
