@@ -180,7 +180,7 @@ static void collapse(rt_scene *s, const sah_runner *run)
  * offsets in node order, and each fills its own (the same pool, unit
  * for unit, as one pass in node order), unless the blocks would not all
  * fit: then one pass packs until the pool is full. */
-#define PACK_NODES 2048u
+#define PACK_NODES 256u
 #define PACK_CHUNKS 256u
 
 /* Pool units slot k's leaf takes as blocks (0: it stays refs). */
