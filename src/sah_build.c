@@ -220,6 +220,13 @@ static int bins_for(uint32_t n) { return n < BINS ? (int)n + 1 : BINS; }
 #define CHUNK 16384u
 #define PAR_MIN (2u * CHUNK)
 #define MAX_CHUNKS 32u
+/* Bins merge to the same counts and boxes from any chunks, so a range
+ * that a caller with a runner splits (a mesh's root node opens several
+ * below PAR_MIN one after another) is binned in chunks of BIN_CHUNK from
+ * BIN_PAR_MIN on; its partition stays one pass (chunks would change the
+ * order). */
+#define BIN_CHUNK 4096u
+#define BIN_PAR_MIN (2u * BIN_CHUNK)
 
 /* Counts bin by bin, the three axes side by side (and a fourth lane
  * unused), so the sweep takes all three axes at once. */
@@ -489,7 +496,7 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
         p->scale[axis] = ext > 0 ? (float)nb / ext : 0;
     }
     binner_init(&q, cb, p->scale, nb);
-    if (end - begin < PAR_MIN) {
+    if (end - begin < PAR_MIN && (end - begin < BIN_PAR_MIN || !run || !run->fn)) {
         sah_bins B;
         bins_clear(&B, nb, one_kind);
         bins_fill(&B, &q, boxes, refs, begin, end, one_kind);
@@ -503,7 +510,8 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
         uint32_t c;
         j = &job;
         j->boxes = boxes; j->refs = refs; j->begin = begin; j->n = end - begin;
-        j->chunks = chunk_count(end - begin); j->nb = nb; j->one_kind = one_kind; j->q = q;
+        j->chunks = end - begin < PAR_MIN ? (end - begin) / BIN_CHUNK : chunk_count(end - begin);
+        j->nb = nb; j->one_kind = one_kind; j->q = q;
         rti_sah_run(run, bin_chunk, j, (int32_t)j->chunks);
         for (c = 1; c < j->chunks; c++) bins_merge(&j->bins[0], &j->bins[c], nb, one_kind);
         bins_sweep(&j->bins[0], nb, one_kind, tris, sphs, p);
