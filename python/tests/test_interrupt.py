@@ -4,6 +4,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -17,7 +18,11 @@ from conftest import INSTALLED, PYDIR
 # its own SIGINT; the last KeyboardInterrupt is let out.
 ROUNDS = 3
 LONG = r"""
-import sys, threading, time, whitted
+import signal, sys, threading, time, whitted
+# Python maps SIGINT to KeyboardInterrupt only when SIGINT was not ignored
+# at start; a test run from a background job (`make test &`) inherits it
+# ignored, so set the default handler a terminal's Python has.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 s = whitted.Scene.builtin("default")
 small = s.render(16, 12)
 seen = []
@@ -57,6 +62,10 @@ def _interrupt(mode):
     p = subprocess.Popen([sys.executable, "-c", LONG, mode], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, env=env)
     lines, times = [], []
+    # A render that ignores SIGINT would keep readline() waiting for
+    # minutes: kill it then, so the test fails instead of hanging.
+    watchdog = threading.Timer(120, p.kill)
+    watchdog.start()
     try:
         for _ in range(ROUNDS):
             line = p.stdout.readline()
@@ -69,6 +78,7 @@ def _interrupt(mode):
         out, err = p.communicate(timeout=30)
         return times, p.returncode, "".join(lines) + out, err
     finally:
+        watchdog.cancel()
         if p.poll() is None:
             p.kill()
 
@@ -165,10 +175,18 @@ def test_progress_argument_is_checked():
         whitted.Scene.builtin().render(8, 8, progress="yes")
 
 
-def test_sigint_stops_a_long_batch_query():
+@pytest.fixture
+def default_sigint():
+    """Python's own SIGINT handler for the test, even when the run
+    inherited SIGINT ignored (a background job), and the old one after."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+def test_sigint_stops_a_long_batch_query(default_sigint):
     # 3M rays into SPD balls3 (7382 spheres): seconds of work in chunks of
     # 16384 rays; SIGINT as soon as the C calls are under way.
-    import threading
     from conftest import scenes_dir
     s = whitted.Scene.from_nff(os.path.join(scenes_dir(), "spd", "sizes", "balls3.nff"))
     rng = np.random.default_rng(0)
