@@ -59,7 +59,8 @@ KIND_TABLE(KIND_ADAPTERS, KIND_POOL_NONE)
 
 /* ---- the adapters of the OWN, OWN_ANY and WALK rows */
 /* Spheres: the four standard kernels on the sphere sphere_get puts
- * together (from its block lane after commit, scene_layout.h). */
+ * together (scene_layout.h); the ray tests and the surface, which run
+ * only on committed scenes, take its block lane directly. */
 static inline void kind_sphere_bounds(const rt_scene *s, uint32_t i, bvh_box *b)
 {
     prim_sphere p = sphere_get(s, i);
@@ -68,17 +69,17 @@ static inline void kind_sphere_bounds(const rt_scene *s, uint32_t i, bvh_box *b)
 static inline int kind_sphere_intersect(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax,
                                         hit_rec *h)
 {
-    prim_sphere p = sphere_get(s, i);
+    prim_sphere p = sphere_lane(s, i);
     return rti_sphere_intersect(&p, r, tmin, tmax, h);
 }
 static inline int kind_sphere_crossings(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax)
 {
-    prim_sphere p = sphere_get(s, i);
+    prim_sphere p = sphere_lane(s, i);
     return rti_sphere_crossings(&p, r, tmin, tmax);
 }
 static inline void kind_sphere_surface(const rt_scene *s, uint32_t i, const hit_rec *h, hit_surface *o)
 {
-    prim_sphere p = sphere_get(s, i);
+    prim_sphere p = sphere_lane(s, i);
     rti_sphere_surface(&p, h, o);
 }
 
@@ -112,18 +113,18 @@ static inline void kind_triangle_bounds(const rt_scene *s, uint32_t i, bvh_box *
 static inline int kind_triangle_intersect(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax,
                                           hit_rec *h)
 {
-    prim_triangle t = triangle_get(s, i);
+    prim_triangle t = triangle_lane(s, i);
     return rti_triangle_intersect(&t, r, tmin, tmax, h);
 }
 static inline int kind_triangle_crossings(const rt_scene *s, uint32_t i, const ray_ctx *r, float tmin, float tmax)
 {
     hit_rec tmp;
-    prim_triangle t = triangle_get(s, i);
+    prim_triangle t = triangle_lane(s, i);
     return rti_triangle_crossing(&t, r, tmin, tmax, &tmp);
 }
 static inline void kind_triangle_surface(const rt_scene *s, uint32_t i, const hit_rec *h, hit_surface *o)
 {
-    prim_triangle t = triangle_get(s, i);
+    prim_triangle t = triangle_lane(s, i);
     rti_triangle_surface(&t, s->normals, h, o);
 }
 

@@ -85,32 +85,44 @@ struct rt_scene {
     char error[SCENE_ERROR_BYTES];
 };
 
-/* Sphere i as its kernels take it: from its block lane once commit has
- * given it one, before that from the copy it was added as. */
+/* Sphere i's geometry (c, r, flags) from its block lane: for the ray
+ * tests and hit completion, which only run on a committed scene. */
+static inline prim_sphere sphere_lane(const rt_scene *s, uint32_t i)
+{
+    uint32_t at = s->spheres[i].at, l = at & 3u;
+    const sph4_block *b = (const sph4_block *)(const void *)&s->pool[at >> 2];
+    prim_sphere p;
+    p.c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
+    p.r = fabsf(b->r[l]);
+    p.flags = b->r[l] < 0 ? SPHERE_INSIDE_ONLY : 0u;
+    p.object = p.material = 0;
+    return p;
+}
+/* Sphere i as its kernels take it, whole: from its block lane once commit
+ * has given it one, before that from the copy it was added as. */
 static inline prim_sphere sphere_get(const rt_scene *s, uint32_t i)
 {
     const sphere_rec *q = &s->spheres[i];
-    prim_sphere p;
-    if (s->in_lanes) {
-        const sph4_block *b = (const sph4_block *)(const void *)&s->pool[q->at >> 2];
-        uint32_t l = q->at & 3u;
-        p.c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
-        p.r = fabsf(b->r[l]);
-        p.flags = b->r[l] < 0 ? SPHERE_INSIDE_ONLY : 0u;
-    } else {
-        p = s->sphere_stage[i];
-    }
+    prim_sphere p = s->in_lanes ? sphere_lane(s, i) : s->sphere_stage[i];
     p.object = q->object;
     p.material = q->material;
     return p;
 }
-/* Triangle i's vertices, object, material and normals (as sphere_get). */
-static inline prim_triangle triangle_get(const rt_scene *s, uint32_t i)
+/* Triangle i's vertices from its block lane (as sphere_lane), with its
+ * normals index, and whole (as sphere_get). */
+static inline prim_triangle triangle_lane(const rt_scene *s, uint32_t i)
 {
     const triangle_rec *q = &s->triangles[i];
     prim_triangle t;
-    if (s->in_lanes) tri4_lane_get((const tri4_block *)(const void *)&s->pool[q->at >> 2], (int)(q->at & 3u), &t);
-    else t = s->triangle_stage[i];
+    tri4_lane_get((const tri4_block *)(const void *)&s->pool[q->at >> 2], (int)(q->at & 3u), &t);
+    t.object = t.material = 0;
+    t.normals = q->normals;
+    return t;
+}
+static inline prim_triangle triangle_get(const rt_scene *s, uint32_t i)
+{
+    const triangle_rec *q = &s->triangles[i];
+    prim_triangle t = s->in_lanes ? triangle_lane(s, i) : s->triangle_stage[i];
     t.object = q->object;
     t.material = q->material;
     t.normals = q->normals;

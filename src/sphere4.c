@@ -36,7 +36,7 @@ static inline int pick_root(int inside_only, float t0, float t1, float tmin, flo
 #ifdef USE_SSE
 /* Both roots per lane (t0 <= t1, as rti_sphere_roots orders them); the mask
  * has the lanes whose line meets the sphere. */
-static int sph4_roots(const sph4_block *b, const ray_ctx *r, float t0[4], float t1[4])
+static FORCE_INLINE int sph4_roots(const sph4_block *b, const ray_ctx *r, float t0[4], float t1[4])
 {
     const __m128 zero = _mm_setzero_ps(), sign = _mm_set1_ps(-0.0f);
     __m128 dx = _mm_set1_ps(r->d.x), dy = _mm_set1_ps(r->d.y), dz = _mm_set1_ps(r->d.z);
@@ -109,15 +109,57 @@ static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, 
 #define ROOTS(b, s, r, t0, t1) ((void)(s), sph4_roots(b, r, t0, t1))
 #endif
 
+#ifdef USE_SSE
+/* pick_lanes without its loop: each lane's root as pick_root takes it
+ * against tmax itself, then the least, the lower lane on equal t.  The
+ * same answer: a root pick_root refuses once an earlier lane has lowered
+ * tmax is not below that lane's (t1 >= t0), and one it would take there
+ * is the least so far.  Mask: the lanes with a root in range. */
+static FORCE_INLINE int sph4_candidates(const sph4_block *b, const float t0[4], const float t1[4], int m, float tmin,
+                                        float tmax, float t[4])
+{
+    __m128 lo = _mm_set1_ps(tmin), hi = _mm_set1_ps(tmax), a = _mm_loadu_ps(t0), c = _mm_loadu_ps(t1);
+    __m128 in0 = _mm_andnot_ps(_mm_cmplt_ps(_mm_load_ps(b->r), _mm_setzero_ps()),
+                               _mm_and_ps(_mm_cmpgt_ps(a, lo), _mm_cmplt_ps(a, hi)));
+    __m128 in1 = _mm_and_ps(_mm_cmpgt_ps(c, lo), _mm_cmplt_ps(c, hi));
+    _mm_storeu_ps(t, _mm_or_ps(_mm_and_ps(in0, a), _mm_andnot_ps(in0, c)));
+    return m & _mm_movemask_ps(_mm_or_ps(in0, in1));
+}
+#endif
+
 int rti_sph4_closest(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h)
 {
     float t0[4], t1[4];
     int m = ROOTS(b, s, r, t0, t1);
+#ifdef USE_SSE
+    static const signed char low[16] = {0, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
+    float t[4], bt;
+    int best, l;
+    if (!m || !(m = sph4_candidates(b, t0, t1, m, tmin, tmax, t))) return 0;
+    best = low[m];
+    bt = t[best];
+    for (m &= m - 1; m; m &= m - 1) {
+        l = low[m];
+        best = t[l] < bt ? l : best;
+        bt = t[l] < bt ? t[l] : bt;
+    }
+    h->t = bt;
+    h->ref = REF_MAKE(RT_KIND_SPHERE, b->sph[best]);
+    h->u = h->v = 0.0f;
+    return 1;
+#else
     return m ? pick_lanes(b, t0, t1, m, tmin, tmax, h) : 0;
+#endif
 }
 
 int rti_sph4_any(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float tmin, float tmax)
 {
+#ifdef USE_SSE
+    float t0[4], t1[4], t[4];
+    int m = ROOTS(b, s, r, t0, t1);
+    return m && sph4_candidates(b, t0, t1, m, tmin, tmax, t) != 0;   /* any lane in range is a hit */
+#else
     hit_rec h;
-    return rti_sph4_closest(b, s, r, tmin, tmax, &h);   /* any lane in range is a hit */
+    return rti_sph4_closest(b, s, r, tmin, tmax, &h);
+#endif
 }
