@@ -3,6 +3,9 @@
  * hint (made orthogonal here), `hither` is a near plane along the view
  * axis; and the thin lens round it (depth of field). */
 #include "shade.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
 
 rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int spd, camera_frame *f,
                             char *msg, size_t msg_size)
@@ -96,6 +99,42 @@ void rti_camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *di
     float len = v_len(d);
     *dir = v_scale(d, 1.0f / len);
     *tmin = f->hither * len;
+}
+
+/* Four at a time: lane by lane the operations of rti_camera_frame_ray in
+ * its order (products, sums, the square root and the division are IEEE
+ * in every lane), so the same bits. */
+void rti_camera_frame_row(const camera_frame *f, float px0, float py, int n, rt_vec3 *dirs, float *tmins)
+{
+    int i = 0;
+#if CONFIG_SSE2
+    const float y = (f->cy - py) * f->pitch;
+    const __m128 cx = _mm_set1_ps(f->cx), pitch = _mm_set1_ps(f->pitch), one = _mm_set1_ps(1.0f);
+    const __m128 wx = _mm_set1_ps(f->w.x), wy = _mm_set1_ps(f->w.y), wz = _mm_set1_ps(f->w.z);
+    const __m128 ux = _mm_set1_ps(f->u.x), uy = _mm_set1_ps(f->u.y), uz = _mm_set1_ps(f->u.z);
+    const __m128 vyx = _mm_set1_ps(f->v.x * y), vyy = _mm_set1_ps(f->v.y * y), vyz = _mm_set1_ps(f->v.z * y);
+    const __m128 hither = _mm_set1_ps(f->hither), p0 = _mm_set1_ps(px0);
+    for (; i + 4 <= n; i += 4) {
+        float ox[4], oy[4], oz[4], ot[4];
+        int k;
+        __m128 px = _mm_add_ps(p0, _mm_set_ps((float)(i + 3), (float)(i + 2), (float)(i + 1), (float)i));
+        __m128 x = _mm_mul_ps(_mm_sub_ps(px, cx), pitch);
+        __m128 dx = _mm_add_ps(wx, _mm_add_ps(_mm_mul_ps(ux, x), vyx));
+        __m128 dy = _mm_add_ps(wy, _mm_add_ps(_mm_mul_ps(uy, x), vyy));
+        __m128 dz = _mm_add_ps(wz, _mm_add_ps(_mm_mul_ps(uz, x), vyz));
+        __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz)));
+        __m128 inv = _mm_div_ps(one, len);
+        _mm_storeu_ps(ox, _mm_mul_ps(dx, inv));
+        _mm_storeu_ps(oy, _mm_mul_ps(dy, inv));
+        _mm_storeu_ps(oz, _mm_mul_ps(dz, inv));
+        _mm_storeu_ps(ot, _mm_mul_ps(hither, len));
+        for (k = 0; k < 4; k++) {
+            dirs[i + k].x = ox[k]; dirs[i + k].y = oy[k]; dirs[i + k].z = oz[k];
+            tmins[i + k] = ot[k];
+        }
+    }
+#endif
+    for (; i < n; i++) rti_camera_frame_ray(f, px0 + (float)i, py, &dirs[i], &tmins[i]);
 }
 
 void rti_camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin)

@@ -197,8 +197,7 @@ typedef struct { int skip, wait; } backoff;
 static int bundle_misses(const render_ctx *c, float px0, float py, int n, rt_vec3 *dirs, float *tmins, backoff *bo,
                          rt_stats *stats)
 {
-    int i;
-    for (i = 0; i < n; i++) rti_camera_frame_ray(&c->f, px0 + (float)i, py, &dirs[i], &tmins[i]);
+    rti_camera_frame_row(&c->f, px0, py, n, dirs, tmins);
     if (n < 2) return 0;
     if (bo->wait > 0) { bo->wait--; return 0; }
     if (rti_frustum_bundle_misses(c->sc.scene, c->f.eye, dirs, tmins, n, stats)) { bo->skip = 0; return 1; }

@@ -42,6 +42,9 @@ rt_status rti_camera_frame_init(const rt_camera *cam, int32_t w, int32_t h, int 
 /* The pinhole ray (from f->eye) through (px, py): what the eye-ray bundles
  * use, which are never built for an orthographic camera. */
 void rti_camera_frame_ray(const camera_frame *f, float px, float py, rt_vec3 *dir, float *tmin);
+/* The pinhole rays through (px0 + i, py), i < n, as rti_camera_frame_ray
+ * gives each, to the bit. */
+void rti_camera_frame_row(const camera_frame *f, float px0, float py, int n, rt_vec3 *dirs, float *tmins);
 /* Any kind: where the eye ray through (px, py) starts (the eye, or its
  * point on the orthographic image plane), its direction and tMin. */
 void rti_camera_frame_eye_ray(const camera_frame *f, float px, float py, rt_vec3 *origin, rt_vec3 *dir, float *tmin);
