@@ -22,7 +22,8 @@
 /* n is the unit normal on the side the new ray leaves towards. */
 rt_vec3 rti_offset_ray_origin(rt_vec3 p, rt_vec3 n)
 {
-    float e = REL_OFFSET * v_maxabs(p);
-    if (!(e > MIN_OFFSET)) e = MIN_OFFSET;
-    return v_madd(p, n, e);
+    /* shade.h's offset_ray_origin is this, inline: the same constants. */
+    typedef char same_offset[REL_OFFSET == 1.0f / 524288.0f && MIN_OFFSET == 1e-30f ? 1 : -1];
+    (void)sizeof(same_offset);
+    return offset_ray_origin(p, n);
 }

@@ -12,11 +12,7 @@ rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n)
  * reflection when that is negative (sin^2 theta_t > 1). */
 int rti_optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
 {
-    float ci = -v_dot(i, n);
-    float k = 1.0f - eta * eta * (1.0f - ci * ci);
-    if (k < 0) return 0;
-    *t = v_norm(v_add(v_scale(i, eta), v_scale(n, eta * ci - sqrtf(k))));
-    return 1;
+    return optics_refract(i, n, eta, t);
 }
 
 /* Schlick 1994: R0 + (1 - R0)(1 - cos)^5, with cos taken on the rarer side

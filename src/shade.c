@@ -36,7 +36,7 @@ static rt_vec3 spawn_origin(const shade_ctx *c, rt_vec3 p, rt_vec3 n, float *tmi
         return p;
     default:
         *tmin = 0.0f;
-        return rti_offset_ray_origin(p, n);
+        return offset_ray_origin(p, n);
     }
 }
 
@@ -269,7 +269,7 @@ static FORCE_INLINE int shade_hit(const shade_ctx *c, const pending *p, const ra
         float n1 = h.inside ? m->ior : 1.0f, n2 = h.inside ? 1.0f : m->ior;
         float cos_i = -v_dot(p->d, h.normal);
         rt_vec3 tdir;
-        int ok = rti_optics_refract(p->d, h.normal, n1 / n2, &tdir);
+        int ok = optics_refract(p->d, h.normal, n1 / n2, &tdir);
         if (ok && (m->flags & RT_MAT_FRESNEL) && !c->spd) {
             float F = c->set->fresnel == RT_FRESNEL_EXACT ? rti_optics_fresnel_exact(cos_i, n1, n2)
                                                          : rti_optics_schlick(cos_i, n1, n2);

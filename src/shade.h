@@ -16,6 +16,17 @@ rt_vec3 rti_optics_reflect(rt_vec3 i, rt_vec3 n);
 /* Refracts unit i through unit n (facing i) with eta = n1 / n2; 0 on total
  * internal reflection. */
 int rti_optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t);
+/* Snell: eta = n1/n2, cos_t^2 = 1 - eta^2 (1 - cos_i^2); total internal
+ * reflection when that is negative (sin^2 theta_t > 1).  Inline for the
+ * shading loop; rti_optics_refract is the same out of line. */
+static inline int optics_refract(rt_vec3 i, rt_vec3 n, float eta, rt_vec3 *t)
+{
+    float ci = -v_dot(i, n);
+    float k = 1.0f - eta * eta * (1.0f - ci * ci);
+    if (k < 0) return 0;
+    *t = v_norm(v_add(v_scale(i, eta), v_scale(n, eta * ci - sqrtf(k))));
+    return 1;
+}
 float rti_optics_schlick(float cos_i, float n1, float n2);
 float rti_optics_fresnel_exact(float cos_i, float n1, float n2);
 /* Unit t, b with (t, b, n) orthonormal (Duff et al. 2017). */
@@ -26,6 +37,14 @@ rt_vec3 rti_optics_lobe(rt_vec3 n, rt_vec3 t, rt_vec3 b, float e, float u, float
 
 /* ---- offset.c: where secondary rays start */
 rt_vec3 rti_offset_ray_origin(rt_vec3 p, rt_vec3 n);
+/* rti_offset_ray_origin inline, for the shading loop (offset.c says why
+ * 2^-19 of the largest coordinate, at least 1e-30). */
+static inline rt_vec3 offset_ray_origin(rt_vec3 p, rt_vec3 n)
+{
+    float e = (1.0f / 524288.0f) * v_maxabs(p);
+    if (!(e > 1e-30f)) e = 1e-30f;
+    return v_madd(p, n, e);
+}
 
 /* ---- camera.c */
 typedef struct {
