@@ -123,12 +123,44 @@ START_TEST(bundles_change_no_pixel)
 }
 END_TEST
 
+/* rti_camera_frame_row (four rays at a time) gives each ray exactly as
+ * rti_camera_frame_ray does, for random cameras, image sizes, rows and
+ * run lengths (the bundles take their directions from it). */
+START_TEST(camera_rows_are_single_rays)
+{
+    uint32_t g = 19;
+    int k;
+    for (k = 0; k < 400; k++) {
+        rt_camera cam = {0};
+        camera_frame f;
+        rt_vec3 dirs[16], d;
+        float tmins[16], tmin, px0, py;
+        int n = 1 + (int)(test_urand(&g) * 16) % 16, i, w = 1 + (int)(test_urand(&g) * 900), h = 1 + (int)(test_urand(&g) * 900);
+        cam.from = v3(urand_sym(&g) * 50, urand_sym(&g) * 50, urand_sym(&g) * 50);
+        cam.at = v3(urand_sym(&g), urand_sym(&g), urand_sym(&g));
+        cam.up = v3(urand_sym(&g), urand_sym(&g), urand_sym(&g));
+        cam.fov = 1 + (float)test_urand(&g) * 170;
+        cam.hither = (float)test_urand(&g) * 0.1f;
+        if (rti_camera_frame_init(&cam, w, h, k & 1, &f, NULL, 0) != RT_OK) continue;
+        px0 = (float)(int)(test_urand(&g) * w) + (k & 2 ? 0.5f : 0.0f);
+        py = (float)(int)(test_urand(&g) * h) + (k & 2 ? 0.5f : 0.0f);
+        rti_camera_frame_row(&f, px0, py, n, dirs, tmins);
+        for (i = 0; i < n; i++) {
+            rti_camera_frame_ray(&f, px0 + (float)i, py, &d, &tmin);
+            ck_assert_msg(memcmp(&d, &dirs[i], sizeof d) == 0 && memcmp(&tmin, &tmins[i], sizeof tmin) == 0,
+                          "camera %d ray %d of %d differs", k, i, n);
+        }
+    }
+}
+END_TEST
+
 static Suite *frustum_suite(void)
 {
     Suite *s = suite_create("frustum");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, proven_bundles_really_miss);
     tcase_add_test(tc, bundles_change_no_pixel);
+    tcase_add_test(tc, camera_rows_are_single_rays);
     tcase_set_timeout(tc, 120);
     suite_add_tcase(s, tc);
     return s;
