@@ -333,10 +333,11 @@ def wp_report(wp, rows, images, diffs, a, load_wp):
                                  for w in ("ours", "tachyon", "povray")),
                        ", ".join("%.0f%%" % (100 * (r[w]["trace_s"] or 0) / r[w]["wall_s"])
                                  for w in ("ours", "tachyon", "povray")))]
-    md += ["", "Every whole process carries a start-up cost (tens of milliseconds for us and Tachyon, more for "
-           "POV-Ray), so the small sizes sit on a floor and the fitted a takes it; above it, reading the file and "
-           "building are linear to n log n in the primitives and tracing grows as log n, so the whole process is "
-           "dominated by the linear parse and build once the scene is large.", ""]
+    md += ["", "Every whole process carries a start-up cost (tens of milliseconds of CPU for us and Tachyon, about "
+           "0.1 s of CPU and 0.6 s of wall time for POV-Ray), so the small sizes sit on that floor and the fitted a "
+           "takes it. Above it the whole process is the parse and build (the lines above), which grow linearly or a "
+           "little faster. The trace times are each program's own wall-clock figures, stretched by the machine's "
+           "load, so their fits say little; the in-process rays of the first table grow as log n.", ""]
     return md, fits
 
 
