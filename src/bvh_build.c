@@ -281,6 +281,39 @@ static rt_status pack_loose(rt_scene *s)
     return RT_OK;
 }
 
+/* Once leaves are blocks their references are dead: the leaves that
+ * still list references get theirs moved down together, in order, so
+ * that the references in use are only theirs.  Ranks of the live ones
+ * are counted in the pool's room past its blocks; where that room is
+ * too small (tiny scenes) the references stay where they are. */
+static void drop_block_refs(rt_scene *s)
+{
+    uint32_t *rank = (uint32_t *)(void *)&s->pool[s->pool_used], n = s->ref_count, i, j, live = 0;
+    int k;
+    if ((uint64_t)(s->pool_cap - s->pool_used) * sizeof(pool_unit) < ((uint64_t)n + 1) * sizeof(uint32_t)) return;
+    for (i = 0; i <= n; i++) rank[i] = 0;
+    for (i = 0; i < s->wide_count; i++)
+        for (k = 0; k < NODE_W; k++) {
+            const wide_node *w = &s->wide[i];
+            if (w->child[k] == NO_REF || !w->count[k] || (w->count[k] & (TRI4_LEAF | SPH4_LEAF))) continue;
+            for (j = 0; j < w->count[k]; j++) rank[w->child[k] + j] = 1;
+        }
+    for (i = 0; i <= n; i++) {   /* exclusive prefix sum: the new index of a live one */
+        uint32_t l = rank[i];
+        rank[i] = live;
+        live += l;
+    }
+    for (i = 0; i < s->wide_count; i++)
+        for (k = 0; k < NODE_W; k++) {
+            wide_node *w = &s->wide[i];
+            if (w->child[k] == NO_REF || !w->count[k] || (w->count[k] & (TRI4_LEAF | SPH4_LEAF))) continue;
+            w->child[k] = rank[w->child[k]];
+        }
+    for (i = 0; i < n; i++)
+        if (rank[i + 1] != rank[i]) s->refs[rank[i]] = s->refs[i];   /* rank[i] <= i: down, in order */
+    s->ref_count = rank[n];
+}
+
 static void pack_blocks(rt_scene *s, const sah_runner *run)
 {
     static const pack_job zero;
@@ -394,6 +427,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     uint32_t i, n = 0;
     float scale = 0;
     int k;
+    rt_status e;
     /* The tree's scratch overwrites the blocks: spheres and triangles are
      * read from their commit copies until they have blocks again. */
     s->in_lanes = 0;
@@ -427,7 +461,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
             s->refs[n] = REF_MAKE(REF_KIND_INSTANCE, i);
             s->build_boxes[n++] = s->instances[i].box;
         }
-    s->ref_count = n;
+    s->ref_count = s->built_refs = n;
     s->node_count = 0;
     s->wide_count = 0;
     s->pool_used = 0;
@@ -453,6 +487,8 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     s->node_count = tree.node_count;
     collapse(s, run);
     pack_blocks(s, run);
-    return pack_loose(s);
+    if ((e = pack_loose(s)) != RT_OK) return e;
+    drop_block_refs(s);
+    return RT_OK;
 }
 

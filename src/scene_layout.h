@@ -72,7 +72,8 @@ struct rt_scene {
     int32_t use_avx2;           /* rti_bvh_uses_avx2() at commit: which traversal runs */
     uint32_t node_count;
     uint32_t wide_count;
-    uint32_t ref_count;
+    uint32_t ref_count;         /* references leaves list (refs of block leaves are dropped) */
+    uint32_t built_refs;        /* references the tree was built over */
     size_t bytes_total;         /* of the block from the scene on; after rt_scene_compact, what is kept */
     size_t base_offset;         /* the scene's bytes from the start of the caller's block (alignment) */
     int32_t compacted;          /* rt_scene_compact ran: no scratch, refs and pool moved down */

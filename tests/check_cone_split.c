@@ -27,7 +27,7 @@ static int32_t opaque(rt_scene *s)
 static uint32_t commit_refs(rt_scene *s)
 {
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    return s->ref_count;
+    return s->built_refs;
 }
 
 START_TEST(long_thin_diagonal_cones_are_split)
@@ -149,7 +149,7 @@ START_TEST(split_cones_hit_as_brute_force_says)
         ck_assert_int_ge(rt_scene_add_sphere(s, a, r, m, 0), 0);
     }
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    ck_assert_uint_gt(s->ref_count, 600 + 100);     /* most of the cones split */
+    ck_assert_uint_gt(s->built_refs, 600 + 100);     /* most of the cones split */
     for (i = 0; i < 20000; i++) {
         rt_ray ray;
         float best, tmax;
@@ -188,8 +188,8 @@ START_TEST(wide_nodes_stay_within_the_bound)
     for (i = 0; i < sizeof names / sizeof *names; i++) {
         rt_camera cam = {0};
         s = load_spd(names[i], &cam, big_block, sizeof big_block);
-        ck_assert_msg(s->wide_count <= bvh_wide_bound(s->ref_count), "%s: %u wide nodes for %u refs", names[i],
-                      s->wide_count, s->ref_count);
+        ck_assert_msg(s->wide_count <= bvh_wide_bound(s->built_refs), "%s: %u wide nodes for %u refs", names[i],
+                      s->wide_count, s->built_refs);
     }
     memset(&cap, 0, sizeof cap);
     cap.materials = 1; cap.spheres = 60;
@@ -198,7 +198,7 @@ START_TEST(wide_nodes_stay_within_the_bound)
     for (i = 0; i < 60; i++)
         ck_assert_int_ge(rt_scene_add_sphere(s, V((float)ldexp(1.0, (int)i % 40), 0, 0), 0.25f, m, 0), 0);
     ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    ck_assert_uint_le(s->wide_count, bvh_wide_bound(s->ref_count));
+    ck_assert_uint_le(s->wide_count, bvh_wide_bound(s->built_refs));
     ck_assert_uint_le(bvh_wide_bound(60), 34);      /* (4 * 60 - 1) / 7 */
 }
 END_TEST

@@ -234,6 +234,22 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
             ck_assert_uint_eq(b->sph[s->spheres[i].at & 3], i);
             for (j = 0; j < i; j++) ck_assert_uint_ne(s->spheres[i].at, s->spheres[j].at);
         }
+        /* the references kept are those the leaves without blocks list,
+         * each leaf's its own */
+        {
+            uint32_t listed = 0;
+            int k;
+            for (i = 0; i < s->wide_count; i++)
+                for (k = 0; k < NODE_W; k++) {
+                    const wide_node *w = &s->wide[i];
+                    if (w->child[k] == NO_REF || !w->count[k] || (w->count[k] & (TRI4_LEAF | SPH4_LEAF))) continue;
+                    ck_assert_uint_le(w->child[k] + w->count[k], s->ref_count);
+                    listed += w->count[k];
+                }
+            ck_assert_uint_eq(listed, s->ref_count);
+            ck_assert_uint_lt(s->ref_count, s->built_refs / 2);
+            ck_assert_uint_gt(s->ref_count, 10);
+        }
     }
     rays_as_brute_force(s, 5);
     {
