@@ -476,17 +476,27 @@ static rt_status vertex_count(nff_parser *ps, const char *what, int per, int32_t
     return RT_OK;
 }
 
+/* Vertices are read up to 16 at a time (one read_floats call for a
+ * triangle's 9 numbers); the vertex whose numbers it stops in is finished
+ * number by number, for the error. */
+#define VERTS_PER_READ 16
 static rt_status read_vertices(nff_parser *ps, const char *what, int32_t n, int per, rt_vec3 *v, rt_vec3 *nrm)
 {
-    int32_t i;
-    for (i = 0; i < n; i++) {
-        float f[6];
-        int k;
-        for (k = read_floats(ps, f, per); k < per; k++)
-            if (!number(ps, &f[k]) || !isfinite(f[k]))
+    int32_t i = 0;
+    while (i < n) {
+        float f[6 * VERTS_PER_READ];
+        int m = n - i < VERTS_PER_READ ? (int)(n - i) : VERTS_PER_READ, got = read_floats(ps, f, m * per), j, k;
+        for (j = 0; j + per <= got; j += per, i++) {
+            if (v) v[i] = v3(f[j], f[j + 1], f[j + 2]);
+            if (nrm) nrm[i] = v3(f[j + 3], f[j + 4], f[j + 5]);
+        }
+        if (got == m * per) continue;
+        for (k = got - j; k < per; k++)
+            if (!number(ps, &f[j + k]) || !isfinite(f[j + k]))
                 return perr(ps, "'%s' expects %d vertices, got %d", what, (int)n, (int)i);
-        if (v) v[i] = v3(f[0], f[1], f[2]);
-        if (nrm) nrm[i] = v3(f[3], f[4], f[5]);
+        if (v) v[i] = v3(f[j], f[j + 1], f[j + 2]);
+        if (nrm) nrm[i] = v3(f[j + 3], f[j + 4], f[j + 5]);
+        i++;
     }
     return RT_OK;
 }

@@ -163,7 +163,11 @@ rt_status rt_nff_capacity_bound(const char *text, size_t length, rt_capacity *ca
             case 's': add(&cap->spheres, 1); goto object;
             case 'c': add(&cap->cones, 1); goto object;
             case 'p':
-                if ((te = next_word(p, end, 1, &t))) {
+                /* "p 3" and a blank, as nearly every triangle is written */
+                if (end - p >= 3 && p[0] == ' ' && p[1] == '3' && is_sep(p[2])) {
+                    add(&cap->triangles, 1);
+                    p += 2;
+                } else if ((te = next_word(p, end, 1, &t))) {
                     int32_t v = vertex_count(t, te, end, 3);
                     p = te;
                     if (v == 3) add(&cap->triangles, 1);
