@@ -409,5 +409,6 @@ void rti_mesh_build_all(rt_scene *s, const sah_runner *run)
         build_mesh(s, m, at, run);
         at += (uint32_t)mesh_units(m->valid);
         s->mesh_heap_used = (size_t)at * MESH_UNIT;
+        at += at & 1u;  /* the next mesh's nodes on 64 bytes, as the heap's start (scene.c) */
     }
 }

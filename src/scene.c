@@ -6,7 +6,15 @@
 #include <stdio.h>
 #include "scene_layout.h"
 
+/* Sections start on 64-byte boundaries: a 256-byte wide node then spans
+ * four cache lines, not five (the meshes' trees at 1e6 triangles traced
+ * 6% faster, issue 17). */
 #define ALIGN 32u
+/* The block's base, and the meshes' heap in it, sit on 64-byte
+ * boundaries: a mesh's 256-byte wide node then spans four cache lines,
+ * not five (a 1M-triangle mesh traced 6% faster, issue 17).  The other
+ * sections keep ALIGN, so scenes without meshes keep their layout. */
+#define BASE_ALIGN 64u
 
 /* One section of the block: byte offset and size; computed the same way by
  * rt_scene_bytes and rt_scene_init so they cannot disagree. */
@@ -23,13 +31,18 @@ typedef struct {
 #undef LAYOUT_KIND
 #undef LAYOUT_POOL
 
-static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
+static int add_section_aligned(size_t *at, size_t count, size_t elem, size_t *out, size_t align)
 {
-    size_t a = (*at + ALIGN - 1) / ALIGN * ALIGN;
+    size_t a = (*at + align - 1) / align * align;
     if (count != 0 && elem > ((size_t)-1 - a) / count) return 0;
     *out = a;
     *at = a + count * elem;
     return 1;
+}
+
+static int add_section(size_t *at, size_t count, size_t elem, size_t *out)
+{
+    return add_section_aligned(at, count, elem, out, ALIGN);
 }
 
 /* BVH references: one per bounded primitive and a second one for each
@@ -65,7 +78,8 @@ static size_t mesh_heap_bytes(const rt_capacity *c)
 {
     uint64_t nodes = (uint64_t)c->mesh_triangles / MESH_NODE_RATIO + c->meshes;
     uint64_t blocks = ((uint64_t)c->mesh_triangles + 3 * (uint64_t)c->meshes) / 4;
-    uint64_t b = nodes * sizeof(wide_node) + blocks * sizeof(tri4_block);
+    /* and a unit per mesh: each mesh's nodes start on 64 bytes (mesh_build.c) */
+    uint64_t b = nodes * sizeof(wide_node) + blocks * sizeof(tri4_block) + (uint64_t)c->meshes * MESH_UNIT;
     if (!c->meshes) return 0;
     return b / MESH_UNIT > 0xffffffffu || b > (size_t)-1 / 2 ? 0 : (size_t)b;
 }
@@ -115,7 +129,7 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->mesh_normals, sizeof(rt_vec3), &l->mesh_normals) &&
            add_section(&at, c->mesh_uvs, 2 * sizeof(float), &l->mesh_uvs) &&
            add_section(&at, c->mesh_materials, sizeof(int32_t), &l->mesh_materials) &&
-           add_section(&at, l->mesh_heap_bytes, 1, &l->mesh_heap) &&
+           add_section_aligned(&at, l->mesh_heap_bytes, 1, &l->mesh_heap, l->mesh_heap_bytes ? BASE_ALIGN : ALIGN) &&
            /* Groups (group.c): a tree node per member, more than
             * group_build.c needs (its commit scratch lives in the rest),
             * right after the members (group_nodes_of, scene_layout.h). */
@@ -141,8 +155,8 @@ static int make_layout(const rt_capacity *c, layout *l)
            add_section(&at, c->spheres, sizeof(prim_sphere), &l->sphere_stage) &&
            add_section(&at, c->triangles, sizeof(prim_triangle), &l->triangle_stage) &&
            (l->scratch_end = at, 1) &&
-           add_section(&at, 1, ALIGN, &l->end) &&
-           /* end is past the slack: aligning mem may use up to ALIGN - 1
+           add_section(&at, 1, BASE_ALIGN, &l->end) &&
+           /* end is past the slack: aligning mem may use up to BASE_ALIGN - 1
             * bytes before the first section. */
            (l->end = at, 1);
 }
@@ -202,7 +216,7 @@ rt_status rt_scene_init_abi(void *mem, size_t bytes, const rt_capacity *cap,
     if (!mem || !cap) return RT_ERR_INVALID_ARG;
     if (!make_layout(cap, &l)) return RT_ERR_RANGE;
     if (bytes < l.end) return RT_ERR_NO_MEMORY;
-    base = (unsigned char *)mem + (ALIGN - (uintptr_t)mem % ALIGN) % ALIGN;
+    base = (unsigned char *)mem + (BASE_ALIGN - (uintptr_t)mem % BASE_ALIGN) % BASE_ALIGN;
     s = (rt_scene *)(void *)base;
     memset(s, 0, sizeof *s);
     s->magic = SCENE_MAGIC;
@@ -249,7 +263,7 @@ rt_status rt_scene_compact(rt_scene *s, size_t *bytes)
          * rt_scene_relocate finds the scene's first bytes past it. */
         memset(base - s->base_offset, 0, s->base_offset);
     }
-    if (bytes) *bytes = s->base_offset + s->bytes_total + ALIGN;
+    if (bytes) *bytes = s->base_offset + s->bytes_total + BASE_ALIGN;
     return RT_OK;
 }
 
@@ -264,18 +278,18 @@ rt_status rt_scene_relocate(void *mem, rt_scene **out)
     if (!out) return RT_ERR_INVALID_ARG;
     *out = NULL;
     if (!m) return RT_ERR_INVALID_ARG;
-    for (k = 0; k < ALIGN; k++) {
+    for (k = 0; k < BASE_ALIGN; k++) {
         memcpy(&magic, m + k, sizeof magic);
         if (magic == SCENE_MAGIC) break;
     }
-    if (k == ALIGN) return RT_ERR_INVALID_ARG;
+    if (k == BASE_ALIGN) return RT_ERR_INVALID_ARG;
     /* Read where it landed (maybe not aligned), then moved to the aligned
-     * place the block's ALIGN bytes of slack leave room for. */
+     * place the block's BASE_ALIGN bytes of slack leave room for. */
     memcpy(&compacted, m + k + offsetof(rt_scene, compacted), sizeof compacted);
     memcpy(&offset, m + k + offsetof(rt_scene, base_offset), sizeof offset);
     memcpy(&total, m + k + offsetof(rt_scene, bytes_total), sizeof total);
     if (compacted != 1 || offset != k) return RT_ERR_INVALID_ARG;
-    base = m + (ALIGN - (uintptr_t)m % ALIGN) % ALIGN;
+    base = m + (BASE_ALIGN - (uintptr_t)m % BASE_ALIGN) % BASE_ALIGN;
     if (base != m + k) memmove(base, m + k, total);
     s = (rt_scene *)(void *)base;
     if (!make_layout(&s->cap, &l) || !set_sections(s, base, &l)) return RT_ERR_RANGE;   /* cannot happen */
