@@ -320,6 +320,99 @@ static void fill_blocks(mesh_job *j, const sah_runner *run, uint32_t n, uint32_t
     for (k = k1; k-- > 0;) fill_block(j->b, j->blocks, n, k);
 }
 
+/* ---- leaves that do not straddle blocks
+ *
+ * The tree's leaves are lane ranges in the order of the refs, so a leaf
+ * of four that starts at lane 4 k + 2 needs two block tests and five or
+ * six cache lines instead of three.  Here the leaves are laid out again:
+ * by count mod 4 (its class), a leaf of class 1 is followed by one of
+ * class 3 and the other way round, one of class 2 by another, so every
+ * block boundary falls between leaves; a block is started by the leaf
+ * earliest in the old order, so leaves stay near their neighbours.  The
+ * leaves a class has in excess (|#1 - #3|, an odd one of class 2) go
+ * last, where they may straddle.  The lanes stay a permutation of
+ * [0, n): the blocks, the tree and its boxes keep their size and shape,
+ * only each leaf slot's first lane moves, and a leaf's triangles keep
+ * their order, so every hit, test count and node visit is the same. */
+typedef struct {
+    wide_node *nodes;
+    const uint32_t *slot_at;    /* slot + 1 of the leaf starting at each lane, else 0 */
+    const uint32_t *refs;
+    uint32_t *out;              /* the refs in the new lane order */
+    uint32_t n, cursor;
+    uint32_t head[4], left[4];  /* per class: next leaf to place (n: none), how many still to */
+} packer;
+
+static uint32_t leaf_count_at(const packer *k, uint32_t lane)
+{
+    uint32_t slot = k->slot_at[lane] - 1;
+    return k->nodes[slot / NODE_W].count[slot % NODE_W];
+}
+
+/* The first leaf of class c from lane on (n: none). */
+static uint32_t next_of_class(const packer *k, uint32_t lane, int c)
+{
+    while (lane < k->n && (int)(leaf_count_at(k, lane) % 4) != c) lane += leaf_count_at(k, lane);
+    return lane;
+}
+
+static void pack_emit(packer *k, uint32_t first)
+{
+    uint32_t slot = k->slot_at[first] - 1, count = leaf_count_at(k, first);
+    memcpy(k->out + k->cursor, k->refs + first, sizeof(uint32_t) * count);
+    k->nodes[slot / NODE_W].child[slot % NODE_W] = k->cursor;
+    k->cursor += count;
+}
+
+static void pack_leaves(builder *b, uint32_t n, uint32_t node_count)
+{
+    /* Scratch in the dead boxes (24 bytes a lane): the leaf slot that
+     * starts at each lane, then the refs in their new order. */
+    uint32_t *slot_at = (uint32_t *)(void *)b->boxes, i, l, seen[4] = {0, 0, 0, 0}, kept[4], pairs;
+    packer k;
+    int j, c;
+    if (n <= 4) return;
+    memset(slot_at, 0, sizeof(uint32_t) * n);
+    for (i = 0; i < node_count; i++)
+        for (j = 0; j < NODE_W; j++)
+            if (b->nodes[i].count[j] && b->nodes[i].child[j] != NO_REF)
+                slot_at[b->nodes[i].child[j]] = i * NODE_W + (uint32_t)j + 1;
+    k.nodes = b->nodes;
+    k.slot_at = slot_at;
+    k.refs = b->refs;
+    k.out = slot_at + n;
+    k.n = n;
+    k.cursor = 0;
+    for (l = 0; l < n; l += leaf_count_at(&k, l)) seen[leaf_count_at(&k, l) % 4]++;
+    pairs = seen[1] < seen[3] ? seen[1] : seen[3];
+    kept[0] = seen[0];
+    kept[1] = kept[3] = pairs;
+    kept[2] = seen[2] & ~1u;
+    for (c = 0; c < 4; c++) {
+        k.left[c] = kept[c];
+        k.head[c] = kept[c] ? next_of_class(&k, 0, c) : n;
+    }
+    for (;;) {
+        uint32_t gap = (4 - k.cursor % 4) % 4;
+        int pick = -1;
+        if (gap && k.left[gap]) pick = (int)gap;   /* fills the block exactly */
+        else
+            for (c = 0; c < 4; c++)
+                if (k.left[c] && (pick < 0 || k.head[c] < k.head[pick])) pick = c;
+        if (pick < 0) break;
+        pack_emit(&k, k.head[pick]);
+        if (--k.left[pick]) k.head[pick] = next_of_class(&k, k.head[pick] + leaf_count_at(&k, k.head[pick]), pick);
+    }
+    /* The excess last, in the old order: each class's leaves after the
+     * first kept[c], which are placed. */
+    for (c = 0; c < 4; c++) seen[c] = 0;
+    for (l = 0; l < n; l += leaf_count_at(&k, l)) {
+        c = (int)(leaf_count_at(&k, l) % 4);
+        if (++seen[c] > kept[c]) pack_emit(&k, l);
+    }
+    memcpy(b->refs, k.out, sizeof(uint32_t) * n);
+}
+
 /* Units of the heap a mesh of n valid triangles may need at most. */
 static uint64_t mesh_units(uint32_t n)
 {
@@ -392,6 +485,7 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
         count = next;
     }
     rti_sah_run(run, subtree_task, &job, count);
+    pack_leaves(&b, n, budget);
     m->node_count = budget;
     fill_blocks(&job, run, n, m->block_count);
 }

@@ -139,6 +139,73 @@ START_TEST(avx2_and_baseline_agree_on_meshes)
 }
 END_TEST
 
+/* mesh_build.c lays the leaves out so that none of four or fewer
+ * crosses a block boundary (but the few a class has in excess), and the
+ * lanes stay a permutation: every lane in exactly one leaf, every
+ * triangle in exactly one lane.  Lane-by-lane packing of the same tree
+ * straddles about half the leaves of a grid like this one. */
+START_TEST(mesh_leaves_do_not_straddle_blocks)
+{
+    enum { G = 160 };
+    static float pos[3 * (G + 1) * (G + 1)];
+    static uint32_t ix[6 * G * G];
+    static unsigned char lane_seen[2 * G * G], tri_seen[2 * G * G];
+    rt_capacity c = {0};
+    rt_scene *s;
+    const prim_mesh *m;
+    const wide_node *nodes;
+    const tri4_block *blocks;
+    uint32_t g = 7u, nv = (G + 1) * (G + 1), nt = 2 * G * G, i, j, k = 0, leaves = 0, straddle = 0, cls[4] = {0};
+    int q;
+    for (j = 0; j <= G; j++)
+        for (i = 0; i <= G; i++) {
+            float *p = &pos[3 * (j * (G + 1) + i)];
+            p[0] = (float)i / G + (float)(test_urand(&g) - 0.5) * 0.002f;
+            p[1] = (float)j / G;
+            p[2] = 0.1f * sinf(9.0f * p[0]) * cosf(7.0f * p[1]);
+        }
+    for (j = 0; j < G; j++)
+        for (i = 0; i < G; i++) {
+            uint32_t a = j * (G + 1) + i, b = a + 1, d = a + G + 1, e = d + 1;
+            ix[k++] = a; ix[k++] = b; ix[k++] = e;
+            ix[k++] = a; ix[k++] = e; ix[k++] = d;
+        }
+    c.materials = 1; c.meshes = 1; c.mesh_vertices = nv; c.mesh_triangles = nt;
+    ck_assert_uint_le(rt_scene_bytes(&c), sizeof big_block);
+    ck_assert_int_eq(rt_scene_init(big_block, sizeof big_block, &c, &s), RT_OK);
+    {
+        rt_material mt = test_matte(0.5f);
+        ck_assert_int_eq(rt_scene_add_material(s, &mt), 0);
+    }
+    ck_assert_int_eq(rt_scene_add_mesh(s, pos, nv, NULL, NULL, ix, nt, 0, NULL, NULL), 0);
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    m = &s->meshes[0];
+    nodes = (const wide_node *)(const void *)(s->mesh_heap + (size_t)m->node_at * MESH_UNIT);
+    blocks = (const tri4_block *)(const void *)(s->mesh_heap + (size_t)m->block_at * MESH_UNIT);
+    ck_assert_uint_eq((uintptr_t)(const void *)nodes % 64, 0);   /* scene.c: 4 cache lines a node */
+    memset(lane_seen, 0, sizeof lane_seen);
+    memset(tri_seen, 0, sizeof tri_seen);
+    for (i = 0; i < m->node_count; i++)
+        for (q = 0; q < NODE_W; q++) {
+            uint32_t first = nodes[i].child[q], n = nodes[i].count[q], l;
+            if (!n || first == NO_REF) continue;
+            leaves++;
+            cls[n % 4]++;
+            if ((first + n - 1) / 4 - first / 4 + 1 > (n + 3) / 4) straddle++;
+            for (l = first; l < first + n; l++) {
+                uint32_t t = blocks[l / 4].tri[l % 4];
+                ck_assert_uint_lt(l, nt);
+                ck_assert_uint_lt(t, nt);
+                ck_assert_int_eq(lane_seen[l]++, 0);
+                ck_assert_int_eq(tri_seen[t]++, 0);
+            }
+        }
+    for (i = 0; i < nt; i++) ck_assert(lane_seen[i] && tri_seen[i]);
+    ck_assert_uint_gt(leaves, nt / 8);
+    ck_assert_uint_le(straddle, (cls[1] > cls[3] ? cls[1] - cls[3] : cls[3] - cls[1]) + (cls[2] & 1u));
+}
+END_TEST
+
 START_TEST(avx2_and_baseline_agree_on_triangles) { compare_builds("teapot2.nff"); compare_builds("gears2.nff"); }
 END_TEST
 START_TEST(avx2_and_baseline_agree_on_spheres_and_cones) { compare_builds("balls2.nff"); compare_builds("rings2.nff"); }
@@ -169,6 +236,7 @@ static Suite *traverse_suite(void)
     tcase_add_test(tc, avx2_and_baseline_agree_on_triangles);
     tcase_add_test(tc, avx2_and_baseline_agree_on_spheres_and_cones);
     tcase_add_test(tc, avx2_and_baseline_agree_on_meshes);
+    tcase_add_test(tc, mesh_leaves_do_not_straddle_blocks);
     tcase_add_test(tc, tree_finds_the_nearest_of_all_primitives);
     suite_add_tcase(s, tc);
     return s;
