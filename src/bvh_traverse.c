@@ -49,55 +49,6 @@ static void flush_counts(rt_stats *stats, const uint64_t *tests, uint64_t visits
     stats->node_visits += visits + tests[RT_KIND_COUNT];
 }
 
-/* A scene whose tree is one mesh and nothing else (no planes, one
- * reference: the root's one leaf slot) is the mesh's walk behind the
- * root's box test: no walk of the scene's tree around it.  The same box
- * test, the same visit, the same counts as the walk below. */
-static inline int one_mesh(const rt_scene *s)
-{
-    return s->ref_count == 1 && !s->used.planes && REF_KIND(s->refs[0]) == RT_KIND_MESH;
-}
-
-static int one_mesh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
-                            rt_stats *stats)
-{
-    uint64_t tests = 0, visits = 0;
-    float tn[NODE_W];
-    int found = 0, mask;
-    box_ray br;
-    if (tmin > tmax) return 0;      /* the walk's root entry is past tmax: no visit */
-    box_ray_init(&br, r);
-    mask = box_test(s->wide, &br, tmin, tmax, tn);
-    /* The walk drops a leaf entered past tmax (t1 is scaled up by
-     * SLAB_ROBUST, so the box test alone may pass it). */
-    if (mask && !(tn[lowest_bit(mask)] > tmax) &&
-        BVH_NAME(rti_mesh_closest)(s, &s->meshes[REF_INDEX(s->refs[0])], r, tmin, tmax, h, &tests, &visits)) {
-        h->ref = s->refs[0];
-        found = 1;
-    }
-    if (stats) {
-        stats->tests[RT_KIND_MESH] += tests;
-        stats->node_visits += visits + 1;
-    }
-    return found;
-}
-
-static int one_mesh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
-{
-    uint64_t tests = 0, visits = 0;
-    float tn[NODE_W];
-    int blocked = 0;
-    box_ray br;
-    box_ray_init(&br, r);
-    if (box_test(s->wide, &br, tmin, tmax, tn))
-        blocked = BVH_NAME(rti_mesh_any)(s, &s->meshes[REF_INDEX(s->refs[0])], r, tmin, tmax, &tests, &visits);
-    if (stats) {
-        stats->tests[RT_KIND_MESH] += tests;
-        stats->node_visits += visits + 1;
-    }
-    return blocked;
-}
-
 /* Front to back (wide_walk.h's near walk), planes first. */
 int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
@@ -107,7 +58,6 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
     uint32_t i, child, count;
     hit_rec tmp;
     box_ray br;
-    if (one_mesh(s)) return one_mesh_closest(s, r, tmin, tmax, h, stats);
     for (i = 0; i < s->used.planes; i++)
         if (prim_hit(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, &tmp, tests)) {
             tmp.ref = REF_MAKE(RT_KIND_PLANE, i);
@@ -276,7 +226,6 @@ static int cache_blocks(const rt_scene *s, leaf_ref c, const ray_ctx *r, float t
 
 int BVH_NAME(rti_bvh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
-    if (one_mesh(s)) return one_mesh_any(s, r, tmin, tmax, stats);
     return any_walk(s, r, tmin, tmax, stats, NULL, NULL);
 }
 

@@ -131,6 +131,15 @@ int rti_mesh_any(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r,
              uint64_t *tests, uint64_t *visits);
 int rti_mesh_shadow(const struct rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
                 rt_vec3 *trans, uint64_t *tests, uint64_t *visits);
+/* The scene's tree is one mesh and there are no planes
+ * (rti_bvh_one_mesh, bvh_dispatch.c): rti_bvh_closest / rti_bvh_any of
+ * that scene, the same hits and counts, without the scene's walk. */
+int rti_one_mesh_closest_base(const struct rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
+                              rt_stats *stats);
+int rti_one_mesh_any_base(const struct rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
+int rti_one_mesh_closest_avx2(const struct rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
+                              rt_stats *stats);
+int rti_one_mesh_any_avx2(const struct rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats);
 /* The same through an instance: the ray taken into the mesh's space
  * (t is the same on both sides: the map is affine); shadow takes the
  * instance's material when it has one. */

@@ -103,8 +103,9 @@ static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint
     return found;
 }
 
-int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
-                            hit_rec *h, uint64_t *tests, uint64_t *visits)
+/* The walks with the ray's box form set up by the caller. */
+static FORCE_INLINE int closest_walk(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, const box_ray *br,
+                                     float tmin, float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits)
 {
     walk_near w;
     const wide_node *nodes = mesh_nodes(s, m);
@@ -113,10 +114,8 @@ int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray
     uint64_t nt = 0, nv = 0;
     uint32_t first, count;
     hit_rec tmp;
-    box_ray br;
-    box_ray_init(&br, r);
     walk_near_init(&w, 1, tmin);
-    while (walk_near_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+    while (walk_near_next(&w, nodes, br, tmin, tmax, &first, &count, &nv)) {
         nt += count;
         if (leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 0)) {
             *h = tmp; tmax = tmp.t; found = 1;
@@ -127,8 +126,8 @@ int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray
     return found;
 }
 
-int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
-                        uint64_t *tests, uint64_t *visits)
+static FORCE_INLINE int any_walk(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, const box_ray *br,
+                                 float tmin, float tmax, uint64_t *tests, uint64_t *visits)
 {
     walk_any w;
     const wide_node *nodes = mesh_nodes(s, m);
@@ -137,15 +136,78 @@ int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx
     uint64_t nt = 0, nv = 0;
     uint32_t first, count;
     hit_rec tmp;
-    box_ray br;
-    box_ray_init(&br, r);
     walk_any_init(&w, 1);
-    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+    while (!blocked && walk_any_next(&w, nodes, br, tmin, tmax, &first, &count, &nv)) {
         nt += count;
         blocked = leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 1);
     }
     *tests += nt;
     *visits += nv;
+    return blocked;
+}
+
+int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                            hit_rec *h, uint64_t *tests, uint64_t *visits)
+{
+    box_ray br;
+    box_ray_init(&br, r);
+    return closest_walk(s, m, r, &br, tmin, tmax, h, tests, visits);
+}
+
+int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
+                        uint64_t *tests, uint64_t *visits)
+{
+    box_ray br;
+    box_ray_init(&br, r);
+    return any_walk(s, m, r, &br, tmin, tmax, tests, visits);
+}
+
+/* A scene whose tree is one mesh (rti_bvh_one_mesh): the mesh's walk
+ * behind the scene root's box test, not the scene's walk around it.
+ * With stats the root is tested and counted as the scene walk does
+ * (an entry past tmax dropped, one visit).  Without, the test is left
+ * out: the mesh's root tests boxes inside the root's slot, by the same
+ * conservative test, so no hit and no order changes. */
+int MESH_NAME(rti_one_mesh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h,
+                                rt_stats *stats)
+{
+    uint64_t tests = 0, visits = 0;
+    uint32_t ref = s->refs[0];
+    int found;
+    box_ray br;
+    if (tmin > tmax) return 0;      /* the scene walk's root entry is past tmax: no visit */
+    box_ray_init(&br, r);
+    if (stats) {
+        float tn[NODE_W];
+        int mask = box_test(s->wide, &br, tmin, tmax, tn);
+        stats->node_visits++;
+        if (!mask || tn[lowest_bit(mask)] > tmax) return 0;
+    }
+    found = closest_walk(s, &s->meshes[REF_INDEX(ref)], r, &br, tmin, tmax, h, &tests, &visits);
+    if (found) h->ref = ref;
+    if (stats) {
+        stats->tests[RT_KIND_MESH] += tests;
+        stats->node_visits += visits;
+    }
+    return found;
+}
+
+int MESH_NAME(rti_one_mesh_any)(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
+{
+    uint64_t tests = 0, visits = 0;
+    int blocked;
+    box_ray br;
+    box_ray_init(&br, r);
+    if (stats) {
+        float tn[NODE_W];
+        stats->node_visits++;
+        if (!box_test(s->wide, &br, tmin, tmax, tn)) return 0;
+    }
+    blocked = any_walk(s, &s->meshes[REF_INDEX(s->refs[0])], r, &br, tmin, tmax, &tests, &visits);
+    if (stats) {
+        stats->tests[RT_KIND_MESH] += tests;
+        stats->node_visits += visits;
+    }
     return blocked;
 }
 

@@ -88,8 +88,8 @@ static rt_capacity mesh_cap(const test_mesh *m, int normals, int uvs, int mats)
 /* Scene a: the mesh; scene b: its triangles one by one (degenerate ones
  * left out, as add_triangle refuses them).  ids[k] = mesh index of b's
  * k-th triangle object. */
-static void build_pair(const test_mesh *m, int normals, int mats, rt_scene **a, rt_scene **b, uint32_t *ids,
-                       int32_t *first_b)
+static void build_pair(const test_mesh *m, int normals, int mats, int stage, rt_scene **a, rt_scene **b,
+                       uint32_t *ids, int32_t *first_b)
 {
     rt_capacity ca = mesh_cap(m, normals, 1, mats), cb;
     uint32_t t, degenerate = 12345, bad = 0, k = 0;
@@ -99,10 +99,20 @@ static void build_pair(const test_mesh *m, int normals, int mats, rt_scene **a, 
     ck_assert_uint_le(rt_scene_bytes(&cb), sizeof block_b);
     ck_assert_int_eq(rt_scene_init(block_a, sizeof block_a, &ca, a), RT_OK);
     ck_assert_int_eq(rt_scene_init(block_b, sizeof block_b, &cb, b), RT_OK);
-    test_add_stage(*a, -1.3f);
-    test_add_stage(*b, -1.3f);
+    if (stage) {
+        test_add_stage(*a, -1.3f);
+        test_add_stage(*b, -1.3f);
+    } else {
+        /* the materials test_add_stage adds, without its plane: the mesh
+         * is then the scene's whole tree (bvh_dispatch.c's one_mesh) */
+        rt_material mt = test_matte(0.6f);
+        ck_assert_int_eq(rt_scene_add_material(*a, &mt), 0);
+        ck_assert_int_eq(rt_scene_add_material(*b, &mt), 0);
+        ck_assert_int_ge(rt_scene_add_point_light(*a, V(3, 4, 5), V(1, 1, 1), RT_FALLOFF_NONE), 0);
+        ck_assert_int_ge(rt_scene_add_point_light(*b, V(3, 4, 5), V(1, 1, 1), RT_FALLOFF_NONE), 0);
+    }
     ck_assert_int_eq(rt_scene_add_mesh(*a, m->pos, m->nv, normals ? m->nrm : NULL, m->uv, m->ix, m->nt, 0,
-                                       mats ? m->mat : NULL, &degenerate), 1);
+                                       mats ? m->mat : NULL, &degenerate), stage ? 1 : 0);
     *first_b = -1;
     for (t = 0; t < m->nt; t++) {
         rt_vec3 v[3], n[3];
@@ -135,7 +145,7 @@ static rt_ray rand_ray(uint32_t *g)
 
 #define SAME(a, b) (memcmp(&(a), &(b), sizeof(a)) == 0)
 
-static void same_hits(int normals, int mats)
+static void same_hits(int normals, int mats, int stage)
 {
     test_mesh m;
     rt_scene *a, *b;
@@ -144,7 +154,7 @@ static void same_hits(int normals, int mats)
     int i, hits = 0;
     make_sphere(&m, 48, 0.15f);
     ids = malloc(sizeof *ids * m.nt);
-    build_pair(&m, normals, mats, &a, &b, ids, &first_b);
+    build_pair(&m, normals, mats, stage, &a, &b, ids, &first_b);
     for (i = 0; i < 20000; i++) {
         rt_ray r = rand_ray(&g);
         rt_hit ha, hb;
@@ -160,7 +170,7 @@ static void same_hits(int normals, int mats)
         hits++;
         ck_assert_int_eq(ha.kind, RT_KIND_MESH);
         ck_assert_int_eq(hb.kind, RT_KIND_TRIANGLE);
-        ck_assert_int_eq(ha.object, 1);
+        ck_assert_int_eq(ha.object, stage ? 1 : 0);
         ck_assert_int_eq(ha.primitive, (int32_t)ids[hb.object - first_b]);
         if (mats) ck_assert_int_eq(ha.material, m.mat[ha.primitive]);
         ck_assert_int_eq(ha.has_tex, 1);
@@ -195,10 +205,15 @@ static void same_hits(int normals, int mats)
     free_mesh(&m);
 }
 
-START_TEST(mesh_matches_triangles_flat) { same_hits(0, 0); }
+START_TEST(mesh_matches_triangles_flat) { same_hits(0, 0, 1); }
 END_TEST
 
-START_TEST(mesh_matches_triangles_smooth_materials) { same_hits(1, 1); }
+START_TEST(mesh_matches_triangles_smooth_materials) { same_hits(1, 1, 1); }
+END_TEST
+
+/* No plane: the scene's tree is the mesh alone, walked without the
+ * scene's walk around it (bvh_dispatch.c). */
+START_TEST(one_mesh_scene_matches_triangles) { same_hits(1, 0, 0); }
 END_TEST
 
 /* Ray against triangle in double: t and barycentrics (u of v1, v of v2)
@@ -504,6 +519,7 @@ static Suite *mesh_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, mesh_matches_triangles_flat);
     tcase_add_test(tc, mesh_matches_triangles_smooth_materials);
+    tcase_add_test(tc, one_mesh_scene_matches_triangles);
     tcase_add_test(tc, barycentrics_and_picking_match_double_reference);
     tcase_add_test(tc, bad_meshes_change_nothing);
     tcase_add_test(tc, degenerate_triangles_skipped_and_counted);
