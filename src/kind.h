@@ -313,5 +313,7 @@ static inline void kind_surface(const rt_scene *s, const hit_rec *h, hit_surface
 /* ---- hit.c: the full rt_hit of a hit_rec */
 void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
 int32_t rti_hit_mesh(const rt_scene *s, const hit_rec *h);
+/* rti_hit_complete and rt_hit.mesh of a REF_KIND_MESH hit. */
+void rti_hit_complete_mesh(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out);
 
 #endif

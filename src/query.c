@@ -41,8 +41,11 @@ rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float t
      * (recentre.c) is traced in its own. */
     ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
     if (!rti_bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
-    rti_hit_complete(s, &rc, &hr, hit);
-    hit->mesh = rti_hit_mesh(s, &hr);
+    if (REF_KIND(hr.ref) == RT_KIND_MESH) rti_hit_complete_mesh(s, &rc, &hr, hit);
+    else {
+        rti_hit_complete(s, &rc, &hr, hit);
+        hit->mesh = rti_hit_mesh(s, &hr);
+    }
     if (s->recentred) hit->point = v_add(hit->point, s->origin);
     return RT_HIT;
 }
