@@ -187,5 +187,10 @@ int rti_frustum_bundle_misses(const rt_scene *s, rt_vec3 o, const rt_vec3 *dirs,
 
 /* 1 if the _avx2 build is linked in and this CPU runs it. */
 int rti_bvh_uses_avx2(void);
+/* The walk of a committed scene (bvh_dispatch.c; scene.c stores it in
+ * s->walk after use_avx2): the AVX2 build, and the one-mesh entry. */
+#define WALK_AVX2 1
+#define WALK_ONE_MESH 2
+int32_t rti_bvh_walk_of(const rt_scene *s);
 
 #endif

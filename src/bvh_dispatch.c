@@ -20,34 +20,37 @@ int rti_bvh_uses_avx2(void) { return 0; }
 /* The choice is made once, at rt_scene_commit (scene.c), and read from
  * the scene per ray: no global state, and no CPU query per ray.  Without
  * the AVX2 build the _avx2 names do not exist and are not referenced. */
-/* A scene whose tree is one mesh and nothing else (one reference, no
- * planes: a model loaded alone) goes straight into the mesh's walk
- * (mesh_traverse.c), without the scene's walk around it. */
-static int one_mesh(const rt_scene *s)
+/* Which walk rt_scene_commit chose (s->walk): the AVX2 one or the
+ * baseline one, of the scene's tree, or (WALK_ONE_MESH) of a scene whose
+ * tree is one mesh and nothing else (one reference, no planes: a model
+ * loaded alone), which goes straight into the mesh's walk
+ * (mesh_traverse.c) without the scene's walk around it.  One field read
+ * per ray, as the instruction set alone was. */
+int32_t rti_bvh_walk_of(const rt_scene *s)
 {
-    return s->ref_count == 1 && !s->used.planes && REF_KIND(s->refs[0]) == RT_KIND_MESH;
+    int one = s->built_refs == 1 && s->ref_count == 1 && !s->used.planes && REF_KIND(s->refs[0]) == RT_KIND_MESH;
+    return (s->use_avx2 ? WALK_AVX2 : 0) | (one ? WALK_ONE_MESH : 0);
 }
 
 int rti_bvh_closest(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, hit_rec *h, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2)
-        return one_mesh(s) ? rti_one_mesh_closest_avx2(s, r, tmin, tmax, h, stats)
-                           : rti_bvh_closest_avx2(s, r, tmin, tmax, h, stats);
+    if (s->walk == WALK_AVX2) return rti_bvh_closest_avx2(s, r, tmin, tmax, h, stats);
+    if (s->walk == (WALK_AVX2 | WALK_ONE_MESH)) return rti_one_mesh_closest_avx2(s, r, tmin, tmax, h, stats);
 #endif
-    return one_mesh(s) ? rti_one_mesh_closest_base(s, r, tmin, tmax, h, stats)
-                       : rti_bvh_closest_base(s, r, tmin, tmax, h, stats);
+    if (s->walk & WALK_ONE_MESH) return rti_one_mesh_closest_base(s, r, tmin, tmax, h, stats);
+    return rti_bvh_closest_base(s, r, tmin, tmax, h, stats);
 }
 
 int rti_bvh_any(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, rt_stats *stats)
 {
 #if CONFIG_AVX2_TU
-    if (s->use_avx2)
-        return one_mesh(s) ? rti_one_mesh_any_avx2(s, r, tmin, tmax, stats) : rti_bvh_any_avx2(s, r, tmin, tmax, stats);
+    if (s->walk == WALK_AVX2) return rti_bvh_any_avx2(s, r, tmin, tmax, stats);
+    if (s->walk == (WALK_AVX2 | WALK_ONE_MESH)) return rti_one_mesh_any_avx2(s, r, tmin, tmax, stats);
 #endif
-    return one_mesh(s) ? rti_one_mesh_any_base(s, r, tmin, tmax, stats) : rti_bvh_any_base(s, r, tmin, tmax, stats);
+    if (s->walk & WALK_ONE_MESH) return rti_one_mesh_any_base(s, r, tmin, tmax, stats);
+    return rti_bvh_any_base(s, r, tmin, tmax, stats);
 }
-
 rt_vec3 rti_bvh_shadow(const rt_scene *s, const ray_ctx *r, float tmin, float tmax, int opaque_only, rt_stats *stats,
                    leaf_ref *cache)
 {

@@ -46,7 +46,7 @@ void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_
     complete(r, h, &o, kind_object(s, h->ref), out);
 }
 
-/* A hit on a mesh itself (REF_KIND_MESH; the one-mesh scene's queries):
+/* A hit on a mesh itself (REF_KIND_MESH: the one-mesh scene's queries):
  * the same fields, bit for bit, without the switches over kinds (the
  * mesh's surface sets the point and the material itself), and
  * rt_hit.mesh. */

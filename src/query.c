@@ -30,6 +30,19 @@ static void miss(rt_hit *h)
     h->has_tex = 0;
 }
 
+/* rt_intersect of a one-mesh scene (bvh_dispatch.c): its hits are the
+ * mesh's, completed without the switches over kinds. */
+static rt_status one_mesh_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float tmax, rt_hit *hit)
+{
+    ray_ctx rc;
+    hit_rec hr;
+    ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
+    if (!rti_bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
+    rti_hit_complete_mesh(s, &rc, &hr, hit);
+    if (s->recentred) hit->point = v_add(hit->point, s->origin);
+    return RT_HIT;
+}
+
 rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float tmax, rt_hit *hit)
 {
     ray_ctx rc;
@@ -37,15 +50,13 @@ rt_status rt_intersect(const rt_scene *s, const rt_ray *ray, float tmin, float t
     rt_status e = query_check(s, ray, tmin, tmax);
     if (e) return e;
     if (!hit) return RT_ERR_INVALID_ARG;
+    if (s->walk & WALK_ONE_MESH) return one_mesh_intersect(s, ray, tmin, tmax, hit);
     /* Rays and hit points are in world coordinates; a recentred scene
      * (recentre.c) is traced in its own. */
     ray_ctx_init(&rc, s->recentred ? v_sub(ray->origin, s->origin) : ray->origin, ray->dir);
     if (!rti_bvh_closest(s, &rc, tmin, tmax, &hr, NULL)) { miss(hit); return RT_MISS; }
-    if (REF_KIND(hr.ref) == RT_KIND_MESH) rti_hit_complete_mesh(s, &rc, &hr, hit);
-    else {
-        rti_hit_complete(s, &rc, &hr, hit);
-        hit->mesh = rti_hit_mesh(s, &hr);
-    }
+    rti_hit_complete(s, &rc, &hr, hit);
+    hit->mesh = rti_hit_mesh(s, &hr);
     if (s->recentred) hit->point = v_add(hit->point, s->origin);
     return RT_HIT;
 }

@@ -778,6 +778,7 @@ rt_status rt_scene_commit_parallel(rt_scene *s, rt_task_runner run, void *ud)
     e = rti_bvh_build(s, &runner);
     if (e) return e;
     s->use_avx2 = rti_bvh_uses_avx2();
+    s->walk = rti_bvh_walk_of(s);
     s->committed = 1;
     return RT_OK;
 }

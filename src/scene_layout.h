@@ -77,6 +77,8 @@ struct rt_scene {
     size_t bytes_total;         /* of the block from the scene on; after rt_scene_compact, what is kept */
     size_t base_offset;         /* the scene's bytes from the start of the caller's block (alignment) */
     int32_t compacted;          /* rt_scene_compact ran: no scratch, refs and pool moved down */
+    int32_t walk;               /* at commit: bvh_dispatch.c's choice (WALK_*), one read per ray
+                                   (in the padding before refs_at: rt_scene keeps its size) */
     size_t refs_at, pool_at;    /* there, from the scene's first byte */
     struct {                    /* rt_scene_savepoint */
         rt_capacity used;
