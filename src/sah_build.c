@@ -71,13 +71,14 @@ static inline void binner_init(binner *q, const bvh_box *cb, const float scale[3
     q->scale = _mm_setr_ps(scale[0], scale[1], scale[2], 0.0f);
     q->last = _mm_set1_ps((float)(nb - 1));
 }
-static inline void bins3(const binner *q, box4 o, int k[4])
+static inline __m128i bins3v(const binner *q, box4 o)
 {
     __m128 c = _mm_mul_ps(_mm_set1_ps(0.5f), _mm_add_ps(o.lo, o.hi));
     __m128 f = _mm_mul_ps(_mm_sub_ps(c, q->lo), q->scale);
     f = _mm_and_ps(f, _mm_cmpgt_ps(f, _mm_setzero_ps()));  /* !(f > 0), NaN included: bin 0 */
-    _mm_storeu_si128((__m128i *)(void *)k, _mm_cvttps_epi32(_mm_min_ps(f, q->last)));
+    return _mm_cvttps_epi32(_mm_min_ps(f, q->last));
 }
+static inline void bins3(const binner *q, box4 o, int k[4]) { _mm_storeu_si128((__m128i *)(void *)k, bins3v(q, o)); }
 #else
 typedef bvh_box box4;
 static inline void b4_empty(box4 *b)
@@ -231,17 +232,15 @@ static int bins_for(uint32_t n) { return n < BINS ? (int)n + 1 : BINS; }
 /* Counts bin by bin, the three axes side by side (and a fourth lane
  * unused), so the sweep takes all three axes at once. */
 typedef struct {
-    box4 box[3][BINS];
+    box4 box[BINS][4];                              /* [bin][axis], the fourth unused */
     uint32_t n[BINS][4], t[BINS][4], s[BINS][4];   /* t, s: mixed ranges only */
 } sah_bins;
 
 static void bins_clear(sah_bins *B, int nb, int one_kind)
 {
     int axis, b;
-    for (axis = 0; axis < 3; axis++)
-        for (b = 0; b < nb; b++) {
-            b4_empty(&B->box[axis][b]);
-        }
+    for (b = 0; b < nb; b++)
+        for (axis = 0; axis < 3; axis++) b4_empty(&B->box[b][axis]);
     memset(B->n, 0, sizeof B->n[0] * (size_t)nb);
     if (!one_kind) {
         memset(B->t, 0, sizeof B->t[0] * (size_t)nb);
@@ -254,19 +253,41 @@ static void bins_fill(sah_bins *B, const binner *q, const bvh_box *boxes, const 
 {
     uint32_t i;
     int axis;
+#if CONFIG_SSE2
+    /* Bin k of axis a: its count is at byte 16 k + 4 a of n, its box at
+     * eight times that in box; one vector of those offsets. */
+    if (one_kind) {
+        char *nc = (char *)(void *)B->n, *bc = (char *)(void *)B->box;
+        const __m128i lane = _mm_setr_epi32(0, 4, 8, 12);
+        for (i = begin; i < end; i++) {
+            box4 o = b4_load(&boxes[i]);
+            __m128i off = _mm_add_epi32(_mm_slli_epi32(bins3v(q, o), 4), lane);
+            size_t o0 = (uint32_t)_mm_cvtsi128_si32(off);
+            size_t o1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(1, 1, 1, 1)));
+            size_t o2 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(2, 2, 2, 2)));
+            (*(uint32_t *)(void *)(nc + o0))++;
+            b4_grow((box4 *)(void *)(bc + 8 * o0), o);
+            (*(uint32_t *)(void *)(nc + o1))++;
+            b4_grow((box4 *)(void *)(bc + 8 * o1), o);
+            (*(uint32_t *)(void *)(nc + o2))++;
+            b4_grow((box4 *)(void *)(bc + 8 * o2), o);
+        }
+    } else
+#else
     if (one_kind)
         for (i = begin; i < end; i++) {
             box4 o = b4_load(&boxes[i]);
             int kb[4];
             bins3(q, o, kb);
             B->n[kb[0]][0]++;
-            b4_grow(&B->box[0][kb[0]], o);
+            b4_grow(&B->box[kb[0]][0], o);
             B->n[kb[1]][1]++;
-            b4_grow(&B->box[1][kb[1]], o);
+            b4_grow(&B->box[kb[1]][1], o);
             B->n[kb[2]][2]++;
-            b4_grow(&B->box[2][kb[2]], o);
+            b4_grow(&B->box[kb[2]][2], o);
         }
     else
+#endif
         for (i = begin; i < end; i++) {
             box4 o = b4_load(&boxes[i]);
             uint32_t tri = REF_KIND(refs[i]) == RT_KIND_TRIANGLE, sph = REF_KIND(refs[i]) == RT_KIND_SPHERE;
@@ -276,7 +297,7 @@ static void bins_fill(sah_bins *B, const binner *q, const bvh_box *boxes, const 
                 B->n[kb[axis]][axis]++;
                 B->t[kb[axis]][axis] += tri;
                 B->s[kb[axis]][axis] += sph;
-                b4_grow(&B->box[axis][kb[axis]], o);
+                b4_grow(&B->box[kb[axis]][axis], o);
             }
         }
 }
@@ -286,7 +307,7 @@ static void bins_merge(sah_bins *B, const sah_bins *o, int nb, int one_kind)
     int axis, b;
     for (axis = 0; axis < 3; axis++)
         for (b = 0; b < nb; b++) {
-            b4_grow(&B->box[axis][b], o->box[axis][b]);
+            b4_grow(&B->box[b][axis], o->box[b][axis]);
             B->n[b][axis] += o->n[b][axis];
             if (!one_kind) {
                 B->t[b][axis] += o->t[b][axis];
@@ -359,9 +380,9 @@ static FORCE_INLINE void sweep_mode(const sah_bins *B, int nb, int mode, sah_pla
     for (b = 0; b < nb - 1; b++) {
         __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
         __m128 cost;
-        b4_grow(&a0, B->box[0][b]);
-        b4_grow(&a1, B->box[1][b]);
-        b4_grow(&a2, B->box[2][b]);
+        b4_grow(&a0, B->box[b][0]);
+        b4_grow(&a1, B->box[b][1]);
+        b4_grow(&a2, B->box[b][2]);
         n = _mm_add_epi32(n, c);
         if (mode == LC_MIXED) {
             tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
@@ -376,9 +397,9 @@ static FORCE_INLINE void sweep_mode(const sah_bins *B, int nb, int mode, sah_pla
     for (b = nb - 1; b > 0; b--) {
         __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
         __m128 cost, ok;
-        b4_grow(&a0, B->box[0][b]);
-        b4_grow(&a1, B->box[1][b]);
-        b4_grow(&a2, B->box[2][b]);
+        b4_grow(&a0, B->box[b][0]);
+        b4_grow(&a1, B->box[b][1]);
+        b4_grow(&a2, B->box[b][2]);
         n = _mm_add_epi32(n, c);
         if (mode == LC_MIXED) {
             tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
@@ -417,7 +438,7 @@ static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, u
         if (p->scale[axis] == 0) continue;
         b4_empty(&acc);
         for (b = 0; b < nb - 1; b++) {
-            b4_grow(&acc, B->box[axis][b]);
+            b4_grow(&acc, B->box[b][axis]);
             n += B->n[b][axis];
             tr += (one_kind ? B->n : B->t)[b][axis] & tm;
             sp += (one_kind ? B->n : B->s)[b][axis] & sm;
@@ -429,7 +450,7 @@ static void bins_sweep(const sah_bins *B, int nb, int one_kind, uint32_t tris, u
         b4_empty(&rb);
         for (b = nb - 1; b > 0; b--) {
             float cost;
-            b4_grow(&rb, B->box[axis][b]);
+            b4_grow(&rb, B->box[b][axis]);
             right_n += B->n[b][axis];
             right_t += (one_kind ? B->n : B->t)[b][axis] & tm;
             right_s += (one_kind ? B->n : B->s)[b][axis] & sm;
