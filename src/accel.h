@@ -127,8 +127,15 @@ typedef struct {
     uint32_t *refs;        /* REF_MAKE(kind, index): the kind prices leaves */
     bvh_node *nodes;       /* room for 2 n - 1; node 0 is the root */
     uint32_t n;
+    const struct sah_bounds *root;   /* the references' bounds if the caller has them, else NULL */
     uint32_t node_count;   /* out: nodes up to the last one used */
 } sah_tree;
+/* Bounds, centroid bounds and kind counts of references [begin, end),
+ * and their union with another range's (the same in any order): the
+ * root's, from a caller that makes the references in chunks. */
+typedef struct sah_bounds { bvh_box b, cb; uint32_t tris, sphs; } sah_bounds;
+void rti_sah_bounds(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, sah_bounds *o);
+void rti_sah_bounds_add(sah_bounds *o, const sah_bounds *a);
 /* The same tree for any runner and any number of threads. */
 void rti_sah_build(sah_tree *t, const sah_runner *run);
 /* The pieces of one split, for builders of their own (mesh_build.c): the

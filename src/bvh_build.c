@@ -376,58 +376,42 @@ static uint32_t cone_refs(rt_scene *s, uint32_t i, uint32_t n)
     return n + 1;
 }
 
-/* References n on for the kind's primitives, one each, and their boxes:
- * chunk tasks (the same refs whatever runs them). */
+/* References n on for the kind's primitives, one each, and their boxes,
+ * and each chunk's bounds for the root (the tree needs no pass of its
+ * own for them): chunk tasks (the same refs whatever runs them). */
 #define REF_CHUNK 65536u
 #define REF_CHUNKS 256u
 typedef struct {
     rt_scene *s;
     int kind;
     uint32_t at, count, chunks;
+    sah_bounds bounds[REF_CHUNKS];
 } ref_job;
 
 static void ref_task(void *ctx, int32_t c)
 {
-    const ref_job *j = ctx;
+    ref_job *j = ctx;
     uint32_t i = (uint32_t)((uint64_t)j->count * (uint32_t)c / j->chunks);
     uint32_t e = (uint32_t)((uint64_t)j->count * ((uint32_t)c + 1) / j->chunks);
+    uint32_t i0 = i;
     for (; i < e; i++) {
         j->s->refs[j->at + i] = REF_MAKE(j->kind, i);
         kind_bounds(j->s, j->s->refs[j->at + i], &j->s->build_boxes[j->at + i]);
     }
-}
-
-/* The largest coordinate of the boxes, by chunks (a maximum: the same in
- * any order). */
-typedef struct {
-    const rt_scene *s;
-    uint32_t n, chunks;
-    float scale[REF_CHUNKS];
-} scale_job;
-
-static void scale_task(void *ctx, int32_t c)
-{
-    scale_job *j = ctx;
-    uint32_t i = (uint32_t)((uint64_t)j->n * (uint32_t)c / j->chunks);
-    uint32_t e = (uint32_t)((uint64_t)j->n * ((uint32_t)c + 1) / j->chunks);
-    float scale = 0;
-    for (; i < e; i++) {
-        int a;
-        for (a = 0; a < 3; a++) {
-            if (fabsf(j->s->build_boxes[i].lo[a]) > scale) scale = fabsf(j->s->build_boxes[i].lo[a]);
-            if (fabsf(j->s->build_boxes[i].hi[a]) > scale) scale = fabsf(j->s->build_boxes[i].hi[a]);
-        }
-    }
-    j->scale[c] = scale;
+    rti_sah_bounds(j->s->build_boxes, j->s->refs, j->at + i0, j->at + e, &j->bounds[c]);
 }
 
 rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
 {
     sah_tree tree;
-    uint32_t i, n = 0;
+    sah_bounds root, part;
+    uint32_t i, n = 0, counted = 0;
     float scale = 0;
-    int k;
+    int k, a;
     rt_status e;
+    box_empty(&root.b);
+    box_empty(&root.cb);
+    root.tris = root.sphs = 0;
     /* The tree's scratch overwrites the blocks: spheres and triangles are
      * read from their commit copies until they have blocks again. */
     s->in_lanes = 0;
@@ -445,13 +429,19 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
                     s->build_boxes[n++] = s->meshes[i].box;
                 }
         } else {
-            /* One reference each, n on: in chunk tasks. */
+            /* One reference each, n on: in chunk tasks.  The root's
+             * bounds take the references before them, then theirs. */
             ref_job job;
+            uint32_t c;
             job.s = s; job.kind = k; job.at = n; job.count = kind_count(s, k);
             job.chunks = job.count / REF_CHUNK + 1;
             if (job.chunks > REF_CHUNKS) job.chunks = REF_CHUNKS;
             rti_sah_run(run, ref_task, &job, (int32_t)job.chunks);
+            rti_sah_bounds(s->build_boxes, s->refs, counted, n, &part);
+            rti_sah_bounds_add(&root, &part);
+            for (c = 0; c < job.chunks; c++) rti_sah_bounds_add(&root, &job.bounds[c]);
             n += job.count;
+            counted = n;
         }
     }
     /* Each instance is one reference with the world box of its mesh's
@@ -461,19 +451,16 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
             s->refs[n] = REF_MAKE(REF_KIND_INSTANCE, i);
             s->build_boxes[n++] = s->instances[i].box;
         }
+    rti_sah_bounds(s->build_boxes, s->refs, counted, n, &part);
+    rti_sah_bounds_add(&root, &part);
     s->ref_count = s->built_refs = n;
     s->node_count = 0;
     s->wide_count = 0;
     s->pool_used = 0;
-    {
-        scale_job job;
-        uint32_t c;
-        job.s = s; job.n = n;
-        job.chunks = n / REF_CHUNK + 1;
-        if (job.chunks > REF_CHUNKS) job.chunks = REF_CHUNKS;
-        rti_sah_run(run, scale_task, &job, (int32_t)job.chunks);
-        for (c = 0; c < job.chunks; c++)
-            if (job.scale[c] > scale) scale = job.scale[c];
+    /* The largest coordinate of the boxes is one of the root box's. */
+    for (a = 0; n && a < 3; a++) {
+        if (fabsf(root.b.lo[a]) > scale) scale = fabsf(root.b.lo[a]);
+        if (fabsf(root.b.hi[a]) > scale) scale = fabsf(root.b.hi[a]);
     }
     for (i = 0; i < s->used.planes; i++)
         if (fabsf(s->planes[i].d) > scale) scale = fabsf(s->planes[i].d);
@@ -483,6 +470,7 @@ rt_status rti_bvh_build(rt_scene *s, const sah_runner *run)
     tree.refs = s->refs;
     tree.nodes = s->nodes;
     tree.n = n;
+    tree.root = &root;
     rti_sah_build(&tree, run);
     s->node_count = tree.node_count;
     collapse(s, run);

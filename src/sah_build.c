@@ -181,8 +181,8 @@ typedef struct {
     bvh_box b, cb;
 } sah_task;
 
-/* Bounds, centroid bounds and kind counts of [begin, end) into k. */
-static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task *k)
+/* Bounds, centroid bounds and kind counts (see accel.h). */
+void rti_sah_bounds(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, sah_bounds *k)
 {
     box4 bb, cc;
     uint32_t i;
@@ -190,14 +190,33 @@ static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task 
     b4_empty(&cc);
     k->tris = k->sphs = 0;
     for (i = begin; i < end; i++) {
-        box4 o = b4_load(&t->boxes[i]);
+        box4 o = b4_load(&boxes[i]);
         b4_grow(&bb, o);
         b4_grow_centre(&cc, o);
-        k->tris += REF_KIND(t->refs[i]) == RT_KIND_TRIANGLE;
-        k->sphs += REF_KIND(t->refs[i]) == RT_KIND_SPHERE;
+        k->tris += REF_KIND(refs[i]) == RT_KIND_TRIANGLE;
+        k->sphs += REF_KIND(refs[i]) == RT_KIND_SPHERE;
     }
     b4_store(bb, &k->b);
     b4_store(cc, &k->cb);
+}
+
+void rti_sah_bounds_add(sah_bounds *o, const sah_bounds *a)
+{
+    box_grow(&o->b, &a->b);
+    box_grow(&o->cb, &a->cb);
+    o->tris += a->tris;
+    o->sphs += a->sphs;
+}
+
+/* Bounds, centroid bounds and kind counts of [begin, end) into k. */
+static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task *k)
+{
+    sah_bounds o;
+    rti_sah_bounds(t->boxes, t->refs, begin, end, &o);
+    k->b = o.b;
+    k->cb = o.cb;
+    k->tris = o.tris;
+    k->sphs = o.sphs;
 }
 
 /* Bins for a node of n references: n + 1 below BINS.  A node of n
@@ -911,7 +930,12 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     t->node_count = 0;
     if (t->n == 0) return;
     level[0].node = 0; level[0].begin = 0; level[0].end = t->n; level[0].depth = 0;
-    if (t->n < PAR_MIN)
+    if (t->root) {
+        level[0].b = t->root->b;
+        level[0].cb = t->root->cb;
+        level[0].tris = t->root->tris;
+        level[0].sphs = t->root->sphs;
+    } else if (t->n < PAR_MIN)
         bounds_of(t, 0, t->n, &level[0]);
     else {
         /* In chunk tasks (min, max and counts: the same in any order). */
