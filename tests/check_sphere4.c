@@ -191,20 +191,17 @@ static void rays_as_brute_force(const rt_scene *s, uint32_t seed)
     ck_assert_int_gt(hits, 150);
 }
 
+static const test_lane_checks sphere_checks = {lanes_as_added, rays_as_brute_force};
+
 START_TEST(sphere_lanes_hold_the_spheres_as_added)
 {
-    static unsigned char copy[TEST_BLOCK_BYTES + 64];
     rt_capacity cap;
     rt_scene *s, *c;
-    rt_material mat = test_matte(0.5f);
     uint32_t g = 777u, i;
     int32_t m;
-    size_t bytes;
     memset(&cap, 0, sizeof cap);
     cap.materials = 2; cap.spheres = LANE_N; cap.cones = 40;
-    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
-    m = rt_scene_add_material(s, &mat);
-    ck_assert_int_ge(rt_scene_add_material(s, &mat), 0);
+    s = test_lane_scene(&cap, &m);
     for (i = 0; i < LANE_N; i++) {
         prim_sphere *p = &lane_want[i];
         /* a crowd (leaf blocks), a few far apart (leaves of one), and
@@ -222,9 +219,8 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
         }
     }
     lanes_as_added(s);  /* before commit: the copies as added */
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    test_commit_check(s, &sphere_checks, 5);
     ck_assert_int_eq(s->in_lanes, 1);
-    lanes_as_added(s);
     {
         /* every sphere has a lane of its own, and the lane names it */
         uint32_t j;
@@ -251,7 +247,6 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
             ck_assert_uint_gt(s->ref_count, 10);
         }
     }
-    rays_as_brute_force(s, 5);
     {
         /* a pick through a sphere's centre names it */
         rt_camera cam = {0};
@@ -271,26 +266,18 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
     }
     lanes_as_added(s);
     ck_assert_int_eq(rt_scene_refit(s), RT_OK);
-    lanes_as_added(s);
-    rays_as_brute_force(s, 6);
+    test_lanes_check(s, &sphere_checks, 6);
     ck_assert_int_eq(rt_scene_update_sphere(s, lane_want[1].object, lane_want[1].c, lane_want[1].r), RT_OK);
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    lanes_as_added(s);
-    rays_as_brute_force(s, 7);
+    test_commit_check(s, &sphere_checks, 7);
     /* compacted and moved: the lanes moved with the pool */
-    ck_assert_int_eq(rt_scene_compact(s, &bytes), RT_OK);
+    c = test_compact_move_check(s, &sphere_checks, 8);
     ck_assert_ptr_null(s->sphere_stage);
-    memcpy(copy + 16, (unsigned char *)s - s->base_offset, bytes);
-    ck_assert_int_eq(rt_scene_relocate(copy + 16, &c), RT_OK);
-    lanes_as_added(c);
-    rays_as_brute_force(c, 8);
     for (i = 1; i < LANE_N; i += 5) {
         lane_want[i].c = v_sub(lane_want[i].c, V(0.5f, 0.25f, 0));
         ck_assert_int_eq(rt_scene_update_sphere(c, lane_want[i].object, lane_want[i].c, lane_want[i].r), RT_OK);
     }
     ck_assert_int_eq(rt_scene_refit(c), RT_OK);
-    lanes_as_added(c);
-    rays_as_brute_force(c, 9);
+    test_lanes_check(c, &sphere_checks, 9);
 }
 END_TEST
 

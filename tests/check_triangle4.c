@@ -269,20 +269,17 @@ static void trays_as_brute_force(const rt_scene *s, uint32_t seed)
     ck_assert_int_gt(smooth, 20);
 }
 
+static const test_lane_checks triangle_checks = {tlanes_as_added, trays_as_brute_force};
+
 START_TEST(triangle_lanes_hold_the_triangles_as_added)
 {
-    static unsigned char copy[TEST_BLOCK_BYTES + 64];
     rt_capacity cap;
-    rt_scene *s, *c;
-    rt_material mat = test_matte(0.5f);
+    rt_scene *s;
     uint32_t g = 4711u, i;
     int32_t m;
-    size_t bytes;
     memset(&cap, 0, sizeof cap);
     cap.materials = 2; cap.triangles = TLANE_N; cap.normals = TLANE_N; cap.spheres = 30;
-    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, &cap, &s), RT_OK);
-    m = rt_scene_add_material(s, &mat);
-    ck_assert_int_ge(rt_scene_add_material(s, &mat), 0);
+    s = test_lane_scene(&cap, &m);
     for (i = 0; i < TLANE_N; i++) {
         prim_triangle *t = &tlane_want[i];
         rt_vec3 v[3], c0 = i < 300 ? test_rand_point(&g, 10.0f) : i < 330 ? v_scale(test_rand_point(&g, 2.0f), 25.0f)
@@ -301,8 +298,7 @@ START_TEST(triangle_lanes_hold_the_triangles_as_added)
             ck_assert_int_ge(rt_scene_add_sphere(s, v_add(c0, test_rand_point(&g, 1.0f)), 0.4f, m, 0), 0);
     }
     tlanes_as_added(s);
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    tlanes_as_added(s);
+    test_commit_check(s, &triangle_checks, 11);
     {
         uint32_t j;
         for (i = 0; i < TLANE_N; i++) {
@@ -312,7 +308,6 @@ START_TEST(triangle_lanes_hold_the_triangles_as_added)
             for (j = 0; j < i; j++) ck_assert_uint_ne(s->triangles[i].at, s->triangles[j].at);
         }
     }
-    trays_as_brute_force(s, 11);
     {
         /* a pick at a lone triangle's centroid names it (nothing else is near it) */
         rt_camera cam = {0};
@@ -326,15 +321,9 @@ START_TEST(triangle_lanes_hold_the_triangles_as_added)
     }
     /* a rebuild reads the commit copies again */
     s->committed = 2;
-    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
-    tlanes_as_added(s);
-    trays_as_brute_force(s, 12);
-    ck_assert_int_eq(rt_scene_compact(s, &bytes), RT_OK);
+    test_commit_check(s, &triangle_checks, 12);
+    test_compact_move_check(s, &triangle_checks, 13);
     ck_assert_ptr_null(s->triangle_stage);
-    memcpy(copy + 16, (unsigned char *)s - s->base_offset, bytes);
-    ck_assert_int_eq(rt_scene_relocate(copy + 16, &c), RT_OK);
-    tlanes_as_added(c);
-    trays_as_brute_force(c, 13);
 }
 END_TEST
 

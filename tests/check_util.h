@@ -197,6 +197,57 @@ static inline rt_vec3 test_xf_normal(const float *m, rt_vec3 n)
              (float)(c[6] * n.x + c[7] * n.y + c[8] * n.z));
 }
 
+/* The lane suites' scene (check_sphere4, check_triangle4): cap's counts
+ * in test_block and two matte materials, the first's index in *m. */
+static inline rt_scene *test_lane_scene(const rt_capacity *cap, int32_t *m)
+{
+    rt_material mat = test_matte(0.5f);
+    rt_scene *s = NULL;
+    ck_assert_int_eq(rt_scene_init(test_block, sizeof test_block, cap, &s), RT_OK);
+    *m = rt_scene_add_material(s, &mat);
+    ck_assert_int_ge(rt_scene_add_material(s, &mat), 0);
+    return s;
+}
+
+/* What a lane suite checks after each step of its walk (commit, update,
+ * refit, rebuild, compaction): as_added, that the primitives read back as
+ * the test added them, and rays, that rays hit as its brute force over its
+ * own copies says (seed picks the rays). */
+typedef struct {
+    void (*as_added)(const rt_scene *s);
+    void (*rays)(const rt_scene *s, uint32_t seed);
+} test_lane_checks;
+
+static inline void test_lanes_check(const rt_scene *s, const test_lane_checks *k, uint32_t seed)
+{
+    k->as_added(s);
+    k->rays(s, seed);
+}
+
+/* rt_scene_commit (a first build, or a rebuild), then the checks. */
+static inline void test_commit_check(rt_scene *s, const test_lane_checks *k, uint32_t seed)
+{
+    ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+    test_lanes_check(s, k, seed);
+}
+
+/* The scene in test_block compacted, its bytes moved 16 bytes into a copy
+ * of the block (off its alignment, so relocation must mend every section)
+ * and relocated there, then the checks on the moved scene, which is
+ * returned (it lives until the next call). */
+static inline rt_scene *test_compact_move_check(rt_scene *s, const test_lane_checks *k, uint32_t seed)
+{
+    static unsigned char copy[TEST_BLOCK_BYTES + 64];
+    rt_scene *c = NULL;
+    size_t bytes = 0;
+    ck_assert_int_eq(rt_scene_compact(s, &bytes), RT_OK);
+    ck_assert_uint_le(bytes + 16, sizeof copy);
+    memcpy(copy + 16, test_block, bytes);
+    ck_assert_int_eq(rt_scene_relocate(copy + 16, &c), RT_OK);
+    test_lanes_check(c, k, seed);
+    return c;
+}
+
 static inline float *pixel_at(const rt_image *img, int x, int y)
 {
     return img->pixels + 3 * ((size_t)y * (size_t)img->width + (size_t)x);
