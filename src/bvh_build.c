@@ -246,6 +246,33 @@ static void pack_fill(void *ctx, int32_t c)
         }
 }
 
+static void fill_sph4(void *b, const rt_scene *s, const uint32_t *idx, int n) { rti_sph4_fill(b, s, idx, n); }
+static void fill_tri4(void *b, const rt_scene *s, const uint32_t *idx, int n) { rti_tri4_fill(b, s, idx, n); }
+
+/* One kind's loose records: count of them, the first one's `at` and the
+ * record size (so record i's `at` is stride * i bytes on), its block's
+ * fill call and size in pool units. */
+static rt_status pack_loose_kind(rt_scene *s, uint32_t count, uint32_t *at0, size_t stride,
+                                 void (*fill)(void *, const rt_scene *, const uint32_t *, int), uint32_t units)
+{
+    uint32_t i, idx[4];
+    int m = 0, l;
+#define AT(i) (*(uint32_t *)(void *)((char *)at0 + (size_t)(i) * stride))
+    for (i = 0; i <= count; i++) {
+        if (i < count && AT(i) != NO_REF) continue;
+        if (i < count) idx[m++] = i;
+        if (m == 4 || (i == count && m > 0)) {
+            if (s->pool_cap - s->pool_used < units) return RT_ERR_NO_MEMORY;   /* cannot happen */
+            fill(&s->pool[s->pool_used], s, idx, m);
+            for (l = 0; l < m; l++) AT(idx[l]) = s->pool_used << 2 | (uint32_t)l;
+            s->pool_used += units;
+            m = 0;
+        }
+    }
+#undef AT
+    return RT_OK;
+}
+
 /* The spheres and triangles that no leaf block holds (leaves of one, or
  * of several kinds), four to a block after the leaf blocks, in index
  * order: a block lane is their only copy once the build is done
@@ -253,30 +280,13 @@ static void pack_fill(void *ctx, int32_t c)
  * that they always fit. */
 static rt_status pack_loose(rt_scene *s)
 {
-    uint32_t i, idx[4];
-    int m = 0, l;
-    for (i = 0; i <= s->used.spheres; i++) {
-        if (i < s->used.spheres && s->spheres[i].at != NO_REF) continue;
-        if (i < s->used.spheres) idx[m++] = i;
-        if (m == 4 || (i == s->used.spheres && m > 0)) {
-            if (s->pool_cap - s->pool_used < SPH4_UNITS) return RT_ERR_NO_MEMORY;   /* cannot happen */
-            rti_sph4_fill((sph4_block *)(void *)&s->pool[s->pool_used], s, idx, m);
-            for (l = 0; l < m; l++) s->spheres[idx[l]].at = s->pool_used << 2 | (uint32_t)l;
-            s->pool_used += (uint32_t)SPH4_UNITS;
-            m = 0;
-        }
-    }
-    for (i = 0; i <= s->used.triangles; i++) {
-        if (i < s->used.triangles && s->triangles[i].at != NO_REF) continue;
-        if (i < s->used.triangles) idx[m++] = i;
-        if (m == 4 || (i == s->used.triangles && m > 0)) {
-            if (s->pool_cap - s->pool_used < TRI4_UNITS) return RT_ERR_NO_MEMORY;   /* cannot happen */
-            rti_tri4_fill((tri4_block *)(void *)&s->pool[s->pool_used], s, idx, m);
-            for (l = 0; l < m; l++) s->triangles[idx[l]].at = s->pool_used << 2 | (uint32_t)l;
-            s->pool_used += (uint32_t)TRI4_UNITS;
-            m = 0;
-        }
-    }
+    /* Only kinds the scene has: an unused kind's array may be NULL. */
+    if (s->used.spheres && pack_loose_kind(s, s->used.spheres, &s->spheres[0].at, sizeof s->spheres[0], fill_sph4,
+                                           (uint32_t)SPH4_UNITS))
+        return RT_ERR_NO_MEMORY;
+    if (s->used.triangles && pack_loose_kind(s, s->used.triangles, &s->triangles[0].at, sizeof s->triangles[0],
+                                             fill_tri4, (uint32_t)TRI4_UNITS))
+        return RT_ERR_NO_MEMORY;
     s->in_lanes = 1;
     return RT_OK;
 }
