@@ -382,6 +382,32 @@ static FORCE_INLINE __m128 lc_of(int mode, __m128i t, __m128i sp, __m128i n)
         return sel(_mm_and_ps(many, _mm_cmplt_ps(sph, fn)), sph, fn);
     }
 }
+/* One side's running sums as the sweep takes bin b into it: its boxes
+ * on the three axes, its count and (mixed kinds) its triangle and sphere
+ * counts; the side's cost (area times leaf cost) for each axis. */
+typedef struct {
+    box4 a0, a1, a2;
+    __m128i n, tr, sp;
+} sweep_side;
+static FORCE_INLINE void side_empty(sweep_side *d)
+{
+    b4_empty(&d->a0);
+    b4_empty(&d->a1);
+    b4_empty(&d->a2);
+    d->n = d->tr = d->sp = _mm_setzero_si128();
+}
+static FORCE_INLINE __m128 side_take(sweep_side *d, const sah_bins *B, int b, int mode)
+{
+    b4_grow(&d->a0, B->box[b][0]);
+    b4_grow(&d->a1, B->box[b][1]);
+    b4_grow(&d->a2, B->box[b][2]);
+    d->n = _mm_add_epi32(d->n, _mm_loadu_si128((const __m128i *)(const void *)B->n[b]));
+    if (mode == LC_MIXED) {
+        d->tr = _mm_add_epi32(d->tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
+        d->sp = _mm_add_epi32(d->sp, _mm_loadu_si128((const __m128i *)(const void *)B->s[b]));
+    }
+    return _mm_mul_ps(area3(d->a0, d->a1, d->a2), lc_of(mode, d->tr, d->sp, d->n));
+}
 /* The left side's cost of every plane (area times leaf cost) in a first
  * pass, +Inf where the left side is empty or the axis flat: then that
  * plane's cost is Inf or NaN, never below the best, as the scalar sweep
@@ -389,43 +415,22 @@ static FORCE_INLINE __m128 lc_of(int mode, __m128i t, __m128i sp, __m128i n)
 static FORCE_INLINE void sweep_mode(const sah_bins *B, int nb, int mode, sah_plane *p)
 {
     __m128 left[BINS], inf = _mm_set1_ps(INFINITY), best = inf;
-    __m128i n = _mm_setzero_si128(), tr = n, sp = n, zero = n, best_bin = n, bv;
+    __m128i zero = _mm_setzero_si128(), best_bin = zero, bv;
     __m128 axes = _mm_cmpneq_ps(_mm_setr_ps(p->scale[0], p->scale[1], p->scale[2], 0), _mm_setzero_ps());
-    box4 a0, a1, a2;
+    sweep_side d;
     float bc[4];
     int32_t bb[4];
     int axis, b;
-    b4_empty(&a0); b4_empty(&a1); b4_empty(&a2);
+    side_empty(&d);
     for (b = 0; b < nb - 1; b++) {
-        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
-        __m128 cost;
-        b4_grow(&a0, B->box[b][0]);
-        b4_grow(&a1, B->box[b][1]);
-        b4_grow(&a2, B->box[b][2]);
-        n = _mm_add_epi32(n, c);
-        if (mode == LC_MIXED) {
-            tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
-            sp = _mm_add_epi32(sp, _mm_loadu_si128((const __m128i *)(const void *)B->s[b]));
-        }
-        cost = _mm_mul_ps(area3(a0, a1, a2), lc_of(mode, tr, sp, n));
-        left[b] = sel(_mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, zero)), axes), cost, inf);
+        __m128 cost = side_take(&d, B, b, mode);
+        left[b] = sel(_mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(d.n, zero)), axes), cost, inf);
     }
-    b4_empty(&a0); b4_empty(&a1); b4_empty(&a2);
-    n = tr = sp = zero;
+    side_empty(&d);
     bv = _mm_set1_epi32(nb - 1);
     for (b = nb - 1; b > 0; b--) {
-        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)B->n[b]);
-        __m128 cost, ok;
-        b4_grow(&a0, B->box[b][0]);
-        b4_grow(&a1, B->box[b][1]);
-        b4_grow(&a2, B->box[b][2]);
-        n = _mm_add_epi32(n, c);
-        if (mode == LC_MIXED) {
-            tr = _mm_add_epi32(tr, _mm_loadu_si128((const __m128i *)(const void *)B->t[b]));
-            sp = _mm_add_epi32(sp, _mm_loadu_si128((const __m128i *)(const void *)B->s[b]));
-        }
-        cost = _mm_add_ps(left[b - 1], _mm_mul_ps(area3(a0, a1, a2), lc_of(mode, tr, sp, n)));
-        ok = _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, zero)), _mm_cmplt_ps(cost, best));
+        __m128 cost = _mm_add_ps(left[b - 1], side_take(&d, B, b, mode)), ok;
+        ok = _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(d.n, zero)), _mm_cmplt_ps(cost, best));
         best = sel(ok, cost, best);
         best_bin = _mm_castps_si128(sel(ok, _mm_castsi128_ps(bv), _mm_castsi128_ps(best_bin)));
         bv = _mm_sub_epi32(bv, _mm_set1_epi32(1));
