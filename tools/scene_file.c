@@ -184,7 +184,7 @@ static int make_block(wt_scene *ws, const rt_capacity *cap, const char *name, ch
         snprintf(err, n, "%s: the scene needs %zu bytes, this machine has %llu available", name, ws->bytes, avail);
         return -1;
     }
-    ws->block = malloc(ws->bytes);
+    ws->block = wt_block_alloc(ws->bytes);
     if (!ws->block) { snprintf(err, n, "out of memory for a %zu-byte scene", ws->bytes); return -1; }
     e = rt_scene_init(ws->block, ws->bytes, cap, &ws->scene);
     if (e) { snprintf(err, n, "rt_scene_init: %s", rt_status_string(e)); free(ws->block); ws->block = NULL; return -1; }

@@ -119,6 +119,11 @@ void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count);
  * The tree does not depend on the thread count. */
 rt_status wt_scene_commit(rt_scene *s);
 void wt_set_build_threads(int32_t threads);
+/* Memory for a scene block of `bytes` (block_alloc.c): a large one is
+ * aligned to 2 MiB and asks for huge pages (fewer page faults in the
+ * commit, fewer TLB misses in the walks), a small one is malloc'd.  NULL
+ * when out of memory; release with free() (realloc is allowed). */
+void *wt_block_alloc(size_t bytes);
 
 /* The camera of a scene file that has none (docs/formats.md, "Camera"):
  * +Y up; it looks at the centre of the box lo..hi from azimuth

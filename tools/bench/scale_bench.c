@@ -365,7 +365,10 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
         cap.triangles = g->nt;
     cap.spheres = g->ns;
     o->bytes = rt_scene_bytes(&cap);
-    if (!o->bytes || !(o->mem = malloc(o->bytes))) return -1;
+    /* wt_block_alloc, as the CLI's loaders: huge pages where the system
+     * gives them, as Embree takes for its build memory (so neither side
+     * pays 4 KiB first-touch faults the other does not). */
+    if (!o->bytes || !(o->mem = wt_block_alloc(o->bytes))) return -1;
     if (rt_scene_init(o->mem, o->bytes, &cap, &o->s) != RT_OK) return -1;
     rt_material_default(&m);
     mat = rt_scene_add_material(o->s, &m);
