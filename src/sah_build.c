@@ -267,30 +267,54 @@ static void bins_clear(sah_bins *B, int nb, int one_kind)
     }
 }
 
+static void bins_merge(sah_bins *B, const sah_bins *o, int nb, int one_kind);
+/* From this many references a one-kind fill uses two sets of bins. */
+#define FILL2_MIN 256u
 static void bins_fill(sah_bins *B, const binner *q, const bvh_box *boxes, const uint32_t *refs, uint32_t begin,
-                      uint32_t end, int one_kind)
+                      uint32_t end, int nb, int one_kind)
 {
     uint32_t i;
     int axis;
+    (void)nb;   /* the scalar build's fill has one set of bins */
 #if CONFIG_SSE2
     /* Bin k of axis a: its count is at byte 16 k + 4 a of n, its box at
      * eight times that in box; one vector of those offsets. */
     if (one_kind) {
         char *nc = (char *)(void *)B->n, *bc = (char *)(void *)B->box;
         const __m128i lane = _mm_setr_epi32(0, 4, 8, 12);
-        for (i = begin; i < end; i++) {
-            box4 o = b4_load(&boxes[i]);
-            __m128i off = _mm_add_epi32(_mm_slli_epi32(bins3v(q, o), 4), lane);
-            size_t o0 = (uint32_t)_mm_cvtsi128_si32(off);
-            size_t o1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(1, 1, 1, 1)));
-            size_t o2 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(2, 2, 2, 2)));
-            (*(uint32_t *)(void *)(nc + o0))++;
-            b4_grow((box4 *)(void *)(bc + 8 * o0), o);
-            (*(uint32_t *)(void *)(nc + o1))++;
-            b4_grow((box4 *)(void *)(bc + 8 * o1), o);
-            (*(uint32_t *)(void *)(nc + o2))++;
-            b4_grow((box4 *)(void *)(bc + 8 * o2), o);
-        }
+#define BIN_ONE(B_N, B_BOX, at)                                                                          \
+        do {                                                                                             \
+            box4 o = b4_load(&boxes[at]);                                                                \
+            __m128i off = _mm_add_epi32(_mm_slli_epi32(bins3v(q, o), 4), lane);                          \
+            size_t o0 = (uint32_t)_mm_cvtsi128_si32(off);                                                \
+            size_t o1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(1, 1, 1, 1)));    \
+            size_t o2 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(off, _MM_SHUFFLE(2, 2, 2, 2)));    \
+            (*(uint32_t *)(void *)(B_N + o0))++;                                                         \
+            b4_grow((box4 *)(void *)(B_BOX + 8 * o0), o);                                                \
+            (*(uint32_t *)(void *)(B_N + o1))++;                                                         \
+            b4_grow((box4 *)(void *)(B_BOX + 8 * o1), o);                                                \
+            (*(uint32_t *)(void *)(B_N + o2))++;                                                         \
+            b4_grow((box4 *)(void *)(B_BOX + 8 * o2), o);                                                \
+        } while (0)
+        i = begin;
+        if (end - begin >= FILL2_MIN) {
+            /* Neighbouring references mostly fall in the same bins, so
+             * each one's update would wait on the one before (a load of
+             * what was just stored): every other reference goes to a
+             * second set of bins instead, merged after (sums and min /
+             * max: the same bins in any order). */
+            sah_bins B2;
+            char *nc2 = (char *)(void *)B2.n, *bc2 = (char *)(void *)B2.box;
+            bins_clear(&B2, nb, 1);
+            for (; i + 1 < end; i += 2) {
+                BIN_ONE(nc, bc, i);
+                BIN_ONE(nc2, bc2, i + 1);
+            }
+            if (i < end) BIN_ONE(nc, bc, i);
+            bins_merge(B, &B2, nb, 1);
+        } else
+            for (; i < end; i++) BIN_ONE(nc, bc, i);
+#undef BIN_ONE
     } else
 #else
     if (one_kind)
@@ -519,7 +543,7 @@ static void bin_chunk(void *ctx, int32_t c)
     bin_job *j = ctx;
     bins_clear(&j->bins[c], j->nb, j->one_kind);
     bins_fill(&j->bins[c], &j->q, j->boxes, j->refs, chunk_at(j->begin, j->n, (uint32_t)c, j->chunks),
-              chunk_at(j->begin, j->n, (uint32_t)c + 1, j->chunks), j->one_kind);
+              chunk_at(j->begin, j->n, (uint32_t)c + 1, j->chunks), j->nb, j->one_kind);
 }
 
 /* The best binned-SAH plane of boxes[begin, end) (see accel.h). */
@@ -544,7 +568,7 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
     if (end - begin < PAR_MIN && (end - begin < BIN_PAR_MIN || !run || !run->fn)) {
         sah_bins B;
         bins_clear(&B, nb, one_kind);
-        bins_fill(&B, &q, boxes, refs, begin, end, one_kind);
+        bins_fill(&B, &q, boxes, refs, begin, end, nb, one_kind);
         bins_sweep(&B, nb, one_kind, tris, sphs, p);
     } else {
         static const bin_job zero;
