@@ -65,7 +65,8 @@ int BVH_NAME(rti_bvh_closest)(const rt_scene *s, const ray_ctx *r, float tmin, f
         }
     box_ray_init(&br, r);
     walk_near_init(&w, s->wide_count != 0, tmin);
-    while (walk_near_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits)) {
+    while (walk_near_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits,
+                          s->wide_count > WALK_PREFETCH_NODES)) {
         if (count & TRI4_LEAF) {
             uint32_t end = child + (((count & LEAF_COUNT) + 3) >> 2) * (uint32_t)TRI4_UNITS;
             tests[RT_KIND_TRIANGLE] += count & LEAF_COUNT;
@@ -189,7 +190,8 @@ static int any_walk(const rt_scene *s, const ray_ctx *r, float tmin, float tmax,
         if (shadow_test(s, REF_MAKE(RT_KIND_PLANE, i), r, tmin, tmax, trans, tests)) blocked = 1;
     box_ray_init(&br, r);
     walk_any_init(&w, !blocked && s->wide_count);
-    while (!blocked && walk_any_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits)) {
+    while (!blocked && walk_any_next(&w, s->wide, &br, tmin, tmax, &child, &count, &visits,
+                                     s->wide_count > WALK_PREFETCH_NODES)) {
         if (count & (TRI4_LEAF | SPH4_LEAF)) {
             blocked = leaf_blocks_shadow(s, child, count, r, tmin, tmax, trans, tests, why);
             continue;

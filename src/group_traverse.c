@@ -40,7 +40,7 @@ int GROUP_NAME(rti_group_closest)(const rt_scene *s, const prim_group *g, const 
     }
     box_ray_init(&br, r);
     walk_near_init(&w, 1, tmin);
-    while (walk_near_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits))
+    while (walk_near_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits, 0))
         if (GROUP_NAME(rti_mesh_closest)(s, &s->meshes[mesh], r, tmin, tmax, &tmp, tests, visits)) {
             tmp.member = mesh;
             *h = tmp; tmax = tmp.t; found = 1;
@@ -67,7 +67,7 @@ static int walk_shadow(const rt_scene *s, const prim_group *g, int32_t material,
     }
     box_ray_init(&br, r);
     walk_any_init(&w, 1);
-    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits)) {
+    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &mesh, &count, visits, 0)) {
         const prim_mesh *m = &s->meshes[mesh];
         blocked = trans ? GROUP_NAME(rti_mesh_shadow_as)(s, m, material, r, tmin, tmax, trans, tests, visits)
                         : GROUP_NAME(rti_mesh_any)(s, m, r, tmin, tmax, tests, visits);

@@ -115,7 +115,7 @@ static FORCE_INLINE int closest_walk(const rt_scene *s, const prim_mesh *m, cons
     uint32_t first, count;
     hit_rec tmp;
     walk_near_init(&w, 1, tmin);
-    while (walk_near_next(&w, nodes, br, tmin, tmax, &first, &count, &nv)) {
+    while (walk_near_next(&w, nodes, br, tmin, tmax, &first, &count, &nv, m->node_count > WALK_PREFETCH_NODES)) {
         nt += count;
         if (leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 0)) {
             *h = tmp; tmax = tmp.t; found = 1;
@@ -137,7 +137,8 @@ static FORCE_INLINE int any_walk(const rt_scene *s, const prim_mesh *m, const ra
     uint32_t first, count;
     hit_rec tmp;
     walk_any_init(&w, 1);
-    while (!blocked && walk_any_next(&w, nodes, br, tmin, tmax, &first, &count, &nv)) {
+    while (!blocked &&
+           walk_any_next(&w, nodes, br, tmin, tmax, &first, &count, &nv, m->node_count > WALK_PREFETCH_NODES)) {
         nt += count;
         blocked = leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 1);
     }
@@ -224,7 +225,8 @@ int MESH_NAME(rti_mesh_shadow_as)(const rt_scene *s, const prim_mesh *m, int32_t
     box_ray br;
     box_ray_init(&br, r);
     walk_any_init(&w, 1);
-    while (!blocked && walk_any_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv)) {
+    while (!blocked &&
+           walk_any_next(&w, nodes, &br, tmin, tmax, &first, &count, &nv, m->node_count > WALK_PREFETCH_NODES)) {
         nt += count;
         /* Every crossing multiplies, as each triangle added alone would:
          * lane by lane, in lane order. */

@@ -47,6 +47,28 @@ static inline void walk_prefetch(const void *p, size_t n)
 #endif
 }
 
+/* Trees of more nodes than this (1 MB, a core's L2) have the nodes a
+ * walk pushes asked for at the push (walk_prefetch_node): at 1e6 mesh
+ * triangles, 256 x 256 rays, primary +4%, shadow +3-4% against
+ * Embree in the same run.  On the SPD scenes (all in cache) the same
+ * prefetches made shadow rays 6-9% slower, so smaller trees go
+ * without (notes of issue 17, mwalk). */
+#define WALK_PREFETCH_NODES 4096u
+
+/* The four cache lines of a node a walk will visit later. */
+static inline void walk_prefetch_node(const wide_node *n)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    const char *p = (const char *)(const void *)n;
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + 128);
+    __builtin_prefetch(p + 192);
+#else
+    (void)n;
+#endif
+}
+
 typedef struct { uint32_t child, count; float t; } walk_entry;
 
 typedef struct {
@@ -72,9 +94,13 @@ static inline void walk_near_init(walk_near *w, int nonempty, float tmin)
  * hits saves instructions but took longer on the SPD scenes (the extra
  * data-dependent branches mispredict; commit log), and a one-hit case
  * measured again at 1e6 primitives saved 3% of the instructions and no
- * time (notes of issue 19). */
+ * time (notes of issue 19).  Tried once more in issue 17 (one hit by the
+ * lowest bit, two by a select, more sorted over the set bits): 25% fewer
+ * instructions in the 1e5 mesh walk, as fast at 1e6 out of cache and 10%
+ * slower with the tree in cache (16 x 16 rays).  pf (large trees): the
+ * pushed nodes' lines are asked for at the push. */
 static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, const box_ray *br, float tmin,
-                                       float tmax, uint32_t *child, uint32_t *count, uint64_t *visits)
+                                       float tmax, uint32_t *child, uint32_t *count, uint64_t *visits, int pf)
 {
     while (w->top > 0) {
         walk_entry e = w->stack[--w->top];
@@ -104,6 +130,7 @@ static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, con
                 s->child = n->child[order[k]];
                 s->count = n->count[order[k]];
                 s->t = tn[order[k]];
+                if (pf && !s->count) walk_prefetch_node(&nodes[s->child]);
             }
             e.child = n->child[order[m - 1]];
             e.count = n->count[order[m - 1]];
@@ -128,15 +155,22 @@ static inline void walk_any_init(walk_any *w, int nonempty)
 }
 
 /* The next leaf in depth-first slot order: 1 and its child and count; 0
- * when done.  A caller that has its answer just stops calling. */
+ * when done.  A caller that has its answer just stops calling.  pf as
+ * for walk_near_next.  (Pushing a node's inner children first and then
+ * handing out its leaves by a mask, the same order without the branch
+ * on each slot's kind, was 8% slower in cache: issue 17.) */
 static FORCE_INLINE int walk_any_next(walk_any *w, const wide_node *nodes, const box_ray *br, float tmin,
-                                      float tmax, uint32_t *child, uint32_t *count, uint64_t *visits)
+                                      float tmax, uint32_t *child, uint32_t *count, uint64_t *visits, int pf)
 {
     for (;;) {
         while (w->mask) {
             int k = lowest_bit(w->mask);
             w->mask &= w->mask - 1;
-            if (!w->n->count[k]) { w->stack[w->top++] = w->n->child[k]; continue; }
+            if (!w->n->count[k]) {
+                w->stack[w->top++] = w->n->child[k];
+                if (pf) walk_prefetch_node(&nodes[w->n->child[k]]);
+                continue;
+            }
             *child = w->n->child[k];
             *count = w->n->count[k];
             return 1;

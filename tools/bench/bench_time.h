@@ -7,6 +7,7 @@
 
 #include <stdlib.h>
 #include <time.h>
+#include <sys/mman.h>   /* bench_huge_pages (Linux: compile with _DEFAULT_SOURCE) */
 
 #define MAX_PASSES 31
 
@@ -28,6 +29,21 @@ static double median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Asks the kernel to back [p, p + n) with 2 MB pages where it can
+ * (transparent huge pages in "madvise" mode), as Embree 3 does for its
+ * own memory (os_malloc: madvise MADV_HUGEPAGE): a million-primitive
+ * scene spans 80 MB, which 4 KB pages cover with 20000 TLB entries.
+ * Only a hint: no effect on any result. */
+static inline void bench_huge_pages(void *p, size_t n)
+{
+#ifdef MADV_HUGEPAGE
+    size_t page = 4096, a = ((size_t)p + page - 1) / page * page;
+    if (n > 2u * page && (size_t)p + n > a) (void)madvise((void *)a, (size_t)p + n - a, MADV_HUGEPAGE);
+#else
+    (void)p; (void)n;
+#endif
 }
 
 #endif

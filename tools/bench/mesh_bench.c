@@ -29,6 +29,7 @@
  *              then holds the M geometries.
  * Prints one JSON object on stdout. */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE 1   /* MADV_HUGEPAGE (bench_time.h) is a Linux extension */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -232,6 +233,7 @@ static rt_scene *instanced_scene(const mesh *m, uint32_t k, uint32_t parts, void
     if (parts) { cap.groups = 1; cap.group_members = parts; }
     *bytes = rt_scene_bytes(&cap);
     *mem = xmalloc(*bytes);
+    bench_huge_pages(*mem, *bytes);
     if (rt_scene_init(*mem, *bytes, &cap, &s)) { fprintf(stderr, "mesh_bench: init failed\n"); exit(1); }
     rt_material_default(&mat);
     rt_scene_add_material(s, &mat);
@@ -389,6 +391,7 @@ static rt_scene *our_scene(const mesh *m, uint32_t instances, void **mem, size_t
     if (triangles_alone) { cap.meshes = 0; cap.mesh_vertices = 0; cap.mesh_triangles = 0; cap.triangles = m->nt; }
     *bytes = rt_scene_bytes(&cap);
     *mem = xmalloc(*bytes);
+    bench_huge_pages(*mem, *bytes);
     if (rt_scene_init(*mem, *bytes, &cap, &s)) { fprintf(stderr, "mesh_bench: init failed\n"); exit(1); }
     rt_material_default(&mat);
     rt_scene_add_material(s, &mat);

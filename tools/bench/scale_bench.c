@@ -2,7 +2,8 @@
  * number of primitives, whitted against Embree 3 on the same generated
  * geometry, single thread.
  *
- *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-threads T] [-refit] [-write DIR] N ...
+ *   scale_bench [-kind mesh|tri|sph] [-W 256] [-H 256] [-passes 3] [-tpasses P] [-threads T] [-refit] [-no-huge]
+ *               [-write DIR] N ...
  *
  * mesh: a rolling height field of about N triangles (k x k quads, two
  * triangles each, shared vertices: what a mesh from a scanner or a
@@ -25,7 +26,11 @@
  * each, rt_scene_refit against a rebuild (rt_scene_commit after the same
  * updates), times (median of passes) and primary-ray throughput after
  * each, as "refit": [...].  With -write DIR nothing is timed: the scenes
- * are written to DIR as NFF and POV-Ray files (write_scenes).  Built without WITH_EMBREE it measures only our side.
+ * are written to DIR as NFF and POV-Ray files (write_scenes).  -tpasses P
+ * traces P passes (default: as many as the build's), so that one build
+ * can be timed against many trace passes.  Our block comes from
+ * wt_block_alloc (2 MB pages where the system gives them, as Embree
+ * takes for its own memory); -no-huge: malloc'd, on 4 KB pages.  Built without WITH_EMBREE it measures only our side.
  * The scenes are generated here, never stored. */
 #include <math.h>
 #include <stdio.h>
@@ -347,6 +352,10 @@ static void crit_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
  * path on two threads (crit_runner) in *build_s; -1: the same
  * through timing_runner; else wall time of rt_scene_commit_parallel on
  * that many threads. */
+/* -no-huge: the scene block on the default 4 KB pages; -tpasses N: trace
+ * passes (default: as many as build passes). */
+static int huge_pages = 1, trace_passes = 0;
+
 static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s, double *build_s)
 {
     rt_capacity cap;
@@ -367,8 +376,8 @@ static int ours_build(ours *o, const geometry *g, int32_t threads, double *add_s
     o->bytes = rt_scene_bytes(&cap);
     /* wt_block_alloc, as the CLI's loaders: huge pages where the system
      * gives them, as Embree takes for its build memory (so neither side
-     * pays 4 KiB first-touch faults the other does not). */
-    if (!o->bytes || !(o->mem = wt_block_alloc(o->bytes))) return -1;
+     * pays 4 KiB first-touch faults the other does not); -no-huge: malloc. */
+    if (!o->bytes || !(o->mem = huge_pages ? wt_block_alloc(o->bytes) : malloc(o->bytes))) return -1;
     if (rt_scene_init(o->mem, o->bytes, &cap, &o->s) != RT_OK) return -1;
     rt_material_default(&m);
     mat = rt_scene_add_material(o->s, &m);
@@ -686,7 +695,7 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
     double add[MAX_PASSES], build[MAX_PASSES], tp[MAX_PASSES], ts[MAX_PASSES];
     size_t prims, bytes_used, hp = 0, hs = 0;
     rt_capacity used;
-    int i;
+    int i, tpasses;
 #ifdef WITH_EMBREE
     double eb[MAX_PASSES], ep[MAX_PASSES], es[MAX_PASSES];
     size_t ehp = 0, ehs = 0;
@@ -715,7 +724,8 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
 #endif
     /* Passes round-robin over the tracers, so a slow spell of the shared
      * machine falls on both. */
-    for (i = 0; i < passes; i++) {
+    tpasses = trace_passes ? trace_passes : passes;
+    for (i = 0; i < tpasses; i++) {
         tp[i] = trace_ours(&o, &pr, 0, &hp);
         ts[i] = trace_ours(&o, &sr, 1, &hs);
 #ifdef WITH_EMBREE
@@ -728,8 +738,8 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
            "\"primary_rays\": %zu, \"shadow_rays\": %zu, \"ours_primary_mrays\": %.4f, \"ours_shadow_mrays\": %.4f, "
            "\"ours_primary_hits\": %zu, \"ours_shadow_hits\": %zu, \"ours_sah\": %.3f",
            sph ? "sph" : g.mesh ? "mesh" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
-           (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, passes) * 1e-6,
-           (double)sr.n / median(ts, passes) * 1e-6, hp, hs, tree_sah(o.s));
+           (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, tpasses) * 1e-6,
+           (double)sr.n / median(ts, tpasses) * 1e-6, hp, hs, tree_sah(o.s));
     /* Where the bytes in use go, per primitive: the records of the kind,
      * the wide nodes, the references and the leaf blocks (the rest is
      * the header, materials and lights, and for meshes their arrays). */
@@ -743,8 +753,8 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
     printf(", \"embree_build_s\": %.6f, \"embree_bytes\": %zd, \"embree_bytes_per_prim\": %.2f, "
            "\"embree_primary_mrays\": %.4f, \"embree_shadow_mrays\": %.4f, \"embree_primary_hits\": %zu, "
            "\"embree_shadow_hits\": %zu",
-           median(eb, passes), ebytes, (double)ebytes / (double)prims, (double)pr.n / median(ep, passes) * 1e-6,
-           (double)sr.n / median(es, passes) * 1e-6, ehp, ehs);
+           median(eb, passes), ebytes, (double)ebytes / (double)prims, (double)pr.n / median(ep, tpasses) * 1e-6,
+           (double)sr.n / median(es, tpasses) * 1e-6, ehp, ehs);
     rtcReleaseScene(sc);
     rtcSetDeviceMemoryMonitorFunction(dev, NULL, NULL);
 #endif
@@ -834,9 +844,14 @@ int main(int argc, char **argv)
         }
         else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-refit")) refit = 1;
+        else if (!strcmp(argv[i], "-no-huge")) huge_pages = 0;
+        else if (!strcmp(argv[i], "-tpasses") && i + 1 < argc) {
+            trace_passes = atoi(argv[++i]);
+            if (trace_passes < 1 || trace_passes > MAX_PASSES) { fprintf(stderr, "scale_bench: -tpasses 1..%d\n", MAX_PASSES); return 2; }
+        }
         else if (!strcmp(argv[i], "-write") && i + 1 < argc) write_dir = argv[++i];
         else if (argv[i][0] == '-' || atof(argv[i]) < 1 || w < 1 || h < 1 || passes < 1 || passes > MAX_PASSES) {
-            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-threads n] [-refit] [-write DIR] N ...\n");
+            fprintf(stderr, "usage: scale_bench [-kind tri|sph] [-W n] [-H n] [-passes n] [-tpasses n] [-threads n] [-refit] [-no-huge] [-write DIR] N ...\n");
             return 2;
         } else if (write_dir)
             bad |= write_scenes(sph, (uint32_t)atof(argv[i]), w, h, write_dir) != 0;
