@@ -154,6 +154,11 @@ uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t b
 /* count tasks fn(ctx, i) through run, or on the calling thread (run or
  * its fn NULL, or one task). */
 void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count);
+/* idx[0, n) reordered by size[idx[i]], largest first, ties in index
+ * order: a runner that hands tasks out in order then starts the longest
+ * ones first, so the last to finish is a short one.  What a task builds
+ * (its nodes, their numbers) does not depend on when it runs. */
+void rti_sah_largest_first(int32_t *idx, const uint32_t *size, int32_t n);
 /* A big range (sah_build.c's PAR_MIN references or more) is binned and
  * partitioned in chunks, as tasks through run (NULL: on the calling
  * thread; the same plane and the same order either way).  The runner

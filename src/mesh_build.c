@@ -208,7 +208,8 @@ static void build_subtree(builder *b, const task *root)
 typedef struct {
     builder *b;
     task *level;            /* the nodes of a top level */
-    int32_t *small;         /* those built as a task each (all but a root) */
+    int32_t *small;         /* those built as a task each (all but a root), largest first */
+    int32_t *order;         /* the subtrees, largest first */
     task *kids;             /* NODE_W per node of the level */
     int *made;
     /* the boxes pass and the block fill */
@@ -227,7 +228,7 @@ static void node_task(void *ctx, int32_t i)
 static void subtree_task(void *ctx, int32_t i)
 {
     mesh_job *j = ctx;
-    build_subtree(j->b, &j->level[i]);
+    build_subtree(j->b, &j->level[j->order[i]]);
 }
 
 static void tri_box(const rt_vec3 v[3], bvh_box *bx)
@@ -424,7 +425,8 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
     /* A top level has fewer than MESH_TASKS nodes; its children at most
      * NODE_W each. */
     task level[NODE_W * MESH_TASKS], kids[NODE_W * MESH_TASKS];
-    int32_t small[NODE_W * MESH_TASKS], count = 1, i;
+    int32_t small[NODE_W * MESH_TASKS], order[NODE_W * MESH_TASKS], count = 1, i;
+    uint32_t size[NODE_W * MESH_TASKS];
     int made[NODE_W * MESH_TASKS];
     static const mesh_job zero;
     mesh_job job = zero;
@@ -466,7 +468,7 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
         }
     m->box = level[0].box;
     level[0].end = n;
-    job.level = level; job.small = small; job.kids = kids; job.made = made;
+    job.level = level; job.small = small; job.order = order; job.kids = kids; job.made = made;
     /* Breadth first while a level is small. */
     while (count > 0 && count < MESH_TASKS) {
         int32_t smalls = 0, next = 0;
@@ -477,6 +479,8 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
                 made[i] = build_node(&b, &level[i], run, kids + NODE_W * i);
             else
                 small[smalls++] = i;
+        for (i = 0; i < count; i++) size[i] = level[i].end - level[i].begin;
+        rti_sah_largest_first(small, size, smalls);
         rti_sah_run(run, node_task, &job, smalls);
         for (i = 0; i < count; i++) {
             int k;
@@ -484,6 +488,11 @@ static void build_mesh(rt_scene *s, prim_mesh *m, uint32_t at, const sah_runner 
         }
         count = next;
     }
+    for (i = 0; i < count; i++) {
+        size[i] = level[i].end - level[i].begin;
+        order[i] = i;
+    }
+    rti_sah_largest_first(order, size, count);
     rti_sah_run(run, subtree_task, &job, count);
     pack_leaves(&b, n, budget);
     m->node_count = budget;

@@ -529,6 +529,16 @@ void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count)
     for (i = 0; i < count; i++) fn(ctx, i);
 }
 
+void rti_sah_largest_first(int32_t *idx, const uint32_t *size, int32_t n)
+{
+    int32_t i, k;
+    for (i = 1; i < n; i++) {   /* insertion sort: stable, n is at most a few hundred */
+        int32_t x = idx[i];
+        for (k = i; k > 0 && size[idx[k - 1]] < size[x]; k--) idx[k] = idx[k - 1];
+        idx[k] = x;
+    }
+}
+
 typedef struct {
     const bvh_box *boxes;
     const uint32_t *refs;
@@ -919,6 +929,7 @@ typedef struct {
     int32_t *split;        /* 1 if the node split */
     int32_t *small;        /* the level's nodes split as tasks of their own */
     uint32_t *next;        /* a subtree's first pair */
+    int32_t *order;        /* the subtrees, largest first */
 } level_job;
 
 static void split_task(void *ctx, int32_t i)
@@ -931,7 +942,7 @@ static void split_task(void *ctx, int32_t i)
 static void subtree_task(void *ctx, int32_t i)
 {
     level_job *j = ctx;
-    build_subtree(j->t, &j->level[i], j->next[i]);
+    build_subtree(j->t, &j->level[j->order[i]], j->next[j->order[i]]);
 }
 
 typedef struct {
@@ -951,8 +962,8 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     /* A level of the top has at most SAH_SUBTREES nodes: twice that for
      * the children of a level's splits. */
     sah_task level[SAH_SUBTREES], kids[2 * SAH_SUBTREES];
-    int32_t split[SAH_SUBTREES], small[SAH_SUBTREES], count = 1, i;
-    uint32_t next[SAH_SUBTREES], top_next = 1, reserve;
+    int32_t split[SAH_SUBTREES], small[SAH_SUBTREES], order[SAH_SUBTREES], count = 1, i;
+    uint32_t next[SAH_SUBTREES], size[SAH_SUBTREES], top_next = 1, reserve;
     /* 1 + 2 (top splits) + 2 (m - 1) per subtree of m references is at
      * most 2 n - 1 nodes (every leaf holds a reference). */
     level_job job;
@@ -983,6 +994,7 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
         }
     }
     job.t = t; job.level = level; job.kids = kids; job.split = split; job.small = small; job.next = next;
+    job.order = order;
     /* Breadth first while a level's children still fit in one level. */
     while (count > 0 && 2 * count <= SAH_SUBTREES) {
         int32_t made = 0, smalls = 0;
@@ -996,6 +1008,8 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
                 split[i] = split_once(t, &level[i], NULL, run, &kids[2 * i]);
             else
                 small[smalls++] = i;
+        for (i = 0; i < count; i++) size[i] = level[i].end - level[i].begin;
+        rti_sah_largest_first(small, size, smalls);
         rti_sah_run(run, split_task, &job, smalls);
         /* Pairs in node order, after the level: the same numbers whatever
          * order the tasks ran in. */
@@ -1013,7 +1027,10 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     for (i = 0; i < count; i++) {
         next[i] = reserve;
         reserve += 2 * (level[i].end - level[i].begin - 1);
+        size[i] = level[i].end - level[i].begin;
+        order[i] = i;
     }
+    rti_sah_largest_first(order, size, count);
     rti_sah_run(run, subtree_task, &job, count);
     t->node_count = reserve;
 }
