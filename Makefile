@@ -63,6 +63,7 @@ AVX2_TU := $(shell $(CC) -dumpmachine 2>/dev/null | grep -qE '^(x86_64|i.86)' &&
              echo 'int x;' | $(CC) -mavx2 -x c -c - -o /dev/null 2>/dev/null && echo 1)
 ifeq ($(AVX2_TU),1)
 CORE_OBJ += $(B)/core/bvh_traverse_avx2.o $(B)/core/mesh_traverse_avx2.o $(B)/core/group_traverse_avx2.o
+CORE_OBJ += $(B)/core/sah_build_avx2.o
 ALL_CFLAGS += -DWHITTED_AVX2_TU
 endif
 TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/block_alloc.c tools/scene_file.c tools/texture_file.c tools/camera_path.c
@@ -145,6 +146,8 @@ $(B)/core/mesh_traverse_avx2.o: src/mesh_traverse.c | $(B)/core
 	$(CC) $(CORE_CFLAGS) -mavx2 -DBVH_SUFFIX=_avx2 -c $< -o $@
 $(B)/core/group_traverse_avx2.o: src/group_traverse.c | $(B)/core
 	$(CC) $(CORE_CFLAGS) -mavx2 -DBVH_SUFFIX=_avx2 -c $< -o $@
+$(B)/core/sah_build_avx2.o: src/sah_build.c | $(B)/core
+	$(CC) $(CORE_CFLAGS) -mavx2 -DSAH_SUFFIX=_avx2 -c $< -o $@
 $(B)/tools/%.o: tools/%.c | $(B)/tools $(NEED_PNG)
 	$(CC) $(ALL_CFLAGS) $(PNG_CFLAGS) $(ASSIMP_CFLAGS) -Itools -c $< -o $@
 $(B)/tests/%.o: tests/%.c | $(B)/tests $(NEED_CHECK)

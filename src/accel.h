@@ -151,6 +151,21 @@ void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t beg
 uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
                            const sah_plane *p, const sah_runner *run, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2],
                            uint32_t sphs[2]);
+/* sah_build.c is built twice where the compiler can (as the traversal
+ * is): _base as is, _avx2 with -mavx2 (VEX encodings of the same IEEE
+ * operations, so the same planes, order and tree); the three calls above
+ * run the _avx2 build where rti_bvh_uses_avx2() says so. */
+#define SAH_PROTOS(sfx)                                                                                            \
+    void rti_sah_build##sfx(sah_tree *t, const sah_runner *run);                                                   \
+    void rti_sah_best_plane##sfx(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end,         \
+                                 const bvh_box *cb, uint32_t tris, uint32_t sphs, const sah_runner *run,           \
+                                 sah_plane *p);                                                                   \
+    uint32_t rti_sah_partition##sfx(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end,       \
+                                    const bvh_box *cb, const sah_plane *p, const sah_runner *run, bvh_box b[2],    \
+                                    bvh_box cbs[2], uint32_t tris[2], uint32_t sphs[2]);
+SAH_PROTOS(_base)
+SAH_PROTOS(_avx2)
+#undef SAH_PROTOS
 /* count tasks fn(ctx, i) through run, or on the calling thread (run or
  * its fn NULL, or one task). */
 void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count);

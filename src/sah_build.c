@@ -22,6 +22,21 @@
 #include <string.h>
 #include "accel.h"
 
+/* Built twice (Makefile, accel.h): as is, its split and build calls
+ * named _base, and with -mavx2 -DSAH_SUFFIX=_avx2; the base build alone
+ * holds the helpers both share and the calls that pick a build. */
+#ifndef SAH_SUFFIX
+#define SAH_SUFFIX _base
+#define SAH_BASE 1
+#else
+#define SAH_BASE 0
+#endif
+#define SAH_CAT2(a, b) a##b
+#define SAH_CAT(a, b) SAH_CAT2(a, b)
+#define rti_sah_build SAH_CAT(rti_sah_build, SAH_SUFFIX)
+#define rti_sah_best_plane SAH_CAT(rti_sah_best_plane, SAH_SUFFIX)
+#define rti_sah_partition SAH_CAT(rti_sah_partition, SAH_SUFFIX)
+
 #define BINS 32
 #define LEAF_MAX 4
 /* Subtrees handed out as tasks: plenty per thread to balance unequal
@@ -181,6 +196,7 @@ typedef struct {
     bvh_box b, cb;
 } sah_task;
 
+#if SAH_BASE
 /* Bounds, centroid bounds and kind counts (see accel.h). */
 void rti_sah_bounds(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, sah_bounds *k)
 {
@@ -207,6 +223,8 @@ void rti_sah_bounds_add(sah_bounds *o, const sah_bounds *a)
     o->tris += a->tris;
     o->sphs += a->sphs;
 }
+
+#endif
 
 /* Bounds, centroid bounds and kind counts of [begin, end) into k. */
 static void bounds_of(const sah_tree *t, uint32_t begin, uint32_t end, sah_task *k)
@@ -521,6 +539,7 @@ static uint32_t chunk_at(uint32_t begin, uint32_t n, uint32_t c, uint32_t chunks
     return begin + (uint32_t)((uint64_t)n * c / chunks);
 }
 
+#if SAH_BASE
 void rti_sah_run(const sah_runner *run, rt_task_fn fn, void *ctx, int32_t count)
 {
     int32_t i;
@@ -538,6 +557,8 @@ void rti_sah_largest_first(int32_t *idx, const uint32_t *size, int32_t n)
         idx[k] = x;
     }
 }
+
+#endif
 
 typedef struct {
     const bvh_box *boxes;
@@ -1034,3 +1055,27 @@ void rti_sah_build(sah_tree *t, const sah_runner *run)
     rti_sah_run(run, subtree_task, &job, count);
     t->node_count = reserve;
 }
+
+#if SAH_BASE
+/* ---- the calls that pick a build */
+#undef rti_sah_build
+#undef rti_sah_best_plane
+#undef rti_sah_partition
+#if CONFIG_AVX2_TU
+#define SAH_PICK(call) (rti_bvh_uses_avx2() ? SAH_CAT(call, _avx2) : SAH_CAT(call, _base))
+#else
+#define SAH_PICK(call) SAH_CAT(call, _base)
+#endif
+void rti_sah_build(sah_tree *t, const sah_runner *run) { SAH_PICK(rti_sah_build)(t, run); }
+void rti_sah_best_plane(const bvh_box *boxes, const uint32_t *refs, uint32_t begin, uint32_t end, const bvh_box *cb,
+                        uint32_t tris, uint32_t sphs, const sah_runner *run, sah_plane *p)
+{
+    SAH_PICK(rti_sah_best_plane)(boxes, refs, begin, end, cb, tris, sphs, run, p);
+}
+uint32_t rti_sah_partition(bvh_box *boxes, uint32_t *refs, int kinds, uint32_t begin, uint32_t end, const bvh_box *cb,
+                           const sah_plane *p, const sah_runner *run, bvh_box b[2], bvh_box cbs[2], uint32_t tris[2],
+                           uint32_t sphs[2])
+{
+    return SAH_PICK(rti_sah_partition)(boxes, refs, kinds, begin, end, cb, p, run, b, cbs, tris, sphs);
+}
+#endif

@@ -20,7 +20,7 @@ layer_of() {
     planar) echo planar ;;
     star) echo kind ;;      # the polygon row's stars
     triangle4 | sphere4 | mesh_geom) echo block ;;
-    kind | hit | sah_build | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
+    kind | hit | sah_build | sah_build_avx2 | bvh_build | refit | bvh_traverse | bvh_traverse_avx2 | bvh_dispatch | frustum) echo accel ;;
     mesh_build | mesh_traverse | mesh_traverse_avx2 | group_build | group_traverse | group_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera | texture) echo shade ;;
     scene | recentre | mesh | instance | group | update | render | layers | query | settings | status) echo api ;;
