@@ -66,7 +66,7 @@ CORE_OBJ += $(B)/core/bvh_traverse_avx2.o $(B)/core/mesh_traverse_avx2.o $(B)/co
 CORE_OBJ += $(B)/core/sah_build_avx2.o
 ALL_CFLAGS += -DWHITTED_AVX2_TU
 endif
-TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/block_alloc.c tools/scene_file.c tools/texture_file.c tools/camera_path.c
+TOOLS_LIB_SRC := tools/image_io.c tools/parallel.c tools/block_alloc.c tools/scene_file.c tools/nff_pieces.c tools/texture_file.c tools/camera_path.c
 # Scene-file readers beyond NFF (issue 17): the camera of files without one,
 # model files through Assimp.  Assimp is optional: found by pkg-config when
 # a recipe runs (so after `deps` installed it), else model_load.c builds

@@ -933,6 +933,44 @@ rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length,
                               rt_nff_info *info, const rt_nff_image *images,
                               int32_t n_images, const rt_capacity *counted);
 
+/* ---- NFF read in pieces on the caller's threads (docs/nff.md, "Reading
+ * in pieces").  The core makes no threads: rt_nff_read_piece reads the
+ * bytes begin..end of a text into records in the caller's block (only
+ * arguments, no scene: call it on any thread, for many pieces at once),
+ * and rt_load_nff_pieces loads the text as rt_load_nff_counted does,
+ * taking the pieces' records in file order where it would read their
+ * text.  The scene, camera, info and every error (file, line, message)
+ * are rt_load_nff_counted's, whatever the pieces: a record holds what the
+ * parser would read at its place, records stand only for `p 3`
+ * triangles, and all else (any text the reader was not sure of, a piece
+ * begun inside an entity) is read as text.
+ *
+ * A block's bytes for every record of a piece of length bytes (0 if that
+ * does not fit a size_t).  A smaller block (at least 128 bytes) also
+ * works: what does not fit is read as text by the load. */
+size_t rt_nff_piece_bytes(size_t length);
+/* Reads text[begin..end) (any bounds; a line start is the fast one) of
+ * the whole text (length bytes: entities may end past end) into block,
+ * 8-byte aligned.  RT_OK, or RT_ERR_INVALID_ARG (NULL, misaligned or too
+ * small a block, begin > end > length). */
+rt_status rt_nff_read_piece(const char *text, size_t length, size_t begin,
+                            size_t end, void *block, size_t bytes);
+/* rt_load_nff_pieces calls get(ud, i) for i = 0, 1, ... n_pieces - 1 in
+ * order (fewer once an error stops it), each once: the block of piece i,
+ * read from the same text, piece 0 beginning at 0 and each where the one
+ * before ended; it is read until the next call (or the return).  NULL, or
+ * a block that is not such a piece, and the rest of the text from there
+ * is read as text; so is any text after the last piece.  get may wait
+ * for the piece (on another thread), or read it itself. */
+typedef const void *(*rt_nff_piece_fn)(void *ud, int32_t index);
+/* counted: as rt_load_nff_counted; n_pieces 0 reads the text alone.
+ * RT_ERR_INVALID_ARG for NULL counted, n_pieces < 0 or NULL get. */
+rt_status rt_load_nff_pieces(rt_scene *s, const char *text, size_t length,
+                             const char *name, int32_t spd, rt_camera *cam,
+                             rt_nff_info *info, const rt_nff_image *images,
+                             int32_t n_images, const rt_capacity *counted,
+                             int32_t n_pieces, rt_nff_piece_fn get, void *ud);
+
 /* Built-in scenes: "default" (mirror, glass and diffuse spheres on a plane,
  * red/green/blue lights), "lights" (hard vs soft shadows, RGB mixing),
  * "mirrors" (two facing mirrors), "extensions" (textures, bump mapping,

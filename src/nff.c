@@ -7,33 +7,11 @@
  * scene's insides, so a loader for another format can start from it. */
 #include <stdio.h>
 #include <string.h>
-#include "util.h"
+#include "nff_lex.h"
 
 #define POLY_LOCAL 256          /* vertices parsed on the stack; more go to rt_scene_polygon_buffer */
 #define ERR_BYTES 256
 #define MAX_VERTS (1 << 24)
-
-typedef struct {
-    const char *p, *end, *start;
-    int line;
-    int item_line;              /* where the entity (or `v` line) being read starts */
-    const char *name;
-    char *err;
-    size_t errn;
-    rt_scene *s;                /* NULL: counting pass */
-    rt_capacity *cap;           /* counting pass output */
-    int spd;
-    int32_t material;           /* current `f`, -1 before the first */
-    rt_material fill;           /* what it holds (load pass) */
-    int lights, objects, skipped, skipped_p, skipped_line;
-    int entities;               /* keywords read (an empty file has none) */
-    int view_line;              /* line of the last `v` */
-    rt_vec3 uncoloured;         /* intensity of an `l` without colour (needs the light count) */
-    rt_camera *cam;
-    rt_nff_info *info;
-    const rt_nff_image *images; /* decoded by the caller, found by path */
-    int32_t n_images;
-} nff_parser;
 
 static rt_status perr(nff_parser *ps, const char *fmt, ...)
 {
@@ -48,92 +26,6 @@ static rt_status perr(nff_parser *ps, const char *fmt, ...)
     rti_msg_printf(ps->err, ps->errn, "%s:%d: %s", ps->name ? ps->name : "<nff>", line, body);
     if (ps->info) ps->info->line = line;
     return RT_ERR_PARSE;
-}
-
-static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-/* Skips blanks; with lines != 0 also newlines and # comments.  In locals:
- * the parser's fields would be stored back at every character (a char
- * read may alias them). */
-static void skip(nff_parser *ps, int lines)
-{
-    const char *p = ps->p, *end = ps->end;
-    int line = ps->line;
-    while (p < end) {
-        char c = *p;
-        if (c == ' ') p++;                          /* the usual one first */
-        else if (c == '\n' && lines) { p++; line++; }
-        else if (is_blank(c)) p++;
-        else if (c == '#') { while (p < end && *p != '\n') p++; }
-        else break;
-    }
-    ps->p = p;
-    ps->line = line;
-}
-
-/* Reads one blank-separated word into w (truncated to n-1). */
-static int word(nff_parser *ps, char *w, size_t n)
-{
-    size_t k = 0;
-    skip(ps, 1);
-    if (ps->p >= ps->end) return 0;
-    while (ps->p < ps->end && !is_blank(*ps->p) && *ps->p != '\n' && *ps->p != '#') {
-        if (k + 1 < n) w[k++] = *ps->p;
-        ps->p++;
-    }
-    w[k] = 0;
-    return 1;
-}
-
-/* A decimal float, as (float)strtod reads it (decimal.c: the buffer need
- * not end in NUL and the locale must not matter), ending at a blank, a
- * newline, a comment or the end. */
-static int number(nff_parser *ps, float *out)
-{
-    size_t k;
-    const char *q;
-    float v;
-    skip(ps, 1);
-    if (!(k = rti_decimal_float(ps->p, ps->end, &v))) return 0;
-    q = ps->p + k;
-    if (q < ps->end && *q != ' ' && *q != '\n' && !is_blank(*q) && *q != '#') return 0;
-    ps->p = q;
-    *out = v;
-    return 1;
-}
-
-/* Up to n numbers into v, the fast way: the pointer and line in locals
- * (the parser's fields would be stored back at every character), blanks,
- * newlines and comments skipped inline, the short reader (util.h).  Stops
- * before the first token that is not a finite number ending at a blank, a
- * newline, a comment or the end, at its start: the caller reads it again
- * with number() for the error.  How many it read. */
-static int read_floats(nff_parser *ps, float *v, int n)
-{
-    const char *p = ps->p, *end = ps->end;
-    int line = ps->line, i;
-    for (i = 0; i < n; i++) {
-        size_t k;
-        const char *q;
-        for (;;) {
-            char c;
-            if (p >= end) goto out;
-            c = *p;
-            if (c == ' ') p++;
-            else if (c == '\n') { p++; line++; }
-            else if (is_blank(c)) p++;
-            else if (c == '#') { while (p < end && *p != '\n') p++; }
-            else break;
-        }
-        if (!(k = rti_decimal_float_short(p, end, &v[i]))) break;
-        q = p + k;
-        if ((q < end && *q != ' ' && *q != '\n' && !is_blank(*q) && *q != '#') || !isfinite(v[i])) break;
-        p = q;
-    }
-out:
-    ps->p = p;
-    ps->line = line;
-    return i;
 }
 
 /* Reads n numbers for `what`; the error says which one is missing. */
@@ -501,6 +393,23 @@ static rt_status read_vertices(nff_parser *ps, const char *what, int32_t n, int 
     return RT_OK;
 }
 
+/* A `p` polygon's vertices, read, into the scene. */
+static rt_status add_polygon(nff_parser *ps, const rt_vec3 *v, int32_t n)
+{
+    /* Meshes carry zero-area polygons (three equal vertices in a public
+     * 2257-triangle teapot): they cover nothing, so like zero-area
+     * patches they are skipped and counted (rt_nff_info.skipped_polygons),
+     * not a reason to refuse the file. */
+    int32_t r = n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
+                       : rt_scene_add_polygon(ps->s, v, n, ps->material);
+    if (r == RT_ERR_DEGENERATE) {
+        if (!ps->skipped_p && !ps->skipped) ps->skipped_line = ps->item_line;
+        ps->skipped_p++;
+        return RT_OK;
+    }
+    return add_result(ps, r, "p");
+}
+
 static rt_status parse_polygon(nff_parser *ps)
 {
     rt_vec3 local[POLY_LOCAL], *v = local;
@@ -532,20 +441,7 @@ static rt_status parse_polygon(nff_parser *ps)
         }
         return RT_OK;
     }
-    {
-        /* Meshes carry zero-area polygons (three equal vertices in a public
-         * 2257-triangle teapot): they cover nothing, so like zero-area
-         * patches they are skipped and counted (rt_nff_info.skipped_polygons),
-         * not a reason to refuse the file. */
-        int32_t r = n == 3 ? rt_scene_add_triangle(ps->s, v, NULL, ps->material)
-                           : rt_scene_add_polygon(ps->s, v, n, ps->material);
-        if (r == RT_ERR_DEGENERATE) {
-            if (!ps->skipped_p && !ps->skipped) ps->skipped_line = ps->item_line;
-            ps->skipped_p++;
-            return RT_OK;
-        }
-        return add_result(ps, r, "p");
-    }
+    return add_polygon(ps, v, n);
 }
 
 static rt_status parse_patch(nff_parser *ps)
@@ -613,15 +509,23 @@ static rt_status unknown_entity(nff_parser *ps, const char *w)
     return perr(ps, "unknown entity '%s' (expected v, b, l, f, c, s, p, pp, #, or our ld, lp, lr, lk, vl, fg, ft)", w);
 }
 
-static rt_status parse_all(nff_parser *ps)
+/* A UTF-8 byte-order mark, as some editors write one. */
+static void skip_bom(nff_parser *ps)
 {
-    char w[32];
-    rt_status e = RT_OK;
-    /* A UTF-8 byte-order mark, as some editors write one. */
     if (ps->p == ps->start && ps->end - ps->p >= 3 && (unsigned char)ps->p[0] == 0xef &&
         (unsigned char)ps->p[1] == 0xbb && (unsigned char)ps->p[2] == 0xbf)
         ps->p += 3;
-    while (word(ps, w, sizeof w)) {
+}
+
+/* The entities that start before limit (ps->end: all); the last may go
+ * on past it. */
+static rt_status parse_until(nff_parser *ps, const char *limit)
+{
+    char w[32];
+    rt_status e = RT_OK;
+    for (;;) {
+        skip(ps, 1);
+        if (ps->p >= limit || !word(ps, w, sizeof w)) break;
         ps->item_line = ps->line;
         ps->entities++;
         if (!strcmp(w, "v")) { ps->view_line = ps->line; e = parse_view(ps); }
@@ -645,6 +549,12 @@ static rt_status parse_all(nff_parser *ps)
     return RT_OK;
 }
 
+static rt_status parse_all(nff_parser *ps)
+{
+    skip_bom(ps);
+    return parse_until(ps, ps->end);
+}
+
 rt_status rt_nff_capacity(const char *text, size_t length, rt_capacity *cap, char *err, size_t err_size)
 {
     nff_parser ps;
@@ -666,10 +576,84 @@ rt_status rt_load_nff(rt_scene *s, const char *text, size_t length, const char *
     return rt_load_nff_images(s, text, length, name, spd, cam, info, NULL, 0);
 }
 
+/* The pieces a caller read (rt_nff_read_piece), if any. */
+typedef struct {
+    int32_t n;
+    rt_nff_piece_fn get;
+    void *ud;
+} piece_source;
+
+/* A block from rt_nff_read_piece on this text, starting where the last
+ * ended, or NULL. */
+static const nff_piece_head *piece_ok(const void *block, size_t length, uint64_t begin)
+{
+    const nff_piece_head *h = block;
+    if (!h || ((uintptr_t)h & 7) || h->magic != NFF_PIECE_MAGIC || h->length != length || h->begin != begin ||
+        h->end < begin || h->end > length || h->used > h->room)
+        return NULL;
+    return h;
+}
+
+/* parse_all over the pieces' records: a span is read as text, a run of
+ * triangles is added from its records when the text's reading has come
+ * to its first one (else, say where a piece began inside an entity, the
+ * rest of the text is read as text).  Each record holds what
+ * parse_polygon would have read there, so the scene and every message
+ * are parse_all's. */
+static rt_status parse_pieces(nff_parser *ps, const piece_source *src)
+{
+    const char *text = ps->start;
+    size_t length = (size_t)(ps->end - ps->start);
+    uint64_t at = 0;
+    int line = 1;               /* of the piece's begin */
+    int32_t k;
+    rt_status e;
+    skip_bom(ps);
+    for (k = 0; k < src->n; k++) {
+        const nff_piece_head *h = piece_ok(src->get(src->ud, k), length, at);
+        const unsigned char *b, *stop;
+        if (!h) break;
+        b = (const unsigned char *)(h + 1);
+        stop = b + h->used;
+        while (b + sizeof(nff_piece_item) <= stop) {
+            const nff_piece_item *it = (const nff_piece_item *)b;
+            const nff_piece_tri *t = (const nff_piece_tri *)(it + 1);
+            uint32_t i;
+            b += sizeof *it;
+            if (it->to > length) return parse_until(ps, ps->end);
+            if (!it->count) {
+                if ((e = parse_until(ps, text + it->to))) return e;
+                continue;
+            }
+            if ((size_t)(stop - b) / sizeof *t < it->count) return parse_until(ps, ps->end);
+            skip(ps, 1);
+            if (ps->p != text + it->at) return parse_until(ps, ps->end);
+            for (i = 0; i < it->count; i++, t++) {
+                rt_vec3 v[3];
+                ps->item_line = line + t->line;
+                ps->entities++;
+                if ((e = need_material(ps, "p"))) return e;
+                v[0] = v3(t->v[0], t->v[1], t->v[2]);
+                v[1] = v3(t->v[3], t->v[4], t->v[5]);
+                v[2] = v3(t->v[6], t->v[7], t->v[8]);
+                if ((e = add_polygon(ps, v, 3))) return e;
+            }
+            ps->p = text + it->to;
+            ps->line = line + it->end_line;
+            b = (const unsigned char *)t;
+        }
+        at = h->end;
+        line += (int)h->lines;
+    }
+    return parse_until(ps, ps->end);
+}
+
 /* The loading pass; lights >= 0: the light count (rt_load_nff_counted),
- * else a counting pass finds it first. */
+ * else a counting pass finds it first.  src: read the pieces' records
+ * (the first reading only). */
 static rt_status load(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd, rt_camera *cam,
-                      rt_nff_info *info, const rt_nff_image *images, int32_t n_images, int32_t lights)
+                      rt_nff_info *info, const rt_nff_image *images, int32_t n_images, int32_t lights,
+                      const piece_source *src)
 {
     nff_parser ps;
     rt_capacity count;
@@ -708,7 +692,8 @@ static rt_status load(rt_scene *s, const char *text, size_t length, const char *
         ps.cam = &cam_tmp; ps.info = &info_tmp;
         ps.images = images; ps.n_images = n_images;
         ps.uncoloured = v3(I, I, I);
-        e = parse_all(&ps);
+        e = src ? parse_pieces(&ps, src) : parse_all(&ps);
+        src = NULL;
         if (e || ps.lights == lights) break;
         /* The caller's count (rt_load_nff_counted) was not the text's: the
          * intensities are wrong, so the text is read again with the count
@@ -737,7 +722,7 @@ static rt_status load(rt_scene *s, const char *text, size_t length, const char *
 rt_status rt_load_nff_images(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
                              rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images)
 {
-    return load(s, text, length, name, spd, cam, info, images, n_images, -1);
+    return load(s, text, length, name, spd, cam, info, images, n_images, -1, NULL);
 }
 
 rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
@@ -747,5 +732,20 @@ rt_status rt_load_nff_counted(rt_scene *s, const char *text, size_t length, cons
     if (rt_scene_counts(s, NULL, NULL)) return RT_ERR_INVALID_ARG;
     if (!counted) return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff_counted: NULL counted capacity");
     return load(s, text, length, name, spd, cam, info, images, n_images,
-                counted->lights > 0x7fffffffu ? 0x7fffffff : (int32_t)counted->lights);
+                counted->lights > 0x7fffffffu ? 0x7fffffff : (int32_t)counted->lights, NULL);
+}
+
+rt_status rt_load_nff_pieces(rt_scene *s, const char *text, size_t length, const char *name, int32_t spd,
+                             rt_camera *cam, rt_nff_info *info, const rt_nff_image *images, int32_t n_images,
+                             const rt_capacity *counted, int32_t n_pieces, rt_nff_piece_fn get, void *ud)
+{
+    piece_source src;
+    if (rt_scene_counts(s, NULL, NULL)) return RT_ERR_INVALID_ARG;
+    if (!counted || n_pieces < 0 || (n_pieces > 0 && !get))
+        return rt_scene_set_error(s, RT_ERR_INVALID_ARG, "rt_load_nff_pieces: NULL counted capacity or piece source");
+    src.n = n_pieces;
+    src.get = get;
+    src.ud = ud;
+    return load(s, text, length, name, spd, cam, info, images, n_images,
+                counted->lights > 0x7fffffffu ? 0x7fffffff : (int32_t)counted->lights, &src);
 }

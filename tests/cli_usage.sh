@@ -304,6 +304,28 @@ if [ $rc -eq 130 ] && [ "$(grep -c interrupted "$DIR/loop.err")" -eq 1 ] && [ ! 
   pass "a shell loop stops at Ctrl-C"
 else fail "shell loop: rc=$rc, $(cat "$DIR/loop.err")"; fi
 
+# ---- a file of 1 MiB or more is read in pieces on --threads threads
+# (tools/nff_pieces.c): the same image as on one thread, and the same
+# first error, on its line (header 4 lines, then 4 lines a triangle).
+awk 'BEGIN { print "v\nfrom 0.5 -0.9 0.9\nat 0.5 0.45 0\nup 0 0 1\nangle 40\nhither 0.001\nresolution 32 32";
+  print "l 2 -2 4\nf 0.7 0.6 0.45 0.8 0.2 20 0 0";
+  for (i = 0; i < 24000; i++) { x = (i % 155) / 155; y = int(i / 155) / 155;
+    printf "p 3\n%.6f %.6f %.6f\n%.6f %.6f %.6f\n%.6f %.6f %.6f\n", x, y, 0.1 * sin(9 * x), x + 0.0064, y,
+      0.1 * cos(7 * y), x, y + 0.0064, 0.05 } }' > "$DIR/big.nff"
+sed 's/^0.032258 0.832258 0.028626$/0.032258 0.832258 0.02x/' "$DIR/big.nff" > "$DIR/bad.nff"
+"$CLI" render "$DIR/big.nff" -q --threads 1 -o "$DIR/big1.pfm" 2> "$DIR/err"; r1=$?
+"$CLI" render "$DIR/big.nff" -q --threads 2 -o "$DIR/big2.pfm" 2>> "$DIR/err"; r2=$?
+if [ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(wc -c < "$DIR/big.nff")" -gt 1048576 ] && cmp -s "$DIR/big1.pfm" "$DIR/big2.pfm"; then
+  pass "a large file read in pieces on 2 threads renders as on 1"
+else fail "large file on 1 and 2 threads: rc $r1 $r2, $(cat "$DIR/err")"; fi
+bad_line=$(grep -n -- ' 0.02x$' "$DIR/bad.nff" | cut -d: -f1)
+"$CLI" render "$DIR/bad.nff" -q --threads 1 -o "$DIR/bad1.png" 2> "$DIR/err1"; r1=$?
+"$CLI" render "$DIR/bad.nff" -q --threads 2 -o "$DIR/bad2.png" 2> "$DIR/err2"; r2=$?
+if [ -n "$bad_line" ] && [ $r1 -eq 1 ] && [ $r2 -eq 1 ] && cmp -s "$DIR/err1" "$DIR/err2" &&
+   grep -q "bad.nff:$((bad_line - 1)): 'p' expects 3 vertices, got 0" "$DIR/err2" && [ ! -e "$DIR/bad2.png" ]; then
+  pass "a large file's late error is the same on 2 threads, with its line"
+else fail "large bad file: rc $r1 $r2, line $bad_line: $(cat "$DIR/err1") / $(cat "$DIR/err2")"; fi
+
 ls -a "$DIR" | grep -q '\.tmp' && fail "temporary left: $(ls -a "$DIR" | grep '\.tmp')" || pass "no temporaries left"
 if [ $fails -ne 0 ]; then echo "cli_usage: $fails failed"; exit 1; fi
 echo "cli_usage: all passed"

@@ -24,7 +24,7 @@ layer_of() {
     mesh_build | mesh_traverse | mesh_traverse_avx2 | group_build | group_traverse | group_traverse_avx2) echo accel ;;
     shade | light | optics | offset | rng | camera | texture) echo shade ;;
     scene | recentre | mesh | instance | group | update | render | layers | query | settings | status) echo api ;;
-    nff | nff_bound | builtin) echo load ;;
+    nff | nff_bound | nff_piece | builtin) echo load ;;
     *) case "$kinds" in *" $1 "*) echo kind ;; *) echo none ;; esac ;;
     esac
 }

@@ -304,6 +304,7 @@ void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count)
 
 static int32_t build_threads = 0;
 void wt_set_build_threads(int32_t threads) { build_threads = threads; }
+int32_t wt_build_threads(void) { return build_threads > 0 ? build_threads : wt_cpu_count(); }
 
 rt_status wt_scene_commit(rt_scene *s)
 {

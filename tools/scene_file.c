@@ -245,14 +245,58 @@ static int parse_error(const char *text, size_t len, const char *path, char *err
     return 1;
 }
 
+/* What the load needs on the thread that runs it (wt_nff_read_parallel). */
+typedef struct {
+    wt_scene *ws;
+    const char *path, *text;
+    size_t len;
+    int32_t spd;
+    char *err;
+    size_t n;
+} nff_job;
+
+/* Sizes the block, opens the textures, loads (from the pieces, if any):
+ * 0, or -1 with err filled (and ws freed). */
+static int load_sized(void *ctx, int32_t n_pieces, rt_nff_piece_fn get, void *ud)
+{
+    nff_job *j = ctx;
+    wt_scene *ws = j->ws;
+    rt_capacity cap = {0};
+    rt_status e;
+    /* Sized by a scan that reads no numbers; the one real reading is the
+     * load, which names the line of any error (and reads again should the
+     * scan's light count be wrong, which tests/check_nff_bound.c says it
+     * is not). */
+    rt_nff_capacity_bound(j->text, j->len, &cap);
+    if (cap.textures) {
+        wt_model_textures *tx = wt_nff_textures_open(j->path, j->text, j->len, j->err, j->n);
+        if (!tx) { parse_error(j->text, j->len, j->path, j->err, j->n); return -1; }
+        /* The scene owns the texels from here (wt_scene_free frees them). */
+        ws->images = tx->images;
+        ws->n_images = tx->n_images;
+        free(tx);
+    }
+    if (make_block(ws, &cap, base_name(j->path), j->err, j->n)) {
+        parse_error(j->text, j->len, j->path, j->err, j->n);
+        wt_scene_free(ws);
+        return -1;
+    }
+    e = n_pieces ? rt_load_nff_pieces(ws->scene, j->text, j->len, base_name(j->path), j->spd, &ws->camera, &ws->info,
+                                      ws->images, ws->n_images, &cap, n_pieces, get, ud)
+                 : rt_load_nff_counted(ws->scene, j->text, j->len, base_name(j->path), j->spd, &ws->camera,
+                                       &ws->info, ws->images, ws->n_images, &cap);
+    if (e) { snprintf(j->err, j->n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    return 0;
+}
+
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t n)
 {
     size_t len;
     char *text;
-    rt_capacity cap = {0};
     rt_status e;
     double t0 = wt_now_ms(), t1;
-    int mapped = 0;
+    int mapped = 0, r;
+    nff_job job;
     memset(ws, 0, sizeof *ws);
     /* A replaced reader (whitted-mpi's broadcast) gives malloc'd bytes. */
     text = reader ? reader(path, &len, err, n, reader_ud) : wt_map_file(path, &len, &mapped, err, n);
@@ -266,30 +310,18 @@ int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, si
             return -1;
         }
     }
-    /* Sized by a scan that reads no numbers; the one real reading is the
-     * load, which names the line of any error (and reads again should the
-     * scan's light count be wrong, which tests/check_nff_bound.c says it
-     * is not). */
-    rt_nff_capacity_bound(text, len, &cap);
-    if (cap.textures) {
-        wt_model_textures *tx = wt_nff_textures_open(path, text, len, err, n);
-        if (!tx) { parse_error(text, len, path, err, n); wt_unmap_file(text, len, mapped); return -1; }
-        /* The scene owns the texels from here (wt_scene_free frees them). */
-        ws->images = tx->images;
-        ws->n_images = tx->n_images;
-        free(tx);
-    }
-    if (make_block(ws, &cap, base_name(path), err, n)) {
-        parse_error(text, len, path, err, n);
-        wt_unmap_file(text, len, mapped);
-        wt_scene_free(ws);
-        return -1;
-    }
-    e = rt_load_nff_counted(ws->scene, text, len, base_name(path), spd, &ws->camera, &ws->info, ws->images,
-                            ws->n_images, &cap);
+    job.ws = ws;
+    job.path = path;
+    job.text = text;
+    job.len = len;
+    job.spd = spd;
+    job.err = err;
+    job.n = n;
+    /* A large file is read on the build's threads (the same scene). */
+    r = wt_nff_read_parallel(text, len, wt_build_threads(), load_sized, &job);
     t1 = wt_now_ms();
     wt_unmap_file(text, len, mapped);
-    if (e) { snprintf(err, n, "%s", rt_scene_last_error(ws->scene)); wt_scene_free(ws); return -1; }
+    if (r) return -1;
     if (ws->info.entities == 0) {
         snprintf(err, n, "%s: the file is empty%s", base_name(path), len ? " (only blanks and comments)" : "");
         wt_scene_free(ws);

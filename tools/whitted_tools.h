@@ -119,6 +119,9 @@ void wt_task_runner(void *ud, rt_task_fn fn, void *ctx, int32_t count);
  * The tree does not depend on the thread count. */
 rt_status wt_scene_commit(rt_scene *s);
 void wt_set_build_threads(int32_t threads);
+/* The thread count the scene loaders build (and read large NFF files)
+ * on: wt_set_build_threads's, or all cores. */
+int32_t wt_build_threads(void);
 /* Memory for a scene block of `bytes` (block_alloc.c): a large one is
  * aligned to 2 MiB and asks for huge pages (fewer page faults in the
  * commit, fewer TLB misses in the walks), a small one is malloc'd.  NULL
@@ -185,6 +188,17 @@ void wt_set_file_reader(wt_file_reader fn, void *ud);
 char *wt_read_scene_file(const char *path, size_t *len, char *err, size_t err_size);
 
 int wt_scene_load_nff(wt_scene *ws, const char *path, int32_t spd, char *err, size_t err_size);
+
+/* An NFF text read on threads (tools/nff_pieces.c; wt_scene_load_nff
+ * uses it): load(ctx, n, get, ud) runs on one thread and passes n, get
+ * and ud on to rt_load_nff_pieces, while the others read the text's n
+ * pieces (rt_nff_read_piece, half a megabyte each, beginning at `p`
+ * lines) into a ring of blocks; get returns piece i once it is read,
+ * reading it (or one after it) itself rather than wait.  threads 0 = all
+ * cores; with 1, or a text under 1 MiB, load gets n = 0 (read the text
+ * alone).  Returns load's result. */
+typedef int (*wt_nff_piece_load)(void *ctx, int32_t n_pieces, rt_nff_piece_fn get, void *ud);
+int wt_nff_read_parallel(const char *text, size_t len, int32_t threads, wt_nff_piece_load load, void *ctx);
 int wt_scene_load_builtin(wt_scene *ws, const char *name, char *err, size_t err_size);
 void wt_scene_free(wt_scene *ws);
 

@@ -17,7 +17,12 @@
  * rt_nff_capacity_bound, rt_load_nff_counted into a block sized by it;
  * not the build), wall and this thread's CPU time; and its steps alone in
  * CPU time, beside the ways they replaced (wt_read_file, rt_nff_capacity,
- * rt_load_nff, which counts again itself).  The block is allocated once,
+ * rt_load_nff, which counts again itself).  Then the CLI's way on threads
+ * (-threads T, 0 = all cores: wt_nff_read_parallel, rt_load_nff_pieces),
+ * wall and process CPU time; and cold: the file's pages dropped from the
+ * page cache first (posix_fadvise DONTNEED, which needs no root), for
+ * `cat` ("cold_cat_*": the disk as cat gets it) and for ours on threads
+ * ("cold_par_wall_s").  The block is allocated once,
  * so its pages are faulted in only on the first pass (the medians leave
  * that out).  Medians; one line of JSON. */
 #include <math.h>
@@ -26,6 +31,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <fcntl.h>
 #include <sys/resource.h>
 #include "whitted_tools.h"
 #include "bench_time.h"
@@ -45,6 +51,60 @@ static double children_s(void)
     getrusage(RUSAGE_CHILDREN, &ru);
     return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
            (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+}
+
+static double self_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+}
+
+/* Drops the file's pages from the page cache (clean pages: no root
+ * needed): the next read comes from the disk. */
+static int evict(const char *path)
+{
+    int fd = open(path, O_RDONLY), r;
+    if (fd < 0) return -1;
+    r = posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    close(fd);
+    return r ? -1 : 0;
+}
+
+/* The CLI's way on threads: what load_sized in scene_file.c does, into
+ * the bench's block. */
+typedef struct {
+    const char *text;
+    size_t len, bytes;
+    void *mem;
+} par_job;
+
+static int par_load(void *ctx, int32_t n, rt_nff_piece_fn get, void *ud)
+{
+    par_job *j = ctx;
+    rt_capacity bound;
+    rt_scene *s;
+    rt_camera cam;
+    rt_nff_info info;
+    rt_nff_capacity_bound(j->text, j->len, &bound);
+    if (rt_scene_bytes(&bound) > j->bytes || rt_scene_init(j->mem, j->bytes, &bound, &s)) return -1;
+    return rt_load_nff_pieces(s, j->text, j->len, "bench.nff", 0, &cam, &info, NULL, 0, &bound, n, get, ud) ? -1 : 0;
+}
+
+static int par_way(const char *file, int32_t threads, void *mem, size_t bytes)
+{
+    char err[512];
+    int mapped, r;
+    par_job j;
+    char *t = wt_map_file(file, &j.len, &mapped, err, sizeof err);
+    if (!t) { fprintf(stderr, "%s\n", err); return -1; }
+    j.text = t;
+    j.mem = mem;
+    j.bytes = bytes;
+    r = wt_nff_read_parallel(t, j.len, threads, par_load, &j);
+    wt_unmap_file(t, j.len, mapped);
+    return r;
 }
 
 static double height(double x, double y)
@@ -75,12 +135,14 @@ static int write_terrain(const char *path, int n)
 
 int main(int argc, char **argv)
 {
-    int passes = 3, n = 708, i, p, direct_ok = 1;
+    int passes = 3, n = 708, i, p, direct_ok = 1, cold_ok = 1;
+    int32_t threads = 0;
     const char *file = NULL, *keep = NULL;
     char tmp[] = "/tmp/parse_bench_XXXXXX", err[512], cmd[1200], dd[1200];
     double t_read[MAX_PASSES], t_map[MAX_PASSES], t_cap[MAX_PASSES], t_bound[MAX_PASSES], t_load[MAX_PASSES],
         t_load2[MAX_PASSES], t_cat[MAX_PASSES], t_dd[MAX_PASSES], t_ours[MAX_PASSES], t_ours_cpu[MAX_PASSES],
-        t_cat_cpu[MAX_PASSES];
+        t_cat_cpu[MAX_PASSES], t_par[MAX_PASSES], t_par_cpu[MAX_PASSES], t_cold_cat[MAX_PASSES],
+        t_cold_cat_cpu[MAX_PASSES], t_cold_par[MAX_PASSES];
     size_t len = 0, bytes;
     char *text = NULL;
     void *mem;
@@ -92,6 +154,7 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "-passes") && i + 1 < argc) passes = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-n") && i + 1 < argc) n = atoi(argv[++i]);
         else if (!strcmp(argv[i], "-keep") && i + 1 < argc) keep = argv[++i];
+        else if (!strcmp(argv[i], "-threads") && i + 1 < argc) threads = atoi(argv[++i]);
         else file = argv[i];
     }
     if (passes < 1 || passes > MAX_PASSES || n < 1) { fprintf(stderr, "parse_bench: bad arguments\n"); return 2; }
@@ -166,7 +229,28 @@ int main(int argc, char **argv)
         t_ours_cpu[p] = cpu_s() - c0;
         t_ours[p] = wall_s() - w0;
     }
+    if (threads <= 0) threads = wt_cpu_count();
+    for (p = 0; p < passes; p++) {
+        /* Warm, on threads; then cold: cat, and ours. */
+        double w0 = wall_s(), c0 = self_s(), k0;
+        if (par_way(file, threads, mem, bytes)) { fprintf(stderr, "parse_bench: the threads' way failed\n"); return 1; }
+        t_par[p] = wall_s() - w0;
+        t_par_cpu[p] = self_s() - c0;
+        if (cold_ok && evict(file)) cold_ok = 0;
+        w0 = wall_s();
+        k0 = children_s();
+        if (system(cmd)) return 1;
+        t_cold_cat[p] = wall_s() - w0;
+        t_cold_cat_cpu[p] = children_s() - k0;
+        if (cold_ok && evict(file)) cold_ok = 0;
+        w0 = wall_s();
+        if (par_way(file, threads, mem, bytes)) return 1;
+        t_cold_par[p] = wall_s() - w0;
+    }
     {
+        double par = median(t_par, passes), par_cpu = median(t_par_cpu, passes);
+        double cold_cat = median(t_cold_cat, passes), cold_cat_cpu = median(t_cold_cat_cpu, passes);
+        double cold_par = median(t_cold_par, passes);
         double cat_cpu = median(t_cat_cpu, passes);
         double cat = median(t_cat, passes), ddm = median(t_dd, passes), rd = median(t_read, passes);
         double c = median(t_cap, passes), b = median(t_bound, passes), l = median(t_load, passes);
@@ -182,10 +266,13 @@ int main(int argc, char **argv)
                "\"direct_s\": %s, \"ours_wall_s\": %.4f, \"ours_cpu_s\": %.4f, \"map_cpu_s\": %.4f, "
                "\"bound_cpu_s\": %.4f, \"load_counted_cpu_s\": %.4f, "
                "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
-               "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s, \"ours_MB_s\": %.1f}\n",
+               "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s, \"ours_MB_s\": %.1f, "
+               "\"threads\": %d, \"par_wall_s\": %.4f, \"par_cpu_s\": %.4f, \"cold\": %s, "
+               "\"cold_cat_wall_s\": %.4f, \"cold_cat_cpu_s\": %.4f, \"cold_par_wall_s\": %.4f}\n",
                keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, cat_cpu, direct,
                ours,
-               ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, ratio, (double)len / ours_cpu * 1e-6);
+               ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, ratio, (double)len / ours_cpu * 1e-6, (int)threads, par,
+               par_cpu, cold_ok ? "true" : "false", cold_cat, cold_cat_cpu, cold_par);
     }
     if (file == tmp) remove(tmp);
     free(mem);
