@@ -31,6 +31,13 @@ typedef struct {
 
 static inline int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
+/* A blank, a newline or '#': one shift and test (bits 9-13, 32, 35). */
+static inline int ends_number(char c)
+{
+    unsigned u = (unsigned char)c;
+    return u <= '#' && (((uint64_t)0x900003e00u >> u) & 1u);
+}
+
 /* Skips blanks; with lines != 0 also newlines and # comments.  In locals:
  * the parser's fields would be stored back at every character (a char
  * read may alias them). */
@@ -98,6 +105,7 @@ static int read_floats(nff_parser *ps, float *v, int n)
             char c;
             if (p >= end) goto out;
             c = *p;
+            if ((unsigned char)c > '#') break;     /* every blank, newline and '#' is at most '#' */
             if (c == ' ') p++;
             else if (c == '\n') { p++; line++; }
             else if (is_blank(c)) p++;
@@ -106,7 +114,7 @@ static int read_floats(nff_parser *ps, float *v, int n)
         }
         if (!(k = rti_decimal_float_short(p, end, &v[i]))) break;
         q = p + k;
-        if ((q < end && *q != ' ' && *q != '\n' && !is_blank(*q) && *q != '#') || !isfinite(v[i])) break;
+        if ((q < end && !ends_number(*q)) || !isfinite(v[i])) break;
         p = q;
     }
 out:

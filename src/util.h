@@ -43,7 +43,12 @@ static inline size_t rti_decimal_float_short(const char *p, const char *end, flo
     if (end - p < 48) return rti_decimal_float(p, end, out);
     neg = *q == '-';
     q += neg;
-    for (nd = 0; nd < 20 && (unsigned)(*q - '0') < 10u; nd++) m = m * 10 + (uint64_t)(*q++ - '0');
+    /* the first digit apart: most numbers have one before the point */
+    nd = (unsigned)(*q - '0') < 10u;
+    if (nd) {
+        m = (uint64_t)(*q++ - '0');
+        for (; nd < 20 && (unsigned)(*q - '0') < 10u; nd++) m = m * 10 + (uint64_t)(*q++ - '0');
+    }
     if (*q == '.') {
         uint64_t w, x, non_digit;
         int d;
@@ -56,7 +61,11 @@ static inline size_t rti_decimal_float_short(const char *p, const char *end, flo
         /* the first non-digit byte: the bytes below the lowest bit set
          * (each byte of that bit minus one has its bit 0 set up to and
          * including the bit's own byte, which the multiply counts) */
+#if defined(__GNUC__) || defined(__clang__)
+        d = non_digit ? __builtin_ctzll(non_digit) >> 3 : 8;
+#else
         d = non_digit ? (int)(((((non_digit & (~non_digit + 1)) - 1) & ONES_U64) * ONES_U64) >> 56) - 1 : 8;
+#endif
         if (d == 8 && (unsigned)(q[8] - '0') < 10u) return rti_decimal_float(p, end, out);
         if (d) {
             /* the d digits as the last of eight, then 8 digits to an integer */
@@ -70,7 +79,8 @@ static inline size_t rti_decimal_float_short(const char *p, const char *end, flo
         }
     }
     nd += frac;
-    if (!nd || nd > 19 || m > ((uint64_t)1 << 53) || *q == 'e' || *q == 'E')
+    /* nd 1..19; 'e' or 'E' (one test: the case bit set) */
+    if ((unsigned)(nd - 1) > 18u || m > ((uint64_t)1 << 53) || (*q | 0x20) == 'e')
         return rti_decimal_float(p, end, out);
     v = (double)(int64_t)m / rti_pow10_exact[frac];
     *out = (float)(neg ? -v : v);

@@ -351,6 +351,38 @@ START_TEST(bad_arguments)
 }
 END_TEST
 
+/* What may follow a number: a blank, a newline, a '#' (the lexer tests
+ * them in one step; no other byte up to '#' nor any after it ends one),
+ * read the same by the plain load and from pieces; the text is long
+ * enough (48 bytes after the number) for the short reader. */
+START_TEST(what_ends_a_number)
+{
+    int c;
+    for (c = 1; c < 256; c++) {
+        char text[200];
+        int k, ends = c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r' || c == '#';
+        size_t len;
+        pieces p;
+        uint32_t g = (uint32_t)c;
+        if ((c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E') continue;   /* part of the number */
+        for (k = 0; k < 2; k++) {
+            /* after the vertex count, and after the last number */
+            len = (size_t)snprintf(text, sizeof text, "p 3%c0 0 0 1 0 0 0 1 0.5%c\n%s", k ? ' ' : c, k ? c : ' ',
+                                   "s 0 0 0 1\n                                                              \n");
+            cut_pieces(text, len, &g, &p);
+            load_one(text, len, NULL, test_block, HALF_BLOCK, &out_b);
+            load_one(text, len, &p, test_block + HALF_BLOCK, HALF_BLOCK, &out_a);
+            assert_same(&out_a, &out_b, text);
+            /* a '#' after the count makes the vertices a comment */
+            ck_assert_msg((out_b.e == RT_OK) == (ends && (k || c != '#')), "byte 0x%02x: %s", (unsigned)c, out_b.msg);
+            if (!out_b.e) ck_assert_uint_eq(out_b.counts.triangles, 1);
+            else ck_assert_msg(strstr(out_b.msg, "r.nff:1: 'p' expects") != NULL, "byte 0x%02x: %s", (unsigned)c, out_b.msg);
+            free_pieces(&p);
+        }
+    }
+}
+END_TEST
+
 /* ---- the tools: wt_nff_read_parallel on 1, 2 and 3 threads */
 
 typedef struct {
@@ -431,6 +463,7 @@ static Suite *nff_pieces_suite(void)
     tcase_add_test(t, error_in_a_late_piece);
     tcase_add_test(t, records_are_what_is_added);
     tcase_add_test(t, bad_arguments);
+    tcase_add_test(t, what_ends_a_number);
     tcase_add_test(t, threads_give_the_same_scene);
     suite_add_tcase(s, t);
     return s;
