@@ -883,8 +883,11 @@ def parse_section(A, p):
       "build), beside `cat FILE > /dev/null` with the file in the page cache and `dd if=FILE of=/dev/null "
       "bs=1M iflag=direct`, which reads it from the disk past the cache. Medians of %d passes; ours in CPU "
       "time (of the thread) and wall time; cat in wall and CPU time, dd in wall time (both stretch with the "
-      "machine's load, given at the top). The issue's bar: ours no slower than the disk gives the file "
-      "to `cat`."
+      "machine's load, given at the top). Then the CLI's way on all cores (`wt_nff_read_parallel`: the "
+      "pieces read on threads, `rt_load_nff_pieces`; docs/nff.md, \"Reading in pieces\"), warm and "
+      "cold, and `cat` cold: the file's pages dropped from the page cache first (`posix_fadvise` "
+      "DONTNEED, no root needed), so that it comes from the disk (on a virtual machine, maybe from the "
+      "host's cache). The issue's bar: ours no slower than the disk gives the file to `cat`."
       % ("{:,}".format(p["triangles"]), p["bytes"] / 1e6, p["passes"]))
     A("")
     A("| way | seconds | MB/s | vs `cat` (warm) | vs disk (direct) |")
@@ -901,8 +904,13 @@ def parse_section(A, p):
     row("`cat` of the file, warm page cache (wall)", cat)
     row("`cat` of the file, warm page cache (its CPU time)", p.get("cat_cpu_s"))
     row("`dd iflag=direct`, the disk (wall)", direct)
+    row("`cat` of the file, cold: its pages dropped first (posix_fadvise DONTNEED; wall)", p.get("cold_cat_wall_s"))
     row("ours, one thread (CPU)", p.get("ours_cpu_s"))
     row("ours, one thread (wall)", p.get("ours_wall_s"))
+    if p.get("par_wall_s") is not None:
+        row("ours, %d threads, read in pieces (wall)" % p["threads"], p.get("par_wall_s"))
+        row("ours, %d threads, read in pieces (CPU of all threads)" % p["threads"], p.get("par_cpu_s"))
+        row("ours, %d threads, cold (wall)" % p["threads"], p.get("cold_par_wall_s"))
     row("Python `Scene.from_nff` (wall)", (p.get("python") or {}).get("from_nff_s"))
     row("the way before, with today's reader: `wt_read_file` + `rt_nff_capacity` + `rt_load_nff_counted` (CPU)",
         p["read_cpu_s"] + p["capacity_cpu_s"] + p["load_counted_cpu_s"])
