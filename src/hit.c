@@ -5,6 +5,47 @@
 #include <string.h>
 #include "kind.h"
 
+/* The normals' sanity test: unit vectors pass, vanished or blown-up ones
+ * (below) do not. */
+static FORCE_INLINE int unit_range(rt_vec3 n) { return v_dot(n, n) > 0.25f && v_dot(n, n) < 4.0f; }
+
+/* rt_hit's inside, geom_normal and normal from a geometric normal that
+ * passed unit_range (and the shading normal ns if smooth). */
+static FORCE_INLINE void facing(const ray_ctx *r, rt_vec3 ng, int smooth, rt_vec3 ns, rt_hit *out)
+{
+    out->inside = v_dot(ng, r->d) > 0;
+    if (out->inside) ng = v_neg(ng);
+    if (smooth) {
+        if (!unit_range(ns)) ns = ng;
+        /* Interpolated normals may lean past the horizon; flip them to the
+         * side of the geometric normal so shading stays on the lit side. */
+        else if (v_dot(ns, ng) < 0) ns = v_neg(ns);
+    } else ns = ng;     /* what the flip above gives a flat normal: the same bits */
+    out->geom_normal = ng;
+    out->normal = ns;
+}
+
+/* v_norm(n), then complete()'s unit_range fallback: v_norm's fast path
+ * gives a unit vector to a few ulps, which passes the test, so only the
+ * other path takes it. */
+static FORCE_INLINE rt_vec3 unit_normal(rt_vec3 n, const ray_ctx *r)
+{
+    float l2 = v_dot(n, n);
+    if (l2 >= FLT_MIN && l2 <= FLT_MAX) return v_scale(n, 1.0f / sqrtf(l2));
+    n = v_norm(n);
+    return unit_range(n) ? n : v_norm(v_neg(r->d));
+}
+
+/* The fields no kind but meshes and textures sets (what a cleared
+ * hit_surface gives them). */
+static FORCE_INLINE void plain_fields(rt_hit *out, float u, float v)
+{
+    out->primitive = 0;
+    out->u = u; out->v = v;
+    out->tex_u = out->tex_v = 0.0f;
+    out->has_tex = 0;
+}
+
 /* What is the same for every kind, from the kind's surface o. */
 static FORCE_INLINE void complete(const ray_ctx *r, const hit_rec *h, const hit_surface *o, int32_t object,
                                   rt_hit *out)
@@ -15,19 +56,10 @@ static FORCE_INLINE void complete(const ray_ctx *r, const hit_rec *h, const hit_
      * ~1e-19 underflows |n|^2, barycentrics of a near-degenerate smooth
      * triangle overflow the interpolated normal (all found by
      * tools/fuzz/fuzz_api).  Unit normals pass both tests. */
-    if (!(v_dot(ng, ng) > 0.25f && v_dot(ng, ng) < 4.0f)) ng = v_norm(v_neg(r->d));
+    if (!unit_range(ng)) ng = v_norm(v_neg(r->d));
     out->t = h->t;
     out->point = o->p;
-    out->inside = v_dot(ng, r->d) > 0;
-    if (out->inside) ng = v_neg(ng);
-    if (o->smooth) {
-        if (!(v_dot(ns, ns) > 0.25f && v_dot(ns, ns) < 4.0f)) ns = ng;
-        /* Interpolated normals may lean past the horizon; flip them to the
-         * side of the geometric normal so shading stays on the lit side. */
-        else if (v_dot(ns, ng) < 0) ns = v_neg(ns);
-    } else ns = ng;     /* what the flip above gives a flat normal: the same bits */
-    out->geom_normal = ng;
-    out->normal = ns;
+    facing(r, ng, o->smooth, ns, out);
     out->object = object;
     out->material = o->material;
     out->kind = REF_KIND(h->ref) == REF_KIND_INSTANCE ? RT_KIND_MESH : REF_KIND(h->ref);
@@ -37,9 +69,63 @@ static FORCE_INLINE void complete(const ray_ctx *r, const hit_rec *h, const hit_
     out->has_tex = o->has_tex;
 }
 
+/* A hit on a triangle added alone, the kind most scenes are made of:
+ * kind_triangle_surface and complete() written out for it, straight from
+ * its block lane (no prim_triangle gathered and handed over, no surface
+ * record cleared and copied).  The same operations, so the same bits: the
+ * point is blend3, ng is triangle_geom_normal (unit_normal). */
+static FORCE_INLINE void triangle_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
+{
+    const triangle_rec *q = &s->triangles[REF_INDEX(h->ref)];
+    const tri4_block *b = (const tri4_block *)(const void *)&s->pool[q->at >> 2];
+    const int l = (int)(q->at & 3u);
+    const float u = h->u, v = h->v;
+    rt_vec3 a = v3(b->v[0][l], b->v[1][l], b->v[2][l]);
+    rt_vec3 e1 = v_sub(v3(b->v[3][l], b->v[4][l], b->v[5][l]), a);
+    rt_vec3 e2 = v_sub(v3(b->v[6][l], b->v[7][l], b->v[8][l]), a);
+    rt_vec3 ng = unit_normal(v_cross(e1, e2), r), ns = ng;
+    out->t = h->t;
+    out->point = blend3(a, v3(b->v[3][l], b->v[4][l], b->v[5][l]), v3(b->v[6][l], b->v[7][l], b->v[8][l]), u, v);
+    if (q->normals >= 0) {
+        const rt_vec3 *nv = &s->normals[3 * (size_t)q->normals];
+        ns = v_norm(blend3(nv[0], nv[1], nv[2], u, v));
+    }
+    facing(r, ng, q->normals >= 0, ns, out);
+    out->object = q->object;
+    out->material = q->material;
+    out->kind = RT_KIND_TRIANGLE;
+    plain_fields(out, u, v);
+}
+
+/* A sphere's hit, the same way (kind_sphere_surface and complete()). */
+static FORCE_INLINE void sphere_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
+{
+    const sphere_rec *q = &s->spheres[REF_INDEX(h->ref)];
+    const sph4_block *b = (const sph4_block *)(const void *)&s->pool[q->at >> 2];
+    const int l = (int)(q->at & 3u);
+    rt_vec3 c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
+    rt_vec3 ng = v_norm(v_sub(v_madd(r->o, r->d, h->t), c));
+    out->t = h->t;
+    out->point = v_madd(c, ng, fabsf(b->r[l]));
+    if (!unit_range(ng)) ng = v_norm(v_neg(r->d));
+    facing(r, ng, 0, ng, out);
+    out->object = q->object;
+    out->material = q->material;
+    out->kind = RT_KIND_SPHERE;
+    plain_fields(out, 0.0f, 0.0f);
+}
+
 void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
     hit_surface o;
+    if (REF_KIND(h->ref) == RT_KIND_TRIANGLE) {
+        triangle_complete(s, r, h, out);
+        return;
+    }
+    if (REF_KIND(h->ref) == RT_KIND_SPHERE) {
+        sphere_complete(s, r, h, out);
+        return;
+    }
     memset(&o, 0, sizeof o);
     o.p = v_madd(r->o, r->d, h->t);
     kind_surface(s, h, &o);
