@@ -105,7 +105,7 @@ static FORCE_INLINE int leaf_test(const tri4_block *blocks, uint32_t first, uint
 
 /* The walks with the ray's box form set up by the caller. */
 static FORCE_INLINE int closest_walk(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, const box_ray *br,
-                                     float tmin, float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits)
+                                     float tmin, float tmax, hit_rec *h, uint64_t *tests, uint64_t *visits, int big)
 {
     walk_near w;
     const wide_node *nodes = mesh_nodes(s, m);
@@ -115,7 +115,7 @@ static FORCE_INLINE int closest_walk(const rt_scene *s, const prim_mesh *m, cons
     uint32_t first, count;
     hit_rec tmp;
     walk_near_init(&w, 1, tmin);
-    while (walk_near_next(&w, nodes, br, tmin, tmax, &first, &count, &nv, m->node_count > WALK_PREFETCH_NODES)) {
+    while (walk_near_next(&w, nodes, br, tmin, tmax, &first, &count, &nv, big)) {
         nt += count;
         if (leaf_test(blocks, first, count, r, tmin, tmax, &tmp, 0)) {
             *h = tmp; tmax = tmp.t; found = 1;
@@ -152,7 +152,9 @@ int MESH_NAME(rti_mesh_closest)(const rt_scene *s, const prim_mesh *m, const ray
 {
     box_ray br;
     box_ray_init(&br, r);
-    return closest_walk(s, m, r, &br, tmin, tmax, h, tests, visits);
+    /* Two copies, so that each has its form of the slot loop (walk_near_next). */
+    return m->node_count > WALK_PREFETCH_NODES ? closest_walk(s, m, r, &br, tmin, tmax, h, tests, visits, 1)
+                                               : closest_walk(s, m, r, &br, tmin, tmax, h, tests, visits, 0);
 }
 
 int MESH_NAME(rti_mesh_any)(const rt_scene *s, const prim_mesh *m, const ray_ctx *r, float tmin, float tmax,
@@ -174,6 +176,7 @@ int MESH_NAME(rti_one_mesh_closest)(const rt_scene *s, const ray_ctx *r, float t
 {
     uint64_t tests = 0, visits = 0;
     uint32_t ref = s->refs[0];
+    const prim_mesh *m;
     int found;
     box_ray br;
     if (tmin > tmax) return 0;      /* the scene walk's root entry is past tmax: no visit */
@@ -184,7 +187,9 @@ int MESH_NAME(rti_one_mesh_closest)(const rt_scene *s, const ray_ctx *r, float t
         stats->node_visits++;
         if (!mask || tn[lowest_bit(mask)] > tmax) return 0;
     }
-    found = closest_walk(s, &s->meshes[REF_INDEX(ref)], r, &br, tmin, tmax, h, &tests, &visits);
+    m = &s->meshes[REF_INDEX(ref)];
+    found = m->node_count > WALK_PREFETCH_NODES ? closest_walk(s, m, r, &br, tmin, tmax, h, &tests, &visits, 1)
+                                                : closest_walk(s, m, r, &br, tmin, tmax, h, &tests, &visits, 0);
     if (found) h->ref = ref;
     if (stats) {
         stats->tests[RT_KIND_MESH] += tests;

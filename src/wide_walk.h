@@ -98,7 +98,8 @@ static inline void walk_near_init(walk_near *w, int nonempty, float tmin)
  * lowest bit, two by a select, more sorted over the set bits): 25% fewer
  * instructions in the 1e5 mesh walk, as fast at 1e6 out of cache and 10%
  * slower with the tree in cache (16 x 16 rays).  pf (large trees): the
- * pushed nodes' lines are asked for at the push. */
+ * pushed nodes' lines are asked for at the push, and the slot loop is
+ * unrolled. */
 static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, const box_ray *br, float tmin,
                                        float tmax, uint32_t *child, uint32_t *count, uint64_t *visits, int pf)
 {
@@ -118,13 +119,25 @@ static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, con
             if (!mask) break;
             /* All NODE_W slots in a fixed loop, not the set bits: more
              * instructions, but the loop's own branch never mispredicts
-             * (1e4 primitives, alternating runs: 5-8% faster). */
-            for (k = 0; k < NODE_W; k++)
-                if (mask & (1 << k)) {
-                    int j = m++;
-                    while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; }
-                    order[j] = k;
-                }
+             * (1e4 primitives, alternating runs: 5-8% faster).  Large
+             * trees take it unrolled, a branch of its own per slot: at
+             * 1e6 mesh triangles primary rays +2-7% (4 of 4 pairs), while
+             * the SPD scenes' primary rays were 4-6% slower with it. */
+#define WALK_SLOT(k) \
+            if (mask & (1 << (k))) { \
+                int j = m++; \
+                while (j > 0 && tn[order[j - 1]] < tn[k]) { order[j] = order[j - 1]; j--; } \
+                order[j] = (k); \
+            }
+            if (pf) {
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 8
+#endif
+                for (k = 0; k < NODE_W; k++) WALK_SLOT(k)
+            } else {
+                for (k = 0; k < NODE_W; k++) WALK_SLOT(k)
+            }
+#undef WALK_SLOT
             for (k = 0; k < m - 1; k++) {
                 walk_entry *s = &w->stack[w->top++];
                 s->child = n->child[order[k]];
