@@ -151,3 +151,38 @@ def test_builtins():
     with pytest.raises(whitted.WhittedError) as ei:
         whitted.Scene.builtin("nope")
     assert ei.value.status == -10 and "default" in ei.value.message
+
+
+def big_nff(path, n=24000, bad=None):
+    """A height field of n triangles ("p 3" and a vertex a line, 2 MB for
+    24000), the triangle `bad` with a letter in its first vertex: its `p`
+    is on line 10 + 4 * bad."""
+    lines = ["v", "from 0.5 -0.9 0.9", "at 0.5 0.45 0", "up 0 0 1", "angle 40", "hither 0.001",
+             "resolution 24 24", "l 2 -2 4", "f 0.7 0.6 0.45 0.8 0.2 20 0 0"]
+    for i in range(n):
+        x, y = (i % 155) / 155, (i // 155) / 155
+        lines += ["p 3", "%.6f %.6f %s" % (x, y, "0.0x" if i == bad else "%.6f" % (0.1 * math.sin(9 * x))),
+                  "%.6f %.6f %.6f" % (x + 0.0064, y, 0.1 * math.cos(7 * y)), "%.6f %.6f 0.050000" % (x, y + 0.0064)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_large_file_on_threads_is_the_same(tmp_path):
+    """A file of 1 MiB or more is read in pieces on threads
+    (rt_load_nff_pieces): the same counts, info, image and first error
+    as on one thread."""
+    f = big_nff(tmp_path / "big.nff")
+    assert os.path.getsize(f) > 2 << 20 - 1
+    one = whitted.Scene.from_nff(f, threads=1)
+    two = whitted.Scene.from_nff(f, threads=2)
+    assert one.counts() == two.counts() and one.info == two.info
+    assert one.counts()["triangles"] == 24000
+    a, b = one.render(24, 24, threads=1), two.render(24, 24, threads=1)
+    assert (a.pixels == b.pixels).all()
+    g = big_nff(tmp_path / "bad.nff", bad=20000)
+    msgs = []
+    for t in (1, 2):
+        with pytest.raises(whitted.WhittedError) as ei:
+            whitted.Scene.from_nff(g, threads=t)
+        msgs.append(ei.value.message)
+    assert msgs[0] == msgs[1] == "bad.nff:%d: 'p' expects 3 vertices, got 0" % (10 + 4 * 20000)

@@ -289,6 +289,8 @@ def _bind(lib, name, restype, *argtypes):
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_int, c_int, c_void_p)
 # rt_progress_fn: int32_t (*)(void *user, int32_t done, int32_t total); non-zero stops.
 PROGRESS_HOOK = ctypes.CFUNCTYPE(c_int32, c_void_p, c_int32, c_int32)
+# rt_nff_piece_fn: the block of piece i (an address), or NULL.
+PIECE_FN = ctypes.CFUNCTYPE(c_void_p, c_void_p, c_int32)
 
 S = c_void_p  # rt_scene *: opaque, points into the Python-owned block
 V = Vec3
@@ -348,6 +350,10 @@ def _declare(lib, tlib):
         ("rt_load_nff", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo)]),
         ("rt_load_nff_counted", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo), c_void_p, i32,
                                       P(Capacity)]),
+        ("rt_nff_piece_bytes", c_size_t, [c_size_t]),
+        ("rt_nff_read_piece", i32, [c_void_p, c_size_t, c_size_t, c_size_t, c_void_p, c_size_t]),
+        ("rt_load_nff_pieces", i32, [S, c_char_p, c_size_t, c_char_p, i32, P(Camera), P(NffInfo), c_void_p, i32,
+                                     P(Capacity), i32, PIECE_FN, c_void_p]),
         ("rt_builtin_capacity", i32, [c_char_p, P(Capacity)]),
         ("rt_load_builtin", i32, [S, c_char_p, P(Camera)]),
         ("rt_builtin_name", c_char_p, [i32]),

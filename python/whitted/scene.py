@@ -33,6 +33,7 @@ Vec = Union[float, Sequence[float], np.ndarray]   # a 3-vector, or one number fo
 DEFAULT_CAPACITY = dict(materials=64, spheres=1024, planes=16, triangles=4096, normals=1024,
                         polygons=64, polygon_vertices=1024, cones=256, lights=16, textures=16)
 CAPACITY_FIELDS = tuple(f[0] for f in _ffi.Capacity._fields_)
+NFF_PIECE_BYTES = 1 << 19   # text per piece, as tools/nff_pieces.c
 SETTINGS_FIELDS = tuple(f[0] for f in _ffi.Settings._fields_)
 
 
@@ -264,14 +265,49 @@ class Scene:
         data = text.encode() if isinstance(text, str) else bytes(text)
         return cls._from_nff_data(data, name, spd, extra, images_dir)
 
+    @staticmethod
+    def _read_pieces(data, threads):
+        """The pieces of a large text read on threads (rt_nff_read_piece;
+        ctypes lets go of the GIL for each call), while this thread runs
+        the size scan: (pool, read, blocks): read(k) fills blocks[k]; or None
+        to read the text alone.  Pieces of half a megabyte cut anywhere (the reader starts
+        at the next `p` line; docs/nff.md, "Reading in pieces")."""
+        n_bytes = len(data)
+        threads = threads if threads else (os.cpu_count() or 1)
+        if threads < 2 or n_bytes < 2 * NFF_PIECE_BYTES:
+            return None
+        text = ctypes.addressof(data) if isinstance(data, ctypes.Array) else \
+            ctypes.cast(ctypes.c_char_p(data), ctypes.c_void_p).value
+        n = (n_bytes + NFF_PIECE_BYTES - 1) // NFF_PIECE_BYTES
+        cut = [min(k * NFF_PIECE_BYTES, n_bytes) for k in range(n + 1)]
+        blocks: List[Any] = [None] * n
+
+        def read(k):
+            size = _ffi.lib.rt_nff_piece_bytes(cut[k + 1] - cut[k])
+            b = np.empty(size // 8 + 1, dtype=np.uint64)   # 8-byte aligned; pages touched only as used
+            if _ffi.lib.rt_nff_read_piece(text, n_bytes, cut[k], cut[k + 1], b.ctypes.data, size) == 0:
+                blocks[k] = b
+        return ThreadPoolExecutor(min(threads, n)), read, blocks
+
     @classmethod
-    def _from_nff_data(cls, data, name, spd, extra, images_dir) -> "Scene":
+    def _from_nff_data(cls, data, name, spd, extra, images_dir, threads=None) -> "Scene":
         """from_nff_text of data: bytes, or a ctypes char array over a
         mapped file (from_nff)."""
         cap = _ffi.Capacity()
+        pieces = cls._read_pieces(data, threads)
+        futures = None
+        if pieces:
+            pool, read, blocks = pieces
+            futures = [pool.submit(read, k) for k in range(len(blocks))]
         # Sized by a scan that reads no numbers (as the CLI does); the load
         # is the one real reading and names the line of any error.
         _ffi.lib.rt_nff_capacity_bound(data, len(data), byref(cap))
+        if pieces:
+            for f in futures:
+                f.result()
+            pool.shutdown()
+            addresses = [b.ctypes.data if b is not None else None for b in blocks]
+            get = _ffi.PIECE_FN(lambda ud, k: addresses[k])
         counted = _ffi.Capacity.from_buffer_copy(cap)  # before extra is added
         try:
             self = cls._sized(cap, extra)
@@ -286,10 +322,15 @@ class Scene:
             raise
         cam = _ffi.Camera()
         info = _ffi.NffInfo()
-        self._check(_ffi.lib.rt_load_nff_counted(self._s, data, len(data),
-                                                 name.encode() if name else None, int(bool(spd)),
-                                                 byref(cam), byref(info), images, n_images, byref(counted)),
-                    name or "nff")
+        if pieces:
+            e = _ffi.lib.rt_load_nff_pieces(self._s, data, len(data), name.encode() if name else None,
+                                            int(bool(spd)), byref(cam), byref(info), images, n_images,
+                                            byref(counted), len(blocks), get, None)
+        else:
+            e = _ffi.lib.rt_load_nff_counted(self._s, data, len(data), name.encode() if name else None,
+                                             int(bool(spd)), byref(cam), byref(info), images, n_images,
+                                             byref(counted))
+        self._check(e, name or "nff")
         self.info = {f[0]: getattr(info, f[0]) for f in _ffi.NffInfo._fields_}
         self.camera = Camera._from_c(cam) if info.has_view else None
         self.spd = bool(spd)
@@ -299,8 +340,10 @@ class Scene:
 
     @classmethod
     def from_nff(cls, path: Union[str, "os.PathLike[str]"], spd: bool = False,
-                 extra: Optional[Dict[str, int]] = None) -> "Scene":
-        """A scene from an NFF file; see from_nff_text."""
+                 extra: Optional[Dict[str, int]] = None, threads: Optional[int] = None) -> "Scene":
+        """A scene from an NFF file; see from_nff_text.  A file of 1 MiB or
+        more is read on threads (None: all cores; 1: this one), as the CLI
+        reads it: the same scene and errors."""
         path = os.fspath(path)
         try:
             with open(path, "rb") as f:
@@ -318,11 +361,19 @@ class Scene:
             return cls.from_nff_text(data, name=os.path.basename(path), spd=spd, extra=extra,
                                      images_dir=os.path.dirname(path))
         buf = (ctypes.c_char * size).from_buffer(mm)
+        err = None
         try:
-            return cls._from_nff_data(buf, os.path.basename(path), spd, extra, os.path.dirname(path))
+            return cls._from_nff_data(buf, os.path.basename(path), spd, extra, os.path.dirname(path), threads)
+        except BaseException as e:
+            # The traceback's frames hold the buffer, and a mapping with
+            # a buffer on it cannot close: raised again without them.
+            err = e.with_traceback(None)
+            err.__context__ = None
         finally:
             del buf
             mm.close()
+        assert err is not None
+        raise err
 
     @classmethod
     def from_file(cls, path: Union[str, "os.PathLike[str]"], width: Optional[int] = None,
