@@ -911,6 +911,10 @@ def parse_section(A, p):
         row("ours, %d threads, read in pieces (wall)" % p["threads"], p.get("par_wall_s"))
         row("ours, %d threads, read in pieces (CPU of all threads)" % p["threads"], p.get("par_cpu_s"))
         row("ours, %d threads, cold (wall)" % p["threads"], p.get("cold_par_wall_s"))
+        if p.get("par_load_thread_cpu_s") is not None:
+            lt = p["par_load_thread_cpu_s"]
+            row("ours, %d threads: the loading thread's CPU (the others': %.3f s); the larger bounds an idle "
+                "machine's wall time" % (p["threads"], p["par_cpu_s"] - lt), lt)
     row("Python `Scene.from_nff` (wall)", (p.get("python") or {}).get("from_nff_s"))
     row("the way before, with today's reader: `wt_read_file` + `rt_nff_capacity` + `rt_load_nff_counted` (CPU)",
         p["read_cpu_s"] + p["capacity_cpu_s"] + p["load_counted_cpu_s"])

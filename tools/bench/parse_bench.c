@@ -22,7 +22,10 @@
  * wall and process CPU time; and cold: the file's pages dropped from the
  * page cache first (posix_fadvise DONTNEED, which needs no root), for
  * `cat` ("cold_cat_*": the disk as cat gets it) and for ours on threads
- * ("cold_par_wall_s").  The block is allocated once,
+ * ("cold_par_wall_s").  "par_load_thread_cpu_s" is the loading thread's
+ * own CPU time (size scan, adds, the pieces it read itself): with the
+ * others' share (par_cpu_s minus it) the larger is what an idle machine
+ * would take at best.  The block is allocated once,
  * so its pages are faulted in only on the first pass (the medians leave
  * that out).  Medians; one line of JSON. */
 #include <math.h>
@@ -78,6 +81,7 @@ typedef struct {
     const char *text;
     size_t len, bytes;
     void *mem;
+    double load_cpu;    /* the loading thread's CPU time */
 } par_job;
 
 static int par_load(void *ctx, int32_t n, rt_nff_piece_fn get, void *ud)
@@ -87,12 +91,16 @@ static int par_load(void *ctx, int32_t n, rt_nff_piece_fn get, void *ud)
     rt_scene *s;
     rt_camera cam;
     rt_nff_info info;
+    double c0 = cpu_s();
+    int r;
     rt_nff_capacity_bound(j->text, j->len, &bound);
     if (rt_scene_bytes(&bound) > j->bytes || rt_scene_init(j->mem, j->bytes, &bound, &s)) return -1;
-    return rt_load_nff_pieces(s, j->text, j->len, "bench.nff", 0, &cam, &info, NULL, 0, &bound, n, get, ud) ? -1 : 0;
+    r = rt_load_nff_pieces(s, j->text, j->len, "bench.nff", 0, &cam, &info, NULL, 0, &bound, n, get, ud) ? -1 : 0;
+    j->load_cpu = cpu_s() - c0;
+    return r;
 }
 
-static int par_way(const char *file, int32_t threads, void *mem, size_t bytes)
+static int par_way(const char *file, int32_t threads, void *mem, size_t bytes, double *load_cpu)
 {
     char err[512];
     int mapped, r;
@@ -102,8 +110,10 @@ static int par_way(const char *file, int32_t threads, void *mem, size_t bytes)
     j.text = t;
     j.mem = mem;
     j.bytes = bytes;
+    j.load_cpu = 0;
     r = wt_nff_read_parallel(t, j.len, threads, par_load, &j);
     wt_unmap_file(t, j.len, mapped);
+    if (load_cpu) *load_cpu = j.load_cpu;
     return r;
 }
 
@@ -142,7 +152,7 @@ int main(int argc, char **argv)
     double t_read[MAX_PASSES], t_map[MAX_PASSES], t_cap[MAX_PASSES], t_bound[MAX_PASSES], t_load[MAX_PASSES],
         t_load2[MAX_PASSES], t_cat[MAX_PASSES], t_dd[MAX_PASSES], t_ours[MAX_PASSES], t_ours_cpu[MAX_PASSES],
         t_cat_cpu[MAX_PASSES], t_par[MAX_PASSES], t_par_cpu[MAX_PASSES], t_cold_cat[MAX_PASSES],
-        t_cold_cat_cpu[MAX_PASSES], t_cold_par[MAX_PASSES];
+        t_cold_cat_cpu[MAX_PASSES], t_cold_par[MAX_PASSES], t_par_load[MAX_PASSES];
     size_t len = 0, bytes;
     char *text = NULL;
     void *mem;
@@ -233,7 +243,10 @@ int main(int argc, char **argv)
     for (p = 0; p < passes; p++) {
         /* Warm, on threads; then cold: cat, and ours. */
         double w0 = wall_s(), c0 = self_s(), k0;
-        if (par_way(file, threads, mem, bytes)) { fprintf(stderr, "parse_bench: the threads' way failed\n"); return 1; }
+        if (par_way(file, threads, mem, bytes, &t_par_load[p])) {
+            fprintf(stderr, "parse_bench: the threads' way failed\n");
+            return 1;
+        }
         t_par[p] = wall_s() - w0;
         t_par_cpu[p] = self_s() - c0;
         if (cold_ok && evict(file)) cold_ok = 0;
@@ -244,13 +257,13 @@ int main(int argc, char **argv)
         t_cold_cat_cpu[p] = children_s() - k0;
         if (cold_ok && evict(file)) cold_ok = 0;
         w0 = wall_s();
-        if (par_way(file, threads, mem, bytes)) return 1;
+        if (par_way(file, threads, mem, bytes, NULL)) return 1;
         t_cold_par[p] = wall_s() - w0;
     }
     {
         double par = median(t_par, passes), par_cpu = median(t_par_cpu, passes);
         double cold_cat = median(t_cold_cat, passes), cold_cat_cpu = median(t_cold_cat_cpu, passes);
-        double cold_par = median(t_cold_par, passes);
+        double cold_par = median(t_cold_par, passes), par_load_cpu = median(t_par_load, passes);
         double cat_cpu = median(t_cat_cpu, passes);
         double cat = median(t_cat, passes), ddm = median(t_dd, passes), rd = median(t_read, passes);
         double c = median(t_cap, passes), b = median(t_bound, passes), l = median(t_load, passes);
@@ -268,11 +281,12 @@ int main(int argc, char **argv)
                "\"read_cpu_s\": %.4f, \"capacity_cpu_s\": %.4f, \"load_cpu_s\": %.4f, "
                "\"ours_over_cat\": %.2f, \"ours_over_direct\": %s, \"ours_MB_s\": %.1f, "
                "\"threads\": %d, \"par_wall_s\": %.4f, \"par_cpu_s\": %.4f, \"cold\": %s, "
-               "\"cold_cat_wall_s\": %.4f, \"cold_cat_cpu_s\": %.4f, \"cold_par_wall_s\": %.4f}\n",
+               "\"cold_cat_wall_s\": %.4f, \"cold_cat_cpu_s\": %.4f, \"cold_par_wall_s\": %.4f, "
+               "\"par_load_thread_cpu_s\": %.4f}\n",
                keep || file != tmp ? file : "(temporary)", len, (unsigned)bound.triangles, passes, cat, cat_cpu, direct,
                ours,
                ours_cpu, mp, b, l, rd, c, l2, ours_cpu / cat, ratio, (double)len / ours_cpu * 1e-6, (int)threads, par,
-               par_cpu, cold_ok ? "true" : "false", cold_cat, cold_cat_cpu, cold_par);
+               par_cpu, cold_ok ? "true" : "false", cold_cat, cold_cat_cpu, cold_par, par_load_cpu);
     }
     if (file == tmp) remove(tmp);
     free(mem);
