@@ -12,8 +12,10 @@ static FORCE_INLINE int tri4_sse(const tri4_block *b, const ray_ctx *r, float tm
                     float t[4], float u[4], float v[4], int *slow)
 {
     const int kx = r->kx, ky = r->ky, kz = r->kz;
-    __m128 okx = _mm_set1_ps(v_comp(r->o, kx)), oky = _mm_set1_ps(v_comp(r->o, ky)),
-           okz = _mm_set1_ps(v_comp(r->o, kz));
+    /* Indexed, not v_comp: the same values without two branches each
+     * (as woop_vertex), once per block test. */
+    const float o[3] = {r->o.x, r->o.y, r->o.z};
+    __m128 okx = _mm_set1_ps(o[kx]), oky = _mm_set1_ps(o[ky]), okz = _mm_set1_ps(o[kz]);
     __m128 sx = _mm_set1_ps(r->sx), sy = _mm_set1_ps(r->sy), sz = _mm_set1_ps(r->sz);
     __m128 zero = _mm_setzero_ps();
     __m128 Az = _mm_sub_ps(_mm_load_ps(b->v[kz]), okz);
