@@ -77,8 +77,8 @@ static FORCE_INLINE void complete(const ray_ctx *r, const hit_rec *h, const hit_
 static FORCE_INLINE void triangle_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
     const triangle_rec *q = &s->triangles[REF_INDEX(h->ref)];
-    const tri4_block *b = (const tri4_block *)(const void *)&s->pool[q->at >> 2];
-    const int l = (int)(q->at & 3u);
+    const tri4_block *b = tri4_at(s, q->at);
+    const int l = lane_at(q->at);
     const float u = h->u, v = h->v;
     rt_vec3 a = v3(b->v[0][l], b->v[1][l], b->v[2][l]);
     rt_vec3 e1 = v_sub(v3(b->v[3][l], b->v[4][l], b->v[5][l]), a);
@@ -101,8 +101,8 @@ static FORCE_INLINE void triangle_complete(const rt_scene *s, const ray_ctx *r, 
 static FORCE_INLINE void sphere_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
     const sphere_rec *q = &s->spheres[REF_INDEX(h->ref)];
-    const sph4_block *b = (const sph4_block *)(const void *)&s->pool[q->at >> 2];
-    const int l = (int)(q->at & 3u);
+    const sph4_block *b = sph4_at(s, q->at);
+    const int l = lane_at(q->at);
     rt_vec3 c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
     rt_vec3 ng = v_norm(v_sub(v_madd(r->o, r->d, h->t), c));
     out->t = h->t;

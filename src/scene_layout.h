@@ -88,12 +88,26 @@ struct rt_scene {
     char error[SCENE_ERROR_BYTES];
 };
 
+/* The block and lane of a sphere's or triangle's record field at (its
+ * block's first pool unit << 2 | its lane, bvh_build.c): their only copy
+ * once committed. */
+static inline const sph4_block *sph4_at(const rt_scene *s, uint32_t at)
+{
+    return (const sph4_block *)(const void *)&s->pool[at >> 2];
+}
+static inline const tri4_block *tri4_at(const rt_scene *s, uint32_t at)
+{
+    return (const tri4_block *)(const void *)&s->pool[at >> 2];
+}
+static inline int lane_at(uint32_t at) { return (int)(at & 3u); }
+
 /* Sphere i's geometry (c, r, flags) from its block lane: for the ray
  * tests and hit completion, which only run on a committed scene. */
 static inline prim_sphere sphere_lane(const rt_scene *s, uint32_t i)
 {
-    uint32_t at = s->spheres[i].at, l = at & 3u;
-    const sph4_block *b = (const sph4_block *)(const void *)&s->pool[at >> 2];
+    uint32_t at = s->spheres[i].at;
+    const sph4_block *b = sph4_at(s, at);
+    int l = lane_at(at);
     prim_sphere p;
     p.c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
     p.r = fabsf(b->r[l]);
@@ -101,36 +115,33 @@ static inline prim_sphere sphere_lane(const rt_scene *s, uint32_t i)
     p.object = p.material = 0;
     return p;
 }
-/* Sphere i as its kernels take it, whole: from its block lane once commit
- * has given it one, before that from the copy it was added as. */
-static inline prim_sphere sphere_get(const rt_scene *s, uint32_t i)
-{
-    const sphere_rec *q = &s->spheres[i];
-    prim_sphere p = s->in_lanes ? sphere_lane(s, i) : s->sphere_stage[i];
-    p.object = q->object;
-    p.material = q->material;
-    return p;
-}
 /* Triangle i's vertices from its block lane (as sphere_lane), with its
- * normals index, and whole (as sphere_get). */
+ * normals index. */
 static inline prim_triangle triangle_lane(const rt_scene *s, uint32_t i)
 {
     const triangle_rec *q = &s->triangles[i];
     prim_triangle t;
-    tri4_lane_get((const tri4_block *)(const void *)&s->pool[q->at >> 2], (int)(q->at & 3u), &t);
+    tri4_lane_get(tri4_at(s, q->at), lane_at(q->at), &t);
     t.object = t.material = 0;
     t.normals = q->normals;
     return t;
 }
-static inline prim_triangle triangle_get(const rt_scene *s, uint32_t i)
-{
-    const triangle_rec *q = &s->triangles[i];
-    prim_triangle t = s->in_lanes ? triangle_lane(s, i) : s->triangle_stage[i];
-    t.object = q->object;
-    t.material = q->material;
-    t.normals = q->normals;
-    return t;
-}
+/* sphere_get, triangle_get: primitive i of a kind kept in block lanes,
+ * whole, as its kernels take it: from its lane (NAME_lane) once commit
+ * has given it one, before that from the copy it was added as (the
+ * kind's stage, whose normals index a triangle's record repeats), with
+ * the object and material of its record. */
+#define LANE_KIND_GET(type, name, stage)                                      \
+    static inline type name##_get(const rt_scene *s, uint32_t i)              \
+    {                                                                         \
+        type p = s->in_lanes ? name##_lane(s, i) : s->stage[i];               \
+        p.object = s->name##s[i].object;                                      \
+        p.material = s->name##s[i].material;                                  \
+        return p;                                                             \
+    }
+LANE_KIND_GET(prim_sphere, sphere, sphere_stage)
+LANE_KIND_GET(prim_triangle, triangle, triangle_stage)
+#undef LANE_KIND_GET
 
 /* One lane of an sph4 block from sphere p (index i; NULL: an empty lane,
  * a unit sphere at the origin, which keeps its arithmetic finite). */
