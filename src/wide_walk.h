@@ -153,6 +153,27 @@ static FORCE_INLINE int walk_near_next(walk_near *w, const wide_node *nodes, con
     return 0;
 }
 
+/* Bit k set if slot k of n holds a leaf (count != 0). */
+static inline int leaf_slots(const wide_node *n)
+{
+#if defined(USE_AVX)
+    __m256i z = _mm256_cmpeq_epi32(_mm256_loadu_si256((const __m256i *)(const void *)n->count),
+                                   _mm256_setzero_si256());
+    return ~_mm256_movemask_ps(_mm256_castsi256_ps(z)) & 0xff;
+#elif defined(USE_SSE)
+    int g, m = 0;
+    for (g = 0; g < NODE_W; g += 4)
+        m |= _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(
+                 _mm_loadu_si128((const __m128i *)(const void *)(n->count + g)), _mm_setzero_si128()))) << g;
+    return ~m & ((1 << NODE_W) - 1);
+#else
+    int k, m = 0;
+    for (k = 0; k < NODE_W; k++)
+        if (n->count[k]) m |= 1 << k;
+    return m;
+#endif
+}
+
 typedef struct {
     uint32_t stack[WALK_STACK];
     int top, mask;              /* mask: n's hit slots not yet handed out */
@@ -169,9 +190,13 @@ static inline void walk_any_init(walk_any *w, int nonempty)
 
 /* The next leaf in depth-first slot order: 1 and its child and count; 0
  * when done.  A caller that has its answer just stops calling.  pf as
- * for walk_near_next.  (Pushing a node's inner children first and then
- * handing out its leaves by a mask, the same order without the branch
- * on each slot's kind, was 8% slower in cache: issue 17.) */
+ * for walk_near_next (the pushed nodes' lines asked for).  A visit
+ * pushes the node's inner children at once, in a fixed unrolled loop
+ * (one branch per slot), and hands out its leaves from a mask after:
+ * at 1e6 mesh triangles in cache (16 x 16 rays) shadow rays went from
+ * 0.83-0.86 to 1.06-1.14 of Embree's speed, out of cache unchanged, SPD
+ * within noise (issue 17).  Over the set bits instead of a fixed loop
+ * the same idea was 8% slower. */
 static FORCE_INLINE int walk_any_next(walk_any *w, const wide_node *nodes, const box_ray *br, float tmin,
                                       float tmax, uint32_t *child, uint32_t *count, uint64_t *visits, int pf)
 {
@@ -194,6 +219,22 @@ static FORCE_INLINE int walk_any_next(walk_any *w, const wide_node *nodes, const
             w->n = &nodes[w->stack[--w->top]];
             w->mask = box_test(w->n, br, tmin, tmax, tn);
             (*visits)++;
+            if (w->mask) {
+                /* The inner children pushed at the visit by an unrolled
+                 * loop, so the loop above sees leaves only.  The same
+                 * leaves and visits in the same order: no node is popped
+                 * before the node's leaves are out. */
+                int leaves = w->mask & leaf_slots(w->n), inner = w->mask & ~leaves, k;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 8
+#endif
+                for (k = 0; k < NODE_W; k++)
+                    if (inner & (1 << k)) {
+                        w->stack[w->top++] = w->n->child[k];
+                        if (pf) walk_prefetch_node(&nodes[w->n->child[k]]);
+                    }
+                w->mask = leaves;
+            }
         }
     }
 }
