@@ -6,8 +6,12 @@
  * slab test checks at once, and leaves of triangles or spheres packed four
  * to a block for the SIMD primitive tests.  Planes are unbounded and stay
  * outside the tree. */
+#include <stddef.h>
 #include <string.h>
 #include "kind.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
 
 static float box_area(const bvh_box *b)
 {
@@ -398,12 +402,38 @@ typedef struct {
     sah_bounds bounds[REF_CHUNKS];
 } ref_job;
 
+#if CONFIG_SSE2
+/* rti_sphere_bounds of the sphere as added (commit reads the staged
+ * copies, sphere_get), its centre and radius in one load and the three
+ * axes at once: the same subtractions, additions and box_pad's
+ * (|lo| + |hi|) * 1e-6 lane by lane, so the same box. */
+typedef char sphere_radius_follows_centre[offsetof(prim_sphere, r) == sizeof(rt_vec3) ? 1 : -1];
+static void stage_sphere_box(const prim_sphere *p, bvh_box *b)
+{
+    __m128 v = _mm_loadu_ps(&p->c.x), r = _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3));
+    __m128 lo = _mm_sub_ps(v, r), hi = _mm_add_ps(v, r), sign = _mm_set1_ps(-0.0f), m;
+    float l[4], h[4];
+    m = _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, lo), _mm_andnot_ps(sign, hi)), _mm_set1_ps(1e-6f));
+    _mm_storeu_ps(l, _mm_sub_ps(lo, m));
+    _mm_storeu_ps(h, _mm_add_ps(hi, m));
+    memcpy(b->lo, l, sizeof b->lo);
+    memcpy(b->hi, h, sizeof b->hi);
+}
+#endif
+
 static void ref_task(void *ctx, int32_t c)
 {
     ref_job *j = ctx;
     uint32_t i = (uint32_t)((uint64_t)j->count * (uint32_t)c / j->chunks);
     uint32_t e = (uint32_t)((uint64_t)j->count * ((uint32_t)c + 1) / j->chunks);
     uint32_t i0 = i;
+#if CONFIG_SSE2
+    if (j->kind == RT_KIND_SPHERE && !j->s->in_lanes)
+        for (; i < e; i++) {
+            j->s->refs[j->at + i] = REF_MAKE(RT_KIND_SPHERE, i);
+            stage_sphere_box(&j->s->sphere_stage[i], &j->s->build_boxes[j->at + i]);
+        }
+#endif
     for (; i < e; i++) {
         j->s->refs[j->at + i] = REF_MAKE(j->kind, i);
         kind_bounds(j->s, j->s->refs[j->at + i], &j->s->build_boxes[j->at + i]);
