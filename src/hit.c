@@ -4,6 +4,9 @@
  * own file (kind_surface); what is the same for every kind is here. */
 #include <string.h>
 #include "kind.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
 
 /* The normals' sanity test: unit vectors pass, vanished or blown-up ones
  * (below) do not. */
@@ -97,6 +100,86 @@ static FORCE_INLINE void triangle_complete(const rt_scene *s, const ray_ctx *r, 
     plain_fields(out, u, v);
 }
 
+#if CONFIG_SSE2
+/* triangle_complete with a vector per rt_vec3 (x, y, z, 0): each lane
+ * performs the scalar code's operation on that component, and the sums
+ * of dot products add x, y, z in its order, so the bits are the same
+ * (make test-scalar compares the two); what the scalar code does on an
+ * unusual normal (v_norm's slow path, unit_range failing) it does here by
+ * the scalar functions themselves. */
+#define SHUF3(v, a, b, c) _mm_shuffle_ps((v), (v), _MM_SHUFFLE(3, (c), (b), (a)))
+static FORCE_INLINE __m128 lane3(const float (*row)[4], int l)
+{
+    return _mm_movelh_ps(_mm_unpacklo_ps(_mm_load_ss(&row[0][l]), _mm_load_ss(&row[1][l])), _mm_load_ss(&row[2][l]));
+}
+static FORCE_INLINE __m128 load3(const rt_vec3 *p)
+{
+    return _mm_movelh_ps(_mm_unpacklo_ps(_mm_load_ss(&p->x), _mm_load_ss(&p->y)), _mm_load_ss(&p->z));
+}
+static FORCE_INLINE rt_vec3 vec3_of(__m128 a)
+{
+    float f[4];
+    _mm_storeu_ps(f, a);
+    return v3(f[0], f[1], f[2]);
+}
+static FORCE_INLINE float dot3(__m128 a, __m128 b)
+{
+    __m128 m = _mm_mul_ps(a, b);
+    return _mm_cvtss_f32(_mm_add_ss(_mm_add_ss(m, SHUF3(m, 1, 1, 1)), _mm_movehl_ps(m, m)));
+}
+/* v_norm's fast path, or 0 and *n untouched when it would take the slow one. */
+static FORCE_INLINE int norm3(__m128 *n)
+{
+    float l2 = dot3(*n, *n);
+    if (!(l2 >= FLT_MIN && l2 <= FLT_MAX)) return 0;
+    *n = _mm_mul_ps(*n, _mm_set1_ps(1.0f / sqrtf(l2)));
+    return 1;
+}
+static FORCE_INLINE __m128 blend3_sse(__m128 a, __m128 b, __m128 c, float u, float v)
+{
+    return _mm_add_ps(_mm_mul_ps(a, _mm_set1_ps(1.0f - u - v)),
+                      _mm_add_ps(_mm_mul_ps(b, _mm_set1_ps(u)), _mm_mul_ps(c, _mm_set1_ps(v))));
+}
+static FORCE_INLINE void triangle_complete_sse(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
+{
+    const triangle_rec *q = &s->triangles[REF_INDEX(h->ref)];
+    const tri4_block *b = tri4_at(s, q->at);
+    const int l = lane_at(q->at);
+    const float u = h->u, v = h->v;
+    const __m128 sign = _mm_set1_ps(-0.0f);
+    __m128 a = lane3(&b->v[0], l), e1 = _mm_sub_ps(lane3(&b->v[3], l), a), e2 = _mm_sub_ps(lane3(&b->v[6], l), a);
+    __m128 ng = _mm_sub_ps(_mm_mul_ps(SHUF3(e1, 1, 2, 0), SHUF3(e2, 2, 0, 1)),
+                           _mm_mul_ps(SHUF3(e1, 2, 0, 1), SHUF3(e2, 1, 2, 0)));
+    __m128 d = load3(&r->d), ns;
+    if (!norm3(&ng)) {
+        rt_vec3 n = v_norm(vec3_of(ng));
+        if (!unit_range(n)) n = v_norm(v_neg(r->d));
+        ng = load3(&n);
+    }
+    out->t = h->t;
+    out->point = vec3_of(blend3_sse(a, lane3(&b->v[3], l), lane3(&b->v[6], l), u, v));
+    out->inside = dot3(ng, d) > 0;
+    if (out->inside) ng = _mm_xor_ps(ng, sign);
+    ns = ng;
+    if (q->normals >= 0) {
+        const rt_vec3 *nv = &s->normals[3 * (size_t)q->normals];
+        __m128 m = blend3_sse(load3(&nv[0]), load3(&nv[1]), load3(&nv[2]), u, v);
+        if (norm3(&m)) ns = dot3(m, ng) < 0 ? _mm_xor_ps(m, sign) : m;
+        else {
+            rt_vec3 n = v_norm(vec3_of(m));
+            if (unit_range(n)) ns = v_dot(n, vec3_of(ng)) < 0 ? _mm_xor_ps(load3(&n), sign) : load3(&n);
+        }
+    }
+    out->geom_normal = vec3_of(ng);
+    out->normal = vec3_of(ns);
+    out->object = q->object;
+    out->material = q->material;
+    out->kind = RT_KIND_TRIANGLE;
+    plain_fields(out, u, v);
+}
+#undef SHUF3
+#endif
+
 /* A sphere's hit, the same way (kind_sphere_surface and complete()). */
 static FORCE_INLINE void sphere_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
@@ -119,7 +202,11 @@ void rti_hit_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_
 {
     hit_surface o;
     if (REF_KIND(h->ref) == RT_KIND_TRIANGLE) {
+#if CONFIG_SSE2
+        triangle_complete_sse(s, r, h, out);
+#else
         triangle_complete(s, r, h, out);
+#endif
         return;
     }
     if (REF_KIND(h->ref) == RT_KIND_SPHERE) {
