@@ -291,6 +291,7 @@ static rt_status pack_loose(rt_scene *s)
     if (s->used.triangles && pack_loose_kind(s, s->used.triangles, &s->triangles[0].at, sizeof s->triangles[0],
                                              fill_tri4, (uint32_t)TRI4_UNITS))
         return RT_ERR_NO_MEMORY;
+    if (rti_sphere_ids_pack(s) != RT_OK) return RT_ERR_NO_MEMORY;
     s->in_lanes = 1;
     return RT_OK;
 }

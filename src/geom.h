@@ -16,9 +16,10 @@ typedef struct {
     int32_t object, material;
     uint32_t flags;     /* SPHERE_INSIDE_ONLY */
 } prim_sphere;
-/* What the scene keeps of a sphere besides its block lane. */
+/* What the scene keeps of a sphere besides its block lane: where the
+ * lane is.  Its object id and material are the scene's rule, or arrays
+ * only a scene that breaks the rule keeps (sphere_object_lane, scene_layout.h). */
 typedef struct {
-    int32_t object, material;
     uint32_t at;        /* its block's first pool unit << 2 | its lane (bvh_build.c) */
 } sphere_rec;
 #define SPHERE_INSIDE_ONLY 1u   /* shows only its inner side */

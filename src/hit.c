@@ -183,17 +183,20 @@ static FORCE_INLINE void triangle_complete_sse(const rt_scene *s, const ray_ctx 
 /* A sphere's hit, the same way (kind_sphere_surface and complete()). */
 static FORCE_INLINE void sphere_complete(const rt_scene *s, const ray_ctx *r, const hit_rec *h, rt_hit *out)
 {
-    const sphere_rec *q = &s->spheres[REF_INDEX(h->ref)];
+    const uint32_t i = REF_INDEX(h->ref);
+    const sphere_rec *q = &s->spheres[i];
     const sph4_block *b = sph4_at(s, q->at);
     const int l = lane_at(q->at);
+    /* the ids by the scene's rule (scene_layout.h), read before out is written */
+    const int32_t object = sphere_object_lane(s, i), material = sphere_material_lane(s, i);
     rt_vec3 c = v3(b->c[0][l], b->c[1][l], b->c[2][l]);
     rt_vec3 ng = v_norm(v_sub(v_madd(r->o, r->d, h->t), c));
     out->t = h->t;
     out->point = v_madd(c, ng, fabsf(b->r[l]));
     if (!unit_range(ng)) ng = v_norm(v_neg(r->d));
     facing(r, ng, 0, ng, out);
-    out->object = q->object;
-    out->material = q->material;
+    out->object = object;
+    out->material = material;
     out->kind = RT_KIND_SPHERE;
     plain_fields(out, 0.0f, 0.0f);
 }

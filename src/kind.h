@@ -264,6 +264,21 @@ static inline int kind_crossings(const rt_scene *s, uint32_t ref, const ray_ctx 
     }
 }
 
+/* Each kind's object id and material: its record's, a sphere's by the
+ * scene's rule (sphere_object_lane, scene_layout.h).  Only for a committed
+ * scene (queries, shading, updates): a sphere's from its lane's side. */
+#define KIND_RECORD_IDS(name, array)                                                                  \
+    static inline int32_t kind_##name##_object(const rt_scene *s, uint32_t i) { return s->array[i].object; } \
+    static inline int32_t kind_##name##_material(const rt_scene *s, uint32_t i) { return s->array[i].material; }
+KIND_RECORD_IDS(plane, planes)
+KIND_RECORD_IDS(triangle, triangles)
+KIND_RECORD_IDS(polygon, polygons)
+KIND_RECORD_IDS(cone, cones)
+KIND_RECORD_IDS(mesh, meshes)
+#undef KIND_RECORD_IDS
+static inline int32_t kind_sphere_object(const rt_scene *s, uint32_t i) { return sphere_object_lane(s, i); }
+static inline int32_t kind_sphere_material(const rt_scene *s, uint32_t i) { return sphere_material_lane(s, i); }
+
 /* Every record has its material and object id; an instance's material
  * -1 is its mesh's (a mesh's per triangle: rti_mesh_material). */
 static inline int32_t kind_material(const rt_scene *s, uint32_t ref)
@@ -271,7 +286,7 @@ static inline int32_t kind_material(const rt_scene *s, uint32_t ref)
     uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
 #define KIND_CASE(NAME, name, type, array, refs, kernels) \
-    case RT_KIND_##NAME: return s->array[i].material;
+    case RT_KIND_##NAME: return kind_##name##_material(s, i);
     KIND_TABLE(KIND_CASE, KIND_POOL_NONE)
 #undef KIND_CASE
     default: {   /* REF_KIND_INSTANCE; per triangle and member: mesh_geom.c's surface */
@@ -288,7 +303,7 @@ static inline int32_t kind_object(const rt_scene *s, uint32_t ref)
     uint32_t i = REF_INDEX(ref);
     switch (REF_KIND(ref)) {
 #define KIND_CASE(NAME, name, type, array, refs, kernels) \
-    case RT_KIND_##NAME: return s->array[i].object;
+    case RT_KIND_##NAME: return kind_##name##_object(s, i);
     KIND_TABLE(KIND_CASE, KIND_POOL_NONE)
 #undef KIND_CASE
     default: return s->instances[i].object;   /* REF_KIND_INSTANCE */

@@ -92,7 +92,9 @@ static size_t mesh_heap_bytes(const rt_capacity *c)
 static int pool_bytes_needed(const rt_capacity *c, size_t *out)
 {
     uint64_t b = (c->triangles ? (uint64_t)(c->triangles / 2 + 1) * sizeof(tri4_block) : 0) +
-                 (c->spheres ? (uint64_t)(c->spheres / 2 + 1) * sizeof(sph4_block) : 0);
+                 (c->spheres ? (uint64_t)(c->spheres / 2 + 1) * sizeof(sph4_block) : 0) +
+                 /* the spheres' sphere_ids and the arrays of those not added by its rule */
+                 (c->spheres ? (1 + 2 * (((uint64_t)c->spheres + 3) / 4)) * sizeof(pool_unit) : 0);
     *out = (size_t)b;
     return b <= (size_t)-1 / 2;
 }
@@ -464,7 +466,7 @@ int32_t rt_scene_add_sphere(rt_scene *s, rt_vec3 c, float r, int32_t material, i
     q = &s->spheres[s->used.spheres++];
     p->c = c; p->r = r; p->material = material; p->flags = inside ? SPHERE_INSIDE_ONLY : 0u;
     p->object = s->objects;
-    q->object = s->objects; q->material = material; q->at = NO_REF;
+    q->at = NO_REF;
     return s->objects++;
 }
 

@@ -86,6 +86,8 @@ struct rt_scene {
         rt_vec3 background, ambient;
     } mark;
     char error[SCENE_ERROR_BYTES];
+    uint32_t sphere_ids;        /* at commit: the pool unit of the spheres' sphere_ids (in the
+                                   struct's tail padding: rt_scene keeps its size) */
 };
 
 /* The block and lane of a sphere's or triangle's record field at (its
@@ -100,6 +102,15 @@ static inline const tri4_block *tri4_at(const rt_scene *s, uint32_t at)
     return (const tri4_block *)(const void *)&s->pool[at >> 2];
 }
 static inline int lane_at(uint32_t at) { return (int)(at & 3u); }
+/* The spheres' object ids and materials (rti_sphere_ids_pack, sphere4.c):
+ * sphere i's object id is object0 + i and its material material0, unless
+ * the spheres were not added so: then that field is an array in the pool
+ * from unit objects_at (materials_at), NO_REF where the rule holds.  One
+ * pool unit, after the blocks. */
+typedef struct {
+    int32_t object0, material0;
+    uint32_t objects_at, materials_at;
+} sphere_ids;
 
 /* Sphere i's geometry (c, r, flags) from its block lane: for the ray
  * tests and hit completion, which only run on a committed scene. */
@@ -115,6 +126,23 @@ static inline prim_sphere sphere_lane(const rt_scene *s, uint32_t i)
     p.object = p.material = 0;
     return p;
 }
+/* Sphere i's object id and material once committed (the hits'
+ * completion, shadow rays, updates): by the scene's rule or from the
+ * pool's arrays (before commit its copy as added has them). */
+static inline const sphere_ids *sphere_ids_of(const rt_scene *s)
+{
+    return (const sphere_ids *)(const void *)&s->pool[s->sphere_ids];
+}
+static inline int32_t sphere_object_lane(const rt_scene *s, uint32_t i)
+{
+    const sphere_ids *d = sphere_ids_of(s);
+    return d->objects_at == NO_REF ? d->object0 + (int32_t)i : ((const int32_t *)(const void *)&s->pool[d->objects_at])[i];
+}
+static inline int32_t sphere_material_lane(const rt_scene *s, uint32_t i)
+{
+    const sphere_ids *d = sphere_ids_of(s);
+    return d->materials_at == NO_REF ? d->material0 : ((const int32_t *)(const void *)&s->pool[d->materials_at])[i];
+}
 /* Triangle i's vertices from its block lane (as sphere_lane), with its
  * normals index. */
 static inline prim_triangle triangle_lane(const rt_scene *s, uint32_t i)
@@ -126,17 +154,30 @@ static inline prim_triangle triangle_lane(const rt_scene *s, uint32_t i)
     t.normals = q->normals;
     return t;
 }
+/* The object id and material of primitive i of a kind kept in block
+ * lanes: a triangle's record has them; a sphere's copy as added has them
+ * until commit, then the scene's rule (sphere_object_lane). */
+static inline void sphere_ids_set(const rt_scene *s, uint32_t i, prim_sphere *p)
+{
+    if (!s->in_lanes) return;
+    p->object = sphere_object_lane(s, i);
+    p->material = sphere_material_lane(s, i);
+}
+static inline void triangle_ids_set(const rt_scene *s, uint32_t i, prim_triangle *t)
+{
+    t->object = s->triangles[i].object;
+    t->material = s->triangles[i].material;
+}
 /* sphere_get, triangle_get: primitive i of a kind kept in block lanes,
  * whole, as its kernels take it: from its lane (NAME_lane) once commit
  * has given it one, before that from the copy it was added as (the
  * kind's stage, whose normals index a triangle's record repeats), with
- * the object and material of its record. */
+ * its object and material (NAME_ids_set). */
 #define LANE_KIND_GET(type, name, stage)                                      \
     static inline type name##_get(const rt_scene *s, uint32_t i)              \
     {                                                                         \
         type p = s->in_lanes ? name##_lane(s, i) : s->stage[i];               \
-        p.object = s->name##s[i].object;                                      \
-        p.material = s->name##s[i].material;                                  \
+        name##_ids_set(s, i, &p);                                             \
         return p;                                                             \
     }
 LANE_KIND_GET(prim_sphere, sphere, sphere_stage)
@@ -187,6 +228,12 @@ static inline wide_node *group_nodes_of(const rt_scene *s)
  * the groups use (for rt_scene_counts) */
 int32_t rti_find_group(const rt_scene *s, int32_t object);
 size_t rti_group_nodes_used(const rt_scene *s);
+
+/* ---- sphere4.c: once every sphere has its lane (bvh_build.c), the rule
+ * of the spheres' object ids and materials, and the arrays in the pool
+ * after the blocks for what breaks it (the pool's room has them: scene.c,
+ * pool_bytes_needed). */
+rt_status rti_sphere_ids_pack(rt_scene *s);
 
 /* ---- scene.c */
 rt_status rti_scene_fail(rt_scene *s, rt_status code, const char *fmt, ...);

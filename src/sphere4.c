@@ -8,7 +8,10 @@
  * scalar code), so the SSE path, the scalar path (-DWHITTED_SCALAR) and
  * rti_sphere_intersect agree bit for bit.  Which root counts is then decided
  * lane by lane in order with a shrinking tmax, as a sequential loop
- * would. */
+ * would.  Also what the pool keeps of the spheres beside their lanes:
+ * their object ids and materials (rti_sphere_ids_pack). */
+#include <stddef.h>
+#include <string.h>
 #include "scene_layout.h"
 
 #if CONFIG_SSE2
@@ -22,6 +25,42 @@ void rti_sph4_fill(sph4_block *b, const rt_scene *s, const uint32_t *sph, int n)
     /* Empty lanes are masked by index. */
     for (lane = 0; lane < 4; lane++)
         sph4_lane_set(b, lane, lane < n ? &s->sphere_stage[sph[lane]] : NULL, lane < n ? sph[lane] : NO_REF);
+}
+
+/* A scene whose spheres took consecutive object ids (added one after the
+ * other) and one material keeps neither per sphere: a field that breaks
+ * the rule gets its array, one int32 a sphere. */
+static uint32_t sphere_ids_put(rt_scene *s, size_t field)
+{
+    uint32_t i, at = s->pool_used;
+    int32_t *a = (int32_t *)(void *)&s->pool[at];
+    for (i = 0; i < s->used.spheres; i++)
+        memcpy(&a[i], (const unsigned char *)&s->sphere_stage[i] + field, sizeof a[i]);
+    s->pool_used += (s->used.spheres + 3) / 4;
+    return at;
+}
+
+rt_status rti_sphere_ids_pack(rt_scene *s)
+{
+    uint32_t i, n = s->used.spheres;
+    int objects = 1, materials = 1;
+    const prim_sphere *p = s->sphere_stage;
+    sphere_ids d;
+    s->sphere_ids = NO_REF;
+    if (!n) return RT_OK;
+    d.object0 = p[0].object;
+    d.material0 = p[0].material;
+    for (i = 1; i < n; i++) {
+        objects &= p[i].object == d.object0 + (int32_t)i;
+        materials &= p[i].material == d.material0;
+    }
+    if (s->pool_cap - s->pool_used < 1 + (uint32_t)(2 - objects - materials) * ((n + 3) / 4))
+        return RT_ERR_NO_MEMORY;   /* cannot happen: pool_bytes_needed */
+    s->sphere_ids = s->pool_used++;
+    d.objects_at = objects ? NO_REF : sphere_ids_put(s, offsetof(prim_sphere, object));
+    d.materials_at = materials ? NO_REF : sphere_ids_put(s, offsetof(prim_sphere, material));
+    memcpy(&s->pool[s->sphere_ids], &d, sizeof d);
+    return RT_OK;
 }
 
 /* The root a sequential loop keeps for one sphere: the nearer one unless

@@ -133,9 +133,13 @@ START_TEST(bvh_with_sphere_blocks_matches_brute_force)
         if (!found) continue;
         hits++;
         ck_assert(memcmp(&hit.t, &best.t, sizeof hit.t) == 0);
-        ck_assert_int_eq(hit.object, s->spheres[REF_INDEX(best.ref)].object);
+        /* the spheres are the only objects, added in order: the scene
+         * keeps no ids (its rule, sphere_object_lane) */
+        ck_assert_int_eq(hit.object, (int32_t)REF_INDEX(best.ref));
     }
     ck_assert_int_gt(hits, 1000);
+    ck_assert_uint_eq(sphere_ids_of(s)->objects_at, NO_REF);
+    ck_assert_uint_eq(sphere_ids_of(s)->materials_at, NO_REF);
 }
 END_TEST
 
@@ -221,6 +225,9 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
     lanes_as_added(s);  /* before commit: the copies as added */
     test_commit_check(s, &sphere_checks, 5);
     ck_assert_int_eq(s->in_lanes, 1);
+    /* cones among the spheres, two materials: both id arrays kept */
+    ck_assert_uint_ne(sphere_ids_of(s)->objects_at, NO_REF);
+    ck_assert_uint_ne(sphere_ids_of(s)->materials_at, NO_REF);
     {
         /* every sphere has a lane of its own, and the lane names it */
         uint32_t j;
@@ -281,6 +288,58 @@ START_TEST(sphere_lanes_hold_the_spheres_as_added)
 }
 END_TEST
 
+/* The spheres' object ids and materials after commit: a field the
+ * spheres follow by the rule (consecutive ids, one material) costs no
+ * bytes, one they break costs an int32 a sphere (scene_layout.h,
+ * sphere_ids); hits name the object and material as added either way.
+ * Four scenes of a row of spheres: by the rule, a plane's id among them,
+ * three materials, both. */
+START_TEST(sphere_ids_only_for_what_breaks_the_rule)
+{
+    enum { N = 37 };
+    size_t bytes[4];
+    int variant;
+    for (variant = 0; variant < 4; variant++) {
+        int plane_among = variant & 1, materials = variant & 2 ? 3 : 1;
+        rt_scene *s = test_scene(2 * N);
+        rt_material mat = test_matte(0.5f);
+        int32_t obj[N], mid[N], m0 = -1;
+        rt_capacity used;
+        int k, i;
+        for (k = 0; k < materials; k++) {
+            int32_t m = rt_scene_add_material(s, &mat);
+            if (k == 0) m0 = m;
+        }
+        for (i = 0; i < N; i++) {
+            if (plane_among && i == N / 2) ck_assert_int_ge(rt_scene_add_plane(s, V(0, -50, 0), V(0, 1, 0), m0), 0);
+            mid[i] = m0 + i % materials;
+            obj[i] = rt_scene_add_sphere(s, V(3.0f * (float)i, 0, 0), 1.0f, mid[i], 0);
+            ck_assert_int_ge(obj[i], 0);
+        }
+        ck_assert_int_eq(rt_scene_commit(s), RT_OK);
+        ck_assert_int_eq(sphere_ids_of(s)->objects_at != NO_REF, plane_among);
+        ck_assert_int_eq(sphere_ids_of(s)->materials_at != NO_REF, materials > 1);
+        for (i = 0; i < N; i++) {
+            rt_ray ray;
+            rt_hit hit;
+            ray.origin = V(3.0f * (float)i, 0, 10);
+            ray.dir = V(0, 0, -1);
+            ck_assert_int_eq(rt_intersect(s, &ray, 0.0f, INFINITY, &hit), RT_HIT);
+            ck_assert_int_eq(hit.object, obj[i]);
+            ck_assert_int_eq(hit.material, mid[i]);
+            ck_assert_int_eq(hit.kind, RT_KIND_SPHERE);
+        }
+        ck_assert_int_eq(rt_scene_counts(s, &used, &bytes[variant]), RT_OK);
+        /* the plane's record aside, an array costs (N + 3) / 4 pool units */
+        if (plane_among) bytes[variant] -= sizeof(prim_plane);
+        bytes[variant] -= (size_t)(materials - 1) * sizeof(rt_material);
+    }
+    ck_assert_uint_eq(bytes[1] - bytes[0], (N + 3) / 4 * sizeof(pool_unit));
+    ck_assert_uint_eq(bytes[2] - bytes[0], (N + 3) / 4 * sizeof(pool_unit));
+    ck_assert_uint_eq(bytes[3] - bytes[0], 2 * ((N + 3) / 4) * sizeof(pool_unit));
+}
+END_TEST
+
 static Suite *sphere4_suite(void)
 {
     Suite *s = suite_create("sphere4");
@@ -289,6 +348,7 @@ static Suite *sphere4_suite(void)
     tcase_add_test(tc, blocks_match_the_one_sphere_test);
     tcase_add_test(tc, bvh_with_sphere_blocks_matches_brute_force);
     tcase_add_test(tc, sphere_lanes_hold_the_spheres_as_added);
+    tcase_add_test(tc, sphere_ids_only_for_what_breaks_the_rule);
     suite_add_tcase(s, tc);
     return s;
 }

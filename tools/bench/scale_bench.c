@@ -740,15 +740,23 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
            sph ? "sph" : g.mesh ? "mesh" : "tri", prims, w, h, passes, median(add, passes), median(build, passes), bytes_used,
            (double)bytes_used / (double)prims, pr.n, sr.n, (double)pr.n / median(tp, tpasses) * 1e-6,
            (double)sr.n / median(ts, tpasses) * 1e-6, hp, hs, tree_sah(o.s));
-    /* Where the bytes in use go, per primitive: the records of the kind,
-     * the wide nodes, the references and the leaf blocks (the rest is
-     * the header, materials and lights, and for meshes their arrays). */
-    printf(", \"ours_records_per_prim\": %.2f, \"ours_wide_per_prim\": %.2f, \"ours_refs_per_prim\": %.2f, "
-           "\"ours_blocks_per_prim\": %.2f",
-           (double)(sph ? used.spheres * sizeof(o.s->spheres[0]) : used.triangles * sizeof(o.s->triangles[0])) / (double)prims,
-           (double)o.s->wide_count * sizeof(wide_node) / (double)prims,
-           (double)o.s->ref_count * sizeof(uint32_t) / (double)prims,
-           (double)o.s->pool_used * sizeof(pool_unit) / (double)prims);
+    /* Where the bytes in use go, per primitive: the records of the kind
+     * (with the spheres' object ids and materials where the scene keeps
+     * them: in the pool after the blocks), the wide nodes, the references
+     * and the leaf blocks (the rest is the header, materials and lights,
+     * and for meshes their arrays). */
+    {
+        const sphere_ids *d = used.spheres ? sphere_ids_of(o.s) : NULL;
+        size_t ids = d ? (1 + (size_t)((d->objects_at != NO_REF) + (d->materials_at != NO_REF)) * ((used.spheres + 3) / 4)) *
+                             sizeof(pool_unit) : 0;
+        printf(", \"ours_records_per_prim\": %.2f, \"ours_wide_per_prim\": %.2f, \"ours_refs_per_prim\": %.2f, "
+               "\"ours_blocks_per_prim\": %.2f",
+               (double)(sph ? used.spheres * sizeof(o.s->spheres[0]) + ids : used.triangles * sizeof(o.s->triangles[0])) /
+                   (double)prims,
+               (double)o.s->wide_count * sizeof(wide_node) / (double)prims,
+               (double)o.s->ref_count * sizeof(uint32_t) / (double)prims,
+               (double)(o.s->pool_used * sizeof(pool_unit) - ids) / (double)prims);
+    }
 #ifdef WITH_EMBREE
     printf(", \"embree_build_s\": %.6f, \"embree_bytes\": %zd, \"embree_bytes_per_prim\": %.2f, "
            "\"embree_primary_mrays\": %.4f, \"embree_shadow_mrays\": %.4f, \"embree_primary_hits\": %zu, "
