@@ -50,11 +50,18 @@
 #endif
 
 /* ---- performance shortcuts: one switch each, 1 = on.  None of them may
- * change a pixel or a ray count (only work counts: tests, node visits);
- * make test-reference builds with all of them off (-DWHITTED_NO_SHORTCUTS)
- * and compares.  Each is tested with a plain `if`, so both paths compile
- * in every build; -DWHITTED_<NAME>=0 turns one off to bisect.  What each
- * gains, measured: docs/performance-notes.md. */
+ * change a primitive's hit (t, u, v, normal, to the bit) or which rays a
+ * hit spawns; they change work counts (tests, node visits) and the order
+ * in which primitives are tested.  So where a ray meets two primitives at
+ * exactly the same t (coplanar faces that overlap, a cylinder meeting its
+ * joint sphere) the first found is kept, and a shortcut that reorders the
+ * tree can pick the other one: gears and rings at 256x256 have a few such
+ * rays (docs/performance-notes.md).  make test-reference builds with all
+ * of them off (-DWHITTED_NO_SHORTCUTS), make test-shortcuts with each one
+ * off alone, and both compare pixels and ray counts at a size where no
+ * SPD ray meets such a tie.  Each is tested with a plain `if`, so both
+ * paths compile in every build; -DWHITTED_<NAME>=0 turns one off to
+ * bisect.  What each gains, measured: docs/performance-notes.md. */
 #ifdef WHITTED_NO_SHORTCUTS
 #define WHITTED_SHORTCUTS_DEFAULT 0
 #else
