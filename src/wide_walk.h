@@ -47,13 +47,17 @@ static inline void walk_prefetch(const void *p, size_t n)
 #endif
 }
 
-/* Trees of more nodes than this (1 MB, a core's L2) have the nodes a
- * walk pushes asked for at the push (walk_prefetch_node): at 1e6 mesh
- * triangles, 256 x 256 rays, primary +4%, shadow +3-4% against
- * Embree in the same run.  On the SPD scenes (all in cache) the same
- * prefetches made shadow rays 6-9% slower, so smaller trees go
- * without (notes of issue 17, mwalk). */
-#define WALK_PREFETCH_NODES 4096u
+/* Trees of more nodes than this (4 MB of nodes; a mesh's count is its
+ * node budget, a triangle in twelve) have the nodes a walk pushes asked
+ * for at the push (walk_prefetch_node) and the near walk's slot loop
+ * unrolled: at 1e6 mesh triangles, 256 x 256 rays, primary +4%, shadow
+ * +3-4% against Embree in the same run.  Trees in cache lose by it: the
+ * SPD scenes' shadow rays 6-9%, a 1e5 mesh with 16 x 16 rays 3-10%
+ * (while its 256 x 256 rays gained 5%), so trees up to ~2e5 triangles
+ * go without (notes of issue 17, mwalk). */
+#ifndef WALK_PREFETCH_NODES
+#define WALK_PREFETCH_NODES 16384u
+#endif
 
 /* The four cache lines of a node a walk will visit later. */
 static inline void walk_prefetch_node(const wide_node *n)
