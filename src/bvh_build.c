@@ -409,6 +409,7 @@ typedef struct {
  * axes at once: the same subtractions, additions and box_pad's
  * (|lo| + |hi|) * 1e-6 lane by lane, so the same box. */
 typedef char sphere_radius_follows_centre[offsetof(prim_sphere, r) == sizeof(rt_vec3) ? 1 : -1];
+typedef char triangle_vertices_in_a_row[offsetof(prim_triangle, v2) == 2 * sizeof(rt_vec3) ? 1 : -1];
 static void stage_sphere_box(const prim_sphere *p, bvh_box *b)
 {
     __m128 v = _mm_loadu_ps(&p->c.x), r = _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3));
@@ -417,6 +418,20 @@ static void stage_sphere_box(const prim_sphere *p, bvh_box *b)
     m = _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, lo), _mm_andnot_ps(sign, hi)), _mm_set1_ps(1e-6f));
     _mm_storeu_ps(l, _mm_sub_ps(lo, m));
     _mm_storeu_ps(h, _mm_add_ps(hi, m));
+    memcpy(b->lo, l, sizeof b->lo);
+    memcpy(b->hi, h, sizeof b->hi);
+}
+/* rti_triangle_bounds of the triangle as added: v_min (a < b ? a : b)
+ * and v_max are minps and maxps lane by lane, so the same box.  Three
+ * 16-byte loads inside the vertices (the fourth lanes are vertex
+ * coordinates too, and unused). */
+static void stage_triangle_box(const prim_triangle *p, bvh_box *b)
+{
+    __m128 a = _mm_loadu_ps(&p->v0.x), c = _mm_loadu_ps(&p->v1.x), d = _mm_loadu_ps(&p->v1.z);
+    float l[4], h[4];
+    d = _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 3, 2, 1));   /* v2.x v2.y v2.z v2.z */
+    _mm_storeu_ps(l, _mm_min_ps(a, _mm_min_ps(c, d)));
+    _mm_storeu_ps(h, _mm_max_ps(a, _mm_max_ps(c, d)));
     memcpy(b->lo, l, sizeof b->lo);
     memcpy(b->hi, h, sizeof b->hi);
 }
@@ -433,6 +448,11 @@ static void ref_task(void *ctx, int32_t c)
         for (; i < e; i++) {
             j->s->refs[j->at + i] = REF_MAKE(RT_KIND_SPHERE, i);
             stage_sphere_box(&j->s->sphere_stage[i], &j->s->build_boxes[j->at + i]);
+        }
+    if (j->kind == RT_KIND_TRIANGLE && !j->s->in_lanes)
+        for (; i < e; i++) {
+            j->s->refs[j->at + i] = REF_MAKE(RT_KIND_TRIANGLE, i);
+            stage_triangle_box(&j->s->triangle_stage[i], &j->s->build_boxes[j->at + i]);
         }
 #endif
     for (; i < e; i++) {
