@@ -11,6 +11,9 @@
  * results; build with -DWHITTED_SCALAR to get the scalar one. */
 #include "kind.h"
 #include "wide_walk.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
 
 /* Compiled twice: as is (SSE2, the x86-64 baseline, or scalar) with
  * names ending in _base, and with -mavx2 -DBVH_SUFFIX=_avx2 when the
@@ -41,11 +44,23 @@ static inline int prim_hit(const rt_scene *s, uint32_t ref, const ray_ctx *r, fl
     return kind_intersect(s, ref, r, tmin, tmax, h);
 }
 
+/* Two counts per SSE2 add (a walk call flushes once; the scalar loop
+ * was ~2% of an SPD trace in gears): the same sums. */
+#if CONFIG_SSE2
+typedef char kind_count_is_even[RT_KIND_COUNT % 2 == 0 ? 1 : -1];
+#endif
 static void flush_counts(rt_stats *stats, const uint64_t *tests, uint64_t visits)
 {
     int k;
     if (!stats) return;
+#if CONFIG_SSE2
+    for (k = 0; k < RT_KIND_COUNT; k += 2) {
+        __m128i *to = (__m128i *)(void *)&stats->tests[k];
+        _mm_storeu_si128(to, _mm_add_epi64(_mm_loadu_si128(to), _mm_loadu_si128((const __m128i *)(const void *)&tests[k])));
+    }
+#else
     for (k = 0; k < RT_KIND_COUNT; k++) stats->tests[k] += tests[k];
+#endif
     stats->node_visits += visits + tests[RT_KIND_COUNT];
 }
 
