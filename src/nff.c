@@ -356,7 +356,12 @@ static rt_status vertex_count(nff_parser *ps, const char *what, int per, int32_t
 {
     float f;
     size_t left;
-    if ((read_floats(ps, &f, 1) != 1 && !number(ps, &f)) || f != floorf(f))
+    const char *q = ps->p;
+    if (q + 2 < ps->end && q[0] == ' ' && q[1] == '3' && ends_number(q[2])) {
+        /* " 3" and a blank (a triangle): what read_floats makes of it */
+        f = 3;
+        ps->p = q + 2;
+    } else if ((read_floats(ps, &f, 1) != 1 && !number(ps, &f)) || f != floorf(f))
         return perr(ps, "'%s' expects a vertex count", what);
     if (f < 3) return perr(ps, "'%s' expects at least 3 vertices, got %g", what, (double)f);
     left = (size_t)(ps->end - ps->p);

@@ -29,7 +29,10 @@ static int triangle_at(nff_parser *ps, float *v)
     const char *q = ps->p + 1;
     if (*ps->p != 'p' || q >= ps->end || !(is_blank(*q) || *q == '\n' || *q == '#')) return 0;
     ps->p = q;
-    if (read_floats(ps, &n, 1) != 1 || n != 3.0f) return 0;
+    if (q + 2 < ps->end && q[0] == ' ' && q[1] == '3' && ends_number(q[2]))
+        ps->p = q + 2;   /* " 3" and a blank: what read_floats makes of it, without the number reader */
+    else if (read_floats(ps, &n, 1) != 1 || n != 3.0f)
+        return 0;
     if ((size_t)18 > (size_t)(ps->end - ps->p) + 1) return 0;
     return read_floats(ps, v, 9) == 9;
 }

@@ -364,6 +364,19 @@ START_TEST(what_ends_a_number)
         size_t len;
         pieces p;
         uint32_t g = (uint32_t)c;
+        if (c >= '0' && c <= '9') {
+            /* the count 3 and a digit is another count: "p 37 ..." */
+            char want[64];
+            len = (size_t)snprintf(text, sizeof text, "p 3%c 0 0 0 1 0 0 0 1 0.5\n%s", c,
+                                   "s 0 0 0 1\n                                                              \n");
+            cut_pieces(text, len, &g, &p);
+            load_one(text, len, NULL, test_block, HALF_BLOCK, &out_b);
+            load_one(text, len, &p, test_block + HALF_BLOCK, HALF_BLOCK, &out_a);
+            assert_same(&out_a, &out_b, text);
+            snprintf(want, sizeof want, "r.nff:1: 'p' expects 3%c vertices", c);
+            ck_assert_msg(strstr(out_b.msg, want) != NULL, "%s", out_b.msg);
+            free_pieces(&p);
+        }
         if ((c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E') continue;   /* part of the number */
         for (k = 0; k < 2; k++) {
             /* after the vertex count, and after the last number */
