@@ -28,17 +28,6 @@ static FORCE_INLINE void facing(const ray_ctx *r, rt_vec3 ng, int smooth, rt_vec
     out->normal = ns;
 }
 
-/* v_norm(n), then complete()'s unit_range fallback: v_norm's fast path
- * gives a unit vector to a few ulps, which passes the test, so only the
- * other path takes it. */
-static FORCE_INLINE rt_vec3 unit_normal(rt_vec3 n, const ray_ctx *r)
-{
-    float l2 = v_dot(n, n);
-    if (l2 >= FLT_MIN && l2 <= FLT_MAX) return v_scale(n, 1.0f / sqrtf(l2));
-    n = v_norm(n);
-    return unit_range(n) ? n : v_norm(v_neg(r->d));
-}
-
 /* The fields no kind but meshes and textures sets (what a cleared
  * hit_surface gives them). */
 static FORCE_INLINE void plain_fields(rt_hit *out, float u, float v)
@@ -72,6 +61,18 @@ static FORCE_INLINE void complete(const ray_ctx *r, const hit_rec *h, const hit_
     out->has_tex = o->has_tex;
 }
 
+#if !CONFIG_SSE2
+/* v_norm(n), then complete()'s unit_range fallback: v_norm's fast path
+ * gives a unit vector to a few ulps, which passes the test, so only the
+ * other path takes it. */
+static FORCE_INLINE rt_vec3 unit_normal(rt_vec3 n, const ray_ctx *r)
+{
+    float l2 = v_dot(n, n);
+    if (l2 >= FLT_MIN && l2 <= FLT_MAX) return v_scale(n, 1.0f / sqrtf(l2));
+    n = v_norm(n);
+    return unit_range(n) ? n : v_norm(v_neg(r->d));
+}
+
 /* A hit on a triangle added alone, the kind most scenes are made of:
  * kind_triangle_surface and complete() written out for it, straight from
  * its block lane (no prim_triangle gathered and handed over, no surface
@@ -99,6 +100,7 @@ static FORCE_INLINE void triangle_complete(const rt_scene *s, const ray_ctx *r, 
     out->kind = RT_KIND_TRIANGLE;
     plain_fields(out, u, v);
 }
+#endif
 
 #if CONFIG_SSE2
 /* triangle_complete with a vector per rt_vec3 (x, y, z, 0): each lane

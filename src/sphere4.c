@@ -63,15 +63,6 @@ rt_status rti_sphere_ids_pack(rt_scene *s)
     return RT_OK;
 }
 
-/* The root a sequential loop keeps for one sphere: the nearer one unless
- * the sphere shows only its inside. */
-static inline int pick_root(int inside_only, float t0, float t1, float tmin, float tmax, float *t)
-{
-    if (!inside_only && t0 > tmin && t0 < tmax) { *t = t0; return 1; }
-    if (t1 > tmin && t1 < tmax) { *t = t1; return 1; }
-    return 0;
-}
-
 #ifdef USE_SSE
 /* Both roots per lane (t0 <= t1, as rti_sphere_roots orders them); the mask
  * has the lanes whose line meets the sphere. */
@@ -110,6 +101,16 @@ static FORCE_INLINE int sph4_roots(const sph4_block *b, const ray_ctx *r, float 
 }
 #endif
 
+#ifndef USE_SSE
+/* The root a sequential loop keeps for one sphere: the nearer one unless
+ * the sphere shows only its inside. */
+static inline int pick_root(int inside_only, float t0, float t1, float tmin, float tmax, float *t)
+{
+    if (!inside_only && t0 > tmin && t0 < tmax) { *t = t0; return 1; }
+    if (t1 > tmin && t1 < tmax) { *t = t1; return 1; }
+    return 0;
+}
+
 /* The lanes' roots in lane order with a shrinking tmax, as a sequential
  * loop over the spheres would pick them. */
 static inline int pick_lanes(const sph4_block *b, const float t0[4], const float t1[4], int m, float tmin, float tmax,
@@ -127,7 +128,6 @@ static inline int pick_lanes(const sph4_block *b, const float t0[4], const float
     return found;
 }
 
-#ifndef USE_SSE
 /* rti_sphere_roots per lane, as the SSE path gives them (mask: the lanes whose
  * line meets their sphere). */
 static int sph4_roots(const sph4_block *b, const rt_scene *s, const ray_ctx *r, float t0[4], float t1[4])

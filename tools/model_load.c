@@ -31,7 +31,10 @@ static const char *base_name(const char *p)
 }
 
 static rt_vec3 rgb(float r, float g, float b) { rt_vec3 v; v.x = r; v.y = g; v.z = b; return v; }
+/* Read by the Assimp import and the one-triangle-a-call fallback only. */
+#if defined(WT_HAVE_ASSIMP) || !defined(RT_MESH_BYTES_PER_TRIANGLE)
 static rt_vec3 v3(const float *p) { return rgb(p[0], p[1], p[2]); }
+#endif
 
 
 int32_t wt_model_format(const char *path)
