@@ -25,6 +25,9 @@
  * chunk tasks too.  The tree is the same for any runner. */
 #include <string.h>
 #include "scene_layout.h"
+#if CONFIG_SSE2
+#include <emmintrin.h>
+#endif
 
 #define LEAF_MAX 4
 #define MESH_TASKS 16          /* subtrees handed out: enough to balance unequal ones */
@@ -253,6 +256,44 @@ static void box_task(void *ctx, int32_t c)
     bvh_box box, cb;
     box_empty(&box);
     box_empty(&cb);
+#if CONFIG_SSE2
+    {
+        /* tri_box, box_grow and grow_centre on the three axes at once:
+         * each `x < y ? x : y` is minps(x, y) (and maxps for >), lane by
+         * lane, so the same boxes and bounds.  The loads stay inside v. */
+        __m128 blo = _mm_set1_ps(INFINITY), bhi = _mm_set1_ps(-INFINITY), clo = blo, chi = bhi;
+        float l[4], h[4];
+        for (; i < e; i++) {
+            rt_vec3 v[3];
+            __m128 p, q, r, lo, hi, ce;
+            rti_mesh_triangle(b->s, b->m, i, v);
+            p = _mm_loadu_ps(&v[0].x);
+            q = _mm_loadu_ps(&v[1].x);
+            r = _mm_loadu_ps(&v[1].z);
+            r = _mm_shuffle_ps(r, r, _MM_SHUFFLE(3, 3, 2, 1));   /* v[2] */
+            lo = _mm_min_ps(r, _mm_min_ps(p, q));
+            hi = _mm_max_ps(r, _mm_max_ps(p, q));
+            _mm_storeu_ps(l, lo);
+            _mm_storeu_ps(h, hi);
+            memcpy(b->boxes[i].lo, l, sizeof b->boxes[i].lo);
+            memcpy(b->boxes[i].hi, h, sizeof b->boxes[i].hi);
+            b->refs[i] = i;
+            blo = _mm_min_ps(lo, blo);
+            bhi = _mm_max_ps(hi, bhi);
+            ce = _mm_mul_ps(_mm_set1_ps(0.5f), _mm_add_ps(lo, hi));
+            clo = _mm_min_ps(ce, clo);
+            chi = _mm_max_ps(ce, chi);
+        }
+        _mm_storeu_ps(l, blo);
+        _mm_storeu_ps(h, bhi);
+        memcpy(box.lo, l, sizeof box.lo);
+        memcpy(box.hi, h, sizeof box.hi);
+        _mm_storeu_ps(l, clo);
+        _mm_storeu_ps(h, chi);
+        memcpy(cb.lo, l, sizeof cb.lo);
+        memcpy(cb.hi, h, sizeof cb.hi);
+    }
+#endif
     for (; i < e; i++) {
         rt_vec3 v[3];
         rti_mesh_triangle(b->s, b->m, i, v);
