@@ -51,6 +51,10 @@ def commit():
 
 
 def run_bench(exe, kind, sizes, passes, threads=0, w=256, h=256, extra=()):
+    if threads and len(sizes) > 1:
+        # One size per process: after Embree's T-thread device has existed, its one-thread devices
+        # build on T threads too (scale_bench refuses -threads with several sizes).
+        return [r for n in sizes for r in run_bench(exe, kind, [n], passes, threads, w, h, extra)]
     cmd = [str(exe), "-kind", kind, "-passes", str(passes), "-W", str(w), "-H", str(h)] + list(extra)
     if threads:
         cmd += ["-threads", str(threads)]

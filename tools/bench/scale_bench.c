@@ -685,7 +685,7 @@ static void refit_rows(const geometry *g, const ray_set *pr, int passes)
 
 static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_t threads, int refit
 #ifdef WITH_EMBREE
-                 , RTCDevice dev, RTCDevice dev1w, RTCDevice devt
+                 , RTCDevice dev, RTCDevice dev1w, const char *tcfg
 #endif
                  )
 {
@@ -785,9 +785,22 @@ static int bench(int sph, int mesh, uint32_t n, int w, int h, int passes, int32_
             free(p.mem);
 #ifdef WITH_EMBREE
             rtcReleaseScene(embree_build(dev1w, &g, 1, &e1[i]));
-            rtcReleaseScene(embree_build(devt, &g, 1, &et[i]));
 #endif
         }
+#ifdef WITH_EMBREE
+        {
+            /* The T-thread device is made only after every one-thread
+             * build of the process: once one has existed, TBB runs the
+             * "threads=1" devices' builds on T threads too (their thread
+             * CPU time then counted half the work: Embree's one-thread
+             * build looked 1.5-2x faster on an idle machine, and its
+             * T-thread speed-up was 1.0).  So with -threads, give one N. */
+            RTCDevice devt = rtcNewDevice(tcfg);
+            if (!devt) { fprintf(stderr, "scale_bench: rtcNewDevice(%s) failed\n", tcfg); return -1; }
+            for (i = 0; i < passes; i++) rtcReleaseScene(embree_build(devt, &g, 1, &et[i]));
+            rtcReleaseDevice(devt);
+        }
+#endif
         printf(", \"threads\": %d, \"ours_build_wall_1t_s\": %.6f, \"ours_build_wall_s\": %.6f", (int)threads,
                median(w1, passes), median(wt, passes));
         {
@@ -833,12 +846,19 @@ int main(int argc, char **argv)
     const char *write_dir = NULL;
 #ifdef WITH_EMBREE
     char cfg[64];
-    RTCDevice dev = rtcNewDevice("threads=1"), dev1w = rtcNewDevice("threads=1"), devt;
+    RTCDevice dev = rtcNewDevice("threads=1"), dev1w = rtcNewDevice("threads=1");
     if (!dev || !dev1w) { fprintf(stderr, "scale_bench: rtcNewDevice failed\n"); return 1; }
     for (i = 1; i + 1 < argc; i++)
         if (!strcmp(argv[i], "-threads")) threads = atoi(argv[i + 1]);
+    {
+        /* One size with -threads (see the T-thread device in bench). */
+        int sizes = 0;
+        for (i = 1; i < argc; i++)
+            if (argv[i][0] == '-') i += strcmp(argv[i], "-refit") && strcmp(argv[i], "-no-huge") ? 1 : 0;
+            else sizes++;
+        if (threads > 1 && sizes > 1) { fprintf(stderr, "scale_bench: -threads takes one N per run\n"); return 2; }
+    }
     snprintf(cfg, sizeof cfg, "threads=%d", threads > 1 ? (int)threads : 1);
-    devt = rtcNewDevice(cfg);
 #endif
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-W") && i + 1 < argc) w = atoi(argv[++i]);
@@ -866,14 +886,13 @@ int main(int argc, char **argv)
         else
             bad |= bench(sph, mesh, (uint32_t)atof(argv[i]), w, h, passes, threads, refit
 #ifdef WITH_EMBREE
-                         , dev, dev1w, devt
+                         , dev, dev1w, cfg
 #endif
                          ) != 0;
     }
 #ifdef WITH_EMBREE
     rtcReleaseDevice(dev);
     rtcReleaseDevice(dev1w);
-    rtcReleaseDevice(devt);
 #endif
     return bad;
 }
